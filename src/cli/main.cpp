@@ -1,0 +1,38 @@
+#include "command.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+
+namespace axis::cli {
+std::vector<Command>& commands() {
+    static std::vector<Command> all;
+    return all;
+}
+} // namespace axis::cli
+
+static int usage(FILE* out) {
+    auto& all = axis::cli::commands();
+    std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+    std::fprintf(out, "usage: axis-mocap <command> [options]\n\ncommands:\n");
+    for (const auto& c : all) {
+        std::fprintf(out, "  %.*s\n", int(c.usage.size()), c.usage.data());
+    }
+    return out == stdout ? 0 : 2;
+}
+
+int main(int argc, char** argv) {
+    if (argc < 2) {
+        return usage(stderr);
+    }
+    if (!std::strcmp(argv[1], "help") || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+        return usage(stdout);
+    }
+    for (const auto& c : axis::cli::commands()) {
+        if (c.name == argv[1]) {
+            return c.run(argc - 1, argv + 1);
+        }
+    }
+    std::fprintf(stderr, "axis-mocap: unknown command '%s'\n", argv[1]);
+    return usage(stderr);
+}

@@ -1,0 +1,41 @@
+// BVH motion files (Axis Studio / Axis Neuron exports and generic ones): read, write, round-trip.
+#pragma once
+
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace axis {
+
+enum class BvhChannel : uint8_t { Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation };
+
+struct BvhJoint {
+    std::string name;
+    int parent = -1;         // index into BvhFile::joints
+    glm::vec3 offset{0};     // file units (cm for Axis files)
+    std::vector<BvhChannel> channels;
+    bool has_end_site = false;
+    glm::vec3 end_site{0};
+};
+
+struct BvhFile {
+    std::vector<BvhJoint> joints; // in file (depth-first) order
+    double frame_time = 0;       // seconds
+    int frame_count = 0;
+    std::vector<float> motion;   // frame_count rows of channel_count() values, row-major
+
+    int channel_count() const;
+    const float* frame(int i) const { return motion.data() + size_t(i) * size_t(channel_count()); }
+    int find_joint(std::string_view name) const;
+};
+
+// Parse BVH text. False with a message naming the line for malformed input.
+bool parse_bvh(std::string_view text, BvhFile& out, std::string* error = nullptr);
+bool read_bvh_file(const std::string& path, BvhFile& out, std::string* error = nullptr);
+// Writes values with enough digits that parse_bvh(write_bvh(f)) == f to float precision.
+std::string write_bvh(const BvhFile& file);
+bool write_bvh_file(const std::string& path, const BvhFile& file, std::string* error = nullptr);
+
+} // namespace axis

@@ -1,0 +1,143 @@
+#!/usr/bin/env bash
+# The project's test command (README): every suite that can run on this machine, then one
+# closing line "total: N passed, N failed, N skipped". Exit code non-zero if anything failed.
+#
+#   FUZZ_SECONDS   seconds per libFuzzer target (default 30)
+#   SKIP_SANITIZERS=1, SKIP_FUZZ=1, SKIP_GODOT=1   leave a stage out (reported as skipped)
+#   GODOT          path to a Godot 4.4+ binary for tests/godot (else `godot` on PATH)
+set -u
+cd "$(dirname "$0")/.."
+JOBS=${JOBS:-$(nproc 2>/dev/null || echo 2)}
+FUZZ_SECONDS=${FUZZ_SECONDS:-30}
+passed=0 failed=0 skipped=0
+log_dir=build/test-logs
+mkdir -p "$log_dir"
+
+stage() { printf '\n=== %s\n' "$*"; }
+skip() { echo "SKIPPED: $*"; skipped=$((skipped + 1)); }
+
+# doctest's summary line: "[doctest] test cases: 12 | 11 passed | 1 failed | 0 skipped"
+count_doctest() {
+    local line p f
+    line=$(grep -a '^\[doctest\] test cases:' "$1" | tail -n 1)
+    p=$(sed -n 's/.*| *\([0-9]*\) passed.*/\1/p' <<<"$line")
+    f=$(sed -n 's/.*| *\([0-9]*\) failed.*/\1/p' <<<"$line")
+    if [ -z "$p" ]; then
+        echo "no doctest summary in $1 (crashed?)"
+        failed=$((failed + 1))
+        return
+    fi
+    passed=$((passed + p))
+    failed=$((failed + f))
+}
+
+run_unit() { # $1 = variant name, $2 = scons args
+    local name=$1
+    shift
+    stage "unit tests ($name)"
+    if ! scons -Q -j"$JOBS" "$@" tests >"$log_dir/build-$name.log" 2>&1; then
+        tail -n 40 "$log_dir/build-$name.log"
+        echo "FAILED: build of $name"
+        failed=$((failed + 1))
+        return
+    fi
+    local bin=build/$name/tests/unit_tests
+    "$bin" --no-intro=true >"$log_dir/unit-$name.log" 2>&1
+    local rc=$?
+    grep -a -E 'ERROR|FATAL|SUMMARY|WARNING: ThreadSanitizer|runtime error|test cases' "$log_dir/unit-$name.log" | head -n 60
+    count_doctest "$log_dir/unit-$name.log"
+    if [ $rc -ne 0 ] && ! grep -q '| *[1-9][0-9]* failed' "$log_dir/unit-$name.log"; then
+        echo "FAILED: $bin exited $rc"
+        failed=$((failed + 1))
+    fi
+}
+
+run_unit release
+
+stage "CLI end-to-end tests (pytest)"
+if ls tests/e2e/test_*.py >/dev/null 2>&1; then
+    python3 -m pytest -q tests/e2e -p no:cacheprovider >"$log_dir/e2e.log" 2>&1
+    tail -n 15 "$log_dir/e2e.log"
+    line=$(tail -n 1 "$log_dir/e2e.log")
+    p=$(grep -o '[0-9]* passed' <<<"$line" | grep -o '[0-9]*')
+    f=$(grep -o '[0-9]* failed' <<<"$line" | grep -o '[0-9]*')
+    e=$(grep -o '[0-9]* error' <<<"$line" | grep -o '[0-9]*')
+    s=$(grep -o '[0-9]* skipped' <<<"$line" | grep -o '[0-9]*')
+    passed=$((passed + ${p:-0}))
+    failed=$((failed + ${f:-0} + ${e:-0}))
+    skipped=$((skipped + ${s:-0}))
+    [ -z "$p$f$e" ] && { echo "FAILED: pytest printed no result"; failed=$((failed + 1)); }
+else
+    skip "no tests/e2e/test_*.py"
+fi
+
+if [ "${SKIP_SANITIZERS:-0}" = 1 ]; then
+    skip "sanitizer builds (SKIP_SANITIZERS=1)"
+else
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+        run_unit asan-ubsan sanitize=address,undefined
+    TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" run_unit tsan sanitize=thread
+fi
+
+stage "fuzzing (libFuzzer, ${FUZZ_SECONDS}s per target)"
+if [ "${SKIP_FUZZ:-0}" = 1 ]; then
+    skip "fuzzing (SKIP_FUZZ=1)"
+elif ! command -v clang++ >/dev/null; then
+    skip "fuzzing: clang++ not found"
+elif ! scons -Q -j"$JOBS" fuzz >"$log_dir/build-fuzz.log" 2>&1; then
+    tail -n 30 "$log_dir/build-fuzz.log"
+    echo "FAILED: fuzz build"
+    failed=$((failed + 1))
+else
+    for f in build/fuzz/fuzz_*; do
+        [ -x "$f" ] || continue
+        name=$(basename "$f")
+        corpus=build/fuzz-corpus/$name
+        mkdir -p "$corpus"
+        [ -d "tests/fuzz/seeds/$name" ] && cp -n tests/fuzz/seeds/"$name"/* "$corpus"/ 2>/dev/null
+        if "$f" -max_total_time="$FUZZ_SECONDS" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
+            -artifact_prefix=build/ "$corpus" >"$log_dir/$name.log" 2>&1; then
+            echo "passed: $name ($(grep -a -o 'stat::number_of_executed_units: *[0-9]*' "$log_dir/$name.log" | grep -o '[0-9]*$') runs)"
+            passed=$((passed + 1))
+        else
+            tail -n 40 "$log_dir/$name.log"
+            echo "FAILED: $name"
+            failed=$((failed + 1))
+        fi
+    done
+fi
+
+stage "Godot GDExtension and headless Godot tests"
+if [ "${SKIP_GODOT:-0}" = 1 ]; then
+    skip "Godot stage (SKIP_GODOT=1)"
+elif [ ! -f godot-cpp/SConstruct ]; then
+    skip "Godot stage: godot-cpp/ is not checked out (git submodule update --init godot-cpp)"
+elif [ -x tests/godot/run.sh ]; then
+    bash tests/godot/run.sh >"$log_dir/godot.log" 2>&1
+    rc=$?
+    cat "$log_dir/godot.log" | tail -n 60
+    line=$(grep -a -E '^(godot: )?[0-9]+ passed, [0-9]+ failed' "$log_dir/godot.log" | tail -n 1)
+    if grep -q '^SKIPPED' "$log_dir/godot.log" && [ -z "$line" ]; then
+        skipped=$((skipped + 1))
+    elif [ -n "$line" ]; then
+        passed=$((passed + $(grep -o '[0-9]* passed' <<<"$line" | grep -o '[0-9]*')))
+        failed=$((failed + $(grep -o '[0-9]* failed' <<<"$line" | grep -o '[0-9]*')))
+        [ $rc -ne 0 ] && [ "$(grep -o '[0-9]* failed' <<<"$line" | grep -o '[0-9]*')" = 0 ] && failed=$((failed + 1))
+    else
+        echo "FAILED: tests/godot/run.sh printed no result (exit $rc)"
+        failed=$((failed + 1))
+    fi
+else
+    skip "Godot stage: tests/godot/run.sh missing"
+fi
+
+stage "benchmarks (informational, ratios against same-process baselines)"
+if [ -x bin/axis-mocap ]; then
+    bin/axis-mocap bench --quick 2>&1 | tee "$log_dir/bench.jsonl" | head -n 40
+else
+    echo "bin/axis-mocap not built"
+fi
+
+echo
+echo "total: $passed passed, $failed failed, $skipped skipped"
+[ "$failed" = 0 ]
