@@ -1,0 +1,42 @@
+// How a Receiver gets its bytes. Plain data; copy it into Receiver::start().
+#pragma once
+
+#include "core/sim/simulator_config.h"
+
+#include <cstdint>
+#include <string>
+
+namespace axis {
+
+enum class Transport : uint8_t {
+    Tcp,       // connect to Axis Studio's BVH / Calc broadcast server (host:port)
+    Udp,       // bind host:port locally and take datagrams from any sender
+    Simulated, // no socket: an in-process Simulator feeds the same framer pipeline
+};
+
+struct ReceiverConfig {
+    Transport transport = Transport::Tcp;
+    // TCP: the server. UDP: the local address to bind ("0.0.0.0" for all interfaces); port 0
+    // binds any free port, read it back with Receiver::bound_port().
+    std::string host = "127.0.0.1";
+    uint16_t port = 7001;
+
+    int connect_timeout_ms = 1000;
+    int reconnect_min_ms = 20;        // first retry delay after a failure; doubles per failure...
+    int reconnect_max_ms = 250;       // ...up to this, so a restarted server is back well within 1 s
+    int inactivity_timeout_ms = 3000; // TCP: no byte for this long = half-open, reconnect (0: off)
+    int stale_timeout_ms = 1000;      // an avatar without frames for this long is lost
+
+    int max_avatars = 32; // slots allocated at start(); frames of further avatars are counted and dropped
+    bool enable_record_queue = false; // lossless queue of every frame, for recorders
+    int record_queue_capacity = 4096; // frames
+    int event_queue_capacity = 256;
+
+    // When set, every chunk read from the socket is appended to this capture file
+    // (io/capture_file.h) by the network thread.
+    std::string capture_path;
+
+    SimulatorConfig sim; // Transport::Simulated only
+};
+
+} // namespace axis

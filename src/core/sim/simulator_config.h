@@ -1,0 +1,42 @@
+// What the built-in Axis Studio simulator sends: packet kind, rate, avatars and motion source.
+#pragma once
+
+#include "core/protocol/rotation_order.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace axis {
+
+enum class SimPacketKind : uint8_t {
+    BvhB,   // binary BVH, header generation B, version 1.1.0.1 (Axis Studio)
+    BvhA,   // binary BVH, header generation A, version 1.0.0.3 (old Axis Neuron)
+    String, // "<index> <name> v0 ... vN ||\r\n"
+    Calc,   // Axis Studio calculation data, category 1, mask 0xFE
+};
+
+enum class SimSource : uint8_t {
+    Procedural, // built-in walk on a circle, 59-bone Axis Studio skeleton
+    BvhFile,    // motion rows of an Axis Studio / Axis Neuron .bvh file, looped
+    Capture,    // chunks of a capture file (io/capture_file.h) with their original timing, looped
+};
+
+struct SimulatorConfig {
+    SimPacketKind kind = SimPacketKind::BvhB;
+    int rate_hz = 60; // 60, 90, 120 or 240 (any positive rate works)
+    int avatar_count = 1;
+    std::vector<std::string> avatar_names; // missing names default to "chr00", "chr01", ...
+    RotationOrder rotation_order = kDefaultRotationOrder;
+    bool with_disp = true;
+    bool with_ref = false;
+    SimSource source = SimSource::Procedural;
+    std::string path; // the .bvh or capture file for those sources
+    bool loop = true; // restart file sources at their end; false: the simulator ends
+    uint32_t first_frame_index = 0;
+};
+
+// Parses "bvh", "bvh-a", "string", "calc".
+bool parse_sim_packet_kind(const std::string& text, SimPacketKind& out);
+
+} // namespace axis
