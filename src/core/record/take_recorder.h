@@ -1,0 +1,56 @@
+// Records a take from retargeted target poses (for an Animation on the rig) or from source poses
+// (Axis bone names; can also be written as a BVH file on the source skeleton).
+//
+//   axis::TakeRecorder rec;
+//   rec.begin_target(target_skeleton, {hips, root});       // position tracks only where they move
+//   each frame: rec.add_target_pose(time_s, frame.frame_index, out_pose);
+//   axis::Take take = rec.finish();                        // key-reduced, gaps reported
+//
+// Recording appends to vectors (it allocates); reserve() beforehand for long takes.
+#pragma once
+
+#include "core/io/bvh_file.h"
+#include "core/retarget/source_pose.h"
+#include "core/retarget/target_skeleton.h"
+#include "key_reduction.h"
+#include "take.h"
+
+#include <vector>
+
+namespace axis {
+
+class TakeRecorder {
+  public:
+    // Position tracks for `position_bones` only (empty: every bone).
+    void begin_target(const TargetSkeleton& skeleton, const std::vector<int>& position_bones = {});
+    // Axis bone names; Hips gets a position track, and with record_offsets every bone does.
+    void begin_source(const SourceSkeleton& skeleton, bool record_offsets = false);
+    void reserve(int frames);
+
+    void add_target_pose(double time_s, uint32_t frame_index, const TargetPose& pose);
+    void add_source_pose(double time_s, uint32_t frame_index, const SourcePose& pose);
+
+    int frame_count() const { return frames_; }
+    const std::vector<FrameGap>& gaps() const { return gaps_; }
+
+    // The take with keys reduced within `bounds` (bounds of 0 keep every key).
+    Take finish(const KeyReductionBounds& bounds = {}) const;
+
+    // A source take as BVH on the source skeleton: 6 channels per joint (cm, degrees in the skeleton's
+    // rotation order), frame time = the mean frame interval unless given.
+    bool to_bvh(BvhFile& out, double frame_time_s = 0, std::string* error = nullptr) const;
+
+  private:
+    void note_frame(double time_s, uint32_t frame_index);
+
+    bool source_mode_ = false;
+    SourceSkeleton source_;
+    double start_time_ = 0;
+    float last_time_ = 0;
+    int frames_ = 0;
+    uint32_t last_index_ = 0;
+    std::vector<FrameGap> gaps_;
+    Take raw_; // every key, reduced in finish()
+};
+
+} // namespace axis

@@ -1,0 +1,117 @@
+// Retargeting Axis mocap onto any skeleton: world-space deltas against a reference pose.
+//
+// Usage (what AxisMocapModifier3D does each frame; nothing here allocates after setup()):
+//
+//   // once, when the skeleton or the mapping changes
+//   axis::SourceSkeleton source = axis::SourceSkeleton::standard(axis::SkeletonKind::AxisStudio);
+//   axis::TargetSkeleton target;                       // from Skeleton3D: names, parents, get_bone_rest
+//   for (...) target.add_bone(name, parent, rest);
+//   axis::AutoMapResult map = axis::auto_map(source.kind, target);   // or fill a BoneMapping by hand
+//   axis::Retargeter rt;
+//   if (!rt.setup(source, target, map.mapping, &error)) { ... }
+//   rt.set_settings(settings);                         // hips, root motion, mirror, masks
+//   axis::SourcePose src;  axis::TargetPose out;  out.resize(target.size());
+//
+//   // every frame
+//   axis::pose_from_frame(source, newest_frame, src);  // Euler -> quaternions -> FK, metres
+//   rt.retarget(src, out);
+//   for (int b = 0; b < target.size(); ++b) {          // local to parent, as Skeleton3D wants
+//       skeleton->set_bone_pose_rotation(b, to_godot(out.local[b].rotation));
+//       if (rt.drives_position(b)) skeleton->set_bone_pose_position(b, to_godot(out.local[b].position));
+//   }
+//
+//   // "Calibrate" button: performer stands in the reference pose, the rig shows its reference pose
+//   // (e.g. the user posed an A-pose rig into a T-pose): both become the reference.
+//   rt.calibrate(src, current_target_pose);            // store rt.calibration().to_floats() in a resource
+//
+// The maths: for a target bone j driven by source bone i,
+//   world_j = F * (S_i * S0_i^-1) * F^-1 * T0_j
+// where S_i is the source's global rotation now, S0_i in the source reference pose, T0_j the
+// target bone's global rotation in the target reference pose and F the rig's facing yaw. The local
+// rotation is then parent_world^-1 * world_j. Because only world-space deltas move between the
+// skeletons, any rest orientation works (Mixamo, Blender axes, odd roll), unmapped source bones
+// (Neck1, InHand*) fold into their mapped descendants automatically, and unmapped target bones keep
+// their reference local transform while their mapped children still get the right world motion.
+#pragma once
+
+#include "bone_mapping.h"
+#include "calibration.h"
+#include "source_pose.h"
+#include "source_skeleton.h"
+#include "target_skeleton.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace axis {
+
+enum class HipsTranslation {
+    Off,    // Hips stay at the reference position (rotations only)
+    On,     // source Hips motion, metres for metres
+    Scaled, // source Hips motion * (target hips height / source hips height): the default
+};
+
+struct RetargetSettings {
+    HipsTranslation hips_translation = HipsTranslation::Scaled;
+    bool lock_horizontal = false; // drop the X/Z part of the Hips motion
+    bool lock_vertical = false;   // drop the Y part
+    float floor_offset = 0;       // metres added to the Hips height
+    // Put the horizontal Hips motion and the facing yaw on the root bone (set_root_bone; by default
+    // a bone named "Root" above Hips). Hips keep the same world transform.
+    bool root_motion = false;
+    bool mirror = false;                 // swap left and right
+    uint32_t enabled_groups = 0x7ff;     // BoneGroup bits (kGroupAll): disabled bones keep the reference
+    float target_facing_yaw_degrees = 0; // 0: the rig faces +Z like SkeletonProfileHumanoid; 180: -Z
+};
+
+class Retargeter {
+  public:
+    // Allocates and precomputes; retarget() then never allocates. Resets the calibration to the
+    // default (source T-pose == target rest).
+    bool setup(const SourceSkeleton& source, const TargetSkeleton& target, const BoneMapping& mapping,
+               std::string* error = nullptr);
+    void set_settings(const RetargetSettings& settings) { settings_ = settings; }
+    const RetargetSettings& settings() const { return settings_; }
+
+    // The bone that root motion goes to, or -1. setup() picks an ancestor of the mapped Hips named
+    // "Root" (any case) when there is one.
+    void set_root_bone(int target_bone) { root_bone_ = target_bone; }
+    int root_bone() const { return root_bone_; }
+
+    void reset_calibration();
+    // Current performer pose and current rig pose become the reference.
+    void calibrate(const SourcePose& source, const TargetPose& target);
+    bool set_calibration(const Calibration& calibration, std::string* error = nullptr);
+    const Calibration& calibration() const { return calibration_; }
+
+    // Hips height ratio used by HipsTranslation::Scaled (target reference / source reference).
+    float hips_scale() const { return hips_scale_; }
+
+    // Writes out.local and out.global for every target bone (out must have target.size() bones).
+    void retarget(const SourcePose& source, TargetPose& out) const;
+
+    // True for bones whose position retarget() changes (the mapped Hips and the root bone); the others
+    // keep their reference position, which the caller may skip setting.
+    bool drives_position(int target_bone) const;
+    int target_hips() const { return hips_target_; }
+
+  private:
+    void refresh_reference();
+
+    SourceSkeleton source_;
+    TargetSkeleton target_;
+    BoneMapping mapping_;
+    RetargetSettings settings_;
+    Calibration calibration_;
+    std::vector<int> order_;
+    std::vector<int> driver_; // source bone per target bone, -1
+    TargetPose reference_;    // FK of calibration_.target_local
+    std::array<glm::quat, kBoneCount> source_reference_inverse_;
+    int root_bone_ = -1;
+    int hips_target_ = -1;
+    float hips_scale_ = 1;
+    std::array<int, kBoneCount> mirror_{};
+};
+
+} // namespace axis
