@@ -27,8 +27,9 @@ class TakeRecorder {
     void begin_source(const SourceSkeleton& skeleton, bool record_offsets = false);
     void reserve(int frames);
 
-    void add_target_pose(double time_s, uint32_t frame_index, const TargetPose& pose);
-    void add_source_pose(double time_s, uint32_t frame_index, const SourcePose& pose);
+    // False (and nothing recorded) for a repeated frame_index or a time that does not advance.
+    bool add_target_pose(double time_s, uint32_t frame_index, const TargetPose& pose);
+    bool add_source_pose(double time_s, uint32_t frame_index, const SourcePose& pose);
 
     int frame_count() const { return frames_; }
     const std::vector<FrameGap>& gaps() const { return gaps_; }
@@ -41,7 +42,7 @@ class TakeRecorder {
     bool to_bvh(BvhFile& out, double frame_time_s = 0, std::string* error = nullptr) const;
 
   private:
-    void note_frame(double time_s, uint32_t frame_index);
+    bool note_frame(double time_s, uint32_t frame_index, float& take_time);
 
     bool source_mode_ = false;
     SourceSkeleton source_;
@@ -50,7 +51,10 @@ class TakeRecorder {
     int frames_ = 0;
     uint32_t last_index_ = 0;
     std::vector<FrameGap> gaps_;
-    Take raw_; // every key, reduced in finish()
+    Take raw_;                                // every key, reduced in finish()
+    std::vector<bool> position_track_;        // per track
+    std::vector<glm::quat> source_rotations_; // frames x 59 local rotations (source mode, for BVH)
+    std::vector<glm::vec3> source_positions_; // frames x 59 local positions, metres
 };
 
 } // namespace axis

@@ -1,0 +1,156 @@
+#include "take_recorder.h"
+
+#include "core/retarget/axis_space.h"
+
+namespace axis {
+
+void TakeRecorder::begin_target(const TargetSkeleton& skeleton, const std::vector<int>& position_bones) {
+    *this = TakeRecorder{};
+    source_mode_ = false;
+    raw_.tracks.resize(size_t(skeleton.size()));
+    position_track_.assign(size_t(skeleton.size()), position_bones.empty());
+    for (int b = 0; b < skeleton.size(); ++b) {
+        raw_.tracks[size_t(b)].bone = skeleton.names[size_t(b)];
+    }
+    for (int b : position_bones) {
+        if (b >= 0 && b < skeleton.size()) {
+            position_track_[size_t(b)] = true;
+        }
+    }
+}
+
+void TakeRecorder::begin_source(const SourceSkeleton& skeleton, bool record_offsets) {
+    *this = TakeRecorder{};
+    source_mode_ = true;
+    source_ = skeleton;
+    const BoneTable& table = bone_table(skeleton.kind);
+    raw_.tracks.resize(kBoneCount);
+    position_track_.assign(kBoneCount, record_offsets);
+    position_track_[0] = true;
+    for (int b = 0; b < kBoneCount; ++b) {
+        raw_.tracks[size_t(b)].bone = std::string(table.names[size_t(b)]);
+    }
+}
+
+void TakeRecorder::reserve(int frames) {
+    for (size_t t = 0; t < raw_.tracks.size(); ++t) {
+        raw_.tracks[t].rotation.reserve(size_t(frames));
+        if (position_track_[t]) {
+            raw_.tracks[t].position.reserve(size_t(frames));
+        }
+    }
+    if (source_mode_) {
+        source_rotations_.reserve(size_t(frames) * kBoneCount);
+        source_positions_.reserve(size_t(frames) * kBoneCount);
+    }
+}
+
+bool TakeRecorder::note_frame(double time_s, uint32_t frame_index, float& take_time) {
+    if (frames_ == 0) {
+        start_time_ = time_s;
+        take_time = 0;
+    } else {
+        if (frame_index == last_index_) {
+            return false;
+        }
+        take_time = float(time_s - start_time_);
+        if (!(take_time > last_time_)) {
+            return false;
+        }
+        // Unsigned difference, so a wrap of the u32 counter is not a gap of 4 billion frames.
+        uint32_t step = frame_index - last_index_;
+        if (step > 1 && step < 0x80000000u) {
+            gaps_.push_back(FrameGap{last_index_, frame_index, take_time});
+        }
+    }
+    last_index_ = frame_index;
+    last_time_ = take_time;
+    ++frames_;
+    return true;
+}
+
+bool TakeRecorder::add_target_pose(double time_s, uint32_t frame_index, const TargetPose& pose) {
+    if (source_mode_ || pose.local.size() != raw_.tracks.size()) {
+        return false;
+    }
+    float t;
+    if (!note_frame(time_s, frame_index, t)) {
+        return false;
+    }
+    for (size_t b = 0; b < raw_.tracks.size(); ++b) {
+        raw_.tracks[b].rotation.push_back(RotationKey{t, pose.local[b].rotation});
+        if (position_track_[b]) {
+            raw_.tracks[b].position.push_back(PositionKey{t, pose.local[b].position});
+        }
+    }
+    return true;
+}
+
+bool TakeRecorder::add_source_pose(double time_s, uint32_t frame_index, const SourcePose& pose) {
+    if (!source_mode_) {
+        return false;
+    }
+    float t;
+    if (!note_frame(time_s, frame_index, t)) {
+        return false;
+    }
+    for (size_t b = 0; b < kBoneCount; ++b) {
+        raw_.tracks[b].rotation.push_back(RotationKey{t, pose.local_rotation[b]});
+        if (position_track_[b]) {
+            raw_.tracks[b].position.push_back(PositionKey{t, pose.local_position[b]});
+        }
+    }
+    source_rotations_.insert(source_rotations_.end(), pose.local_rotation.begin(), pose.local_rotation.end());
+    source_positions_.insert(source_positions_.end(), pose.local_position.begin(), pose.local_position.end());
+    return true;
+}
+
+Take TakeRecorder::finish(const KeyReductionBounds& bounds) const {
+    Take take = raw_;
+    take.frame_count = frames_;
+    take.length = frames_ > 0 ? last_time_ : 0;
+    take.gaps = gaps_;
+    reduce_keys(take, bounds);
+    return take;
+}
+
+bool TakeRecorder::to_bvh(BvhFile& out, double frame_time_s, std::string* error) const {
+    if (!source_mode_) {
+        if (error) {
+            *error = "to_bvh needs a take recorded with begin_source";
+        }
+        return false;
+    }
+    const BoneTable& table = bone_table(source_.kind);
+    out = BvhFile{};
+    std::string_view order = to_string(source_.order);
+    std::vector<BvhChannel> channels = {BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition};
+    for (char c : order) {
+        channels.push_back(BvhChannel(int(BvhChannel::Xrotation) + (c - 'X')));
+    }
+    // The bone table is in depth-first order, which is what BVH files need.
+    for (int b = 0; b < kBoneCount; ++b) {
+        BvhJoint j;
+        j.name = std::string(table.names[size_t(b)]);
+        j.parent = source_.parents[size_t(b)];
+        j.offset = godot_to_axis_position(source_.rest_offsets[size_t(b)]);
+        j.channels = channels;
+        out.joints.push_back(std::move(j));
+    }
+    out.frame_count = frames_;
+    out.frame_time = frame_time_s > 0 ? frame_time_s
+                     : frames_ > 1    ? double(last_time_) / double(frames_ - 1)
+                                      : 1.0 / 60;
+    out.motion.reserve(size_t(frames_) * kBoneCount * 6);
+    for (int f = 0; f < frames_; ++f) {
+        for (int b = 0; b < kBoneCount; ++b) {
+            size_t k = size_t(f) * kBoneCount + size_t(b);
+            glm::vec3 p = godot_to_axis_position(source_positions_[k]);
+            glm::vec3 e = quat_to_euler(godot_to_axis_rotation(source_rotations_[k]), source_.order);
+            out.motion.insert(out.motion.end(), {p.x, p.y, p.z, e.x, e.y, e.z});
+        }
+    }
+    return true;
+}
+
+} // namespace axis

@@ -1,0 +1,210 @@
+#include "retargeter.h"
+
+#include "bone_mask.h"
+
+#include <cmath>
+#include <glm/gtc/constants.hpp>
+
+namespace axis {
+
+namespace {
+
+bool ieq(const std::string& a, const char* b) {
+    size_t i = 0;
+    for (; i < a.size() && b[i]; ++i) {
+        char x = a[i] >= 'A' && a[i] <= 'Z' ? char(a[i] - 'A' + 'a') : a[i];
+        if (x != b[i]) {
+            return false;
+        }
+    }
+    return i == a.size() && !b[i];
+}
+
+// Reflection through the YZ plane (x -> -x) applied to a rotation: the left/right mirror.
+glm::quat mirror_rotation(const glm::quat& q) {
+    return glm::quat(q.w, q.x, -q.y, -q.z);
+}
+
+} // namespace
+
+bool Retargeter::setup(const SourceSkeleton& source, const TargetSkeleton& target, const BoneMapping& mapping,
+                       std::string* error) {
+    std::vector<int> order;
+    if (!target.processing_order(order, error)) {
+        return false;
+    }
+    std::vector<int> driver(size_t(target.size()), -1);
+    for (int s = 0; s < kBoneCount; ++s) {
+        int t = mapping.target[size_t(s)];
+        if (t < -1 || t >= target.size()) {
+            if (error) {
+                *error = "mapping: source bone " + std::to_string(s) + " maps outside the target";
+            }
+            return false;
+        }
+        if (t >= 0) {
+            if (driver[size_t(t)] >= 0) {
+                if (error) {
+                    *error = "mapping: target bone " + target.names[size_t(t)] + " is mapped twice";
+                }
+                return false;
+            }
+            driver[size_t(t)] = s;
+        }
+    }
+    source_ = source;
+    target_ = target;
+    mapping_ = mapping;
+    order_ = std::move(order);
+    driver_ = std::move(driver);
+    hips_target_ = mapping.target[0];
+    root_bone_ = -1;
+    if (hips_target_ >= 0) {
+        for (int p = target.parents[size_t(hips_target_)]; p >= 0; p = target.parents[size_t(p)]) {
+            if (ieq(target.names[size_t(p)], "root")) {
+                root_bone_ = p;
+                break;
+            }
+        }
+    }
+    for (int i = 0; i < kBoneCount; ++i) {
+        mirror_[size_t(i)] = mirror_bone(source.kind, i);
+    }
+    reference_.resize(target.size());
+    reset_calibration();
+    return true;
+}
+
+void Retargeter::reset_calibration() {
+    calibration_ = Calibration{};
+    calibration_.source_hips = source_.rest_offsets[0];
+    calibration_.target_local = target_.rests;
+    refresh_reference();
+}
+
+void Retargeter::calibrate(const SourcePose& source, const TargetPose& target) {
+    calibration_.source_global = source.global_rotation;
+    calibration_.source_hips = source.global_position[0];
+    if (int(target.local.size()) == target_.size()) {
+        calibration_.target_local = target.local;
+    }
+    refresh_reference();
+}
+
+bool Retargeter::set_calibration(const Calibration& calibration, std::string* error) {
+    if (int(calibration.target_local.size()) != target_.size()) {
+        if (error) {
+            *error = "calibration is for a skeleton with " + std::to_string(calibration.target_local.size()) +
+                     " bones, the target has " + std::to_string(target_.size());
+        }
+        return false;
+    }
+    calibration_ = calibration;
+    refresh_reference();
+    return true;
+}
+
+void Retargeter::refresh_reference() {
+    reference_.local = calibration_.target_local;
+    forward_kinematics(target_, order_, reference_);
+    for (int i = 0; i < kBoneCount; ++i) {
+        source_reference_inverse_[size_t(i)] =
+            glm::inverse(glm::normalize(calibration_.source_global[size_t(i)]));
+    }
+    hips_scale_ = 1;
+    if (hips_target_ >= 0 && calibration_.source_hips.y > 1e-6f) {
+        float t = reference_.global[size_t(hips_target_)].position.y;
+        if (t > 1e-6f) {
+            hips_scale_ = t / calibration_.source_hips.y;
+        }
+    }
+}
+
+bool Retargeter::drives_position(int b) const {
+    return b >= 0 && (b == hips_target_ || (settings_.root_motion && b == root_bone_));
+}
+
+void Retargeter::retarget(const SourcePose& source, TargetPose& out) const {
+    const RetargetSettings& st = settings_;
+    const glm::quat facing = glm::angleAxis(glm::radians(st.target_facing_yaw_degrees), glm::vec3(0, 1, 0));
+    const glm::quat facing_inv = glm::conjugate(facing);
+
+    // World-space delta of source bone s against the reference, in the rig's frame.
+    auto delta = [&](int s) {
+        int m = st.mirror ? mirror_[size_t(s)] : s;
+        glm::quat d = source.global_rotation[size_t(m)] * source_reference_inverse_[size_t(m)];
+        if (st.mirror) {
+            d = mirror_rotation(d);
+        }
+        return facing * d * facing_inv;
+    };
+
+    // Hips motion from the reference position, in the rig's frame.
+    glm::vec3 hips_motion = source.global_position[0] - calibration_.source_hips;
+    if (st.mirror) {
+        hips_motion.x = -hips_motion.x;
+    }
+    switch (st.hips_translation) {
+    case HipsTranslation::Off:
+        hips_motion = glm::vec3(0);
+        break;
+    case HipsTranslation::On:
+        break;
+    case HipsTranslation::Scaled:
+        hips_motion *= hips_scale_;
+        break;
+    }
+    if (st.lock_horizontal) {
+        hips_motion.x = hips_motion.z = 0;
+    }
+    if (st.lock_vertical) {
+        hips_motion.y = 0;
+    }
+    hips_motion = facing * hips_motion;
+    const bool root_motion = st.root_motion && root_bone_ >= 0 && hips_target_ >= 0;
+
+    for (int j : order_) {
+        const int p = target_.parents[size_t(j)];
+        const BoneTransform& ref_local = reference_.local[size_t(j)];
+        BoneTransform& local = out.local[size_t(j)];
+        BoneTransform& global = out.global[size_t(j)];
+        static const BoneTransform identity;
+        const BoneTransform& parent = p < 0 ? identity : out.global[size_t(p)];
+
+        int s = driver_[size_t(j)];
+        if (s >= 0 && !(bone_group(s) & st.enabled_groups)) {
+            s = -1;
+        }
+        const bool is_root = root_motion && j == root_bone_;
+        if (s < 0 && !is_root) {
+            local = ref_local;
+            global = compose(parent, local);
+            continue;
+        }
+
+        if (is_root) {
+            // Facing: the yaw of the Hips delta, measured on the rig's forward axis.
+            glm::vec3 f = delta(0) * (facing * glm::vec3(0, 0, 1));
+            glm::vec3 f0 = facing * glm::vec3(0, 0, 1);
+            float yaw = std::atan2(f.x, f.z) - std::atan2(f0.x, f0.z);
+            global.rotation = glm::angleAxis(yaw, glm::vec3(0, 1, 0)) * reference_.global[size_t(j)].rotation;
+            global.position =
+                reference_.global[size_t(j)].position + glm::vec3(hips_motion.x, 0, hips_motion.z);
+        } else {
+            global.rotation = delta(s) * reference_.global[size_t(j)].rotation;
+            if (j == hips_target_) {
+                global.position =
+                    reference_.global[size_t(j)].position + hips_motion + glm::vec3(0, st.floor_offset, 0);
+            } else {
+                global.position = parent.position + parent.rotation * (parent.scale * ref_local.position);
+            }
+        }
+        const glm::quat parent_inv = glm::conjugate(parent.rotation);
+        local.rotation = glm::normalize(parent_inv * global.rotation);
+        local.position = (parent_inv * (global.position - parent.position)) / parent.scale;
+        local.scale = ref_local.scale;
+        global.scale = parent.scale * local.scale;
+    }
+}
+
+} // namespace axis
