@@ -1,0 +1,70 @@
+@tool
+extends Control
+## Scrolling graph of a PlotBuffer: x red, y green, z blue, the last `window_seconds` with the
+## newest sample at the right edge, auto-scaled vertically.
+
+const PlotBuffer := preload("res://addons/axis_mocap/editor/plot_buffer.gd")
+
+const AXIS_COLORS: Array[Color] = [Color(0.95, 0.35, 0.35), Color(0.4, 0.9, 0.4), Color(0.4, 0.6, 1.0)]
+
+var buffer: PlotBuffer
+var unit := ""
+var caption := ""
+var _points: Array[PackedVector2Array] = [PackedVector2Array(), PackedVector2Array(), PackedVector2Array()]
+
+
+func _init() -> void:
+	custom_minimum_size = Vector2(320, 160)
+	clip_contents = true
+
+
+func _draw() -> void:
+	var rect := Rect2(Vector2.ZERO, size)
+	draw_rect(rect, Color(0.08, 0.09, 0.11))
+	var font := get_theme_default_font()
+	var font_size := get_theme_default_font_size()
+	if buffer == null or buffer.visible_count() < 2:
+		draw_string(font, Vector2(8, size.y * 0.5), "No Calc data yet (%s)." % caption if not caption.is_empty() else "No Calc data yet.",
+				HORIZONTAL_ALIGNMENT_LEFT, -1, font_size, Color(0.7, 0.7, 0.7))
+		return
+	var n := buffer.visible_count()
+	var t_end := buffer.newest_time()
+	var t_start := t_end - buffer.window_seconds
+	var vr := buffer.value_range()
+	var pad := (vr.y - vr.x) * 0.08
+	var lo := vr.x - pad
+	var hi := vr.y + pad
+	var margin_left := 56.0
+	var plot := Rect2(margin_left, 4, size.x - margin_left - 4, size.y - 22)
+
+	# Grid: zero line and one line per second.
+	if lo < 0.0 and hi > 0.0:
+		var y0 := _y_of(0.0, lo, hi, plot)
+		draw_line(Vector2(plot.position.x, y0), Vector2(plot.end.x, y0), Color(1, 1, 1, 0.25))
+	var s := ceilf(t_start)
+	while s <= t_end:
+		var x := plot.position.x + (s - t_start) / buffer.window_seconds * plot.size.x
+		draw_line(Vector2(x, plot.position.y), Vector2(x, plot.end.y), Color(1, 1, 1, 0.06))
+		s += 1.0
+
+	for axis in 3:
+		_points[axis].resize(n)
+	for i in n:
+		var x := plot.position.x + (buffer.time_at(i) - t_start) / buffer.window_seconds * plot.size.x
+		var v := buffer.value_at(i)
+		_points[0][i] = Vector2(x, _y_of(v.x, lo, hi, plot))
+		_points[1][i] = Vector2(x, _y_of(v.y, lo, hi, plot))
+		_points[2][i] = Vector2(x, _y_of(v.z, lo, hi, plot))
+	for axis in 3:
+		draw_polyline(_points[axis], AXIS_COLORS[axis], 1.5, true)
+
+	var label_color := Color(0.8, 0.8, 0.8)
+	draw_string(font, Vector2(4, plot.position.y + font_size), "%.2f" % hi, HORIZONTAL_ALIGNMENT_LEFT, margin_left - 6, font_size, label_color)
+	draw_string(font, Vector2(4, plot.end.y), "%.2f" % lo, HORIZONTAL_ALIGNMENT_LEFT, margin_left - 6, font_size, label_color)
+	var latest := buffer.value_at(n - 1)
+	var legend := "%s   x %.3f   y %.3f   z %.3f  %s   (last %d s)" % [caption, latest.x, latest.y, latest.z, unit, int(buffer.window_seconds)]
+	draw_string(font, Vector2(margin_left, size.y - 4), legend, HORIZONTAL_ALIGNMENT_LEFT, plot.size.x, font_size, label_color)
+
+
+static func _y_of(value: float, lo: float, hi: float, plot: Rect2) -> float:
+	return plot.end.y - (value - lo) / (hi - lo) * plot.size.y

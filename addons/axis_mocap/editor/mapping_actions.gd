@@ -1,0 +1,99 @@
+@tool
+extends RefCounted
+## Undoable edits of a MocapSkeleton's mapping and calibration.
+##
+## The logic (auto-map, calibrate) lives in the C++ MocapSkeleton; this class only wraps each call
+## in one undo step. Every edit is recorded as a before/after snapshot of a whole property, so the
+## same code works with the editor's EditorUndoRedoManager and with a plain UndoRedo (headless
+## tests): both share create_action / add_do_property / add_undo_property / commit_action.
+
+const BONE_MAP := &"bone_map"
+const CALIBRATION := &"calibration"
+
+## EditorUndoRedoManager in the editor, UndoRedo in tests.
+var undo_redo: Object
+
+
+func _init(p_undo_redo: Object) -> void:
+	undo_redo = p_undo_redo
+
+
+## Runs MocapSkeleton.auto_map and records the change as one undo step.
+## Returns auto_map's report ({mapped, unmapped_axis, unmapped_target, scores}).
+func apply_auto_map(mocap: Resource, skeleton: Skeleton3D, preset: int = 0) -> Dictionary:
+	var before: Dictionary = _map_of(mocap)
+	var report: Dictionary = mocap.auto_map(skeleton, preset)
+	var after: Dictionary = _map_of(mocap)
+	_commit_map(mocap, "Axis Mocap: auto-map bones", before, after)
+	return report
+
+
+## Maps one Axis bone to a target bone; an empty target removes the entry.
+func set_target_bone(mocap: Resource, axis_bone: String, target_bone: String) -> void:
+	var before: Dictionary = _map_of(mocap)
+	var after: Dictionary = before.duplicate()
+	if target_bone.is_empty():
+		after.erase(axis_bone)
+	else:
+		after[axis_bone] = target_bone
+	_commit_map(mocap, "Axis Mocap: map %s" % axis_bone, before, after)
+
+
+func clear_mapping(mocap: Resource) -> void:
+	var before: Dictionary = _map_of(mocap)
+	mocap.clear_mapping()
+	var after: Dictionary = _map_of(mocap)
+	_commit_map(mocap, "Axis Mocap: clear mapping", before, after)
+
+
+## Captures the performer's current pose as the T-pose reference, through the modifier when there
+## is one (it knows its receiver, avatar and skeleton), otherwise through MocapSkeleton.calibrate.
+## Returns false (and leaves no undo step) when the C++ side could not calibrate, e.g. no frame yet.
+func calibrate(mocap: Resource, modifier: Node, receiver: Node, avatar: int, skeleton: Skeleton3D) -> bool:
+	var before: PackedFloat32Array = _calibration_of(mocap)
+	var ok := false
+	if modifier != null and modifier.has_method(&"calibrate"):
+		ok = modifier.calibrate()
+	elif receiver != null and skeleton != null:
+		ok = mocap.calibrate(receiver, avatar, skeleton)
+	if not ok:
+		mocap.set(CALIBRATION, before)
+		return false
+	var after: PackedFloat32Array = _calibration_of(mocap)
+	_commit_property(mocap, CALIBRATION, "Axis Mocap: calibrate (T-pose)", before, after)
+	return true
+
+
+func clear_calibration(mocap: Resource) -> void:
+	var before: PackedFloat32Array = _calibration_of(mocap)
+	_commit_property(mocap, CALIBRATION, "Axis Mocap: clear calibration", before, PackedFloat32Array())
+
+
+## Sets any property of a node or resource in one undo step (the dock uses it for `simulate`).
+func set_property(object: Object, property: StringName, value: Variant, action_name: String) -> void:
+	_commit_property(object, property, action_name, object.get(property), value)
+
+
+static func _map_of(mocap: Resource) -> Dictionary:
+	var map: Variant = mocap.get(BONE_MAP)
+	# A copy, because the C++ getter may hand out the very Dictionary that auto_map then mutates.
+	return (map as Dictionary).duplicate() if map is Dictionary else {}
+
+
+static func _calibration_of(mocap: Resource) -> PackedFloat32Array:
+	var value: Variant = mocap.get(CALIBRATION)
+	return PackedFloat32Array(value) if value is PackedFloat32Array else PackedFloat32Array()
+
+
+func _commit_map(mocap: Resource, action_name: String, before: Dictionary, after: Dictionary) -> void:
+	_commit_property(mocap, BONE_MAP, action_name, before, after)
+
+
+func _commit_property(object: Object, property: StringName, action_name: String, before: Variant, after: Variant) -> void:
+	# The C++ call already changed the object; put the old value back so that the undo system's
+	# "do" is what applies the new one, and undo has a true starting point.
+	object.set(property, before)
+	undo_redo.create_action(action_name)
+	undo_redo.add_do_property(object, property, after)
+	undo_redo.add_undo_property(object, property, before)
+	undo_redo.commit_action()

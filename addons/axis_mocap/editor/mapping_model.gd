@@ -1,0 +1,109 @@
+@tool
+extends RefCounted
+## What the mapping table shows, computed without any UI so tests can check it: the Axis bones in
+## groups (body, then each hand), the target skeleton's bone names, which target bones are used
+## twice, and the validation messages from MocapSkeleton.validate().
+
+const NONE_LABEL := "(none)"
+
+
+## [[group title, PackedStringArray of Axis bone names], ...]: body, left hand, right hand.
+static func axis_bone_groups() -> Array:
+	return [
+		["Body", MocapSkeleton.get_body_bone_names()],
+		["Left hand", MocapSkeleton.get_hand_bone_names(true)],
+		["Right hand", MocapSkeleton.get_hand_bone_names(false)],
+	]
+
+
+static func target_bone_names(skeleton: Skeleton3D) -> PackedStringArray:
+	var names := PackedStringArray()
+	if skeleton == null:
+		return names
+	for i in skeleton.get_bone_count():
+		names.append(skeleton.get_bone_name(i))
+	return names
+
+
+## Target bone name -> Array of Axis bones mapped onto it, for the target bones used more than once.
+static func duplicate_targets(mocap: Resource) -> Dictionary:
+	var users := {}
+	var map: Dictionary = mocap.get(&"bone_map")
+	for axis_bone: Variant in map:
+		var target := String(map[axis_bone])
+		if target.is_empty():
+			continue
+		if not users.has(target):
+			users[target] = []
+		(users[target] as Array).append(String(axis_bone))
+	var dups := {}
+	for target: String in users:
+		if (users[target] as Array).size() > 1:
+			dups[target] = users[target]
+	return dups
+
+
+## Mapped target names that the skeleton does not have (e.g. a mapping made for another rig).
+static func missing_targets(mocap: Resource, skeleton: Skeleton3D) -> PackedStringArray:
+	var out := PackedStringArray()
+	if skeleton == null:
+		return out
+	var map: Dictionary = mocap.get(&"bone_map")
+	for axis_bone: Variant in map:
+		var target := String(map[axis_bone])
+		if not target.is_empty() and skeleton.find_bone(target) < 0:
+			out.append(target)
+	return out
+
+
+## The problems to show under the table; empty means the mapping is usable.
+static func problems(mocap: Resource, skeleton: Skeleton3D) -> PackedStringArray:
+	if skeleton == null:
+		return PackedStringArray(["No target Skeleton3D: add the AxisMocapModifier3D as a child of one, or pick one above."])
+	return mocap.validate(skeleton)
+
+
+## Counts for the header line: {mapped, total}.
+static func summary(mocap: Resource) -> Dictionary:
+	var map: Dictionary = mocap.get(&"bone_map")
+	var mapped := 0
+	for axis_bone: Variant in map:
+		if not String(map[axis_bone]).is_empty():
+			mapped += 1
+	return {"mapped": mapped, "total": MocapSkeleton.get_axis_bone_names().size()}
+
+
+## The Skeleton3D that a MocapSkeleton is meant for, searched in `root`'s scene: the skeleton of an
+## AxisMocapModifier3D using it, else the first Skeleton3D.
+static func find_skeleton_for(mocap: Resource, root: Node) -> Skeleton3D:
+	if root == null:
+		return null
+	var modifier := find_modifier_for(mocap, root)
+	if modifier != null:
+		return (modifier as SkeletonModifier3D).get_skeleton()
+	if root is Skeleton3D:
+		return root
+	var found := root.find_children("*", "Skeleton3D", true, false)
+	if found.is_empty():
+		return null
+	return found[0] as Skeleton3D
+
+
+static func find_modifier_for(mocap: Resource, root: Node) -> Node:
+	if root == null:
+		return null
+	for node: Node in root.find_children("*", "AxisMocapModifier3D", true, false):
+		if node.get(&"mocap_skeleton") == mocap:
+			return node
+	return null
+
+
+## All nodes of `class_name_` under and including `root`.
+static func nodes_of_class(root: Node, class_name_: String) -> Array[Node]:
+	var out: Array[Node] = []
+	if root == null:
+		return out
+	if root.is_class(class_name_):
+		out.append(root)
+	out.append_array(root.find_children("*", class_name_, true, false))
+	return out

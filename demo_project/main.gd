@@ -1,0 +1,168 @@
+extends Node3D
+## Axis Mocap demo: three T-pose mannequins follow avatars 0, 1 and 2, and an A-pose rig with
+## different bone axes follows the selected avatar. Live from Axis Studio at live_host:live_port;
+## when no avatar has appeared after fallback_seconds, the built-in simulator takes over.
+
+const Mannequin := preload("res://mannequin/mannequin.gd")
+
+@export var live_host := "127.0.0.1"
+@export var live_port := 7001
+@export var fallback_seconds := 1.0
+@export var simulator_avatars := 3
+@export var take_library_path := "user://demo_takes.res"
+
+@onready var receiver: AxisMocapReceiver = $AxisMocapReceiver
+@onready var performers: Array[Mannequin] = [$Performer0, $Performer1, $Performer2]
+@onready var a_rig: Mannequin = $ARig
+@onready var player: AnimationPlayer = $AnimationPlayer
+@onready var recorder: AxisMocapRecorder = $AxisMocapRecorder
+@onready var status_label: Label = $HUD/Status
+@onready var note_label: Label = $HUD/Note
+
+var selected_avatar := 0
+var fell_back := false
+var last_take := ""
+var _start_msec := 0
+var _take_counter := 0
+
+
+func _ready() -> void:
+	note_label.visible = false
+	# The receiver autostarts with the scene's settings; restart it with ours.
+	receiver.stop()
+	receiver.simulate = false
+	receiver.host = live_host
+	receiver.port = live_port
+	receiver.start()
+	_start_msec = Time.get_ticks_msec()
+	_calibrate_a_rig()
+	_select_avatar(0)
+
+
+func _process(_delta: float) -> void:
+	if not fell_back and not receiver.simulate and receiver.get_avatars().is_empty():
+		if Time.get_ticks_msec() - _start_msec >= int(fallback_seconds * 1000.0):
+			fall_back_to_simulator()
+	status_label.text = hud_text()
+
+
+## Switches to the in-process simulator with several performers and shows the note.
+func fall_back_to_simulator() -> void:
+	fell_back = true
+	receiver.stop()
+	receiver.simulator_avatars = simulator_avatars
+	receiver.simulate = true
+	receiver.start()
+	note_label.text = "Nothing answered at %s:%d within %.0f s: showing the built-in simulator (%d performers).\nStart Axis Studio's BVH broadcast (TCP %d) and restart the demo for live data." % [
+		live_host, live_port, fallback_seconds, simulator_avatars, live_port]
+	note_label.visible = true
+
+
+func _unhandled_input(event: InputEvent) -> void:
+	var key := event as InputEventKey
+	if key == null or not key.pressed or key.echo:
+		return
+	match key.keycode:
+		KEY_TAB:
+			_select_avatar((selected_avatar + 1) % maxi(1, performers.size()))
+		KEY_1, KEY_2, KEY_3:
+			_select_avatar(key.keycode - KEY_1)
+		KEY_H:
+			toggle_hips_translation()
+		KEY_R:
+			toggle_recording()
+		KEY_P:
+			toggle_playback()
+
+
+func _select_avatar(index: int) -> void:
+	selected_avatar = clampi(index, 0, performers.size() - 1)
+	a_rig.avatar_index = selected_avatar
+
+
+func toggle_hips_translation() -> void:
+	var rigs: Array[Mannequin] = performers.duplicate()
+	rigs.append(a_rig)
+	var on := performers[0].mocap_skeleton.hips_mode == MocapSkeleton.HIPS_OFF
+	for rig in rigs:
+		rig.mocap_skeleton.hips_mode = MocapSkeleton.HIPS_SCALED if on else MocapSkeleton.HIPS_OFF
+
+
+## Starts recording the selected performer, or stops and keeps the take in the player's library.
+func toggle_recording() -> void:
+	if recorder.is_recording():
+		var animation := recorder.stop()
+		if animation != null:
+			last_take = "%s/%s" % [recorder.library_name, recorder.take_name]
+		return
+	_stop_playback()
+	var rig := performers[selected_avatar]
+	recorder.modifier = recorder.get_path_to(rig.modifier)
+	recorder.animation_player = recorder.get_path_to(player)
+	recorder.library_path = take_library_path
+	_take_counter += 1
+	recorder.start("demo_take_%03d" % _take_counter)
+
+
+## Plays the last take on the performers with the live modifiers switched off.
+func toggle_playback() -> void:
+	if player.is_playing():
+		_stop_playback()
+		return
+	if last_take.is_empty() or not player.has_animation(last_take):
+		return
+	for rig in performers:
+		rig.modifier.active = false
+	player.play(last_take)
+
+
+func _stop_playback() -> void:
+	player.stop()
+	for rig in performers:
+		rig.modifier.active = true
+
+
+## The A-pose rig's reference is its T-pose (in its own axes), not its rest: show the rig that
+## pose, store it as the reference, then let it go back to its rest.
+func _calibrate_a_rig() -> void:
+	var mocap := a_rig.mocap_skeleton
+	if mocap == null or not mocap.has_method(&"calibrate_reference_pose"):
+		return
+	a_rig.apply_t_pose()
+	mocap.call(&"calibrate_reference_pose", a_rig.skeleton)
+	a_rig.skeleton.reset_bone_poses()
+
+
+func hud_text() -> String:
+	var lines := PackedStringArray()
+	var state := "stopped"
+	if receiver.is_running():
+		if receiver.simulate:
+			state = "built-in simulator"
+		elif receiver.is_source_connected():
+			state = "live from %s:%d" % [receiver.host, receiver.port]
+		else:
+			state = "waiting for %s:%d" % [receiver.host, receiver.port]
+	lines.append("Axis Mocap demo: %s   (%d fps)" % [state, Engine.get_frames_per_second()])
+	var avatars := receiver.get_avatars()
+	if avatars.is_empty():
+		lines.append("No avatars yet")
+	for a: Dictionary in avatars:
+		var mark := "▶" if int(a.index) == selected_avatar else " "
+		lines.append("%s avatar %d  %-10s %5.1f fps  latency %5.1f ms  missing %d" % [
+			mark, int(a.index), String(a.name), float(a.fps), float(a.latency_ms), int(a.frames_missing)])
+	var tc := receiver.get_timecode(selected_avatar)
+	var tc_text := "none"
+	if not tc.is_empty():
+		tc_text = "%02d:%02d:%02d:%02d" % [int(tc.hour), int(tc.minute), int(tc.second), int(tc.frame)]
+	lines.append("Selected avatar %d (the A-pose rig follows it)   timecode %s" % [selected_avatar, tc_text])
+	var hips_on: bool = performers[0].mocap_skeleton.hips_mode != MocapSkeleton.HIPS_OFF
+	lines.append("Hips translation %s" % ("on" if hips_on else "off"))
+	if recorder.is_recording():
+		lines.append("● REC %s  %d frames" % [recorder.take_name, recorder.get_recorded_frames()])
+	elif player.is_playing():
+		lines.append("▶ playing %s (modifiers off)" % last_take)
+	elif not last_take.is_empty():
+		lines.append("Last take: %s (saved to %s)" % [last_take, take_library_path])
+	lines.append("Keys: Tab / 1-3 avatar   H hips translation   R record / stop   P play last take")
+	return "\n".join(lines)
