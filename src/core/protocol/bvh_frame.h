@@ -37,7 +37,7 @@ struct BvhFrame {
     // Per-bone accessors over the value layout (180/186/354/360, protocol.md §2.5).
     // Bones are 0..joint_count()-1 in the order of bone_table().
     int joint_count() const;
-    bool has_position(int bone) const; // Hips always; others only with_disp
+    bool has_position(int bone) const;  // Hips always; others only with_disp
     glm::vec3 position(int bone) const; // cm, Axis space; zero when absent
     glm::vec3 euler(int bone) const;    // the raw three rotation channels, degrees
     glm::quat rotation(int bone, RotationOrder order = kDefaultRotationOrder) const;

@@ -61,8 +61,8 @@ struct LegacyCalcFrame {
     uint32_t avatar_index = 0;
     AvatarName avatar_name;
     uint32_t frame_index = 0;
-    int bone_count = 0;   // data_count / 16
-    int extra_count = 0;  // floats after the bones (foot contact flags)
+    int bone_count = 0;  // data_count / 16
+    int extra_count = 0; // floats after the bones (foot contact flags)
     std::array<LegacyCalcBone, kMaxCalcBodyParts> bones{};
     std::array<float, 15> extra{};
 };

@@ -22,8 +22,8 @@ bool decode_calc_legacy(const uint8_t* data, size_t size, LegacyCalcFrame& out, 
 // One decoded frame of any kind; which member is valid follows `kind`.
 struct AnyFrame {
     FrameKind kind = FrameKind::Bvh;
-    BvhFrame bvh;          // Bvh, BvhString
-    CalcFrame calc;        // Calc
+    BvhFrame bvh;           // Bvh, BvhString
+    CalcFrame calc;         // Calc
     LegacyCalcFrame legacy; // CalcLegacy
     uint32_t avatar_index() const;
     std::string_view avatar_name() const;

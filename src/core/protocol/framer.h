@@ -12,28 +12,42 @@
 namespace axis {
 
 struct FramerStats {
-    uint64_t frames = 0;         // frames emitted (all kinds)
-    uint64_t bytes = 0;          // bytes fed
-    uint64_t resyncs = 0;        // times framing was lost and a scan started
-    uint64_t bytes_skipped = 0;  // bytes dropped as garbage (not counting command packets)
+    uint64_t frames = 0;          // frames emitted (all kinds)
+    uint64_t bytes = 0;           // bytes fed
+    uint64_t resyncs = 0;         // times framing was lost and a scan started
+    uint64_t bytes_skipped = 0;   // bytes dropped as garbage (not counting command packets)
     uint64_t command_packets = 0; // 0xAAFF packets skipped whole
 };
 
-// A frame as bytes. `data` points into the framer's buffer and is valid only until the next
-// call to feed()/next()/reset().
+// A frame as bytes. `data` points into the framer's buffer (or into the bytes given to feed())
+// and is valid only until the next call to feed()/next()/reset().
 struct RawFrame {
     FrameKind kind;
     const uint8_t* data;
     size_t size;
 };
 
+// Plausibility limits: a header announcing more than this is garbage, not a frame. They keep
+// every frame (and so the buffer) far below kMaxBuffer.
+constexpr size_t kMaxGenCRigidBodies = 128;      // 44-byte records
+constexpr size_t kMaxGenCGroundablePoints = 256; // 128-byte records
+constexpr size_t kMaxGenCGroundingBones = 256;   // 4-byte records
+constexpr size_t kMaxCalcDataBytes = 8192;       // 60 body parts of at most 88 bytes fit easily
+constexpr size_t kMaxLegacyCalcFloats = 1024;    // 60 bones x 16 + flags
+constexpr size_t kMaxStringFrameBytes = 8192;    // 366 values of up to 16 characters, name, "||"
+constexpr size_t kMaxStringNameBytes = 64;
+constexpr size_t kMaxCommandDataBytes = 1 << 20; // 0xAAFF payloads are skipped, never buffered
+
 class Framer {
-public:
+  public:
     static constexpr size_t kMaxBuffer = 1 << 16;
 
     Framer();
 
-    // Append bytes. Never blocks, never fails; garbage is counted and dropped.
+    // Hands the framer the next bytes of the stream. Never blocks, never fails; garbage is
+    // counted and dropped. The bytes are not copied here: `data` must stay valid until next()
+    // has returned false (an incomplete frame's bytes are copied in then). Feeding again before
+    // that copies what is left of the previous chunk first, as far as the buffer allows.
     void feed(const uint8_t* data, size_t size);
     // The next complete frame, if any. Call repeatedly until false after each feed().
     bool next(RawFrame& out);
@@ -41,17 +55,27 @@ public:
     void reset();
 
     const FramerStats& stats() const { return stats_; }
-    size_t buffered() const { return end_ - begin_; }
+    // Bytes held for an incomplete frame (plus unread input), e.g. a truncated final frame.
+    size_t buffered() const { return end_ - begin_ + (in_size_ - in_pos_); }
 
-private:
-    enum class Scan { Frame, NeedMore, Garbage };
-    Scan try_frame(RawFrame& out);
-    void drop(size_t n, bool garbage);
-    void compact();
+  private:
+    enum class Scan { Frame, NeedMore, Garbage, Command, Filler };
+    struct Step {
+        Scan scan;
+        size_t size; // bytes of the frame / packet / garbage run
+        FrameKind kind;
+    };
+    Step scan(const uint8_t* p, size_t n) const;
+    void consume(size_t n, bool from_buffer);
+    void top_up();
 
     std::vector<uint8_t> buf_; // fixed capacity kMaxBuffer, allocated once
     size_t begin_ = 0, end_ = 0;
-    bool resyncing_ = false;
+    const uint8_t* in_ = nullptr; // the chunk given to feed(), read in place
+    size_t in_size_ = 0, in_pos_ = 0;
+    size_t skip_ = 0;           // bytes of a command packet still to skip
+    bool resyncing_ = false;    // inside a garbage run: counts one resync per run
+    bool after_string_ = false; // CR/LF/NUL/space after a string frame are filler, not garbage
     FramerStats stats_;
 };
 

@@ -4,7 +4,9 @@
 
 namespace axis {
 
-Version Version::from_wire(const uint8_t* b) { return Version{b[3], b[2], b[1], b[0]}; }
+Version Version::from_wire(const uint8_t* b) {
+    return Version{b[3], b[2], b[1], b[0]};
+}
 
 void Version::to_wire(uint8_t* b) const {
     b[0] = build;

@@ -11,7 +11,9 @@ struct Version {
 
     static Version from_wire(const uint8_t* four_bytes);
     void to_wire(uint8_t* four_bytes) const;
-    uint32_t packed() const { return uint32_t(major) << 24 | uint32_t(minor) << 16 | uint32_t(revision) << 8 | build; }
+    uint32_t packed() const {
+        return uint32_t(major) << 24 | uint32_t(minor) << 16 | uint32_t(revision) << 8 | build;
+    }
     std::string to_string() const; // "major.minor.revision.build"
 
     friend bool operator<(const Version& a, const Version& b) { return a.packed() < b.packed(); }
@@ -20,10 +22,10 @@ struct Version {
     friend bool operator!=(const Version& a, const Version& b) { return !(a == b); }
 };
 
-constexpr Version kVersionGenA{1, 0, 0, 3};      // old Axis Neuron header layout
+constexpr Version kVersionGenA{1, 0, 0, 3};       // old Axis Neuron header layout
 constexpr Version kVersionAxisNeuron{1, 1, 0, 0}; // generation B
 constexpr Version kVersionAxisStudio{1, 1, 0, 1}; // generation B, as Axis Studio sends it
-constexpr Version kVersionGenC{2, 0, 0, 0};      // trailing rigid-body sections
+constexpr Version kVersionGenC{2, 0, 0, 0};       // trailing rigid-body sections
 constexpr Version kVersionGenCGrounding{2, 1, 0, 4};
 
 } // namespace axis

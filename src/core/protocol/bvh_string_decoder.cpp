@@ -1,0 +1,103 @@
+// decode_bvh_string (declared in decoder.h).
+#include "bvh_string_scanner.h"
+#include "decoder.h"
+
+#include <cfloat>
+#include <charconv>
+#include <cmath>
+
+namespace axis {
+
+namespace {
+
+bool fail(std::string* error, const char* message) {
+    if (error) {
+        *error = message;
+    }
+    return false;
+}
+
+// The four layouts of protocol.md §2.5; any other count is taken as rotations only.
+void infer_layout(int count, bool& with_disp, bool& with_ref) {
+    with_disp = count == 354 || count == 360;
+    with_ref = count == 186 || count == 360;
+}
+
+} // namespace
+
+bool decode_bvh_string(const uint8_t* data, size_t size, BvhFrame& out, std::string* error) {
+    StringScanResult scan = scan_bvh_string(data, size);
+    if (scan.status != StringScan::Frame) {
+        return fail(error, "not a BVH string frame (\"<index> <name> values ||\")");
+    }
+    const char* p = reinterpret_cast<const char*>(data);
+    const char* end = p + scan.size - 2; // before "||"
+    uint32_t index = 0;
+    auto [after_index, ec] = std::from_chars(p, end, index);
+    if (ec != std::errc()) {
+        return fail(error, "BVH string frame avatar index out of range");
+    }
+    const char* q = after_index;
+    while (q < end && is_string_separator(uint8_t(*q))) {
+        ++q;
+    }
+    const char* name = q;
+    while (q < end && !is_string_separator(uint8_t(*q))) {
+        ++q;
+    }
+    const std::string_view name_text(name, size_t(q - name));
+    int count = 0;
+    for (;;) {
+        while (q < end && is_string_separator(uint8_t(*q))) {
+            ++q;
+        }
+        if (q >= end) {
+            break;
+        }
+        if (*q == '+') {
+            ++q; // from_chars does not take a leading plus
+        }
+        float v = 0;
+        auto [after, vec] = std::from_chars(q, end, v);
+        if (vec == std::errc::result_out_of_range) {
+            // Beyond float range or below its smallest denormal: go through double and saturate.
+            double d = 0;
+            auto wide = std::from_chars(q, end, d);
+            after = wide.ptr;
+            vec = wide.ec;
+            if (vec == std::errc::result_out_of_range) {
+                bool tiny = false;
+                for (const char* c = q; c + 1 < after; ++c) {
+                    tiny = tiny || ((*c == 'e' || *c == 'E') && c[1] == '-');
+                }
+                v = tiny ? 0.0f : ((*q == '-') ? -HUGE_VALF : HUGE_VALF);
+                vec = std::errc();
+            } else if (d > FLT_MAX || d < -FLT_MAX) {
+                v = (*q == '-') ? -HUGE_VALF : HUGE_VALF;
+            } else {
+                v = float(d);
+            }
+        }
+        if (vec != std::errc()) {
+            return fail(error, "BVH string frame value is not a number");
+        }
+        if (after == q || (after < end && !is_string_separator(uint8_t(*after)))) {
+            return fail(error, "BVH string frame value is not a number");
+        }
+        out.values[size_t(count++)] = v;
+        q = after;
+    }
+    out.kind = FrameKind::BvhString;
+    out.generation = HeaderGeneration::None;
+    out.version = Version{};
+    out.data_count = uint16_t(count);
+    infer_layout(count, out.with_disp, out.with_ref);
+    out.avatar_index = index;
+    out.avatar_name.assign(name_text);
+    out.frame_index = 0;
+    out.raw50 = out.raw54 = out.raw58 = 0;
+    out.timecode.reset();
+    return true;
+}
+
+} // namespace axis

@@ -1,0 +1,168 @@
+#include "encoder.h"
+
+#include "byte_io.h"
+
+#include <cstdio>
+
+namespace axis {
+
+int bvh_value_count(int joints, bool with_disp, bool with_ref) {
+    if (joints <= 0) {
+        return with_ref ? 6 : 0;
+    }
+    return (with_ref ? 6 : 0) + (with_disp ? 6 * joints : 6 + 3 * (joints - 1));
+}
+
+void encode_bvh(const BvhFrame& frame, std::vector<uint8_t>& out) {
+    const size_t count = frame.data_count > kMaxBvhValues ? size_t(kMaxBvhValues) : frame.data_count;
+    uint8_t* h = wire::grow(out, kHeaderSize + 4 * count);
+    wire::put_u16(h, kBvhToken1);
+    frame.version.to_wire(h + 2);
+    if (frame.generation == HeaderGeneration::A) {
+        wire::put_u32(h + 6, uint32_t(count));
+        wire::put_u32(h + 10, frame.with_disp ? 1 : 0);
+        wire::put_u32(h + 14, frame.with_ref ? 1 : 0);
+        wire::put_u32(h + 18, frame.avatar_index);
+        frame.avatar_name.to_wire(h + 22);
+        wire::put_u32(h + 54, frame.raw54);
+        wire::put_u32(h + 58, frame.frame_index);
+    } else {
+        wire::put_u16(h + 6, uint16_t(count));
+        h[8] = frame.with_disp ? 1 : 0;
+        h[9] = frame.with_ref ? 1 : 0;
+        wire::put_u32(h + 10, frame.avatar_index);
+        frame.avatar_name.to_wire(h + 14);
+        wire::put_u32(h + 46, frame.frame_index);
+        wire::put_u32(h + 50, frame.raw50);
+        // An explicit timecode wins over the raw field, so callers can set either.
+        wire::put_u32(h + 54, frame.timecode ? frame.timecode->pack() : frame.raw54);
+        wire::put_u32(h + 58, frame.raw58);
+    }
+    wire::put_u16(h + 62, kBvhToken2);
+    wire::store_floats(h + kHeaderSize, frame.values.data(), count);
+    if (frame.generation == HeaderGeneration::C) {
+        // Empty trailing sections: no rigid bodies, and no grounding data when flagged.
+        bool grounding = frame.version >= kVersionGenCGrounding && (frame.raw58 & 0x40000000u);
+        wire::grow(out, grounding ? 12 : 4);
+    }
+}
+
+void encode_bvh_string(const BvhFrame& frame, std::vector<uint8_t>& out, bool crlf) {
+    char text[48];
+    int n = std::snprintf(text, sizeof text, "%u ", frame.avatar_index);
+    out.insert(out.end(), text, text + n);
+    std::string_view name = frame.avatar_name.view();
+    out.insert(out.end(), name.begin(), name.end());
+    const size_t count = frame.data_count > kMaxBvhValues ? size_t(kMaxBvhValues) : frame.data_count;
+    for (size_t i = 0; i < count; ++i) {
+        n = std::snprintf(text, sizeof text, " %.9g", double(frame.values[i]));
+        out.insert(out.end(), text, text + n);
+    }
+    static constexpr char kEnd[] = " ||\r\n";
+    out.insert(out.end(), kEnd, kEnd + (crlf ? 5 : 3));
+}
+
+void encode_calc(const CalcFrame& frame, std::vector<uint8_t>& out) {
+    const int block = calc_block_size(frame.category, frame.mask);
+    const int parts = frame.body_count > kMaxCalcBodyParts ? kMaxCalcBodyParts : frame.body_count;
+    // Category 1 is laid out from the parts; other categories keep data_size and zero bytes.
+    const uint32_t data_size = frame.category == 1 ? uint32_t(block * parts) : frame.data_size;
+    uint8_t* h = wire::grow(out, kHeaderSize + data_size);
+    wire::put_u16(h, kCalcToken1);
+    frame.version.to_wire(h + 2);
+    wire::put_u32(h + 6, data_size);
+    wire::put_u32(h + 10, frame.avatar_index);
+    frame.avatar_name.to_wire(h + 14);
+    wire::put_u32(h + 46, frame.frame_index);
+    wire::put_u32(h + 50, frame.category);
+    wire::put_u32(h + 54, frame.mask);
+    wire::put_u32(h + 58, frame.reserved);
+    wire::put_u16(h + 62, kCalcToken2);
+    if (frame.category != 1) {
+        return;
+    }
+    uint8_t* q = h + kHeaderSize;
+    auto put3 = [&q](const glm::vec3& v) {
+        wire::put_f32(q, v.x);
+        wire::put_f32(q + 4, v.y);
+        wire::put_f32(q + 8, v.z);
+        q += 12;
+    };
+    auto put4 = [&q](const glm::vec4& v) {
+        wire::put_f32(q, v.x);
+        wire::put_f32(q + 4, v.y);
+        wire::put_f32(q + 8, v.z);
+        wire::put_f32(q + 12, v.w);
+        q += 16;
+    };
+    for (int i = 0; i < parts; ++i) {
+        const CalcBodyPart& part = frame.parts[size_t(i)];
+        if (frame.mask & kCalcUnknown01) {
+            wire::put_u32(q, part.unknown01);
+            q += 4;
+        }
+        if (frame.mask & kCalcSensorQuat) {
+            put4(part.sensor_quat);
+        }
+        if (frame.mask & kCalcGyro) {
+            put3(part.gyro);
+        }
+        if (frame.mask & kCalcAccel) {
+            put3(part.accel);
+        }
+        if (frame.mask & kCalcVelocity) {
+            put3(part.velocity);
+        }
+        if (frame.mask & kCalcPosition) {
+            put3(part.position);
+        }
+        if (frame.mask & kCalcBoneQuat) {
+            put4(part.bone_quat);
+        }
+        if (frame.mask & kCalcLost) {
+            wire::put_u32(q, part.lost);
+            q += 4;
+        }
+    }
+}
+
+void encode_calc_legacy(const LegacyCalcFrame& frame, std::vector<uint8_t>& out) {
+    const int bones = frame.bone_count > kMaxCalcBodyParts ? kMaxCalcBodyParts : frame.bone_count;
+    const int extra = frame.extra_count > 15 ? 15 : (frame.extra_count < 0 ? 0 : frame.extra_count);
+    const uint32_t count = uint32_t(16 * (bones < 0 ? 0 : bones) + extra);
+    uint8_t* h = wire::grow(out, kHeaderSize + 4 * size_t(count));
+    wire::put_u16(h, kLegacyCalcToken1);
+    frame.version.to_wire(h + 2);
+    wire::put_u32(h + 6, count);
+    wire::put_u32(h + 10, frame.avatar_index);
+    frame.avatar_name.to_wire(h + 14);
+    wire::put_u32(h + 46, frame.frame_index);
+    wire::put_u16(h + 62, kLegacyCalcToken2);
+    uint8_t* q = h + kHeaderSize;
+    auto put3 = [&q](const glm::vec3& v) {
+        wire::put_f32(q, v.x);
+        wire::put_f32(q + 4, v.y);
+        wire::put_f32(q + 8, v.z);
+        q += 12;
+    };
+    auto put4 = [&q](const glm::vec4& v) {
+        wire::put_f32(q, v.x);
+        wire::put_f32(q + 4, v.y);
+        wire::put_f32(q + 8, v.z);
+        wire::put_f32(q + 12, v.w);
+        q += 16;
+    };
+    for (int i = 0; i < bones; ++i) {
+        const LegacyCalcBone& b = frame.bones[size_t(i)];
+        put3(b.position);
+        put3(b.velocity);
+        put4(b.quat_wxyz); // members x..w hold w, x, y, z
+        put3(b.accel);
+        put3(b.gyro);
+    }
+    for (int i = 0; i < extra; ++i, q += 4) {
+        wire::put_f32(q, frame.extra[size_t(i)]);
+    }
+}
+
+} // namespace axis

@@ -1,0 +1,286 @@
+#include "framer.h"
+
+#include "bvh_frame.h"
+#include "bvh_string_scanner.h"
+#include "byte_io.h"
+#include "version.h"
+
+#include <cstring>
+
+namespace axis {
+
+namespace {
+
+bool is_candidate_start(uint8_t c) {
+    return c == 0xFF || c == 0xCF || (c >= '0' && c <= '9');
+}
+
+bool is_filler(uint8_t c) {
+    return c == '\r' || c == '\n' || c == ' ' || c == '\t' || c == 0;
+}
+
+} // namespace
+
+Framer::Framer() {
+    buf_.resize(kMaxBuffer);
+}
+
+void Framer::reset() {
+    begin_ = end_ = 0;
+    in_ = nullptr;
+    in_size_ = in_pos_ = 0;
+    skip_ = 0;
+    resyncing_ = false;
+    after_string_ = false;
+}
+
+void Framer::feed(const uint8_t* data, size_t size) {
+    if (in_pos_ < in_size_) {
+        top_up();
+        if (in_pos_ < in_size_) {
+            // The caller fed again without draining and the buffer is full: the rest of the old
+            // chunk is lost, and the stream resynchronises on the new one.
+            size_t lost = in_size_ - in_pos_;
+            stats_.bytes_skipped += lost;
+            ++stats_.resyncs;
+            resyncing_ = true;
+        }
+    }
+    stats_.bytes += size;
+    in_ = data;
+    in_size_ = data ? size : 0;
+    in_pos_ = 0;
+}
+
+void Framer::top_up() {
+    size_t want = in_size_ - in_pos_;
+    if (want == 0) {
+        return;
+    }
+    if (kMaxBuffer - end_ < want && begin_ > 0) {
+        std::memmove(buf_.data(), buf_.data() + begin_, end_ - begin_);
+        end_ -= begin_;
+        begin_ = 0;
+    }
+    size_t n = kMaxBuffer - end_ < want ? kMaxBuffer - end_ : want;
+    std::memcpy(buf_.data() + end_, in_ + in_pos_, n);
+    end_ += n;
+    in_pos_ += n;
+}
+
+void Framer::consume(size_t n, bool from_buffer) {
+    if (from_buffer) {
+        begin_ += n;
+        if (begin_ == end_) {
+            begin_ = end_ = 0;
+        }
+    } else {
+        in_pos_ += n;
+    }
+}
+
+Framer::Step Framer::scan(const uint8_t* p, size_t n) const {
+    const Step need_more{Scan::NeedMore, 0, FrameKind::Bvh};
+    const Step garbage1{Scan::Garbage, 1, FrameKind::Bvh};
+    const uint8_t b0 = p[0];
+    if (b0 == 0xFF || b0 == 0xCF) {
+        if (n < 2) {
+            return need_more;
+        }
+        const uint16_t token = wire::u16(p);
+        if (token == kCommandToken1) {
+            // Newer CommandPackHeader: token, type, id, nDataBytes u32, reserved u32, 0xBBFF@14.
+            if (n < 16) {
+                return need_more;
+            }
+            if (wire::u16(p + 14) == kCommandToken2) {
+                uint32_t data_bytes = wire::u32(p + 6);
+                if (data_bytes > kMaxCommandDataBytes) {
+                    return garbage1;
+                }
+                return {Scan::Command, 16 + size_t(data_bytes), FrameKind::Bvh};
+            }
+            // MocapApi tracker package: 0xBBFF at 32; its length is not known, so only the header
+            // is skipped and whatever follows is resynchronised on.
+            if (n < 34) {
+                return need_more;
+            }
+            if (wire::u16(p + 32) == kCommandToken2) {
+                return {Scan::Command, 34, FrameKind::Bvh};
+            }
+            // Old 64-byte CommandPack with 0xBBFF at 62.
+            if (n < kHeaderSize) {
+                return need_more;
+            }
+            if (wire::u16(p + 62) == kCommandToken2) {
+                return {Scan::Command, kHeaderSize, FrameKind::Bvh};
+            }
+            return garbage1;
+        }
+        FrameKind kind;
+        uint16_t token2;
+        if (token == kBvhToken1) {
+            kind = FrameKind::Bvh;
+            token2 = kBvhToken2;
+        } else if (token == kCalcToken1) {
+            kind = FrameKind::Calc;
+            token2 = kCalcToken2;
+        } else if (token == kLegacyCalcToken1) {
+            kind = FrameKind::CalcLegacy;
+            token2 = kLegacyCalcToken2;
+        } else {
+            return garbage1;
+        }
+        if (n < kHeaderSize) {
+            return need_more;
+        }
+        if (wire::u16(p + 62) != token2) {
+            return garbage1;
+        }
+        size_t size = 0;
+        if (kind == FrameKind::Calc) {
+            uint32_t data_bytes = wire::u32(p + 6);
+            if (data_bytes > kMaxCalcDataBytes) {
+                return garbage1;
+            }
+            size = kHeaderSize + data_bytes;
+        } else if (kind == FrameKind::CalcLegacy) {
+            uint32_t count = wire::u32(p + 6);
+            if (count > kMaxLegacyCalcFloats) {
+                return garbage1;
+            }
+            size = kHeaderSize + 4 * size_t(count);
+        } else {
+            const Version version = Version::from_wire(p + 2);
+            if (version.major > 2) {
+                return garbage1; // MocapApi rejects these too
+            }
+            const uint32_t count = version < kVersionAxisNeuron ? wire::u32(p + 6) : wire::u16(p + 6);
+            if (count == 0 || count > uint32_t(kMaxBvhValues)) {
+                return garbage1;
+            }
+            size = kHeaderSize + 4 * size_t(count);
+            if (version >= kVersionGenC) {
+                // Trailing sections: each count is read before its records can be sized.
+                if (n < size + 4) {
+                    return need_more;
+                }
+                uint32_t rigid = wire::u32(p + size);
+                if (rigid > kMaxGenCRigidBodies) {
+                    return garbage1;
+                }
+                size += 4 + 44 * size_t(rigid);
+                if (version >= kVersionGenCGrounding && (p[61] & 0x40)) {
+                    if (n < size + 4) {
+                        return need_more;
+                    }
+                    uint32_t points = wire::u32(p + size);
+                    if (points > kMaxGenCGroundablePoints) {
+                        return garbage1;
+                    }
+                    size += 4 + 128 * size_t(points);
+                    if (n < size + 4) {
+                        return need_more;
+                    }
+                    uint32_t bones = wire::u32(p + size);
+                    if (bones > kMaxGenCGroundingBones) {
+                        return garbage1;
+                    }
+                    size += 4 + 4 * size_t(bones);
+                }
+            }
+        }
+        if (n < size) {
+            return need_more;
+        }
+        return {Scan::Frame, size, kind};
+    }
+    if (b0 >= '0' && b0 <= '9') {
+        StringScanResult r = scan_bvh_string(p, n);
+        if (r.status == StringScan::Frame) {
+            return {Scan::Frame, r.size, FrameKind::BvhString};
+        }
+        return r.status == StringScan::NeedMore ? need_more : garbage1;
+    }
+    size_t run = 1;
+    if (after_string_ && is_filler(b0)) {
+        while (run < n && is_filler(p[run])) {
+            ++run;
+        }
+        return {Scan::Filler, run, FrameKind::Bvh};
+    }
+    while (run < n && !is_candidate_start(p[run])) {
+        ++run;
+    }
+    return {Scan::Garbage, run, FrameKind::Bvh};
+}
+
+bool Framer::next(RawFrame& out) {
+    for (;;) {
+        if (skip_ > 0) {
+            size_t held = end_ - begin_;
+            size_t n = skip_ < held ? skip_ : held;
+            consume(n, true);
+            skip_ -= n;
+            size_t avail = in_size_ - in_pos_;
+            n = skip_ < avail ? skip_ : avail;
+            consume(n, false);
+            skip_ -= n;
+            if (skip_ > 0) {
+                return false;
+            }
+        }
+        const bool from_buffer = end_ > begin_;
+        if (from_buffer) {
+            top_up();
+        }
+        const uint8_t* p = from_buffer ? buf_.data() + begin_ : in_ + in_pos_;
+        const size_t n = from_buffer ? end_ - begin_ : in_size_ - in_pos_;
+        if (n == 0) {
+            return false;
+        }
+        Step step = scan(p, n);
+        if (step.scan == Scan::NeedMore && from_buffer && n == kMaxBuffer) {
+            step = {Scan::Garbage, 1, FrameKind::Bvh}; // cannot happen within the limits above
+        }
+        switch (step.scan) {
+        case Scan::Frame:
+            out = {step.kind, p, step.size};
+            consume(step.size, from_buffer);
+            ++stats_.frames;
+            resyncing_ = false;
+            after_string_ = step.kind == FrameKind::BvhString;
+            return true;
+        case Scan::Command:
+            ++stats_.command_packets;
+            resyncing_ = false;
+            after_string_ = false;
+            if (step.size > n) {
+                skip_ = step.size - n;
+                step.size = n;
+            }
+            consume(step.size, from_buffer);
+            break;
+        case Scan::Filler:
+            consume(step.size, from_buffer);
+            break;
+        case Scan::Garbage:
+            if (!resyncing_) {
+                ++stats_.resyncs;
+                resyncing_ = true;
+            }
+            after_string_ = false;
+            stats_.bytes_skipped += step.size;
+            consume(step.size, from_buffer);
+            break;
+        case Scan::NeedMore:
+            if (!from_buffer) {
+                // Keep the incomplete frame; the caller's chunk may go away after this call.
+                top_up();
+            }
+            return false;
+        }
+    }
+}
+
+} // namespace axis

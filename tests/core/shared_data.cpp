@@ -1,0 +1,58 @@
+#include "shared_data.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace axis::test {
+
+namespace {
+bool is_dir(const std::string& path) {
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+std::string parent(const std::string& path) {
+    size_t slash = path.find_last_of('/');
+    return slash == std::string::npos || slash == 0 ? std::string("/") : path.substr(0, slash);
+}
+} // namespace
+
+std::string shared_data_dir() {
+    if (const char* env = std::getenv("AXIS_SHARED_DATA"); env && *env) {
+        std::string dir = env;
+        return is_dir(dir) ? dir + "/" : std::string();
+    }
+    // The runner lives in <root>/build/<variant>/tests/; also try the working directory as root.
+    char exe[4096];
+    ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+    std::string candidates[2] = {"../shared/data", ""};
+    if (n > 0) {
+        exe[n] = 0;
+        candidates[1] = parent(parent(parent(parent(exe)))) + "/../shared/data";
+    }
+    for (const std::string& c : candidates) {
+        if (!c.empty() && is_dir(c)) {
+            return c + "/";
+        }
+    }
+    return {};
+}
+
+bool read_text_file(const std::string& path, std::string& out) {
+    FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) {
+        return false;
+    }
+    out.clear();
+    char buf[65536];
+    size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
+        out.append(buf, n);
+    }
+    std::fclose(f);
+    return true;
+}
+
+} // namespace axis::test

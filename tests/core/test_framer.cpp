@@ -1,0 +1,407 @@
+// The incremental framer on real byte streams: chunking invariance, resynchronisation, command
+// packets, generation-C trailers, string frames, bounded buffering and stats.
+#include "alloc_counter.h"
+#include "protocol_fixtures.h"
+
+#include <doctest/doctest.h>
+
+using namespace axis;
+using namespace axis::test;
+
+namespace {
+
+Bytes old_command_pack() {
+    Bytes b(64, 0);
+    b[0] = 0xFF;
+    b[1] = 0xAA;
+    b[2] = 0x05; // CmdId
+    b[62] = 0xFF;
+    b[63] = 0xBB;
+    return b;
+}
+
+Bytes new_command_pack(uint32_t data_bytes) {
+    Bytes b(16 + data_bytes, 0x5A);
+    b[0] = 0xFF;
+    b[1] = 0xAA;
+    b[2] = 1; // CommandType
+    b[3] = 0;
+    b[4] = 0xE9; // CommandId 1001
+    b[5] = 0x03;
+    for (int i = 0; i < 4; ++i) {
+        b[size_t(6 + i)] = uint8_t(data_bytes >> (8 * i));
+        b[size_t(10 + i)] = 0;
+    }
+    b[14] = 0xFF;
+    b[15] = 0xBB;
+    return b;
+}
+
+// Frames of every kind, several avatars (one Chinese name, one 32-byte name), command packets and
+// filler in between: the reference stream for the chunking tests.
+struct Mixed {
+    Bytes stream;
+    std::vector<Bytes> frames; // what must come out, in order
+};
+
+Mixed mixed_stream() {
+    Mixed m;
+    auto add = [&m](const Bytes& frame) {
+        append(m.stream, frame);
+        m.frames.push_back(frame);
+    };
+    const std::string full = "ABCDEFGHIJKLMNOPQRSTUVWXYZ012345";
+    for (uint32_t i = 0; i < 6; ++i) {
+        add(encode(make_bvh(true, false, 0, "chr00", i, 1)));
+        add(encode(make_bvh(false, true, 1, "演员一", i, 2)));
+        add(encode(make_bvh(i % 2 == 0, i % 3 == 0, 2, full, i, 3)));
+        if (i == 1) {
+            append(m.stream, old_command_pack());
+        }
+        if (i == 2) {
+            append(m.stream, new_command_pack(40));
+        }
+        Bytes c;
+        encode_calc(make_calc(0xFE, 59, 0, "chr00", i), c);
+        add(c);
+        Bytes l;
+        encode_calc_legacy(make_legacy_calc(59, 2, 1, "Avatar01", i), l);
+        add(l);
+        Bytes s;
+        encode_bvh_string(make_bvh(true, false, 3, "演员一", i, 4), s, i % 2 == 0);
+        append(m.stream, s);
+        m.frames.emplace_back(s.begin(), s.end() - (i % 2 == 0 ? 2 : 0)); // the CRLF is not framed
+        if (i % 2 == 1) {
+            m.stream.push_back(0); // an emulator's NUL after the literal
+        }
+        BvhFrame c2 = make_bvh(true, false, 4, "v2", i, 5);
+        c2.version = kVersionGenC;
+        c2.generation = HeaderGeneration::C;
+        add(encode(c2));
+    }
+    return m;
+}
+
+void check_frames(const FramedOutput& out, const std::vector<Bytes>& expect) {
+    REQUIRE(out.frames.size() == expect.size());
+    for (size_t i = 0; i < expect.size(); ++i) {
+        CAPTURE(i);
+        CHECK(out.frames[i] == expect[i]);
+    }
+}
+
+} // namespace
+
+TEST_CASE("framer: one byte at a time, random chunks and one buffer give identical frames") {
+    Mixed m = mixed_stream();
+    FramedOutput whole = run_whole(m.stream);
+    check_frames(whole, m.frames);
+    CHECK(whole.stats.frames == m.frames.size());
+    CHECK(whole.stats.bytes == m.stream.size());
+    CHECK(whole.stats.command_packets == 2);
+    CHECK(whole.stats.resyncs == 0);
+    CHECK(whole.stats.bytes_skipped == 0);
+    CHECK(whole.buffered == 0);
+
+    FramedOutput bytewise = run_framer(m.stream, [](size_t) { return size_t(1); });
+    check_frames(bytewise, m.frames);
+    CHECK(bytewise.kinds == whole.kinds);
+    CHECK(bytewise.stats.command_packets == 2);
+    CHECK(bytewise.stats.bytes_skipped == 0);
+
+    for (uint32_t seed : {1u, 2u, 3u, 4u}) {
+        Rng rng(seed);
+        FramedOutput chunked = run_framer(m.stream, [&rng](size_t) { return size_t(1 + rng.next() % 3000); });
+        check_frames(chunked, m.frames);
+        CHECK(chunked.kinds == whole.kinds);
+        CHECK(chunked.stats.frames == whole.stats.frames);
+        CHECK(chunked.stats.resyncs == whole.stats.resyncs);
+    }
+    // Kinds come out right.
+    CHECK(whole.kinds[0] == FrameKind::Bvh);
+    CHECK(whole.kinds[3] == FrameKind::Calc);
+    CHECK(whole.kinds[4] == FrameKind::CalcLegacy);
+    CHECK(whole.kinds[5] == FrameKind::BvhString);
+}
+
+TEST_CASE("framer: garbage between frames, corrupt token2, DataCount 65535, mid-frame start") {
+    Bytes a = encode(make_bvh(true, false, 0, "chr00", 1));
+    Bytes b = encode(make_bvh(false, false, 1, "chr01", 2));
+    Bytes c;
+    encode_calc(make_calc(0xFE), c);
+    Bytes stream;
+    // Starts in the middle of a frame.
+    append(stream, Bytes(a.begin() + 700, a.end()));
+    append(stream, a);
+    append(stream, std::string_view("garbage \x01\x02\xff\xff\xcf"));
+    append(stream, b);
+    // Corrupt token2: a copy of b with its second token broken, then the real b.
+    Bytes broken = b;
+    broken[63] = 0x00;
+    append(stream, broken);
+    append(stream, c);
+    // DataCount 65535 must not swallow what follows.
+    Bytes huge = a;
+    huge[6] = 0xFF;
+    huge[7] = 0xFF;
+    append(stream, Bytes(huge.begin(), huge.begin() + 64));
+    append(stream, b);
+    // Unknown token.
+    append(stream, from_hex("ffd4 00000000 0000"));
+    append(stream, c);
+
+    for (size_t chunk : {size_t(1), size_t(7), size_t(1000), stream.size()}) {
+        CAPTURE(chunk);
+        FramedOutput out = run_framer(stream, [chunk](size_t) { return chunk; });
+        check_frames(out, {a, b, c, b, c});
+        CHECK(out.stats.resyncs >= 5);
+        CHECK(out.stats.bytes_skipped ==
+              stream.size() - 2 * a.size() - 2 * b.size() - 2 * c.size() + a.size());
+        CHECK(out.buffered == 0);
+    }
+}
+
+TEST_CASE("framer: a truncated final frame is not reported, and completes when the rest arrives") {
+    Bytes a = encode(make_bvh(true, false));
+    Bytes stream = a;
+    append(stream, Bytes(a.begin(), a.begin() + 1000));
+    FramedOutput out = run_whole(stream);
+    CHECK(out.frames.size() == 1);
+    CHECK(out.buffered == 1000);
+    CHECK(out.stats.bytes_skipped == 0);
+
+    Framer framer;
+    RawFrame raw;
+    framer.feed(a.data(), 1000);
+    CHECK_FALSE(framer.next(raw));
+    framer.feed(a.data() + 1000, a.size() - 1000);
+    REQUIRE(framer.next(raw));
+    CHECK(Bytes(raw.data, raw.data + raw.size) == a);
+    CHECK_FALSE(framer.next(raw));
+}
+
+TEST_CASE("framer: command packets, both layouts, skipped whole and counted") {
+    Bytes a = encode(make_bvh(false, false, 0, "chr00", 1));
+    Bytes stream;
+    append(stream, old_command_pack());
+    append(stream, a);
+    // A large CommandPackHeader payload that looks like frames must not be framed.
+    Bytes big = new_command_pack(20000);
+    for (size_t at = 16; at + a.size() < big.size(); at += a.size()) {
+        std::memcpy(big.data() + at, a.data(), a.size());
+    }
+    append(stream, big);
+    append(stream, a);
+    append(stream, new_command_pack(0));
+    append(stream, a);
+    for (size_t chunk : {size_t(1), size_t(13), size_t(4096), stream.size()}) {
+        FramedOutput out = run_framer(stream, [chunk](size_t) { return chunk; });
+        check_frames(out, {a, a, a});
+        CHECK(out.stats.command_packets == 3);
+        CHECK(out.stats.bytes_skipped == 0);
+        CHECK(out.stats.resyncs == 0);
+    }
+}
+
+TEST_CASE("framer: generation-C trailing sections are framed with the frame") {
+    BvhFrame f = make_bvh(true, false, 0, "v2", 1);
+    f.version = kVersionGenCGrounding;
+    f.generation = HeaderGeneration::C;
+    f.raw58 = 0x40000000; // grounding info present
+    Bytes frame = encode(f);
+    // Replace the empty sections with 2 rigid bodies, 1 groundable point and 3 grounding bones.
+    frame.resize(1480);
+    auto u32 = [&frame](uint32_t v) {
+        for (int i = 0; i < 4; ++i) {
+            frame.push_back(uint8_t(v >> (8 * i)));
+        }
+    };
+    u32(2);
+    frame.insert(frame.end(), 2 * 44, 0xDD); // record bytes that look like tokens
+    u32(1);
+    frame.insert(frame.end(), 128, 0xFF);
+    u32(3);
+    frame.insert(frame.end(), 12, 0x01);
+    REQUIRE(frame.size() == 1480 + 4 + 88 + 4 + 128 + 4 + 12);
+    Bytes next = encode(make_bvh(true, false, 1, "b", 2));
+    Bytes stream = frame;
+    append(stream, next);
+    for (size_t chunk : {size_t(1), size_t(1481), stream.size()}) {
+        FramedOutput out = run_framer(stream, [chunk](size_t) { return chunk; });
+        check_frames(out, {frame, next});
+        CHECK(out.stats.bytes_skipped == 0);
+    }
+    BvhFrame d;
+    REQUIRE(decode_bvh(frame.data(), frame.size(), d));
+    CHECK(d.generation == HeaderGeneration::C);
+    CHECK(d.data_count == 354);
+    // Without the grounding flag only the rigid-body section belongs to the frame.
+    f.raw58 = 0;
+    Bytes plain = encode(f);
+    CHECK(plain.size() == 1484);
+}
+
+TEST_CASE("framer: string frames with and without CRLF, interleaved with binary") {
+    Bytes s1, s2;
+    encode_bvh_string(make_bvh(true, false, 0, "Avatar00", 0, 1), s1, true);
+    encode_bvh_string(make_bvh(false, false, 1, "演员一", 0, 2), s2, false);
+    Bytes a = encode(make_bvh(true, false, 2, "chr02"));
+    Bytes stream;
+    append(stream, s1);
+    append(stream, s2);
+    append(stream, std::string_view("\r\n"));
+    append(stream, a);
+    append(stream, s1);
+    append(stream, s1);
+    // The frames exclude the CRLF filler.
+    Bytes s1_body(s1.begin(), s1.end() - 2);
+    for (size_t chunk : {size_t(1), size_t(100), stream.size()}) {
+        FramedOutput out = run_framer(stream, [chunk](size_t) { return chunk; });
+        check_frames(out, {s1_body, s2, a, s1_body, s1_body});
+        CHECK(out.stats.bytes_skipped == 0);
+        CHECK(out.stats.resyncs == 0);
+        CHECK(out.buffered == 0); // the final CRLF is filler, dropped at once
+    }
+}
+
+TEST_CASE("framer: a string stream joined mid-frame resynchronises on the next frame") {
+    Bytes s;
+    encode_bvh_string(make_bvh(true, false, 0, "Avatar00", 0, 1), s, true);
+    Bytes stream(s.begin() + 37, s.end()); // starts inside the values
+    append(stream, s);
+    FramedOutput out = run_whole(stream);
+    REQUIRE(out.frames.size() == 1);
+    CHECK(out.frames[0] == Bytes(s.begin(), s.end() - 2));
+    CHECK(out.stats.resyncs == 1);
+    CHECK(out.stats.bytes_skipped == s.size() - 37);
+}
+
+TEST_CASE("framer: binary bytes are never taken for a string frame, nor text for binary") {
+    // A float payload full of ASCII digits and spaces still frames as binary.
+    BvhFrame f = make_bvh(true, false);
+    const char* text = "0 A 1 2 3 ||";
+    for (int i = 0; i < 354; ++i) {
+        std::memcpy(&f.values[size_t(i)], text + (i % 3) * 4, 4);
+    }
+    Bytes a = encode(f);
+    Bytes s;
+    encode_bvh_string(make_bvh(true, false, 0, "\xCF\x80name"), s, true); // UTF-8 "πname": 0xCF lead byte
+    Bytes stream = a;
+    append(stream, s);
+    append(stream, a);
+    FramedOutput out = run_framer(stream, [](size_t) { return size_t(1); });
+    REQUIRE(out.frames.size() == 3);
+    CHECK(out.kinds[0] == FrameKind::Bvh);
+    CHECK(out.kinds[1] == FrameKind::BvhString);
+    CHECK(out.kinds[2] == FrameKind::Bvh);
+    CHECK(out.frames[0] == a);
+    CHECK(out.frames[2] == a);
+    CHECK(out.stats.bytes_skipped == 0);
+}
+
+TEST_CASE("framer: the buffer stays bounded whatever is fed") {
+    Framer framer;
+    Bytes junk(200000);
+    Rng rng(77);
+    for (auto& b : junk) {
+        b = uint8_t(rng.next());
+    }
+    // Absurd headers: huge DataCount / data_size, repeated.
+    for (size_t at = 0; at + 64 < junk.size(); at += 5000) {
+        junk[at] = 0xFF;
+        junk[at + 1] = (at / 5000) % 2 ? 0xDD : 0x88;
+        junk[at + 6] = 0xFF;
+        junk[at + 7] = 0xFF;
+        junk[at + 8] = 0xFF;
+        junk[at + 62] = 0xFF;
+        junk[at + 63] = (at / 5000) % 2 ? 0xEE : 0x99;
+    }
+    RawFrame raw;
+    size_t max_buffered = 0;
+    for (size_t at = 0; at < junk.size(); at += 4096) {
+        framer.feed(junk.data() + at, std::min<size_t>(4096, junk.size() - at));
+        while (framer.next(raw)) {
+        }
+        max_buffered = std::max(max_buffered, framer.buffered());
+    }
+    CHECK(max_buffered <= Framer::kMaxBuffer);
+    Bytes a = encode(make_bvh(true, false));
+    framer.feed(a.data(), a.size());
+    bool found = false;
+    while (framer.next(raw)) {
+        found = found || (raw.size == a.size() && std::memcmp(raw.data, a.data(), a.size()) == 0);
+    }
+    CHECK(found);
+    // A huge single feed is taken in place and framed completely.
+    Bytes many;
+    for (int i = 0; i < 200; ++i) {
+        append(many, a);
+    }
+    Framer f2;
+    f2.feed(many.data(), many.size());
+    int n = 0;
+    while (f2.next(raw)) {
+        ++n;
+    }
+    CHECK(n == 200);
+}
+
+TEST_CASE("framer: feeding again before draining keeps the earlier bytes") {
+    Bytes a = encode(make_bvh(true, false, 0, "a", 1));
+    Bytes b = encode(make_bvh(true, false, 0, "b", 2));
+    Framer framer;
+    Bytes first = a, second = b;
+    framer.feed(first.data(), first.size());
+    framer.feed(second.data(), second.size()); // copies what is left of `first`
+    std::fill(first.begin(), first.end(), 0);  // so `first` may go away now
+    RawFrame raw;
+    std::vector<Bytes> frames;
+    while (framer.next(raw)) {
+        frames.emplace_back(raw.data, raw.data + raw.size);
+    }
+    REQUIRE(frames.size() == 2);
+    CHECK(frames[0] == a);
+    CHECK(frames[1] == b);
+    CHECK(framer.stats().bytes_skipped == 0);
+}
+
+TEST_CASE("framer: steady-state framing and decoding do not allocate") {
+    Mixed m = mixed_stream();
+    Framer framer;
+    AnyFrame frame;
+    RawFrame raw;
+    framer.feed(m.stream.data(), m.stream.size()); // warm up
+    while (framer.next(raw)) {
+    }
+    AllocationScope scope;
+    for (int round = 0; round < 3; ++round) {
+        for (size_t at = 0; at < m.stream.size(); at += 1024) {
+            framer.feed(m.stream.data() + at, std::min<size_t>(1024, m.stream.size() - at));
+            while (framer.next(raw)) {
+                REQUIRE(decode(raw, frame));
+            }
+        }
+    }
+    CHECK(scope.count() == 0);
+    CHECK(framer.stats().frames == 4 * m.frames.size());
+}
+
+TEST_CASE("decode() dispatches every kind into AnyFrame") {
+    Mixed m = mixed_stream();
+    Framer framer;
+    framer.feed(m.stream.data(), m.stream.size());
+    RawFrame raw;
+    AnyFrame f;
+    std::vector<std::string> names;
+    while (framer.next(raw)) {
+        std::string err;
+        REQUIRE(decode(raw, f, &err));
+        CHECK(f.kind == raw.kind);
+        names.emplace_back(f.avatar_name());
+    }
+    CHECK(names[0] == "chr00");
+    CHECK(names[1] == "演员一");
+    CHECK(names[2] == "ABCDEFGHIJKLMNOPQRSTUVWXYZ012345");
+    CHECK(names[4] == "Avatar01");
+    CHECK(names[5] == "演员一");
+}
