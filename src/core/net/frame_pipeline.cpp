@@ -1,0 +1,417 @@
+#include "frame_pipeline.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+namespace axis {
+
+namespace {
+template <class F> struct Entry {
+    F frame;
+    FrameInfo info;
+};
+constexpr int kKinds = 4;
+constexpr int64_t kNsPerSecond = 1000000000;
+} // namespace
+
+struct FramePipeline::Slot {
+    std::atomic<int64_t> key{-1}; // avatar_index once the slot is in use
+    FrameMailbox<Entry<BvhFrame>> bvh;
+    FrameMailbox<Entry<CalcFrame>> calc;
+    FrameMailbox<Entry<LegacyCalcFrame>> legacy;
+    FrameMailbox<AvatarInfo> info_box;
+
+    // Writer only.
+    AvatarInfo info;
+    bool have_index[kKinds] = {};
+    uint32_t last_index[kKinds] = {};
+    int64_t prev_interval_ns = -1;
+    int64_t window_start_ns = 0;
+    uint64_t window_frames = 0;
+};
+
+FramePipeline::FramePipeline() = default;
+FramePipeline::~FramePipeline() = default;
+
+void FramePipeline::reset(const PipelineOptions& options) {
+    options_ = options;
+    if (options_.max_avatars < 1) {
+        options_.max_avatars = 1;
+    }
+    slots_.reset(new Slot[size_t(options_.max_avatars)]);
+    slot_count_ = 0;
+    published_slots_.store(0);
+    if (!scratch_) {
+        scratch_.reset(new AnyFrame());
+    }
+    totals_ = ReceiverStats{};
+    framer_resyncs_seen_ = 0;
+    pending_resyncs_ = 0;
+    last_decode_error_event_ns_ = 0;
+    last_overflow_event_ns_ = 0;
+    events_.reset(options_.event_capacity ? options_.event_capacity : 1);
+    record_.reset(options_.record_frames);
+    pop_buffer_.reserve(8192);
+    publish_totals();
+}
+
+FramePipeline::Slot* FramePipeline::find_slot(uint32_t avatar_index) const {
+    int n = published_slots_.load(std::memory_order_acquire);
+    for (int i = 0; i < n; ++i) {
+        if (slots_[i].key.load(std::memory_order_acquire) == int64_t(avatar_index)) {
+            return &slots_[i];
+        }
+    }
+    return nullptr;
+}
+
+FramePipeline::Slot* FramePipeline::slot_for(uint32_t avatar_index, const AvatarName& name, int64_t now_ns) {
+    for (int i = 0; i < slot_count_; ++i) {
+        if (slots_[i].info.avatar_index == avatar_index) {
+            Slot& s = slots_[i];
+            if (!s.info.active || !(s.info.name == name)) {
+                bool was_active = s.info.active;
+                s.info.active = true;
+                s.info.name = name;
+                s.window_start_ns = now_ns;
+                s.window_frames = 0;
+                if (!was_active) {
+                    ReceiverEvent ev;
+                    ev.type = ReceiverEventType::AvatarAdded;
+                    ev.avatar_index = avatar_index;
+                    ev.avatar_name = name;
+                    ev.time_ns = now_ns;
+                    if (!events_.push(ev)) {
+                        ++totals_.event_overflows;
+                    }
+                }
+            }
+            return &s;
+        }
+    }
+    if (slot_count_ >= options_.max_avatars) {
+        ++totals_.avatars_dropped;
+        return nullptr;
+    }
+    Slot& s = slots_[slot_count_];
+    s.info = AvatarInfo{};
+    s.info.avatar_index = avatar_index;
+    s.info.name = name;
+    s.info.active = true;
+    s.window_start_ns = now_ns;
+    s.key.store(int64_t(avatar_index), std::memory_order_release);
+    ++slot_count_;
+    published_slots_.store(slot_count_, std::memory_order_release);
+    ReceiverEvent ev;
+    ev.type = ReceiverEventType::AvatarAdded;
+    ev.avatar_index = avatar_index;
+    ev.avatar_name = name;
+    ev.time_ns = now_ns;
+    if (!events_.push(ev)) {
+        ++totals_.event_overflows;
+    }
+    return &s;
+}
+
+void FramePipeline::publish_info(Slot& slot) {
+    slot.info_box.write_buffer() = slot.info;
+    slot.info_box.publish();
+}
+
+void FramePipeline::feed(Framer& framer, const uint8_t* data, size_t size, int64_t now_ns) {
+    const FramerStats before = framer.stats();
+    framer.feed(data, size);
+    RawFrame raw;
+    for (;;) {
+        uint64_t resyncs = framer.stats().resyncs;
+        bool got = framer.next(raw);
+        // Resyncs found while looking for this frame belong to its avatar.
+        pending_resyncs_ += framer.stats().resyncs - resyncs;
+        if (!got) {
+            break;
+        }
+        handle(raw, now_ns);
+    }
+    const FramerStats& after = framer.stats();
+    totals_.bytes += after.bytes - before.bytes;
+    totals_.resyncs += after.resyncs - before.resyncs;
+    totals_.bytes_skipped += after.bytes_skipped - before.bytes_skipped;
+    totals_.command_packets += after.command_packets - before.command_packets;
+    publish_totals();
+}
+
+void FramePipeline::handle(const RawFrame& raw, int64_t now_ns) {
+    AnyFrame& f = *scratch_;
+    ++totals_.frames;
+    if (!decode(raw, f, nullptr)) {
+        ++totals_.decode_errors;
+        if (now_ns - last_decode_error_event_ns_ >= kNsPerSecond) {
+            last_decode_error_event_ns_ = now_ns;
+            std::string error;
+            decode(raw, f, &error); // again, for the text; rare by construction (once a second)
+            post_event(ReceiverEventType::Error, "cannot decode a frame: " + error, now_ns);
+        }
+        return;
+    }
+    const uint32_t index = f.avatar_index();
+    const AvatarName* name = nullptr;
+    switch (f.kind) {
+    case FrameKind::Bvh:
+    case FrameKind::BvhString:
+        name = &f.bvh.avatar_name;
+        break;
+    case FrameKind::Calc:
+        name = &f.calc.avatar_name;
+        break;
+    case FrameKind::CalcLegacy:
+        name = &f.legacy.avatar_name;
+        break;
+    }
+    Slot* slot = slot_for(index, *name, now_ns);
+    if (!slot) {
+        return;
+    }
+    AvatarStats& st = slot->info.stats;
+    const int k = int(f.kind);
+    if (f.kind != FrameKind::BvhString) {
+        uint32_t fi = f.frame_index();
+        if (slot->have_index[k] && fi > slot->last_index[k]) {
+            st.frames_missing += fi - slot->last_index[k] - 1;
+        }
+        slot->have_index[k] = true;
+        slot->last_index[k] = fi;
+        st.last_frame_index = fi;
+    }
+    if (st.frames > 0) {
+        int64_t interval = now_ns - st.last_receive_ns;
+        if (slot->prev_interval_ns >= 0) {
+            double d = double(interval - slot->prev_interval_ns) / 1e6;
+            st.jitter_ms += (std::fabs(d) - st.jitter_ms) / 16.0;
+        }
+        slot->prev_interval_ns = interval;
+    }
+    ++st.frames;
+    st.bytes += raw.size;
+    st.resyncs += pending_resyncs_;
+    pending_resyncs_ = 0;
+    st.last_receive_ns = now_ns;
+    ++slot->window_frames;
+    if (now_ns - slot->window_start_ns >= kNsPerSecond) {
+        st.fps = double(slot->window_frames) * 1e9 / double(now_ns - slot->window_start_ns);
+        slot->window_start_ns = now_ns;
+        slot->window_frames = 0;
+    }
+    slot->info.last_kind = f.kind;
+
+    FrameInfo info;
+    info.kind = f.kind;
+    info.avatar_index = index;
+    info.receive_ns = now_ns;
+    info.sequence = st.frames;
+    switch (f.kind) {
+    case FrameKind::Bvh:
+    case FrameKind::BvhString: {
+        auto& e = slot->bvh.write_buffer();
+        e.frame = f.bvh;
+        e.info = info;
+        slot->bvh.publish();
+        break;
+    }
+    case FrameKind::Calc: {
+        auto& e = slot->calc.write_buffer();
+        e.frame = f.calc;
+        e.info = info;
+        slot->calc.publish();
+        break;
+    }
+    case FrameKind::CalcLegacy: {
+        auto& e = slot->legacy.write_buffer();
+        e.frame = f.legacy;
+        e.info = info;
+        slot->legacy.publish();
+        break;
+    }
+    }
+    publish_info(*slot);
+
+    if (record_.enabled() && !record_.push(info, raw.data, raw.size)) {
+        ++totals_.record_overflows;
+        if (now_ns - last_overflow_event_ns_ >= kNsPerSecond) {
+            last_overflow_event_ns_ = now_ns;
+            char text[96];
+            std::snprintf(text, sizeof text, "record queue full: %llu frame(s) dropped so far",
+                          static_cast<unsigned long long>(totals_.record_overflows));
+            post_event(ReceiverEventType::Error, text, now_ns);
+        }
+    }
+}
+
+void FramePipeline::tick(int64_t now_ns) {
+    const int64_t stale_ns = int64_t(options_.stale_timeout_ms) * 1000000;
+    for (int i = 0; i < slot_count_; ++i) {
+        Slot& s = slots_[i];
+        if (!s.info.active) {
+            continue;
+        }
+        bool changed = false;
+        if (now_ns - s.window_start_ns >= kNsPerSecond) {
+            s.info.stats.fps = double(s.window_frames) * 1e9 / double(now_ns - s.window_start_ns);
+            s.window_start_ns = now_ns;
+            s.window_frames = 0;
+            changed = true;
+        }
+        if (now_ns - s.info.stats.last_receive_ns > stale_ns) {
+            s.info.active = false;
+            s.info.stats.fps = 0;
+            s.prev_interval_ns = -1;
+            changed = true;
+            ReceiverEvent ev;
+            ev.type = ReceiverEventType::AvatarLost;
+            ev.avatar_index = s.info.avatar_index;
+            ev.avatar_name = s.info.name;
+            ev.time_ns = now_ns;
+            if (!events_.push(ev)) {
+                ++totals_.event_overflows;
+            }
+        }
+        if (changed) {
+            publish_info(s);
+        }
+    }
+    publish_totals();
+}
+
+void FramePipeline::post_event(ReceiverEventType type, std::string_view message, int64_t now_ns) {
+    ReceiverEvent ev;
+    ev.type = type;
+    ev.time_ns = now_ns;
+    ev.set_message(message);
+    if (!events_.push(ev)) {
+        ++totals_.event_overflows;
+    }
+}
+
+void FramePipeline::count_connect() {
+    ++totals_.connects;
+}
+void FramePipeline::count_disconnect() {
+    ++totals_.disconnects;
+}
+void FramePipeline::set_thread_cpu_ns(int64_t ns) {
+    totals_.thread_cpu_ns = ns;
+}
+
+void FramePipeline::publish_totals() {
+    totals_box_.write_buffer() = totals_;
+    totals_box_.publish();
+}
+
+bool FramePipeline::poll_event(ReceiverEvent& out) {
+    std::lock_guard<std::mutex> lock(event_reader_mutex_);
+    return events_.pop(out);
+}
+
+void FramePipeline::avatars(std::vector<AvatarInfo>& out) const {
+    std::lock_guard<std::mutex> lock(reader_mutex_);
+    out.clear();
+    int n = published_slots_.load(std::memory_order_acquire);
+    for (int i = 0; i < n; ++i) {
+        if (const AvatarInfo* info = slots_[i].info_box.read()) {
+            out.push_back(*info);
+        }
+    }
+}
+
+bool FramePipeline::avatar(uint32_t avatar_index, AvatarInfo& out) const {
+    std::lock_guard<std::mutex> lock(reader_mutex_);
+    Slot* s = find_slot(avatar_index);
+    const AvatarInfo* info = s ? s->info_box.read() : nullptr;
+    if (!info) {
+        return false;
+    }
+    out = *info;
+    return true;
+}
+
+int64_t FramePipeline::find_avatar(std::string_view name) const {
+    std::lock_guard<std::mutex> lock(reader_mutex_);
+    int n = published_slots_.load(std::memory_order_acquire);
+    for (int i = 0; i < n; ++i) {
+        const AvatarInfo* info = slots_[i].info_box.read();
+        if (info && info->name.view() == name) {
+            return int64_t(info->avatar_index);
+        }
+    }
+    return -1;
+}
+
+namespace {
+template <class Box, class F> bool read_latest(Box& box, uint32_t avatar_index, F& out, FrameInfo* info) {
+    const auto* e = box.read();
+    // A frame of an earlier avatar in a recycled slot must not be returned as this one's.
+    if (!e || e->info.avatar_index != avatar_index) {
+        return false;
+    }
+    out = e->frame;
+    if (info) {
+        *info = e->info;
+    }
+    return true;
+}
+} // namespace
+
+bool FramePipeline::latest_bvh(uint32_t avatar_index, BvhFrame& out, FrameInfo* info) const {
+    std::lock_guard<std::mutex> lock(reader_mutex_);
+    Slot* s = find_slot(avatar_index);
+    return s && read_latest(s->bvh, avatar_index, out, info);
+}
+
+bool FramePipeline::latest_calc(uint32_t avatar_index, CalcFrame& out, FrameInfo* info) const {
+    std::lock_guard<std::mutex> lock(reader_mutex_);
+    Slot* s = find_slot(avatar_index);
+    return s && read_latest(s->calc, avatar_index, out, info);
+}
+
+bool FramePipeline::latest_calc_legacy(uint32_t avatar_index, LegacyCalcFrame& out, FrameInfo* info) const {
+    std::lock_guard<std::mutex> lock(reader_mutex_);
+    Slot* s = find_slot(avatar_index);
+    return s && read_latest(s->legacy, avatar_index, out, info);
+}
+
+bool FramePipeline::pop_recorded_raw(std::vector<uint8_t>& bytes, FrameInfo* info) {
+    std::lock_guard<std::mutex> lock(reader_mutex_);
+    FrameInfo fi;
+    if (!record_.pop(fi, bytes)) {
+        return false;
+    }
+    if (info) {
+        *info = fi;
+    }
+    return true;
+}
+
+bool FramePipeline::pop_recorded(AnyFrame& out, FrameInfo* info) {
+    std::lock_guard<std::mutex> lock(reader_mutex_);
+    FrameInfo fi;
+    if (!record_.pop(fi, pop_buffer_)) {
+        return false;
+    }
+    if (info) {
+        *info = fi;
+    }
+    RawFrame raw{fi.kind, pop_buffer_.data(), pop_buffer_.size()};
+    return decode(raw, out, nullptr);
+}
+
+size_t FramePipeline::recorded_pending() const {
+    return record_.frames();
+}
+
+ReceiverStats FramePipeline::stats() const {
+    std::lock_guard<std::mutex> lock(reader_mutex_);
+    const ReceiverStats* s = totals_box_.read();
+    return s ? *s : ReceiverStats{};
+}
+
+} // namespace axis

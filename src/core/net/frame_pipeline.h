@@ -1,0 +1,93 @@
+// Everything between raw bytes and the consumers: framer output is decoded, routed to the
+// avatar's mailboxes, counted in per-avatar stats, copied into the record queue, and turned
+// into events. One writer thread (the receiver's, or a replaying CLI) calls the network-side
+// functions; any thread may call the reader side, which never waits for the writer.
+#pragma once
+
+#include "core/net/avatar_stats.h"
+#include "core/net/frame_info.h"
+#include "core/net/frame_mailbox.h"
+#include "core/net/receiver_event.h"
+#include "core/net/record_queue.h"
+#include "core/net/spsc_ring.h"
+#include "core/protocol/decoder.h"
+#include "core/protocol/framer.h"
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string_view>
+#include <vector>
+
+namespace axis {
+
+struct PipelineOptions {
+    int max_avatars = 32;
+    int stale_timeout_ms = 1000;
+    size_t record_frames = 0; // 0: no record queue
+    size_t event_capacity = 256;
+};
+
+class FramePipeline {
+  public:
+    FramePipeline();
+    ~FramePipeline();
+
+    // Not thread-safe: call while no writer runs. Allocates every buffer the steady state needs.
+    void reset(const PipelineOptions& options);
+
+    // ---- writer side (one thread) ----
+    // Feeds bytes through `framer` (one per TCP connection or UDP sender) and handles every
+    // complete frame. Never allocates once every avatar has been seen.
+    void feed(Framer& framer, const uint8_t* data, size_t size, int64_t now_ns);
+    // Handles one already framed frame.
+    void handle(const RawFrame& raw, int64_t now_ns);
+    // Stale detection and fps windows; call a few times per second even without data.
+    void tick(int64_t now_ns);
+    void post_event(ReceiverEventType type, std::string_view message, int64_t now_ns);
+    void count_connect();
+    void count_disconnect();
+    void set_thread_cpu_ns(int64_t ns);
+    // Publishes the totals for stats(); feed() does it too.
+    void publish_totals();
+
+    // ---- reader side (any thread) ----
+    bool poll_event(ReceiverEvent& out);
+    void avatars(std::vector<AvatarInfo>& out) const;
+    bool avatar(uint32_t avatar_index, AvatarInfo& out) const;
+    int64_t find_avatar(std::string_view name) const;
+    bool latest_bvh(uint32_t avatar_index, BvhFrame& out, FrameInfo* info) const;
+    bool latest_calc(uint32_t avatar_index, CalcFrame& out, FrameInfo* info) const;
+    bool latest_calc_legacy(uint32_t avatar_index, LegacyCalcFrame& out, FrameInfo* info) const;
+    bool pop_recorded(AnyFrame& out, FrameInfo* info);
+    bool pop_recorded_raw(std::vector<uint8_t>& bytes, FrameInfo* info);
+    size_t recorded_pending() const;
+    ReceiverStats stats() const;
+
+    struct Slot;
+
+  private:
+    Slot* slot_for(uint32_t avatar_index, const AvatarName& name, int64_t now_ns);
+    Slot* find_slot(uint32_t avatar_index) const;
+    void publish_info(Slot& slot);
+
+    PipelineOptions options_;
+    std::unique_ptr<Slot[]> slots_;
+    int slot_count_ = 0; // writer only
+    std::atomic<int> published_slots_{0};
+    std::unique_ptr<AnyFrame> scratch_; // writer only
+    ReceiverStats totals_;              // writer only
+    uint64_t framer_resyncs_seen_ = 0;  // writer only: resyncs already attributed
+    uint64_t pending_resyncs_ = 0;
+    int64_t last_decode_error_event_ns_ = 0;
+    int64_t last_overflow_event_ns_ = 0;
+    SpscRing<ReceiverEvent> events_;
+    RecordQueue record_;
+    mutable FrameMailbox<ReceiverStats> totals_box_;
+
+    mutable std::mutex reader_mutex_; // serialises readers; the writer never takes it
+    std::vector<uint8_t> pop_buffer_; // reader side, under reader_mutex_
+    mutable std::mutex event_reader_mutex_;
+};
+
+} // namespace axis

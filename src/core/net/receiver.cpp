@@ -1,0 +1,494 @@
+#include "receiver.h"
+
+#include "core/io/capture_file.h"
+#include "core/net/frame_pipeline.h"
+#include "core/net/socket.h"
+#include "core/sim/simulator.h"
+
+#include <algorithm>
+#include <atomic>
+#include <ctime>
+#include <thread>
+
+namespace axis {
+
+namespace {
+
+constexpr size_t kReadBuffer = 1 << 16;
+constexpr int kMaxUdpSenders = 8;
+// The longest the thread sleeps without looking at the clock: bounds stale detection delay.
+constexpr int kMaxPollMs = 50;
+constexpr int64_t kMs = 1000000;
+
+int64_t thread_cpu_ns() {
+    timespec ts;
+    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) {
+        return 0;
+    }
+    return int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+int poll_timeout(int64_t now, int64_t deadline) {
+    if (deadline <= now) {
+        return 0;
+    }
+    int64_t ms = (deadline - now + kMs - 1) / kMs;
+    return int(std::min<int64_t>(ms, kMaxPollMs));
+}
+
+CaptureTransport capture_transport(Transport t) {
+    switch (t) {
+    case Transport::Tcp:
+        return CaptureTransport::Tcp;
+    case Transport::Udp:
+        return CaptureTransport::Udp;
+    case Transport::Simulated:
+        return CaptureTransport::Simulated;
+    }
+    return CaptureTransport::Unknown;
+}
+
+struct UdpSender {
+    bool used = false;
+    Endpoint from;
+    int64_t last_ns = 0;
+    Framer framer;
+};
+
+} // namespace
+
+struct Receiver::Impl {
+    ReceiverConfig cfg;
+    FramePipeline pipeline;
+    Wakeup wake;
+    std::thread thread;
+    std::atomic<bool> stop_requested{false};
+    std::atomic<bool> running{false};
+    std::atomic<bool> connected{false};
+    std::atomic<uint16_t> bound_port{0};
+
+    Socket udp; // bound in start(), used by the thread
+    std::unique_ptr<Simulator> sim;
+    std::unique_ptr<SimBatch> batch;
+    std::unique_ptr<uint8_t[]> buffer;
+    Framer stream_framer; // TCP connection / simulator
+    std::unique_ptr<UdpSender[]> senders;
+    CaptureWriter capture;
+    int64_t last_tick_ns = 0;
+    std::string last_error; // thread only: suppresses repeats of the same connect error
+
+    void tick(int64_t now) {
+        if (now - last_tick_ns >= 20 * kMs) {
+            last_tick_ns = now;
+            pipeline.set_thread_cpu_ns(thread_cpu_ns());
+            pipeline.tick(now);
+        }
+    }
+
+    void on_bytes(Framer& framer, const uint8_t* data, size_t size, int64_t now, uint32_t ip, uint16_t port) {
+        if (capture.is_open()) {
+            capture.write(now, ip, port, data, size);
+        }
+        pipeline.feed(framer, data, size, now);
+    }
+
+    void report_error(const std::string& text, int64_t now) {
+        if (text != last_error) {
+            last_error = text;
+            pipeline.post_event(ReceiverEventType::Error, text, now);
+        }
+    }
+
+    void run_tcp();
+    void run_udp();
+    void run_sim();
+    void run() {
+        switch (cfg.transport) {
+        case Transport::Tcp:
+            run_tcp();
+            break;
+        case Transport::Udp:
+            run_udp();
+            break;
+        case Transport::Simulated:
+            run_sim();
+            break;
+        }
+        connected.store(false);
+        pipeline.set_thread_cpu_ns(thread_cpu_ns());
+        pipeline.publish_totals();
+        if (capture.is_open()) {
+            capture.close();
+        }
+    }
+};
+
+void Receiver::Impl::run_tcp() {
+    enum class State { Idle, Connecting, Connected } state = State::Idle;
+    Socket sock;
+    int64_t retry_at = 0, deadline = 0, last_rx = 0;
+    int backoff = std::max(1, cfg.reconnect_min_ms);
+    const std::string target = cfg.host + ":" + std::to_string(cfg.port);
+
+    auto fail = [&](const std::string& why, int64_t now) {
+        sock.close();
+        if (state == State::Connected) {
+            connected.store(false);
+            pipeline.count_disconnect();
+            pipeline.post_event(ReceiverEventType::Disconnected, why, now);
+            last_error.clear();
+            backoff = std::max(1, cfg.reconnect_min_ms);
+        } else {
+            report_error(why, now);
+        }
+        state = State::Idle;
+        retry_at = now + int64_t(backoff) * kMs;
+        backoff = std::min(backoff * 2, std::max(cfg.reconnect_min_ms, cfg.reconnect_max_ms));
+    };
+    auto on_connected = [&](int64_t now) {
+        state = State::Connected;
+        last_rx = now;
+        sock.set_no_delay(true);
+        stream_framer.reset();
+        connected.store(true);
+        pipeline.count_connect();
+        pipeline.post_event(ReceiverEventType::Connected, target, now);
+        last_error.clear();
+        backoff = std::max(1, cfg.reconnect_min_ms);
+    };
+
+    while (!stop_requested.load(std::memory_order_acquire)) {
+        int64_t now = monotonic_ns();
+        if (state == State::Idle && now >= retry_at) {
+            Endpoint ep;
+            std::string error;
+            if (!resolve_ipv4(cfg.host, cfg.port, ep, &error) || !sock.open(Socket::Type::Tcp, &error)) {
+                fail(error, now);
+            } else {
+                sock.set_receive_buffer(1 << 20);
+                switch (sock.connect(ep, &error)) {
+                case Socket::ConnectResult::Connected:
+                    on_connected(now);
+                    break;
+                case Socket::ConnectResult::InProgress:
+                    state = State::Connecting;
+                    deadline = now + int64_t(std::max(1, cfg.connect_timeout_ms)) * kMs;
+                    break;
+                case Socket::ConnectResult::Failed:
+                    fail("connect to " + target + ": " + error, now);
+                    break;
+                }
+            }
+        }
+
+        PollItem items[2];
+        items[0].socket = &wake.socket();
+        items[0].want_read = true;
+        size_t count = 1;
+        int64_t wake_at = now + kMaxPollMs * kMs;
+        if (state == State::Connecting) {
+            items[1].socket = &sock;
+            items[1].want_write = true;
+            count = 2;
+            wake_at = std::min(wake_at, deadline);
+        } else if (state == State::Connected) {
+            items[1].socket = &sock;
+            items[1].want_read = true;
+            count = 2;
+            if (cfg.inactivity_timeout_ms > 0) {
+                wake_at = std::min(wake_at, last_rx + int64_t(cfg.inactivity_timeout_ms) * kMs);
+            }
+        } else {
+            wake_at = std::min(wake_at, retry_at);
+        }
+        poll_sockets(items, count, poll_timeout(now, wake_at));
+        if (items[0].readable) {
+            wake.drain();
+        }
+        now = monotonic_ns();
+
+        if (state == State::Connecting) {
+            if (items[1].writable || items[1].failed) {
+                std::string error;
+                if (sock.finish_connect(&error)) {
+                    on_connected(now);
+                } else {
+                    fail("connect to " + target + ": " + error, now);
+                }
+            } else if (now >= deadline) {
+                fail("connect to " + target + ": timed out", now);
+            }
+        } else if (state == State::Connected) {
+            if (items[1].readable || items[1].failed) {
+                // Bounded so that a flood cannot starve stop() or the stale checks.
+                for (int i = 0; i < 64; ++i) {
+                    long n = sock.recv(buffer.get(), kReadBuffer);
+                    if (n > 0) {
+                        now = monotonic_ns();
+                        last_rx = now;
+                        on_bytes(stream_framer, buffer.get(), size_t(n), now, 0, 0);
+                        if (size_t(n) < kReadBuffer) {
+                            break;
+                        }
+                    } else if (n == 0) {
+                        fail("connection to " + target + " closed by the server", now);
+                        break;
+                    } else if (n == kIoError) {
+                        fail("connection to " + target + ": " + last_socket_error(), now);
+                        break;
+                    } else {
+                        break;
+                    }
+                }
+            }
+            if (state == State::Connected && cfg.inactivity_timeout_ms > 0 &&
+                now - last_rx >= int64_t(cfg.inactivity_timeout_ms) * kMs) {
+                fail("no data from " + target + " for " + std::to_string(cfg.inactivity_timeout_ms) + " ms",
+                     now);
+            }
+        }
+        tick(now);
+    }
+    if (state == State::Connected) {
+        pipeline.count_disconnect();
+        pipeline.post_event(ReceiverEventType::Disconnected, "stopped", monotonic_ns());
+    }
+}
+
+void Receiver::Impl::run_udp() {
+    connected.store(true);
+    pipeline.count_connect();
+    pipeline.post_event(ReceiverEventType::Connected, "udp " + udp.local_endpoint().to_string(),
+                        monotonic_ns());
+    while (!stop_requested.load(std::memory_order_acquire)) {
+        PollItem items[2];
+        items[0].socket = &wake.socket();
+        items[0].want_read = true;
+        items[1].socket = &udp;
+        items[1].want_read = true;
+        poll_sockets(items, 2, kMaxPollMs);
+        if (items[0].readable) {
+            wake.drain();
+        }
+        int64_t now = monotonic_ns();
+        if (items[1].readable) {
+            for (int i = 0; i < 256; ++i) {
+                Endpoint from;
+                long n = udp.recv_from(buffer.get(), kReadBuffer, &from);
+                if (n <= 0) {
+                    break;
+                }
+                now = monotonic_ns();
+                // Per-sender framers: a frame split over datagrams is reassembled only with
+                // the datagrams of the same sender.
+                UdpSender* s = nullptr;
+                UdpSender* oldest = &senders[0];
+                for (int k = 0; k < kMaxUdpSenders; ++k) {
+                    UdpSender& c = senders[k];
+                    if (c.used && c.from == from) {
+                        s = &c;
+                        break;
+                    }
+                    if (!c.used || (oldest->used && c.last_ns < oldest->last_ns)) {
+                        oldest = &c;
+                    }
+                }
+                if (!s) {
+                    s = oldest;
+                    s->used = true;
+                    s->from = from;
+                    s->framer.reset();
+                }
+                s->last_ns = now;
+                on_bytes(s->framer, buffer.get(), size_t(n), now, from.ipv4, from.port);
+            }
+        }
+        tick(now);
+    }
+}
+
+void Receiver::Impl::run_sim() {
+    connected.store(true);
+    pipeline.count_connect();
+    pipeline.post_event(ReceiverEventType::Connected, "simulator", monotonic_ns());
+    const int64_t start = monotonic_ns();
+    bool have = sim->next(*batch);
+    while (!stop_requested.load(std::memory_order_acquire)) {
+        int64_t now = monotonic_ns();
+        if (have && now >= start + batch->due_ns) {
+            on_bytes(stream_framer, batch->bytes.data(), batch->bytes.size(), now, batch->source_ipv4,
+                     batch->source_port);
+            have = sim->next(*batch);
+            tick(now);
+            continue;
+        }
+        PollItem item;
+        item.socket = &wake.socket();
+        item.want_read = true;
+        int64_t wake_at = have ? start + batch->due_ns : now + kMaxPollMs * kMs;
+        poll_sockets(&item, 1, poll_timeout(now, wake_at));
+        if (item.readable) {
+            wake.drain();
+        }
+        tick(monotonic_ns());
+    }
+    pipeline.count_disconnect();
+}
+
+Receiver::Receiver() : impl_(new Impl) {}
+
+Receiver::~Receiver() {
+    stop();
+}
+
+bool Receiver::start(const ReceiverConfig& config, std::string* error) {
+    Impl& d = *impl_;
+    if (d.running.load()) {
+        if (error) {
+            *error = "receiver already running";
+        }
+        return false;
+    }
+    if (d.thread.joinable()) {
+        d.thread.join();
+    }
+    d.cfg = config;
+    d.stop_requested.store(false);
+    d.connected.store(false);
+    d.bound_port.store(0);
+    d.last_error.clear();
+    if (!d.wake.socket().valid() && !d.wake.open(error)) {
+        return false;
+    }
+    d.wake.drain();
+    PipelineOptions po;
+    po.max_avatars = std::max(1, config.max_avatars);
+    po.stale_timeout_ms = std::max(1, config.stale_timeout_ms);
+    po.record_frames = config.enable_record_queue ? size_t(std::max(1, config.record_queue_capacity)) : 0;
+    po.event_capacity = size_t(std::max(8, config.event_queue_capacity));
+    d.pipeline.reset(po);
+    if (!d.buffer) {
+        d.buffer.reset(new uint8_t[kReadBuffer]);
+    }
+    d.stream_framer.reset();
+    d.udp.close();
+    d.sim.reset();
+
+    switch (config.transport) {
+    case Transport::Tcp:
+        if (config.port == 0) {
+            if (error) {
+                *error = "TCP needs a server port";
+            }
+            return false;
+        }
+        break;
+    case Transport::Udp: {
+        Endpoint local;
+        if (!resolve_ipv4(config.host.empty() ? "0.0.0.0" : config.host, config.port, local, error) ||
+            !d.udp.open(Socket::Type::Udp, error)) {
+            return false;
+        }
+        d.udp.set_receive_buffer(8 << 20);
+        if (!d.udp.bind(local, error)) {
+            d.udp.close();
+            return false;
+        }
+        d.bound_port.store(d.udp.local_endpoint().port);
+        if (!d.senders) {
+            d.senders.reset(new UdpSender[kMaxUdpSenders]);
+        }
+        for (int i = 0; i < kMaxUdpSenders; ++i) {
+            d.senders[i].used = false;
+            d.senders[i].framer.reset();
+        }
+        break;
+    }
+    case Transport::Simulated:
+        d.sim.reset(new Simulator);
+        if (!d.sim->open(config.sim, error)) {
+            d.sim.reset();
+            return false;
+        }
+        if (!d.batch) {
+            d.batch.reset(new SimBatch);
+        }
+        break;
+    }
+    if (!config.capture_path.empty() &&
+        !d.capture.open(config.capture_path, capture_transport(config.transport), error)) {
+        d.udp.close();
+        return false;
+    }
+    d.last_tick_ns = 0;
+    // UDP is bound and the simulator open: they are "connected" from here on.
+    d.connected.store(config.transport != Transport::Tcp);
+    d.running.store(true);
+    d.thread = std::thread([&d] {
+        d.run();
+        d.running.store(false);
+    });
+    return true;
+}
+
+void Receiver::stop() {
+    Impl& d = *impl_;
+    if (!d.thread.joinable()) {
+        return;
+    }
+    d.stop_requested.store(true, std::memory_order_release);
+    d.wake.signal();
+    d.thread.join();
+    d.udp.close();
+    d.running.store(false);
+    d.connected.store(false);
+}
+
+bool Receiver::running() const {
+    return impl_->running.load();
+}
+bool Receiver::connected() const {
+    return impl_->connected.load();
+}
+uint16_t Receiver::bound_port() const {
+    return impl_->bound_port.load();
+}
+bool Receiver::poll_event(ReceiverEvent& out) {
+    return impl_->pipeline.poll_event(out);
+}
+
+std::vector<AvatarInfo> Receiver::avatars() const {
+    std::vector<AvatarInfo> out;
+    impl_->pipeline.avatars(out);
+    return out;
+}
+void Receiver::avatars(std::vector<AvatarInfo>& out) const {
+    impl_->pipeline.avatars(out);
+}
+bool Receiver::avatar(uint32_t avatar_index, AvatarInfo& out) const {
+    return impl_->pipeline.avatar(avatar_index, out);
+}
+int64_t Receiver::find_avatar(std::string_view name) const {
+    return impl_->pipeline.find_avatar(name);
+}
+
+bool Receiver::latest_bvh(uint32_t avatar_index, BvhFrame& out, FrameInfo* info) const {
+    return impl_->pipeline.latest_bvh(avatar_index, out, info);
+}
+bool Receiver::latest_calc(uint32_t avatar_index, CalcFrame& out, FrameInfo* info) const {
+    return impl_->pipeline.latest_calc(avatar_index, out, info);
+}
+bool Receiver::latest_calc_legacy(uint32_t avatar_index, LegacyCalcFrame& out, FrameInfo* info) const {
+    return impl_->pipeline.latest_calc_legacy(avatar_index, out, info);
+}
+bool Receiver::pop_recorded(AnyFrame& out, FrameInfo* info) {
+    return impl_->pipeline.pop_recorded(out, info);
+}
+size_t Receiver::recorded_pending() const {
+    return impl_->pipeline.recorded_pending();
+}
+ReceiverStats Receiver::stats() const {
+    return impl_->pipeline.stats();
+}
+
+} // namespace axis

@@ -1,0 +1,423 @@
+#include "socket.h"
+
+#include <cstdio>
+#include <cstring>
+
+#ifdef _WIN32
+#ifndef WIN32_LEAN_AND_MEAN
+#define WIN32_LEAN_AND_MEAN
+#endif
+#include <winsock2.h>
+#include <ws2tcpip.h>
+using socklen_t = int;
+using pollfd_t = WSAPOLLFD;
+#else
+#include <arpa/inet.h>
+#include <cerrno>
+#include <fcntl.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+using pollfd_t = struct pollfd;
+#endif
+
+namespace axis {
+
+namespace {
+
+#ifdef _WIN32
+using native_t = SOCKET;
+native_t native(intptr_t h) {
+    return native_t(h);
+}
+bool would_block() {
+    int e = WSAGetLastError();
+    return e == WSAEWOULDBLOCK || e == WSAEINPROGRESS;
+}
+bool in_progress() {
+    return WSAGetLastError() == WSAEWOULDBLOCK;
+}
+int close_native(native_t s) {
+    return closesocket(s);
+}
+constexpr int kSendFlags = 0;
+
+// Winsock needs WSAStartup before the first socket; once per process is enough.
+struct WinsockInit {
+    bool ok;
+    WinsockInit() {
+        WSADATA data;
+        ok = WSAStartup(MAKEWORD(2, 2), &data) == 0;
+    }
+};
+bool ensure_startup() {
+    static WinsockInit init;
+    return init.ok;
+}
+#else
+using native_t = int;
+native_t native(intptr_t h) {
+    return native_t(h);
+}
+bool would_block() {
+    return errno == EAGAIN || errno == EWOULDBLOCK;
+}
+bool in_progress() {
+    return errno == EINPROGRESS;
+}
+int close_native(native_t s) {
+    return ::close(s);
+}
+constexpr int kSendFlags = MSG_NOSIGNAL; // a closed peer is an error code, not a SIGPIPE
+bool ensure_startup() {
+    return true;
+}
+#endif
+
+sockaddr_in to_sockaddr(const Endpoint& e) {
+    sockaddr_in sa;
+    std::memset(&sa, 0, sizeof sa);
+    sa.sin_family = AF_INET;
+    sa.sin_port = htons(e.port);
+    sa.sin_addr.s_addr = htonl(e.ipv4);
+    return sa;
+}
+
+Endpoint from_sockaddr(const sockaddr_in& sa) {
+    Endpoint e;
+    e.ipv4 = ntohl(sa.sin_addr.s_addr);
+    e.port = ntohs(sa.sin_port);
+    return e;
+}
+
+void set_error(std::string* error, const char* what) {
+    if (error) {
+        *error = std::string(what) + ": " + last_socket_error();
+    }
+}
+
+} // namespace
+
+std::string last_socket_error() {
+#ifdef _WIN32
+    int code = WSAGetLastError();
+    char buf[256] = {};
+    FormatMessageA(FORMAT_MESSAGE_FROM_SYSTEM | FORMAT_MESSAGE_IGNORE_INSERTS, nullptr, DWORD(code), 0, buf,
+                   sizeof buf, nullptr);
+    std::string text(buf);
+    while (!text.empty() && (text.back() == '\n' || text.back() == '\r' || text.back() == ' ')) {
+        text.pop_back();
+    }
+    return text.empty() ? "socket error " + std::to_string(code) : text;
+#else
+    return std::strerror(errno);
+#endif
+}
+
+std::string Endpoint::to_string() const {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%u.%u.%u.%u:%u", ipv4 >> 24, (ipv4 >> 16) & 255, (ipv4 >> 8) & 255,
+                  ipv4 & 255, unsigned(port));
+    return buf;
+}
+
+bool resolve_ipv4(const std::string& host, uint16_t port, Endpoint& out, std::string* error) {
+    if (!ensure_startup()) {
+        set_error(error, "WSAStartup");
+        return false;
+    }
+    in_addr addr;
+    if (inet_pton(AF_INET, host.c_str(), &addr) == 1) {
+        out.ipv4 = ntohl(addr.s_addr);
+        out.port = port;
+        return true;
+    }
+    addrinfo hints;
+    std::memset(&hints, 0, sizeof hints);
+    hints.ai_family = AF_INET;
+    addrinfo* list = nullptr;
+    if (getaddrinfo(host.c_str(), nullptr, &hints, &list) != 0 || !list) {
+        if (error) {
+            *error = "cannot resolve host '" + host + "'";
+        }
+        return false;
+    }
+    out = from_sockaddr(*reinterpret_cast<const sockaddr_in*>(list->ai_addr));
+    out.port = port;
+    freeaddrinfo(list);
+    return true;
+}
+
+bool parse_host_port(const std::string& text, std::string& host, uint16_t& port) {
+    size_t colon = text.rfind(':');
+    if (colon == std::string::npos || colon + 1 >= text.size()) {
+        return false;
+    }
+    unsigned long p = 0;
+    for (size_t i = colon + 1; i < text.size(); ++i) {
+        if (text[i] < '0' || text[i] > '9') {
+            return false;
+        }
+        p = p * 10 + unsigned(text[i] - '0');
+        if (p > 65535) {
+            return false;
+        }
+    }
+    host = colon ? text.substr(0, colon) : "127.0.0.1";
+    port = uint16_t(p);
+    return true;
+}
+
+Socket& Socket::operator=(Socket&& other) noexcept {
+    if (this != &other) {
+        close();
+        handle_ = other.handle_;
+        other.handle_ = kInvalid;
+    }
+    return *this;
+}
+
+bool Socket::open(Type type, std::string* error) {
+    close();
+    if (!ensure_startup()) {
+        set_error(error, "WSAStartup");
+        return false;
+    }
+    native_t s = ::socket(AF_INET, type == Type::Tcp ? SOCK_STREAM : SOCK_DGRAM,
+                          type == Type::Tcp ? IPPROTO_TCP : IPPROTO_UDP);
+#ifdef _WIN32
+    if (s == INVALID_SOCKET) {
+        set_error(error, "socket");
+        return false;
+    }
+    u_long on = 1;
+    ioctlsocket(s, FIONBIO, &on);
+#else
+    if (s < 0) {
+        set_error(error, "socket");
+        return false;
+    }
+    fcntl(s, F_SETFL, fcntl(s, F_GETFL, 0) | O_NONBLOCK);
+    fcntl(s, F_SETFD, FD_CLOEXEC);
+#endif
+    handle_ = intptr_t(s);
+    return true;
+}
+
+void Socket::close() {
+    if (handle_ != kInvalid) {
+        close_native(native(handle_));
+        handle_ = kInvalid;
+    }
+}
+
+Socket::ConnectResult Socket::connect(const Endpoint& to, std::string* error) {
+    sockaddr_in sa = to_sockaddr(to);
+    if (::connect(native(handle_), reinterpret_cast<const sockaddr*>(&sa), sizeof sa) == 0) {
+        return ConnectResult::Connected;
+    }
+    if (in_progress()) {
+        return ConnectResult::InProgress;
+    }
+    set_error(error, "connect");
+    return ConnectResult::Failed;
+}
+
+bool Socket::finish_connect(std::string* error) {
+    int code = 0;
+    socklen_t len = sizeof code;
+    if (getsockopt(native(handle_), SOL_SOCKET, SO_ERROR, reinterpret_cast<char*>(&code), &len) != 0) {
+        set_error(error, "connect");
+        return false;
+    }
+    if (code != 0) {
+#ifdef _WIN32
+        WSASetLastError(code);
+#else
+        errno = code;
+#endif
+        set_error(error, "connect");
+        return false;
+    }
+    return true;
+}
+
+bool Socket::bind(const Endpoint& local, std::string* error) {
+    sockaddr_in sa = to_sockaddr(local);
+    if (::bind(native(handle_), reinterpret_cast<const sockaddr*>(&sa), sizeof sa) != 0) {
+        set_error(error, ("bind " + local.to_string()).c_str());
+        return false;
+    }
+    return true;
+}
+
+bool Socket::listen(int backlog, std::string* error) {
+    if (::listen(native(handle_), backlog) != 0) {
+        set_error(error, "listen");
+        return false;
+    }
+    return true;
+}
+
+Socket Socket::accept(Endpoint* peer) {
+    sockaddr_in sa;
+    socklen_t len = sizeof sa;
+    native_t s = ::accept(native(handle_), reinterpret_cast<sockaddr*>(&sa), &len);
+    Socket out;
+#ifdef _WIN32
+    if (s == INVALID_SOCKET) {
+        return out;
+    }
+    u_long on = 1;
+    ioctlsocket(s, FIONBIO, &on);
+#else
+    if (s < 0) {
+        return out;
+    }
+    fcntl(s, F_SETFL, fcntl(s, F_GETFL, 0) | O_NONBLOCK);
+    fcntl(s, F_SETFD, FD_CLOEXEC);
+#endif
+    out.handle_ = intptr_t(s);
+    if (peer) {
+        *peer = from_sockaddr(sa);
+    }
+    return out;
+}
+
+Endpoint Socket::local_endpoint() const {
+    sockaddr_in sa;
+    std::memset(&sa, 0, sizeof sa);
+    socklen_t len = sizeof sa;
+    getsockname(native(handle_), reinterpret_cast<sockaddr*>(&sa), &len);
+    return from_sockaddr(sa);
+}
+
+void Socket::set_reuse_address(bool on) {
+    int v = on ? 1 : 0;
+    setsockopt(native(handle_), SOL_SOCKET, SO_REUSEADDR, reinterpret_cast<const char*>(&v), sizeof v);
+}
+
+void Socket::set_no_delay(bool on) {
+    int v = on ? 1 : 0;
+    setsockopt(native(handle_), IPPROTO_TCP, TCP_NODELAY, reinterpret_cast<const char*>(&v), sizeof v);
+}
+
+void Socket::set_receive_buffer(int bytes) {
+    setsockopt(native(handle_), SOL_SOCKET, SO_RCVBUF, reinterpret_cast<const char*>(&bytes), sizeof bytes);
+}
+
+void Socket::set_send_buffer(int bytes) {
+    setsockopt(native(handle_), SOL_SOCKET, SO_SNDBUF, reinterpret_cast<const char*>(&bytes), sizeof bytes);
+}
+
+long Socket::recv(void* data, size_t size) {
+    long n = long(::recv(native(handle_), static_cast<char*>(data), int(size), 0));
+    if (n >= 0) {
+        return n;
+    }
+    return would_block() ? kIoWouldBlock : kIoError;
+}
+
+long Socket::send(const void* data, size_t size) {
+    long n = long(::send(native(handle_), static_cast<const char*>(data), int(size), kSendFlags));
+    if (n >= 0) {
+        return n;
+    }
+    return would_block() ? kIoWouldBlock : kIoError;
+}
+
+long Socket::recv_from(void* data, size_t size, Endpoint* from) {
+    sockaddr_in sa;
+    std::memset(&sa, 0, sizeof sa);
+    socklen_t len = sizeof sa;
+    long n = long(::recvfrom(native(handle_), static_cast<char*>(data), int(size), 0,
+                             reinterpret_cast<sockaddr*>(&sa), &len));
+    if (n >= 0) {
+        if (from) {
+            *from = from_sockaddr(sa);
+        }
+        return n;
+    }
+#ifdef _WIN32
+    // A datagram larger than the buffer, or an ICMP port-unreachable from an earlier send_to:
+    // neither makes the socket unusable.
+    int e = WSAGetLastError();
+    if (e == WSAEMSGSIZE) {
+        return long(size);
+    }
+    if (e == WSAECONNRESET) {
+        return kIoWouldBlock;
+    }
+#else
+    if (errno == ECONNREFUSED) {
+        return kIoWouldBlock;
+    }
+#endif
+    return would_block() ? kIoWouldBlock : kIoError;
+}
+
+long Socket::send_to(const void* data, size_t size, const Endpoint& to) {
+    sockaddr_in sa = to_sockaddr(to);
+    long n = long(::sendto(native(handle_), static_cast<const char*>(data), int(size), kSendFlags,
+                           reinterpret_cast<const sockaddr*>(&sa), sizeof sa));
+    if (n >= 0) {
+        return n;
+    }
+    return would_block() ? kIoWouldBlock : kIoError;
+}
+
+int poll_sockets(PollItem* items, size_t count, int timeout_ms) {
+    pollfd_t fds[kMaxPollItems];
+    if (count > kMaxPollItems) {
+        count = kMaxPollItems;
+    }
+    for (size_t i = 0; i < count; ++i) {
+        fds[i].fd = native(items[i].socket->handle());
+        fds[i].events = short((items[i].want_read ? POLLIN : 0) | (items[i].want_write ? POLLOUT : 0));
+        fds[i].revents = 0;
+    }
+#ifdef _WIN32
+    int n = WSAPoll(fds, ULONG(count), timeout_ms);
+#else
+    int n;
+    do {
+        n = ::poll(fds, nfds_t(count), timeout_ms);
+    } while (n < 0 && errno == EINTR);
+#endif
+    for (size_t i = 0; i < count; ++i) {
+        short r = n > 0 ? fds[i].revents : 0;
+        items[i].readable = (r & POLLIN) != 0;
+        items[i].writable = (r & POLLOUT) != 0;
+        items[i].failed = (r & (POLLERR | POLLHUP | POLLNVAL)) != 0;
+    }
+    return n;
+}
+
+bool Wakeup::open(std::string* error) {
+    if (!socket_.open(Socket::Type::Udp, error)) {
+        return false;
+    }
+    Endpoint loop{0x7f000001, 0};
+    if (!socket_.bind(loop, error)) {
+        return false;
+    }
+    self_ = socket_.local_endpoint();
+    self_.ipv4 = 0x7f000001;
+    return true;
+}
+
+void Wakeup::signal() {
+    const char b = 1;
+    socket_.send_to(&b, 1, self_);
+}
+
+void Wakeup::drain() {
+    char buf[64];
+    for (int i = 0; i < 64 && socket_.recv_from(buf, sizeof buf, nullptr) > 0; ++i) {
+    }
+}
+
+} // namespace axis

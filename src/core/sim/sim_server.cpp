@@ -1,0 +1,303 @@
+#include "sim_server.h"
+
+#include "core/net/frame_info.h"
+#include "core/net/socket.h"
+#include "core/sim/simulator.h"
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace axis {
+
+namespace {
+constexpr int kMaxPollMs = 50;
+constexpr int64_t kMs = 1000000;
+
+struct Client {
+    Socket socket;
+    std::vector<uint8_t> pending;
+    size_t sent = 0; // of pending
+};
+} // namespace
+
+struct SimServer::Impl {
+    SimServerConfig cfg;
+    Simulator sim;
+    SimBatch batch;
+    Socket listener, udp;
+    Endpoint udp_to;
+    Wakeup wake;
+    std::vector<Client> clients;
+    std::thread thread;
+    std::atomic<bool> stop_requested{false}, running{false};
+    std::atomic<uint16_t> port{0};
+    std::atomic<int> client_count{0};
+    std::atomic<uint64_t> batches{0}, bytes{0};
+    std::mutex done_mutex;
+    std::condition_variable done_cv;
+    bool done = false;
+
+    // False when the client has to go (error, or too far behind).
+    bool flush(Client& c) {
+        while (c.sent < c.pending.size()) {
+            long n = c.socket.send(c.pending.data() + c.sent, c.pending.size() - c.sent);
+            if (n > 0) {
+                c.sent += size_t(n);
+            } else if (n == kIoWouldBlock) {
+                break;
+            } else {
+                return false;
+            }
+        }
+        if (c.sent == c.pending.size()) {
+            c.pending.clear();
+            c.sent = 0;
+        }
+        return true;
+    }
+
+    bool send_to_client(Client& c, const uint8_t* data, size_t size) {
+        if (c.pending.size() - c.sent + size > cfg.client_buffer) {
+            return false;
+        }
+        if (c.sent > 0 && c.sent * 2 > c.pending.size()) {
+            c.pending.erase(c.pending.begin(), c.pending.begin() + long(c.sent));
+            c.sent = 0;
+        }
+        c.pending.insert(c.pending.end(), data, data + size);
+        return flush(c);
+    }
+
+    void accept_clients() {
+        for (;;) {
+            Socket s = listener.accept();
+            if (!s.valid()) {
+                return;
+            }
+            if (int(clients.size()) >= cfg.max_clients) {
+                continue; // closes it
+            }
+            s.set_no_delay(true);
+            s.set_send_buffer(1 << 20);
+            Client c;
+            c.socket = std::move(s);
+            c.pending.reserve(1 << 16);
+            clients.push_back(std::move(c));
+            client_count.store(int(clients.size()));
+        }
+    }
+
+    void send_batch() {
+        for (size_t i = 0; i < clients.size();) {
+            if (!send_to_client(clients[i], batch.bytes.data(), batch.bytes.size())) {
+                clients.erase(clients.begin() + long(i));
+                client_count.store(int(clients.size()));
+            } else {
+                ++i;
+            }
+        }
+        if (udp.valid()) {
+            for (const SimPacket& p : batch.packets) {
+                size_t split = cfg.udp_split ? cfg.udp_split : p.size;
+                for (size_t off = 0; off < p.size; off += split) {
+                    udp.send_to(batch.bytes.data() + p.offset + off, std::min(split, size_t(p.size) - off),
+                                udp_to);
+                }
+            }
+        }
+        batches.fetch_add(1);
+        bytes.fetch_add(batch.bytes.size());
+    }
+
+    void run() {
+        bool have = sim.next(batch);
+        bool started = !(cfg.tcp && cfg.start_on_first_client);
+        int64_t start = monotonic_ns();
+        while (!stop_requested.load(std::memory_order_acquire)) {
+            if (!have || (cfg.max_batches && batches.load() >= cfg.max_batches)) {
+                break;
+            }
+            int64_t now = monotonic_ns();
+            if (started && now >= start + batch.due_ns) {
+                send_batch();
+                have = sim.next(batch);
+                continue;
+            }
+            PollItem items[kMaxPollItems];
+            size_t n = 0;
+            items[n].socket = &wake.socket();
+            items[n++].want_read = true;
+            if (listener.valid()) {
+                items[n].socket = &listener;
+                items[n++].want_read = true;
+            }
+            size_t first_client = n;
+            for (Client& c : clients) {
+                if (n >= kMaxPollItems) {
+                    break;
+                }
+                items[n].socket = &c.socket;
+                items[n].want_read = true; // notices closed clients
+                items[n++].want_write = !c.pending.empty();
+            }
+            int timeout = kMaxPollMs;
+            if (started) {
+                int64_t left = start + batch.due_ns - now;
+                timeout = int(std::min<int64_t>(kMaxPollMs, left <= 0 ? 0 : (left + kMs - 1) / kMs));
+                // Sub-millisecond waits: spin-free short sleep keeps 240 Hz on time.
+                if (left > 0 && left < kMs) {
+                    std::this_thread::sleep_for(std::chrono::nanoseconds(left));
+                    continue;
+                }
+            }
+            poll_sockets(items, n, timeout);
+            if (items[0].readable) {
+                wake.drain();
+            }
+            if (listener.valid() && items[1].readable) {
+                accept_clients();
+                if (!started && !clients.empty()) {
+                    started = true;
+                    start = monotonic_ns() - batch.due_ns;
+                }
+            }
+            for (size_t i = first_client, k = 0; i < n && k < clients.size(); ++i) {
+                Client& c = clients[k];
+                bool drop = false;
+                if (items[i].readable || items[i].failed) {
+                    char sink[512];
+                    long r = c.socket.recv(sink, sizeof sink);
+                    drop = r == 0 || r == kIoError;
+                }
+                if (!drop && items[i].writable) {
+                    drop = !flush(c);
+                }
+                if (drop) {
+                    clients.erase(clients.begin() + long(k));
+                    client_count.store(int(clients.size()));
+                } else {
+                    ++k;
+                }
+            }
+        }
+        // Let queued bytes reach the clients before closing (bounded).
+        int64_t until = monotonic_ns() + 200 * kMs;
+        while (!stop_requested.load() && monotonic_ns() < until) {
+            bool pending = false;
+            for (Client& c : clients) {
+                if (!c.pending.empty() && flush(c) && !c.pending.empty()) {
+                    pending = true;
+                }
+            }
+            if (!pending) {
+                break;
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+        {
+            std::lock_guard<std::mutex> lock(done_mutex);
+            done = true;
+        }
+        done_cv.notify_all();
+    }
+};
+
+SimServer::SimServer() : impl_(new Impl) {}
+SimServer::~SimServer() {
+    stop();
+}
+
+bool SimServer::start(const SimServerConfig& config, std::string* error) {
+    stop();
+    Impl& d = *impl_;
+    d.cfg = config;
+    d.stop_requested.store(false);
+    d.batches.store(0);
+    d.bytes.store(0);
+    d.clients.clear();
+    d.client_count.store(0);
+    d.done = false;
+    if (!d.sim.open(config.sim, error)) {
+        return false;
+    }
+    if (!d.wake.socket().valid() && !d.wake.open(error)) {
+        return false;
+    }
+    if (!config.tcp && !config.udp) {
+        if (error) {
+            *error = "the simulator server needs TCP or UDP";
+        }
+        return false;
+    }
+    d.listener.close();
+    d.udp.close();
+    if (config.tcp) {
+        Endpoint local;
+        if (!resolve_ipv4(config.tcp_host, config.tcp_port, local, error) ||
+            !d.listener.open(Socket::Type::Tcp, error)) {
+            return false;
+        }
+        d.listener.set_reuse_address(true);
+        if (!d.listener.bind(local, error) || !d.listener.listen(16, error)) {
+            d.listener.close();
+            return false;
+        }
+        d.port.store(d.listener.local_endpoint().port);
+    }
+    if (config.udp) {
+        if (!resolve_ipv4(config.udp_host, config.udp_port, d.udp_to, error) ||
+            !d.udp.open(Socket::Type::Udp, error)) {
+            d.listener.close();
+            return false;
+        }
+        d.udp.set_send_buffer(4 << 20);
+    }
+    d.running.store(true);
+    d.thread = std::thread([&d] {
+        d.run();
+        d.running.store(false);
+    });
+    return true;
+}
+
+void SimServer::stop() {
+    Impl& d = *impl_;
+    if (d.thread.joinable()) {
+        d.stop_requested.store(true);
+        d.wake.signal();
+        d.thread.join();
+    }
+    d.clients.clear();
+    d.client_count.store(0);
+    d.listener.close();
+    d.udp.close();
+    d.running.store(false);
+}
+
+bool SimServer::running() const {
+    return impl_->running.load();
+}
+
+bool SimServer::wait_finished(int timeout_ms) {
+    std::unique_lock<std::mutex> lock(impl_->done_mutex);
+    return impl_->done_cv.wait_for(lock, std::chrono::milliseconds(timeout_ms), [&] { return impl_->done; });
+}
+
+uint16_t SimServer::tcp_port() const {
+    return impl_->port.load();
+}
+int SimServer::clients() const {
+    return impl_->client_count.load();
+}
+uint64_t SimServer::batches_sent() const {
+    return impl_->batches.load();
+}
+uint64_t SimServer::bytes_sent() const {
+    return impl_->bytes.load();
+}
+
+} // namespace axis

@@ -1,0 +1,53 @@
+// The simulator on the network, like Axis Studio: a TCP server that streams to every connected
+// client and/or a UDP sender to one destination. One background thread; stop() joins promptly.
+#pragma once
+
+#include "core/sim/simulator_config.h"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace axis {
+
+struct SimServerConfig {
+    SimulatorConfig sim;
+    bool tcp = true;
+    std::string tcp_host = "127.0.0.1"; // listen address ("0.0.0.0": all interfaces)
+    uint16_t tcp_port = 7001;           // 0: any free port, see SimServer::tcp_port()
+    bool udp = false;
+    std::string udp_host = "127.0.0.1"; // destination
+    uint16_t udp_port = 7004;
+    size_t udp_split = 0; // split datagrams above this size (Axis Neuron on macOS: 1024); 0: never
+    int max_clients = 16;
+    uint64_t max_batches = 0;           // stop after this many batches (0: run until stop())
+    bool start_on_first_client = false; // TCP: hold the stream until a client is connected
+    size_t client_buffer = 4 << 20;     // bytes queued for a slow client before it is dropped
+};
+
+class SimServer {
+  public:
+    SimServer();
+    ~SimServer();
+    SimServer(const SimServer&) = delete;
+    SimServer& operator=(const SimServer&) = delete;
+
+    // Opens the source and binds the sockets before returning, so errors are immediate.
+    bool start(const SimServerConfig& config, std::string* error = nullptr);
+    void stop();
+    bool running() const;
+    // Waits until max_batches are sent (true) or timeout_ms passed (false).
+    bool wait_finished(int timeout_ms);
+
+    uint16_t tcp_port() const;
+    int clients() const;
+    uint64_t batches_sent() const;
+    uint64_t bytes_sent() const;
+
+    struct Impl;
+
+  private:
+    std::unique_ptr<Impl> impl_;
+};
+
+} // namespace axis

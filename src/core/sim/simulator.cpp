@@ -1,0 +1,370 @@
+#include "simulator.h"
+
+#include "core/io/bvh_file.h"
+#include "core/io/capture_file.h"
+#include "core/protocol/encoder.h"
+#include "core/sim/procedural_motion.h"
+#include "core/sim/skeleton_pose.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace axis {
+
+bool parse_sim_packet_kind(const std::string& text, SimPacketKind& out) {
+    if (text == "bvh" || text == "bvh-b") {
+        out = SimPacketKind::BvhB;
+    } else if (text == "bvh-a") {
+        out = SimPacketKind::BvhA;
+    } else if (text == "string") {
+        out = SimPacketKind::String;
+    } else if (text == "calc") {
+        out = SimPacketKind::Calc;
+    } else {
+        return false;
+    }
+    return true;
+}
+
+namespace {
+
+constexpr Version kCalcVersion{2, 0, 0, 0};
+
+// Which rotation order a BVH joint's rotation channels spell.
+bool channel_order(const std::vector<BvhChannel>& channels, RotationOrder& out) {
+    char axes[4] = {};
+    int n = 0;
+    for (BvhChannel c : channels) {
+        if (c == BvhChannel::Xrotation || c == BvhChannel::Yrotation || c == BvhChannel::Zrotation) {
+            if (n < 3) {
+                axes[n] = c == BvhChannel::Xrotation ? 'X' : c == BvhChannel::Yrotation ? 'Y' : 'Z';
+            }
+            ++n;
+        }
+    }
+    if (n != 3) {
+        return false;
+    }
+    auto order = parse_rotation_order(axes);
+    if (!order) {
+        return false;
+    }
+    out = *order;
+    return true;
+}
+
+} // namespace
+
+struct Simulator::Impl {
+    SimulatorConfig cfg;
+    uint64_t tick = 0;
+    double period = 1.0 / 60;
+    std::vector<std::string> names;
+    // BVH file source: the 59 bones' joint in the file (-1 when absent) and its rotation order.
+    BvhFile file;
+    std::array<int, kBoneCount> file_joint{};
+    std::array<RotationOrder, kBoneCount> file_order{};
+    std::array<int, kBoneCount> file_first_channel{};
+    // Capture source.
+    CaptureReader capture;
+    CaptureChunk chunk;
+    int64_t capture_offset_ns = 0, capture_last_ns = 0;
+    bool capture_ended = false;
+    // Scratch, reused every batch.
+    mutable BvhFrame bvh;
+    mutable CalcFrame calc;
+
+    void pose(int avatar, double seconds, SkeletonPose& out) const {
+        if (cfg.source != SimSource::BvhFile) {
+            procedural_walk(seconds, avatar, out);
+            return;
+        }
+        const BoneTable& table = bone_table(SkeletonKind::AxisStudio);
+        int row = int(std::floor(seconds / (file.frame_time > 0 ? file.frame_time : period)));
+        row = file.frame_count > 0 ? (cfg.loop ? row % file.frame_count : std::min(row, file.frame_count - 1))
+                                   : 0;
+        const float* values = file.frame_count > 0 ? file.frame(row) : nullptr;
+        for (int b = 0; b < kBoneCount; ++b) {
+            int j = file_joint[size_t(b)];
+            out.offset[size_t(b)] = j >= 0 ? file.joints[size_t(j)].offset : table.rest_offsets[size_t(b)];
+            out.rotation[size_t(b)] = glm::quat(1, 0, 0, 0);
+            if (j < 0 || !values) {
+                continue;
+            }
+            const BvhJoint& joint = file.joints[size_t(j)];
+            glm::vec3 rot(0);
+            int r = 0;
+            const float* v = values + file_first_channel[size_t(b)];
+            for (size_t c = 0; c < joint.channels.size(); ++c) {
+                switch (joint.channels[c]) {
+                case BvhChannel::Xposition:
+                    out.offset[size_t(b)].x = v[c];
+                    break;
+                case BvhChannel::Yposition:
+                    out.offset[size_t(b)].y = v[c];
+                    break;
+                case BvhChannel::Zposition:
+                    out.offset[size_t(b)].z = v[c];
+                    break;
+                default:
+                    if (r < 3) {
+                        rot[r++] = v[c];
+                    }
+                    break;
+                }
+            }
+            out.rotation[size_t(b)] = euler_to_quat(rot, file_order[size_t(b)]);
+        }
+        // Each extra avatar stands a little to the side so they do not overlap.
+        out.offset[0].x += 150.0f * float(avatar);
+    }
+
+    void fill_bvh(int avatar, uint64_t t, BvhFrame& out) const {
+        SkeletonPose p;
+        pose(avatar, double(t) * period, p);
+        out = BvhFrame{};
+        switch (cfg.kind) {
+        case SimPacketKind::BvhA:
+            out.kind = FrameKind::Bvh;
+            out.generation = HeaderGeneration::A;
+            out.version = kVersionGenA;
+            break;
+        case SimPacketKind::String:
+            out.kind = FrameKind::BvhString;
+            out.generation = HeaderGeneration::None;
+            out.version = Version{};
+            break;
+        default:
+            out.kind = FrameKind::Bvh;
+            out.generation = HeaderGeneration::B;
+            out.version = kVersionAxisStudio;
+            out.raw50 = 1;
+            break;
+        }
+        out.with_disp = cfg.with_disp;
+        out.with_ref = cfg.with_ref;
+        out.data_count = uint16_t(bvh_value_count(kBoneCount, cfg.with_disp, cfg.with_ref));
+        out.avatar_index = uint32_t(avatar);
+        out.avatar_name.assign(names[size_t(avatar)]);
+        out.frame_index = out.kind == FrameKind::BvhString ? 0 : cfg.first_frame_index + uint32_t(t);
+        int k = 0;
+        if (cfg.with_ref) {
+            for (int i = 0; i < 6; ++i) {
+                out.values[size_t(k++)] = 0;
+            }
+        }
+        for (int b = 0; b < kBoneCount; ++b) {
+            if (b == 0 || cfg.with_disp) {
+                const glm::vec3& o = p.offset[size_t(b)];
+                out.values[size_t(k++)] = o.x;
+                out.values[size_t(k++)] = o.y;
+                out.values[size_t(k++)] = o.z;
+            }
+            glm::vec3 e = quat_to_euler(p.rotation[size_t(b)], cfg.rotation_order);
+            out.values[size_t(k++)] = e.x;
+            out.values[size_t(k++)] = e.y;
+            out.values[size_t(k++)] = e.z;
+        }
+    }
+
+    void fill_calc(int avatar, uint64_t t, CalcFrame& out) const {
+        const BoneTable& table = bone_table(SkeletonKind::AxisStudio);
+        SkeletonPose p[3];
+        std::array<glm::quat, kBoneCount> rot[3];
+        std::array<glm::vec3, kBoneCount> pos[3];
+        // Velocity and acceleration from the two previous steps (finite differences).
+        for (int i = 0; i < 3; ++i) {
+            pose(avatar, (double(t) - i) * period, p[i]);
+            p[i].global(table, rot[i], pos[i]);
+        }
+        out = CalcFrame{};
+        out.version = kCalcVersion;
+        out.avatar_index = uint32_t(avatar);
+        out.avatar_name.assign(names[size_t(avatar)]);
+        out.frame_index = cfg.first_frame_index + uint32_t(t);
+        out.category = 1;
+        out.mask = 0xFE;
+        out.body_count = kBoneCount;
+        out.data_size = uint32_t(calc_block_size(1, 0xFE) * kBoneCount);
+        const float dt = float(period);
+        for (int b = 0; b < kBoneCount; ++b) {
+            CalcBodyPart& part = out.parts[size_t(b)];
+            const glm::quat& q = rot[0][size_t(b)];
+            part.bone_quat = glm::vec4(q.x, q.y, q.z, q.w);
+            part.sensor_quat = part.bone_quat;
+            // Calc positions are metres; joint position is where the part meets its parent.
+            glm::vec3 x0 = pos[0][size_t(b)] * 0.01f, x1 = pos[1][size_t(b)] * 0.01f,
+                      x2 = pos[2][size_t(b)] * 0.01f;
+            glm::vec3 v0 = (x0 - x1) / dt, v1 = (x1 - x2) / dt;
+            part.position = x0;
+            part.velocity = v0;
+            // An accelerometer at rest reads +1 g upwards; in the module frame.
+            glm::vec3 world_acc = (v0 - v1) / dt + glm::vec3(0, 9.81f, 0);
+            part.accel = glm::inverse(q) * world_acc;
+            glm::quat dq = glm::inverse(rot[1][size_t(b)]) * q;
+            if (dq.w < 0) {
+                dq = -dq;
+            }
+            float angle = 2.0f * std::acos(std::min(1.0f, dq.w));
+            glm::vec3 ax(dq.x, dq.y, dq.z);
+            float len = glm::length(ax);
+            part.gyro = len > 1e-7f ? ax / len * (angle / dt) : glm::vec3(0);
+            part.lost = 0;
+        }
+    }
+};
+
+Simulator::Simulator() : impl_(new Impl) {}
+Simulator::~Simulator() = default;
+
+const SimulatorConfig& Simulator::config() const {
+    return impl_->cfg;
+}
+uint64_t Simulator::tick() const {
+    return impl_->tick;
+}
+std::string Simulator::avatar_name(int avatar) const {
+    return avatar >= 0 && size_t(avatar) < impl_->names.size() ? impl_->names[size_t(avatar)] : std::string();
+}
+
+bool Simulator::open(const SimulatorConfig& config, std::string* error) {
+    Impl& d = *impl_;
+    d.cfg = config;
+    d.tick = 0;
+    if (config.rate_hz <= 0 || config.rate_hz > 10000) {
+        if (error) {
+            *error = "simulator rate must be between 1 and 10000 Hz";
+        }
+        return false;
+    }
+    if (config.avatar_count < 1 || config.avatar_count > 64) {
+        if (error) {
+            *error = "simulator avatar count must be between 1 and 64";
+        }
+        return false;
+    }
+    d.period = 1.0 / config.rate_hz;
+    d.names.clear();
+    for (int a = 0; a < config.avatar_count; ++a) {
+        if (size_t(a) < config.avatar_names.size() && !config.avatar_names[size_t(a)].empty()) {
+            d.names.push_back(config.avatar_names[size_t(a)]);
+        } else {
+            char name[16];
+            std::snprintf(name, sizeof name, "chr%02d", a);
+            d.names.push_back(name);
+        }
+    }
+    switch (config.source) {
+    case SimSource::Procedural:
+        break;
+    case SimSource::BvhFile: {
+        if (!read_bvh_file(config.path, d.file, error)) {
+            return false;
+        }
+        int first = 0;
+        std::vector<int> first_channel(d.file.joints.size());
+        for (size_t j = 0; j < d.file.joints.size(); ++j) {
+            first_channel[j] = first;
+            first += int(d.file.joints[j].channels.size());
+        }
+        int found = 0;
+        for (int b = 0; b < kBoneCount; ++b) {
+            int j = d.file.find_joint(bone_table(SkeletonKind::AxisStudio).names[size_t(b)]);
+            if (j < 0) {
+                j = d.file.find_joint(bone_table(SkeletonKind::AxisNeuron).names[size_t(b)]);
+            }
+            d.file_joint[size_t(b)] = j;
+            d.file_order[size_t(b)] = kDefaultRotationOrder;
+            d.file_first_channel[size_t(b)] = j >= 0 ? first_channel[size_t(j)] : 0;
+            if (j >= 0) {
+                ++found;
+                channel_order(d.file.joints[size_t(j)].channels, d.file_order[size_t(b)]);
+            }
+        }
+        if (found == 0 || d.file_joint[0] < 0) {
+            if (error) {
+                *error = "'" + config.path + "' has no Axis skeleton (no Hips)";
+            }
+            return false;
+        }
+        break;
+    }
+    case SimSource::Capture:
+        if (!d.capture.open(config.path, error)) {
+            return false;
+        }
+        d.capture_offset_ns = 0;
+        d.capture_last_ns = 0;
+        d.capture_ended = false;
+        break;
+    }
+    return true;
+}
+
+bool Simulator::next(SimBatch& out) {
+    Impl& d = *impl_;
+    out.bytes.clear();
+    out.packets.clear();
+    out.source_ipv4 = 0;
+    out.source_port = 0;
+    if (d.cfg.source == SimSource::Capture) {
+        if (d.capture_ended) {
+            return false;
+        }
+        std::string error;
+        while (!d.capture.next(d.chunk, &error)) {
+            // End of file (or a damaged tail): loop from the start, one period after the last chunk.
+            if (!d.cfg.loop || !d.capture.rewind()) {
+                d.capture_ended = true;
+                return false;
+            }
+            d.capture_offset_ns += d.capture_last_ns + int64_t(d.period * 1e9);
+            d.capture_last_ns = 0;
+            if (!d.capture.next(d.chunk, &error)) {
+                d.capture_ended = true; // an empty capture
+                return false;
+            }
+            break;
+        }
+        d.capture_last_ns = d.chunk.time_ns;
+        out.due_ns = d.capture_offset_ns + d.chunk.time_ns;
+        out.bytes.insert(out.bytes.end(), d.chunk.bytes.begin(), d.chunk.bytes.end());
+        out.packets.push_back({0, uint32_t(out.bytes.size())});
+        out.source_ipv4 = d.chunk.source_ipv4;
+        out.source_port = d.chunk.source_port;
+        ++d.tick;
+        return true;
+    }
+    if (d.cfg.source == SimSource::BvhFile && !d.cfg.loop && d.file.frame_time > 0 &&
+        double(d.tick) * d.period >= d.file.frame_time * d.file.frame_count) {
+        return false;
+    }
+    out.due_ns = int64_t(double(d.tick) * d.period * 1e9);
+    for (int a = 0; a < d.cfg.avatar_count; ++a) {
+        uint32_t begin = uint32_t(out.bytes.size());
+        if (d.cfg.kind == SimPacketKind::Calc) {
+            d.fill_calc(a, d.tick, d.calc);
+            encode_calc(d.calc, out.bytes);
+        } else {
+            d.fill_bvh(a, d.tick, d.bvh);
+            if (d.cfg.kind == SimPacketKind::String) {
+                encode_bvh_string(d.bvh, out.bytes, true);
+            } else {
+                encode_bvh(d.bvh, out.bytes);
+            }
+        }
+        out.packets.push_back({begin, uint32_t(out.bytes.size()) - begin});
+    }
+    ++d.tick;
+    return true;
+}
+
+void Simulator::bvh_frame(int avatar, uint64_t tick, BvhFrame& out) const {
+    impl_->fill_bvh(avatar, tick, out);
+}
+void Simulator::calc_frame(int avatar, uint64_t tick, CalcFrame& out) const {
+    impl_->fill_calc(avatar, tick, out);
+}
+
+} // namespace axis

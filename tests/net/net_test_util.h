@@ -1,0 +1,82 @@
+// Helpers shared by the loopback tests: bounded waiting, and comparing received frames with
+// what the simulator sent.
+#pragma once
+
+#include "core/net/receiver.h"
+#include "core/sim/simulator.h"
+
+#include <chrono>
+#include <doctest/doctest.h>
+#include <thread>
+
+namespace axis::test {
+
+// Polls `pred` every millisecond until it holds or timeout_ms passed. Returns pred().
+template <class Pred> bool wait_until(Pred&& pred, int timeout_ms) {
+    auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    while (!pred()) {
+        if (std::chrono::steady_clock::now() >= until) {
+            return pred();
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return true;
+}
+
+inline double elapsed_ms(std::chrono::steady_clock::time_point since) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+}
+
+inline bool same_bvh(const BvhFrame& a, const BvhFrame& b, std::string* why) {
+    auto fail = [&](const char* what) {
+        if (why) {
+            *why = what;
+        }
+        return false;
+    };
+    if (a.kind != b.kind) {
+        return fail("kind");
+    }
+    if (a.avatar_index != b.avatar_index || !(a.avatar_name == b.avatar_name)) {
+        return fail("avatar");
+    }
+    if (a.kind == FrameKind::Bvh && (a.frame_index != b.frame_index || a.version != b.version)) {
+        return fail("frame_index/version");
+    }
+    if (a.data_count != b.data_count || a.with_disp != b.with_disp || a.with_ref != b.with_ref) {
+        return fail("layout");
+    }
+    for (int i = 0; i < a.data_count; ++i) {
+        if (a.values[size_t(i)] != b.values[size_t(i)]) {
+            return fail("value");
+        }
+    }
+    return true;
+}
+
+inline bool same_calc(const CalcFrame& a, const CalcFrame& b, std::string* why) {
+    auto fail = [&](const char* what) {
+        if (why) {
+            *why = what;
+        }
+        return false;
+    };
+    if (a.avatar_index != b.avatar_index || !(a.avatar_name == b.avatar_name) ||
+        a.frame_index != b.frame_index) {
+        return fail("header");
+    }
+    if (a.category != b.category || a.mask != b.mask || a.body_count != b.body_count) {
+        return fail("layout");
+    }
+    for (int i = 0; i < a.body_count; ++i) {
+        const CalcBodyPart &p = a.parts[size_t(i)], &q = b.parts[size_t(i)];
+        if (p.sensor_quat != q.sensor_quat || p.gyro != q.gyro || p.accel != q.accel ||
+            p.velocity != q.velocity || p.position != q.position || p.bone_quat != q.bone_quat ||
+            p.lost != q.lost) {
+            return fail("body part");
+        }
+    }
+    return true;
+}
+
+} // namespace axis::test

@@ -1,0 +1,205 @@
+// Real sockets on 127.0.0.1: the simulator server sends, the receiver decodes, and every frame
+// must arrive equal to what the simulator encoded, for every packet kind and 3 avatars at once.
+#include "core/net/receiver.h"
+#include "core/sim/sim_server.h"
+#include "core/sim/simulator.h"
+#include "net_test_util.h"
+
+#include <doctest/doctest.h>
+#include <map>
+
+using namespace axis;
+using axis::test::wait_until;
+
+namespace {
+
+constexpr int kAvatars = 3;
+constexpr uint64_t kBatches = 30;
+
+struct Variant {
+    const char* name;
+    SimPacketKind kind;
+    bool with_disp, with_ref;
+    RotationOrder order;
+};
+
+const Variant kVariants[] = {
+    {"bvh gen B, disp", SimPacketKind::BvhB, true, false, RotationOrder::YXZ},
+    {"bvh gen B, no disp, reference, ZXY", SimPacketKind::BvhB, false, true, RotationOrder::ZXY},
+    {"bvh gen A, disp, reference", SimPacketKind::BvhA, true, true, RotationOrder::YXZ},
+    {"bvh gen A, no disp, XZY", SimPacketKind::BvhA, false, false, RotationOrder::XZY},
+    {"string, disp", SimPacketKind::String, true, false, RotationOrder::YXZ},
+    {"string, no disp, reference", SimPacketKind::String, false, true, RotationOrder::ZYX},
+    {"calc", SimPacketKind::Calc, true, false, RotationOrder::YXZ},
+};
+
+SimulatorConfig sim_config(const Variant& v) {
+    SimulatorConfig s;
+    s.kind = v.kind;
+    s.rate_hz = 240;
+    s.avatar_count = kAvatars;
+    s.avatar_names = {"演员一", "Performer_B", "x"};
+    s.with_disp = v.with_disp;
+    s.with_ref = v.with_ref;
+    s.rotation_order = v.order;
+    s.first_frame_index = 1000;
+    return s;
+}
+
+// Pops every recorded frame and checks it against the simulator's own frames, tick by tick.
+void check_all_frames(Receiver& rx, const SimulatorConfig& sc) {
+    REQUIRE(wait_until([&] { return rx.recorded_pending() >= kAvatars * kBatches; }, 10000));
+    Simulator reference;
+    REQUIRE(reference.open(sc));
+    std::map<uint32_t, uint64_t> next_tick;
+    auto frame = std::make_unique<AnyFrame>();
+    auto expected_bvh = std::make_unique<BvhFrame>();
+    auto expected_calc = std::make_unique<CalcFrame>();
+    FrameInfo info;
+    int checked = 0, mismatched = 0;
+    std::string why;
+    while (rx.pop_recorded(*frame, &info)) {
+        REQUIRE(frame->avatar_index() < uint32_t(kAvatars));
+        uint64_t tick = next_tick[frame->avatar_index()]++;
+        bool same;
+        if (sc.kind == SimPacketKind::Calc) {
+            REQUIRE(frame->kind == FrameKind::Calc);
+            reference.calc_frame(int(frame->avatar_index()), tick, *expected_calc);
+            same = test::same_calc(frame->calc, *expected_calc, &why);
+        } else {
+            REQUIRE(frame->kind ==
+                    (sc.kind == SimPacketKind::String ? FrameKind::BvhString : FrameKind::Bvh));
+            reference.bvh_frame(int(frame->avatar_index()), tick, *expected_bvh);
+            same = test::same_bvh(frame->bvh, *expected_bvh, &why);
+        }
+        if (!same) {
+            ++mismatched;
+            MESSAGE("avatar " << frame->avatar_index() << " tick " << tick << " differs: " << why);
+        }
+        ++checked;
+    }
+    CHECK(mismatched == 0);
+    CHECK(checked == int(kAvatars * kBatches));
+    for (int a = 0; a < kAvatars; ++a) {
+        CHECK(next_tick[uint32_t(a)] == kBatches);
+        AvatarInfo ai;
+        REQUIRE(rx.avatar(uint32_t(a), ai));
+        CHECK(ai.name.view() == reference.avatar_name(a));
+        CHECK(ai.stats.frames == kBatches);
+        CHECK(ai.stats.frames_missing == 0);
+    }
+    // The mailbox holds the newest frame of every avatar.
+    for (int a = 0; a < kAvatars; ++a) {
+        if (sc.kind == SimPacketKind::Calc) {
+            auto latest = std::make_unique<CalcFrame>();
+            REQUIRE(rx.latest_calc(uint32_t(a), *latest));
+            reference.calc_frame(a, kBatches - 1, *expected_calc);
+            CHECK(test::same_calc(*latest, *expected_calc, &why));
+        } else {
+            auto latest = std::make_unique<BvhFrame>();
+            REQUIRE(rx.latest_bvh(uint32_t(a), *latest));
+            reference.bvh_frame(a, kBatches - 1, *expected_bvh);
+            CHECK(test::same_bvh(*latest, *expected_bvh, &why));
+        }
+    }
+    CHECK(rx.stats().decode_errors == 0);
+}
+
+} // namespace
+
+TEST_CASE("loopback TCP: every value of every packet kind arrives equal, 3 avatars") {
+    for (const Variant& v : kVariants) {
+        SUBCASE(v.name) {
+            SimServerConfig sc;
+            sc.sim = sim_config(v);
+            sc.tcp_port = 0;
+            sc.max_batches = kBatches;
+            sc.start_on_first_client = true;
+            SimServer server;
+            std::string error;
+            REQUIRE_MESSAGE(server.start(sc, &error), error);
+            ReceiverConfig rc;
+            rc.transport = Transport::Tcp;
+            rc.port = server.tcp_port();
+            rc.enable_record_queue = true;
+            Receiver rx;
+            REQUIRE_MESSAGE(rx.start(rc, &error), error);
+            check_all_frames(rx, sc.sim);
+            ReceiverEvent ev;
+            bool connected = false;
+            int added = 0;
+            while (rx.poll_event(ev)) {
+                connected |= ev.type == ReceiverEventType::Connected;
+                added += ev.type == ReceiverEventType::AvatarAdded;
+            }
+            CHECK(connected);
+            CHECK(added == kAvatars);
+            rx.stop();
+            server.stop();
+        }
+    }
+}
+
+TEST_CASE("loopback UDP: every value of every packet kind arrives equal, 3 avatars") {
+    for (const Variant& v : kVariants) {
+        SUBCASE(v.name) {
+            ReceiverConfig rc;
+            rc.transport = Transport::Udp;
+            rc.host = "127.0.0.1";
+            rc.port = 0;
+            rc.enable_record_queue = true;
+            Receiver rx;
+            std::string error;
+            REQUIRE_MESSAGE(rx.start(rc, &error), error);
+            REQUIRE(rx.bound_port() != 0);
+            SimServerConfig sc;
+            sc.sim = sim_config(v);
+            sc.tcp = false;
+            sc.udp = true;
+            sc.udp_host = "127.0.0.1";
+            sc.udp_port = rx.bound_port();
+            sc.max_batches = kBatches;
+            SimServer server;
+            REQUIRE_MESSAGE(server.start(sc, &error), error);
+            check_all_frames(rx, sc.sim);
+            rx.stop();
+            server.stop();
+        }
+    }
+}
+
+TEST_CASE("loopback UDP: frames split at 1024 bytes (Axis Neuron on macOS) are reassembled") {
+    ReceiverConfig rc;
+    rc.transport = Transport::Udp;
+    rc.host = "127.0.0.1";
+    rc.port = 0;
+    rc.enable_record_queue = true;
+    Receiver rx;
+    std::string error;
+    REQUIRE_MESSAGE(rx.start(rc, &error), error);
+    SimServerConfig sc;
+    sc.sim = sim_config(kVariants[0]);
+    sc.tcp = false;
+    sc.udp = true;
+    sc.udp_port = rx.bound_port();
+    sc.udp_split = 1024;
+    sc.max_batches = kBatches;
+    SimServer server;
+    REQUIRE_MESSAGE(server.start(sc, &error), error);
+    check_all_frames(rx, sc.sim);
+    CHECK(rx.stats().resyncs == 0);
+}
+
+TEST_CASE("simulated transport: the in-process simulator feeds the same pipeline, no socket") {
+    ReceiverConfig rc;
+    rc.transport = Transport::Simulated;
+    rc.sim = sim_config(kVariants[1]);
+    rc.enable_record_queue = true;
+    Receiver rx;
+    std::string error;
+    REQUIRE_MESSAGE(rx.start(rc, &error), error);
+    CHECK(rx.connected());
+    check_all_frames(rx, rc.sim);
+    CHECK(rx.find_avatar("Performer_B") == 1);
+    CHECK(rx.find_avatar("nobody") == -1);
+}
