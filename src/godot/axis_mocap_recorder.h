@@ -1,0 +1,75 @@
+// AxisMocapRecorder: records what an AxisMocapModifier3D writes into an Animation (rotation-3D
+// and position-3D tracks, key-reduced by the core) and saves it in an AnimationLibrary.
+#pragma once
+
+#include "axis_mocap_modifier_3d.h"
+#include "core/record/take_recorder.h"
+
+#include <godot_cpp/classes/animation.hpp>
+#include <godot_cpp/classes/animation_library.hpp>
+#include <godot_cpp/classes/animation_player.hpp>
+#include <godot_cpp/classes/node.hpp>
+#include <godot_cpp/variant/node_path.hpp>
+
+namespace godot {
+
+class AxisMocapRecorder : public Node {
+    GDCLASS(AxisMocapRecorder, Node)
+
+  public:
+    void set_modifier(const NodePath& p_path) { modifier_path = p_path; }
+    NodePath get_modifier() const { return modifier_path; }
+    void set_animation_player(const NodePath& p_path) { animation_player_path = p_path; }
+    NodePath get_animation_player() const { return animation_player_path; }
+    void set_library_path(const String& p_path) { library_path = p_path; }
+    String get_library_path() const { return library_path; }
+    void set_library_name(const String& p_name) { library_name = p_name; }
+    String get_library_name() const { return library_name; }
+    void set_take_name(const String& p_name) { take_name = p_name; }
+    String get_take_name() const { return take_name; }
+    void set_rotation_tolerance_deg(double p_degrees) {
+        rotation_tolerance_deg = p_degrees < 0 ? 0 : p_degrees;
+    }
+    double get_rotation_tolerance_deg() const { return rotation_tolerance_deg; }
+    void set_position_tolerance_m(double p_metres) { position_tolerance_m = p_metres < 0 ? 0 : p_metres; }
+    double get_position_tolerance_m() const { return position_tolerance_m; }
+
+    bool start(const String& p_take_name = String());
+    Ref<Animation> stop();
+    bool is_recording() const { return recording; }
+    int get_recorded_frames() const { return recorder.frame_count(); }
+    double get_recorded_length() const { return last_time; }
+
+  protected:
+    static void _bind_methods();
+    void _notification(int p_what);
+
+  private:
+    void on_pose_applied();
+    Ref<Animation> build_animation(const axis::Take& p_take) const;
+    bool save_library(const Ref<AnimationLibrary>& p_library);
+    String unique_name(const Ref<AnimationLibrary>& p_library, const String& p_name) const;
+    AxisMocapModifier3D* find_modifier() const;
+    AnimationPlayer* find_player() const;
+
+    NodePath modifier_path;
+    NodePath animation_player_path;
+    String library_path = "res://mocap_takes.res";
+    String library_name = "mocap";
+    String take_name = "take";
+    double rotation_tolerance_deg = 0.1;
+    double position_tolerance_m = 0.0005;
+
+    bool recording = false;
+    String current_take;
+    ObjectID recorded_modifier;
+    uint64_t recorded_setup = 0;
+    NodePath skeleton_path; // relative to the animation root, captured at start()
+    axis::TargetSkeleton skeleton;
+    axis::TakeRecorder recorder;
+    double first_time = -1.0;
+    double last_time = 0.0;
+    double last_pose_time = -1.0;
+};
+
+} // namespace godot

@@ -1,0 +1,112 @@
+// MocapSkeleton: a Resource with everything needed to drive one rig from Axis data: the bone map
+// (Axis bone name -> target bone name), the retarget options and the calibration.
+#pragma once
+
+#include "axis_mocap_receiver.h"
+#include "core/retarget/bone_mapping.h"
+#include "core/retarget/retargeter.h"
+
+#include <godot_cpp/classes/resource.hpp>
+#include <godot_cpp/classes/skeleton3d.hpp>
+#include <godot_cpp/variant/dictionary.hpp>
+#include <godot_cpp/variant/packed_float32_array.hpp>
+#include <godot_cpp/variant/packed_string_array.hpp>
+
+namespace godot {
+
+class MocapSkeleton : public Resource {
+    GDCLASS(MocapSkeleton, Resource)
+
+  public:
+    enum HipsMode { HIPS_OFF, HIPS_ON, HIPS_SCALED };
+
+    void set_source_skeleton(AxisMocapReceiver::SkeletonKind p_kind);
+    AxisMocapReceiver::SkeletonKind get_source_skeleton() const { return source_skeleton; }
+    void set_bone_map(const Dictionary& p_map);
+    Dictionary get_bone_map() const { return bone_map; }
+    void set_hips_mode(HipsMode p_mode);
+    HipsMode get_hips_mode() const { return hips_mode; }
+    void set_hips_scale(double p_scale);
+    double get_hips_scale() const { return hips_scale; }
+    void set_lock_horizontal(bool p_lock);
+    bool get_lock_horizontal() const { return lock_horizontal; }
+    void set_lock_vertical(bool p_lock);
+    bool get_lock_vertical() const { return lock_vertical; }
+    void set_floor_offset(double p_offset);
+    double get_floor_offset() const { return floor_offset; }
+    void set_facing_yaw(double p_degrees);
+    double get_facing_yaw() const { return facing_yaw; }
+    void set_root_motion(bool p_enabled);
+    bool get_root_motion() const { return root_motion; }
+    void set_mirror(bool p_enabled);
+    bool get_mirror() const { return mirror; }
+    void set_enable_body(bool p_enabled);
+    bool get_enable_body() const { return enable_body; }
+    void set_enable_left_hand(bool p_enabled);
+    bool get_enable_left_hand() const { return enable_left_hand; }
+    void set_enable_right_hand(bool p_enabled);
+    bool get_enable_right_hand() const { return enable_right_hand; }
+    void set_filter_enabled(bool p_enabled);
+    bool get_filter_enabled() const { return filter_enabled; }
+    void set_filter_min_cutoff(double p_hz);
+    double get_filter_min_cutoff() const { return filter_min_cutoff; }
+    void set_filter_beta(double p_beta);
+    double get_filter_beta() const { return filter_beta; }
+    void set_interpolation_delay(double p_seconds);
+    double get_interpolation_delay() const { return interpolation_delay; }
+    void set_calibration(const PackedFloat32Array& p_data);
+    PackedFloat32Array get_calibration() const { return calibration; }
+
+    Dictionary auto_map(Skeleton3D* p_skeleton, int p_preset = 0);
+    void clear_mapping();
+    void set_target_bone(const String& p_axis_bone, const String& p_target_bone);
+    String get_target_bone(const String& p_axis_bone) const;
+    PackedStringArray validate(Skeleton3D* p_skeleton) const;
+    bool calibrate(AxisMocapReceiver* p_receiver, int p_avatar, Skeleton3D* p_skeleton);
+    void clear_calibration();
+    bool is_calibrated() const { return !calibration.is_empty(); }
+
+    static PackedStringArray get_axis_bone_names();
+    static PackedStringArray get_body_bone_names();
+    static PackedStringArray get_hand_bone_names(bool p_left);
+    static PackedStringArray get_preset_names();
+
+    // For the modifier (not bound). Bumps on every change, so users can rebuild lazily.
+    uint64_t get_revision() const { return revision; }
+    axis::SkeletonKind core_kind() const;
+    axis::BoneMapping build_mapping(const axis::TargetSkeleton& p_target) const;
+    axis::RetargetSettings build_settings() const;
+    // setup() + settings + stored calibration. False with a message when the mapping is unusable.
+    bool configure(axis::Retargeter& r_retargeter, const axis::SourceSkeleton& p_source,
+                   const axis::TargetSkeleton& p_target, String* r_error = nullptr) const;
+
+  protected:
+    static void _bind_methods();
+
+  private:
+    void changed();
+
+    AxisMocapReceiver::SkeletonKind source_skeleton = AxisMocapReceiver::SKELETON_AXIS_STUDIO;
+    Dictionary bone_map;
+    HipsMode hips_mode = HIPS_SCALED;
+    double hips_scale = 1.0;
+    bool lock_horizontal = false;
+    bool lock_vertical = false;
+    double floor_offset = 0.0;
+    double facing_yaw = 0.0;
+    bool root_motion = false;
+    bool mirror = false;
+    bool enable_body = true;
+    bool enable_left_hand = true;
+    bool enable_right_hand = true;
+    bool filter_enabled = false;
+    double filter_min_cutoff = 1.0;
+    double filter_beta = 0.0;
+    double interpolation_delay = 0.0;
+    PackedFloat32Array calibration;
+    uint64_t revision = 1;
+};
+
+} // namespace godot
+
+VARIANT_ENUM_CAST(MocapSkeleton::HipsMode);
