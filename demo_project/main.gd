@@ -35,7 +35,6 @@ func _ready() -> void:
 	receiver.port = live_port
 	receiver.start()
 	_start_msec = Time.get_ticks_msec()
-	_calibrate_a_rig()
 	_select_avatar(0)
 
 
@@ -80,12 +79,13 @@ func _select_avatar(index: int) -> void:
 	a_rig.avatar_index = selected_avatar
 
 
+## Between walking in place (the horizontal hips motion dropped) and the full hips translation.
 func toggle_hips_translation() -> void:
 	var rigs: Array[Mannequin] = performers.duplicate()
 	rigs.append(a_rig)
-	var on := performers[0].mocap_skeleton.hips_mode == MocapSkeleton.HIPS_OFF
+	var in_place := not performers[0].mocap_skeleton.lock_horizontal
 	for rig in rigs:
-		rig.mocap_skeleton.hips_mode = MocapSkeleton.HIPS_SCALED if on else MocapSkeleton.HIPS_OFF
+		rig.mocap_skeleton.lock_horizontal = in_place
 
 
 ## Starts recording the selected performer, or stops and keeps the take in the player's library.
@@ -122,17 +122,6 @@ func _stop_playback() -> void:
 		rig.modifier.active = true
 
 
-## The A-pose rig's reference is its T-pose (in its own axes), not its rest: show the rig that
-## pose, store it as the reference, then let it go back to its rest.
-func _calibrate_a_rig() -> void:
-	var mocap := a_rig.mocap_skeleton
-	if mocap == null or not mocap.has_method(&"calibrate_reference_pose"):
-		return
-	a_rig.apply_t_pose()
-	mocap.call(&"calibrate_reference_pose", a_rig.skeleton)
-	a_rig.skeleton.reset_bone_poses()
-
-
 func hud_text() -> String:
 	var lines := PackedStringArray()
 	var state := "stopped"
@@ -156,8 +145,8 @@ func hud_text() -> String:
 	if not tc.is_empty():
 		tc_text = "%02d:%02d:%02d:%02d" % [int(tc.hour), int(tc.minute), int(tc.second), int(tc.frame)]
 	lines.append("Selected avatar %d (the A-pose rig follows it)   timecode %s" % [selected_avatar, tc_text])
-	var hips_on: bool = performers[0].mocap_skeleton.hips_mode != MocapSkeleton.HIPS_OFF
-	lines.append("Hips translation %s" % ("on" if hips_on else "off"))
+	var in_place: bool = performers[0].mocap_skeleton.lock_horizontal
+	lines.append("Hips translation: %s" % ("in place (H: full)" if in_place else "full (H: in place)"))
 	if recorder.is_recording():
 		lines.append("● REC %s  %d frames" % [recorder.take_name, recorder.get_recorded_frames()])
 	elif player.is_playing():

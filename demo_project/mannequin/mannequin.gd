@@ -203,8 +203,12 @@ func build() -> void:
 	if ClassDB.class_exists(&"AxisMocapModifier3D"):
 		if mocap_skeleton == null:
 			mocap_skeleton = MocapSkeleton.new()
+			# The simulated performers walk 4 m circles side by side; in place they stay in frame.
+			mocap_skeleton.lock_horizontal = true
 		if (mocap_skeleton.bone_map as Dictionary).is_empty():
 			mocap_skeleton.auto_map(skeleton, 0)
+		if rest_pose != RestPose.T_POSE and not mocap_skeleton.is_calibrated():
+			_calibrate_to_t_pose()
 		modifier = ClassDB.instantiate(&"AxisMocapModifier3D")
 		modifier.name = "AxisMocapModifier3D"
 		skeleton.add_child(modifier)
@@ -215,12 +219,49 @@ func build() -> void:
 			modifier.set(&"receiver", modifier.get_path_to(receiver))
 
 
-## Poses the rig in the T-pose (in its own bone axes), e.g. for calibrating an A-pose rig.
-func apply_t_pose() -> void:
+## The T-pose (in this rig's own bone axes) local to each parent, indexed like the skeleton's bones.
+func t_pose_locals() -> Array[Transform3D]:
+	var out: Array[Transform3D] = []
+	out.resize(skeleton.get_bone_count())
 	for spec: Array in bone_specs():
-		var i := skeleton.find_bone(spec[0])
 		var parent_global := Transform3D.IDENTITY
 		if not String(spec[1]).is_empty():
 			parent_global = t_pose_globals[spec[1]]
-		var local: Transform3D = parent_global.affine_inverse() * (t_pose_globals[spec[0]] as Transform3D)
-		skeleton.set_bone_pose(i, local)
+		out[skeleton.find_bone(spec[0])] = parent_global.affine_inverse() * (t_pose_globals[spec[0]] as Transform3D)
+	return out
+
+
+## Poses the rig in its T-pose, e.g. for calibrating an A-pose rig.
+func apply_t_pose() -> void:
+	var locals := t_pose_locals()
+	for i in locals.size():
+		skeleton.set_bone_pose(i, locals[i])
+
+
+## An A-pose rig's reference is its T-pose (in its own axes), not its rest. In a real project the
+## performer stands in a T-pose, the rig is posed into one, and "Calibrate" stores both; here the
+## performer side is the default Axis T-pose, so only the rig's side needs writing.
+func _calibrate_to_t_pose() -> void:
+	if mocap_skeleton.has_method(&"calibrate_reference_pose"):
+		apply_t_pose()
+		mocap_skeleton.call(&"calibrate_reference_pose", skeleton)
+		skeleton.reset_bone_poses()
+	else:
+		mocap_skeleton.calibration = reference_pose_calibration(t_pose_locals())
+
+
+## Calibration data for "performer in the default Axis T-pose, rig in `rig_locals`", in the layout
+## of core/retarget/calibration.h (version 1): 59 source rotations, the source Hips position, then
+## per target bone rotation, position and scale.
+static func reference_pose_calibration(rig_locals: Array[Transform3D]) -> PackedFloat32Array:
+	const AXIS_BONES := 59
+	const AXIS_STUDIO_HIPS_HEIGHT := 0.9143  # metres, the Axis Studio skeleton's rest
+	var data := PackedFloat32Array([1.0, AXIS_BONES])
+	for i in AXIS_BONES:
+		data.append_array(PackedFloat32Array([0.0, 0.0, 0.0, 1.0]))
+	data.append_array(PackedFloat32Array([0.0, AXIS_STUDIO_HIPS_HEIGHT, 0.0, rig_locals.size()]))
+	for t in rig_locals:
+		var q := t.basis.get_rotation_quaternion()
+		var s := t.basis.get_scale()
+		data.append_array(PackedFloat32Array([q.x, q.y, q.z, q.w, t.origin.x, t.origin.y, t.origin.z, s.x, s.y, s.z]))
+	return data

@@ -21,7 +21,7 @@ func _init(p_undo_redo: Object) -> void:
 ## Runs MocapSkeleton.auto_map and records the change as one undo step.
 ## Returns auto_map's report ({mapped, unmapped_axis, unmapped_target, scores}).
 func apply_auto_map(mocap: Resource, skeleton: Skeleton3D, preset: int = 0) -> Dictionary:
-	var before: Dictionary = _map_of(mocap)
+	var before: Dictionary = _detach_map(mocap)
 	var report: Dictionary = mocap.auto_map(skeleton, preset)
 	var after: Dictionary = _map_of(mocap)
 	_commit_map(mocap, "Axis Mocap: auto-map bones", before, after)
@@ -40,7 +40,7 @@ func set_target_bone(mocap: Resource, axis_bone: String, target_bone: String) ->
 
 
 func clear_mapping(mocap: Resource) -> void:
-	var before: Dictionary = _map_of(mocap)
+	var before: Dictionary = _detach_map(mocap)
 	mocap.clear_mapping()
 	var after: Dictionary = _map_of(mocap)
 	_commit_map(mocap, "Axis Mocap: clear mapping", before, after)
@@ -78,6 +78,15 @@ static func _map_of(mocap: Resource) -> Dictionary:
 	var map: Variant = mocap.get(BONE_MAP)
 	# A copy, because the C++ getter may hand out the very Dictionary that auto_map then mutates.
 	return (map as Dictionary).duplicate() if map is Dictionary else {}
+
+
+## The resource's map as a copy, after giving the resource a fresh copy of its own: C++ mutators such
+## as clear_mapping() change the Dictionary in place, and the one the resource holds may be the
+## very object stored in an earlier undo step.
+static func _detach_map(mocap: Resource) -> Dictionary:
+	var before := _map_of(mocap)
+	mocap.set(BONE_MAP, before.duplicate())
+	return before
 
 
 static func _calibration_of(mocap: Resource) -> PackedFloat32Array:
