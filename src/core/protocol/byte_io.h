@@ -37,10 +37,14 @@ inline void put_f32(uint8_t* p, float f) {
     put_u32(p, bits);
 }
 
+// GCC inlines a memcpy whose size it can bound as `rep movsq`, several times slower than the
+// library's vector copy for the 1-5 KB of a frame; calling through this pointer keeps the call.
+inline void* (*const volatile bulk_copy)(void*, const void*, size_t) = std::memcpy;
+
 // Float runs: a straight copy on little-endian hosts, per-value swaps elsewhere.
 inline void load_floats(const uint8_t* p, float* out, size_t count) {
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-    std::memcpy(out, p, count * 4);
+    bulk_copy(out, p, count * 4);
 #else
     for (size_t i = 0; i < count; ++i) {
         out[i] = f32(p + 4 * i);
@@ -49,7 +53,7 @@ inline void load_floats(const uint8_t* p, float* out, size_t count) {
 }
 inline void store_floats(uint8_t* p, const float* in, size_t count) {
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-    std::memcpy(p, in, count * 4);
+    bulk_copy(p, in, count * 4);
 #else
     for (size_t i = 0; i < count; ++i) {
         put_f32(p + 4 * i, in[i]);

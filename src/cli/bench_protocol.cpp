@@ -1,0 +1,139 @@
+// Protocol benchmarks (group "protocol"): framing + decoding against a memcpy of the same bytes.
+#include "bench.h"
+
+#include "core/protocol/bone_table.h"
+#include "core/protocol/decoder.h"
+#include "core/protocol/encoder.h"
+#include "core/protocol/framer.h"
+
+#include <cstring>
+#include <memory>
+
+namespace axis::cli {
+
+namespace {
+
+BvhFrame sample_bvh() {
+    BvhFrame f;
+    f.version = kVersionAxisStudio;
+    f.with_disp = true;
+    f.avatar_name.assign("chr00");
+    f.data_count = uint16_t(bvh_value_count(kBoneCount, true, false));
+    const BoneTable& t = bone_table(SkeletonKind::AxisStudio);
+    for (int j = 0; j < kBoneCount; ++j) {
+        for (int k = 0; k < 3; ++k) {
+            f.values[size_t(6 * j + k)] = t.rest_offsets[size_t(j)][k];
+            f.values[size_t(6 * j + 3 + k)] = float((j * 7 + k * 13) % 90) - 45.0f;
+        }
+    }
+    return f;
+}
+
+double memcpy_ns(size_t bytes, double seconds) {
+    std::vector<uint8_t> src(bytes, 0x5A), dst(bytes);
+    return measure_ns(
+        [&] {
+            std::memcpy(dst.data(), src.data(), bytes);
+            do_not_optimize(dst.data());
+        },
+        0, seconds);
+}
+
+void run(std::vector<BenchResult>& out, bool quick) {
+    const double seconds = quick ? 0.01 : 0.05;
+    auto framer = std::make_unique<Framer>();
+    auto frame = std::make_unique<AnyFrame>();
+    RawFrame raw;
+
+    std::vector<uint8_t> bvh;
+    encode_bvh(sample_bvh(), bvh);
+    const double memcpy_bvh = memcpy_ns(bvh.size(), seconds);
+    {
+        double ns = measure_ns(
+            [&] {
+                framer->feed(bvh.data(), bvh.size());
+                while (framer->next(raw)) {
+                    decode(raw, *frame);
+                }
+                do_not_optimize(frame->bvh.values[0]);
+            },
+            0, seconds);
+        out.push_back(
+            {"protocol.framer_decode_bvh_1480B", ns, "memcpy_1480B", memcpy_bvh, "\"target_ratio\":3"});
+    }
+    {
+        glm::quat quats[kBoneCount];
+        double ns = measure_ns(
+            [&] {
+                framer->feed(bvh.data(), bvh.size());
+                while (framer->next(raw)) {
+                    decode(raw, *frame);
+                }
+                for (int j = 0; j < kBoneCount; ++j) {
+                    quats[j] = frame->bvh.rotation(j);
+                }
+                do_not_optimize(quats[kBoneCount - 1].w);
+            },
+            0, seconds);
+        out.push_back(
+            {"protocol.bvh_frame_to_59_quats", ns, "memcpy_1480B", memcpy_bvh, "\"target_ns\":5000"});
+    }
+    {
+        std::vector<uint8_t> text;
+        encode_bvh_string(sample_bvh(), text);
+        double ns = measure_ns(
+            [&] {
+                framer->feed(text.data(), text.size());
+                while (framer->next(raw)) {
+                    decode(raw, *frame);
+                }
+                do_not_optimize(frame->bvh.values[0]);
+            },
+            0, seconds);
+        char label[48];
+        std::snprintf(label, sizeof label, "memcpy_%zuB", text.size());
+        out.push_back({"protocol.framer_decode_bvh_string", ns, label, memcpy_ns(text.size(), seconds), ""});
+    }
+    {
+        CalcFrame c;
+        c.version = Version{2, 0, 0, 0};
+        c.category = 1;
+        c.mask = 0xFE;
+        c.body_count = kBoneCount;
+        std::vector<uint8_t> calc;
+        encode_calc(c, calc);
+        double ns = measure_ns(
+            [&] {
+                framer->feed(calc.data(), calc.size());
+                while (framer->next(raw)) {
+                    decode(raw, *frame);
+                }
+                do_not_optimize(frame->calc.parts[0].bone_quat.w);
+            },
+            0, seconds);
+        char label[48];
+        std::snprintf(label, sizeof label, "memcpy_%zuB", calc.size());
+        out.push_back({"protocol.framer_decode_calc_5020B", ns, label, memcpy_ns(calc.size(), seconds), ""});
+    }
+    {
+        // Worst-case chunking: the same BVH frame fed one TCP-sized piece at a time (256 bytes).
+        double ns = measure_ns(
+            [&] {
+                for (size_t at = 0; at < bvh.size(); at += 256) {
+                    framer->feed(bvh.data() + at, std::min<size_t>(256, bvh.size() - at));
+                    while (framer->next(raw)) {
+                        decode(raw, *frame);
+                    }
+                }
+                do_not_optimize(frame->bvh.values[0]);
+            },
+            0, seconds);
+        out.push_back({"protocol.framer_decode_bvh_in_256B_chunks", ns, "memcpy_1480B", memcpy_bvh, ""});
+    }
+}
+
+} // namespace
+
+AXIS_BENCH(protocol, "protocol", run);
+
+} // namespace axis::cli
