@@ -97,8 +97,9 @@ TEST_CASE("retarget: any rest orientation (random rest rotation on every bone) g
             if (c >= 0) {
                 glm::vec3 dt = glm::normalize(fk.global[size_t(c)].position - fk.global[size_t(b)].position);
                 glm::vec3 ds = glm::normalize(p.global_position[size_t(c)] - p.global_position[size_t(b)]);
-                max_dir =
-                    std::max(max_dir, glm::degrees(std::acos(glm::clamp(glm::dot(dt, ds), -1.0f, 1.0f))));
+                // atan2 of cross and dot: acos cannot resolve small angles in float.
+                max_dir = std::max(
+                    max_dir, glm::degrees(std::atan2(glm::length(glm::cross(dt, ds)), glm::dot(dt, ds))));
             }
             // World rotation relative to the bone's rest equals the source's world rotation.
             glm::quat delta =
