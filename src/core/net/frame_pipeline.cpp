@@ -13,6 +13,7 @@ template <class F> struct Entry {
 };
 constexpr int kKinds = 4;
 constexpr int64_t kNsPerSecond = 1000000000;
+constexpr int64_t kNever = -(int64_t(1) << 62); // "long ago", so the first report is never held back
 } // namespace
 
 struct FramePipeline::Slot {
@@ -48,8 +49,8 @@ void FramePipeline::reset(const PipelineOptions& options) {
     totals_ = ReceiverStats{};
     framer_resyncs_seen_ = 0;
     pending_resyncs_ = 0;
-    last_decode_error_event_ns_ = 0;
-    last_overflow_event_ns_ = 0;
+    last_decode_error_event_ns_ = kNever;
+    last_overflow_event_ns_ = kNever;
     events_.reset(options_.event_capacity ? options_.event_capacity : 1);
     record_.reset(options_.record_frames);
     pop_buffer_.reserve(8192);

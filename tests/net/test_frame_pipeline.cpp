@@ -1,0 +1,214 @@
+// The pipeline between framer and consumers, driven directly with bytes built by the encoders:
+// avatar appearance and loss, gap counting, resync attribution, limits and overflow reporting.
+#include "core/net/frame_pipeline.h"
+#include "core/net/receiver.h"
+#include "core/net/socket.h"
+#include "core/protocol/bone_table.h"
+#include "core/protocol/encoder.h"
+#include "net_test_util.h"
+
+#include <doctest/doctest.h>
+#include <vector>
+
+using namespace axis;
+using axis::test::wait_until;
+
+namespace {
+
+constexpr int64_t kMs = 1000000;
+
+std::vector<uint8_t> bvh_bytes(uint32_t avatar, uint32_t frame_index, const char* name,
+                               float first_value = 1.5f) {
+    BvhFrame f;
+    f.generation = HeaderGeneration::B;
+    f.version = kVersionAxisStudio;
+    f.with_disp = true;
+    f.data_count = uint16_t(bvh_value_count(kBoneCount, true, false));
+    f.avatar_index = avatar;
+    f.avatar_name.assign(name);
+    f.frame_index = frame_index;
+    for (int i = 0; i < f.data_count; ++i) {
+        f.values[size_t(i)] = first_value + float(i);
+    }
+    std::vector<uint8_t> out;
+    encode_bvh(f, out);
+    return out;
+}
+
+std::vector<ReceiverEvent> drain(FramePipeline& p) {
+    std::vector<ReceiverEvent> out;
+    ReceiverEvent ev;
+    while (p.poll_event(ev)) {
+        out.push_back(ev);
+    }
+    return out;
+}
+
+} // namespace
+
+TEST_CASE("pipeline: avatars appear on their first frame and are lost after the stale timeout") {
+    FramePipeline p;
+    PipelineOptions o;
+    o.stale_timeout_ms = 1000;
+    p.reset(o);
+    Framer framer;
+    int64_t t = 1000 * kMs;
+    auto a = bvh_bytes(0, 1, "alice"), b = bvh_bytes(7, 1, "bob");
+    p.feed(framer, a.data(), a.size(), t);
+    p.feed(framer, b.data(), b.size(), t);
+    auto events = drain(p);
+    REQUIRE(events.size() == 2);
+    CHECK(events[0].type == ReceiverEventType::AvatarAdded);
+    CHECK(events[0].avatar_name.view() == "alice");
+    CHECK(events[1].avatar_index == 7);
+    CHECK(p.find_avatar("bob") == 7);
+
+    // Alice keeps streaming, Bob goes quiet.
+    for (int i = 2; i <= 12; ++i) {
+        t += 100 * kMs;
+        auto f = bvh_bytes(0, uint32_t(i), "alice");
+        p.feed(framer, f.data(), f.size(), t);
+        p.tick(t);
+    }
+    events = drain(p);
+    REQUIRE(events.size() == 1);
+    CHECK(events[0].type == ReceiverEventType::AvatarLost);
+    CHECK(events[0].avatar_index == 7);
+    AvatarInfo info;
+    REQUIRE(p.avatar(7, info));
+    CHECK_FALSE(info.active);
+    REQUIRE(p.avatar(0, info));
+    CHECK(info.active);
+    CHECK(info.stats.frames == 12);
+    CHECK(info.stats.fps == doctest::Approx(10).epsilon(0.15));
+
+    // Bob comes back: added again.
+    auto back = bvh_bytes(7, 2, "bob");
+    p.feed(framer, back.data(), back.size(), t);
+    events = drain(p);
+    REQUIRE(events.size() == 1);
+    CHECK(events[0].type == ReceiverEventType::AvatarAdded);
+    std::vector<AvatarInfo> all;
+    p.avatars(all);
+    CHECK(all.size() == 2);
+}
+
+TEST_CASE("pipeline: frame_index gaps count as missing frames; a restart does not") {
+    FramePipeline p;
+    p.reset(PipelineOptions{});
+    Framer framer;
+    const uint32_t indices[] = {10, 11, 14, 15, 20, 3, 4};
+    int64_t t = 0;
+    for (uint32_t i : indices) {
+        auto f = bvh_bytes(0, i, "a");
+        p.feed(framer, f.data(), f.size(), t += 4 * kMs);
+    }
+    AvatarInfo info;
+    REQUIRE(p.avatar(0, info));
+    CHECK(info.stats.frames_missing == 2 + 4);
+    CHECK(info.stats.last_frame_index == 4);
+    CHECK(info.stats.bytes == 7 * 1480);
+    CHECK(info.stats.jitter_ms == doctest::Approx(0));
+    BvhFrame latest;
+    FrameInfo fi;
+    REQUIRE(p.latest_bvh(0, latest, &fi));
+    CHECK(latest.frame_index == 4);
+    CHECK(fi.sequence == 7);
+    CHECK(fi.receive_ns == t);
+}
+
+TEST_CASE("pipeline: garbage before a frame is a resync of that avatar, and nothing good is lost") {
+    FramePipeline p;
+    p.reset(PipelineOptions{});
+    Framer framer;
+    std::vector<uint8_t> stream = bvh_bytes(0, 1, "a");
+    const uint8_t junk[] = {0x12, 0xff, 0xdd, 0x00, 0x99, 0x42, 0x42};
+    stream.insert(stream.end(), junk, junk + sizeof junk);
+    auto second = bvh_bytes(1, 1, "b");
+    stream.insert(stream.end(), second.begin(), second.end());
+    p.feed(framer, stream.data(), stream.size(), 1);
+    AvatarInfo a, b;
+    REQUIRE(p.avatar(0, a));
+    REQUIRE(p.avatar(1, b));
+    CHECK(a.stats.resyncs == 0);
+    CHECK(b.stats.resyncs >= 1);
+    CHECK(p.stats().resyncs == b.stats.resyncs);
+    CHECK(p.stats().bytes_skipped == sizeof junk);
+    CHECK(p.stats().frames == 2);
+}
+
+TEST_CASE("pipeline: avatars beyond max_avatars are counted, and a full record queue says so") {
+    FramePipeline p;
+    PipelineOptions o;
+    o.max_avatars = 2;
+    o.record_frames = 1;
+    p.reset(o);
+    Framer framer;
+    for (uint32_t a = 0; a < 3; ++a) {
+        auto f = bvh_bytes(a, 1, "x");
+        p.feed(framer, f.data(), f.size(), 5 * kMs);
+    }
+    for (uint32_t i = 2; i < 200; ++i) {
+        auto f = bvh_bytes(0, i, "x");
+        p.feed(framer, f.data(), f.size(), 5 * kMs + i);
+    }
+    ReceiverStats st = p.stats();
+    CHECK(st.avatars_dropped == 1);
+    CHECK(st.record_overflows > 0);
+    CHECK(st.record_overflows + p.recorded_pending() == 200); // every frame of the 2 kept avatars
+    bool reported = false;
+    for (const ReceiverEvent& ev : drain(p)) {
+        reported |= ev.type == ReceiverEventType::Error && ev.message_view().find("record queue full") == 0;
+    }
+    CHECK(reported);
+    AnyFrame f;
+    FrameInfo fi;
+    REQUIRE(p.pop_recorded(f, &fi));
+    CHECK(f.kind == FrameKind::Bvh);
+    CHECK(f.bvh.values[0] == 1.5f);
+}
+
+TEST_CASE("udp: two senders interleave halves of split frames; each is reassembled from its own datagrams") {
+    ReceiverConfig rc;
+    rc.transport = Transport::Udp;
+    rc.host = "127.0.0.1";
+    rc.port = 0;
+    rc.enable_record_queue = true;
+    Receiver rx;
+    REQUIRE(rx.start(rc));
+    const Endpoint to{0x7f000001, rx.bound_port()};
+    Socket s1, s2;
+    REQUIRE(s1.open(Socket::Type::Udp));
+    REQUIRE(s2.open(Socket::Type::Udp));
+    constexpr int kFrames = 20;
+    for (int i = 0; i < kFrames; ++i) {
+        auto a = bvh_bytes(0, uint32_t(i), "first", 1000.0f);
+        auto b = bvh_bytes(1, uint32_t(i), "second", -1000.0f);
+        REQUIRE(s1.send_to(a.data(), 1024, to) == 1024);
+        REQUIRE(s2.send_to(b.data(), 1024, to) == 1024);
+        REQUIRE(s1.send_to(a.data() + 1024, a.size() - 1024, to) == long(a.size() - 1024));
+        // Two whole frames in one datagram work as well.
+        std::vector<uint8_t> rest(b.begin() + 1024, b.end());
+        if (i == kFrames - 1) {
+            auto extra = bvh_bytes(1, uint32_t(i + 1), "second", -1000.0f);
+            rest.insert(rest.end(), extra.begin(), extra.end());
+        }
+        REQUIRE(s2.send_to(rest.data(), rest.size(), to) == long(rest.size()));
+    }
+    REQUIRE(wait_until([&] { return rx.recorded_pending() >= 2 * kFrames + 1; }, 5000));
+    AnyFrame f;
+    int good = 0;
+    while (rx.pop_recorded(f)) {
+        float base = f.avatar_index() == 0 ? 1000.0f : -1000.0f;
+        bool ok = true;
+        for (int i = 0; i < f.bvh.data_count; ++i) {
+            ok &= f.bvh.values[size_t(i)] == base + float(i);
+        }
+        good += ok;
+    }
+    CHECK(good == 2 * kFrames + 1);
+    CHECK(rx.stats().resyncs == 0);
+    AvatarInfo info;
+    REQUIRE(rx.avatar(1, info));
+    CHECK(info.stats.frames_missing == 0);
+}
