@@ -110,9 +110,10 @@ Parsed parse_name(const std::string& name) {
     if (tip) {
         return r;
     }
-    std::string core;
+    std::string core, finger_core;
     int finger = -1;
     for (const std::string& w : words) {
+        core += w;
         if (w == "thumb") {
             finger = 0;
         } else if (w == "index" || w == "pointer") {
@@ -124,11 +125,11 @@ Parsed parse_name(const std::string& name) {
         } else if (w == "pinky" || w == "little" || w == "pinkie") {
             finger = 4;
         } else if (w != "f" && w != "hand") { // rigify's f_index, Mixamo's HandIndex
-            core += w;
+            finger_core += w;
         }
     }
     if (finger >= 0) {
-        if (r.side == Side::None || !core.empty()) {
+        if (r.side == Side::None || !finger_core.empty()) {
             return r;
         }
         if (number >= 4) {
