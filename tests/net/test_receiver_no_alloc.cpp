@@ -1,85 +1,13 @@
-// Steady-state frames make no heap allocation. This file replaces the global operator new for
-// the whole test runner with one that counts while a window is open; the window covers the
-// receive path only (network threads running, the main thread reading mailboxes).
+// Steady-state frames make no heap allocation. The runner's operator new counts every
+// allocation (tests/core/alloc_counter.cpp); the counting window covers the receive path only:
+// network threads running, the main thread reading mailboxes like a game loop.
 #include "core/net/receiver.h"
 #include "core/sim/sim_server.h"
 #include "net_test_util.h"
 
-#include <atomic>
-#include <cstdlib>
+#include "core/alloc_counter.h"
+
 #include <doctest/doctest.h>
-#include <new>
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<uint64_t> g_allocations{0};
-
-void* counted_alloc(std::size_t size) {
-    if (g_counting.load(std::memory_order_relaxed)) {
-        g_allocations.fetch_add(1, std::memory_order_relaxed);
-    }
-    void* p = std::malloc(size ? size : 1);
-    if (!p) {
-        std::abort();
-    }
-    return p;
-}
-
-void* counted_aligned_alloc(std::size_t size, std::align_val_t align) {
-    if (g_counting.load(std::memory_order_relaxed)) {
-        g_allocations.fetch_add(1, std::memory_order_relaxed);
-    }
-    std::size_t a = std::size_t(align);
-    void* p = std::aligned_alloc(a, (size + a - 1) / a * a);
-    if (!p) {
-        std::abort();
-    }
-    return p;
-}
-} // namespace
-
-void* operator new(std::size_t size) {
-    return counted_alloc(size);
-}
-void* operator new[](std::size_t size) {
-    return counted_alloc(size);
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-    return counted_alloc(size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-    return counted_alloc(size);
-}
-void* operator new(std::size_t size, std::align_val_t a) {
-    return counted_aligned_alloc(size, a);
-}
-void* operator new[](std::size_t size, std::align_val_t a) {
-    return counted_aligned_alloc(size, a);
-}
-void operator delete(void* p) noexcept {
-    std::free(p);
-}
-void operator delete[](void* p) noexcept {
-    std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-    std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-    std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-    std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-    std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-    std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-    std::free(p);
-}
 
 using namespace axis;
 using axis::test::wait_until;
@@ -92,8 +20,7 @@ uint64_t allocations_during(Receiver& rx, int avatars, int ms, uint64_t& frames_
     auto calc = std::make_unique<CalcFrame>();
     ReceiverEvent ev;
     const uint64_t before = rx.stats().frames;
-    g_allocations.store(0);
-    g_counting.store(true);
+    test::AllocationScope scope;
     const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
     while (std::chrono::steady_clock::now() < until) {
         for (int a = 0; a < avatars; ++a) {
@@ -104,9 +31,9 @@ uint64_t allocations_during(Receiver& rx, int avatars, int ms, uint64_t& frames_
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
-    g_counting.store(false);
+    const uint64_t allocations = scope.count();
     frames_seen = rx.stats().frames - before;
-    return g_allocations.load();
+    return allocations;
 }
 
 void warm_up(Receiver& rx, int avatars) {
@@ -126,12 +53,12 @@ SimulatorConfig sim(SimPacketKind kind) {
 } // namespace
 
 TEST_CASE("no heap allocation per frame: the counting operator new really counts") {
-    g_allocations.store(0);
-    g_counting.store(true);
+    test::AllocationScope scope;
     auto* p = new int(3);
-    g_counting.store(false);
+    asm volatile("" : : "g"(p) : "memory"); // the allocation must really happen
+    const uint64_t n = scope.count();
     delete p;
-    CHECK(g_allocations.load() == 1);
+    CHECK(n == 1);
 }
 
 TEST_CASE("no heap allocation per frame in steady state") {
