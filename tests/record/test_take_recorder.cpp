@@ -1,0 +1,113 @@
+// Take recorder: tracks from target and source poses, gap detection, reduction, BVH export.
+#include "core/record/take_recorder.h"
+#include "core/retarget/retargeter.h"
+#include "retarget/retarget_test_util.h"
+
+#include <doctest/doctest.h>
+
+using namespace axis;
+using namespace axis::test;
+
+TEST_CASE("take recorder: target poses become per-bone tracks, gaps are reported from frame_index") {
+    SourceSkeleton s = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    TargetSkeleton t = copy_of_source(s);
+    BoneMapping m;
+    for (int i = 0; i < kBoneCount; ++i) {
+        m.set(i, bone_table(s.kind).names[size_t(i)], t);
+    }
+    Retargeter rt;
+    REQUIRE(rt.setup(s, t, m));
+    TakeRecorder rec;
+    rec.begin_target(t, {rt.target_hips()});
+    rec.reserve(100);
+    std::mt19937 rng(30);
+    TargetPose out;
+    out.resize(t.size());
+    const uint32_t indices[] = {100, 101, 102, 105, 106, 106, 107, 110};
+    std::vector<TargetPose> kept;
+    int k = 0;
+    for (uint32_t idx : indices) {
+        SourcePose p = random_pose(s, rng);
+        rt.retarget(p, out);
+        bool added = rec.add_target_pose(1000.0 + (idx - 100) / 60.0, idx, out);
+        CHECK(added == (k != 5)); // the repeated 106 is dropped
+        if (added) {
+            kept.push_back(out);
+        }
+        ++k;
+    }
+    CHECK(rec.frame_count() == 7);
+    REQUIRE(rec.gaps().size() == 2);
+    CHECK(rec.gaps()[0].last_index == 102);
+    CHECK(rec.gaps()[0].next_index == 105);
+    CHECK(rec.gaps()[0].missing() == 2);
+    CHECK(rec.gaps()[0].time == doctest::Approx(5 / 60.0));
+    CHECK(rec.gaps()[1].missing() == 2);
+    Take take = rec.finish(KeyReductionBounds{0, 0});
+    CHECK(take.frame_count == 7);
+    CHECK(take.length == doctest::Approx(10 / 60.0));
+    REQUIRE(take.tracks.size() == size_t(t.size()));
+    CHECK(take.tracks[0].bone == "Hips");
+    CHECK(take.tracks[0].position.size() == 7);
+    CHECK(take.tracks[1].position.empty());
+    for (size_t b = 0; b < take.tracks.size(); ++b) {
+        REQUIRE(take.tracks[b].rotation.size() == 7);
+        for (size_t f = 0; f < kept.size(); ++f) {
+            CHECK(take.tracks[b].rotation[f].value == kept[f].local[b].rotation);
+        }
+    }
+    CHECK(take.tracks[0].rotation[3].time == doctest::Approx(5 / 60.0));
+    // Reduced with the default bound, every key stays within it.
+    Take reduced = rec.finish();
+    for (size_t b = 0; b < reduced.tracks.size(); ++b) {
+        for (const RotationKey& key : take.tracks[b].rotation) {
+            CHECK(rotation_angle_degrees(sample_track(reduced.tracks[b].rotation, key.time), key.value) <=
+                  0.1001f);
+        }
+    }
+}
+
+TEST_CASE(
+    "take recorder: a source take writes a BVH on the source skeleton that reads back as the same motion") {
+    SourceSkeleton s = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    TakeRecorder rec;
+    rec.begin_source(s);
+    std::mt19937 rng(31);
+    std::vector<SourcePose> poses;
+    for (int i = 0; i < 30; ++i) {
+        poses.push_back(random_pose(s, rng, 80));
+        REQUIRE(rec.add_source_pose(i / 90.0, uint32_t(i), poses.back()));
+    }
+    Take take = rec.finish();
+    CHECK(take.tracks[size_t(find_bone(s.kind, "Neck1"))].bone == "Neck1");
+    CHECK(take.tracks[0].position.size() >= 2);
+    BvhFile bvh;
+    std::string err;
+    REQUIRE_MESSAGE(rec.to_bvh(bvh, 0, &err), err);
+    CHECK(bvh.frame_count == 30);
+    CHECK(bvh.frame_time == doctest::Approx(1 / 90.0));
+    CHECK(bvh.channel_count() == 354);
+    BvhFile back;
+    REQUIRE_MESSAGE(parse_bvh(write_bvh(bvh), back, &err), err);
+    SourceSkeleton s2 = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    REQUIRE_MESSAGE(s2.set_from_bvh(back, &err), err);
+    float max_rot = 0, max_pos = 0;
+    for (int i = 0; i < 30; ++i) {
+        SourcePose p;
+        REQUIRE(pose_from_bvh_row(s2, back, i, p));
+        for (int b = 0; b < kBoneCount; ++b) {
+            max_rot = std::max(
+                max_rot, angle_deg(p.local_rotation[size_t(b)], poses[size_t(i)].local_rotation[size_t(b)]));
+            max_pos = std::max(max_pos, glm::length(p.global_position[size_t(b)] -
+                                                    poses[size_t(i)].global_position[size_t(b)]));
+        }
+    }
+    MESSAGE("source take -> BVH -> pose: max rotation error " << max_rot << " deg, position " << max_pos
+                                                              << " m");
+    CHECK(max_rot < 0.01f);
+    CHECK(max_pos < 1e-4f);
+    TakeRecorder target_rec;
+    TargetSkeleton t = copy_of_source(s);
+    target_rec.begin_target(t);
+    CHECK_FALSE(target_rec.to_bvh(bvh, 0, &err));
+}
