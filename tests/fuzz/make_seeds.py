@@ -1,0 +1,75 @@
+#!/usr/bin/env python3
+"""Writes the libFuzzer seed corpora under tests/fuzz/seeds/ (small real frames of every kind)."""
+import os
+import struct
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def name32(s):
+    return s.encode("utf-8").ljust(32, b"\0")
+
+
+def bvh(n, disp, ref, version=(1, 1, 0, 1), name="chr00", raw58=0):
+    major, minor, rev, build = version
+    h = struct.pack("<H4BHBBI32sIIIIH", 0xDDFF, build, rev, minor, major, n, disp, ref, 0, name32(name), 2, 1, 0,
+                    raw58, 0xEEFF)
+    return h + struct.pack("<%df" % n, *[float(i % 90) - 45 for i in range(n)])
+
+
+def bvh_gen_a(n):
+    h = struct.pack("<H4BIiiI32sIIH", 0xDDFF, 3, 0, 0, 1, n, 0, 0, 1, name32("Avatar01"), 0, 5, 0xEEFF)
+    return h + struct.pack("<%df" % n, *([0.5] * n))
+
+
+def calc(mask, parts):
+    sizes = {0x01: 4, 0x02: 16, 0x04: 12, 0x08: 12, 0x10: 12, 0x20: 12, 0x40: 16, 0x80: 4}
+    block = sum(v for k, v in sizes.items() if mask & k)
+    body = bytes((i * 7) & 0xFF for i in range(block * parts))
+    return struct.pack("<H4BII32sIIIIH", 0xDCCF, 0, 0, 0, 2, len(body), 0, name32("演员一"), 6, 1, mask, 0,
+                       0xECCF) + body
+
+
+def legacy(bones):
+    n = bones * 16 + 2
+    return struct.pack("<H4BII32sIIIIH", 0x88FF, 3, 0, 0, 1, n, 0, name32("Avatar00"), 9, 0, 0, 0,
+                       0x99FF) + struct.pack("<%df" % n, *([0.25] * n))
+
+
+def string(n):
+    return ("0 Avatar00 " + " ".join("%.9g" % (i * 0.5) for i in range(n)) + " ||\r\n").encode()
+
+
+def command_old():
+    return struct.pack("<H60sH", 0xAAFF, b"\0" * 60, 0xBBFF)
+
+
+def command_new(k):
+    return struct.pack("<HHHIIH", 0xAAFF, 1, 1001, k, 0, 0xBBFF) + b"\x01" * k
+
+
+def gen_c():
+    f = bvh(354, 1, 0, version=(2, 1, 0, 4), raw58=0x40000000)
+    return f + struct.pack("<I", 1) + b"\0" * 44 + struct.pack("<I", 1) + b"\0" * 128 + struct.pack("<I", 2) + b"\0" * 8
+
+
+SEEDS = {
+    "bvh_354": bvh(354, 1, 0),
+    "bvh_180": bvh(180, 0, 0),
+    "bvh_186_360": bvh(186, 0, 1) + bvh(360, 1, 1),
+    "bvh_gen_a": bvh_gen_a(180),
+    "bvh_gen_c": gen_c(),
+    "calc_fe": calc(0xFE, 59),
+    "calc_subset": calc(0x42, 3) + calc(0x81, 2),
+    "legacy_calc": legacy(21),
+    "string": string(180),
+    "mixed": b"junk" + command_old() + bvh(180, 0, 0)[:700] + bvh(180, 0, 0) + command_new(8) + string(6)
+    + calc(0x80, 4) + legacy(1)[:90],
+}
+
+for target in ("fuzz_framer", "fuzz_decoders"):
+    d = os.path.join(HERE, "seeds", target)
+    os.makedirs(d, exist_ok=True)
+    for name, data in SEEDS.items():
+        with open(os.path.join(d, name + ".bin"), "wb") as f:
+            f.write(data)
