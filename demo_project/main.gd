@@ -24,9 +24,20 @@ var fell_back := false
 var last_take := ""
 var _start_msec := 0
 var _take_counter := 0
+# --self-check: run, then print one "AXIS_DEMO_CHECK {json}" line with what happened and quit
+# (tests/godot/tests/test_demo_project.gd reads it).
+var _self_check := false
+var _check_samples: Array[Dictionary] = []
+var _check_next_msec := 0
+const SELF_CHECK_TIMEOUT_MSEC := 15000
 
 
 func _ready() -> void:
+	for arg in OS.get_cmdline_user_args():
+		if arg.begins_with("--port="):
+			live_port = int(arg.trim_prefix("--port="))
+		elif arg == "--self-check":
+			_self_check = true
 	note_label.visible = false
 	# The receiver autostarts with the scene's settings; restart it with ours.
 	receiver.stop()
@@ -43,6 +54,8 @@ func _process(_delta: float) -> void:
 		if Time.get_ticks_msec() - _start_msec >= int(fallback_seconds * 1000.0):
 			fall_back_to_simulator()
 	status_label.text = hud_text()
+	if _self_check:
+		_run_self_check()
 
 
 ## Switches to the in-process simulator with several performers and shows the note.
@@ -155,3 +168,73 @@ func hud_text() -> String:
 		lines.append("Last take: %s (saved to %s)" % [last_take, take_library_path])
 	lines.append("Keys: Tab / 1-3 avatar   H hips translation   R record / stop   P play last take")
 	return "\n".join(lines)
+
+
+## Five snapshots 0.2 s apart once every performer is posed (or the timeout), then quit.
+func _run_self_check() -> void:
+	var now := Time.get_ticks_msec()
+	var posed := receiver.get_avatars().size() >= simulator_avatars
+	for rig in performers:
+		posed = posed and rig.modifier != null and rig.modifier.has_pose()
+	var timed_out := now - _start_msec > SELF_CHECK_TIMEOUT_MSEC
+	if not timed_out and (not posed or now < _check_next_msec):
+		return
+	_check_samples.append(_snapshot())
+	_check_next_msec = now + 200
+	if _check_samples.size() < 5 and not timed_out:
+		return
+	var first: Dictionary = _check_samples[0]
+	var last: Dictionary = _check_samples[-1]
+	var rigs := {}
+	for name: String in last.rigs:
+		var a: Dictionary = first.rigs[name]
+		var b: Dictionary = last.rigs[name]
+		# How far the left thigh swung away from its first direction: the walk swings it.
+		var moved := 0.0
+		for sample in _check_samples:
+			moved = maxf(moved, rad_to_deg((a.thigh as Vector3).angle_to(sample.rigs[name].thigh as Vector3)))
+		rigs[name] = {
+			"avatar": b.avatar,
+			"has_pose": b.has_pose,
+			"moved_deg": moved,
+			"hips_height": b.hips_height,
+		}
+	# The A-pose rig follows the selected avatar (0) like Performer0: their upper arms must point
+	# the same way if retargeting handles the different rest pose and bone axes.
+	var arm_a: Vector3 = last.rigs["ARig"].upper_arm
+	var arm_p: Vector3 = last.rigs["Performer0"].upper_arm
+	var names := []
+	for a: Dictionary in receiver.get_avatars():
+		names.append(String(a.name))
+	var report := {
+		"timed_out": timed_out,
+		"fell_back": fell_back,
+		"simulate": receiver.simulate,
+		"running": receiver.is_running(),
+		"avatars": names,
+		"note_visible": note_label.visible,
+		"note": note_label.text,
+		"hud": status_label.text,
+		"rigs": rigs,
+		"a_rig_arm_vs_performer0_deg": rad_to_deg(arm_a.angle_to(arm_p)),
+	}
+	print("AXIS_DEMO_CHECK " + JSON.stringify(report))
+	_self_check = false
+	get_tree().quit(0)
+
+
+func _snapshot() -> Dictionary:
+	var rigs := {}
+	var all: Array[Mannequin] = performers.duplicate()
+	all.append(a_rig)
+	for rig in all:
+		var sk := rig.skeleton
+		var pos := func(bone: String) -> Vector3: return sk.get_bone_global_pose(sk.find_bone(bone)).origin
+		rigs[String(rig.name)] = {
+			"avatar": rig.avatar_index,
+			"has_pose": rig.modifier != null and rig.modifier.has_pose(),
+			"thigh": pos.call("LeftLowerLeg") - pos.call("LeftUpperLeg"),
+			"upper_arm": pos.call("LeftLowerArm") - pos.call("LeftUpperArm"),
+			"hips_height": (pos.call("Hips") as Vector3).y,
+		}
+	return {"rigs": rigs}

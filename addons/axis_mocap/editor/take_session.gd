@@ -59,6 +59,8 @@ func start(host: Node, modifier: Node, player: AnimationPlayer, p_take_name: Str
 	recorder.set(&"library_path", library_path)
 	recorder.set(&"library_name", library_name)
 	recorder.set(&"take_name", take_name)
+	# The recorder renames a take whose name is already in the library ("take_001_2").
+	recorder.connect(&"recording_stopped", func(final_name: String, _animation: Animation) -> void: take_name = final_name)
 	if not bool(recorder.start(take_name)):
 		last_error = "The recorder did not start (see the Output panel)."
 		_discard_recorder()
@@ -71,13 +73,26 @@ func start(host: Node, modifier: Node, player: AnimationPlayer, p_take_name: Str
 func stop() -> Animation:
 	if recorder == null:
 		return null
+	var player := recorder.get_node_or_null(recorder.get(&"animation_player")) as AnimationPlayer
 	var animation: Animation = recorder.stop() as Animation
 	_discard_recorder()
 	if animation == null:
 		last_error = "No frames were recorded (is the stream running?)."
 		return null
+	_link_library_to_file(player)
 	take_finished.emit(take_name, animation, library_path)
 	return animation
+
+
+## The recorder saves the library to a file but the copy in the player has no path, so saving the
+## scene would embed every take in it. Pointing the resource at its file makes the scene refer to
+## the library file instead.
+func _link_library_to_file(player: AnimationPlayer) -> void:
+	if player == null or not player.has_animation_library(library_name):
+		return
+	var library := player.get_animation_library(library_name)
+	if library.resource_path.is_empty() and FileAccess.file_exists(library_path):
+		library.take_over_path(library_path)
 
 
 ## The player's animation name for a take ("mocap/take_001").

@@ -1,0 +1,99 @@
+# demo_project/ as a user gets it: the editor opens it with the plugin enabled and the main scene
+# open without script errors, and the game, with nothing answering on its port, falls back to the
+# built-in simulator within its one-second wait, says so on screen, and moves three performers
+# plus the A-pose rig, which points its arms like the T-pose rig of the same avatar.
+# Each check runs the same Godot binary as a child process on the demo project.
+extends "res://test_case.gd"
+
+
+func _demo_dir() -> String:
+	return ProjectSettings.globalize_path("res://").path_join("../../../demo_project").simplify_path()
+
+
+func _run_godot(args: PackedStringArray) -> Array:
+	var output: Array = []
+	var code := OS.execute(OS.get_executable_path(), args, output, true)
+	return [code, "\n".join(output)]
+
+
+## Lines that mean a script or the extension failed, ignoring the headless renderer's noise.
+static func _error_lines(log: String) -> PackedStringArray:
+	var bad := PackedStringArray()
+	for line in log.split("\n"):
+		if line.contains("SCRIPT ERROR") or line.contains("Parse Error") or line.contains("Failed to load script") \
+				or line.contains("Compile Error") or line.contains("GDExtension is not loaded") \
+				or (line.contains("ERROR") and line.to_lower().contains("axis")):
+			bad.append(line.strip_edges())
+	return bad
+
+
+## A TCP port with nothing listening: bound once to learn a free one, then released.
+static func _closed_port() -> int:
+	var server := TCPServer.new()
+	for port in range(47000, 47100):
+		if server.listen(port, "127.0.0.1") == OK:
+			server.stop()
+			return port
+	return 47999
+
+
+func test_editor_opens_demo_with_plugin() -> void:
+	var demo := _demo_dir()
+	if not FileAccess.file_exists(demo.path_join("project.godot")):
+		skip("demo_project/ not found at %s" % demo)
+		return
+	# The first editor run imports the project (icons, uid files) and writes .godot/extension_list.cfg.
+	var result := _run_godot(PackedStringArray(["--headless", "--editor", "--path", demo, "--quit-after", "400", "res://main.tscn"]))
+	var log: String = result[1]
+	var errors := _error_lines(log)
+	check(errors.is_empty(), "editor log has no script errors:\n" + "\n".join(errors))
+	var ext_list := FileAccess.get_file_as_string(demo.path_join(".godot/extension_list.cfg"))
+	check(ext_list.contains("res://addons/axis_mocap/axis_mocap.gdextension"), "the editor registered the extension (extension_list.cfg: %s)" % ext_list)
+
+
+func test_game_falls_back_to_simulator() -> void:
+	var demo := _demo_dir()
+	if not FileAccess.file_exists(demo.path_join("project.godot")):
+		skip("demo_project/ not found at %s" % demo)
+		return
+	# Running a project loads only the listed extensions (normally written by the editor's scan).
+	var ext_cfg := demo.path_join(".godot/extension_list.cfg")
+	if not FileAccess.file_exists(ext_cfg):
+		DirAccess.make_dir_recursive_absolute(demo.path_join(".godot"))
+		var f := FileAccess.open(ext_cfg, FileAccess.WRITE)
+		f.store_line("res://addons/axis_mocap/axis_mocap.gdextension")
+		f.close()
+	var port := _closed_port()
+	var result := _run_godot(PackedStringArray(["--headless", "--path", demo, "--", "--self-check", "--port=%d" % port]))
+	var log: String = result[1]
+	check_eq(int(result[0]), 0, "the demo exits cleanly")
+	var errors := _error_lines(log)
+	check(errors.is_empty(), "demo log has no script errors:\n" + "\n".join(errors))
+	var report: Dictionary = {}
+	for line in log.split("\n"):
+		if line.begins_with("AXIS_DEMO_CHECK "):
+			report = JSON.parse_string(line.trim_prefix("AXIS_DEMO_CHECK "))
+	if not check(not report.is_empty(), "the demo printed its self-check line; log tail:\n" + log.right(1500)):
+		return
+	check(not bool(report.timed_out), "every performer got a pose before the self-check timeout")
+	check(bool(report.fell_back), "fell back to the simulator (nothing listens on port %d)" % port)
+	check(bool(report.simulate) and bool(report.running), "the receiver runs the simulator")
+	check_eq((report.avatars as Array).size(), 3, "three simulated performers")
+	check(bool(report.note_visible), "the on-screen note is shown")
+	check(String(report.note).contains("simulator") and String(report.note).contains(str(port)), "the note says why: " + String(report.note))
+	check(String(report.hud).contains("built-in simulator"), "the HUD shows the state: " + String(report.hud))
+	var rigs: Dictionary = report.rigs
+	var seen_avatars := []
+	for name in ["Performer0", "Performer1", "Performer2", "ARig"]:
+		if not check(rigs.has(name), "rig %s reported" % name):
+			continue
+		var r: Dictionary = rigs[name]
+		check(bool(r.has_pose), "%s has a pose from the stream" % name)
+		check(float(r.moved_deg) > 1.0, "%s moves (left thigh swung %.2f° over 0.8 s)" % [name, float(r.moved_deg)])
+		check(float(r.hips_height) > 0.5 and float(r.hips_height) < 1.5, "%s stands on the floor (hips at %.2f m)" % [name, float(r.hips_height)])
+		if name != "ARig":
+			seen_avatars.append(int(r.avatar))
+	seen_avatars.sort()
+	check_eq(seen_avatars, [0, 1, 2], "the three performers follow avatars 0, 1, 2")
+	check(float(report.a_rig_arm_vs_performer0_deg) < 15.0,
+			"the A-pose rig's upper arm points like Performer0's (%.2f° apart)" % float(report.a_rig_arm_vs_performer0_deg))

@@ -1,0 +1,133 @@
+# The Calc plot's data model (a 10 s ring buffer), the sampler that feeds it from
+# AxisMocapReceiver.get_calc_frame(), and the dock's CSV export.
+extends "res://test_case.gd"
+
+const PlotBuffer := preload("res://addons/axis_mocap/editor/plot_buffer.gd")
+const CalcSampler := preload("res://addons/axis_mocap/editor/calc_sampler.gd")
+const CalcCsv := preload("res://addons/axis_mocap/editor/calc_csv.gd")
+
+
+func test_buffer_keeps_the_last_ten_seconds() -> void:
+	var buffer := PlotBuffer.new(10.0, 240.0)
+	check_eq(buffer.visible_count(), 0, "empty")
+	check_eq(buffer.value_range(), Vector2(-1, 1), "default range when empty")
+	# 30 s at 60 Hz: more than the window, less than the capacity (2401).
+	for i in 1801:
+		buffer.push(i / 60.0, Vector3(sin(i * 0.01), float(i), -float(i)))
+	check_eq(buffer.stored_count(), 1801, "all samples stored")
+	check_eq(buffer.visible_count(), 601, "samples from 20 s to 30 s inclusive")
+	check_near(buffer.time_at(0), 20.0, 1e-9, "oldest visible")
+	check_near(buffer.time_at(600), 30.0, 1e-9, "newest visible")
+	var ascending := true
+	for i in range(1, buffer.visible_count()):
+		ascending = ascending and buffer.time_at(i) > buffer.time_at(i - 1)
+	check(ascending, "visible samples run oldest to newest")
+	var newest := buffer.value_at(600)
+	check(newest.is_equal_approx(Vector3(sin(1800 * 0.01), 1800.0, -1800.0)), "newest value: %s" % str(newest))
+	var r := buffer.value_range()
+	check_near(r.x, -1800.0, 1e-6, "range minimum over x, y, z of the window")
+	check_near(r.y, 1800.0, 1e-6, "range maximum")
+	check(not buffer.push(29.0, Vector3.ZERO), "a sample older than the newest is refused")
+	check_eq(buffer.visible_count(), 601, "and not stored")
+
+
+func test_buffer_wraps_around() -> void:
+	var buffer := PlotBuffer.new(1.0, 10.0)  # capacity 11
+	check_eq(buffer.capacity(), 11, "capacity = window x rate + 1")
+	for i in 100:
+		buffer.push(i * 0.05, Vector3(i, 0, 0))  # 20 Hz: twice the planned rate
+	check_eq(buffer.stored_count(), 11, "the ring holds its capacity")
+	check_eq(buffer.visible_count(), 11, "the window is cut by the capacity here")
+	check_eq(buffer.value_at(10).x, 99.0, "newest")
+	check_eq(buffer.value_at(0).x, 89.0, "oldest kept")
+	buffer.clear()
+	check_eq(buffer.visible_count(), 0, "clear")
+
+
+func _frame(index: int, parts: int, offset: float) -> Dictionary:
+	var accel := PackedVector3Array()
+	var position := PackedVector3Array()
+	var gyro := PackedVector3Array()
+	var velocity := PackedVector3Array()
+	var sensor_quat := PackedVector4Array()
+	var bone_quat := PackedVector4Array()
+	var lost := PackedInt32Array()
+	for p in parts:
+		accel.append(Vector3(p, offset, -p))
+		position.append(Vector3(p * 0.1, 1.0 + offset, 0.5))
+		gyro.append(Vector3(0.1, 0.2, 0.3))
+		velocity.append(Vector3(-1, -2, -3))
+		sensor_quat.append(Vector4(0, 0, 0, 1))
+		bone_quat.append(Vector4(0.5, 0.5, 0.5, 0.5))
+		lost.append(1 if p == 2 else 0)
+	return {"frame_index": index, "accel": accel, "position": position, "gyro": gyro, "velocity": velocity,
+			"sensor_quat": sensor_quat, "bone_quat": bone_quat, "lost": lost}
+
+
+func test_sampler_picks_part_and_quantity_once_per_frame() -> void:
+	var sampler := CalcSampler.new()
+	sampler.select(0, 3, 0)  # avatar 0, body part 3, acceleration
+	check_eq(sampler.quantity_key(), "accel", "quantity 0 is acceleration")
+	check(sampler.sample_frame(_frame(10, 59, 0.5), 1.0), "a new frame is sampled")
+	check(not sampler.sample_frame(_frame(10, 59, 0.7), 1.1), "the same frame index is not sampled twice")
+	check(sampler.sample_frame(_frame(11, 59, 0.7), 1.2), "the next frame is")
+	check_eq(sampler.buffer.visible_count(), 2, "two samples")
+	check_eq(sampler.buffer.value_at(1), Vector3(3, 0.7, -3), "body part 3's acceleration")
+	sampler.select(0, 5, 3)  # position of part 5
+	check_eq(sampler.buffer.visible_count(), 0, "a new selection starts a fresh graph")
+	check(sampler.sample_frame(_frame(11, 59, 0.7), 2.0), "same frame, new selection: sampled")
+	check_eq(sampler.buffer.value_at(0), Vector3(0.5, 1.7, 0.5), "body part 5's position")
+	check(not sampler.sample_frame({}, 3.0), "an empty frame (no Calc data) adds nothing")
+	check(not sampler.sample_frame(_frame(12, 4, 0.0), 3.0), "a part the frame lacks adds nothing")
+	check_eq(CalcSampler.part_count(_frame(1, 59, 0)), 59, "part count")
+
+
+func test_sampler_reads_the_receiver() -> void:
+	var receiver := AxisMocapReceiver.new()
+	receiver.autostart = false
+	receiver.simulate = true
+	add_child(receiver)
+	receiver.start()
+	var got := await wait_until(func() -> bool: return not receiver.get_calc_frame(0).is_empty(), 3.0)
+	if not got:
+		receiver.stop()
+		skip("the in-process simulator sends no Calc frames")
+		return
+	var sampler := CalcSampler.new()
+	sampler.select(0, 0, 3)  # Hips position
+	var t := 0.0
+	var deadline := Time.get_ticks_msec() + 5000
+	while sampler.buffer.visible_count() < 10 and Time.get_ticks_msec() < deadline:
+		sampler.sample(receiver, t)
+		t += 1.0 / 60.0
+		await get_tree().process_frame
+	check(sampler.buffer.visible_count() >= 10, "ten live samples")
+	var hips: Vector3 = sampler.buffer.value_at(sampler.buffer.visible_count() - 1)
+	check(hips.y > 0.3 and hips.y < 1.5, "Hips joint position is about a metre up: %s" % str(hips))
+	receiver.stop()
+
+
+func test_csv_export_matches_axis_studio_layout() -> void:
+	var csv := CalcCsv.new(2)
+	check(csv.capture(_frame(5, 3, 0.0), 10.0), "frame 5 kept")
+	check(not csv.capture(_frame(5, 3, 0.0), 10.1), "a repeated frame is not kept twice")
+	check(csv.capture(_frame(6, 3, 0.25), 10.5), "frame 6 kept")
+	check(csv.capture(_frame(7, 3, 0.5), 11.0), "frame 7 kept")
+	check_eq(csv.frame_count(), 2, "bounded: the oldest frame was dropped")
+	var path := "user://test_calc_export.csv"
+	var names := AxisMocapReceiver.get_bone_names(AxisMocapReceiver.SKELETON_AXIS_STUDIO)
+	check_eq(csv.write(path, names), OK, "written")
+	var lines := FileAccess.get_file_as_string(path).strip_edges().split("\n")
+	check_eq(lines.size(), 3, "header + two frames")
+	var header := lines[0].split(",")
+	check_eq(header.size(), 2 + 3 * 21, "Frame, Time, then 21 columns per body part")
+	check_eq(Array(header.slice(0, 7)), ["Frame", "Time", "Hips-Lost", "Hips-Sensor-Quat-x", "Hips-Sensor-Quat-y", "Hips-Sensor-Quat-z", "Hips-Sensor-Quat-w"], "first columns")
+	check(header.has("RightUpLeg-Joint-Posi-y"), "columns are named after the Axis bones")
+	check(header.has("RightLeg-Bone-Quat-w"), "last field of the third part")
+	var row := lines[2].split(",")
+	check_eq(row[0], "7", "frame index")
+	check_near(float(row[1]), 0.5, 1e-6, "time from the first exported frame")
+	check_near(float(row[header.find("RightUpLeg-Joint-Posi-y")]), 1.5, 1e-6, "a position value lands in its column")
+	check_eq(row[header.find("RightLeg-Lost")], "1", "lost flag of part 2")
+	check_near(float(row[header.find("RightUpLeg-Sensor-Acce-x")]), 1.0, 1e-6, "acceleration")
+	DirAccess.remove_absolute(ProjectSettings.globalize_path(path))
