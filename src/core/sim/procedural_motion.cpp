@@ -33,13 +33,15 @@ void procedural_walk(double seconds, int avatar, SkeletonPose& out) {
     const float s = float(std::sin(phase));
     const float c = float(std::cos(phase));
     const float s2 = float(std::cos(2 * phase));
+    // The feet trail the hip swing because of the knee bend; the arms follow the feet.
+    const float arm = float(std::sin(phase - 0.45));
 
     // Hips: forward along a circle, heading = tangent (yaw about +Y), a little bob and sway.
     const double heading = kSpeed / kCircleRadius * seconds + 0.7 * avatar;
     const float hips_y = table.rest_offsets[0].y;
     out.offset[0] = glm::vec3(float(kCircleRadius * (1 - std::cos(heading)) + 300.0 * avatar),
                               hips_y - 2.0f + 2.0f * s2, float(kCircleRadius * std::sin(heading)));
-    out.rotation[0] = yxz(float(glm::degrees(heading)) + 5 * s, 3, 2 * c);
+    out.rotation[0] = yxz(float(glm::degrees(heading)) + 5 * s, 1, 2 * c);
 
     // Legs (bones 1-3 right, 4-6 left). Negative X rotation swings a leg forward (+Z).
     const float right_hip = -25 * s, left_hip = 25 * s;
@@ -59,10 +61,10 @@ void procedural_walk(double seconds, int avatar, SkeletonPose& out) {
 
     // Arms hang down (Z rotation from the T-pose) and swing opposite to the leg of their side;
     // elbows bend forward.
-    out.rotation[14] = yxz(0, 20 * s, 72);                      // RightArm
-    out.rotation[15] = yxz(25 + 10 * std::max(0.0f, -s), 0, 0); // RightForeArm
-    out.rotation[37] = yxz(0, -20 * s, -72);                    // LeftArm
-    out.rotation[38] = yxz(-25 - 10 * std::max(0.0f, s), 0, 0); // LeftForeArm
+    out.rotation[14] = yxz(0, 20 * arm, 72);                      // RightArm
+    out.rotation[15] = yxz(25 + 10 * std::max(0.0f, -arm), 0, 0); // RightForeArm
+    out.rotation[37] = yxz(0, -20 * arm, -72);                    // LeftArm
+    out.rotation[38] = yxz(-25 - 10 * std::max(0.0f, arm), 0, 0); // LeftForeArm
 
     // Fingers relaxed: a slight curl towards the palm.
     for (int b = 17; b <= 35; ++b) {

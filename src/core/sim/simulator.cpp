@@ -269,10 +269,16 @@ bool Simulator::open(const SimulatorConfig& config, std::string* error) {
             first += int(d.file.joints[j].channels.size());
         }
         int found = 0;
+        // The two skeletons share names at different indices (Neck is 10 in Axis Studio, 11 in
+        // Axis Neuron), so pick the file's skeleton first and match names within it.
+        const SkeletonKind kind =
+            d.file.find_joint("Spine3") >= 0 ? SkeletonKind::AxisNeuron : SkeletonKind::AxisStudio;
+        const SkeletonKind other =
+            kind == SkeletonKind::AxisNeuron ? SkeletonKind::AxisStudio : SkeletonKind::AxisNeuron;
         for (int b = 0; b < kBoneCount; ++b) {
-            int j = d.file.find_joint(bone_table(SkeletonKind::AxisStudio).names[size_t(b)]);
-            if (j < 0) {
-                j = d.file.find_joint(bone_table(SkeletonKind::AxisNeuron).names[size_t(b)]);
+            int j = d.file.find_joint(bone_table(kind).names[size_t(b)]);
+            if (j < 0 && find_bone(kind, bone_table(other).names[size_t(b)]) < 0) {
+                j = d.file.find_joint(bone_table(other).names[size_t(b)]);
             }
             d.file_joint[size_t(b)] = j;
             d.file_order[size_t(b)] = kDefaultRotationOrder;
