@@ -401,6 +401,22 @@ PackedStringArray AxisMocapReceiver::get_bone_names(SkeletonKind p_kind) {
     return names;
 }
 
+PackedInt32Array AxisMocapReceiver::get_bone_parents(SkeletonKind p_kind) {
+    PackedInt32Array parents;
+    for (int parent : axis::bone_table(core_kind(p_kind)).parents) {
+        parents.push_back(parent);
+    }
+    return parents;
+}
+
+PackedVector3Array AxisMocapReceiver::get_bone_rest_offsets(SkeletonKind p_kind) {
+    PackedVector3Array offsets;
+    for (const glm::vec3& offset : axis::SourceSkeleton::standard(core_kind(p_kind)).rest_offsets) {
+        offsets.push_back(to_godot(offset));
+    }
+    return offsets;
+}
+
 void AxisMocapReceiver::_bind_methods() {
     ClassDB::bind_method(D_METHOD("set_host", "host"), &AxisMocapReceiver::set_host);
     ClassDB::bind_method(D_METHOD("get_host"), &AxisMocapReceiver::get_host);
@@ -444,6 +460,10 @@ void AxisMocapReceiver::_bind_methods() {
     ClassDB::bind_method(D_METHOD("get_stats"), &AxisMocapReceiver::get_stats);
     ClassDB::bind_static_method("AxisMocapReceiver", D_METHOD("get_bone_names", "skeleton_kind"),
                                 &AxisMocapReceiver::get_bone_names);
+    ClassDB::bind_static_method("AxisMocapReceiver", D_METHOD("get_bone_parents", "skeleton_kind"),
+                                &AxisMocapReceiver::get_bone_parents);
+    ClassDB::bind_static_method("AxisMocapReceiver", D_METHOD("get_bone_rest_offsets", "skeleton_kind"),
+                                &AxisMocapReceiver::get_bone_rest_offsets);
 
     ADD_PROPERTY(PropertyInfo(Variant::STRING, "host"), "set_host", "get_host");
     ADD_PROPERTY(PropertyInfo(Variant::INT, "port", PROPERTY_HINT_RANGE, "0,65535"), "set_port", "get_port");

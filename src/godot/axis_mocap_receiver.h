@@ -8,7 +8,9 @@
 
 #include <godot_cpp/classes/node.hpp>
 #include <godot_cpp/variant/dictionary.hpp>
+#include <godot_cpp/variant/packed_int32_array.hpp>
 #include <godot_cpp/variant/packed_string_array.hpp>
+#include <godot_cpp/variant/packed_vector3_array.hpp>
 #include <godot_cpp/variant/transform3d.hpp>
 #include <godot_cpp/variant/typed_array.hpp>
 #include <memory>
@@ -71,6 +73,8 @@ class AxisMocapReceiver : public Node {
     Dictionary get_timecode(int p_avatar) const;
     Dictionary get_stats() const;
     static PackedStringArray get_bone_names(SkeletonKind p_kind);
+    static PackedInt32Array get_bone_parents(SkeletonKind p_kind);
+    static PackedVector3Array get_bone_rest_offsets(SkeletonKind p_kind);
 
     // For the other classes of the extension (not bound).
     const axis::Receiver& core() const { return *receiver; }

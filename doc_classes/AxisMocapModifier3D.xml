@@ -1,0 +1,48 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<class name="AxisMocapModifier3D" inherits="SkeletonModifier3D" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="https://raw.githubusercontent.com/godotengine/godot/master/doc/class.xsd">
+	<brief_description>
+		Drives its parent Skeleton3D with live motion capture from an AxisMocapReceiver.
+	</brief_description>
+	<description>
+		Add it as a child of the [Skeleton3D] to drive, point [member receiver] at an [AxisMocapReceiver] and give it a [MocapSkeleton] with the bone map. In every modification pass of the skeleton it takes the newest frame of the chosen avatar, retargets it onto the rig and sets the bone poses (rotations of every bone, positions of the Hips and, with root motion, the root bone).
+		As for every [SkeletonModifier3D], it runs after animation playback, [member SkeletonModifier3D.influence] blends its result with the pose underneath and [member SkeletonModifier3D.active] switches it off. It works in the editor (the model follows the performer in the viewport without running the scene) and in exported games.
+		Until a frame has arrived the skeleton keeps its pose. Changing the rig's bones or rests, the mapping or the receiver's skeleton settings is picked up on the next pass.
+	</description>
+	<tutorials>
+	</tutorials>
+	<methods>
+		<method name="calibrate">
+			<return type="bool" />
+			<description>
+				Calls [method MocapSkeleton.calibrate] with this modifier's receiver, avatar and skeleton: the performer's current pose and the rig's current pose become the reference pair. Returns [code]false[/code] when something is missing or no frame has arrived.
+			</description>
+		</method>
+		<method name="has_pose" qualifiers="const">
+			<return type="bool" />
+			<description>
+				Whether the last modification pass applied a mocap pose (there was a receiver, a mapping and a frame).
+			</description>
+		</method>
+	</methods>
+	<members>
+		<member name="avatar_index" type="int" setter="set_avatar_index" getter="get_avatar_index" default="0">
+			The avatar to follow, by its index in the stream. Ignored while [member avatar_name] is set.
+		</member>
+		<member name="avatar_name" type="String" setter="set_avatar_name" getter="get_avatar_name" default="&quot;&quot;">
+			When not empty, follow the avatar with this name instead of [member avatar_index].
+		</member>
+		<member name="mocap_skeleton" type="MocapSkeleton" setter="set_mocap_skeleton" getter="get_mocap_skeleton">
+			The bone map, retarget options and calibration for this rig.
+		</member>
+		<member name="receiver" type="NodePath" setter="set_receiver" getter="get_receiver" default="NodePath(&quot;&quot;)">
+			Path (relative to this node) of the [AxisMocapReceiver] to read frames from.
+		</member>
+	</members>
+	<signals>
+		<signal name="pose_applied">
+			<description>
+				Emitted in each modification pass after the mocap pose was written to the skeleton, before the skeleton blends it by influence. The skeleton's bone poses read in a handler are the retargeted ones.
+			</description>
+		</signal>
+	</signals>
+</class>

@@ -1,0 +1,212 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<class name="AxisMocapReceiver" inherits="Node" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="https://raw.githubusercontent.com/godotengine/godot/master/doc/class.xsd">
+	<brief_description>
+		Receives live motion capture from Noitom Axis Studio (or the built-in simulator).
+	</brief_description>
+	<description>
+		Connects to the BVH broadcast of Axis Studio (TCP client, or a bound UDP port) on a background thread, decodes every frame and keeps the newest one of each avatar. The main thread is never blocked by the network: [method start] returns at once, connection attempts and reconnects happen on the thread, and events (connection changes, avatars appearing or going stale, errors) are turned into signals in [method Node._process].
+		It runs in the editor too, so an [AxisMocapModifier3D] can preview the performer live in the viewport. It stops when it leaves the scene tree (also when the editor closes the scene) and when it is freed.
+		Set [member simulate] to stream a built-in procedural walk instead of connecting; this needs no Axis software and is what the tests use.
+		Bone indices are those of [method get_bone_names] for the [member skeleton_kind]; transforms are in Godot units (metres) and Godot space (Y up, the performer facing +Z).
+	</description>
+	<tutorials>
+	</tutorials>
+	<methods>
+		<method name="get_avatars" qualifiers="const">
+			<return type="Dictionary[]" />
+			<description>
+				Every avatar seen since [method start], active or lost, as dictionaries with the keys [code]index[/code] (int), [code]name[/code] (String), [code]active[/code] (bool, false once lost), [code]fps[/code] (float, frames per second over the last second), [code]frames[/code] (int), [code]frames_missing[/code] (int, gaps in the frame numbers), [code]latency_ms[/code] (float, age of the newest frame, -1 before any), [code]jitter_ms[/code] (float) and [code]last_frame_index[/code] (int).
+			</description>
+		</method>
+		<method name="get_bone_global_transform" qualifiers="const">
+			<return type="Transform3D" />
+			<param index="0" name="avatar" type="int" />
+			<param index="1" name="bone" type="int" />
+			<description>
+				The bone's transform in the performer's space (forward kinematics of the newest frame): rotation and position in metres. Identity when that avatar has sent no BVH frame.
+			</description>
+		</method>
+		<method name="get_bone_names" qualifiers="static">
+			<return type="PackedStringArray" />
+			<param index="0" name="skeleton_kind" type="int" enum="AxisMocapReceiver.SkeletonKind" />
+			<description>
+				The 59 joint names of that source skeleton, in stream order; a bone's index in this array is the [code]bone[/code] argument of the other methods.
+			</description>
+		</method>
+		<method name="get_bone_parents" qualifiers="static">
+			<return type="PackedInt32Array" />
+			<param index="0" name="skeleton_kind" type="int" enum="AxisMocapReceiver.SkeletonKind" />
+			<description>
+				The parent index of each of the 59 joints ([code]-1[/code] for Hips), in the order of [method get_bone_names].
+			</description>
+		</method>
+		<method name="get_bone_rest_offsets" qualifiers="static">
+			<return type="PackedVector3Array" />
+			<param index="0" name="skeleton_kind" type="int" enum="AxisMocapReceiver.SkeletonKind" />
+			<description>
+				The standard offset of each joint from its parent in metres, Godot space (for Hips, its height above the floor), used when the stream carries no displacement.
+			</description>
+		</method>
+		<method name="get_bone_transform" qualifiers="const">
+			<return type="Transform3D" />
+			<param index="0" name="avatar" type="int" />
+			<param index="1" name="bone" type="int" />
+			<description>
+				The bone's transform relative to its parent in the newest frame: rotation from the Euler channels in [member rotation_order], offset in metres (for Hips, its position in the world). Identity when that avatar has sent no BVH frame.
+			</description>
+		</method>
+		<method name="get_calc_frame" qualifiers="const">
+			<return type="Dictionary" />
+			<param index="0" name="avatar" type="int" />
+			<description>
+				The newest calculation ("Calc") frame of the avatar, one entry per body part: [code]sensor_quat[/code] and [code]bone_quat[/code] ([PackedVector4Array], quaternions as x, y, z, w), [code]gyro[/code], [code]accel[/code], [code]velocity[/code] and [code]position[/code] ([PackedVector3Array], in Axis units as sent), [code]lost[/code] ([PackedInt32Array]), plus [code]frame_index[/code]. Legacy Axis Neuron calc frames are returned the same way. Empty when the avatar has sent none.
+			</description>
+		</method>
+		<method name="get_stats" qualifiers="const">
+			<return type="Dictionary" />
+			<description>
+				Totals of this session: [code]running[/code], [code]connected[/code], [code]bytes[/code], [code]frames[/code], [code]resyncs[/code], [code]bytes_skipped[/code], [code]command_packets[/code], [code]decode_errors[/code], [code]connects[/code], [code]disconnects[/code], [code]record_overflows[/code], [code]event_overflows[/code], [code]avatars_dropped[/code], [code]thread_cpu_ms[/code] (CPU time of the network thread) and [code]bound_port[/code] (UDP).
+			</description>
+		</method>
+		<method name="get_timecode" qualifiers="const">
+			<return type="Dictionary" />
+			<param index="0" name="avatar" type="int" />
+			<description>
+				The timecode of the newest BVH frame as [code]hour[/code], [code]minute[/code], [code]second[/code], [code]frame[/code] and [code]rate_code[/code]. Empty when the frame carries none.
+			</description>
+		</method>
+		<method name="is_running" qualifiers="const">
+			<return type="bool" />
+			<description>
+				Whether the network thread (or the simulator) is running.
+			</description>
+		</method>
+		<method name="is_source_connected" qualifiers="const">
+			<return type="bool" />
+			<description>
+				TCP: connected to Axis Studio right now. UDP and simulator: running.
+			</description>
+		</method>
+		<method name="start">
+			<return type="bool" />
+			<description>
+				Starts receiving with the current properties (a fresh session: avatars and statistics start empty). Returns at once; the connection is made in the background and reported by [signal connected]. Returns [code]false[/code] and emits [signal error_occurred] when the settings are invalid or the UDP port cannot be bound. Does nothing when already running.
+			</description>
+		</method>
+		<method name="stop">
+			<return type="void" />
+			<description>
+				Stops the network thread (joined within about 100 ms). The newest frames, avatars and statistics stay readable until the next [method start]. Emits [signal disconnected] with the reason [code]"stopped"[/code] if the source was connected.
+			</description>
+		</method>
+	</methods>
+	<members>
+		<member name="autostart" type="bool" setter="set_autostart" getter="get_autostart" default="true">
+			Start when entering the scene tree, in the editor as well as in the running game.
+		</member>
+		<member name="emit_calc_frames" type="bool" setter="set_emit_calc_frames" getter="get_emit_calc_frames" default="false">
+			Emit [signal calc_frame_received] when a new calculation frame has arrived (checked once per process frame).
+		</member>
+		<member name="host" type="String" setter="set_host" getter="get_host" default="&quot;127.0.0.1&quot;">
+			TCP: the address of the machine running Axis Studio. UDP: the local address to bind ([code]"0.0.0.0"[/code] for every interface). Changing it while running reconnects.
+		</member>
+		<member name="port" type="int" setter="set_port" getter="get_port" default="7001">
+			TCP: Axis Studio's BVH broadcast port. UDP: the local port to bind (0 picks a free one, see [code]bound_port[/code] in [method get_stats]). Changing it while running reconnects.
+		</member>
+		<member name="reconnect_interval" type="float" setter="set_reconnect_interval" getter="get_reconnect_interval" default="0.5">
+			Longest wait in seconds between two connection attempts; retries start faster and back off up to this.
+		</member>
+		<member name="rotation_order" type="int" setter="set_rotation_order" getter="get_rotation_order" enum="AxisMocapReceiver.RotationOrder" default="2">
+			The channel order of the Euler angles in the stream, as set in Axis Studio's broadcast settings (YXZ by default).
+		</member>
+		<member name="simulate" type="bool" setter="set_simulate" getter="get_simulate" default="false">
+			Stream the built-in simulator (a procedural walk, binary BVH with displacement) in-process instead of connecting. Changing it while running restarts.
+		</member>
+		<member name="simulator_avatars" type="int" setter="set_simulator_avatars" getter="get_simulator_avatars" default="1">
+			Number of avatars the simulator sends, named [code]chr00[/code], [code]chr01[/code], ...
+		</member>
+		<member name="simulator_rate" type="int" setter="set_simulator_rate" getter="get_simulator_rate" default="60">
+			Frames per second the simulator sends.
+		</member>
+		<member name="skeleton_kind" type="int" setter="set_skeleton_kind" getter="get_skeleton_kind" enum="AxisMocapReceiver.SkeletonKind" default="0">
+			Which 59-joint skeleton the source streams: Axis Studio, or the legacy Axis Neuron one.
+		</member>
+		<member name="stale_timeout" type="float" setter="set_stale_timeout" getter="get_stale_timeout" default="1.0">
+			Seconds without a frame after which an avatar is reported lost ([signal avatar_lost]).
+		</member>
+		<member name="transport" type="int" setter="set_transport" getter="get_transport" enum="AxisMocapReceiver.Transport" default="0">
+			Connect to Axis Studio over TCP, or receive its UDP datagrams. Changing it while running reconnects.
+		</member>
+	</members>
+	<signals>
+		<signal name="avatar_added">
+			<param index="0" name="index" type="int" />
+			<param index="1" name="name" type="String" />
+			<description>
+				The first frame of an avatar arrived (or the first one after it was lost).
+			</description>
+		</signal>
+		<signal name="avatar_lost">
+			<param index="0" name="index" type="int" />
+			<param index="1" name="name" type="String" />
+			<description>
+				No frame of the avatar arrived for [member stale_timeout] seconds.
+			</description>
+		</signal>
+		<signal name="calc_frame_received">
+			<param index="0" name="index" type="int" />
+			<description>
+				A new calculation frame of the avatar is available from [method get_calc_frame]. Only with [member emit_calc_frames].
+			</description>
+		</signal>
+		<signal name="connected">
+			<description>
+				TCP connected, UDP port bound, or simulator started.
+			</description>
+		</signal>
+		<signal name="disconnected">
+			<param index="0" name="reason" type="String" />
+			<description>
+				The source went away (a TCP reconnect follows while running), or [method stop] was called ([code]reason[/code] is then [code]"stopped"[/code]).
+			</description>
+		</signal>
+		<signal name="error_occurred">
+			<param index="0" name="message" type="String" />
+			<description>
+				A problem worth showing: a failed connection attempt, undecodable data, a queue overflow, or invalid settings.
+			</description>
+		</signal>
+	</signals>
+	<constants>
+		<constant name="TRANSPORT_TCP" value="0" enum="Transport">
+			Connect to Axis Studio's TCP server.
+		</constant>
+		<constant name="TRANSPORT_UDP" value="1" enum="Transport">
+			Bind a UDP port and take the datagrams Axis Studio sends to it.
+		</constant>
+		<constant name="ROTATION_ORDER_XYZ" value="0" enum="RotationOrder">
+			Channels X, Y, Z.
+		</constant>
+		<constant name="ROTATION_ORDER_XZY" value="1" enum="RotationOrder">
+			Channels X, Z, Y.
+		</constant>
+		<constant name="ROTATION_ORDER_YXZ" value="2" enum="RotationOrder">
+			Channels Y, X, Z (Axis Studio's default).
+		</constant>
+		<constant name="ROTATION_ORDER_YZX" value="3" enum="RotationOrder">
+			Channels Y, Z, X.
+		</constant>
+		<constant name="ROTATION_ORDER_ZXY" value="4" enum="RotationOrder">
+			Channels Z, X, Y.
+		</constant>
+		<constant name="ROTATION_ORDER_ZYX" value="5" enum="RotationOrder">
+			Channels Z, Y, X.
+		</constant>
+		<constant name="SKELETON_AXIS_STUDIO" value="0" enum="SkeletonKind">
+			Axis Studio's skeleton: Neck, Neck1, Head; shoulders under Spine2.
+		</constant>
+		<constant name="SKELETON_AXIS_NEURON" value="1" enum="SkeletonKind">
+			The legacy Axis Neuron skeleton: Spine3, Neck, Head; shoulders under Spine3.
+		</constant>
+	</constants>
+</class>

@@ -1,0 +1,90 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<class name="AxisMocapRecorder" inherits="Node" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="https://raw.githubusercontent.com/godotengine/godot/master/doc/class.xsd">
+	<brief_description>
+		Records the output of an AxisMocapModifier3D into an Animation and an AnimationLibrary file.
+	</brief_description>
+	<description>
+		Between [method start] and [method stop] it keeps every new pose the [member modifier] writes (one per received frame, timed by when the frame arrived), then builds an [Animation] with a rotation-3D track for every bone and position-3D tracks for the bones whose position moves (the Hips, and the root with root motion). Keys are reduced within [member rotation_tolerance_deg] and [member position_tolerance_m] of the recorded curve. Track paths are relative to the root node of [member animation_player], so the clip plays back on that player.
+		The take is added to the library [member library_name] of the player (created when missing) and saved to [member library_path]: [code].res[/code] (binary, compressed) by default, or [code].tres[/code]. The file is written next to the target as [code].&lt;name&gt;.saving.&lt;ext&gt;[/code] and then renamed over it, so a failed save never destroys an existing library. Existing takes are never replaced: a name already used gets a [code]_2[/code], [code]_3[/code], ... suffix.
+		It works in the editor as in a running game; in the editor the file system dock is told about the saved file.
+	</description>
+	<tutorials>
+	</tutorials>
+	<methods>
+		<method name="get_recorded_frames" qualifiers="const">
+			<return type="int" />
+			<description>
+				Number of frames recorded in the current (or just stopped) take.
+			</description>
+		</method>
+		<method name="get_recorded_length" qualifiers="const">
+			<return type="float" />
+			<description>
+				Time in seconds of the newest recorded frame since the first one; this is the key time it gets in the [Animation].
+			</description>
+		</method>
+		<method name="is_recording" qualifiers="const">
+			<return type="bool" />
+			<description>
+				Whether a take is being recorded.
+			</description>
+		</method>
+		<method name="start">
+			<return type="bool" />
+			<param index="0" name="take_name" type="String" default="&quot;&quot;" />
+			<description>
+				Starts a take called [param take_name] (or [member take_name] when empty). Returns [code]false[/code] when already recording or when [member modifier] does not point to an [AxisMocapModifier3D] under a [Skeleton3D].
+			</description>
+		</method>
+		<method name="stop">
+			<return type="Animation" />
+			<description>
+				Ends the take and returns its [Animation]; adds it to the player's library and saves the library (see the description). The animation is returned even when saving fails (an error is printed and [signal take_saved] is not emitted). Leaving the scene tree while recording stops the same way.
+			</description>
+		</method>
+	</methods>
+	<members>
+		<member name="animation_player" type="NodePath" setter="set_animation_player" getter="get_animation_player" default="NodePath(&quot;&quot;)">
+			The [AnimationPlayer] that gets the take; track paths are relative to its [member AnimationMixer.root_node]. Without one, paths are relative to the skeleton's scene owner and only the file is written.
+		</member>
+		<member name="library_name" type="String" setter="set_library_name" getter="get_library_name" default="&quot;mocap&quot;">
+			Name of the [AnimationLibrary] in the player; the take plays as [code]"&lt;library_name&gt;/&lt;take&gt;"[/code].
+		</member>
+		<member name="library_path" type="String" setter="set_library_path" getter="get_library_path" default="&quot;res://mocap_takes.res&quot;">
+			Where the library is saved. An existing library there is loaded and extended; a file there that is not an [AnimationLibrary] is never overwritten. Empty: do not save.
+		</member>
+		<member name="modifier" type="NodePath" setter="set_modifier" getter="get_modifier" default="NodePath(&quot;&quot;)">
+			The [AxisMocapModifier3D] whose output is recorded.
+		</member>
+		<member name="position_tolerance_m" type="float" setter="set_position_tolerance_m" getter="get_position_tolerance_m" default="0.0005">
+			Key reduction bound for position tracks, in metres: dropped keys are never further than this from the recorded curve. 0 keeps every key.
+		</member>
+		<member name="rotation_tolerance_deg" type="float" setter="set_rotation_tolerance_deg" getter="get_rotation_tolerance_deg" default="0.1">
+			Key reduction bound for rotation tracks, in degrees. 0 keeps every key.
+		</member>
+		<member name="take_name" type="String" setter="set_take_name" getter="get_take_name" default="&quot;take&quot;">
+			Default name of a take when [method start] is given none.
+		</member>
+	</members>
+	<signals>
+		<signal name="recording_started">
+			<param index="0" name="take_name" type="String" />
+			<description>
+				A take started.
+			</description>
+		</signal>
+		<signal name="recording_stopped">
+			<param index="0" name="take_name" type="String" />
+			<param index="1" name="animation" type="Animation" />
+			<description>
+				A take ended; [param take_name] is the name it got in the library (possibly with a suffix).
+			</description>
+		</signal>
+		<signal name="take_saved">
+			<param index="0" name="path" type="String" />
+			<description>
+				The library holding the take was saved to [param path].
+			</description>
+		</signal>
+	</signals>
+</class>

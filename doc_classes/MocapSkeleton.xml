@@ -1,0 +1,164 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<class name="MocapSkeleton" inherits="Resource" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="https://raw.githubusercontent.com/godotengine/godot/master/doc/class.xsd">
+	<brief_description>
+		How Axis motion drives one rig: the bone map, retarget options and calibration.
+	</brief_description>
+	<description>
+		A reusable resource (save it as [code].tres[/code]) that [AxisMocapModifier3D] uses to retarget the performer onto a [Skeleton3D]. Retargeting moves world-space rotation deltas from the Axis skeleton onto the rig, so rigs with any rest orientation work (Godot's humanoid profile, Mixamo, Blender, VRM rigs); the rig's rest pose is taken as the T-pose unless [method calibrate] has recorded another reference.
+		[method auto_map] fills [member bone_map] from the rig's bone names; [method validate] lists what is wrong with a mapping in words suitable for the inspector.
+	</description>
+	<tutorials>
+	</tutorials>
+	<methods>
+		<method name="auto_map">
+			<return type="Dictionary" />
+			<param index="0" name="skeleton" type="Skeleton3D" />
+			<param index="1" name="preset" type="int" default="0" />
+			<description>
+				Replaces [member bone_map] with a mapping found from the bone names of [param skeleton]: Axis names, Godot's SkeletonProfileHumanoid, Mixamo, Unity/VRM humanoid and common Blender conventions; finger, spine and neck chains are matched by their order along the chain. No target bone is used twice. [param preset] is an index into [method get_preset_names] (0, auto-detect, is the only one so far).
+				Returns [code]mapped[/code] (int), [code]unmapped_axis[/code] and [code]unmapped_target[/code] ([PackedStringArray]) and [code]scores[/code] (Axis bone name to confidence: 1 exact name, 0.9 known synonym, 0.8 matched by chain position, 0 unmapped).
+			</description>
+		</method>
+		<method name="calibrate">
+			<return type="bool" />
+			<param index="0" name="receiver" type="AxisMocapReceiver" />
+			<param index="1" name="avatar" type="int" />
+			<param index="2" name="skeleton" type="Skeleton3D" />
+			<description>
+				Makes the performer's current pose (the newest frame of [param avatar]) and the rig's current bone poses the reference pair: from now on that performer pose shows that rig pose. Use it when the rig's rest is not a T-pose (pose the rig into a T-pose first) or to remove a performer's offsets. Stores the result in [member calibration]. Returns [code]false[/code] when no frame has arrived or the mapping is unusable.
+			</description>
+		</method>
+		<method name="clear_calibration">
+			<return type="void" />
+			<description>
+				Forgets the calibration: the Axis T-pose maps onto the rig's rest pose again.
+			</description>
+		</method>
+		<method name="clear_mapping">
+			<return type="void" />
+			<description>
+				Empties [member bone_map].
+			</description>
+		</method>
+		<method name="get_axis_bone_names" qualifiers="static">
+			<return type="PackedStringArray" />
+			<description>
+				All 59 Axis Studio bone names, the keys [member bone_map] accepts.
+			</description>
+		</method>
+		<method name="get_body_bone_names" qualifiers="static">
+			<return type="PackedStringArray" />
+			<description>
+				The Axis bones that are not part of a hand's fingers (switched by [member enable_body]).
+			</description>
+		</method>
+		<method name="get_hand_bone_names" qualifiers="static">
+			<return type="PackedStringArray" />
+			<param index="0" name="left" type="bool" />
+			<description>
+				The finger bones of the left or right hand (switched by [member enable_left_hand] and [member enable_right_hand]).
+			</description>
+		</method>
+		<method name="get_preset_names" qualifiers="static">
+			<return type="PackedStringArray" />
+			<description>
+				Names of the [method auto_map] presets, by index.
+			</description>
+		</method>
+		<method name="get_target_bone" qualifiers="const">
+			<return type="String" />
+			<param index="0" name="axis_bone" type="String" />
+			<description>
+				The rig bone that [param axis_bone] drives, or an empty string.
+			</description>
+		</method>
+		<method name="is_calibrated" qualifiers="const">
+			<return type="bool" />
+			<description>
+				Whether [member calibration] holds a calibration.
+			</description>
+		</method>
+		<method name="set_target_bone">
+			<return type="void" />
+			<param index="0" name="axis_bone" type="String" />
+			<param index="1" name="target_bone" type="String" />
+			<description>
+				Makes [param axis_bone] drive the rig bone [param target_bone]; an empty [param target_bone] removes the entry.
+			</description>
+		</method>
+		<method name="validate" qualifiers="const">
+			<return type="PackedStringArray" />
+			<param index="0" name="skeleton" type="Skeleton3D" />
+			<description>
+				Human-readable problems of the mapping, empty when there are none: a required bone (Hips, Spine, Head, arms, legs) not mapped, a name that is not an Axis bone, a target that is not a bone of [param skeleton], a target bone used twice, and broken parent order (an Axis bone's target not below the target of its mapped Axis ancestor). Pass [code]null[/code] to check only what does not need the rig.
+			</description>
+		</method>
+	</methods>
+	<members>
+		<member name="bone_map" type="Dictionary" setter="set_bone_map" getter="get_bone_map" default="{}">
+			Axis bone name ([String]) to rig bone name ([String]). Axis bones without an entry fold into their mapped neighbours (for example Neck1 into Head).
+		</member>
+		<member name="calibration" type="PackedFloat32Array" setter="set_calibration" getter="get_calibration" default="PackedFloat32Array()">
+			The reference poses recorded by [method calibrate], in an opaque layout. Empty: the Axis T-pose maps onto the rig's rest.
+		</member>
+		<member name="enable_body" type="bool" setter="set_enable_body" getter="get_enable_body" default="true">
+			Drive the body (everything but the fingers). Disabled bones keep their reference pose.
+		</member>
+		<member name="enable_left_hand" type="bool" setter="set_enable_left_hand" getter="get_enable_left_hand" default="true">
+			Drive the left hand's fingers.
+		</member>
+		<member name="enable_right_hand" type="bool" setter="set_enable_right_hand" getter="get_enable_right_hand" default="true">
+			Drive the right hand's fingers.
+		</member>
+		<member name="facing_yaw" type="float" setter="set_facing_yaw" getter="get_facing_yaw" default="0.0">
+			The direction the rig faces in its rest pose, in degrees about Y: 0 for +Z (Godot's humanoid convention), 180 for rigs that face -Z.
+		</member>
+		<member name="filter_beta" type="float" setter="set_filter_beta" getter="get_filter_beta" default="0.0">
+			One-Euro filter speed coefficient: how much the cutoff rises with speed (higher keeps fast motion sharper).
+		</member>
+		<member name="filter_enabled" type="bool" setter="set_filter_enabled" getter="get_filter_enabled" default="false">
+			Smooth the incoming rotations and Hips position with a One-Euro filter before retargeting (removes jitter at the cost of a little lag).
+		</member>
+		<member name="filter_min_cutoff" type="float" setter="set_filter_min_cutoff" getter="get_filter_min_cutoff" default="1.0">
+			One-Euro filter cutoff at rest, in Hz: lower removes more jitter and adds more lag.
+		</member>
+		<member name="floor_offset" type="float" setter="set_floor_offset" getter="get_floor_offset" default="0.0">
+			Metres added to the Hips height.
+		</member>
+		<member name="hips_mode" type="int" setter="set_hips_mode" getter="get_hips_mode" enum="MocapSkeleton.HipsMode" default="2">
+			How the performer's Hips translation reaches the rig.
+		</member>
+		<member name="hips_scale" type="float" setter="set_hips_scale" getter="get_hips_scale" default="1.0">
+			An extra factor on the Hips translation away from the reference position, after [member hips_mode] (for example to exaggerate or damp travel).
+		</member>
+		<member name="interpolation_delay" type="float" setter="set_interpolation_delay" getter="get_interpolation_delay" default="0.0">
+			Seconds of deliberate delay used to interpolate between received frames, so that 60 Hz mocap looks smooth at higher frame rates. 0 shows the newest frame as it is. A little above one frame interval plus the network jitter (about 0.025 s at 60 Hz) works well.
+		</member>
+		<member name="lock_horizontal" type="bool" setter="set_lock_horizontal" getter="get_lock_horizontal" default="false">
+			Drop the horizontal (X and Z) part of the Hips translation: the rig walks on the spot.
+		</member>
+		<member name="lock_vertical" type="bool" setter="set_lock_vertical" getter="get_lock_vertical" default="false">
+			Drop the vertical part of the Hips translation.
+		</member>
+		<member name="mirror" type="bool" setter="set_mirror" getter="get_mirror" default="false">
+			Swap left and right: the rig moves like the performer's mirror image.
+		</member>
+		<member name="root_motion" type="bool" setter="set_root_motion" getter="get_root_motion" default="false">
+			Put the horizontal Hips motion and the facing direction on the rig's root bone (an ancestor of the mapped Hips named "Root"); the Hips keep the same world transform.
+		</member>
+		<member name="source_skeleton" type="int" setter="set_source_skeleton" getter="get_source_skeleton" enum="AxisMocapReceiver.SkeletonKind" default="0">
+			Which Axis skeleton the bone names in [member bone_map] refer to.
+		</member>
+	</members>
+	<constants>
+		<constant name="HIPS_OFF" value="0" enum="HipsMode">
+			The Hips stay at their reference position; only rotations are applied.
+		</constant>
+		<constant name="HIPS_ON" value="1" enum="HipsMode">
+			The Hips move as the performer's do, metre for metre.
+		</constant>
+		<constant name="HIPS_SCALED" value="2" enum="HipsMode">
+			The performer's Hips motion scaled by the ratio of the rig's Hips height to the performer's, so feet stay planted on rigs of a different size.
+		</constant>
+	</constants>
+</class>

@@ -1,0 +1,71 @@
+# Test rigs built in code (no imported assets needed).
+extends RefCounted
+
+const STUDIO := 0 # AxisMocapReceiver.SKELETON_AXIS_STUDIO
+
+
+## The Axis Studio skeleton itself: Axis bone names, identity rest rotations, the standard offsets.
+static func axis_rig() -> Skeleton3D:
+	var skeleton := Skeleton3D.new()
+	skeleton.name = "Skeleton3D"
+	var names := AxisMocapReceiver.get_bone_names(STUDIO)
+	var parents := AxisMocapReceiver.get_bone_parents(STUDIO)
+	var offsets := AxisMocapReceiver.get_bone_rest_offsets(STUDIO)
+	for i in names.size():
+		skeleton.add_bone(names[i])
+	for i in names.size():
+		skeleton.set_bone_parent(i, parents[i])
+		skeleton.set_bone_rest(i, Transform3D(Basis(), offsets[i]))
+	skeleton.reset_bone_poses()
+	return skeleton
+
+
+# name, parent, offset (metres): a SkeletonProfileHumanoid-named body without fingers.
+const HUMANOID := [
+	["Root", "", Vector3(0, 0, 0)],
+	["Hips", "Root", Vector3(0, 0.95, 0)],
+	["Spine", "Hips", Vector3(0, 0.1, 0)],
+	["Chest", "Spine", Vector3(0, 0.12, 0)],
+	["UpperChest", "Chest", Vector3(0, 0.12, 0)],
+	["Neck", "UpperChest", Vector3(0, 0.15, 0)],
+	["Head", "Neck", Vector3(0, 0.1, 0)],
+	["LeftShoulder", "UpperChest", Vector3(0.05, 0.1, 0)],
+	["LeftUpperArm", "LeftShoulder", Vector3(0.12, 0, 0)],
+	["LeftLowerArm", "LeftUpperArm", Vector3(0.27, 0, 0)],
+	["LeftHand", "LeftLowerArm", Vector3(0.25, 0, 0)],
+	["RightShoulder", "UpperChest", Vector3(-0.05, 0.1, 0)],
+	["RightUpperArm", "RightShoulder", Vector3(-0.12, 0, 0)],
+	["RightLowerArm", "RightUpperArm", Vector3(-0.27, 0, 0)],
+	["RightHand", "RightLowerArm", Vector3(-0.25, 0, 0)],
+	["LeftUpperLeg", "Hips", Vector3(0.09, -0.05, 0)],
+	["LeftLowerLeg", "LeftUpperLeg", Vector3(0, -0.42, 0)],
+	["LeftFoot", "LeftLowerLeg", Vector3(0, -0.42, 0)],
+	["LeftToes", "LeftFoot", Vector3(0, -0.05, 0.12)],
+	["RightUpperLeg", "Hips", Vector3(-0.09, -0.05, 0)],
+	["RightLowerLeg", "RightUpperLeg", Vector3(0, -0.42, 0)],
+	["RightFoot", "RightLowerLeg", Vector3(0, -0.42, 0)],
+	["RightToes", "RightFoot", Vector3(0, -0.05, 0.12)],
+]
+
+
+## A humanoid with Godot's profile names whose rests are rotated arbitrarily (every bone a
+## different axis and angle, like a rig exported from another tool), positions kept.
+static func rotated_humanoid_rig() -> Skeleton3D:
+	var skeleton := Skeleton3D.new()
+	skeleton.name = "Skeleton3D"
+	for entry in HUMANOID:
+		skeleton.add_bone(entry[0])
+	for i in HUMANOID.size():
+		var entry: Array = HUMANOID[i]
+		if entry[1] != "":
+			skeleton.set_bone_parent(i, skeleton.find_bone(entry[1]))
+		var axis := Vector3(sin(i * 1.7 + 0.3), cos(i * 0.9), sin(i * 2.3 + 1.0)).normalized()
+		var angle := 0.4 + 0.35 * float(i % 5)
+		skeleton.set_bone_rest(i, Transform3D(Basis(axis, angle), entry[2]))
+	skeleton.reset_bone_poses()
+	return skeleton
+
+
+## Global rest rotation of a bone (the product of the local rests up the chain).
+static func global_rest_rotation(skeleton: Skeleton3D, bone: int) -> Quaternion:
+	return skeleton.get_bone_global_rest(bone).basis.get_rotation_quaternion()

@@ -1,0 +1,72 @@
+# Base class of every tests/godot/tests/test_*.gd (see ../README.md).
+#
+#   extends "res://test_case.gd"
+#   func test_something() -> void:      # may await; one fresh instance per test method
+#       check(1 + 1 == 2, "arithmetic")
+#
+# The instance is a Node added under the SceneTree root before the test runs and freed after it,
+# so nodes added with add_child() are cleaned up with it.
+extends Node
+
+var failures: PackedStringArray = []
+var skipped_reason := ""
+
+
+func check(condition: bool, message: String) -> bool:
+	if not condition:
+		failures.append(message)
+	return condition
+
+
+func check_eq(actual, expected, message: String) -> bool:
+	return check(actual == expected, "%s: expected %s, got %s" % [message, str(expected), str(actual)])
+
+
+func check_near(actual: float, expected: float, tolerance: float, message: String) -> bool:
+	return check(absf(actual - expected) <= tolerance,
+			"%s: expected %f ± %f, got %f" % [message, expected, tolerance, actual])
+
+
+## Angle in degrees between two rotations (q and -q are the same rotation).
+func angle_deg(a: Quaternion, b: Quaternion) -> float:
+	var d := absf(a.normalized().dot(b.normalized()))
+	return rad_to_deg(2.0 * acos(clampf(d, 0.0, 1.0)))
+
+
+func check_rotation(actual: Quaternion, expected: Quaternion, tolerance_deg: float, message: String) -> bool:
+	var angle := angle_deg(actual, expected)
+	return check(angle <= tolerance_deg, "%s: rotations differ by %.4f° (> %.4f°): got %s, expected %s"
+			% [message, angle, tolerance_deg, str(actual), str(expected)])
+
+
+## Marks the running test as skipped (neither passed nor failed) and says why.
+func skip(reason: String) -> void:
+	skipped_reason = reason
+
+
+func wait_frames(count: int) -> void:
+	for i in count:
+		await get_tree().process_frame
+
+
+## Waits until `condition` returns true or `timeout_s` passes; returns the last value. This is a
+## bounded wait, not a timing assertion: the caller checks the condition itself.
+func wait_until(condition: Callable, timeout_s: float = 5.0) -> bool:
+	var deadline := Time.get_ticks_msec() + int(timeout_s * 1000.0)
+	while not condition.call():
+		if Time.get_ticks_msec() > deadline:
+			return false
+		await get_tree().process_frame
+	return true
+
+
+## Collects the arguments of every emission of `sig` into the returned array.
+func record_signal(sig: Signal) -> Array:
+	var calls: Array = []
+	sig.connect(func(a = null, b = null, c = null):
+		var args := []
+		for v in [a, b, c]:
+			if v != null:
+				args.append(v)
+		calls.append(args))
+	return calls

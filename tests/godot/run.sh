@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Headless Godot tests of the axis_mocap GDExtension.
+#
+# Convention (also in README.md): every tests/godot/tests/test_*.gd
+#   - starts with `extends "res://test_case.gd"` (tests/godot/project/test_case.gd: check(),
+#     check_eq(), check_near(), check_rotation(), skip(), wait_frames(), wait_until(), ...);
+#   - has one or more `func test_*()` methods (they may await); each runs on a fresh instance,
+#     a Node under the SceneTree root, freed afterwards;
+#   - fails by calling check*() with a false condition, or by raising a SCRIPT ERROR.
+# Each file runs in its own Godot process (--headless --path tests/godot/project, hard timeout
+# GODOT_TEST_TIMEOUT seconds, default 120), which sees the addon through the committed symlink
+# tests/godot/project/addons/axis_mocap -> ../../../../addons/axis_mocap.
+#
+# Uses $GODOT, else `godot` on PATH. It builds nothing: when godot-cpp, a Godot binary or the
+# built library is missing it prints one "SKIPPED: <reason>" line and exits 0. Otherwise the last
+# line is "N passed, N failed, N skipped" and the exit code is non-zero on any failure.
+#   tests/godot/run.sh [test_file_name_filter]
+set -u
+cd "$(dirname "$0")"
+here=$(pwd)
+repo=$(cd ../.. && pwd)
+timeout_s=${GODOT_TEST_TIMEOUT:-120}
+
+skip() { echo "SKIPPED: $*"; exit 0; }
+
+[ -f "$repo/godot-cpp/SConstruct" ] || skip "godot-cpp/ is not checked out"
+godot=${GODOT:-}
+if [ -z "$godot" ]; then
+    godot=$(command -v godot || true)
+fi
+[ -n "$godot" ] && [ -x "$godot" ] || skip "no Godot binary (set GODOT=/path/to/godot 4.4+)"
+version=$("$godot" --headless --version 2>/dev/null | tail -n 1)
+case "$version" in
+    4.[4-9]* | 4.[1-9][0-9]* | [5-9].*) ;;
+    *) skip "$godot is not Godot 4.4+ (version: ${version:-unknown})" ;;
+esac
+lib=$(ls "$repo"/addons/axis_mocap/bin/libaxis_mocap.linux.template_debug.*.so 2>/dev/null | head -n 1)
+[ -n "$lib" ] || skip "addons/axis_mocap/bin/libaxis_mocap.linux.template_debug.*.so is not built (scons godot target=template_debug)"
+
+# Running a project (not the editor) loads only the extensions listed here; the editor would write
+# it on its first scan, so write it directly instead of needing an import pass.
+mkdir -p project/.godot
+echo "res://addons/axis_mocap/axis_mocap.gdextension" >project/.godot/extension_list.cfg
+
+log_dir=$repo/build/test-logs/godot
+mkdir -p "$log_dir"
+echo "Godot $version; library $(basename "$lib")"
+passed=0 failed=0 skipped=0
+for file in tests/test_*.gd; do
+    name=$(basename "$file" .gd)
+    if [ $# -gt 0 ] && [[ "$name" != *"$1"* ]]; then
+        continue
+    fi
+    log=$log_dir/$name.log
+    timeout -k 10 "$timeout_s" "$godot" --headless --path project -s res://runner.gd -- "res://tests/$name.gd" >"$log" 2>&1
+    rc=$?
+    grep -E '^(PASS|FAIL|SKIP|    )' "$log"
+    result=$(grep -a '^RESULT ' "$log" | tail -n 1)
+    if [ -z "$result" ]; then
+        if [ $rc -eq 124 ] || [ $rc -eq 137 ]; then
+            echo "FAIL $name: timed out after ${timeout_s}s"
+        else
+            echo "FAIL $name: Godot exited $rc without a result"
+        fi
+        tail -n 20 "$log" | sed 's/^/    | /'
+        failed=$((failed + 1))
+        continue
+    fi
+    read -r _ p f s <<<"$result"
+    passed=$((passed + p))
+    failed=$((failed + f))
+    skipped=$((skipped + s))
+    if grep -q 'SCRIPT ERROR' "$log"; then
+        echo "FAIL $name: script errors"
+        grep -A2 'SCRIPT ERROR' "$log" | head -n 20 | sed 's/^/    | /'
+        failed=$((failed + 1))
+    fi
+done
+echo "$passed passed, $failed failed, $skipped skipped"
+[ "$failed" = 0 ]
