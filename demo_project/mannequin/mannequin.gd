@@ -247,19 +247,19 @@ func _calibrate_to_t_pose() -> void:
 		mocap_skeleton.call(&"calibrate_reference_pose", skeleton)
 		skeleton.reset_bone_poses()
 	else:
-		mocap_skeleton.calibration = reference_pose_calibration(t_pose_locals())
+		var hips: Vector3 = AxisMocapReceiver.get_bone_rest_offsets(mocap_skeleton.source_skeleton)[0]
+		mocap_skeleton.calibration = reference_pose_calibration(t_pose_locals(), hips)
 
 
-## Calibration data for "performer in the default Axis T-pose, rig in `rig_locals`", in the layout
-## of core/retarget/calibration.h (version 1): 59 source rotations, the source Hips position, then
-## per target bone rotation, position and scale.
-static func reference_pose_calibration(rig_locals: Array[Transform3D]) -> PackedFloat32Array:
+## Calibration data for "performer in the default Axis T-pose with the Hips at `source_hips`, rig
+## in `rig_locals`", in the layout of core/retarget/calibration.h (version 1): 59 source
+## rotations, the source Hips position, then per target bone rotation, position and scale.
+static func reference_pose_calibration(rig_locals: Array[Transform3D], source_hips: Vector3) -> PackedFloat32Array:
 	const AXIS_BONES := 59
-	const AXIS_STUDIO_HIPS_HEIGHT := 0.9143  # metres, the Axis Studio skeleton's rest
 	var data := PackedFloat32Array([1.0, AXIS_BONES])
 	for i in AXIS_BONES:
 		data.append_array(PackedFloat32Array([0.0, 0.0, 0.0, 1.0]))
-	data.append_array(PackedFloat32Array([0.0, AXIS_STUDIO_HIPS_HEIGHT, 0.0, rig_locals.size()]))
+	data.append_array(PackedFloat32Array([source_hips.x, source_hips.y, source_hips.z, rig_locals.size()]))
 	for t in rig_locals:
 		var q := t.basis.get_rotation_quaternion()
 		var s := t.basis.get_scale()

@@ -31,6 +31,7 @@ var _row_options := {}  # Axis bone name -> OptionButton
 var _row_labels := {}  # Axis bone name -> Label
 var _target_names := PackedStringArray()
 var _undo_signal_owner: Object
+var _built_for: Resource  # the MocapSkeleton the widgets were made for
 
 
 func setup(p_target: Object, p_undo_redo: Object, p_scene_root: Node) -> void:
@@ -74,6 +75,8 @@ func _build() -> void:
 	add_child(title)
 
 	var mocap := get_mocap()
+	_built_for = mocap
+	_table = null
 	if mocap == null:
 		var hint := Label.new()
 		hint.text = "This modifier has no MocapSkeleton yet."
@@ -214,6 +217,10 @@ func _build_table() -> void:
 ## Re-reads the resource into the widgets (after any edit, undo or redo).
 func refresh() -> void:
 	var mocap := get_mocap()
+	if mocap != _built_for:
+		# An undo or redo swapped the modifier's MocapSkeleton.
+		_build()
+		return
 	if mocap == null or _table == null:
 		return
 	var map: Dictionary = mocap.get(&"bone_map")
