@@ -10,7 +10,6 @@ const AXIS_COLORS: Array[Color] = [Color(0.95, 0.35, 0.35), Color(0.4, 0.9, 0.4)
 var buffer: PlotBuffer
 var unit := ""
 var caption := ""
-var _points: Array[PackedVector2Array] = [PackedVector2Array(), PackedVector2Array(), PackedVector2Array()]
 
 
 func _init() -> void:
@@ -47,16 +46,21 @@ func _draw() -> void:
 		draw_line(Vector2(x, plot.position.y), Vector2(x, plot.end.y), Color(1, 1, 1, 0.06))
 		s += 1.0
 
-	for axis in 3:
-		_points[axis].resize(n)
+	var px := PackedVector2Array()
+	var py := PackedVector2Array()
+	var pz := PackedVector2Array()
+	px.resize(n)
+	py.resize(n)
+	pz.resize(n)
 	for i in n:
 		var x := plot.position.x + (buffer.time_at(i) - t_start) / buffer.window_seconds * plot.size.x
 		var v := buffer.value_at(i)
-		_points[0][i] = Vector2(x, _y_of(v.x, lo, hi, plot))
-		_points[1][i] = Vector2(x, _y_of(v.y, lo, hi, plot))
-		_points[2][i] = Vector2(x, _y_of(v.z, lo, hi, plot))
-	for axis in 3:
-		draw_polyline(_points[axis], AXIS_COLORS[axis], 1.5, true)
+		px[i] = Vector2(x, _y_of(v.x, lo, hi, plot))
+		py[i] = Vector2(x, _y_of(v.y, lo, hi, plot))
+		pz[i] = Vector2(x, _y_of(v.z, lo, hi, plot))
+	draw_polyline(px, AXIS_COLORS[0], 1.5, true)
+	draw_polyline(py, AXIS_COLORS[1], 1.5, true)
+	draw_polyline(pz, AXIS_COLORS[2], 1.5, true)
 
 	var label_color := Color(0.8, 0.8, 0.8)
 	draw_string(font, Vector2(4, plot.position.y + font_size), "%.2f" % hi, HORIZONTAL_ALIGNMENT_LEFT, margin_left - 6, font_size, label_color)

@@ -72,7 +72,9 @@ func test_game_falls_back_to_simulator() -> void:
 	var report: Dictionary = {}
 	for line in log.split("\n"):
 		if line.begins_with("AXIS_DEMO_CHECK "):
-			report = JSON.parse_string(line.trim_prefix("AXIS_DEMO_CHECK "))
+			var parsed: Variant = JSON.parse_string(line.trim_prefix("AXIS_DEMO_CHECK "))
+			if parsed is Dictionary:
+				report = parsed
 	if not check(not report.is_empty(), "the demo printed its self-check line; log tail:\n" + log.right(1500)):
 		return
 	check(not bool(report.timed_out), "every performer got a pose before the self-check timeout")
