@@ -28,6 +28,13 @@
 				Makes the performer's current pose (the newest frame of [param avatar]) and the rig's current bone poses the reference pair: from now on that performer pose shows that rig pose. Use it when the rig's rest is not a T-pose (pose the rig into a T-pose first) or to remove a performer's offsets. Stores the result in [member calibration]. Returns [code]false[/code] when no frame has arrived or the mapping is unusable.
 			</description>
 		</method>
+		<method name="calibrate_reference_pose">
+			<return type="bool" />
+			<param index="0" name="skeleton" type="Skeleton3D" />
+			<description>
+				Makes the rig's current bone poses its reference pose while the performer's reference stays the Axis T-pose, so no performer or stream is needed. For a rig whose rest is not a T-pose (an A-pose, say): pose it into a T-pose, call this, and put it back. Returns [code]false[/code] when the mapping is unusable.
+			</description>
+		</method>
 		<method name="clear_calibration">
 			<return type="void" />
 			<description>

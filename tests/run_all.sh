@@ -113,6 +113,31 @@ if [ "${SKIP_GODOT:-0}" = 1 ]; then
 elif [ ! -f godot-cpp/SConstruct ]; then
     skip "Godot stage: godot-cpp/ is not checked out (git submodule update --init godot-cpp)"
 elif [ -x tests/godot/run.sh ]; then
+    # The extension itself: Linux template_debug (what the headless tests load) and the Windows
+    # x86_64 cross-build with mingw-w64, when the Godot API JSON can be had (.ci/fetch_godot_deps.sh).
+    build_extension() { # $1 = label, rest = scons arguments
+        local label=$1 t0=$SECONDS
+        shift
+        if scons -Q -j"$JOBS" godot "$@" >"$log_dir/build-godot-$label.log" 2>&1; then
+            echo "passed: GDExtension build $label ($((SECONDS - t0)) s)"
+            passed=$((passed + 1))
+        else
+            tail -n 30 "$log_dir/build-godot-$label.log"
+            echo "FAILED: GDExtension build $label"
+            failed=$((failed + 1))
+        fi
+    }
+    if api_json=$(bash .ci/fetch_godot_deps.sh 2>"$log_dir/fetch-godot-deps.log" | tail -n 1) && [ -f "$api_json" ]; then
+        export GODOT_API_JSON=${GODOT_API_JSON:-$api_json}
+        build_extension linux-template_debug target=template_debug
+        if command -v x86_64-w64-mingw32-g++ >/dev/null; then
+            build_extension windows-x86_64 platform=windows use_mingw=yes arch=x86_64
+        else
+            skip "Windows GDExtension build: mingw-w64 not installed"
+        fi
+    else
+        skip "GDExtension builds: no Godot extension_api.json ($(tail -n 1 "$log_dir/fetch-godot-deps.log"))"
+    fi
     bash tests/godot/run.sh >"$log_dir/godot.log" 2>&1
     rc=$?
     cat "$log_dir/godot.log" | tail -n 60

@@ -324,6 +324,33 @@ PackedStringArray MocapSkeleton::validate(Skeleton3D* p_skeleton) const {
     return problems;
 }
 
+bool MocapSkeleton::store_calibration(const axis::SourceSkeleton& p_source,
+                                      const axis::SourcePose& p_source_pose, Skeleton3D* p_skeleton,
+                                      const char* p_caller) {
+    const axis::TargetSkeleton target = axis_godot::target_from_skeleton(*p_skeleton);
+    axis::Retargeter retargeter;
+    String error;
+    // The reference is measured without a previous calibration.
+    const PackedFloat32Array previous = calibration;
+    calibration.clear();
+    const bool ok = configure(retargeter, p_source, target, &error);
+    calibration = previous;
+    if (!ok) {
+        UtilityFunctions::push_warning("MocapSkeleton.", p_caller, ": ", error);
+        return false;
+    }
+    axis::TargetPose rig_pose;
+    axis_godot::pose_from_skeleton(*p_skeleton, rig_pose);
+    retargeter.calibrate(p_source_pose, rig_pose);
+    std::vector<float> floats;
+    retargeter.calibration().to_floats(floats);
+    PackedFloat32Array data;
+    data.resize(int64_t(floats.size()));
+    std::copy(floats.begin(), floats.end(), data.ptrw());
+    set_calibration(data);
+    return true;
+}
+
 bool MocapSkeleton::calibrate(AxisMocapReceiver* p_receiver, int p_avatar, Skeleton3D* p_skeleton) {
     ERR_FAIL_NULL_V(p_receiver, false);
     ERR_FAIL_NULL_V(p_skeleton, false);
@@ -332,28 +359,13 @@ bool MocapSkeleton::calibrate(AxisMocapReceiver* p_receiver, int p_avatar, Skele
         UtilityFunctions::push_warning("MocapSkeleton.calibrate: no frame from avatar ", p_avatar, " yet.");
         return false;
     }
-    const axis::TargetSkeleton target = axis_godot::target_from_skeleton(*p_skeleton);
-    axis::Retargeter retargeter;
-    String error;
-    // The reference is measured without a previous calibration.
-    const PackedFloat32Array previous = calibration;
-    calibration.clear();
-    const bool ok = configure(retargeter, p_receiver->source_skeleton(), target, &error);
-    calibration = previous;
-    if (!ok) {
-        UtilityFunctions::push_warning("MocapSkeleton.calibrate: ", error);
-        return false;
-    }
-    axis::TargetPose rig_pose;
-    axis_godot::pose_from_skeleton(*p_skeleton, rig_pose);
-    retargeter.calibrate(source_pose, rig_pose);
-    std::vector<float> floats;
-    retargeter.calibration().to_floats(floats);
-    PackedFloat32Array data;
-    data.resize(int64_t(floats.size()));
-    std::copy(floats.begin(), floats.end(), data.ptrw());
-    set_calibration(data);
-    return true;
+    return store_calibration(p_receiver->source_skeleton(), source_pose, p_skeleton, "calibrate");
+}
+
+bool MocapSkeleton::calibrate_reference_pose(Skeleton3D* p_skeleton) {
+    ERR_FAIL_NULL_V(p_skeleton, false);
+    const axis::SourceSkeleton source = axis::SourceSkeleton::standard(core_kind());
+    return store_calibration(source, axis::SourcePose::rest(source), p_skeleton, "calibrate_reference_pose");
 }
 
 void MocapSkeleton::clear_calibration() {
@@ -414,6 +426,8 @@ void MocapSkeleton::_bind_methods() {
     ClassDB::bind_method(D_METHOD("get_target_bone", "axis_bone"), &MocapSkeleton::get_target_bone);
     ClassDB::bind_method(D_METHOD("validate", "skeleton"), &MocapSkeleton::validate);
     ClassDB::bind_method(D_METHOD("calibrate", "receiver", "avatar", "skeleton"), &MocapSkeleton::calibrate);
+    ClassDB::bind_method(D_METHOD("calibrate_reference_pose", "skeleton"),
+                         &MocapSkeleton::calibrate_reference_pose);
     ClassDB::bind_method(D_METHOD("clear_calibration"), &MocapSkeleton::clear_calibration);
     ClassDB::bind_method(D_METHOD("is_calibrated"), &MocapSkeleton::is_calibrated);
     ClassDB::bind_static_method("MocapSkeleton", D_METHOD("get_axis_bone_names"),

@@ -63,6 +63,7 @@ class MocapSkeleton : public Resource {
     String get_target_bone(const String& p_axis_bone) const;
     PackedStringArray validate(Skeleton3D* p_skeleton) const;
     bool calibrate(AxisMocapReceiver* p_receiver, int p_avatar, Skeleton3D* p_skeleton);
+    bool calibrate_reference_pose(Skeleton3D* p_skeleton);
     void clear_calibration();
     bool is_calibrated() const { return !calibration.is_empty(); }
 
@@ -85,6 +86,8 @@ class MocapSkeleton : public Resource {
 
   private:
     void changed();
+    bool store_calibration(const axis::SourceSkeleton& p_source, const axis::SourcePose& p_source_pose,
+                           Skeleton3D* p_skeleton, const char* p_caller);
 
     AxisMocapReceiver::SkeletonKind source_skeleton = AxisMocapReceiver::SKELETON_AXIS_STUDIO;
     Dictionary bone_map;

@@ -219,3 +219,34 @@ func test_calibrate_makes_current_pose_the_reference() -> void:
 				0.05, "bone %s shows the reference pose" % skeleton.get_bone_name(j))
 	mocap.clear_calibration()
 	check(not mocap.is_calibrated(), "calibration cleared")
+
+
+func test_calibrate_reference_pose_uses_the_posed_rig() -> void:
+	var skeleton := Rigs.rotated_humanoid_rig()
+	var mocap := MocapSkeleton.new()
+	var modifier := setup_scene(skeleton, mocap)
+	modifier.active = false
+	mocap.auto_map(skeleton)
+	# Pose the rig away from its rest (as if turning an A-pose into a T-pose) and take that pose as
+	# the reference for the performer's T-pose.
+	for b in ["LeftUpperArm", "RightUpperArm", "Spine"]:
+		var j := skeleton.find_bone(b)
+		skeleton.set_bone_pose_rotation(j, skeleton.get_bone_rest(j).basis.get_rotation_quaternion()
+				* Quaternion(Vector3(0, 0, 1), deg_to_rad(35.0)))
+	check(mocap.calibrate_reference_pose(skeleton), "calibrate_reference_pose()")
+	check(mocap.is_calibrated(), "calibrated")
+	var reference := {}
+	for j in skeleton.get_bone_count():
+		reference[j] = skeleton.get_bone_global_pose(j).basis.get_rotation_quaternion()
+	skeleton.reset_bone_poses()
+	modifier.active = true
+	await run_then_freeze(30)
+	var poses := await capture(skeleton)
+	var names := AxisMocapReceiver.get_bone_names(0)
+	for s in names.size():
+		var target_name := mocap.get_target_bone(names[s])
+		if target_name == "":
+			continue
+		var j := skeleton.find_bone(target_name)
+		var expected: Quaternion = receiver.get_bone_global_transform(0, s).basis.get_rotation_quaternion() * reference[j]
+		check_rotation(poses[j][0].basis.get_rotation_quaternion(), expected, 0.05, "%s against the posed reference" % target_name)
