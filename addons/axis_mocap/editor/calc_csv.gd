@@ -1,20 +1,24 @@
 @tool
 extends RefCounted
 ## Keeps the Calc frames of one avatar seen by the dock (bounded, oldest dropped) and writes them
-## as a CSV laid out like Axis Studio's "Calculation Data" export: per body part Lost,
-## Sensor-Quat xyzw, Sensor-Gyro xyz, Sensor-Acce xyz, Joint-Velo xyz, Joint-Posi xyz,
-## Bone-Quat xyzw, with columns named "<Bone>-<Field>-<axis>" (e.g. Hips-Sensor-Quat-x).
+## as CSV with the same columns as the core's CsvWriter (src/core/io/csv_writer.h, used by the
+## CLI): Timestamp, Avatar-Index, Avatar-Name, Frame-Index, then per body part the fields present
+## in the frame's mask, in Axis Studio's CSV order, named "<Bone>-<Field>-<axis>":
+## Sensor-Lost, Sensor-Quat-x/y/z/w, Sensor-Gyro, Sensor-Acce, Joint-Velo, Joint-Posi, Bone-Quat.
+## (The C++ layer binds no CSV writer, so this mirrors it for get_calc_frame() samples.)
 
 const CalcSampler := preload("res://addons/axis_mocap/editor/calc_sampler.gd")
 
-## [column stem, get_calc_frame() key, components]
+const PREFIX: Array[String] = ["Timestamp", "Avatar-Index", "Avatar-Name", "Frame-Index"]
+const MASK_LOST := 0x80
+## [column stem, get_calc_frame() key, components, mask bit]
 const FIELDS: Array[Array] = [
-	["Sensor-Quat", "sensor_quat", ["x", "y", "z", "w"]],
-	["Sensor-Gyro", "gyro", ["x", "y", "z"]],
-	["Sensor-Acce", "accel", ["x", "y", "z"]],
-	["Joint-Velo", "velocity", ["x", "y", "z"]],
-	["Joint-Posi", "position", ["x", "y", "z"]],
-	["Bone-Quat", "bone_quat", ["x", "y", "z", "w"]],
+	["Sensor-Quat", "sensor_quat", ["x", "y", "z", "w"], 0x02],
+	["Sensor-Gyro", "gyro", ["x", "y", "z"], 0x04],
+	["Sensor-Acce", "accel", ["x", "y", "z"], 0x08],
+	["Joint-Velo", "velocity", ["x", "y", "z"], 0x10],
+	["Joint-Posi", "position", ["x", "y", "z"], 0x20],
+	["Bone-Quat", "bone_quat", ["x", "y", "z", "w"], 0x40],
 ]
 
 var max_frames: int
@@ -54,30 +58,38 @@ func capture(frame: Dictionary, time: float) -> bool:
 	return true
 
 
-static func header(bone_names: PackedStringArray, part_count: int) -> PackedStringArray:
-	var cols := PackedStringArray(["Frame", "Time"])
+## The fields in the frame: its mask when the receiver reports one (Axis Studio), else all.
+static func field_mask(frame: Dictionary) -> int:
+	return int(frame.get("mask", 0xFE)) & 0xFF
+
+
+static func header(bone_names: PackedStringArray, part_count: int, mask: int = 0xFE) -> PackedStringArray:
+	var cols := PackedStringArray(PREFIX)
 	for part in part_count:
 		var bone := bone_names[part] if part < bone_names.size() else "Part%d" % part
-		cols.append("%s-Lost" % bone)
+		if mask & MASK_LOST:
+			cols.append("%s-Sensor-Lost" % bone)
 		for field: Array in FIELDS:
-			for axis: String in field[2]:
-				cols.append("%s-%s-%s" % [bone, field[0], axis])
+			if mask & int(field[3]):
+				for axis: String in field[2]:
+					cols.append("%s-%s-%s" % [bone, field[0], axis])
 	return cols
 
 
-static func row(frame: Dictionary, time: float, part_count: int) -> PackedStringArray:
-	var cells := PackedStringArray([str(frame.get("frame_index", "")), "%.4f" % time])
+static func row(frame: Dictionary, time: float, part_count: int, avatar_index: int, avatar_name: String,
+		mask: int = 0xFE) -> PackedStringArray:
+	var cells := PackedStringArray(["%.6f" % time, str(avatar_index), _text(avatar_name), str(frame.get("frame_index", 0))])
 	var lost: Variant = frame.get("lost", null)
 	for part in part_count:
-		var lost_value := 0
-		if lost is PackedInt32Array and part < (lost as PackedInt32Array).size():
-			lost_value = (lost as PackedInt32Array)[part]
-		elif lost is PackedByteArray and part < (lost as PackedByteArray).size():
-			lost_value = (lost as PackedByteArray)[part]
-		cells.append(str(lost_value))
+		if mask & MASK_LOST:
+			var lost_value := 0
+			if lost is PackedInt32Array and part < (lost as PackedInt32Array).size():
+				lost_value = (lost as PackedInt32Array)[part]
+			cells.append(str(lost_value))
 		for field: Array in FIELDS:
-			var comps: Array = field[2]
-			if comps.size() == 4:
+			if not (mask & int(field[3])):
+				continue
+			if (field[2] as Array).size() == 4:
 				var q: Variant = CalcSampler.quaternion_of(frame, field[1], part)
 				var qq: Quaternion = q if q != null else Quaternion.IDENTITY
 				cells.append_array(PackedStringArray([_num(qq.x), _num(qq.y), _num(qq.z), _num(qq.w)]))
@@ -88,20 +100,31 @@ static func row(frame: Dictionary, time: float, part_count: int) -> PackedString
 	return cells
 
 
-## Writes every kept frame. Returns OK or the FileAccess error.
-func write(path: String, bone_names: PackedStringArray) -> Error:
-	var parts := 0
-	for frame in _frames:
-		parts = maxi(parts, CalcSampler.part_count(frame))
+## Writes every kept frame, timestamps in seconds from the first. Like the core writer, frames
+## whose layout (mask, part count) differs from the first one's are left out; returns OK or the
+## FileAccess error.
+func write(path: String, bone_names: PackedStringArray, avatar_index: int = 0, avatar_name: String = "") -> Error:
 	var file := FileAccess.open(path, FileAccess.WRITE)
 	if file == null:
 		return FileAccess.get_open_error()
-	file.store_line(",".join(header(bone_names, parts)))
-	for i in _frames.size():
-		file.store_line(",".join(row(_frames[i], _times[i] - _times[0], parts)))
+	if not _frames.is_empty():
+		var mask := field_mask(_frames[0])
+		var parts := CalcSampler.part_count(_frames[0])
+		file.store_line(",".join(header(bone_names, parts, mask)))
+		for i in _frames.size():
+			if field_mask(_frames[i]) != mask or CalcSampler.part_count(_frames[i]) != parts:
+				continue
+			file.store_line(",".join(row(_frames[i], _times[i] - _times[0], parts, avatar_index, avatar_name, mask)))
 	file.close()
 	return OK
 
 
 static func _num(x: float) -> String:
-	return "%.6f" % x
+	return str(x) if is_finite(x) else ""
+
+
+## Quoted when it holds a comma, quote or line break, as the core writer does.
+static func _text(text: String) -> String:
+	if text.contains(",") or text.contains("\"") or text.contains("\n") or text.contains("\r"):
+		return "\"" + text.replace("\"", "\"\"") + "\""
+	return text

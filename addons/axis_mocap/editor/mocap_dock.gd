@@ -227,7 +227,7 @@ func _build() -> void:
 	plot_row.add_child(spacer)
 	_export_button = Button.new()
 	_export_button.text = "Export CSV…"
-	_export_button.tooltip_text = "Write the Calc frames of this avatar seen since the selection (up to 2 minutes) as a CSV."
+	_export_button.tooltip_text = "Write the Calc frames of this avatar seen since it was chosen (up to 2 minutes) as CSV, with the columns of the CLI's CSV export."
 	_export_button.pressed.connect(_on_export_pressed)
 	plot_row.add_child(_export_button)
 	right.add_child(plot_row)
@@ -438,7 +438,12 @@ func _on_export_pressed() -> void:
 func _on_export_file_selected(path: String) -> void:
 	var receiver := get_receiver()
 	var names: PackedStringArray = AxisMocapReceiver.get_bone_names(int(receiver.get(&"skeleton_kind")) if receiver != null else 0)
-	var err := csv.write(path, names)
+	var avatar_name := ""
+	if receiver != null:
+		for a: Dictionary in receiver.get_avatars():
+			if int(a.get("index", -1)) == sampler.avatar:
+				avatar_name = String(a.get("name", ""))
+	var err := csv.write(path, names, sampler.avatar, avatar_name)
 	_export_status.text = ("Wrote %d frames to %s" % [csv.frame_count(), path]) if err == OK else "Could not write %s: %s" % [path, error_string(err)]
 
 
