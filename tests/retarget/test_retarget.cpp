@@ -183,6 +183,12 @@ TEST_CASE("retarget: an A-pose rig calibrated against a T-pose shows a raised ar
     CHECK(arm_dir(la, lf).y > 0.9999f);
     CHECK_FALSE(c.from_floats(data.data(), data.size() - 1, &err));
 
+    // The rig alone (performer reference left at the T-pose) gives the same as calibrating both.
+    rt.reset_calibration();
+    rt.calibrate_target(tpose);
+    rt.retarget(raised, out);
+    CHECK(arm_dir(la, lf).y > 0.9999f);
+
     // An imperfect performer: the reference T-pose had the left arm 10 degrees low. Holding that
     // pose must show the rig's T-pose exactly.
     SourcePose sloppy = SourcePose::rest(s);

@@ -91,6 +91,13 @@ void Retargeter::calibrate(const SourcePose& source, const TargetPose& target) {
     refresh_reference();
 }
 
+void Retargeter::calibrate_target(const TargetPose& target) {
+    if (int(target.local.size()) == target_.size()) {
+        calibration_.target_local = target.local;
+        refresh_reference();
+    }
+}
+
 bool Retargeter::set_calibration(const Calibration& calibration, std::string* error) {
     if (int(calibration.target_local.size()) != target_.size()) {
         if (error) {

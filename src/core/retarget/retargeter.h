@@ -82,6 +82,9 @@ class Retargeter {
     void reset_calibration();
     // Current performer pose and current rig pose become the reference.
     void calibrate(const SourcePose& source, const TargetPose& target);
+    // Only the rig's reference (e.g. an A-pose rig posed into a T-pose); the performer's reference
+    // stays as it is (by default the Axis T-pose).
+    void calibrate_target(const TargetPose& target);
     bool set_calibration(const Calibration& calibration, std::string* error = nullptr);
     const Calibration& calibration() const { return calibration_; }
 
