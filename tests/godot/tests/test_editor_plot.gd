@@ -88,7 +88,7 @@ func test_sampler_reads_the_receiver() -> void:
 	receiver.simulate = true
 	add_child(receiver)
 	receiver.start()
-	var got := await wait_until(func() -> bool: return not receiver.get_calc_frame(0).is_empty(), 3.0)
+	var got: bool = await wait_until(func() -> bool: return not receiver.get_calc_frame(0).is_empty(), 3.0)
 	if not got:
 		receiver.stop()
 		skip("the in-process simulator sends no Calc frames")
