@@ -1,7 +1,7 @@
 # Test rigs built in code (no imported assets needed).
 extends RefCounted
 
-const STUDIO := 0 # AxisMocapReceiver.SKELETON_AXIS_STUDIO
+const STUDIO := AxisMocapReceiver.SKELETON_AXIS_STUDIO
 
 
 ## The Axis Studio skeleton itself: Axis bone names, identity rest rotations, the standard offsets.

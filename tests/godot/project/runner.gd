@@ -27,7 +27,7 @@ func _run() -> void:
 			print("FAIL %s: no test_* methods" % path)
 			failed += 1
 		for name in names:
-			var test: Node = script.new()
+			var test = script.new()
 			test.name = name
 			root.add_child(test)
 			var started := Time.get_ticks_msec()

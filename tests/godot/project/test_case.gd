@@ -8,7 +8,7 @@
 # so nodes added with add_child() are cleaned up with it.
 extends Node
 
-var failures: PackedStringArray = []
+var failures := PackedStringArray()
 var skipped_reason := ""
 
 
@@ -19,7 +19,10 @@ func check(condition: bool, message: String) -> bool:
 
 
 func check_eq(actual, expected, message: String) -> bool:
-	return check(actual == expected, "%s: expected %s, got %s" % [message, str(expected), str(actual)])
+	# GDScript's == raises an error for mismatched types; a type mismatch is a plain failure here.
+	var numbers := [TYPE_INT, TYPE_FLOAT]
+	var same_kind := typeof(actual) == typeof(expected) or (typeof(actual) in numbers and typeof(expected) in numbers)
+	return check(same_kind and actual == expected, "%s: expected %s, got %s" % [message, str(expected), str(actual)])
 
 
 func check_near(actual: float, expected: float, tolerance: float, message: String) -> bool:
@@ -63,10 +66,11 @@ func wait_until(condition: Callable, timeout_s: float = 5.0) -> bool:
 ## Collects the arguments of every emission of `sig` into the returned array.
 func record_signal(sig: Signal) -> Array:
 	var calls: Array = []
-	sig.connect(func(a = null, b = null, c = null):
+	var collect := func(a = null, b = null, c = null):
 		var args := []
 		for v in [a, b, c]:
 			if v != null:
 				args.append(v)
-		calls.append(args))
+		calls.append(args)
+	sig.connect(collect)
 	return calls

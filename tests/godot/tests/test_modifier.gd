@@ -53,7 +53,7 @@ func test_axis_rig_matches_source_pose() -> void:
 	check_eq(mapped["mapped"], 59, "every Axis bone maps onto the Axis-named rig")
 	check(mocap.validate(skeleton).is_empty(), "no validation problems: %s" % str(mocap.validate(skeleton)))
 	await run_then_freeze(20)
-	var poses := await capture(skeleton)
+	var poses: Dictionary = await capture(skeleton)
 	check(modifier.has_pose(), "modifier has a pose")
 	check_eq(poses.size(), 59, "captured every bone")
 	var moved := false
@@ -79,8 +79,8 @@ func test_rotated_rests_keep_world_motion() -> void:
 	check_eq(mocap.get_target_bone("RightUpLeg"), "RightUpperLeg", "RightUpLeg -> RightUpperLeg")
 	check_eq(mocap.get_target_bone("Hips"), "Hips", "Hips -> Hips")
 	await run_then_freeze(30)
-	var poses := await capture(skeleton)
-	var names := AxisMocapReceiver.get_bone_names(0)
+	var poses: Dictionary = await capture(skeleton)
+	var names := AxisMocapReceiver.get_bone_names(AxisMocapReceiver.SKELETON_AXIS_STUDIO)
 	var checked := 0
 	for s in names.size():
 		var target_name := mocap.get_target_bone(names[s])
@@ -102,9 +102,9 @@ func test_influence_half_blends_from_rest() -> void:
 	var modifier := setup_scene(skeleton, mocap)
 	mocap.auto_map(skeleton)
 	await run_then_freeze(25)
-	var full := await capture(skeleton)
+	var full: Dictionary = await capture(skeleton)
 	modifier.influence = 0.5
-	var half := await capture(skeleton)
+	var half: Dictionary = await capture(skeleton)
 	var moved := 0
 	for j in skeleton.get_bone_count():
 		var rest := skeleton.get_bone_rest(j).basis.get_rotation_quaternion()
@@ -125,7 +125,7 @@ func test_inactive_modifier_leaves_rest_pose() -> void:
 	mocap.auto_map(skeleton)
 	modifier.active = false
 	await run_then_freeze(10)
-	var poses := await capture_or_rest(skeleton)
+	var poses: Dictionary = await capture_or_rest(skeleton)
 	for j in skeleton.get_bone_count():
 		check(poses[j][1].is_equal_approx(skeleton.get_bone_rest(j)), "bone %d stays at rest" % j)
 
@@ -152,11 +152,11 @@ func test_hips_motion_follows_source_metre_for_metre() -> void:
 	mocap.auto_map(skeleton)
 	var hips := skeleton.find_bone("Hips")
 	await run_then_freeze(10)
-	var a := await capture(skeleton)
+	var a: Dictionary = await capture(skeleton)
 	var source_a := receiver.get_bone_global_transform(0, 0).origin
 	receiver.start()
 	await run_then_freeze(70)
-	var b := await capture(skeleton)
+	var b: Dictionary = await capture(skeleton)
 	var source_b := receiver.get_bone_global_transform(0, 0).origin
 	var rig_delta: Vector3 = b[hips][0].origin - a[hips][0].origin
 	var source_delta := source_b - source_a
@@ -213,7 +213,7 @@ func test_calibrate_makes_current_pose_the_reference() -> void:
 	check(modifier.calibrate(), "calibrate() with a frame available")
 	check(mocap.is_calibrated(), "calibrated")
 	# The performer's current pose is now the reference, so the frozen frame shows the rig's rest.
-	var poses := await capture(skeleton)
+	var poses: Dictionary = await capture(skeleton)
 	for j in skeleton.get_bone_count():
 		check_rotation(poses[j][1].basis.get_rotation_quaternion(), skeleton.get_bone_rest(j).basis.get_rotation_quaternion(),
 				0.05, "bone %s shows the reference pose" % skeleton.get_bone_name(j))
@@ -241,8 +241,8 @@ func test_calibrate_reference_pose_uses_the_posed_rig() -> void:
 	skeleton.reset_bone_poses()
 	modifier.active = true
 	await run_then_freeze(30)
-	var poses := await capture(skeleton)
-	var names := AxisMocapReceiver.get_bone_names(0)
+	var poses: Dictionary = await capture(skeleton)
+	var names := AxisMocapReceiver.get_bone_names(AxisMocapReceiver.SKELETON_AXIS_STUDIO)
 	for s in names.size():
 		var target_name := mocap.get_target_bone(names[s])
 		if target_name == "":

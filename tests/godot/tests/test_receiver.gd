@@ -37,12 +37,12 @@ func test_bone_transforms_move_and_global_is_fk_of_local() -> void:
 	add_child(receiver)
 	await wait_until(func(): return receiver.get_avatars().size() > 0)
 	var first := receiver.get_bone_transform(0, 1)
-	var changed := await wait_until(func(): return not receiver.get_bone_transform(0, 1).is_equal_approx(first))
+	var changed: bool = await wait_until(func(): return not receiver.get_bone_transform(0, 1).is_equal_approx(first))
 	check(changed, "RightUpLeg local transform changes as the walk goes on")
 	receiver.stop() # freezes the newest frame: mailboxes stay readable after stop()
-	var parents := AxisMocapReceiver.get_bone_parents(0)
+	var parents := AxisMocapReceiver.get_bone_parents(AxisMocapReceiver.SKELETON_AXIS_STUDIO)
 	check_eq(parents.size(), 59, "59 parents")
-	check_eq(AxisMocapReceiver.get_bone_names(0).size(), 59, "59 bone names")
+	check_eq(AxisMocapReceiver.get_bone_names(AxisMocapReceiver.SKELETON_AXIS_STUDIO).size(), 59, "59 bone names")
 	var globals: Array[Transform3D] = []
 	for i in 59:
 		var local := receiver.get_bone_transform(0, i)
@@ -158,7 +158,7 @@ func _closed_port() -> int:
 func test_unreachable_hosts_do_not_stall_frames() -> void:
 	var targets := [["127.0.0.1", _closed_port()], ["10.255.255.1", 7001]]
 	for target in targets:
-		var r := await _max_frame_time_while_connecting(target[0], target[1], 1.5)
+		var r: Dictionary = await _max_frame_time_while_connecting(target[0], target[1], 1.5)
 		var label := "%s:%d" % [target[0], target[1]]
 		check(not r["connected"], label + " is not connected")
 		check(r["start_ms"] < 100.0, "%s start() returned in %.1f ms" % [label, r["start_ms"]])

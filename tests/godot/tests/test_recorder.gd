@@ -67,9 +67,9 @@ func record_take(take: String, frames: int) -> Array:
 	return samples
 
 
-func find_track(animation: Animation, path: String, type: int) -> int:
+func find_track(animation: Animation, path: String, track_type: int) -> int:
 	for i in animation.get_track_count():
-		if String(animation.track_get_path(i)) == path and animation.track_get_type(i) == type:
+		if String(animation.track_get_path(i)) == path and animation.track_get_type(i) == track_type:
 			return i
 	return -1
 
@@ -101,7 +101,7 @@ func test_recorded_clip_matches_stream_and_is_saved() -> void:
 	var started := record_signal(recorder.recording_started)
 	var stopped := record_signal(recorder.recording_stopped)
 	var saved := record_signal(recorder.take_saved)
-	var samples := await record_take("walk", 40)
+	var samples: Array = await record_take("walk", 40)
 	var animation := recorder.stop()
 	check(not recorder.is_recording(), "stopped")
 	check(animation != null, "stop() returns the Animation")
@@ -133,7 +133,7 @@ func test_tres_library() -> void:
 	var path := "user://test_takes.tres"
 	remove_file(path)
 	await setup_scene(path)
-	var samples := await record_take("tres_take", 20)
+	var samples: Array = await record_take("tres_take", 20)
 	recorder.stop()
 	var text := FileAccess.get_file_as_string(path)
 	check(text.begins_with("[gd_resource type=\"AnimationLibrary\""), "text resource written")
