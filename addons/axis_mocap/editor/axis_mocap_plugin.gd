@@ -28,6 +28,7 @@ func _enter_tree() -> void:
 	scene_changed.connect(_on_scene_changed)
 	scene_closed.connect(_on_scene_closed)
 	_dock.set_scene_root(EditorInterface.get_edited_scene_root())
+	print_verbose("Axis Mocap: editor plugin ready")
 
 
 func _exit_tree() -> void:

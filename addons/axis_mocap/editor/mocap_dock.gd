@@ -86,6 +86,9 @@ func refresh_scene() -> void:
 	_fill_nodes(_modifier_option, _modifiers, "(no AxisMocapModifier3D in the scene)")
 	_fill_nodes(_player_option, _players, "(no AnimationPlayer in the scene)")
 	_on_receiver_selected(_receiver_option.selected)
+	if _scene_root != null:
+		print_verbose("Axis Mocap panel: %d receiver(s), %d modifier(s), %d AnimationPlayer(s) in %s" % [
+			_receivers.size(), _modifiers.size(), _players.size(), _scene_root.scene_file_path])
 
 
 func get_receiver() -> Node:

@@ -27,6 +27,18 @@ static func _error_lines(log: String) -> PackedStringArray:
 	return bad
 
 
+## Running a project loads only the extensions listed in .godot/extension_list.cfg, which the
+## editor writes on its first scan, after plugins were enabled: write it first, as run.sh does.
+static func _ensure_extension_list(demo: String) -> void:
+	var ext_cfg := demo.path_join(".godot/extension_list.cfg")
+	if FileAccess.file_exists(ext_cfg):
+		return
+	DirAccess.make_dir_recursive_absolute(demo.path_join(".godot"))
+	var f := FileAccess.open(ext_cfg, FileAccess.WRITE)
+	f.store_line("res://addons/axis_mocap/axis_mocap.gdextension")
+	f.close()
+
+
 ## A TCP port with nothing listening: bound once to learn a free one, then released.
 static func _closed_port() -> int:
 	var server := TCPServer.new()
@@ -42,13 +54,15 @@ func test_editor_opens_demo_with_plugin() -> void:
 	if not FileAccess.file_exists(demo.path_join("project.godot")):
 		skip("demo_project/ not found at %s" % demo)
 		return
-	# The first editor run imports the project (icons, uid files) and writes .godot/extension_list.cfg.
-	var result := _run_godot(PackedStringArray(["--headless", "--editor", "--path", demo, "--quit-after", "400", "res://main.tscn"]))
+	_ensure_extension_list(demo)
+	var result := _run_godot(PackedStringArray(["--headless", "--verbose", "--editor", "--path", demo, "--quit-after", "400", "res://main.tscn"]))
 	var log: String = result[1]
 	var errors := _error_lines(log)
 	check(errors.is_empty(), "editor log has no script errors:\n" + "\n".join(errors))
-	var ext_list := FileAccess.get_file_as_string(demo.path_join(".godot/extension_list.cfg"))
-	check(ext_list.contains("res://addons/axis_mocap/axis_mocap.gdextension"), "the editor registered the extension (extension_list.cfg: %s)" % ext_list)
+	check(log.contains("Axis Mocap: editor plugin ready"), "the plugin started (verbose log)")
+	# The dock found the demo's nodes, including the modifiers the @tool mannequins generate.
+	check(log.contains("Axis Mocap panel: 1 receiver(s), 4 modifier(s), 1 AnimationPlayer(s)"),
+			"the panel sees the open main scene's receiver, four modifiers and the player")
 
 
 func test_game_falls_back_to_simulator() -> void:
@@ -56,13 +70,7 @@ func test_game_falls_back_to_simulator() -> void:
 	if not FileAccess.file_exists(demo.path_join("project.godot")):
 		skip("demo_project/ not found at %s" % demo)
 		return
-	# Running a project loads only the listed extensions (normally written by the editor's scan).
-	var ext_cfg := demo.path_join(".godot/extension_list.cfg")
-	if not FileAccess.file_exists(ext_cfg):
-		DirAccess.make_dir_recursive_absolute(demo.path_join(".godot"))
-		var f := FileAccess.open(ext_cfg, FileAccess.WRITE)
-		f.store_line("res://addons/axis_mocap/axis_mocap.gdextension")
-		f.close()
+	_ensure_extension_list(demo)
 	var port := _closed_port()
 	var result := _run_godot(PackedStringArray(["--headless", "--path", demo, "--", "--self-check", "--port=%d" % port]))
 	var log: String = result[1]
