@@ -69,9 +69,7 @@ void run(std::vector<BenchResult>& out, bool quick) {
                 while (framer->next(raw)) {
                     decode(raw, *frame);
                 }
-                for (int j = 0; j < kBoneCount; ++j) {
-                    quats[j] = frame->bvh.rotation(j);
-                }
+                frame->bvh.rotations(quats, kBoneCount);
                 do_not_optimize(quats[kBoneCount - 1].w);
             },
             0, seconds);

@@ -76,6 +76,15 @@ TEST_CASE("value layouts 180/186/354/360 map onto per-bone accessors") {
             glm::quat expect = euler_to_quat(f.euler(bone), RotationOrder::YXZ);
             CHECK(std::abs(glm::dot(q, expect)) == doctest::Approx(1.0f));
         }
+        glm::quat all[61];
+        f.rotations(all, 61);
+        bool same = true;
+        for (int bone = 0; bone < 59; ++bone) {
+            same = same && all[bone] == f.rotation(bone);
+        }
+        CHECK(same);
+        CHECK(all[59] == glm::quat(1, 0, 0, 0));
+        CHECK(all[60] == glm::quat(1, 0, 0, 0));
         if (c.ref) {
             CHECK(f.reference_position() == glm::vec3(f.values[0], f.values[1], f.values[2]));
             CHECK(f.reference_euler() == glm::vec3(f.values[3], f.values[4], f.values[5]));

@@ -9,11 +9,11 @@ void AvatarName::assign(std::string_view text) {
 }
 
 void AvatarName::from_wire(const uint8_t* field) {
-    size_t n = 0;
-    while (n < kCapacity && field[n] != 0) {
-        ++n;
-    }
-    assign(std::string_view(reinterpret_cast<const char*>(field), n));
+    const void* nul = std::memchr(field, 0, kCapacity);
+    const size_t n = nul ? size_t(static_cast<const uint8_t*>(nul) - field) : kCapacity;
+    length = static_cast<unsigned char>(n);
+    std::memcpy(bytes, field, kCapacity); // fixed size: two vector moves
+    std::memset(bytes + n, 0, sizeof bytes - n);
 }
 
 void AvatarName::to_wire(uint8_t* field) const {

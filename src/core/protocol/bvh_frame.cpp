@@ -53,6 +53,20 @@ glm::quat BvhFrame::rotation(int bone, RotationOrder order) const {
     return euler_to_quat(euler(bone), order);
 }
 
+void BvhFrame::rotations(glm::quat* out, int count, RotationOrder order) const {
+    const int joints = joint_count();
+    const int n = count < joints ? count : joints;
+    const float* v = values.data() + (with_ref ? 6 : 0);
+    for (int bone = 0; bone < n; ++bone) {
+        // Hips always carries a position; the others only with displacement.
+        const float* e = v + (with_disp ? 6 * bone + 3 : (bone == 0 ? 3 : 3 + 3 * bone));
+        out[bone] = euler_to_quat(glm::vec3(e[0], e[1], e[2]), order);
+    }
+    for (int bone = n < 0 ? 0 : n; bone < count; ++bone) {
+        out[bone] = glm::quat(1, 0, 0, 0);
+    }
+}
+
 glm::vec3 BvhFrame::reference_position() const {
     if (!with_ref || data_count < 6) {
         return glm::vec3(0);

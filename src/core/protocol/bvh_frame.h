@@ -41,6 +41,9 @@ struct BvhFrame {
     glm::vec3 position(int bone) const; // cm, Axis space; zero when absent
     glm::vec3 euler(int bone) const;    // the raw three rotation channels, degrees
     glm::quat rotation(int bone, RotationOrder order = kDefaultRotationOrder) const;
+    // rotation() of bones 0..count-1 into out[], identity past joint_count(). One pass, no
+    // per-bone bounds checks: the fast path for a whole skeleton.
+    void rotations(glm::quat* out, int count, RotationOrder order = kDefaultRotationOrder) const;
     // The reference node (6 values before Hips) when with_ref.
     glm::vec3 reference_position() const;
     glm::vec3 reference_euler() const;

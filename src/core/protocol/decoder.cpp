@@ -2,6 +2,8 @@
 
 #include "byte_io.h"
 
+#include <cstring>
+
 namespace axis {
 
 namespace {
@@ -15,6 +17,25 @@ bool fail(std::string* error, const char* message) {
 
 void decode_name(const uint8_t* field, AvatarName& name) {
     name.from_wire(field);
+}
+
+// True when CalcBodyPart's members sit exactly like a 0xFF-mask block on the wire (little-endian,
+// no padding), so whole blocks can be copied at once.
+bool wire_layout_matches() {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    static const bool matches = [] {
+        CalcBodyPart part;
+        auto at = [&part](const void* member) {
+            return static_cast<const uint8_t*>(member) - reinterpret_cast<const uint8_t*>(&part);
+        };
+        return sizeof(CalcBodyPart) == 88 && at(&part.unknown01) == 0 && at(&part.sensor_quat) == 4 &&
+               at(&part.gyro) == 20 && at(&part.accel) == 32 && at(&part.velocity) == 44 &&
+               at(&part.position) == 56 && at(&part.bone_quat) == 68 && at(&part.lost) == 84;
+    }();
+    return matches;
+#else
+    return false;
+#endif
 }
 
 } // namespace
@@ -108,6 +129,22 @@ bool decode_calc(const uint8_t* p, size_t size, CalcFrame& out, std::string* err
     out.reserved = wire::u32(p + 58);
     out.body_count = body_count;
     const uint8_t* q = p + kHeaderSize;
+    const uint32_t fields = mask & 0xFF;
+    if (wire_layout_matches() && (fields == 0xFE || fields == 0xFF)) {
+        // The usual masks: every field present, so each block is one fixed-size copy.
+        for (int i = 0; i < body_count; ++i) {
+            CalcBodyPart& part = out.parts[size_t(i)];
+            if (fields == 0xFF) {
+                std::memcpy(&part, q, 88);
+                q += 88;
+            } else {
+                part.unknown01 = 0;
+                std::memcpy(&part.sensor_quat, q, 84);
+                q += 84;
+            }
+        }
+        return true;
+    }
     auto vec3 = [&q]() {
         glm::vec3 v(wire::f32(q), wire::f32(q + 4), wire::f32(q + 8));
         q += 12;
