@@ -114,7 +114,7 @@ TEST_CASE("loopback TCP: every value of every packet kind arrives equal, 3 avata
             sc.sim = sim_config(v);
             sc.tcp_port = 0;
             sc.max_batches = kBatches;
-            sc.start_on_first_client = true;
+            sc.wait_for_clients = 1;
             SimServer server;
             std::string error;
             REQUIRE_MESSAGE(server.start(sc, &error), error);

@@ -18,7 +18,7 @@ TEST_CASE("stress: 16 avatars x 240 Hz x 10 s, zero frames missing, record queue
     sc.sim.avatar_count = kAvatars;
     sc.tcp_port = 0;
     sc.max_batches = kBatches;
-    sc.start_on_first_client = true;
+    sc.wait_for_clients = 1;
     SimServer server;
     std::string error;
     REQUIRE_MESSAGE(server.start(sc, &error), error);

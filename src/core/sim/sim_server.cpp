@@ -115,7 +115,7 @@ struct SimServer::Impl {
 
     void run() {
         bool have = sim.next(batch);
-        bool started = !(cfg.tcp && cfg.start_on_first_client);
+        bool started = !(cfg.tcp && cfg.wait_for_clients > 0);
         int64_t start = monotonic_ns();
         while (!stop_requested.load(std::memory_order_acquire)) {
             if (!have || (cfg.max_batches && batches.load() >= cfg.max_batches)) {
@@ -160,7 +160,7 @@ struct SimServer::Impl {
             }
             if (listener.valid() && items[1].readable) {
                 accept_clients();
-                if (!started && !clients.empty()) {
+                if (!started && int(clients.size()) >= cfg.wait_for_clients) {
                     started = true;
                     start = monotonic_ns() - batch.due_ns;
                 }

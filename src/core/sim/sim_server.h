@@ -20,9 +20,9 @@ struct SimServerConfig {
     uint16_t udp_port = 7004;
     size_t udp_split = 0; // split datagrams above this size (Axis Neuron on macOS: 1024); 0: never
     int max_clients = 16;
-    uint64_t max_batches = 0;           // stop after this many batches (0: run until stop())
-    bool start_on_first_client = false; // TCP: hold the stream until a client is connected
-    size_t client_buffer = 4 << 20;     // bytes queued for a slow client before it is dropped
+    uint64_t max_batches = 0;       // stop after this many batches (0: run until stop())
+    int wait_for_clients = 0;       // TCP: hold the stream until this many clients are connected
+    size_t client_buffer = 4 << 20; // bytes queued for a slow client before it is dropped
 };
 
 class SimServer {

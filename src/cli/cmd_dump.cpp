@@ -1,0 +1,152 @@
+// axis-mocap dump: live per-avatar statistics and a few joint values, once a second.
+#include "command.h"
+#include "net_cli.h"
+
+#include "core/net/receiver.h"
+#include "core/protocol/bone_table.h"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+
+namespace axis::cli {
+
+namespace {
+
+int usage() {
+    std::fprintf(stderr,
+                 "usage: axis-mocap dump (HOST:PORT | --udp PORT | --sim [sim options]) [--duration S] "
+                 "[--order YXZ]\n");
+    return 2;
+}
+
+void print_avatar(const Receiver& rx, const AvatarInfo& a, RotationOrder order, BvhFrame& bvh,
+                  CalcFrame& calc, LegacyCalcFrame& legacy) {
+    const AvatarStats& s = a.stats;
+    std::printf(
+        "avatar %u \"%s\" %s %s: %.1f fps, %llu frames, %llu missing, %llu bytes, %llu resyncs, jitter "
+        "%.3f ms, last %.0f ms ago\n",
+        a.avatar_index, a.name.bytes, std::string(to_string(a.last_kind)).c_str(),
+        a.active ? "active" : "LOST", s.fps, static_cast<unsigned long long>(s.frames),
+        static_cast<unsigned long long>(s.frames_missing), static_cast<unsigned long long>(s.bytes),
+        static_cast<unsigned long long>(s.resyncs), s.jitter_ms,
+        double(monotonic_ns() - s.last_receive_ns) / 1e6);
+    if (rx.latest_bvh(a.avatar_index, bvh)) {
+        const int hand = find_bone(SkeletonKind::AxisStudio, "RightHand");
+        glm::vec3 p = bvh.position(0), e = bvh.euler(0), h = bvh.euler(hand);
+        std::printf("  frame %u  Hips pos %.2f %.2f %.2f cm  Hips rot(%s) %.2f %.2f %.2f  RightHand rot %.2f "
+                    "%.2f %.2f\n",
+                    bvh.frame_index, p.x, p.y, p.z, std::string(to_string(order)).c_str(), e.x, e.y, e.z, h.x,
+                    h.y, h.z);
+    }
+    if (rx.latest_calc(a.avatar_index, calc) && calc.body_count > 0) {
+        const CalcBodyPart& hips = calc.parts[0];
+        std::printf(
+            "  frame %u  Hips Joint-Posi %.3f %.3f %.3f m  Sensor-Acce %.3f %.3f %.3f  Bone-Quat %.4f %.4f "
+            "%.4f %.4f\n",
+            calc.frame_index, hips.position.x, hips.position.y, hips.position.z, hips.accel.x, hips.accel.y,
+            hips.accel.z, hips.bone_quat.x, hips.bone_quat.y, hips.bone_quat.z, hips.bone_quat.w);
+    }
+    if (rx.latest_calc_legacy(a.avatar_index, legacy) && legacy.bone_count > 0) {
+        const LegacyCalcBone& hips = legacy.bones[0];
+        std::printf("  frame %u  Hips position %.3f %.3f %.3f  quat(wxyz) %.4f %.4f %.4f %.4f\n",
+                    legacy.frame_index, hips.position.x, hips.position.y, hips.position.z, hips.quat_wxyz.x,
+                    hips.quat_wxyz.y, hips.quat_wxyz.z, hips.quat_wxyz.w);
+    }
+}
+
+int run_dump(int argc, char** argv) {
+    ReceiverConfig cfg;
+    bool have_source = false;
+    double duration = 0;
+    RotationOrder order = kDefaultRotationOrder;
+    std::string error;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--udp" && i + 1 < argc) {
+            cfg.transport = Transport::Udp;
+            cfg.host = "0.0.0.0";
+            cfg.port = uint16_t(std::atoi(argv[++i]));
+            have_source = true;
+        } else if (a == "--sim") {
+            cfg.transport = Transport::Simulated;
+            have_source = true;
+        } else if (a == "--duration" && i + 1 < argc) {
+            duration = std::atof(argv[++i]);
+        } else if (a == "--order" && i + 1 < argc) {
+            auto o = parse_rotation_order(argv[++i]);
+            if (!o) {
+                return usage();
+            }
+            order = *o;
+        } else if (parse_sim_option(argc, argv, i, cfg.sim, error)) {
+            if (!error.empty()) {
+                std::fprintf(stderr, "axis-mocap dump: %s\n", error.c_str());
+                return 2;
+            }
+        } else if (!have_source && a[0] != '-' && parse_tcp_target(a, cfg)) {
+            have_source = true;
+        } else {
+            return usage();
+        }
+    }
+    if (!have_source) {
+        return usage();
+    }
+    Receiver rx;
+    if (!rx.start(cfg, &error)) {
+        std::fprintf(stderr, "axis-mocap dump: %s\n", error.c_str());
+        return 1;
+    }
+    install_interrupt_handler();
+    auto bvh = std::make_unique<BvhFrame>();
+    auto calc = std::make_unique<CalcFrame>();
+    auto legacy = std::make_unique<LegacyCalcFrame>();
+    std::vector<AvatarInfo> avatars;
+    ReceiverEvent ev;
+    const auto start = std::chrono::steady_clock::now();
+    auto next_print = start + std::chrono::seconds(1);
+    while (!interrupted()) {
+        while (rx.poll_event(ev)) {
+            std::printf("event %s", std::string(to_string(ev.type)).c_str());
+            if (ev.type == ReceiverEventType::AvatarAdded || ev.type == ReceiverEventType::AvatarLost) {
+                std::printf(" %u \"%s\"", ev.avatar_index, ev.avatar_name.bytes);
+            }
+            if (ev.message[0]) {
+                std::printf(": %s", ev.message);
+            }
+            std::printf("\n");
+        }
+        const auto now = std::chrono::steady_clock::now();
+        if (now >= next_print) {
+            next_print += std::chrono::seconds(1);
+            const ReceiverStats s = rx.stats();
+            std::printf(
+                "--- %.0f s: %s, %llu frames, %llu bytes, %llu resyncs, %llu bytes skipped, receive thread "
+                "%.1f ms CPU\n",
+                std::chrono::duration<double>(now - start).count(),
+                rx.connected() ? "connected" : "not connected", static_cast<unsigned long long>(s.frames),
+                static_cast<unsigned long long>(s.bytes), static_cast<unsigned long long>(s.resyncs),
+                static_cast<unsigned long long>(s.bytes_skipped), double(s.thread_cpu_ns) / 1e6);
+            rx.avatars(avatars);
+            for (const AvatarInfo& a : avatars) {
+                print_avatar(rx, a, order, *bvh, *calc, *legacy);
+            }
+            std::fflush(stdout);
+        }
+        if (duration > 0 && std::chrono::duration<double>(now - start).count() >= duration) {
+            break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    rx.stop();
+    return 0;
+}
+
+} // namespace
+
+AXIS_CLI_COMMAND(dump, "dump", "dump (HOST:PORT | --udp PORT | --sim) [--duration S]   live per-avatar stats",
+                 run_dump);
+
+} // namespace axis::cli
