@@ -86,6 +86,8 @@ void check_frames(const FramedOutput& out, const std::vector<Bytes>& expect) {
     REQUIRE(out.frames.size() == expect.size());
     for (size_t i = 0; i < expect.size(); ++i) {
         CAPTURE(i);
+        CAPTURE(out.frames[i].size());
+        CAPTURE(expect[i].size());
         CHECK(out.frames[i] == expect[i]);
     }
 }
@@ -404,4 +406,49 @@ TEST_CASE("decode() dispatches every kind into AnyFrame") {
     CHECK(names[2] == "ABCDEFGHIJKLMNOPQRSTUVWXYZ012345");
     CHECK(names[4] == "Avatar01");
     CHECK(names[5] == "演员一");
+}
+
+TEST_CASE("framer: random garbage of any bytes between random frames loses no frame") {
+    for (uint32_t seed = 1; seed <= 25; ++seed) {
+        CAPTURE(seed);
+        Rng rng(seed);
+        Bytes stream;
+        std::vector<Bytes> expect;
+        for (int i = 0; i < 30; ++i) {
+            Bytes g(rng.next() % 200);
+            for (auto& b : g) {
+                b = uint8_t(rng.next());
+            }
+            Bytes f;
+            const uint32_t kind = rng.next() % 4;
+            // Digits right before a string frame would read as part of its avatar index: that
+            // ambiguity is inherent to the text format, so the garbage avoids it.
+            if (kind == 3 && !g.empty() && g.back() >= '0' && g.back() <= '9') {
+                g.back() = 'x';
+            }
+            append(stream, g);
+            switch (kind) {
+            case 0:
+                f = encode(
+                    make_bvh(rng.next() & 1, rng.next() & 1, rng.next() % 4, "chr", uint32_t(i), seed));
+                break;
+            case 1:
+                encode_calc(make_calc(rng.next() & 0xFF, int(rng.next() % 60), 0, "c", uint32_t(i), seed), f);
+                break;
+            case 2:
+                encode_calc_legacy(make_legacy_calc(int(rng.next() % 60), int(rng.next() % 3)), f);
+                break;
+            default:
+                encode_bvh_string(make_bvh(true, false, 1, "演员一", uint32_t(i), seed), f, false);
+                break;
+            }
+            append(stream, f);
+            expect.push_back(f);
+        }
+        FramedOutput whole = run_whole(stream);
+        FramedOutput small = run_framer(stream, [&rng](size_t) { return size_t(1 + rng.next() % 50); });
+        check_frames(whole, expect);
+        check_frames(small, expect);
+        CHECK(whole.stats.bytes_skipped == small.stats.bytes_skipped);
+    }
 }
