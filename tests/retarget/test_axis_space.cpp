@@ -88,3 +88,26 @@ TEST_CASE("axis space: stream displacement replaces the template offsets") {
     CHECK(q.global_position[size_t(head)].y - q.global_position[0].y ==
           doctest::Approx(rest_h - r.global_position[0].y).epsilon(1e-4));
 }
+
+TEST_CASE("axis space: a reference node (186 values) is the parent of Hips") {
+    SourceSkeleton s = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    BvhFrame f;
+    f.data_count = 186;
+    f.with_disp = false;
+    f.with_ref = true;
+    f.values.fill(0);
+    // Reference: 1 m along +X, turned 90 degrees about Y (channels Y X Z).
+    f.values[0] = 100;
+    f.values[3] = 90;
+    // Hips 0.9 m up and 0.5 m forward of the reference.
+    f.values[6 + 1] = 90;
+    f.values[6 + 2] = 50;
+    REQUIRE(f.joint_count() == kBoneCount);
+    SourcePose p;
+    pose_from_frame(s, f, p);
+    CHECK(p.global_position[0].x == doctest::Approx(1.5f));
+    CHECK(p.global_position[0].y == doctest::Approx(0.9f));
+    CHECK(std::fabs(p.global_position[0].z) < 1e-5f);
+    CHECK(axis::test::angle_deg(p.global_rotation[0],
+                                glm::angleAxis(glm::radians(90.0f), glm::vec3(0, 1, 0))) < 1e-3f);
+}

@@ -1,6 +1,7 @@
 // BVH reader and writer: generic files, malformed input, lossless round trips, and the Axis files in
 // ../shared/data checked against the protocol bone tables.
 #include "core/io/bvh_file.h"
+#include "core/retarget/auto_map.h"
 #include "core/retarget/source_pose.h"
 #include "retarget_test_util.h"
 
@@ -229,4 +230,105 @@ TEST_CASE("bvh: the Axis Neuron sample motion parses, poses, and round-trips") {
     BvhFile g;
     REQUIRE(parse_bvh(write_bvh(f), g, &err));
     check_identical(f, g);
+}
+
+TEST_CASE("bvh: a row in another rotation order poses the same as YXZ") {
+    SourceSkeleton s = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    std::mt19937 rng(40);
+    SourcePose want = test::random_pose(s, rng);
+    for (RotationOrder order : {RotationOrder::YXZ, RotationOrder::ZXY, RotationOrder::XYZ}) {
+        BvhFile f;
+        std::string_view letters = to_string(order);
+        for (int b = 0; b < kBoneCount; ++b) {
+            BvhJoint j;
+            j.name = std::string(bone_table(s.kind).names[size_t(b)]);
+            j.parent = s.parents[size_t(b)];
+            j.offset = s.rest_offsets[size_t(b)] * 100.0f;
+            if (b == 0) {
+                j.channels = {BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition};
+            }
+            for (char c : letters) {
+                j.channels.push_back(BvhChannel(int(BvhChannel::Xrotation) + (c - 'X')));
+            }
+            f.joints.push_back(j);
+        }
+        f.frame_count = 1;
+        f.frame_time = 0.01;
+        for (int b = 0; b < kBoneCount; ++b) {
+            if (b == 0) {
+                glm::vec3 h = want.local_position[0] * 100.0f;
+                f.motion.insert(f.motion.end(), {h.x, h.y, h.z});
+            }
+            glm::vec3 e = quat_to_euler(want.local_rotation[size_t(b)], order);
+            f.motion.insert(f.motion.end(), {e.x, e.y, e.z});
+        }
+        BvhFile g;
+        std::string err;
+        REQUIRE_MESSAGE(parse_bvh(write_bvh(f), g, &err), err);
+        SourcePose got;
+        REQUIRE(pose_from_bvh_row(s, g, 0, got));
+        float worst = 0;
+        for (int b = 0; b < kBoneCount; ++b) {
+            worst = std::max(worst,
+                             glm::length(got.global_position[size_t(b)] - want.global_position[size_t(b)]));
+        }
+        CHECK(worst < 1e-5f);
+    }
+}
+
+TEST_CASE("bvh: the sample motion retargets onto a humanoid-named rig with finite, scaled output") {
+    if (test::shared_data_dir().empty()) {
+        MESSAGE("SKIPPED: ../shared/data not found (set AXIS_SHARED_DATA)");
+        return;
+    }
+    BvhFile f;
+    std::string err;
+    REQUIRE_MESSAGE(read_bvh_file(shared("axis_neuron_sample_motion.bvh"), f, &err), err);
+    SourceSkeleton s = SourceSkeleton::standard(SkeletonKind::AxisNeuron);
+    REQUIRE(s.set_from_bvh(f, &err));
+    // The performer's skeleton as a rig, renamed to SkeletonProfileHumanoid names where they exist,
+    // at 80 % scale.
+    const char* rename[][2] = {{"Spine1", "Chest"},
+                               {"Spine2", "UpperChest"},
+                               {"LeftArm", "LeftUpperArm"},
+                               {"LeftForeArm", "LeftLowerArm"},
+                               {"RightArm", "RightUpperArm"},
+                               {"RightForeArm", "RightLowerArm"},
+                               {"LeftUpLeg", "LeftUpperLeg"},
+                               {"LeftLeg", "LeftLowerLeg"},
+                               {"RightUpLeg", "RightUpperLeg"},
+                               {"RightLeg", "RightLowerLeg"}};
+    SourceSkeleton small = s;
+    for (auto& o : small.rest_offsets) {
+        o *= 0.8f;
+    }
+    TargetSkeleton t = test::copy_of_source(small);
+    for (auto& r : rename) {
+        t.names[size_t(t.find(r[0]))] = r[1];
+    }
+    AutoMapResult am = auto_map(s.kind, t);
+    Retargeter rt;
+    REQUIRE(rt.setup(s, t, am.mapping, &err));
+    CHECK(am.mapping.target[size_t(find_bone(s.kind, "Spine1"))] == t.find("Chest"));
+    CHECK(rt.hips_scale() == doctest::Approx(0.8f).epsilon(1e-5));
+    TargetPose out;
+    out.resize(t.size());
+    for (int fr = 0; fr < f.frame_count; ++fr) {
+        SourcePose p;
+        // The rig was built from the hierarchy's offsets; the rows' own joint positions differ from
+        // them by up to a centimetre in this file, so compare against the hierarchy.
+        REQUIRE(pose_from_bvh_row(s, f, fr, p, OffsetSource::Skeleton));
+        rt.retarget(p, out);
+        TargetPose fk = out;
+        std::vector<int> order;
+        REQUIRE(t.processing_order(order));
+        forward_kinematics(t, order, fk);
+        for (int b = 0; b < t.size(); ++b) {
+            CHECK(std::isfinite(fk.global[size_t(b)].position.x + fk.global[size_t(b)].rotation.w));
+            // Same shape at 80 %: every joint relative to the hips scales by 0.8.
+            glm::vec3 src = p.global_position[size_t(b)] - p.global_position[0];
+            glm::vec3 dst = fk.global[size_t(b)].position - fk.global[0].position;
+            CHECK(glm::length(dst - 0.8f * src) < 1e-4f);
+        }
+    }
 }
