@@ -21,7 +21,7 @@ int usage() {
     std::fprintf(
         stderr,
         "usage: axis-mocap replay FILE [--fast] [--speed X] [--json | --raw OUT|- | --tcp PORT | --udp "
-        "HOST:PORT] [--loop]\n"
+        "HOST:PORT] [--loop] [--wait-clients N]\n"
         "  --json (default)  one JSON object per frame on stdout, like `decode`\n"
         "  --raw OUT         the recorded bytes, chunk by chunk (e.g. into `decode -`)\n"
         "  --tcp/--udp       serve it on the network like Axis Studio (original timing)\n");
@@ -53,6 +53,8 @@ int run_replay(int argc, char** argv) {
             json = true;
         } else if (a == "--raw" && i + 1 < argc) {
             raw_out = argv[++i];
+        } else if (a == "--wait-clients" && i + 1 < argc) {
+            net.wait_for_clients = std::atoi(argv[++i]);
         } else if (a == "--loop") {
             loop = true;
         } else if (a == "--tcp" && i + 1 < argc) {
