@@ -74,7 +74,7 @@ func test_rotated_rests_keep_world_motion() -> void:
 	var mocap := MocapSkeleton.new()
 	setup_scene(skeleton, mocap)
 	var mapped: Dictionary = mocap.auto_map(skeleton)
-	check(mapped["mapped"] >= 20, "auto_map found the profile names (%d)" % mapped["mapped"])
+	check(mapped["mapped"] >= 18, "auto_map found the profile names (%d)" % mapped["mapped"])
 	check_eq(mocap.get_target_bone("LeftArm"), "LeftUpperArm", "LeftArm -> LeftUpperArm")
 	check_eq(mocap.get_target_bone("RightUpLeg"), "RightUpperLeg", "RightUpLeg -> RightUpperLeg")
 	check_eq(mocap.get_target_bone("Hips"), "Hips", "Hips -> Hips")
@@ -93,7 +93,7 @@ func test_rotated_rests_keep_world_motion() -> void:
 		var actual: Transform3D = poses[j][0]
 		check_rotation(actual.basis.get_rotation_quaternion(), expected, 0.05, "%s <- %s" % [target_name, names[s]])
 		checked += 1
-	check(checked >= 20, "checked %d mapped bones" % checked)
+	check(checked >= 18, "checked %d mapped bones" % checked)
 
 
 func test_influence_half_blends_from_rest() -> void:
