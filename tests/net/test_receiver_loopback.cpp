@@ -47,7 +47,9 @@ SimulatorConfig sim_config(const Variant& v) {
 }
 
 // Pops every recorded frame and checks it against the simulator's own frames, tick by tick.
-void check_all_frames(Receiver& rx, const SimulatorConfig& sc) {
+// `exact`: the sender stopped after kBatches; otherwise (an endless source) the receiver must be
+// stopped first and at least kBatches per avatar are expected.
+void check_all_frames(Receiver& rx, const SimulatorConfig& sc, bool exact = true) {
     REQUIRE(wait_until([&] { return rx.recorded_pending() >= kAvatars * kBatches; }, 10000));
     Simulator reference;
     REQUIRE(reference.open(sc));
@@ -79,26 +81,32 @@ void check_all_frames(Receiver& rx, const SimulatorConfig& sc) {
         ++checked;
     }
     CHECK(mismatched == 0);
-    CHECK(checked == int(kAvatars * kBatches));
+    if (exact) {
+        CHECK(checked == int(kAvatars * kBatches));
+    } else {
+        CHECK(checked >= int(kAvatars * kBatches));
+    }
     for (int a = 0; a < kAvatars; ++a) {
-        CHECK(next_tick[uint32_t(a)] == kBatches);
         AvatarInfo ai;
         REQUIRE(rx.avatar(uint32_t(a), ai));
         CHECK(ai.name.view() == reference.avatar_name(a));
-        CHECK(ai.stats.frames == kBatches);
+        CHECK(ai.stats.frames == next_tick[uint32_t(a)]);
         CHECK(ai.stats.frames_missing == 0);
+        if (exact) {
+            CHECK(next_tick[uint32_t(a)] == kBatches);
+        }
     }
     // The mailbox holds the newest frame of every avatar.
     for (int a = 0; a < kAvatars; ++a) {
         if (sc.kind == SimPacketKind::Calc) {
             auto latest = std::make_unique<CalcFrame>();
             REQUIRE(rx.latest_calc(uint32_t(a), *latest));
-            reference.calc_frame(a, kBatches - 1, *expected_calc);
+            reference.calc_frame(a, next_tick[uint32_t(a)] - 1, *expected_calc);
             CHECK(test::same_calc(*latest, *expected_calc, &why));
         } else {
             auto latest = std::make_unique<BvhFrame>();
             REQUIRE(rx.latest_bvh(uint32_t(a), *latest));
-            reference.bvh_frame(a, kBatches - 1, *expected_bvh);
+            reference.bvh_frame(a, next_tick[uint32_t(a)] - 1, *expected_bvh);
             CHECK(test::same_bvh(*latest, *expected_bvh, &why));
         }
     }
@@ -199,7 +207,9 @@ TEST_CASE("simulated transport: the in-process simulator feeds the same pipeline
     std::string error;
     REQUIRE_MESSAGE(rx.start(rc, &error), error);
     CHECK(rx.connected());
-    check_all_frames(rx, rc.sim);
+    REQUIRE(wait_until([&] { return rx.recorded_pending() >= kAvatars * kBatches; }, 10000));
+    rx.stop(); // the procedural source never ends: freeze what arrived
+    check_all_frames(rx, rc.sim, false);
     CHECK(rx.find_avatar("Performer_B") == 1);
     CHECK(rx.find_avatar("nobody") == -1);
 }
