@@ -48,31 +48,39 @@ void drain(Framer& framer, Out& out, AnyFrame& frame) {
 } // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    // Reused between runs (reset() keeps the stats, so runs compare deltas).
     static auto frame = std::make_unique<AnyFrame>();
-    Framer whole;
+    static auto whole = std::make_unique<Framer>();
+    static auto chunked = std::make_unique<Framer>();
+    static std::vector<uint8_t> copy, piece;
+    whole->reset();
+    chunked->reset();
+    const FramerStats w0 = whole->stats(), c0 = chunked->stats();
+
     Out a;
     // A private copy, so that a read past the fed range is caught by ASan.
-    std::vector<uint8_t> copy(data, data + size);
-    whole.feed(copy.data(), copy.size());
-    drain(whole, a, *frame);
+    copy.assign(data, data + size);
+    whole->feed(copy.data(), copy.size());
+    drain(*whole, a, *frame);
 
-    Framer chunked;
     Out b;
     size_t at = 0;
     for (size_t i = 0; at < size; ++i) {
-        size_t n = 1 + (size ? data[i % size] % 61 : 0);
+        size_t n = 1 + data[i % size] % 61;
         n = n > size - at ? size - at : n;
-        std::vector<uint8_t> piece(data + at, data + at + n);
-        chunked.feed(piece.data(), piece.size());
-        drain(chunked, b, *frame);
+        piece.assign(data + at, data + at + n);
+        chunked->feed(piece.data(), piece.size());
+        drain(*chunked, b, *frame);
         at += n;
     }
     if (a.kinds != b.kinds || a.frames != b.frames) {
         std::abort();
     }
-    if (whole.stats().bytes_skipped != chunked.stats().bytes_skipped ||
-        whole.stats().command_packets != chunked.stats().command_packets ||
-        whole.stats().resyncs != chunked.stats().resyncs) {
+    const FramerStats& w = whole->stats();
+    const FramerStats& c = chunked->stats();
+    if (w.bytes_skipped - w0.bytes_skipped != c.bytes_skipped - c0.bytes_skipped ||
+        w.command_packets - w0.command_packets != c.command_packets - c0.command_packets ||
+        w.resyncs - w0.resyncs != c.resyncs - c0.resyncs) {
         std::abort();
     }
     return 0;

@@ -46,80 +46,93 @@ constexpr StringScanResult kNot{StringScan::NotAFrame, 0};
 } // namespace
 
 StringScanResult scan_bvh_string(const uint8_t* p, size_t n) {
-    // Every early return below depends only on bytes already seen, so a NeedMore answer can never
-    // turn into a different verdict than the one the whole stream would have given.
+    StringScanState state;
+    return scan_bvh_string(p, n, state);
+}
+
+StringScanResult scan_bvh_string(const uint8_t* p, size_t n, StringScanState& state) {
+    // Every verdict depends only on bytes already seen, so a NeedMore answer can never turn into a
+    // different verdict than the one the whole stream would have given.
+    enum Stage : uint8_t { kIndex, kAfterIndex, kName, kBetween, kValue, kBar };
     const size_t limit = n < kMaxStringFrameBytes ? n : kMaxStringFrameBytes;
-    size_t i = 0;
-    while (i < limit && is_digit(p[i])) {
-        if (++i > 10) {
-            return kNot;
-        }
-    }
-    if (i == 0) {
-        return kNot;
-    }
-    if (i == limit) {
-        return n < kMaxStringFrameBytes ? kNeedMore : kNot;
-    }
-    if (p[i] != ' ' && p[i] != '\t') {
-        return kNot;
-    }
-    while (i < limit && is_string_separator(p[i])) {
-        ++i;
-    }
-    size_t name_begin = i;
-    bool numeric = true;
-    while (i < limit && is_name_byte(p[i])) {
-        numeric = numeric && is_numeric_char(p[i]);
-        if (i - name_begin >= kMaxStringNameBytes) {
-            return kNot;
-        }
-        ++i;
-    }
-    if (i == limit) {
-        return n < kMaxStringFrameBytes ? kNeedMore : kNot;
-    }
-    if (i == name_begin || numeric || !is_string_separator(p[i])) {
-        return kNot;
-    }
-    size_t values = 0;
-    for (;;) {
-        while (i < limit && is_string_separator(p[i])) {
-            ++i;
-        }
-        if (i == limit) {
-            break;
-        }
-        if (p[i] == '|') {
-            if (i + 1 == limit) {
-                break;
-            }
-            if (p[i + 1] != '|' || values == 0) {
+    StringScanState s = state;
+    size_t i = s.at;
+    while (i < limit) {
+        const uint8_t c = p[i];
+        switch (s.stage) {
+        case kIndex:
+            if (is_digit(c)) {
+                if (i >= 10) {
+                    return kNot;
+                }
+                ++i;
+            } else if (i > 0 && (c == ' ' || c == '\t')) {
+                s.stage = kAfterIndex;
+                ++i;
+            } else {
                 return kNot;
             }
-            return {StringScan::Frame, i + 2};
-        }
-        size_t token_begin = i;
-        while (i < limit && is_value_char(p[i])) {
-            if (i - token_begin >= 32) {
+            break;
+        case kAfterIndex:
+            if (is_string_separator(c)) {
+                ++i;
+            } else {
+                s.stage = kName;
+                s.name_begin = uint32_t(i);
+                s.numeric = true;
+            }
+            break;
+        case kName:
+            if (is_name_byte(c)) {
+                if (i - s.name_begin >= kMaxStringNameBytes) {
+                    return kNot;
+                }
+                s.numeric = s.numeric && is_numeric_char(c);
+                ++i;
+            } else if (i == s.name_begin || s.numeric || !is_string_separator(c)) {
+                return kNot;
+            } else {
+                s.stage = kBetween;
+            }
+            break;
+        case kBetween:
+            if (is_string_separator(c)) {
+                ++i;
+            } else if (c == '|') {
+                s.stage = kBar;
+                ++i;
+            } else if (is_value_char(c)) {
+                s.stage = kValue;
+                s.token_begin = uint32_t(i);
+            } else {
+                return kNot; // a byte that belongs to no part of the grammar
+            }
+            break;
+        case kValue:
+            if (is_value_char(c)) {
+                if (i - s.token_begin >= 32) {
+                    return kNot;
+                }
+                ++i;
+            } else if ((!is_string_separator(c) && c != '|') || ++s.values > kMaxBvhValues) {
+                return kNot;
+            } else {
+                s.stage = kBetween;
+            }
+            break;
+        case kBar:
+            if (c != '|' || s.values == 0) {
                 return kNot;
             }
-            ++i;
-        }
-        if (i == token_begin) {
-            return kNot; // a byte that belongs to no part of the grammar
-        }
-        if (++values > size_t(kMaxBvhValues)) {
-            return kNot;
-        }
-        if (i == limit) {
-            break;
-        }
-        if (!is_string_separator(p[i]) && p[i] != '|') {
-            return kNot;
+            return {StringScan::Frame, i + 1};
         }
     }
-    return n < kMaxStringFrameBytes ? kNeedMore : kNot;
+    if (n >= kMaxStringFrameBytes) {
+        return kNot;
+    }
+    s.at = uint32_t(i);
+    state = s;
+    return kNeedMore;
 }
 
 } // namespace axis

@@ -28,4 +28,18 @@ inline bool is_string_separator(uint8_t c) {
 //   then "||". The whole frame is at most kMaxStringFrameBytes.
 StringScanResult scan_bvh_string(const uint8_t* p, size_t n);
 
+// Where a scan that answered NeedMore stopped, so the next scan of the same candidate (with more
+// bytes) resumes there instead of starting over: linear time however the bytes trickle in.
+struct StringScanState {
+    uint32_t at = 0; // bytes already accepted; 0 = start afresh
+    uint32_t token_begin = 0;
+    uint32_t name_begin = 0;
+    uint16_t values = 0;
+    uint8_t stage = 0;
+    bool numeric = true;
+};
+
+// As above; `state` must be fresh ({}) for a new candidate and is updated on NeedMore.
+StringScanResult scan_bvh_string(const uint8_t* p, size_t n, StringScanState& state);
+
 } // namespace axis

@@ -32,6 +32,7 @@ void Framer::reset() {
     skip_ = 0;
     resyncing_ = false;
     after_string_ = false;
+    string_scan_ = StringScanState{};
 }
 
 void Framer::feed(const uint8_t* data, size_t size) {
@@ -69,6 +70,7 @@ void Framer::top_up() {
 }
 
 void Framer::consume(size_t n, bool from_buffer) {
+    string_scan_ = StringScanState{}; // the stream position moves on: a new candidate
     if (from_buffer) {
         begin_ += n;
         if (begin_ == end_) {
@@ -79,7 +81,7 @@ void Framer::consume(size_t n, bool from_buffer) {
     }
 }
 
-Framer::Step Framer::scan(const uint8_t* p, size_t n) const {
+Framer::Step Framer::scan(const uint8_t* p, size_t n) {
     const Step need_more{Scan::NeedMore, 0, FrameKind::Bvh};
     const Step garbage1{Scan::Garbage, 1, FrameKind::Bvh};
     const uint8_t b0 = p[0];
@@ -196,7 +198,7 @@ Framer::Step Framer::scan(const uint8_t* p, size_t n) const {
         return {Scan::Frame, size, kind};
     }
     if (b0 >= '0' && b0 <= '9') {
-        StringScanResult r = scan_bvh_string(p, n);
+        StringScanResult r = scan_bvh_string(p, n, string_scan_);
         if (r.status == StringScan::Frame) {
             return {Scan::Frame, r.size, FrameKind::BvhString};
         }

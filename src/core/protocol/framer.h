@@ -3,6 +3,7 @@
 // than kMaxBuffer bytes. Identical output whatever the chunking.
 #pragma once
 
+#include "bvh_string_scanner.h"
 #include "frame_kind.h"
 
 #include <cstddef>
@@ -65,7 +66,7 @@ class Framer {
         size_t size; // bytes of the frame / packet / garbage run
         FrameKind kind;
     };
-    Step scan(const uint8_t* p, size_t n) const;
+    Step scan(const uint8_t* p, size_t n);
     void consume(size_t n, bool from_buffer);
     void top_up();
 
@@ -73,9 +74,10 @@ class Framer {
     size_t begin_ = 0, end_ = 0;
     const uint8_t* in_ = nullptr; // the chunk given to feed(), read in place
     size_t in_size_ = 0, in_pos_ = 0;
-    size_t skip_ = 0;           // bytes of a command packet still to skip
-    bool resyncing_ = false;    // inside a garbage run: counts one resync per run
-    bool after_string_ = false; // CR/LF/NUL/space after a string frame are filler, not garbage
+    size_t skip_ = 0;             // bytes of a command packet still to skip
+    bool resyncing_ = false;      // inside a garbage run: counts one resync per run
+    bool after_string_ = false;   // CR/LF/NUL/space after a string frame are filler, not garbage
+    StringScanState string_scan_; // progress on a string candidate at the stream position
     FramerStats stats_;
 };
 
