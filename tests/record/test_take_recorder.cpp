@@ -111,3 +111,43 @@ TEST_CASE(
     target_rec.begin_target(t);
     CHECK_FALSE(target_rec.to_bvh(bvh, 0, &err));
 }
+
+TEST_CASE("take recorder: BVH Euler curves stay continuous through a full turn") {
+    SourceSkeleton s = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    TakeRecorder rec;
+    rec.begin_source(s);
+    const int n = 240;
+    std::vector<SourcePose> poses;
+    for (int i = 0; i < n; ++i) {
+        SourcePose p = SourcePose::rest(s);
+        float a = glm::radians(720.0f * float(i) / float(n)); // two full turns of the Hips about Y
+        p.local_rotation[0] =
+            glm::angleAxis(a, glm::vec3(0, 1, 0)) * glm::angleAxis(0.3f, glm::vec3(1, 0, 0));
+        // A forearm bending through X = 90 degrees, where YXZ's asin branch flips to the twin triple,
+        // and an upper arm moving on two axes away from the gimbal.
+        p.local_rotation[15] =
+            glm::angleAxis(glm::radians(90.0f + 12.0f * std::sin(float(i) * 0.1f)), glm::vec3(1, 0, 0));
+        p.local_rotation[14] =
+            glm::angleAxis(glm::radians(50.0f + 10.0f * std::sin(float(i) * 0.1f)), glm::vec3(1, 0, 0)) *
+            glm::angleAxis(0.2f, glm::vec3(0, 0, 1));
+        forward_kinematics(s, p);
+        poses.push_back(p);
+        REQUIRE(rec.add_source_pose(i / 60.0, uint32_t(i), p));
+    }
+    BvhFile bvh;
+    REQUIRE(rec.to_bvh(bvh));
+    float max_jump = 0;
+    for (int f = 1; f < n; ++f) {
+        for (int c = 0; c < bvh.channel_count(); ++c) {
+            max_jump = std::max(max_jump, std::fabs(bvh.frame(f)[c] - bvh.frame(f - 1)[c]));
+        }
+        for (int b : {0, 14, 15}) {
+            const float* e = bvh.frame(f) + 6 * b + 3;
+            CHECK(angle_deg(euler_to_quat({e[0], e[1], e[2]}, s.order),
+                            poses[size_t(f)].local_rotation[size_t(b)]) < 0.01f);
+        }
+    }
+    MESSAGE("largest per-frame change of any BVH channel: " << max_jump << " deg");
+    CHECK(max_jump < 10.0f);             // 3 degrees of yaw per frame, plus the swing
+    CHECK(bvh.frame(n - 1)[3] > 600.0f); // the Hips Y channel kept counting past 360
+}

@@ -332,3 +332,51 @@ TEST_CASE("bvh: the sample motion retargets onto a humanoid-named rig with finit
         }
     }
 }
+
+TEST_CASE("bvh: mutated files never crash the reader, and accepted ones are consistent") {
+    BvhFile base;
+    REQUIRE(parse_bvh(kSmall, base));
+    const std::string text = write_bvh(base);
+    std::mt19937 rng(77);
+    const char alphabet[] = "{} \n\t0123456789.-eEJOINTROOTEnd SiteOFFSETCHANNELSMOTIONFrames:Time:Xposition";
+    int accepted = 0;
+    for (int iter = 0; iter < 3000; ++iter) {
+        std::string m = text;
+        int edits = 1 + int(rng() % 4);
+        for (int e = 0; e < edits; ++e) {
+            size_t at = rng() % (m.size() + 1);
+            switch (rng() % 3) {
+            case 0:
+                m.insert(at, 1, alphabet[rng() % (sizeof(alphabet) - 1)]);
+                break;
+            case 1:
+                if (at < m.size()) {
+                    m.erase(at, 1 + rng() % 8);
+                }
+                break;
+            default:
+                m = m.substr(0, at);
+                break;
+            }
+        }
+        BvhFile f;
+        std::string err;
+        if (parse_bvh(m, f, &err)) {
+            ++accepted;
+            CHECK(f.motion.size() == size_t(f.channel_count()) * size_t(f.frame_count));
+            for (const BvhJoint& j : f.joints) {
+                CHECK(j.parent < int(f.joints.size()));
+            }
+        } else {
+            CHECK(err.rfind("BVH line ", 0) == 0);
+        }
+    }
+    MESSAGE("mutated BVH files accepted: " << accepted << " of 3000");
+    // A huge frame count with no data is refused without reserving memory for it.
+    BvhFile f;
+    std::string err;
+    CHECK_FALSE(
+        parse_bvh("HIERARCHY\nROOT H\n{\nCHANNELS 6 Xposition Yposition Zposition Xrotation Yrotation "
+                  "Zrotation\n}\nMOTION\nFrames: 300000000\nFrame Time: 0.1\n1 2 3\n",
+                  f, &err));
+}

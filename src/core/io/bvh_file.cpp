@@ -1,5 +1,6 @@
 #include "bvh_file.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -318,7 +319,9 @@ bool parse_bvh(std::string_view text, BvhFile& out, std::string* error) {
     if (total > (size_t(1) << 31)) {
         return fail(error, lr.line, "too many values");
     }
-    out.motion.reserve(total);
+    // Every value takes at least two characters, so an absurd "Frames:" cannot reserve gigabytes.
+    const size_t left = text.size() > lr.pos ? text.size() - lr.pos : 0;
+    out.motion.reserve(std::min(total, left / 2 + 1));
     size_t row_values = 0;
     int row_line = lr.line;
     while (lr.next(line)) {

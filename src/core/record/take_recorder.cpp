@@ -2,7 +2,35 @@
 
 #include "core/retarget/axis_space.h"
 
+#include <array>
+#include <cmath>
+
 namespace axis {
+
+namespace {
+
+float nearest_turn(float angle, float reference) {
+    return angle + 360.0f * std::round((reference - angle) / 360.0f);
+}
+
+glm::vec3 unwrap(glm::vec3 e, const glm::vec3& previous) {
+    for (int i = 0; i < 3; ++i) {
+        e[i] = nearest_turn(e[i], previous[i]);
+    }
+    return e;
+}
+
+} // namespace
+
+glm::vec3 continuous_euler(const glm::vec3& e, const glm::vec3& previous) {
+    // Every Tait-Bryan triple (a, b, c) has the twin (a + 180, 180 - b, c + 180) for the same rotation,
+    // and each angle may move by whole turns: take the candidate nearest the previous frame, so that
+    // curves in Blender / Axis Studio do not jump by 360 degrees or flip through the twin.
+    glm::vec3 a = unwrap(e, previous);
+    glm::vec3 b = unwrap(glm::vec3(e.x + 180.0f, 180.0f - e.y, e.z + 180.0f), previous);
+    auto dist = [&](const glm::vec3& v) { return glm::dot(v - previous, v - previous); };
+    return dist(b) < dist(a) ? b : a;
+}
 
 void TakeRecorder::begin_target(const TargetSkeleton& skeleton, const std::vector<int>& position_bones) {
     *this = TakeRecorder{};
@@ -142,11 +170,16 @@ bool TakeRecorder::to_bvh(BvhFile& out, double frame_time_s, std::string* error)
                      : frames_ > 1    ? double(last_time_) / double(frames_ - 1)
                                       : 1.0 / 60;
     out.motion.reserve(size_t(frames_) * kBoneCount * 6);
+    std::array<glm::vec3, kBoneCount> previous{};
     for (int f = 0; f < frames_; ++f) {
         for (int b = 0; b < kBoneCount; ++b) {
             size_t k = size_t(f) * kBoneCount + size_t(b);
             glm::vec3 p = godot_to_axis_position(source_positions_[k]);
             glm::vec3 e = quat_to_euler(godot_to_axis_rotation(source_rotations_[k]), source_.order);
+            if (f > 0) {
+                e = continuous_euler(e, previous[size_t(b)]);
+            }
+            previous[size_t(b)] = e;
             out.motion.insert(out.motion.end(), {p.x, p.y, p.z, e.x, e.y, e.z});
         }
     }

@@ -19,6 +19,10 @@
 
 namespace axis {
 
+// Channel-order degrees for the same rotation as `euler`, chosen nearest to `previous` (whole turns
+// and the Tait-Bryan twin), for Euler curves without jumps.
+glm::vec3 continuous_euler(const glm::vec3& euler, const glm::vec3& previous);
+
 class TakeRecorder {
   public:
     // Position tracks for `position_bones` only (empty: every bone).
