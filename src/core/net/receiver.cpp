@@ -313,8 +313,16 @@ void Receiver::Impl::run_sim() {
     pipeline.post_event(ReceiverEventType::Connected, "simulator", monotonic_ns());
     const int64_t start = monotonic_ns();
     bool have = sim->next(*batch);
+    bool ended = false;
     while (!stop_requested.load(std::memory_order_acquire)) {
         int64_t now = monotonic_ns();
+        if (!have && !ended) {
+            // A file source without looping has played out: like a server that closed.
+            ended = true;
+            connected.store(false);
+            pipeline.count_disconnect();
+            pipeline.post_event(ReceiverEventType::Disconnected, "simulator source ended", now);
+        }
         if (have && now >= start + batch->due_ns) {
             on_bytes(stream_framer, batch->bytes.data(), batch->bytes.size(), now, batch->source_ipv4,
                      batch->source_port);
@@ -332,7 +340,9 @@ void Receiver::Impl::run_sim() {
         }
         tick(monotonic_ns());
     }
-    pipeline.count_disconnect();
+    if (!ended) {
+        pipeline.count_disconnect();
+    }
 }
 
 Receiver::Receiver() : impl_(new Impl) {}

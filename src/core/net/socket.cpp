@@ -9,6 +9,9 @@
 #endif
 #include <winsock2.h>
 #include <ws2tcpip.h>
+#ifdef _MSC_VER
+#pragma comment(lib, "ws2_32") // mingw links it from src/godot/SCsub (LIBS=ws2_32)
+#endif
 using socklen_t = int;
 using pollfd_t = WSAPOLLFD;
 #else
