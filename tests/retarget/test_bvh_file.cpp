@@ -380,3 +380,57 @@ TEST_CASE("bvh: mutated files never crash the reader, and accepted ones are cons
                   "Zrotation\n}\nMOTION\nFrames: 300000000\nFrame Time: 0.1\n1 2 3\n",
                   f, &err));
 }
+
+TEST_CASE(
+    "bvh: joints out of depth-first order are written depth-first with their columns; deep files are fine") {
+    BvhFile f;
+    auto joint = [](const char* name, int parent, int channels) {
+        BvhJoint j;
+        j.name = name;
+        j.parent = parent;
+        for (int c = 0; c < channels; ++c) {
+            j.channels.push_back(BvhChannel(3 + c));
+        }
+        return j;
+    };
+    f.joints = {joint("Hips", -1, 3), joint("Spine", 0, 3), joint("Leg", 0, 2), joint("Head", 1, 1)};
+    f.frame_count = 1;
+    f.frame_time = 0.02;
+    f.motion = {1, 2, 3, 10, 20, 30, 100, 200, 1000}; // Hips, Spine, Leg, Head
+    BvhFile g;
+    std::string err;
+    REQUIRE_MESSAGE(parse_bvh(write_bvh(f), g, &err), err);
+    REQUIRE(g.joints.size() == 4);
+    CHECK(g.joints[2].name == "Head"); // depth-first: Hips, Spine, Head, Leg
+    CHECK(g.joints[2].parent == 1);
+    CHECK(g.joints[3].parent == 0);
+    CHECK(std::vector<float>(g.motion.begin(), g.motion.end()) ==
+          std::vector<float>{1, 2, 3, 10, 20, 30, 1000, 100, 200});
+
+    // 20000 nested joints: neither the reader nor the writer recurses.
+    std::string deep = "HIERARCHY\n";
+    const int depth = 20000;
+    for (int i = 0; i < depth; ++i) {
+        deep += (i ? "JOINT j" : "ROOT j") + std::to_string(i) + "\n{\nOFFSET 0 1 0\nCHANNELS 1 Xrotation\n";
+    }
+    deep += std::string(depth, '}') + "\nMOTION\nFrames: 1\nFrame Time: 0.1\n";
+    for (int i = 0; i < depth; ++i) {
+        deep += "0 ";
+    }
+    deep += "\n";
+    // Closing braces must be on their own lines.
+    std::string fixed;
+    for (char c : deep) {
+        fixed += c;
+        if (c == '}') {
+            fixed += '\n';
+        }
+    }
+    BvhFile d;
+    REQUIRE_MESSAGE(parse_bvh(fixed, d, &err), err);
+    CHECK(d.joints.size() == size_t(depth));
+    BvhFile d2;
+    REQUIRE(parse_bvh(write_bvh(d), d2, &err));
+    CHECK(d2.joints.size() == size_t(depth));
+    CHECK(d2.joints.back().parent == depth - 2);
+}

@@ -409,33 +409,31 @@ void append_double(std::string& s, double v) {
     s += buf;
 }
 
-void write_joint(std::string& s, const BvhFile& file, const std::vector<std::vector<int>>& children, int j,
-                 int depth) {
-    const BvhJoint& joint = file.joints[size_t(j)];
-    std::string ind(size_t(depth), '\t');
-    s += ind + (joint.parent < 0 ? "ROOT " : "JOINT ") + joint.name + "\n" + ind + "{\n";
-    s += ind + "\tOFFSET ";
-    append_float(s, joint.offset.x);
+void append_vec(std::string& s, const glm::vec3& v) {
+    append_float(s, v.x);
     s += ' ';
-    append_float(s, joint.offset.y);
+    append_float(s, v.y);
     s += ' ';
-    append_float(s, joint.offset.z);
+    append_float(s, v.z);
+}
+
+void open_joint(std::string& s, const BvhJoint& joint, size_t depth) {
+    std::string ind(depth < 32 ? depth : 32, '\t'); // capped: deep files would grow quadratically
+    s += ind + (joint.parent < 0 ? "ROOT " : "JOINT ") + joint.name + "\n" + ind + "{\n" + ind + "\tOFFSET ";
+    append_vec(s, joint.offset);
     s += "\n" + ind + "\tCHANNELS " + std::to_string(joint.channels.size());
     for (BvhChannel c : joint.channels) {
         s += ' ';
         s += channel_name(c);
     }
     s += '\n';
-    for (int c : children[size_t(j)]) {
-        write_joint(s, file, children, c, depth + 1);
-    }
+}
+
+void close_joint(std::string& s, const BvhJoint& joint, size_t depth) {
+    std::string ind(depth < 32 ? depth : 32, '\t'); // capped: deep files would grow quadratically
     if (joint.has_end_site) {
         s += ind + "\tEnd Site\n" + ind + "\t{\n" + ind + "\t\tOFFSET ";
-        append_float(s, joint.end_site.x);
-        s += ' ';
-        append_float(s, joint.end_site.y);
-        s += ' ';
-        append_float(s, joint.end_site.z);
+        append_vec(s, joint.end_site);
         s += "\n" + ind + "\t}\n";
     }
     s += ind + "}\n";
@@ -444,31 +442,64 @@ void write_joint(std::string& s, const BvhFile& file, const std::vector<std::vec
 } // namespace
 
 std::string write_bvh(const BvhFile& file) {
-    std::vector<std::vector<int>> children(file.joints.size());
-    for (size_t i = 0; i < file.joints.size(); ++i) {
+    const size_t n = file.joints.size();
+    std::vector<std::vector<int>> children(n);
+    std::vector<int> first_column(n);
+    int col = 0;
+    for (size_t i = 0; i < n; ++i) {
         int p = file.joints[i].parent;
-        if (p >= 0 && size_t(p) < file.joints.size()) {
+        if (p >= 0 && size_t(p) < n) {
             children[size_t(p)].push_back(int(i));
         }
+        first_column[i] = col;
+        col += int(file.joints[i].channels.size());
     }
+    // Depth-first without recursion (a hostile file may nest deeply). The motion columns follow the
+    // order the joints are written in, so a file whose joints are not depth-first still reads back right.
     std::string s = "HIERARCHY\n";
-    for (size_t i = 0; i < file.joints.size(); ++i) {
-        if (file.joints[i].parent < 0) {
-            write_joint(s, file, children, int(i), 0);
+    std::vector<int> order;
+    order.reserve(n);
+    struct Open {
+        int joint;
+        size_t next_child;
+    };
+    std::vector<Open> stack;
+    for (size_t r = 0; r < n; ++r) {
+        if (file.joints[r].parent >= 0 && size_t(file.joints[r].parent) < n) {
+            continue;
+        }
+        stack.push_back({int(r), 0});
+        open_joint(s, file.joints[r], 0);
+        order.push_back(int(r));
+        while (!stack.empty()) {
+            const int j = stack.back().joint;
+            if (stack.back().next_child < children[size_t(j)].size()) {
+                const int c = children[size_t(j)][stack.back().next_child++];
+                stack.push_back({c, 0});
+                open_joint(s, file.joints[size_t(c)], stack.size() - 1);
+                order.push_back(c);
+            } else {
+                close_joint(s, file.joints[size_t(j)], stack.size() - 1);
+                stack.pop_back();
+            }
         }
     }
     s += "MOTION\nFrames: " + std::to_string(file.frame_count) + "\nFrame Time: ";
     append_double(s, file.frame_time);
     s += '\n';
-    const int per = file.channel_count();
     s.reserve(s.size() + file.motion.size() * 11);
     for (int f = 0; f < file.frame_count; ++f) {
         const float* row = file.frame(f);
-        for (int c = 0; c < per; ++c) {
-            if (c) {
-                s += ' ';
+        bool first = true;
+        for (int j : order) {
+            const int c0 = first_column[size_t(j)];
+            for (size_t c = 0; c < file.joints[size_t(j)].channels.size(); ++c) {
+                if (!first) {
+                    s += ' ';
+                }
+                first = false;
+                append_float(s, row[c0 + int(c)]);
             }
-            append_float(s, row[c]);
         }
         s += '\n';
     }

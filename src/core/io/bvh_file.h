@@ -13,8 +13,8 @@ enum class BvhChannel : uint8_t { Xposition, Yposition, Zposition, Xrotation, Yr
 
 struct BvhJoint {
     std::string name;
-    int parent = -1;         // index into BvhFile::joints
-    glm::vec3 offset{0};     // file units (cm for Axis files)
+    int parent = -1;     // index into BvhFile::joints
+    glm::vec3 offset{0}; // file units (cm for Axis files)
     std::vector<BvhChannel> channels;
     bool has_end_site = false;
     glm::vec3 end_site{0};
@@ -22,9 +22,9 @@ struct BvhJoint {
 
 struct BvhFile {
     std::vector<BvhJoint> joints; // in file (depth-first) order
-    double frame_time = 0;       // seconds
+    double frame_time = 0;        // seconds
     int frame_count = 0;
-    std::vector<float> motion;   // frame_count rows of channel_count() values, row-major
+    std::vector<float> motion; // frame_count rows of channel_count() values, row-major
 
     int channel_count() const;
     const float* frame(int i) const { return motion.data() + size_t(i) * size_t(channel_count()); }
@@ -34,7 +34,9 @@ struct BvhFile {
 // Parse BVH text. False with a message naming the line for malformed input.
 bool parse_bvh(std::string_view text, BvhFile& out, std::string* error = nullptr);
 bool read_bvh_file(const std::string& path, BvhFile& out, std::string* error = nullptr);
-// Writes values with enough digits that parse_bvh(write_bvh(f)) == f to float precision.
+// Writes values with the shortest decimals that read back to the same floats, so that
+// parse_bvh(write_bvh(f)) == f bit for bit when f's joints are in depth-first order (as parse_bvh
+// returns them); otherwise the joints are written depth-first with their motion columns moved along.
 std::string write_bvh(const BvhFile& file);
 bool write_bvh_file(const std::string& path, const BvhFile& file, std::string* error = nullptr);
 
