@@ -295,12 +295,22 @@ func _update_status(receiver: Node) -> void:
 	elif bool(receiver.get(&"simulate")):
 		_status.text = "Simulator: %d avatar(s) at %d Hz" % [int(receiver.get(&"simulator_avatars")), int(receiver.get(&"simulator_rate"))]
 		_status.add_theme_color_override(&"font_color", COLOR_OK)
-	elif bool(receiver.is_source_connected()):
-		_status.text = "Connected to %s" % endpoint
-		_status.add_theme_color_override(&"font_color", COLOR_OK)
 	else:
-		_status.text = "Waiting for Axis Studio at %s…" % endpoint
-		_status.add_theme_color_override(&"font_color", COLOR_WAIT)
+		var udp := int(receiver.get(&"transport")) == 1
+		var receiving := not (receiver.get_avatars() as Array).is_empty()
+		if receiving:
+			_status.text = ("Receiving on %s" if udp else "Connected to %s") % endpoint
+			_status.add_theme_color_override(&"font_color", COLOR_OK)
+		elif udp:
+			# A bound UDP socket counts as connected; what matters is whether anything arrives.
+			_status.text = "Listening on %s, nothing received yet" % endpoint
+			_status.add_theme_color_override(&"font_color", COLOR_WAIT)
+		elif bool(receiver.is_source_connected()):
+			_status.text = "Connected to %s, no frames yet (is BVH broadcasting on?)" % endpoint
+			_status.add_theme_color_override(&"font_color", COLOR_WAIT)
+		else:
+			_status.text = "Waiting for Axis Studio at %s…" % endpoint
+			_status.add_theme_color_override(&"font_color", COLOR_WAIT)
 	_update_avatars(receiver.get_avatars() if running else [])
 
 

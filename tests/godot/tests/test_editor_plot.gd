@@ -82,29 +82,48 @@ func test_sampler_picks_part_and_quantity_once_per_frame() -> void:
 	check_eq(CalcSampler.part_count(_frame(1, 59, 0)), 59, "part count")
 
 
+## Calc frames come from the in-process simulator when it sends them, else from the CLI's simulator
+## (`axis-mocap serve --kind calc`) over loopback TCP.
 func test_sampler_reads_the_receiver() -> void:
 	var receiver := AxisMocapReceiver.new()
 	receiver.autostart = false
 	receiver.simulate = true
 	add_child(receiver)
 	receiver.start()
-	var got: bool = await wait_until(func() -> bool: return not receiver.get_calc_frame(0).is_empty(), 3.0)
+	var has_calc := func() -> bool: return not receiver.get_calc_frame(0).is_empty()
+	var got: bool = await wait_until(has_calc, 1.0)
+	var server_pid := -1
 	if not got:
 		receiver.stop()
-		skip("the in-process simulator sends no Calc frames")
-		return
-	var sampler := CalcSampler.new()
-	sampler.select(0, 0, 3)  # Hips position
-	var t := 0.0
-	var deadline := Time.get_ticks_msec() + 5000
-	while sampler.buffer.visible_count() < 10 and Time.get_ticks_msec() < deadline:
-		sampler.sample(receiver, t)
-		t += 1.0 / 60.0
-		await get_tree().process_frame
-	check(sampler.buffer.visible_count() >= 10, "ten live samples")
-	var hips: Vector3 = sampler.buffer.value_at(sampler.buffer.visible_count() - 1)
-	check(hips.y > 0.3 and hips.y < 1.5, "Hips joint position is about a metre up: %s" % str(hips))
+		var cli := ProjectSettings.globalize_path("res://").path_join("../../../bin/axis-mocap").simplify_path()
+		if not FileAccess.file_exists(cli):
+			skip("no Calc source: the in-process simulator sends none and %s is not built" % cli)
+			return
+		var port := 47200 + randi() % 500
+		server_pid = OS.create_process(cli, PackedStringArray(["serve", "--tcp", str(port), "--kind", "calc", "--duration", "30"]))
+		check(server_pid > 0, "axis-mocap serve started")
+		receiver.simulate = false
+		receiver.host = "127.0.0.1"
+		receiver.port = port
+		receiver.start()
+		got = await wait_until(has_calc, 10.0)
+	if check(got, "a Calc frame arrives"):
+		var sampler := CalcSampler.new()
+		sampler.select(0, 0, 3)  # Hips position
+		var t := 0.0
+		var deadline := Time.get_ticks_msec() + 5000
+		while sampler.buffer.visible_count() < 10 and Time.get_ticks_msec() < deadline:
+			sampler.sample(receiver, t)
+			t += 1.0 / 60.0
+			await get_tree().process_frame
+		check(sampler.buffer.visible_count() >= 10, "ten live samples")
+		var hips: Vector3 = sampler.buffer.value_at(sampler.buffer.visible_count() - 1)
+		check(hips.y > 0.3 and hips.y < 1.5, "Hips joint position is about a metre up: %s" % str(hips))
+		var frame := receiver.get_calc_frame(0)
+		check_eq(CalcSampler.part_count(frame), 59, "59 body parts per frame")
 	receiver.stop()
+	if server_pid > 0:
+		OS.kill(server_pid)
 
 
 func test_csv_export_matches_axis_studio_layout() -> void:
