@@ -213,3 +213,25 @@ TEST_CASE("simulated transport: the in-process simulator feeds the same pipeline
     CHECK(rx.find_avatar("Performer_B") == 1);
     CHECK(rx.find_avatar("nobody") == -1);
 }
+
+TEST_CASE("loopback TCP: one simulator server streams to several clients at once") {
+    SimServerConfig sc;
+    sc.sim = sim_config(kVariants[0]);
+    sc.tcp_port = 0;
+    sc.max_batches = kBatches;
+    sc.wait_for_clients = 3;
+    SimServer server;
+    std::string error;
+    REQUIRE_MESSAGE(server.start(sc, &error), error);
+    ReceiverConfig rc;
+    rc.port = server.tcp_port();
+    rc.enable_record_queue = true;
+    Receiver clients[3];
+    for (Receiver& rx : clients) {
+        REQUIRE(rx.start(rc, &error));
+    }
+    for (Receiver& rx : clients) {
+        check_all_frames(rx, sc.sim);
+    }
+    CHECK(server.wait_finished(5000));
+}
