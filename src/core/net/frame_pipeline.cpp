@@ -36,6 +36,9 @@ FramePipeline::FramePipeline() = default;
 FramePipeline::~FramePipeline() = default;
 
 void FramePipeline::reset(const PipelineOptions& options) {
+    // A reader on another thread must not see the slots being replaced.
+    std::lock_guard<std::mutex> lock(reader_mutex_);
+    std::lock_guard<std::mutex> events_lock(event_reader_mutex_);
     options_ = options;
     if (options_.max_avatars < 1) {
         options_.max_avatars = 1;
@@ -54,7 +57,8 @@ void FramePipeline::reset(const PipelineOptions& options) {
     events_.reset(options_.event_capacity ? options_.event_capacity : 1);
     record_.reset(options_.record_frames);
     pop_buffer_.reserve(8192);
-    publish_totals();
+    totals_box_.write_buffer() = totals_;
+    totals_box_.publish();
 }
 
 FramePipeline::Slot* FramePipeline::find_slot(uint32_t avatar_index) const {

@@ -16,8 +16,9 @@ enum class Transport : uint8_t {
 
 struct ReceiverConfig {
     Transport transport = Transport::Tcp;
-    // TCP: the server. UDP: the local address to bind ("0.0.0.0" for all interfaces); port 0
-    // binds any free port, read it back with Receiver::bound_port().
+    // TCP: the server (an IP address connects without any lookup; a host name is resolved on
+    // the network thread each attempt, which a slow DNS can delay). UDP: the local address to bind ("0.0.0.0"
+    // for all interfaces); port 0 binds any free port, read it back with Receiver::bound_port().
     std::string host = "127.0.0.1";
     uint16_t port = 7001;
 
