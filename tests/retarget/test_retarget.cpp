@@ -113,6 +113,7 @@ TEST_CASE("retarget: any rest orientation (random rest rotation on every bone) g
     CHECK(max_pos < 1e-4f);
     CHECK(max_dir < 0.01f);
     CHECK(max_rot < 0.01f);
+    CHECK(max_pos < 1e-4f);
 }
 
 TEST_CASE("retarget: an A-pose rig calibrated against a T-pose shows a raised arm as a raised arm") {
@@ -254,6 +255,7 @@ TEST_CASE("retarget: Neck1 and the InHand metacarpals fold into their mapped des
     }
     MESSAGE("folding: max head/finger world orientation error " << max_rot << " deg");
     CHECK(max_rot < 0.01f);
+    CHECK(max_pos < 1e-4f);
 }
 
 TEST_CASE(
@@ -473,4 +475,66 @@ TEST_CASE("retarget: setup rejects a target bone mapped twice; retarget() does n
         rt.retarget(p, out);
     }
     CHECK(allocation_count() == before);
+}
+
+TEST_CASE(
+    "retarget: unmapped target bones in the middle of a chain keep their rest; children still move right") {
+    SourceSkeleton s = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    std::mt19937 rng(17);
+    TargetSkeleton flat = copy_of_source(s);
+    // Insert an unmapped helper with an odd rest between Spine2 and Neck, and a twist bone between
+    // LeftArm and LeftForeArm.
+    TargetSkeleton t;
+    std::vector<int> remap(kBoneCount, -1);
+    int neck_helper = -1, twist = -1;
+    std::vector<glm::quat> rest_global;
+    auto add = [&](const std::string& name, int parent, BoneTransform r) {
+        glm::quat pg = parent < 0 ? glm::quat(1, 0, 0, 0) : rest_global[size_t(parent)];
+        rest_global.push_back(pg * r.rotation);
+        return t.add_bone(name, parent, r);
+    };
+    for (int i = 0; i < kBoneCount; ++i) {
+        int p = flat.parents[size_t(i)] < 0 ? -1 : remap[size_t(flat.parents[size_t(i)])];
+        BoneTransform r = flat.rests[size_t(i)];
+        const std::string& name = flat.names[size_t(i)];
+        if (name == "Neck" || name == "LeftForeArm") {
+            BoneTransform h;
+            h.rotation = random_rotation(rng);
+            int helper = add(name == "Neck" ? "NeckHelper" : "LeftUpperArmTwist", p, h);
+            (name == "Neck" ? neck_helper : twist) = helper;
+            r.rotation = glm::inverse(h.rotation) * r.rotation; // same joint positions and rest globals
+            r.position = glm::inverse(h.rotation) * r.position;
+            p = helper;
+        }
+        remap[size_t(i)] = add(name, p, r);
+    }
+    AutoMapResult am = auto_map(s.kind, t);
+    CHECK(am.mapping.mapped_count() == kBoneCount);
+    Retargeter rt;
+    REQUIRE(rt.setup(s, t, am.mapping));
+    std::vector<int> order;
+    REQUIRE(t.processing_order(order));
+    TargetPose out;
+    out.resize(t.size());
+    float max_rot = 0, max_pos = 0;
+    for (int trial = 0; trial < 20; ++trial) {
+        SourcePose p = random_pose(s, rng);
+        rt.retarget(p, out);
+        CHECK(angle_deg(out.local[size_t(neck_helper)].rotation, t.rests[size_t(neck_helper)].rotation) <
+              1e-5f);
+        CHECK(angle_deg(out.local[size_t(twist)].rotation, t.rests[size_t(twist)].rotation) < 1e-5f);
+        TargetPose fk = out;
+        forward_kinematics(t, order, fk);
+        for (int b = 0; b < kBoneCount; ++b) {
+            int tb = remap[size_t(b)];
+            glm::quat delta = fk.global[size_t(tb)].rotation * glm::inverse(rest_global[size_t(tb)]);
+            max_rot = std::max(max_rot, angle_deg(delta, p.global_rotation[size_t(b)]));
+            max_pos =
+                std::max(max_pos, glm::length(fk.global[size_t(tb)].position - p.global_position[size_t(b)]));
+        }
+    }
+    MESSAGE("unmapped helpers: max world rotation error " << max_rot << " deg, joint position " << max_pos
+                                                          << " m");
+    CHECK(max_rot < 0.01f);
+    CHECK(max_pos < 1e-4f);
 }
