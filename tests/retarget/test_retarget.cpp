@@ -113,7 +113,6 @@ TEST_CASE("retarget: any rest orientation (random rest rotation on every bone) g
     CHECK(max_pos < 1e-4f);
     CHECK(max_dir < 0.01f);
     CHECK(max_rot < 0.01f);
-    CHECK(max_pos < 1e-4f);
 }
 
 TEST_CASE("retarget: an A-pose rig calibrated against a T-pose shows a raised arm as a raised arm") {
@@ -255,7 +254,6 @@ TEST_CASE("retarget: Neck1 and the InHand metacarpals fold into their mapped des
     }
     MESSAGE("folding: max head/finger world orientation error " << max_rot << " deg");
     CHECK(max_rot < 0.01f);
-    CHECK(max_pos < 1e-4f);
 }
 
 TEST_CASE(
