@@ -7,37 +7,48 @@ namespace axis {
 
 namespace {
 
-bool is_digit(uint8_t c) {
-    return c >= '0' && c <= '9';
-}
+// Byte classes of the grammar, one table lookup per byte.
+enum : uint8_t { kDigit = 1, kValue = 2, kNumeric = 4, kName = 8 };
 
-bool is_value_char(uint8_t c) {
-    switch (c) {
-    case '+':
-    case '-':
-    case '.':
-    case 'e':
-    case 'E':
-    case 'n':
-    case 'N':
-    case 'a':
-    case 'A':
-    case 'i':
-    case 'I':
-    case 'f':
-    case 'F':
-        return true;
-    default:
-        return is_digit(c);
+struct ClassTable {
+    uint8_t bits[256] = {};
+    constexpr ClassTable() {
+        for (int c = 0; c < 256; ++c) {
+            uint8_t b = 0;
+            if (c >= '0' && c <= '9') {
+                b |= kDigit | kValue | kNumeric;
+            }
+            for (char v : {'+', '-', '.', 'e', 'E'}) {
+                if (c == v) {
+                    b |= kValue | kNumeric;
+                }
+            }
+            for (char v : {'n', 'N', 'a', 'A', 'i', 'I', 'f', 'F'}) {
+                if (c == v) {
+                    b |= kValue;
+                }
+            }
+            if ((c > ' ' && c < 0x7F && c != '|') || (c >= 0x80 && c != 0xFF)) {
+                b |= kName;
+            }
+            bits[c] = b;
+        }
     }
-}
+};
 
-bool is_numeric_char(uint8_t c) {
-    return is_digit(c) || c == '+' || c == '-' || c == '.' || c == 'e' || c == 'E';
-}
+constexpr ClassTable kClasses;
 
-bool is_name_byte(uint8_t c) {
-    return (c > ' ' && c < 0x7F && c != '|') || (c >= 0x80 && c != 0xFF);
+inline bool is_digit(uint8_t c) {
+    return kClasses.bits[c] & kDigit;
+}
+inline bool is_value_char(uint8_t c) {
+    return kClasses.bits[c] & kValue;
+}
+inline bool is_numeric_char(uint8_t c) {
+    return kClasses.bits[c] & kNumeric;
+}
+inline bool is_name_byte(uint8_t c) {
+    return kClasses.bits[c] & kName;
 }
 
 constexpr StringScanResult kNeedMore{StringScan::NeedMore, 0};
