@@ -210,6 +210,21 @@ TEST_CASE("avatar names: Chinese UTF-8, and 32 bytes with no NUL") {
     CHECK(f.frame_index == src.frame_index);
 }
 
+TEST_CASE("avatar names longer than 32 bytes are cut at a character boundary") {
+    AvatarName n;
+    n.assign("演员一演员一演员一演员一");      // 12 characters, 36 bytes
+    CHECK(n.view() == "演员一演员一演员一演"); // 10 characters, 30 bytes
+    n.assign("ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789");
+    CHECK(n.view() == "ABCDEFGHIJKLMNOPQRSTUVWXYZ012345");
+    // On the wire the field is taken as it is, even if a sender cut a character in half.
+    uint8_t field[32];
+    std::memset(field, 'a', 32);
+    field[31] = 0xE6;
+    n.from_wire(field);
+    CHECK(n.view().size() == 32);
+    CHECK(uint8_t(n.view()[31]) == 0xE6);
+}
+
 TEST_CASE("decode_bvh rejects malformed frames with a message") {
     Bytes b = seed_bvh_frame();
     BvhFrame f;

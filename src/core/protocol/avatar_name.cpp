@@ -3,9 +3,17 @@
 namespace axis {
 
 void AvatarName::assign(std::string_view text) {
-    length = static_cast<unsigned char>(text.size() < kCapacity ? text.size() : kCapacity);
-    std::memcpy(bytes, text.data(), length);
-    std::memset(bytes + length, 0, sizeof bytes - length);
+    size_t n = text.size();
+    if (n > kCapacity) {
+        // Cut at a character boundary: never leave half a UTF-8 sequence behind.
+        n = kCapacity;
+        while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) {
+            --n;
+        }
+    }
+    length = static_cast<unsigned char>(n);
+    std::memcpy(bytes, text.data(), n);
+    std::memset(bytes + n, 0, sizeof bytes - n);
 }
 
 void AvatarName::from_wire(const uint8_t* field) {

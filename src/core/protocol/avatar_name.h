@@ -12,7 +12,7 @@ struct AvatarName {
     char bytes[kCapacity + 1] = {}; // always NUL-terminated
     unsigned char length = 0;
 
-    void assign(std::string_view text); // truncates to 32 bytes
+    void assign(std::string_view text); // truncates to 32 bytes, at a UTF-8 character boundary
     void from_wire(const uint8_t* field32);
     void to_wire(uint8_t* field32) const;
     std::string_view view() const { return {bytes, length}; }
