@@ -161,6 +161,9 @@ bool FileFrameReader::next_chunk(CaptureChunk& chunk) {
     chunk.bytes.resize(1 << 16);
     size_t n = std::fread(chunk.bytes.data(), 1, chunk.bytes.size(), raw_);
     chunk.bytes.resize(n);
+    if (n == 0 && std::ferror(raw_)) {
+        read_failed_ = true;
+    }
     chunk.time_ns = 0;
     chunk.source_ipv4 = 0;
     chunk.source_port = 0;
@@ -171,9 +174,14 @@ bool FileFrameReader::next(AnyFrame& frame, double& time_s, RawFrame* raw_out) {
     for (;;) {
         RawFrame raw;
         while (current_ && current_->next(raw)) {
-            ++total_.frames;
-            if (!decode(raw, frame, nullptr)) {
+            ++frames_;
+            if (!decode(raw, frame, error_log_ ? &error_ : nullptr)) {
                 ++undecodable_;
+                if (error_log_) {
+                    std::fprintf(error_log_, "frame %llu (%s, %zu bytes) not decoded: %s\n",
+                                 static_cast<unsigned long long>(frames_),
+                                 std::string(to_string(raw.kind)).c_str(), raw.size, error_.c_str());
+                }
                 continue;
             }
             time_s = current_time_;
@@ -187,23 +195,29 @@ bool FileFrameReader::next(AnyFrame& frame, double& time_s, RawFrame* raw_out) {
         }
         current_ = &framer_for(chunk_.source_ipv4, chunk_.source_port);
         current_time_ = double(chunk_.time_ns) / 1e9;
-        total_.bytes += chunk_.bytes.size();
+        bytes_ += chunk_.bytes.size();
         current_->feed(chunk_.bytes.data(), chunk_.bytes.size());
     }
 }
 
-const FramerStats& FileFrameReader::stats() const {
-    FramerStats& t = const_cast<FramerStats&>(total_);
-    uint64_t frames = t.frames, bytes = t.bytes;
-    t = FramerStats{};
-    t.frames = frames;
-    t.bytes = bytes;
+FramerStats FileFrameReader::stats() const {
+    FramerStats t;
+    t.frames = frames_;
+    t.bytes = bytes_;
     for (const Source& s : sources_) {
         t.resyncs += s.framer->stats().resyncs;
         t.bytes_skipped += s.framer->stats().bytes_skipped;
         t.command_packets += s.framer->stats().command_packets;
     }
-    return total_;
+    return t;
+}
+
+size_t FileFrameReader::buffered() const {
+    size_t n = 0;
+    for (const Source& s : sources_) {
+        n += s.framer->buffered();
+    }
+    return n;
 }
 
 } // namespace axis::cli

@@ -41,7 +41,13 @@ class FileFrameReader {
     // Next chunk of raw bytes, as recorded (raw files: blocks of 64 KiB).
     bool next_chunk(CaptureChunk& chunk);
     uint64_t undecodable() const { return undecodable_; }
-    const FramerStats& stats() const;
+    // When set, every frame that does not decode is reported there with the decoder's reason.
+    void set_error_log(std::FILE* log) { error_log_ = log; }
+    // True when reading failed part-way (as opposed to reaching the end).
+    bool read_failed() const { return read_failed_; }
+    // Framer statistics summed over every sender; bytes still waiting for the rest of a frame.
+    FramerStats stats() const;
+    size_t buffered() const;
 
   private:
     struct Source {
@@ -59,7 +65,10 @@ class FileFrameReader {
     double current_time_ = 0;
     CaptureChunk chunk_;
     uint64_t undecodable_ = 0;
-    FramerStats total_;
+    uint64_t frames_ = 0, bytes_ = 0;
+    std::FILE* error_log_ = nullptr;
+    bool read_failed_ = false;
+    std::string error_;
 };
 
 } // namespace axis::cli

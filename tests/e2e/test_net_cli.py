@@ -89,6 +89,11 @@ def test_record_replay_decode_is_identical_to_live_decode(tmp_path, kind):
     assert replayed.stdout == live_json.stdout
     piped = subprocess.run([CLI, "decode", "-"], input=raw.stdout, capture_output=True, timeout=TIMEOUT)
     assert piped.stdout == live_json.stdout
+    # `decode` reads capture files directly, chunk headers and all.
+    decoded_capture = run("decode", capture)
+    assert decoded_capture.returncode == 0, decoded_capture.stderr.decode()
+    assert decoded_capture.stdout == live_json.stdout
+    assert "(capture file)" in decoded_capture.stderr.decode()
 
 
 def test_replay_on_the_network_then_record_again(tmp_path):
