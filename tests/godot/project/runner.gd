@@ -38,7 +38,7 @@ func _run() -> void:
 				failed += 1
 				print("FAIL %s (%d ms)" % [label, ms])
 				for message in test.failures:
-					print("    " + message)
+					print("    - " + message)
 			elif test.skipped_reason != "":
 				skipped += 1
 				print("SKIP %s: %s" % [label, test.skipped_reason])

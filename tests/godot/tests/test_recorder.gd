@@ -77,7 +77,7 @@ func find_track(animation: Animation, path: String, track_type: int) -> int:
 func check_clip_matches(animation: Animation, samples: Array) -> void:
 	check(samples.size() >= 20, "sampled %d frames" % samples.size())
 	for b in ["Hips", "LeftUpperArm", "RightLowerLeg", "Head"]:
-		var path := "Skeleton3D:" + b
+		var path: String = "Skeleton3D:" + b
 		var rt := find_track(animation, path, Animation.TYPE_ROTATION_3D)
 		if not check(rt >= 0, "rotation track " + path):
 			continue
