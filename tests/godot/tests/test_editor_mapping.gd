@@ -24,11 +24,20 @@ static func humanoid_skeleton() -> Skeleton3D:
 	return skeleton
 
 
+var _undo: UndoRedo  # an Object, not reference-counted: freed with the test
+
+
 func _setup() -> Array:
 	var skeleton := humanoid_skeleton()
 	add_child(skeleton)
-	var undo := UndoRedo.new()
-	return [skeleton, MocapSkeleton.new(), undo, MappingActions.new(undo)]
+	_undo = UndoRedo.new()
+	return [skeleton, MocapSkeleton.new(), _undo, MappingActions.new(_undo)]
+
+
+func _exit_tree() -> void:
+	if _undo != null:
+		_undo.free()
+		_undo = null
 
 
 func _problem_matching(problems: PackedStringArray, fragment: String) -> String:

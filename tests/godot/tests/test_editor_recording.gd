@@ -38,7 +38,9 @@ func _scene() -> Dictionary:
 	var skeleton := humanoid_skeleton()
 	rig.add_child(skeleton)
 	var mocap := MocapSkeleton.new()
-	MappingActions.new(UndoRedo.new()).apply_auto_map(mocap, skeleton, 0)
+	var undo := UndoRedo.new()
+	MappingActions.new(undo).apply_auto_map(mocap, skeleton, 0)
+	undo.free()
 	var modifier := AxisMocapModifier3D.new()
 	modifier.name = "AxisMocapModifier3D"
 	skeleton.add_child(modifier)
