@@ -228,8 +228,10 @@ func _snapshot() -> Dictionary:
 	var all: Array[Mannequin] = performers.duplicate()
 	all.append(a_rig)
 	for rig in all:
+		# Skeleton3D restores its unmodified poses after each update, so read where the bone
+		# attachments (which follow the final, modified pose) were put.
 		var sk := rig.skeleton
-		var pos := func(bone: String) -> Vector3: return sk.get_bone_global_pose(sk.find_bone(bone)).origin
+		var pos := func(bone: String) -> Vector3: return (sk.get_node("%s_attachment" % bone) as Node3D).transform.origin
 		rigs[String(rig.name)] = {
 			"avatar": rig.avatar_index,
 			"has_pose": rig.modifier != null and rig.modifier.has_pose(),

@@ -11,6 +11,7 @@ const REQUIRED_CLASSES: Array[StringName] = [&"AxisMocapReceiver", &"MocapSkelet
 var _inspector_plugin: EditorInspectorPlugin
 var _dock: Control
 var _dock_button: Button
+var _scene_root_id := -1  # instance id of the scene root the dock shows; 0 for none
 
 
 func _enter_tree() -> void:
@@ -25,17 +26,11 @@ func _enter_tree() -> void:
 	_dock = load("res://addons/axis_mocap/editor/mocap_dock.gd").new()
 	_dock.set(&"undo_redo", get_undo_redo())
 	_dock_button = add_control_to_bottom_panel(_dock, "Axis Mocap")
-	scene_changed.connect(_on_scene_changed)
-	scene_closed.connect(_on_scene_closed)
-	_dock.set_scene_root(EditorInterface.get_edited_scene_root())
+	_follow_edited_scene()
 	print_verbose("Axis Mocap: editor plugin ready")
 
 
 func _exit_tree() -> void:
-	if scene_changed.is_connected(_on_scene_changed):
-		scene_changed.disconnect(_on_scene_changed)
-	if scene_closed.is_connected(_on_scene_closed):
-		scene_closed.disconnect(_on_scene_closed)
 	if _inspector_plugin != null:
 		remove_inspector_plugin(_inspector_plugin)
 		_inspector_plugin = null
@@ -45,9 +40,17 @@ func _exit_tree() -> void:
 		_dock = null
 
 
-func _on_scene_changed(root: Node) -> void:
-	_dock.set_scene_root(root)
+# Polled rather than taken from scene_changed: that signal is not emitted for every way a scene
+# becomes the edited one (e.g. a scene opened from the command line), and a missed change would
+# leave the panel on freed nodes.
+func _process(_delta: float) -> void:
+	if _dock != null:
+		_follow_edited_scene()
 
 
-func _on_scene_closed(_path: String) -> void:
-	_dock.set_scene_root(EditorInterface.get_edited_scene_root())
+func _follow_edited_scene() -> void:
+	var root := EditorInterface.get_edited_scene_root()
+	var id := root.get_instance_id() if root != null else 0
+	if id != _scene_root_id:
+		_scene_root_id = id
+		_dock.set_scene_root(root)
