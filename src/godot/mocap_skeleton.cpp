@@ -229,13 +229,16 @@ Dictionary MocapSkeleton::auto_map(Skeleton3D* p_skeleton, int p_preset) {
 }
 
 void MocapSkeleton::clear_mapping() {
-    bone_map.clear();
+    // A new Dictionary rather than clear(): a copy someone took with get_bone_map() (an undo
+    // snapshot, say) shares storage with ours and must keep its contents.
+    bone_map = Dictionary();
     changed();
 }
 
 void MocapSkeleton::set_target_bone(const String& p_axis_bone, const String& p_target_bone) {
     ERR_FAIL_COND_MSG(axis::find_bone(core_kind(), to_std(p_axis_bone)) < 0,
                       "Not a bone of the source skeleton: " + p_axis_bone);
+    bone_map = bone_map.duplicate(); // copy on write, as in clear_mapping()
     if (p_target_bone.is_empty()) {
         bone_map.erase(p_axis_bone);
     } else {

@@ -250,3 +250,22 @@ func test_calibrate_reference_pose_uses_the_posed_rig() -> void:
 		var j := skeleton.find_bone(target_name)
 		var expected: Quaternion = receiver.get_bone_global_transform(0, s).basis.get_rotation_quaternion() * reference[j]
 		check_rotation(poses[j][0].basis.get_rotation_quaternion(), expected, 0.05, "%s against the posed reference" % target_name)
+
+
+func test_bone_map_snapshots_survive_later_edits() -> void:
+	# Undo keeps the Dictionary get_bone_map() returned; later edits must not change it.
+	var skeleton := Rigs.rotated_humanoid_rig()
+	add_child(skeleton)
+	var mocap := MocapSkeleton.new()
+	mocap.auto_map(skeleton)
+	var snapshot: Dictionary = mocap.bone_map
+	var count := snapshot.size()
+	check(count >= 18, "auto-mapped (%d)" % count)
+	mocap.set_target_bone("Head", "")
+	check_eq(mocap.get_target_bone("Head"), "", "Head unmapped")
+	mocap.clear_mapping()
+	check(mocap.bone_map.is_empty(), "cleared")
+	check_eq(snapshot.size(), count, "the snapshot kept every entry")
+	check_eq(snapshot.get("Head", ""), "Head", "the snapshot still maps Head")
+	mocap.bone_map = snapshot
+	check_eq(mocap.get_target_bone("Head"), "Head", "restored from the snapshot")
