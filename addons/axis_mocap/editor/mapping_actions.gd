@@ -64,6 +64,19 @@ func calibrate(mocap: Resource, modifier: Node, receiver: Node, avatar: int, ske
 	return true
 
 
+## The rig's current pose becomes its reference and the performer's stays the default Axis
+## T-pose (MocapSkeleton.calibrate_reference_pose): for A-pose rigs posed into a T-pose, no
+## performer needed.
+func calibrate_reference_pose(mocap: Resource, skeleton: Skeleton3D) -> bool:
+	var before: PackedFloat32Array = _calibration_of(mocap)
+	if skeleton == null or not mocap.has_method(&"calibrate_reference_pose") or not mocap.calibrate_reference_pose(skeleton):
+		mocap.set(CALIBRATION, before)
+		return false
+	var after: PackedFloat32Array = _calibration_of(mocap)
+	_commit_property(mocap, CALIBRATION, "Axis Mocap: rig pose as reference", before, after)
+	return true
+
+
 func clear_calibration(mocap: Resource) -> void:
 	var before: PackedFloat32Array = _calibration_of(mocap)
 	_commit_property(mocap, CALIBRATION, "Axis Mocap: clear calibration", before, PackedFloat32Array())

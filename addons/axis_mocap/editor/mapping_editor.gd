@@ -123,6 +123,11 @@ func _build() -> void:
 	calibrate.tooltip_text = "The performer stands in a T-pose and the rig shows its reference pose; both become the reference."
 	calibrate.pressed.connect(_on_calibrate)
 	cal_row.add_child(calibrate)
+	var rig_pose := Button.new()
+	rig_pose.text = "Rig pose as reference"
+	rig_pose.tooltip_text = "The rig's current pose (e.g. an A-pose rig posed into a T-pose) becomes its reference; the performer's stays the Axis T-pose."
+	rig_pose.pressed.connect(_on_rig_pose_reference)
+	cal_row.add_child(rig_pose)
 	var clear_cal := Button.new()
 	clear_cal.text = "Reset"
 	clear_cal.tooltip_text = "Forget the calibration (use the rig's rest as the T-pose reference)."
@@ -330,6 +335,12 @@ func _on_calibrate() -> void:
 	var ok := actions.calibrate(get_mocap(), modifier, receiver, avatar, _skeleton)
 	_show_report("Calibrated: the current pose is the T-pose reference." if ok
 			else "Calibration failed: no frame from the performer yet. Is the receiver connected?")
+	refresh()
+
+
+func _on_rig_pose_reference() -> void:
+	var ok := actions.calibrate_reference_pose(get_mocap(), _skeleton)
+	_show_report("The rig's current pose is now its reference." if ok else "Could not use the rig pose (is a target skeleton chosen?).")
 	refresh()
 
 

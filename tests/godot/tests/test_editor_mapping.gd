@@ -196,3 +196,22 @@ func test_calibrate_is_undoable() -> void:
 	actions.clear_calibration(mocap)
 	check(not mocap.is_calibrated(), "reset")
 	receiver.stop()
+
+
+func test_rig_pose_as_reference_is_undoable() -> void:
+	var s := _setup()
+	var skeleton: Skeleton3D = s[0]
+	var mocap: MocapSkeleton = s[1]
+	var undo: UndoRedo = s[2]
+	var actions: MappingActions = s[3]
+	actions.apply_auto_map(mocap, skeleton, 0)
+	check(not actions.calibrate_reference_pose(mocap, null), "no skeleton, no reference")
+	check_eq(undo.get_history_count(), 1, "and no undo step")
+	skeleton.set_bone_pose_rotation(skeleton.find_bone("LeftUpperArm"), Quaternion(Vector3.BACK, 0.5))
+	check(actions.calibrate_reference_pose(mocap, skeleton), "the posed rig becomes the reference")
+	check(mocap.is_calibrated(), "calibrated")
+	var data: PackedFloat32Array = mocap.calibration
+	undo.undo()
+	check(not mocap.is_calibrated(), "undo")
+	undo.redo()
+	check_eq(mocap.calibration, data, "redo restores the same data")
