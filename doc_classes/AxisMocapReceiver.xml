@@ -125,6 +125,9 @@
 		<member name="simulator_avatars" type="int" setter="set_simulator_avatars" getter="get_simulator_avatars" default="1">
 			Number of avatars the simulator sends, named [code]chr00[/code], [code]chr01[/code], ...
 		</member>
+		<member name="simulator_packets" type="int" setter="set_simulator_packets" getter="get_simulator_packets" enum="AxisMocapReceiver.SimulatorPackets" default="0">
+			What the simulator sends: binary BVH (the default), BVH string frames, or calculation ("Calc") frames. With Calc only, [method get_calc_frame] and [signal calc_frame_received] have data but there is no BVH pose for modifiers; use a second receiver for that. Changing it while simulating restarts.
+		</member>
 		<member name="simulator_rate" type="int" setter="set_simulator_rate" getter="get_simulator_rate" default="60">
 			Frames per second the simulator sends.
 		</member>
@@ -207,6 +210,15 @@
 		</constant>
 		<constant name="SKELETON_AXIS_NEURON" value="1" enum="SkeletonKind">
 			The legacy Axis Neuron skeleton: Spine3, Neck, Head; shoulders under Spine3.
+		</constant>
+		<constant name="SIMULATOR_PACKETS_BVH" value="0" enum="SimulatorPackets">
+			Binary BVH frames with displacement, as Axis Studio sends them.
+		</constant>
+		<constant name="SIMULATOR_PACKETS_BVH_STRING" value="1" enum="SimulatorPackets">
+			BVH string frames ([code]"&lt;index&gt; &lt;name&gt; v0 ... vN ||"[/code]).
+		</constant>
+		<constant name="SIMULATOR_PACKETS_CALC" value="2" enum="SimulatorPackets">
+			Axis Studio calculation frames (sensor and bone quaternions, gyro, acceleration, velocity, position per body part).
 		</constant>
 	</constants>
 </class>

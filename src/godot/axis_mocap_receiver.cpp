@@ -127,6 +127,16 @@ void AxisMocapReceiver::set_simulator_rate(int p_rate) {
     }
 }
 
+void AxisMocapReceiver::set_simulator_packets(SimulatorPackets p_packets) {
+    if (simulator_packets == p_packets) {
+        return;
+    }
+    simulator_packets = p_packets;
+    if (simulate) {
+        restart_if_running();
+    }
+}
+
 bool AxisMocapReceiver::start() {
     if (receiver->running()) {
         return true;
@@ -143,6 +153,9 @@ bool AxisMocapReceiver::start() {
     config.sim.avatar_count = simulator_avatars;
     config.sim.rate_hz = simulator_rate;
     config.sim.rotation_order = axis::RotationOrder(int(rotation_order));
+    config.sim.kind = simulator_packets == SIMULATOR_PACKETS_CALC         ? axis::SimPacketKind::Calc
+                      : simulator_packets == SIMULATOR_PACKETS_BVH_STRING ? axis::SimPacketKind::String
+                                                                          : axis::SimPacketKind::BvhB;
 
     // A fresh core receiver per start: avatars, mailboxes and stats describe this session only.
     receiver = std::make_unique<axis::Receiver>();
@@ -442,6 +455,9 @@ void AxisMocapReceiver::_bind_methods() {
     ClassDB::bind_method(D_METHOD("get_simulator_avatars"), &AxisMocapReceiver::get_simulator_avatars);
     ClassDB::bind_method(D_METHOD("set_simulator_rate", "rate"), &AxisMocapReceiver::set_simulator_rate);
     ClassDB::bind_method(D_METHOD("get_simulator_rate"), &AxisMocapReceiver::get_simulator_rate);
+    ClassDB::bind_method(D_METHOD("set_simulator_packets", "packets"),
+                         &AxisMocapReceiver::set_simulator_packets);
+    ClassDB::bind_method(D_METHOD("get_simulator_packets"), &AxisMocapReceiver::get_simulator_packets);
     ClassDB::bind_method(D_METHOD("set_emit_calc_frames", "enabled"),
                          &AxisMocapReceiver::set_emit_calc_frames);
     ClassDB::bind_method(D_METHOD("get_emit_calc_frames"), &AxisMocapReceiver::get_emit_calc_frames);
@@ -486,6 +502,9 @@ void AxisMocapReceiver::_bind_methods() {
                  "set_simulator_avatars", "get_simulator_avatars");
     ADD_PROPERTY(PropertyInfo(Variant::INT, "simulator_rate", PROPERTY_HINT_RANGE, "1,240,1,suffix:Hz"),
                  "set_simulator_rate", "get_simulator_rate");
+    ADD_PROPERTY(
+        PropertyInfo(Variant::INT, "simulator_packets", PROPERTY_HINT_ENUM, "Binary BVH,BVH string,Calc"),
+        "set_simulator_packets", "get_simulator_packets");
     ADD_GROUP("", "");
     ADD_PROPERTY(PropertyInfo(Variant::BOOL, "emit_calc_frames"), "set_emit_calc_frames",
                  "get_emit_calc_frames");
@@ -509,4 +528,7 @@ void AxisMocapReceiver::_bind_methods() {
     BIND_ENUM_CONSTANT(ROTATION_ORDER_ZYX);
     BIND_ENUM_CONSTANT(SKELETON_AXIS_STUDIO);
     BIND_ENUM_CONSTANT(SKELETON_AXIS_NEURON);
+    BIND_ENUM_CONSTANT(SIMULATOR_PACKETS_BVH);
+    BIND_ENUM_CONSTANT(SIMULATOR_PACKETS_BVH_STRING);
+    BIND_ENUM_CONSTANT(SIMULATOR_PACKETS_CALC);
 }

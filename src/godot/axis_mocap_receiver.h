@@ -32,6 +32,7 @@ class AxisMocapReceiver : public Node {
         ROTATION_ORDER_ZYX,
     };
     enum SkeletonKind { SKELETON_AXIS_STUDIO, SKELETON_AXIS_NEURON };
+    enum SimulatorPackets { SIMULATOR_PACKETS_BVH, SIMULATOR_PACKETS_BVH_STRING, SIMULATOR_PACKETS_CALC };
 
     AxisMocapReceiver();
     ~AxisMocapReceiver() override;
@@ -58,6 +59,8 @@ class AxisMocapReceiver : public Node {
     int get_simulator_avatars() const { return simulator_avatars; }
     void set_simulator_rate(int p_rate);
     int get_simulator_rate() const { return simulator_rate; }
+    void set_simulator_packets(SimulatorPackets p_packets);
+    SimulatorPackets get_simulator_packets() const { return simulator_packets; }
     void set_emit_calc_frames(bool p_emit) { emit_calc_frames = p_emit; }
     bool get_emit_calc_frames() const { return emit_calc_frames; }
 
@@ -108,6 +111,7 @@ class AxisMocapReceiver : public Node {
     bool simulate = false;
     int simulator_avatars = 1;
     int simulator_rate = 60;
+    SimulatorPackets simulator_packets = SIMULATOR_PACKETS_BVH;
     bool emit_calc_frames = false;
 
     std::unique_ptr<axis::Receiver> receiver;
@@ -128,3 +132,4 @@ class AxisMocapReceiver : public Node {
 VARIANT_ENUM_CAST(AxisMocapReceiver::Transport);
 VARIANT_ENUM_CAST(AxisMocapReceiver::RotationOrder);
 VARIANT_ENUM_CAST(AxisMocapReceiver::SkeletonKind);
+VARIANT_ENUM_CAST(AxisMocapReceiver::SimulatorPackets);

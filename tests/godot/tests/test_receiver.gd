@@ -168,3 +168,27 @@ func test_unreachable_hosts_do_not_stall_frames() -> void:
 		check(r["worst_ms"] < 250.0, "%s worst frame %.1f ms over %d frames" % [label, r["worst_ms"], r["frames"]])
 		check(r["stop_ms"] < 500.0, "%s stop() joined in %.1f ms" % [label, r["stop_ms"]])
 		check(r["frames"] > 10, "%s frames kept coming (%d)" % [label, r["frames"]])
+
+
+func test_simulated_calc_and_string_packets() -> void:
+	var receiver := make_receiver()
+	receiver.simulator_packets = AxisMocapReceiver.SIMULATOR_PACKETS_CALC
+	receiver.emit_calc_frames = true
+	var calc := record_signal(receiver.calc_frame_received)
+	add_child(receiver)
+	check(await wait_until(func(): return calc.size() >= 3, 5.0), "calc_frame_received from the simulator (%d)" % calc.size())
+	var frame := receiver.get_calc_frame(0)
+	check(not frame.is_empty(), "get_calc_frame has data")
+	if not frame.is_empty():
+		var n: int = frame["bone_quat"].size()
+		check(n > 0, "body parts in the calc frame (%d)" % n)
+		for key in ["sensor_quat", "gyro", "accel", "velocity", "position", "lost"]:
+			check_eq(frame[key].size(), n, key + " has one entry per body part")
+		var q: Vector4 = frame["bone_quat"][0]
+		check_near(q.length(), 1.0, 1e-3, "bone quaternions are unit length")
+	check_eq(receiver.get_bone_transform(0, 0), Transform3D(), "no BVH pose from Calc packets")
+	# Switching the packets while simulating restarts with string frames, which do carry a pose.
+	receiver.simulator_packets = AxisMocapReceiver.SIMULATOR_PACKETS_BVH_STRING
+	check(receiver.is_running(), "restarted")
+	check(await wait_until(func(): return not receiver.get_bone_transform(0, 0).is_equal_approx(Transform3D()), 5.0),
+			"string frames give a pose")
