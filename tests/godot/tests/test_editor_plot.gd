@@ -82,12 +82,14 @@ func test_sampler_picks_part_and_quantity_once_per_frame() -> void:
 	check_eq(CalcSampler.part_count(_frame(1, 59, 0)), 59, "part count")
 
 
-## Calc frames come from the in-process simulator when it sends them, else from the CLI's simulator
-## (`axis-mocap serve --kind calc`) over loopback TCP.
+## Calc frames come from the in-process simulator (simulator_packets = Calc), else from the CLI's
+## simulator (`axis-mocap serve --kind calc`) over loopback TCP.
 func test_sampler_reads_the_receiver() -> void:
 	var receiver := AxisMocapReceiver.new()
 	receiver.autostart = false
 	receiver.simulate = true
+	if &"simulator_packets" in receiver:
+		receiver.set(&"simulator_packets", 2)  # SIMULATOR_PACKETS_CALC
 	add_child(receiver)
 	receiver.start()
 	var has_calc := func() -> bool: return not receiver.get_calc_frame(0).is_empty()
