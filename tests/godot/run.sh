@@ -54,7 +54,7 @@ for file in tests/test_*.gd; do
     log=$log_dir/$name.log
     timeout -k 10 "$timeout_s" "$godot" --headless --path project -s res://runner.gd -- "res://tests/$name.gd" >"$log" 2>&1
     rc=$?
-    grep -E '^(PASS|FAIL|SKIP|    - )' "$log"
+    grep -E '^(PASS|FAIL|SKIP|    - |    \()' "$log"
     result=$(grep -a '^RESULT ' "$log" | tail -n 1)
     if [ -z "$result" ]; then
         if [ $rc -eq 124 ] || [ $rc -eq 137 ]; then

@@ -160,6 +160,8 @@ func test_unreachable_hosts_do_not_stall_frames() -> void:
 	for target in targets:
 		var r: Dictionary = await _max_frame_time_while_connecting(target[0], target[1], 1.5)
 		var label := "%s:%d" % [target[0], target[1]]
+		print("    (connecting to %s: start %.2f ms, worst frame %.2f ms over %d frames, stop %.2f ms)"
+				% [label, r["start_ms"], r["worst_ms"], r["frames"], r["stop_ms"]])
 		if target[0] == "127.0.0.1":
 			# (Sandboxes may proxy outside addresses and accept the connection, so only the closed
 			# loopback port is sure to refuse.)
