@@ -107,3 +107,47 @@ func test_game_falls_back_to_simulator() -> void:
 	check_eq(seen_avatars, [0, 1, 2], "the three performers follow avatars 0, 1, 2")
 	check(float(report.a_rig_arm_vs_performer0_deg) < 15.0,
 			"the A-pose rig's upper arm points like Performer0's (%.2f° apart)" % float(report.a_rig_arm_vs_performer0_deg))
+
+
+## With Axis Studio (here the CLI's simulator, `axis-mocap serve`) answering on the port, the demo
+## stays on the live stream: no fallback, no note, three live performers.
+func test_game_uses_the_live_stream_when_it_answers() -> void:
+	var demo := _demo_dir()
+	var cli := ProjectSettings.globalize_path("res://").path_join("../../../bin/axis-mocap").simplify_path()
+	if not FileAccess.file_exists(demo.path_join("project.godot")) or not FileAccess.file_exists(cli):
+		skip("demo_project/ or bin/axis-mocap not found")
+		return
+	_ensure_extension_list(demo)
+	var port := _closed_port()
+	var server := OS.create_process(cli, PackedStringArray(["serve", "--tcp", str(port), "--avatars", "3", "--duration", "40"]))
+	check(server > 0, "axis-mocap serve started")
+	# Let the server bind before the demo's one-second wait starts.
+	var probe := StreamPeerTCP.new()
+	var deadline := Time.get_ticks_msec() + 5000
+	while Time.get_ticks_msec() < deadline:
+		probe.poll()
+		if probe.get_status() == StreamPeerTCP.STATUS_CONNECTED:
+			break
+		if probe.get_status() != StreamPeerTCP.STATUS_CONNECTING:
+			probe.connect_to_host("127.0.0.1", port)
+		await get_tree().process_frame
+	probe.disconnect_from_host()
+	var result := _run_godot(PackedStringArray(["--headless", "--path", demo, "--", "--self-check", "--port=%d" % port]))
+	OS.kill(server)
+	var log: String = result[1]
+	var report: Dictionary = {}
+	for line in log.split("\n"):
+		if line.begins_with("AXIS_DEMO_CHECK "):
+			var parsed: Variant = JSON.parse_string(line.trim_prefix("AXIS_DEMO_CHECK "))
+			if parsed is Dictionary:
+				report = parsed
+	if not check(not report.is_empty(), "the demo printed its self-check line; log tail:\n" + log.right(1500)):
+		return
+	check(not bool(report.fell_back), "no fallback while the stream answers")
+	check(not bool(report.simulate), "the receiver stays on the network")
+	check(not bool(report.note_visible), "no fallback note")
+	check(String(report.hud).contains("live from 127.0.0.1:%d" % port), "the HUD says live: " + String(report.hud))
+	check_eq((report.avatars as Array).size(), 3, "three performers from the stream")
+	for name in ["Performer0", "Performer1", "Performer2", "ARig"]:
+		var r: Dictionary = (report.rigs as Dictionary).get(name, {})
+		check(bool(r.get("has_pose", false)) and float(r.get("moved_deg", 0.0)) > 1.0, "%s moves with the live stream" % name)
