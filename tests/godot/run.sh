@@ -24,10 +24,9 @@ timeout_s=${GODOT_TEST_TIMEOUT:-120}
 skip() { echo "SKIPPED: $*"; exit 0; }
 
 [ -f "$repo/godot-cpp/SConstruct" ] || skip "godot-cpp/ is not checked out"
-godot=${GODOT:-}
-if [ -z "$godot" ]; then
-    godot=$(command -v godot || true)
-fi
+godot=${GODOT:-godot}
+# GODOT may be a path or a command name on PATH.
+godot=$(command -v "$godot" || true)
 [ -n "$godot" ] && [ -x "$godot" ] || skip "no Godot binary (set GODOT=/path/to/godot 4.4+)"
 version=$("$godot" --headless --version 2>/dev/null | tail -n 1)
 case "$version" in

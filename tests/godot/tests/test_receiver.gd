@@ -156,20 +156,23 @@ func _closed_port() -> int:
 # The worst frame must stay far below the 1 s connect timeout: a blocking connect on the main
 # thread would show up as one frame of about a second (generous bound, not a benchmark).
 func test_unreachable_hosts_do_not_stall_frames() -> void:
-	var targets := [["127.0.0.1", _closed_port()], ["10.255.255.1", 7001]]
+	# Only loopback is ever a target here: a closed port refuses at once, and a server that
+	# listens but never accepts nor sends stands in for a half-open or blackholed Axis Studio.
+	var silent := TCPServer.new()
+	silent.listen(0, "127.0.0.1")
+	var targets := [["127.0.0.1", _closed_port(), false], ["127.0.0.1", silent.get_local_port(), true]]
 	for target in targets:
 		var r: Dictionary = await _max_frame_time_while_connecting(target[0], target[1], 1.5)
-		var label := "%s:%d" % [target[0], target[1]]
+		var label := "%s:%d%s" % [target[0], target[1], " (silent server)" if target[2] else ""]
 		print("    (connecting to %s: start %.2f ms, worst frame %.2f ms over %d frames, stop %.2f ms)"
 				% [label, r["start_ms"], r["worst_ms"], r["frames"], r["stop_ms"]])
-		if target[0] == "127.0.0.1":
-			# (Sandboxes may proxy outside addresses and accept the connection, so only the closed
-			# loopback port is sure to refuse.)
+		if not target[2]:
 			check(not r["connected"], label + " is not connected")
 		check(r["start_ms"] < 100.0, "%s start() returned in %.1f ms" % [label, r["start_ms"]])
 		check(r["worst_ms"] < 250.0, "%s worst frame %.1f ms over %d frames" % [label, r["worst_ms"], r["frames"]])
 		check(r["stop_ms"] < 500.0, "%s stop() joined in %.1f ms" % [label, r["stop_ms"]])
 		check(r["frames"] > 10, "%s frames kept coming (%d)" % [label, r["frames"]])
+	silent.stop()
 
 
 func test_simulated_calc_and_string_packets() -> void:
