@@ -1,8 +1,9 @@
 # The plugin inside a real (headless) editor: a copy of the demo project with a probe plugin next
 # to ours opens main.tscn, then the probe drives the mapping inspector and the Axis Mocap panel the
 # way a click would (calling the handlers the buttons are connected to) and reports what happened
-# in one "PROBE_RESULT {json}" line: the table's rows and validation, Clear undone through the
-# editor's undo history, the simulator switch, and Record / Stop / Play into the AnimationPlayer.
+# in one "PROBE_RESULT {json}" line: the table's rows and validation, Clear undone with Ctrl+Z,
+# the simulator switch and live preview, Record / Stop / Play into the AnimationPlayer, and the
+# live Calc plot and CSV export with the panel open.
 extends "res://test_case.gd"
 
 const PROBE_PLUGIN_CFG := """[plugin]
@@ -116,6 +117,26 @@ func _run() -> void:
 	result.modifier_off_while_playing = not modifier.active
 	dock._on_play_pressed()
 	result.modifier_back_on = modifier.active
+
+	# The live Calc plot and the CSV export: a Calc-sending simulator, the panel shown.
+	receiver.stop()
+	receiver.simulator_packets = 2  # SIMULATOR_PACKETS_CALC
+	receiver.start()
+	for b in EditorInterface.get_base_control().find_children("*", "Button", true, false):
+		if b.text == "Axis Mocap" and b.toggle_mode:
+			b.button_pressed = true
+	await _frames(5)
+	result.dock_visible = dock.is_visible_in_tree()
+	deadline = Time.get_ticks_msec() + 10000
+	while dock.sampler.buffer.visible_count() < 10 and Time.get_ticks_msec() < deadline:
+		await _frames(1)
+	result.plot_samples = dock.sampler.buffer.visible_count()
+	result.csv_frames = dock.csv.frame_count()
+	dock._on_export_file_selected(ProjectSettings.globalize_path("res://calc_probe.csv"))
+	result.export_status = dock._export_status.text
+	var csv_text := FileAccess.get_file_as_string("res://calc_probe.csv")
+	result.csv_header_start = csv_text.substr(0, 100)
+	result.csv_lines = csv_text.strip_edges().split("\n").size()
 	dock._on_simulate_toggled(false)
 	_finish()
 
@@ -198,4 +219,11 @@ func test_inspector_and_panel_in_a_real_editor() -> void:
 	check(bool(report.get("playing", false)), "Play take plays it")
 	check(bool(report.get("modifier_off_while_playing", false)), "with the modifier switched off")
 	check(bool(report.get("modifier_back_on", false)), "stopping playback switches it back on")
+	check(bool(report.get("dock_visible", false)), "the panel opens from its bottom-bar button")
+	check(int(report.get("plot_samples", 0)) >= 10, "the live Calc plot fills from the stream (%s samples)" % report.get("plot_samples"))
+	check(int(report.get("csv_frames", 0)) > 0, "the panel keeps Calc frames for export")
+	check(String(report.get("csv_header_start", "")).begins_with("Timestamp,Avatar-Index,Avatar-Name,Frame-Index,Hips-Sensor-Lost"),
+			"Export CSV writes the core's columns: %s" % report.get("csv_header_start", ""))
+	check(int(report.get("csv_lines", 0)) == int(report.get("csv_frames", -1)) + 1,
+			"header plus the kept frames (%s lines, %s frames): %s" % [report.get("csv_lines"), report.get("csv_frames"), report.get("export_status")])
 	OS.execute("rm", PackedStringArray(["-rf", dir]))
