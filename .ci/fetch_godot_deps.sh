@@ -18,6 +18,7 @@ if [ ! -f godot-cpp/SConstruct ]; then
     echo "fetch_godot_deps: cloning $url at $commit (sparse, without extension_api*.json)"
     gitdir=$(git rev-parse --git-dir)/modules/godot-cpp
     rm -rf godot-cpp "$gitdir"
+    mkdir -p "$(dirname "$gitdir")"
     git clone -q --no-checkout "$url" --separate-git-dir="$gitdir" godot-cpp || fail "cannot clone $url"
     git -C godot-cpp config core.sparseCheckout true
     printf '/*\n!/gdextension/extension_api*.json\n' >"$gitdir/info/sparse-checkout"
