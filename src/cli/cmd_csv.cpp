@@ -66,14 +66,6 @@ int run_csv(int argc, char** argv) {
         const std::string a = argv[i];
         if (a == "-o" && i + 1 < argc) {
             out_path = argv[++i];
-        } else if (a == "--udp" && i + 1 < argc) {
-            cfg.transport = Transport::Udp;
-            cfg.host = "0.0.0.0";
-            cfg.port = uint16_t(std::atoi(argv[++i]));
-            live = true;
-        } else if (a == "--sim") {
-            cfg.transport = Transport::Simulated;
-            live = true;
         } else if (a == "--kind" && i + 1 < argc) {
             const std::string k = argv[++i];
             if (k != "calc" && k != "bvh") {
@@ -95,22 +87,14 @@ int run_csv(int argc, char** argv) {
             max_frames = uint64_t(std::atoll(argv[++i]));
         } else if (a == "--duration" && i + 1 < argc) {
             duration = std::atof(argv[++i]);
-        } else if (parse_sim_option(argc, argv, i, cfg.sim, error)) {
+        } else if (file.empty() && parse_live_source_option(argc, argv, i, cfg, live, error)) {
+            // HOST:PORT, --udp or --sim: a live stream.
             if (!error.empty()) {
                 std::fprintf(stderr, "axis-mocap csv: %s\n", error.c_str());
                 return 2;
             }
         } else if (!live && file.empty() && (a == "-" || a[0] != '-')) {
-            // HOST:PORT for a live stream, anything else is a file.
-            std::string host;
-            uint16_t port = 0;
-            if (a.find(':') != std::string::npos && parse_tcp_target(a, cfg)) {
-                live = true;
-            } else {
-                file = a;
-            }
-            (void)host;
-            (void)port;
+            file = a;
         } else {
             return usage();
         }

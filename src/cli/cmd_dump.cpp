@@ -64,15 +64,7 @@ int run_dump(int argc, char** argv) {
     std::string error;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
-        if (a == "--udp" && i + 1 < argc) {
-            cfg.transport = Transport::Udp;
-            cfg.host = "0.0.0.0";
-            cfg.port = uint16_t(std::atoi(argv[++i]));
-            have_source = true;
-        } else if (a == "--sim") {
-            cfg.transport = Transport::Simulated;
-            have_source = true;
-        } else if (a == "--duration" && i + 1 < argc) {
+        if (a == "--duration" && i + 1 < argc) {
             duration = std::atof(argv[++i]);
         } else if (a == "--order" && i + 1 < argc) {
             auto o = parse_rotation_order(argv[++i]);
@@ -80,13 +72,11 @@ int run_dump(int argc, char** argv) {
                 return usage();
             }
             order = *o;
-        } else if (parse_sim_option(argc, argv, i, cfg.sim, error)) {
+        } else if (parse_live_source_option(argc, argv, i, cfg, have_source, error)) {
             if (!error.empty()) {
                 std::fprintf(stderr, "axis-mocap dump: %s\n", error.c_str());
                 return 2;
             }
-        } else if (!have_source && a[0] != '-' && parse_tcp_target(a, cfg)) {
-            have_source = true;
         } else {
             return usage();
         }

@@ -32,27 +32,17 @@ int run_record(int argc, char** argv) {
         const std::string a = argv[i];
         if (a == "-o" && i + 1 < argc) {
             out = argv[++i];
-        } else if (a == "--udp" && i + 1 < argc) {
-            cfg.transport = Transport::Udp;
-            cfg.host = "0.0.0.0";
-            cfg.port = uint16_t(std::atoi(argv[++i]));
-            have_source = true;
-        } else if (a == "--sim") {
-            cfg.transport = Transport::Simulated;
-            have_source = true;
         } else if (a == "--frames" && i + 1 < argc) {
             max_frames = uint64_t(std::atoll(argv[++i]));
         } else if (a == "--duration" && i + 1 < argc) {
             duration = std::atof(argv[++i]);
         } else if (a == "--keep-going") {
             keep_going = true;
-        } else if (parse_sim_option(argc, argv, i, cfg.sim, error)) {
+        } else if (parse_live_source_option(argc, argv, i, cfg, have_source, error)) {
             if (!error.empty()) {
                 std::fprintf(stderr, "axis-mocap record: %s\n", error.c_str());
                 return 2;
             }
-        } else if (!have_source && a[0] != '-' && parse_tcp_target(a, cfg)) {
-            have_source = true;
         } else {
             return usage();
         }

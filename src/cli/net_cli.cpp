@@ -114,6 +114,37 @@ bool parse_tcp_target(const std::string& text, ReceiverConfig& cfg) {
     return true;
 }
 
+bool parse_live_source_option(int argc, char** argv, int& i, ReceiverConfig& cfg, bool& have_source,
+                              std::string& error) {
+    const std::string a = argv[i];
+    if (a == "--udp" && i + 1 < argc) {
+        char* end = nullptr;
+        long port = std::strtol(argv[++i], &end, 10);
+        if (*end != 0 || port <= 0 || port > 65535) {
+            error = std::string("--udp wants a local port number, not '") + argv[i] + "'";
+            return true;
+        }
+        cfg.transport = Transport::Udp;
+        cfg.host = "0.0.0.0";
+        cfg.port = uint16_t(port);
+        have_source = true;
+        return true;
+    }
+    if (a == "--sim") {
+        cfg.transport = Transport::Simulated;
+        have_source = true;
+        return true;
+    }
+    if (parse_sim_option(argc, argv, i, cfg.sim, error)) {
+        return true;
+    }
+    if (!have_source && !a.empty() && a[0] != '-' && parse_tcp_target(a, cfg)) {
+        have_source = true;
+        return true;
+    }
+    return false;
+}
+
 bool FileFrameReader::open(const std::string& path, std::string* error) {
     std::FILE* f = path == "-" ? stdin : std::fopen(path.c_str(), "rb");
     if (!f) {

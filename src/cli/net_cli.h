@@ -26,8 +26,14 @@ void install_interrupt_handler();
 bool parse_sim_option(int argc, char** argv, int& i, SimulatorConfig& sim, std::string& error);
 extern const char* const kSimOptionsUsage;
 
-// "HOST:PORT" -> TCP, "--udp PORT" -> UDP (handled by the caller's loop), "--sim" -> simulated.
+// "HOST:PORT" -> TCP.
 bool parse_tcp_target(const std::string& text, ReceiverConfig& cfg);
+
+// One option naming the live source of record, dump and csv, at argv[i] (advancing i past its
+// value): "--udp PORT", "--sim", a simulator option, or "HOST:PORT" while no source is chosen yet.
+// False when argv[i] is none of these; `error` is set when it is one but its value is bad.
+bool parse_live_source_option(int argc, char** argv, int& i, ReceiverConfig& cfg, bool& have_source,
+                              std::string& error);
 
 // Frames from a capture file (per-sender framers, chunk times) or a raw stream file (one
 // framer, no times), in stream order.
