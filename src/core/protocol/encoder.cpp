@@ -6,6 +6,32 @@
 
 namespace axis {
 
+namespace {
+
+// Appends the little-endian fields of Calc body-part blocks, in wire order.
+struct BodyWriter {
+    uint8_t* q;
+    void f32(float v) {
+        wire::put_f32(q, v);
+        q += 4;
+    }
+    void u32(uint32_t v) {
+        wire::put_u32(q, v);
+        q += 4;
+    }
+    void vec3(const glm::vec3& v) {
+        f32(v.x);
+        f32(v.y);
+        f32(v.z);
+    }
+    void vec4(const glm::vec4& v) {
+        vec3(glm::vec3(v));
+        f32(v.w);
+    }
+};
+
+} // namespace
+
 int bvh_value_count(int joints, bool with_disp, bool with_ref) {
     if (joints <= 0) {
         return with_ref ? 6 : 0;
@@ -81,47 +107,32 @@ void encode_calc(const CalcFrame& frame, std::vector<uint8_t>& out) {
     if (frame.category != 1) {
         return;
     }
-    uint8_t* q = h + kHeaderSize;
-    auto put3 = [&q](const glm::vec3& v) {
-        wire::put_f32(q, v.x);
-        wire::put_f32(q + 4, v.y);
-        wire::put_f32(q + 8, v.z);
-        q += 12;
-    };
-    auto put4 = [&q](const glm::vec4& v) {
-        wire::put_f32(q, v.x);
-        wire::put_f32(q + 4, v.y);
-        wire::put_f32(q + 8, v.z);
-        wire::put_f32(q + 12, v.w);
-        q += 16;
-    };
+    BodyWriter w{h + kHeaderSize};
     for (int i = 0; i < parts; ++i) {
         const CalcBodyPart& part = frame.parts[size_t(i)];
         if (frame.mask & kCalcUnknown01) {
-            wire::put_u32(q, part.unknown01);
-            q += 4;
+            w.u32(part.unknown01);
         }
         if (frame.mask & kCalcSensorQuat) {
-            put4(part.sensor_quat);
+            w.vec4(part.sensor_quat);
         }
         if (frame.mask & kCalcGyro) {
-            put3(part.gyro);
+            w.vec3(part.gyro);
         }
         if (frame.mask & kCalcAccel) {
-            put3(part.accel);
+            w.vec3(part.accel);
         }
         if (frame.mask & kCalcVelocity) {
-            put3(part.velocity);
+            w.vec3(part.velocity);
         }
         if (frame.mask & kCalcPosition) {
-            put3(part.position);
+            w.vec3(part.position);
         }
         if (frame.mask & kCalcBoneQuat) {
-            put4(part.bone_quat);
+            w.vec4(part.bone_quat);
         }
         if (frame.mask & kCalcLost) {
-            wire::put_u32(q, part.lost);
-            q += 4;
+            w.u32(part.lost);
         }
     }
 }
@@ -138,30 +149,17 @@ void encode_calc_legacy(const LegacyCalcFrame& frame, std::vector<uint8_t>& out)
     frame.avatar_name.to_wire(h + 14);
     wire::put_u32(h + 46, frame.frame_index);
     wire::put_u16(h + 62, kLegacyCalcToken2);
-    uint8_t* q = h + kHeaderSize;
-    auto put3 = [&q](const glm::vec3& v) {
-        wire::put_f32(q, v.x);
-        wire::put_f32(q + 4, v.y);
-        wire::put_f32(q + 8, v.z);
-        q += 12;
-    };
-    auto put4 = [&q](const glm::vec4& v) {
-        wire::put_f32(q, v.x);
-        wire::put_f32(q + 4, v.y);
-        wire::put_f32(q + 8, v.z);
-        wire::put_f32(q + 12, v.w);
-        q += 16;
-    };
+    BodyWriter w{h + kHeaderSize};
     for (int i = 0; i < bones; ++i) {
         const LegacyCalcBone& b = frame.bones[size_t(i)];
-        put3(b.position);
-        put3(b.velocity);
-        put4(b.quat_wxyz); // members x..w hold w, x, y, z
-        put3(b.accel);
-        put3(b.gyro);
+        w.vec3(b.position);
+        w.vec3(b.velocity);
+        w.vec4(b.quat_wxyz); // members x..w hold w, x, y, z
+        w.vec3(b.accel);
+        w.vec3(b.gyro);
     }
-    for (int i = 0; i < extra; ++i, q += 4) {
-        wire::put_f32(q, frame.extra[size_t(i)]);
+    for (int i = 0; i < extra; ++i) {
+        w.f32(frame.extra[size_t(i)]);
     }
 }
 
