@@ -159,6 +159,7 @@ fi
 stage "benchmarks (informational, ratios against same-process baselines)"
 if [ -x bin/axis-mocap ]; then
     bin/axis-mocap bench --quick 2>&1 | tee "$log_dir/bench.jsonl" | head -n 40
+    python3 tests/bench/struct_decode.py --quick 2>&1 | tail -n 1
 else
     echo "bin/axis-mocap not built"
 fi
