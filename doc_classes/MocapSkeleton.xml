@@ -136,7 +136,7 @@
 			How the performer's Hips translation reaches the rig.
 		</member>
 		<member name="hips_scale" type="float" setter="set_hips_scale" getter="get_hips_scale" default="1.0">
-			An extra factor on the Hips translation away from the reference position, after [member hips_mode] (for example to exaggerate or damp travel).
+			An extra factor on the Hips translation away from the reference position, after [member hips_mode] (for example to exaggerate or damp travel). Root motion ([member root_motion]) is scaled with it.
 		</member>
 		<member name="interpolation_delay" type="float" setter="set_interpolation_delay" getter="get_interpolation_delay" default="0.0">
 			Seconds of deliberate delay used to interpolate between received frames, so that 60 Hz mocap looks smooth at higher frame rates. 0 shows the newest frame as it is. A little above one frame interval plus the network jitter (about 0.025 s at 60 Hz) works well.

@@ -64,7 +64,6 @@ bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver
     delay = mocap_skeleton->get_interpolation_delay();
     buffer.clear();
     buffer.set_delay(delay);
-    hips_scale = float(mocap_skeleton->get_hips_scale());
     last_sequence = 0;
     return true;
 }
@@ -119,12 +118,6 @@ void AxisMocapModifier3D::_process_modification() {
     }
 
     rt.retarget(sampled_pose, output);
-    const int hips = rt.target_hips();
-    if (hips >= 0 && hips_scale != 1.0f && size_t(hips) < rt.calibration().target_local.size()) {
-        const glm::vec3 reference = rt.calibration().target_local[size_t(hips)].position;
-        output.local[size_t(hips)].position =
-            reference + (output.local[size_t(hips)].position - reference) * hips_scale;
-    }
     const int count = target.size();
     for (int b = 0; b < count; ++b) {
         skeleton->set_bone_pose_rotation(b, to_godot(output.local[size_t(b)].rotation));

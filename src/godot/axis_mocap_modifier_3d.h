@@ -74,7 +74,6 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     axis::InterpolationBuffer buffer;
     bool use_filter = false;
     double delay = 0.0;
-    float hips_scale = 1.0f;
 
     uint64_t last_sequence = 0;
     int64_t last_avatar = -1;

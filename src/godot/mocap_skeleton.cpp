@@ -159,6 +159,7 @@ axis::RetargetSettings MocapSkeleton::build_settings() const {
     settings.lock_horizontal = lock_horizontal;
     settings.lock_vertical = lock_vertical;
     settings.floor_offset = float(floor_offset);
+    settings.hips_motion_scale = float(hips_scale);
     settings.root_motion = root_motion;
     settings.mirror = mirror;
     settings.target_facing_yaw_degrees = float(facing_yaw);

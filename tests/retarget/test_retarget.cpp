@@ -304,6 +304,13 @@ TEST_CASE(
     v = hips(st);
     CHECK(v.x == doctest::Approx(0.20f));
     CHECK(v.y == doctest::Approx(2 * h));
+    // A user factor on top of the height ratio: 2 x 1.5 = 3 times the performer's travel.
+    st.lock_vertical = false;
+    st.hips_motion_scale = 1.5f;
+    v = hips(st);
+    CHECK(v.x == doctest::Approx(0.30f));
+    CHECK(v.y == doctest::Approx(2 * h - 0.15f));
+    CHECK(v.z == doctest::Approx(0.60f));
     CHECK(rt.drives_position(0));
     CHECK_FALSE(rt.drives_position(1));
 }

@@ -161,6 +161,7 @@ void Retargeter::retarget(const SourcePose& source, TargetPose& out) const {
         hips_motion *= hips_scale_;
         break;
     }
+    hips_motion *= st.hips_motion_scale;
     if (st.lock_horizontal) {
         hips_motion.x = hips_motion.z = 0;
     }

@@ -57,6 +57,9 @@ struct RetargetSettings {
     bool lock_horizontal = false; // drop the X/Z part of the Hips motion
     bool lock_vertical = false;   // drop the Y part
     float floor_offset = 0;       // metres added to the Hips height
+    // A user factor on the Hips motion away from its reference, after hips_translation (and on
+    // the root motion taken from it), e.g. to exaggerate or damp a performer's travel.
+    float hips_motion_scale = 1;
     // Put the horizontal Hips motion and the facing yaw on the root bone (set_root_bone; by default
     // a bone named "Root" above Hips). Hips keep the same world transform.
     bool root_motion = false;
