@@ -56,15 +56,11 @@ bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver
     if (!error.is_empty()) {
         UtilityFunctions::push_warning("AxisMocapModifier3D: ", error);
     }
-    use_filter = mocap_skeleton->get_filter_enabled();
-    filter.reset();
-    filter.rotation.min_cutoff = float(mocap_skeleton->get_filter_min_cutoff());
-    filter.rotation.beta = float(mocap_skeleton->get_filter_beta());
-    filter.position = filter.rotation;
-    delay = mocap_skeleton->get_interpolation_delay();
-    buffer.clear();
-    buffer.set_delay(delay);
-    last_sequence = 0;
+    axis::OneEuroParams filter_params;
+    filter_params.min_cutoff = float(mocap_skeleton->get_filter_min_cutoff());
+    filter_params.beta = float(mocap_skeleton->get_filter_beta());
+    stream.configure(filter_params, mocap_skeleton->get_filter_enabled(),
+                     mocap_skeleton->get_interpolation_delay());
     return true;
 }
 
@@ -82,42 +78,19 @@ void AxisMocapModifier3D::_process_modification() {
     const int64_t avatar = receiver->resolve_avatar(avatar_index, avatar_name);
     if (avatar != last_avatar) {
         last_avatar = avatar;
-        last_sequence = 0;
-        filter.reset();
-        buffer.clear();
+        stream.reset();
     }
     axis::FrameInfo info;
     uint32_t frame_index = 0;
-    if (!receiver->latest_pose(avatar, sampled_pose, &info, &frame_index)) {
+    if (!receiver->latest_pose(avatar, incoming_pose, &info, &frame_index)) {
         pose_valid = false;
         return;
     }
-    const double frame_time = double(info.receive_ns) * 1e-9;
-    // Only a new frame is filtered and buffered, so a render rate above the stream rate neither
-    // speeds up the filter nor duplicates buffer entries.
-    if (info.sequence != last_sequence) {
-        last_sequence = info.sequence;
-        frame_pose = sampled_pose;
-        if (use_filter) {
-            filter.apply(source, frame_pose, frame_time);
-        }
-        if (delay > 0.0) {
-            buffer.push(frame_time, frame_pose);
-        }
+    if (stream.offer(source, info.sequence, double(info.receive_ns) * 1e-9, incoming_pose)) {
         pose_frame_index = frame_index;
     }
-    if (delay > 0.0) {
-        const double now = double(axis::monotonic_ns()) * 1e-9;
-        if (!buffer.sample(source, now, sampled_pose)) {
-            sampled_pose = frame_pose;
-        }
-        pose_time = now - delay;
-    } else {
-        sampled_pose = frame_pose;
-        pose_time = frame_time;
-    }
-
-    rt.retarget(sampled_pose, output);
+    const axis::SourcePose& shown = stream.sample(source, double(axis::monotonic_ns()) * 1e-9, pose_time);
+    rt.retarget(shown, output);
     const int count = target.size();
     for (int b = 0; b < count; ++b) {
         skeleton->set_bone_pose_rotation(b, to_godot(output.local[size_t(b)].rotation));

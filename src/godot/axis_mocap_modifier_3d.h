@@ -4,8 +4,7 @@
 #pragma once
 
 #include "axis_mocap_receiver.h"
-#include "core/retarget/interpolation_buffer.h"
-#include "core/retarget/one_euro_filter.h"
+#include "core/retarget/pose_stream.h"
 #include "core/retarget/retargeter.h"
 #include "mocap_skeleton.h"
 
@@ -67,15 +66,10 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     axis::TargetSkeleton target;
     axis::SourceSkeleton source;
     axis::Retargeter rt;
-    axis::SourcePose frame_pose;   // newest frame, filtered when enabled
-    axis::SourcePose sampled_pose; // what is retargeted (interpolated when a delay is set)
+    axis::SourcePose incoming_pose; // newest frame from the receiver's mailbox
+    axis::PoseStream stream;        // filtering and render-time resampling
     axis::TargetPose output;
-    axis::PoseFilter filter;
-    axis::InterpolationBuffer buffer;
-    bool use_filter = false;
-    double delay = 0.0;
 
-    uint64_t last_sequence = 0;
     int64_t last_avatar = -1;
     bool pose_valid = false;
     double pose_time = 0.0;
