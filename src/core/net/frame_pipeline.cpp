@@ -14,6 +14,13 @@ template <class F> struct Entry {
 constexpr int kKinds = 4;
 constexpr int64_t kNsPerSecond = 1000000000;
 constexpr int64_t kNever = -(int64_t(1) << 62); // "long ago", so the first report is never held back
+
+template <class F> void publish_frame(FrameMailbox<Entry<F>>& box, const F& frame, const FrameInfo& info) {
+    Entry<F>& e = box.write_buffer();
+    e.frame = frame;
+    e.info = info;
+    box.publish();
+}
 } // namespace
 
 struct FramePipeline::Slot {
@@ -216,27 +223,15 @@ void FramePipeline::handle(const RawFrame& raw, int64_t now_ns) {
     info.sequence = st.frames;
     switch (f.kind) {
     case FrameKind::Bvh:
-    case FrameKind::BvhString: {
-        auto& e = slot->bvh.write_buffer();
-        e.frame = f.bvh;
-        e.info = info;
-        slot->bvh.publish();
+    case FrameKind::BvhString:
+        publish_frame(slot->bvh, f.bvh, info);
         break;
-    }
-    case FrameKind::Calc: {
-        auto& e = slot->calc.write_buffer();
-        e.frame = f.calc;
-        e.info = info;
-        slot->calc.publish();
+    case FrameKind::Calc:
+        publish_frame(slot->calc, f.calc, info);
         break;
-    }
-    case FrameKind::CalcLegacy: {
-        auto& e = slot->legacy.write_buffer();
-        e.frame = f.legacy;
-        e.info = info;
-        slot->legacy.publish();
+    case FrameKind::CalcLegacy:
+        publish_frame(slot->legacy, f.legacy, info);
         break;
-    }
     }
     publish_info(*slot);
 
