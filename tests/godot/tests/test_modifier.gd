@@ -269,3 +269,44 @@ func test_bone_map_snapshots_survive_later_edits() -> void:
 	check_eq(snapshot.get("Head", ""), "Head", "the snapshot still maps Head")
 	mocap.bone_map = snapshot
 	check_eq(mocap.get_target_bone("Head"), "Head", "restored from the snapshot")
+
+
+func test_interpolation_delay_lags_then_settles_on_the_newest_frame() -> void:
+	var skeleton := Rigs.axis_rig()
+	var mocap := MocapSkeleton.new()
+	mocap.hips_mode = MocapSkeleton.HIPS_ON
+	mocap.interpolation_delay = 0.25
+	var modifier := setup_scene(skeleton, mocap)
+	mocap.auto_map(skeleton)
+	await wait_until(func(): return receiver.get_avatars().size() > 0)
+	await wait_until(func(): return receiver.get_avatars()[0]["last_frame_index"] >= 60)
+	var live: Dictionary = await capture(skeleton)
+	var newest := receiver.get_bone_global_transform(0, 0).origin
+	var lag: float = (live[0][0] as Transform3D).origin.distance_to(newest)
+	check(modifier.has_pose(), "the delayed modifier has a pose")
+	check(lag > 0.02, "while live, the Hips are %.3f m behind the newest frame" % lag)
+	# Once the stream stops, the buffer runs out of newer frames and holds the newest one.
+	receiver.stop()
+	await get_tree().create_timer(0.6).timeout
+	var settled: Dictionary = await capture(skeleton)
+	var last := receiver.get_bone_global_transform(0, 0).origin
+	var gap: float = (settled[0][0] as Transform3D).origin.distance_to(last)
+	check(gap < 1e-3, "after the delay the Hips reach the newest frame (%.5f m away)" % gap)
+
+
+func test_one_euro_filter_smooths_the_live_pose() -> void:
+	var skeleton := Rigs.axis_rig()
+	var mocap := MocapSkeleton.new()
+	mocap.hips_mode = MocapSkeleton.HIPS_ON
+	mocap.filter_enabled = true
+	mocap.filter_min_cutoff = 0.1 # Hz: heavy smoothing, so the lag is plain to see
+	mocap.filter_beta = 0.0
+	var modifier := setup_scene(skeleton, mocap)
+	mocap.auto_map(skeleton)
+	await wait_until(func(): return receiver.get_avatars().size() > 0)
+	await wait_until(func(): return receiver.get_avatars()[0]["last_frame_index"] >= 60)
+	var live: Dictionary = await capture(skeleton)
+	var newest := receiver.get_bone_global_transform(0, 0).origin
+	var lag: float = (live[0][0] as Transform3D).origin.distance_to(newest)
+	check(modifier.has_pose(), "the filtered modifier has a pose")
+	check(lag > 0.02, "the filtered Hips trail the newest frame by %.3f m" % lag)
