@@ -271,6 +271,14 @@ func test_bone_map_snapshots_survive_later_edits() -> void:
 	check_eq(mocap.get_target_bone("Head"), "Head", "restored from the snapshot")
 
 
+## Metres between the rig's Hips and the receiver's newest frame, one second into the stream.
+func hips_lag_while_live(skeleton: Skeleton3D) -> float:
+	await wait_until(func(): return receiver.get_avatars().size() > 0)
+	await wait_until(func(): return receiver.get_avatars()[0]["last_frame_index"] >= 60)
+	var live: Dictionary = await capture(skeleton)
+	return (live[0][0] as Transform3D).origin.distance_to(receiver.get_bone_global_transform(0, 0).origin)
+
+
 func test_interpolation_delay_lags_then_settles_on_the_newest_frame() -> void:
 	var skeleton := Rigs.axis_rig()
 	var mocap := MocapSkeleton.new()
@@ -278,11 +286,7 @@ func test_interpolation_delay_lags_then_settles_on_the_newest_frame() -> void:
 	mocap.interpolation_delay = 0.25
 	var modifier := setup_scene(skeleton, mocap)
 	mocap.auto_map(skeleton)
-	await wait_until(func(): return receiver.get_avatars().size() > 0)
-	await wait_until(func(): return receiver.get_avatars()[0]["last_frame_index"] >= 60)
-	var live: Dictionary = await capture(skeleton)
-	var newest := receiver.get_bone_global_transform(0, 0).origin
-	var lag: float = (live[0][0] as Transform3D).origin.distance_to(newest)
+	var lag: float = await hips_lag_while_live(skeleton)
 	check(modifier.has_pose(), "the delayed modifier has a pose")
 	check(lag > 0.02, "while live, the Hips are %.3f m behind the newest frame" % lag)
 	# Once the stream stops, the buffer runs out of newer frames and holds the newest one.
@@ -303,10 +307,6 @@ func test_one_euro_filter_smooths_the_live_pose() -> void:
 	mocap.filter_beta = 0.0
 	var modifier := setup_scene(skeleton, mocap)
 	mocap.auto_map(skeleton)
-	await wait_until(func(): return receiver.get_avatars().size() > 0)
-	await wait_until(func(): return receiver.get_avatars()[0]["last_frame_index"] >= 60)
-	var live: Dictionary = await capture(skeleton)
-	var newest := receiver.get_bone_global_transform(0, 0).origin
-	var lag: float = (live[0][0] as Transform3D).origin.distance_to(newest)
+	var lag: float = await hips_lag_while_live(skeleton)
 	check(modifier.has_pose(), "the filtered modifier has a pose")
 	check(lag > 0.02, "the filtered Hips trail the newest frame by %.3f m" % lag)
