@@ -73,3 +73,37 @@ for target in ("fuzz_framer", "fuzz_decoders"):
     for name, data in SEEDS.items():
         with open(os.path.join(d, name + ".bin"), "wb") as f:
             f.write(data)
+
+
+def crc32(data):
+    import zlib
+    return zlib.crc32(data) & 0xFFFFFFFF
+
+
+def capture_v2(chunks):
+    """chunks: (type, time_ns, ipv4, port, payload); layout in docs/capture_format.md."""
+    out = b"AXMOCAP\0" + struct.pack("<HHB3sq8s", 2, 32, 0, b"", 0, b"")
+    for kind, t, ip, port, payload in chunks:
+        h = b"CHNK" + struct.pack("<IqIHBBI", len(payload), t, ip, port, kind, 0, crc32(payload))
+        out += h + struct.pack("<I", crc32(h)) + payload
+    return out
+
+
+def capture_v1(chunks):
+    out = b"AXMOCAP\0" + struct.pack("<HHB3sq8s", 1, 32, 1, b"", 0, b"")
+    for t, ip, port, payload in chunks:
+        out += b"CHNK" + struct.pack("<IqIHH", len(payload), t, ip, port, 0) + payload
+    return out
+
+
+CAPTURE_SEEDS = {
+    "v2_tcp": capture_v2([(1, 0, 0, 0, b""), (0, 10, 0, 0, bvh(180, 0, 0)[:300]), (0, 20, 0, 0, bvh(180, 0, 0)[300:]),
+                          (1, 30, 0x7F000001, 7004, b""), (0, 40, 0, 0, string(6))]),
+    "v1_udp": capture_v1([(0, 0x7F000001, 7004, calc(0x80, 4)), (5, 0x7F000001, 7005, legacy(1)),
+                          (9, 0x7F000001, 7004, b"junk")]),
+}
+d = os.path.join(HERE, "seeds", "fuzz_capture_reader")
+os.makedirs(d, exist_ok=True)
+for name, data in CAPTURE_SEEDS.items():
+    with open(os.path.join(d, name + ".bin"), "wb") as f:
+        f.write(data)

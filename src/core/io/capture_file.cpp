@@ -1,5 +1,7 @@
 #include "capture_file.h"
 
+#include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -33,8 +35,32 @@ uint64_t get_u64(const uint8_t* p) {
 }
 
 constexpr uint8_t kChunkMagic[4] = {'C', 'H', 'N', 'K'};
+constexpr uint8_t kTypeData = 0, kTypeBoundary = 1;
+// Chunk header (version 2) offsets of the two checksums.
+constexpr size_t kPayloadCrcAt = 24, kHeaderCrcAt = 28;
+
+constexpr std::array<uint32_t, 256> make_crc_table() {
+    std::array<uint32_t, 256> t{};
+    for (uint32_t i = 0; i < 256; ++i) {
+        uint32_t c = i;
+        for (int k = 0; k < 8; ++k) {
+            c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+        }
+        t[i] = c;
+    }
+    return t;
+}
+constexpr std::array<uint32_t, 256> kCrcTable = make_crc_table();
 
 } // namespace
+
+uint32_t capture_crc32(const uint8_t* data, size_t size, uint32_t crc) {
+    crc = ~crc;
+    for (size_t i = 0; i < size; ++i) {
+        crc = kCrcTable[(crc ^ data[i]) & 0xFF] ^ (crc >> 8);
+    }
+    return ~crc;
+}
 
 bool is_capture(const uint8_t* data, size_t size) {
     return size >= sizeof kCaptureMagic && std::memcmp(data, kCaptureMagic, sizeof kCaptureMagic) == 0;
@@ -45,12 +71,23 @@ CaptureWriter::~CaptureWriter() {
     close();
 }
 
+void CaptureWriter::fail(const char* what) {
+    if (!failed_) {
+        error_ = std::string(what) + " '" + path_ + "' failed: " + std::strerror(errno);
+    }
+    failed_ = true;
+}
+
 bool CaptureWriter::open(const std::string& path, CaptureTransport transport, std::string* error) {
     close();
+    path_ = path;
+    error_.clear();
+    failed_ = dirty_ = false;
     file_ = std::fopen(path.c_str(), "wb");
     if (!file_) {
+        error_ = "cannot write '" + path + "': " + std::strerror(errno);
         if (error) {
-            *error = "cannot write '" + path + "': " + std::strerror(errno);
+            *error = error_;
         }
         return false;
     }
@@ -66,9 +103,48 @@ bool CaptureWriter::open(const std::string& path, CaptureTransport transport, st
                           .count();
     put_u64(h + 16, uint64_t(unix_ns));
     origin_ns_ = -1;
+    last_flush_ns_ = 0;
     chunks_ = bytes_ = 0;
-    failed_ = std::fwrite(h, 1, sizeof h, file_) != sizeof h;
-    return !failed_;
+    // The header reaches the disk at once, so even an empty capture is a capture.
+    if (!put(h, sizeof h) || !flush()) {
+        if (error) {
+            *error = error_;
+        }
+        return false;
+    }
+    return true;
+}
+
+bool CaptureWriter::put(const uint8_t* data, size_t size) {
+    if (size > 0 && std::fwrite(data, 1, size, file_) != size) {
+        fail("writing");
+        return false;
+    }
+    dirty_ = true;
+    return true;
+}
+
+bool CaptureWriter::record(uint8_t type, int64_t time_ns, uint32_t ipv4, uint16_t port, const uint8_t* data,
+                           uint32_t n) {
+    if (origin_ns_ < 0) {
+        origin_ns_ = time_ns;
+        last_flush_ns_ = time_ns;
+    }
+    uint8_t h[kCaptureChunkHeaderSize] = {};
+    std::memcpy(h, kChunkMagic, 4);
+    put_u32(h + 4, n);
+    put_u64(h + 8, uint64_t(std::max<int64_t>(0, time_ns - origin_ns_)));
+    put_u32(h + 16, ipv4);
+    put_u16(h + 20, port);
+    h[22] = type;
+    put_u32(h + kPayloadCrcAt, capture_crc32(data, n));
+    put_u32(h + kHeaderCrcAt, capture_crc32(h, kHeaderCrcAt));
+    if (!put(h, sizeof h) || !put(data, n)) {
+        return false;
+    }
+    ++chunks_;
+    bytes_ += n;
+    return true;
 }
 
 bool CaptureWriter::write(int64_t time_ns, uint32_t source_ipv4, uint16_t source_port, const uint8_t* data,
@@ -76,40 +152,57 @@ bool CaptureWriter::write(int64_t time_ns, uint32_t source_ipv4, uint16_t source
     if (!file_ || failed_) {
         return false;
     }
-    if (origin_ns_ < 0) {
-        origin_ns_ = time_ns;
-    }
     while (size > 0) {
         uint32_t n = size > kCaptureMaxChunk ? kCaptureMaxChunk : uint32_t(size);
-        uint8_t h[kCaptureChunkHeaderSize] = {};
-        std::memcpy(h, kChunkMagic, 4);
-        put_u32(h + 4, n);
-        put_u64(h + 8, uint64_t(time_ns - origin_ns_));
-        put_u32(h + 16, source_ipv4);
-        put_u16(h + 20, source_port);
-        if (std::fwrite(h, 1, sizeof h, file_) != sizeof h || std::fwrite(data, 1, n, file_) != n) {
-            failed_ = true;
+        if (!record(kTypeData, time_ns, source_ipv4, source_port, data, n)) {
             return false;
         }
-        ++chunks_;
-        bytes_ += n;
         data += n;
         size -= n;
     }
     return true;
 }
 
+bool CaptureWriter::write_boundary(int64_t time_ns, uint32_t source_ipv4, uint16_t source_port) {
+    if (!file_ || failed_) {
+        return false;
+    }
+    return record(kTypeBoundary, time_ns, source_ipv4, source_port, nullptr, 0);
+}
+
+bool CaptureWriter::flush_if_due(int64_t now_ns) {
+    if (!file_ || failed_ || !dirty_ || now_ns - last_flush_ns_ < kCaptureFlushIntervalNs) {
+        return !failed_;
+    }
+    last_flush_ns_ = now_ns;
+    return flush();
+}
+
+bool CaptureWriter::flush() {
+    if (!file_ || failed_) {
+        return !failed_;
+    }
+    if (std::fflush(file_) != 0) {
+        fail("writing");
+        return false;
+    }
+    dirty_ = false;
+    return true;
+}
+
 bool CaptureWriter::close(std::string* error) {
     if (!file_) {
-        return true;
+        return !failed_;
     }
-    bool ok = !failed_;
-    ok = std::fclose(file_) == 0 && ok;
+    flush();
+    if (std::fclose(file_) != 0) {
+        fail("closing");
+    }
     file_ = nullptr;
-    if (!ok && error) {
-        *error = "writing the capture failed";
+    if (failed_ && error) {
+        *error = error_;
     }
-    return ok;
+    return !failed_;
 }
 
 CaptureReader::CaptureReader() = default;
@@ -119,86 +212,196 @@ CaptureReader::~CaptureReader() {
 
 bool CaptureReader::open(const std::string& path, std::string* error) {
     close();
-    file_ = std::fopen(path.c_str(), "rb");
-    if (!file_) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) {
         if (error) {
             *error = "cannot read '" + path + "': " + std::strerror(errno);
         }
         return false;
     }
-    uint8_t h[kCaptureHeaderSize];
-    if (std::fread(h, 1, sizeof h, file_) != sizeof h || !is_capture(h, sizeof h)) {
+    return open_stream(f, true, nullptr, 0, path, error);
+}
+
+bool CaptureReader::open_stream(std::FILE* file, bool owned, const uint8_t* prefix, size_t prefix_size,
+                                const std::string& name, std::string* error) {
+    close();
+    file_ = file;
+    owned_ = owned;
+    buf_.resize(std::max<size_t>(prefix_size, 1 << 16));
+    if (prefix_size > 0) {
+        std::memcpy(buf_.data(), prefix, prefix_size);
+    }
+    end_ = prefix_size;
+    auto fail = [&](const std::string& why) {
         if (error) {
-            *error = "'" + path + "' is not a capture file";
+            *error = "'" + name + "': " + why;
         }
         close();
         return false;
+    };
+    if (!fill(kCaptureHeaderSize) || !is_capture(buf_.data(), end_)) {
+        return fail(io_error_ ? std::string("read failed: ") + std::strerror(errno) : "not a capture file");
     }
+    const uint8_t* h = buf_.data();
     header_.version = get_u16(h + 8);
-    uint16_t header_size = get_u16(h + 10);
-    if (header_.version != kCaptureVersion || header_size < kCaptureHeaderSize) {
-        if (error) {
-            *error = "'" + path + "': unsupported capture version " + std::to_string(header_.version);
-        }
-        close();
-        return false;
+    header_size_ = get_u16(h + 10);
+    if ((header_.version != 1 && header_.version != 2) || header_size_ < kCaptureHeaderSize) {
+        return fail("unsupported capture version " + std::to_string(header_.version));
     }
+    chunk_header_size_ = header_.version == 1 ? kCaptureChunkHeaderSizeV1 : kCaptureChunkHeaderSize;
     header_.transport = CaptureTransport(h[12]);
     header_.start_unix_ns = int64_t(get_u64(h + 16));
-    // Newer minor additions may extend the header; skip what we do not know.
-    if (header_size > kCaptureHeaderSize) {
-        std::fseek(file_, long(header_size), SEEK_SET);
+    // Later versions may grow the header; skip what we do not know.
+    if (!fill(header_size_)) {
+        return fail("truncated header");
     }
+    pos_ = header_size_;
     return true;
+}
+
+bool CaptureReader::fill(size_t want) {
+    if (end_ - pos_ >= want) {
+        return true;
+    }
+    if (pos_ > 0) {
+        std::memmove(buf_.data(), buf_.data() + pos_, end_ - pos_);
+        end_ -= pos_;
+        pos_ = 0;
+    }
+    if (buf_.size() < want) {
+        buf_.resize(want);
+    }
+    // Only what is needed: on a pipe, fread() blocks until it has every byte it was asked for.
+    while (end_ < want && !eof_ && file_) {
+        size_t n = std::fread(buf_.data() + end_, 1, want - end_, file_);
+        end_ += n;
+        if (n == 0) {
+            eof_ = true;
+            io_error_ = std::ferror(file_) != 0;
+        }
+    }
+    return end_ >= want;
+}
+
+bool CaptureReader::header_ok(const uint8_t* h) const {
+    if (std::memcmp(h, kChunkMagic, 4) != 0 || get_u32(h + 4) > kCaptureMaxChunk) {
+        return false;
+    }
+    if (header_.version == 1) {
+        return true;
+    }
+    return get_u32(h + kHeaderCrcAt) == capture_crc32(h, kHeaderCrcAt) &&
+           (h[22] == kTypeData || (h[22] == kTypeBoundary && get_u32(h + 4) == 0));
+}
+
+void CaptureReader::mark_damage(uint64_t bytes) {
+    if (!in_damage_) {
+        ++damage_.chunks;
+        in_damage_ = true;
+    }
+    damage_.bytes_skipped += bytes;
+}
+
+// Skips to the next chunk magic after pos_ (the caller checks the header there). False at the end.
+bool CaptureReader::resync() {
+    size_t from = pos_ + 1;
+    for (;;) {
+        const uint8_t* end = buf_.data() + end_;
+        const uint8_t* hit = from < end_ ? std::search(static_cast<const uint8_t*>(buf_.data() + from), end,
+                                                       kChunkMagic, kChunkMagic + 4)
+                                         : end;
+        if (hit != end) {
+            mark_damage(uint64_t(hit - (buf_.data() + pos_)));
+            pos_ = size_t(hit - buf_.data());
+            return true;
+        }
+        // Keep the last 3 bytes: they may be the start of a magic split across reads.
+        const size_t keep_from = std::max(from, end_ >= 3 ? end_ - 3 : 0);
+        mark_damage(keep_from - pos_);
+        pos_ = keep_from;
+        const size_t keep = end_ - pos_;
+        fill(keep + 4096);
+        from = pos_;
+        if (end_ - pos_ <= keep) {
+            mark_damage(end_ - pos_);
+            pos_ = end_;
+            return false;
+        }
+    }
 }
 
 bool CaptureReader::next(CaptureChunk& chunk, std::string* error) {
     if (!file_) {
         return false;
     }
-    uint8_t h[kCaptureChunkHeaderSize];
-    size_t got = std::fread(h, 1, sizeof h, file_);
-    if (got == 0) {
-        return false;
-    }
-    if (got != sizeof h || std::memcmp(h, kChunkMagic, 4) != 0) {
-        if (error) {
-            *error = "damaged chunk header";
+    for (;;) {
+        if (!fill(chunk_header_size_)) {
+            if (end_ > pos_) {
+                damage_.truncated = true;
+                mark_damage(end_ - pos_);
+                pos_ = end_;
+            }
+            break;
         }
-        return false;
-    }
-    uint32_t n = get_u32(h + 4);
-    if (n > kCaptureMaxChunk) {
-        if (error) {
-            *error = "chunk too large";
+        const uint8_t* h = buf_.data() + pos_;
+        if (!header_ok(h)) {
+            if (!resync()) {
+                break;
+            }
+            continue;
         }
-        return false;
-    }
-    chunk.time_ns = int64_t(get_u64(h + 8));
-    chunk.source_ipv4 = get_u32(h + 16);
-    chunk.source_port = get_u16(h + 20);
-    chunk.bytes.resize(n);
-    if (std::fread(chunk.bytes.data(), 1, n, file_) != n) {
-        if (error) {
-            *error = "truncated chunk";
+        const uint32_t n = get_u32(h + 4);
+        if (!fill(chunk_header_size_ + n)) {
+            damage_.truncated = true;
+            mark_damage(end_ - pos_);
+            pos_ = end_;
+            break;
         }
-        return false;
+        h = buf_.data() + pos_;
+        const uint8_t* payload = h + chunk_header_size_;
+        if (header_.version >= 2 && get_u32(h + kPayloadCrcAt) != capture_crc32(payload, n)) {
+            // The header is sound, so its size is: only this chunk is lost.
+            mark_damage(chunk_header_size_ + n);
+            pos_ += chunk_header_size_ + n;
+            in_damage_ = false;
+            continue;
+        }
+        in_damage_ = false;
+        pos_ += chunk_header_size_ + n;
+        chunk.boundary = header_.version >= 2 && h[22] == kTypeBoundary;
+        if (chunk.boundary && !report_boundaries_) {
+            continue;
+        }
+        chunk.time_ns = int64_t(std::min<uint64_t>(get_u64(h + 8), uint64_t(kCaptureMaxTimeNs)));
+        chunk.source_ipv4 = get_u32(h + 16);
+        chunk.source_port = get_u16(h + 20);
+        chunk.bytes.assign(payload, payload + n);
+        return true;
     }
-    return true;
+    if (io_error_ && error) {
+        *error = std::string("read failed: ") + std::strerror(errno);
+    }
+    return false;
 }
 
 bool CaptureReader::rewind() {
-    if (!file_) {
+    if (!file_ || std::fseek(file_, long(header_size_), SEEK_SET) != 0) {
         return false;
     }
-    return std::fseek(file_, long(kCaptureHeaderSize), SEEK_SET) == 0;
+    pos_ = end_ = 0;
+    eof_ = io_error_ = in_damage_ = false;
+    return true;
 }
 
 void CaptureReader::close() {
-    if (file_) {
+    if (file_ && owned_) {
         std::fclose(file_);
-        file_ = nullptr;
     }
+    file_ = nullptr;
+    owned_ = false;
+    pos_ = end_ = 0;
+    eof_ = io_error_ = in_damage_ = false;
+    damage_ = CaptureDamage{};
+    header_ = CaptureHeader{};
 }
-
 } // namespace axis

@@ -66,6 +66,7 @@ struct Receiver::Impl {
     std::atomic<bool> running{false};
     std::atomic<bool> connected{false};
     std::atomic<uint16_t> bound_port{0};
+    std::atomic<bool> capture_failed{false};
 
     Socket udp; // bound in start(), used by the thread
     std::unique_ptr<Simulator> sim;
@@ -82,12 +83,20 @@ struct Receiver::Impl {
             last_tick_ns = now;
             pipeline.set_thread_cpu_ns(thread_cpu_ns());
             pipeline.tick(now);
+            capture_checked(capture.flush_if_due(now), now);
+        }
+    }
+
+    // A capture that cannot be written is reported once; the owner decides whether to stop.
+    void capture_checked(bool ok, int64_t now) {
+        if (!ok && capture.failed() && !capture_failed.exchange(true)) {
+            pipeline.post_event(ReceiverEventType::Error, "capture: " + capture.error(), now);
         }
     }
 
     void on_bytes(Framer& framer, const uint8_t* data, size_t size, int64_t now, uint32_t ip, uint16_t port) {
         if (capture.is_open()) {
-            capture.write(now, ip, port, data, size);
+            capture_checked(capture.write(now, ip, port, data, size), now);
         }
         pipeline.feed(framer, data, size, now);
     }
@@ -118,7 +127,7 @@ struct Receiver::Impl {
         pipeline.set_thread_cpu_ns(thread_cpu_ns());
         pipeline.publish_totals();
         if (capture.is_open()) {
-            capture.close();
+            capture_checked(capture.close(), monotonic_ns());
         }
     }
 };
@@ -150,6 +159,9 @@ void Receiver::Impl::run_tcp() {
         last_rx = now;
         sock.set_no_delay(true);
         stream_framer.reset();
+        if (capture.is_open()) { // readers reset their framers here too
+            capture_checked(capture.write_boundary(now), now);
+        }
         connected.store(true);
         pipeline.count_connect();
         pipeline.post_event(ReceiverEventType::Connected, target, now);
@@ -298,6 +310,9 @@ void Receiver::Impl::run_udp() {
                     s->used = true;
                     s->from = from;
                     s->framer.reset();
+                    if (capture.is_open()) {
+                        capture_checked(capture.write_boundary(now, from.ipv4, from.port), now);
+                    }
                 }
                 s->last_ns = now;
                 on_bytes(s->framer, buffer.get(), size_t(n), now, from.ipv4, from.port);
@@ -431,6 +446,7 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
         return false;
     }
     d.last_tick_ns = 0;
+    d.capture_failed.store(false);
     // UDP is bound and the simulator open: they are "connected" from here on.
     d.connected.store(config.transport != Transport::Tcp);
     d.running.store(true);
@@ -456,6 +472,9 @@ void Receiver::stop() {
 
 bool Receiver::running() const {
     return impl_->running.load();
+}
+bool Receiver::capture_failed() const {
+    return impl_->capture_failed.load();
 }
 bool Receiver::connected() const {
     return impl_->connected.load();

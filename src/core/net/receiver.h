@@ -52,6 +52,9 @@ class Receiver {
     bool running() const;
     // TCP: connected now. UDP / Simulated: running.
     bool connected() const;
+    // ReceiverConfig::capture_path could not be written (an Error event says why); the capture
+    // stops there.
+    bool capture_failed() const;
     // UDP: the bound local port (useful with port 0). 0 otherwise.
     uint16_t bound_port() const;
 
