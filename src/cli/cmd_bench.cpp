@@ -1,4 +1,5 @@
 // axis-mocap bench [--quick] [--only GROUP]
+#include "args.h"
 #include "bench.h"
 #include "command.h"
 
@@ -14,21 +15,22 @@ static std::vector<std::pair<std::string_view, BenchFn>>& benches() {
     return all;
 }
 
-RegisterBench::RegisterBench(std::string_view group, BenchFn fn) { benches().push_back({group, fn}); }
+RegisterBench::RegisterBench(std::string_view group, BenchFn fn) {
+    benches().push_back({group, fn});
+}
 
 static int run_bench(int argc, char** argv) {
     bool quick = false;
-    std::string_view only;
-    for (int i = 1; i < argc; ++i) {
-        if (!std::strcmp(argv[i], "--quick")) {
-            quick = true;
-        } else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) {
-            only = argv[++i];
-        } else {
-            std::fprintf(stderr, "usage: axis-mocap bench [--quick] [--only GROUP]\n");
-            return 2;
-        }
+    std::string only_group;
+    ArgParser args("bench", "[--quick] [--only GROUP]",
+                   "Benchmarks, one JSON object per line, each a ratio against a baseline measured in the\n"
+                   "same process.");
+    args.flag("--quick", "fewer iterations (a smoke test)", quick);
+    args.text("--only", "GROUP", "only this group (e.g. protocol, net, retarget)", only_group);
+    if (int rc = args.parse(argc, argv); rc >= 0) {
+        return rc;
     }
+    const std::string_view only = only_group;
     auto all = benches();
     std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     for (const auto& [group, fn] : all) {
@@ -49,6 +51,7 @@ static int run_bench(int argc, char** argv) {
     return 0;
 }
 
-AXIS_CLI_COMMAND(bench, "bench", "bench [--quick] [--only GROUP]   benchmarks, one JSON object per line", run_bench);
+AXIS_CLI_COMMAND(bench, "bench", "bench [--quick] [--only GROUP]   benchmarks, one JSON object per line",
+                 run_bench);
 
 } // namespace axis::cli

@@ -2,13 +2,14 @@
 // capture / raw stream file or from a live stream.
 #include "command.h"
 #include "net_cli.h"
+#include "progress.h"
 
 #include "core/io/csv_writer.h"
 #include "core/net/receiver.h"
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <thread>
 
@@ -16,26 +17,18 @@ namespace axis::cli {
 
 namespace {
 
-int usage() {
-    std::fprintf(
-        stderr,
-        "usage: axis-mocap csv (FILE | HOST:PORT | --udp PORT | --sim [sim options]) [-o OUT.csv]\n"
-        "                      [--kind calc|bvh] [--avatar N] [--order YXZ] [--skeleton studio|neuron]\n"
-        "                      [--frames N] [--duration S]\n"
-        "  One row per frame. Without --kind, the first frame decides. Live sources stop after\n"
-        "  N frames, S seconds, Ctrl-C, or when a TCP server closes the connection.\n");
-    return 2;
-}
-
 struct Filter {
     int kind = -1; // 0 = bvh kinds, 1 = calc kinds
     int64_t avatar = -1;
+    uint64_t rejected = 0;
     bool accepts(const AnyFrame& f) {
         const int k = f.kind == FrameKind::Bvh || f.kind == FrameKind::BvhString ? 0 : 1;
         if (kind < 0) {
             kind = k;
         }
-        return k == kind && (avatar < 0 || int64_t(f.avatar_index()) == avatar);
+        const bool ok = k == kind && (avatar < 0 || int64_t(f.avatar_index()) == avatar);
+        rejected += !ok;
+        return ok;
     }
 };
 
@@ -58,88 +51,120 @@ int run_csv(int argc, char** argv) {
     bool live = false;
     Filter filter;
     RotationOrder order = kDefaultRotationOrder;
-    SkeletonKind skeleton = SkeletonKind::AxisStudio;
+    int skeleton = 0;
     uint64_t max_frames = 0;
-    double duration = 0;
-    std::string error;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "-o" && i + 1 < argc) {
-            out_path = argv[++i];
-        } else if (a == "--kind" && i + 1 < argc) {
-            const std::string k = argv[++i];
-            if (k != "calc" && k != "bvh") {
-                return usage();
-            }
-            filter.kind = k == "bvh" ? 0 : 1;
-        } else if (a == "--avatar" && i + 1 < argc) {
-            filter.avatar = std::atoll(argv[++i]);
-        } else if (a == "--order" && i + 1 < argc) {
-            auto o = parse_rotation_order(argv[++i]);
-            if (!o) {
-                return usage();
-            }
-            order = *o;
-        } else if (a == "--skeleton" && i + 1 < argc) {
-            const std::string k = argv[++i];
-            skeleton = k == "neuron" ? SkeletonKind::AxisNeuron : SkeletonKind::AxisStudio;
-        } else if (a == "--frames" && i + 1 < argc) {
-            max_frames = uint64_t(std::atoll(argv[++i]));
-        } else if (a == "--duration" && i + 1 < argc) {
-            duration = std::atof(argv[++i]);
-        } else if (file.empty() && parse_live_source_option(argc, argv, i, cfg, live, error)) {
-            // HOST:PORT, --udp or --sim: a live stream.
-            if (!error.empty()) {
-                std::fprintf(stderr, "axis-mocap csv: %s\n", error.c_str());
-                return 2;
-            }
-        } else if (!live && file.empty() && (a == "-" || a[0] != '-')) {
-            file = a;
-        } else {
-            return usage();
-        }
+    double duration = 0, progress_s = 5;
+    ArgParser args(
+        "csv", "(FILE | HOST:PORT | --udp PORT | --sim [options]) [-o OUT.csv] [options]",
+        "One CSV row per frame, with Axis Studio-style column names. Without --kind, the first frame\n"
+        "decides between Calc and BVH columns. Live sources stop after N frames, S seconds,\n"
+        "Ctrl-C / SIGTERM, or when a TCP server closes the connection.");
+    args.positional("FILE | HOST:PORT", "a capture or raw stream file (- for stdin), or a TCP server",
+                    [&](const std::string& v, std::string& why) {
+                        if (live || !file.empty()) {
+                            why = "more than one source ('" + v + "')";
+                            return false;
+                        }
+                        if (!parse_tcp_target(v, cfg)) {
+                            file = v;
+                        } else {
+                            live = true;
+                        }
+                        return true;
+                    });
+    args.text("-o,--output", "OUT", "the CSV file (default: stdout)", out_path);
+    // One --kind: which frames become rows, and (with --sim) what the simulator sends.
+    args.add("--kind", "calc|bvh|bvh-a|string",
+             "rows from Calc or BVH frames (with --sim: the simulated kind)",
+             [&](const std::string& v, std::string& why) {
+                 if (!parse_sim_packet_kind(v, cfg.sim.kind)) {
+                     why = "'" + v + "' is not one of calc, bvh, bvh-a, string";
+                     return false;
+                 }
+                 filter.kind = cfg.sim.kind == SimPacketKind::Calc ? 1 : 0;
+                 return true;
+             });
+    args.integer("--avatar", "N", "only this avatar index", 0, UINT32_MAX, filter.avatar);
+    args.add("--order", "YXZ", "BVH rotation channel names (with --sim: the simulated order)",
+             [&](const std::string& v, std::string& why) {
+                 auto o = parse_rotation_order(v);
+                 if (!o) {
+                     why = "unknown --order '" + v + "' (XYZ, XZY, YXZ, YZX, ZXY, ZYX)";
+                     return false;
+                 }
+                 order = cfg.sim.rotation_order = *o;
+                 return true;
+             });
+    args.choice("--skeleton", "bone names: Axis Studio or Axis Neuron (default studio)", {"studio", "neuron"},
+                skeleton);
+    add_frames_option(args, max_frames, "stop after N rows");
+    add_duration_option(args, duration);
+    add_progress_option(args, progress_s);
+    add_live_source_options(args, cfg, live, false, false);
+    if (int rc = args.parse(argc, argv); rc >= 0) {
+        return rc;
+    }
+    if (live && !file.empty()) {
+        return args.usage_error("give either FILE or a live source, not both");
     }
     if (!live && file.empty()) {
-        return usage();
+        return args.usage_error("no source: give FILE, HOST:PORT, --udp PORT or --sim");
     }
     std::FILE* out = out_path.empty() || out_path == "-" ? stdout : std::fopen(out_path.c_str(), "w");
     if (!out) {
-        std::fprintf(stderr, "axis-mocap csv: cannot write '%s': %s\n", out_path.c_str(),
-                     std::strerror(errno));
-        return 1;
+        print_error("csv", "cannot write '" + out_path + "': " + std::strerror(errno));
+        return kExitError;
     }
-    CsvWriter writer(out, skeleton, order);
+    CsvWriter writer(out, skeleton == 1 ? SkeletonKind::AxisNeuron : SkeletonKind::AxisStudio, order);
     auto frame = std::make_unique<AnyFrame>();
     uint64_t seen = 0;
+    int status = kExitOk;
+    Progress progress(progress_s);
+    auto report_progress = [&]() {
+        if (progress.due()) {
+            std::fprintf(stderr, "csv: %.0f s, %llu rows\n", progress.elapsed_s(),
+                         static_cast<unsigned long long>(writer.rows()));
+        }
+    };
     install_interrupt_handler();
     if (!live) {
         FileFrameReader reader;
+        std::string error;
         if (!reader.open(file, &error)) {
-            std::fprintf(stderr, "axis-mocap csv: %s\n", error.c_str());
-            return 1;
+            print_error("csv", error);
+            return kExitError;
         }
         double t = 0;
-        while (!interrupted() && reader.next(*frame, t)) {
+        while (!interrupted() && !std::ferror(out) && reader.next(*frame, t)) {
             if (filter.accepts(*frame)) {
                 write_frame(writer, t, *frame);
                 if (max_frames && ++seen >= max_frames) {
                     break;
                 }
             }
+            report_progress();
+        }
+        if (reader.read_failed()) {
+            print_error("csv", "error reading '" + file + "': " + reader.error());
+            status = kExitError;
+        } else if (reader.damage().any()) {
+            std::fprintf(stderr, "csv: %s\n", damage_summary(reader).substr(2).c_str());
+            status = kExitDamaged;
         }
     } else {
         cfg.enable_record_queue = true;
         Receiver rx;
+        std::string error;
         if (!rx.start(cfg, &error)) {
-            std::fprintf(stderr, "axis-mocap csv: %s\n", error.c_str());
-            return 1;
+            print_error("csv", error);
+            return kExitError;
         }
         const auto start = std::chrono::steady_clock::now();
         int64_t first_ns = -1;
         bool was_connected = false, stop = false;
         ReceiverEvent ev;
         FrameInfo info;
-        while (!interrupted() && !stop) {
+        while (!interrupted() && !stop && !std::ferror(out)) {
             while (rx.poll_event(ev)) {
                 was_connected |= ev.type == ReceiverEventType::Connected;
                 stop |= ev.type == ReceiverEventType::Disconnected && was_connected;
@@ -164,22 +189,34 @@ int run_csv(int argc, char** argv) {
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= duration) {
                 break;
             }
+            report_progress();
             std::this_thread::sleep_for(std::chrono::milliseconds(5));
         }
         rx.stop();
         if (rx.stats().record_overflows) {
-            std::fprintf(stderr, "csv: %llu frames lost (record queue overflow)\n",
-                         static_cast<unsigned long long>(rx.stats().record_overflows));
+            print_error("csv", std::to_string(rx.stats().record_overflows) +
+                                   " frames lost (record queue overflow): the CSV misses rows");
+            status = kExitError;
         }
     }
-    std::fflush(out);
+    bool write_ok = std::fflush(out) == 0 && !std::ferror(out);
     if (out != stdout) {
-        std::fclose(out);
+        write_ok = std::fclose(out) == 0 && write_ok;
+    }
+    if (!write_ok) {
+        print_error("csv", "cannot write '" + (out_path.empty() ? std::string("stdout") : out_path) +
+                               "': " + std::strerror(errno));
+        return kExitError;
     }
     std::fprintf(stderr, "csv: %llu rows, %llu frames skipped (other layout)\n",
                  static_cast<unsigned long long>(writer.rows()),
                  static_cast<unsigned long long>(writer.skipped()));
-    return 0;
+    if (writer.rows() == 0) {
+        std::fprintf(stderr, "csv: warning: 0 rows; %s\n",
+                     filter.rejected > 0 ? "every frame was of another kind or avatar (see --kind, --avatar)"
+                                         : "no frame arrived (is the source streaming? check the port)");
+    }
+    return status;
 }
 
 } // namespace

@@ -1,6 +1,7 @@
 // axis-mocap dump: live per-avatar statistics and a few joint values, once a second.
 #include "command.h"
 #include "net_cli.h"
+#include "terminal_text.h"
 
 #include "core/net/receiver.h"
 #include "core/protocol/bone_table.h"
@@ -14,20 +15,13 @@ namespace axis::cli {
 
 namespace {
 
-int usage() {
-    std::fprintf(stderr,
-                 "usage: axis-mocap dump (HOST:PORT | --udp PORT | --sim [sim options]) [--duration S] "
-                 "[--order YXZ]\n");
-    return 2;
-}
-
 void print_avatar(const Receiver& rx, const AvatarInfo& a, RotationOrder order, BvhFrame& bvh,
                   CalcFrame& calc, LegacyCalcFrame& legacy) {
     const AvatarStats& s = a.stats;
     std::printf(
         "avatar %u \"%s\" %s %s: %.1f fps, %llu frames, %llu missing, %llu bytes, %llu resyncs, jitter "
         "%.3f ms, last %.0f ms ago\n",
-        a.avatar_index, a.name.bytes, std::string(to_string(a.last_kind)).c_str(),
+        a.avatar_index, terminal_safe(a.name.view()).c_str(), std::string(to_string(a.last_kind)).c_str(),
         a.active ? "active" : "LOST", s.fps, static_cast<unsigned long long>(s.frames),
         static_cast<unsigned long long>(s.frames_missing), static_cast<unsigned long long>(s.bytes),
         static_cast<unsigned long long>(s.resyncs), s.jitter_ms,
@@ -61,33 +55,32 @@ int run_dump(int argc, char** argv) {
     bool have_source = false;
     double duration = 0;
     RotationOrder order = kDefaultRotationOrder;
-    std::string error;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--duration" && i + 1 < argc) {
-            duration = std::atof(argv[++i]);
-        } else if (a == "--order" && i + 1 < argc) {
-            auto o = parse_rotation_order(argv[++i]);
-            if (!o) {
-                return usage();
-            }
-            order = *o;
-        } else if (parse_live_source_option(argc, argv, i, cfg, have_source, error)) {
-            if (!error.empty()) {
-                std::fprintf(stderr, "axis-mocap dump: %s\n", error.c_str());
-                return 2;
-            }
-        } else {
-            return usage();
-        }
+    ArgParser args("dump", "(HOST:PORT | --udp PORT | --sim [options]) [--duration S] [--order YXZ]",
+                   "Live statistics per avatar and a few joint values, once a second, on stdout.");
+    add_tcp_target(args, cfg, have_source);
+    add_duration_option(args, duration);
+    args.add("--order", "YXZ", "Euler order of the printed rotations (with --sim: the simulated order)",
+             [&](const std::string& v, std::string& why) {
+                 auto o = parse_rotation_order(v);
+                 if (!o) {
+                     why = "unknown --order '" + v + "' (XYZ, XZY, YXZ, YZX, ZXY, ZYX)";
+                     return false;
+                 }
+                 order = cfg.sim.rotation_order = *o;
+                 return true;
+             });
+    add_live_source_options(args, cfg, have_source, true, false);
+    if (int rc = args.parse(argc, argv); rc >= 0) {
+        return rc;
     }
     if (!have_source) {
-        return usage();
+        return args.usage_error("no source: give HOST:PORT, --udp PORT or --sim");
     }
     Receiver rx;
+    std::string error;
     if (!rx.start(cfg, &error)) {
-        std::fprintf(stderr, "axis-mocap dump: %s\n", error.c_str());
-        return 1;
+        print_error("dump", error);
+        return kExitError;
     }
     install_interrupt_handler();
     auto bvh = std::make_unique<BvhFrame>();
@@ -97,14 +90,14 @@ int run_dump(int argc, char** argv) {
     ReceiverEvent ev;
     const auto start = std::chrono::steady_clock::now();
     auto next_print = start + std::chrono::seconds(1);
-    while (!interrupted()) {
+    while (!interrupted() && !std::ferror(stdout)) {
         while (rx.poll_event(ev)) {
             std::printf("event %s", std::string(to_string(ev.type)).c_str());
             if (ev.type == ReceiverEventType::AvatarAdded || ev.type == ReceiverEventType::AvatarLost) {
-                std::printf(" %u \"%s\"", ev.avatar_index, ev.avatar_name.bytes);
+                std::printf(" %u \"%s\"", ev.avatar_index, terminal_safe(ev.avatar_name.view()).c_str());
             }
             if (ev.message[0]) {
-                std::printf(": %s", ev.message);
+                std::printf(": %s", terminal_safe(ev.message_view()).c_str());
             }
             std::printf("\n");
         }
@@ -131,7 +124,11 @@ int run_dump(int argc, char** argv) {
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     rx.stop();
-    return 0;
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+        print_error("dump", "cannot write the output");
+        return kExitError;
+    }
+    return kExitOk;
 }
 
 } // namespace

@@ -3,13 +3,15 @@
 #include "command.h"
 #include "frame_json.h"
 #include "net_cli.h"
+#include "progress.h"
 
 #include "core/net/socket.h"
 #include "core/sim/sim_server.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <thread>
 
@@ -17,19 +19,13 @@ namespace axis::cli {
 
 namespace {
 
-int usage() {
-    std::fprintf(
-        stderr,
-        "usage: axis-mocap replay FILE [--fast] [--speed X] [--json | --raw OUT|- | --tcp PORT | --udp "
-        "HOST:PORT] [--loop] [--wait-clients N]\n"
-        "  --json (default)  one JSON object per frame on stdout, like `decode`\n"
-        "  --raw OUT         the recorded bytes, chunk by chunk (e.g. into `decode -`)\n"
-        "  --tcp/--udp       serve it on the network like Axis Studio (original timing)\n");
-    return 2;
-}
+// The slowest and fastest --speed: slower would wait for years, faster is --fast.
+constexpr double kMinSpeed = 1e-3, kMaxSpeed = 1e6;
 
 void wait_for(std::chrono::steady_clock::time_point start, double at_s, double speed) {
-    auto due = start + std::chrono::nanoseconds(int64_t(at_s / speed * 1e9));
+    // Capped at 30 years so that no time in a capture can overflow the clock arithmetic.
+    const double ns = std::min(at_s / speed * 1e9, 1e18);
+    const auto due = start + std::chrono::nanoseconds(int64_t(ns));
     while (!interrupted() && std::chrono::steady_clock::now() < due) {
         auto left = due - std::chrono::steady_clock::now();
         std::this_thread::sleep_for(
@@ -37,42 +33,66 @@ void wait_for(std::chrono::steady_clock::time_point start, double at_s, double s
     }
 }
 
+int output_failed(const char* what) {
+    print_error("replay", std::string("cannot write ") + what + ": " + std::strerror(errno));
+    return kExitError;
+}
+
 int run_replay(int argc, char** argv) {
     std::string path, raw_out;
-    bool fast = false, json = false, loop = false;
-    double speed = 1;
+    bool fast = false, json = false, loop = false, no_wait = false;
+    double speed = 1, progress_s = 5;
+    uint64_t max_frames = 0;
     SimServerConfig net;
     net.tcp = false;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--fast") {
-            fast = true;
-        } else if (a == "--speed" && i + 1 < argc) {
-            speed = std::atof(argv[++i]);
-        } else if (a == "--json") {
-            json = true;
-        } else if (a == "--raw" && i + 1 < argc) {
-            raw_out = argv[++i];
-        } else if (a == "--wait-clients" && i + 1 < argc) {
-            net.wait_for_clients = std::atoi(argv[++i]);
-        } else if (a == "--loop") {
-            loop = true;
-        } else if (a == "--tcp" && i + 1 < argc) {
-            net.tcp = true;
-            net.tcp_port = uint16_t(std::atoi(argv[++i]));
-        } else if (a == "--udp" && i + 1 < argc) {
-            net.udp = true;
-            if (!parse_host_port(argv[++i], net.udp_host, net.udp_port)) {
-                return usage();
-            }
-        } else if (path.empty() && (a == "-" || a[0] != '-')) {
-            path = a;
-        } else {
-            return usage();
-        }
+    net.wait_for_clients = 1;
+    ArgParser args(
+        "replay", "FILE [--fast | --speed X] [--json | --raw OUT | --tcp PORT | --udp HOST:PORT] [options]",
+        "Plays a capture (or a raw stream file) back through the same framer as the live receiver,\n"
+        "with its original timing unless --fast. FILE may be - for stdin.");
+    args.positional("FILE", "the capture or raw stream (- for stdin)",
+                    [&path](const std::string& v, std::string& why) {
+                        if (!path.empty()) {
+                            why = "only one FILE ('" + v + "')";
+                            return false;
+                        }
+                        path = v;
+                        return true;
+                    });
+    args.flag("--fast", "as fast as possible instead of the original timing", fast);
+    args.number("--speed", "X", "timing scale: 2 = twice as fast (0.001..1000000; default 1)", kMinSpeed,
+                kMaxSpeed, speed);
+    args.flag("--json", "one JSON object per frame on stdout, like decode (the default)", json);
+    args.text("--raw", "OUT", "the recorded bytes, chunk by chunk, into OUT (- for stdout)", raw_out);
+    args.port("--tcp", "serve it on this TCP port like Axis Studio (0: any free port)", net.tcp_port, true);
+    args.add("--udp", "HOST:PORT", "send it as UDP datagrams to HOST:PORT",
+             [&net](const std::string& v, std::string& why) {
+                 if (!parse_host_port(v, net.udp_host, net.udp_port) || net.udp_port == 0) {
+                     why = "'" + v + "' is not HOST:PORT";
+                     return false;
+                 }
+                 net.udp = true;
+                 return true;
+             });
+    args.text("--host", "ADDR", "--tcp: the address to listen on (default 127.0.0.1)", net.tcp_host);
+    args.integer("--wait-clients", "N", "--tcp: start once N clients are connected (default 1)", 1, 16,
+                 net.wait_for_clients);
+    args.flag("--no-wait", "--tcp: start at once, without waiting for a client", no_wait);
+    args.flag("--loop", "--tcp/--udp: start over at the end", loop);
+    add_frames_option(args, max_frames, "--json: stop after N frames");
+    add_progress_option(args, progress_s);
+    if (int rc = args.parse(argc, argv); rc >= 0) {
+        return rc;
     }
-    if (path.empty() || speed <= 0) {
-        return usage();
+    net.tcp = args.given("--tcp");
+    if (path.empty()) {
+        return args.usage_error("FILE is required");
+    }
+    if (int(json) + int(!raw_out.empty()) + int(net.tcp || net.udp) > 1) {
+        return args.usage_error("choose one of --json, --raw, --tcp/--udp");
+    }
+    if (fast && args.given("--speed")) {
+        return args.usage_error("--fast and --speed exclude each other");
     }
     install_interrupt_handler();
 
@@ -80,87 +100,134 @@ int run_replay(int argc, char** argv) {
         net.sim.source = SimSource::Capture;
         net.sim.path = path;
         net.sim.loop = loop;
+        if (no_wait || !net.tcp) {
+            net.wait_for_clients = 0;
+        }
         SimServer server;
         std::string error;
         if (!server.start(net, &error)) {
-            std::fprintf(stderr, "axis-mocap replay: %s\n", error.c_str());
-            return 1;
+            print_error("replay", error);
+            return kExitError;
         }
         if (net.tcp) {
             std::printf("serving tcp %s:%u\n", net.tcp_host.c_str(), unsigned(server.tcp_port()));
             std::fflush(stdout);
+            if (net.wait_for_clients > 0) {
+                std::fprintf(stderr,
+                             "replay: waiting for %d client(s) on tcp port %u (--no-wait starts at once)\n",
+                             net.wait_for_clients, unsigned(server.tcp_port()));
+            }
         }
+        Progress progress(progress_s);
         while (!interrupted() && server.running()) {
             server.wait_finished(50);
+            if (progress.due()) {
+                std::fprintf(stderr, "replay: %.0f s, %llu chunks, %llu bytes sent, %d client(s)\n",
+                             progress.elapsed_s(), static_cast<unsigned long long>(server.batches_sent()),
+                             static_cast<unsigned long long>(server.bytes_sent()), server.clients());
+            }
         }
         std::fprintf(stderr, "replay: %llu chunks, %llu bytes sent\n",
                      static_cast<unsigned long long>(server.batches_sent()),
                      static_cast<unsigned long long>(server.bytes_sent()));
-        return 0;
+        if (server.bytes_sent() == 0) {
+            std::fprintf(stderr,
+                         "replay: warning: nothing was sent (an empty capture, or no client connected)\n");
+        }
+        return kExitOk;
     }
 
     FileFrameReader reader;
     std::string error;
     if (!reader.open(path, &error)) {
-        std::fprintf(stderr, "axis-mocap replay: %s\n", error.c_str());
-        return 1;
+        print_error("replay", error);
+        return kExitError;
     }
     const auto start = std::chrono::steady_clock::now();
+    Progress progress(progress_s);
+    int status = kExitOk;
     if (!raw_out.empty()) {
         std::FILE* out = raw_out == "-" ? stdout : std::fopen(raw_out.c_str(), "wb");
         if (!out) {
-            std::fprintf(stderr, "axis-mocap replay: cannot write '%s': %s\n", raw_out.c_str(),
-                         std::strerror(errno));
-            return 1;
+            print_error("replay", "cannot write '" + raw_out + "': " + std::strerror(errno));
+            return kExitError;
         }
         CaptureChunk chunk;
         uint64_t bytes = 0, chunks = 0;
+        bool write_ok = true;
         while (!interrupted() && reader.next_chunk(chunk)) {
             if (!fast) {
                 wait_for(start, double(chunk.time_ns) / 1e9, speed);
             }
-            std::fwrite(chunk.bytes.data(), 1, chunk.bytes.size(), out);
-            if (!fast) {
-                std::fflush(out);
+            write_ok = std::fwrite(chunk.bytes.data(), 1, chunk.bytes.size(), out) == chunk.bytes.size() &&
+                       (fast || std::fflush(out) == 0);
+            if (!write_ok) {
+                break;
             }
             bytes += chunk.bytes.size();
             ++chunks;
+            if (progress.due()) {
+                std::fprintf(stderr, "replay: %.0f s, %llu chunks, %llu bytes\n", progress.elapsed_s(),
+                             static_cast<unsigned long long>(chunks), static_cast<unsigned long long>(bytes));
+            }
         }
+        write_ok = write_ok && std::fflush(out) == 0 && !std::ferror(out);
         if (out != stdout) {
-            std::fclose(out);
-        } else {
-            std::fflush(out);
+            write_ok = std::fclose(out) == 0 && write_ok;
         }
-        std::fprintf(stderr, "replay: %llu chunks, %llu bytes\n", static_cast<unsigned long long>(chunks),
-                     static_cast<unsigned long long>(bytes));
-        return 0;
+        if (!write_ok) {
+            return output_failed(("'" + raw_out + "'").c_str());
+        }
+        std::fprintf(stderr, "replay: %llu chunks, %llu bytes%s\n", static_cast<unsigned long long>(chunks),
+                     static_cast<unsigned long long>(bytes), damage_summary(reader).c_str());
+    } else {
+        auto frame = std::make_unique<AnyFrame>();
+        std::string line;
+        double t = 0;
+        uint64_t frames = 0;
+        while (!interrupted() && reader.next(*frame, t)) {
+            if (!fast) {
+                wait_for(start, t, speed);
+            }
+            line.clear();
+            append_frame_json(*frame, line);
+            line += '\n';
+            if (std::fwrite(line.data(), 1, line.size(), stdout) != line.size() ||
+                (!fast && std::fflush(stdout) != 0)) {
+                return output_failed("the output");
+            }
+            ++frames;
+            if (progress.due()) {
+                std::fprintf(stderr, "replay: %.0f s, %llu frames\n", progress.elapsed_s(),
+                             static_cast<unsigned long long>(frames));
+            }
+            if (max_frames && frames >= max_frames) {
+                break;
+            }
+        }
+        if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+            return output_failed("the output");
+        }
+        const FramerStats& s = reader.stats();
+        std::fprintf(
+            stderr, "replay: %llu frames, %llu bytes, %llu resyncs, %llu bytes skipped, %llu undecodable%s\n",
+            static_cast<unsigned long long>(frames), static_cast<unsigned long long>(s.bytes),
+            static_cast<unsigned long long>(s.resyncs), static_cast<unsigned long long>(s.bytes_skipped),
+            static_cast<unsigned long long>(reader.undecodable()), damage_summary(reader).c_str());
+        if (frames == 0 && !interrupted()) {
+            std::fprintf(stderr,
+                         "replay: warning: 0 frames; is '%s' a capture or a raw stream of Axis frames? "
+                         "(`axis-mocap decode` lists what it finds)\n",
+                         path.c_str());
+        }
     }
-    (void)json; // JSON is the default output
-    auto frame = std::make_unique<AnyFrame>();
-    std::string line;
-    double t = 0;
-    uint64_t frames = 0;
-    while (!interrupted() && reader.next(*frame, t)) {
-        if (!fast) {
-            wait_for(start, t, speed);
-        }
-        line.clear();
-        append_frame_json(*frame, line);
-        line += '\n';
-        std::fwrite(line.data(), 1, line.size(), stdout);
-        if (!fast) {
-            std::fflush(stdout);
-        }
-        ++frames;
+    if (reader.read_failed()) {
+        print_error("replay", "error reading '" + path + "': " + reader.error());
+        status = kExitError;
+    } else if (reader.damage().any()) {
+        status = kExitDamaged;
     }
-    std::fflush(stdout);
-    const FramerStats& s = reader.stats();
-    std::fprintf(stderr,
-                 "replay: %llu frames, %llu bytes, %llu resyncs, %llu bytes skipped, %llu undecodable\n",
-                 static_cast<unsigned long long>(frames), static_cast<unsigned long long>(s.bytes),
-                 static_cast<unsigned long long>(s.resyncs), static_cast<unsigned long long>(s.bytes_skipped),
-                 static_cast<unsigned long long>(reader.undecodable()));
-    return 0;
+    return status;
 }
 
 } // namespace

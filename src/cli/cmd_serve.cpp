@@ -7,67 +7,54 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <thread>
 
 namespace axis::cli {
 
 namespace {
 
-int usage() {
-    std::fprintf(stderr,
-                 "usage: axis-mocap serve [--tcp PORT] [--host ADDR] [--udp HOST:PORT] [--split BYTES]\n"
-                 "                        [--frames N] [--duration S] [--wait-clients N] %s\n"
-                 "  Streams like Axis Studio: a TCP server (default port 7001; 0 picks a free port) and/or\n"
-                 "  UDP datagrams to HOST:PORT. Prints \"serving tcp ADDR:PORT\" once listening.\n",
-                 kSimOptionsUsage);
-    return 2;
-}
-
 int run_serve(int argc, char** argv) {
     SimServerConfig cfg;
     cfg.tcp = false;
-    bool tcp_given = false;
+    uint64_t max_frames = 0;
     double duration = 0;
-    std::string error;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (parse_sim_option(argc, argv, i, cfg.sim, error)) {
-            if (!error.empty()) {
-                std::fprintf(stderr, "axis-mocap serve: %s\n", error.c_str());
-                return 2;
-            }
-        } else if (a == "--tcp" && i + 1 < argc) {
-            cfg.tcp = tcp_given = true;
-            cfg.tcp_port = uint16_t(std::atoi(argv[++i]));
-        } else if (a == "--host" && i + 1 < argc) {
-            cfg.tcp_host = argv[++i];
-        } else if (a == "--udp" && i + 1 < argc) {
-            cfg.udp = true;
-            if (!parse_host_port(argv[++i], cfg.udp_host, cfg.udp_port)) {
-                std::fprintf(stderr, "axis-mocap serve: --udp wants HOST:PORT\n");
-                return 2;
-            }
-        } else if (a == "--split" && i + 1 < argc) {
-            cfg.udp_split = size_t(std::atol(argv[++i]));
-        } else if (a == "--frames" && i + 1 < argc) {
-            cfg.max_batches = uint64_t(std::atoll(argv[++i]));
-        } else if (a == "--duration" && i + 1 < argc) {
-            duration = std::atof(argv[++i]);
-        } else if (a == "--wait-clients" && i + 1 < argc) {
-            cfg.wait_for_clients = std::atoi(argv[++i]);
-        } else {
-            return usage();
-        }
+    ArgParser args(
+        "serve", "[--tcp PORT] [--udp HOST:PORT] [options]",
+        "Streams like Axis Studio: a TCP server (default port 7001; 0 picks a free port) and/or UDP\n"
+        "datagrams to HOST:PORT. Prints \"serving tcp ADDR:PORT\" on stdout once listening, and\n"
+        "clients connecting and leaving on stderr.");
+    args.port("--tcp", "serve TCP on this port (0: any free port)", cfg.tcp_port, true);
+    args.text("--host", "ADDR", "the TCP listen address (default 127.0.0.1; 0.0.0.0: every interface)",
+              cfg.tcp_host);
+    args.add("--udp", "HOST:PORT", "send UDP datagrams to HOST:PORT",
+             [&cfg](const std::string& v, std::string& why) {
+                 if (!parse_host_port(v, cfg.udp_host, cfg.udp_port) || cfg.udp_port == 0) {
+                     why = "'" + v + "' is not HOST:PORT";
+                     return false;
+                 }
+                 cfg.udp = true;
+                 return true;
+             });
+    args.integer("--split", "BYTES", "split UDP datagrams above BYTES, like Axis Neuron on macOS (1024)", 1,
+                 65507, cfg.udp_split);
+    add_frames_option(args, max_frames,
+                      "stop after N frames (rounded up to whole batches of one frame per avatar)");
+    add_duration_option(args, duration);
+    args.integer("--wait-clients", "N", "TCP: hold the stream until N clients are connected", 0, 16,
+                 cfg.wait_for_clients);
+    add_sim_options(args, cfg.sim);
+    if (int rc = args.parse(argc, argv); rc >= 0) {
+        return rc;
     }
-    if (!cfg.udp && !tcp_given) {
-        cfg.tcp = true; // Axis Studio's usual BVH broadcast port
-    }
+    cfg.tcp = args.given("--tcp") || !cfg.udp; // TCP 7001: Axis Studio's usual BVH broadcast port
+    // One batch holds one frame per avatar (a capture source: one recorded chunk).
+    const uint64_t per_batch = cfg.sim.source == SimSource::Capture ? 1 : uint64_t(cfg.sim.avatar_count);
+    cfg.max_batches = (max_frames + per_batch - 1) / per_batch;
     SimServer server;
+    std::string error;
     if (!server.start(cfg, &error)) {
-        std::fprintf(stderr, "axis-mocap serve: %s\n", error.c_str());
-        return 1;
+        print_error("serve", error);
+        return kExitError;
     }
     install_interrupt_handler();
     if (cfg.tcp) {
@@ -78,19 +65,31 @@ int run_serve(int argc, char** argv) {
     }
     std::fflush(stdout);
     const auto start = std::chrono::steady_clock::now();
+    int clients = 0;
+    auto log_clients = [&]() {
+        const int now = server.clients();
+        if (now != clients) {
+            std::fprintf(stderr, "serve: client %s (%d connected)\n", now > clients ? "connected" : "left",
+                         now);
+            clients = now;
+        }
+    };
     while (!interrupted() && server.running()) {
         if (duration > 0 &&
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= duration) {
             break;
         }
-        server.wait_finished(50);
+        server.wait_finished(20);
+        log_clients();
     }
+    log_clients();
     const uint64_t batches = server.batches_sent(), bytes = server.bytes_sent();
     server.stop();
-    std::fprintf(stderr, "serve: %llu batches (%d avatar(s) each), %llu bytes\n",
-                 static_cast<unsigned long long>(batches), cfg.sim.avatar_count,
+    std::fprintf(stderr, "serve: %llu frames (%llu batches of %llu), %llu bytes\n",
+                 static_cast<unsigned long long>(batches * per_batch),
+                 static_cast<unsigned long long>(batches), static_cast<unsigned long long>(per_batch),
                  static_cast<unsigned long long>(bytes));
-    return 0;
+    return kExitOk;
 }
 
 } // namespace

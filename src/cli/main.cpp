@@ -1,4 +1,7 @@
+#include "args.h"
 #include "command.h"
+
+#include "core/version.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -18,7 +21,8 @@ static int usage(FILE* out) {
     for (const auto& c : all) {
         std::fprintf(out, "  %.*s\n", int(c.usage.size()), c.usage.data());
     }
-    return out == stdout ? 0 : 2;
+    std::fprintf(out, "\n`axis-mocap <command> --help` describes each; --version prints the version.\n");
+    return out == stdout ? axis::cli::kExitOk : axis::cli::kExitUsage;
 }
 
 int main(int argc, char** argv) {
@@ -27,6 +31,10 @@ int main(int argc, char** argv) {
     }
     if (!std::strcmp(argv[1], "help") || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
         return usage(stdout);
+    }
+    if (!std::strcmp(argv[1], "--version")) {
+        std::printf("axis-mocap %s\n", AXIS_MOCAP_VERSION);
+        return std::fflush(stdout) == 0 ? axis::cli::kExitOk : axis::cli::kExitError;
     }
     for (const auto& c : axis::cli::commands()) {
         if (c.name == argv[1]) {

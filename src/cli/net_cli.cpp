@@ -4,26 +4,21 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <thread>
 
 namespace axis::cli {
 
 namespace {
 volatile std::sig_atomic_t g_interrupted = 0;
 void on_signal(int) {
-    g_interrupted = 1;
-}
-
-bool parse_int(const char* text, long lo, long hi, long& out) {
-    char* end = nullptr;
-    long v = std::strtol(text, &end, 10);
-    if (!end || *end || end == text || v < lo || v > hi) {
-        return false;
+    if (g_interrupted) {
+        std::_Exit(kExitInterrupted); // the second signal: the user means it
     }
-    out = v;
-    return true;
+    g_interrupted = 1;
 }
 } // namespace
 
@@ -36,41 +31,49 @@ void install_interrupt_handler() {
     std::signal(SIGTERM, on_signal);
 }
 
-const char* const kSimOptionsUsage =
-    "[--kind bvh|bvh-a|string|calc] [--rate 60|90|120|240] [--avatars N] [--names a,b,...] [--order YXZ] "
-    "[--no-disp] [--ref] [--bvh FILE | --capture FILE] [--once]";
+void exit_if_stuck_after_interrupt(const char* command, int grace_ms) {
+    std::thread([command, grace_ms] {
+        while (!interrupted()) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(grace_ms));
+        // Still here: a write blocks (a full pipe, a stalled disk). What is buffered is lost.
+        std::fprintf(stderr,
+                     "axis-mocap %s: interrupted, but the output is blocked; exiting without finishing it\n",
+                     command);
+        std::_Exit(kExitError);
+    }).detach();
+}
 
-bool parse_sim_option(int argc, char** argv, int& i, SimulatorConfig& sim, std::string& error) {
-    const std::string a = argv[i];
-    auto value = [&]() -> const char* {
-        if (i + 1 >= argc) {
-            error = a + " needs a value";
-            return nullptr;
-        }
-        return argv[++i];
-    };
-    long n = 0;
-    if (a == "--kind") {
-        const char* v = value();
-        if (v && !parse_sim_packet_kind(v, sim.kind)) {
-            error = std::string("unknown --kind '") + v + "' (bvh, bvh-a, string, calc)";
-        }
-    } else if (a == "--rate") {
-        const char* v = value();
-        if (v && !parse_int(v, 1, 10000, n)) {
-            error = "--rate wants a frequency in Hz (60, 90, 120, 240)";
-        }
-        sim.rate_hz = int(n);
-    } else if (a == "--avatars") {
-        const char* v = value();
-        if (v && !parse_int(v, 1, 64, n)) {
-            error = "--avatars wants 1..64";
-        }
-        sim.avatar_count = int(n);
-    } else if (a == "--names") {
-        const char* v = value();
+void add_sim_options(ArgParser& args, SimulatorConfig& sim, bool with_kind, bool with_order) {
+    if (with_kind) {
+        args.add("--kind", "bvh|bvh-a|string|calc", "simulated packets (default bvh)",
+                 [&sim](const std::string& v, std::string& why) {
+                     if (!parse_sim_packet_kind(v, sim.kind)) {
+                         why = "unknown --kind '" + v + "' (bvh, bvh-a, string, calc)";
+                         return false;
+                     }
+                     return true;
+                 });
+    }
+    if (with_order) {
+        args.add("--order", "XYZ", "simulated BVH rotation order (default YXZ)",
+                 [&sim](const std::string& v, std::string& why) {
+                     auto order = parse_rotation_order(v);
+                     if (!order) {
+                         why = "unknown --order '" + v + "' (XYZ, XZY, YXZ, YZX, ZXY, ZYX)";
+                         return false;
+                     }
+                     sim.rotation_order = *order;
+                     return true;
+                 });
+    }
+    args.integer("--rate", "HZ", "simulated frame rate (60, 90, 120, 240; default 60)", 1, 10000,
+                 sim.rate_hz);
+    args.integer("--avatars", "N", "simulated avatars, 1..64 (default 1)", 1, 64, sim.avatar_count);
+    args.add("--names", "A,B,...", "simulated avatar names", [&sim](const std::string& v, std::string&) {
         sim.avatar_names.clear();
-        for (std::string rest = v ? v : ""; !rest.empty();) {
+        for (std::string rest = v; !rest.empty();) {
             size_t comma = rest.find(',');
             sim.avatar_names.push_back(rest.substr(0, comma));
             rest = comma == std::string::npos ? std::string() : rest.substr(comma + 1);
@@ -78,34 +81,68 @@ bool parse_sim_option(int argc, char** argv, int& i, SimulatorConfig& sim, std::
         if (int(sim.avatar_names.size()) > sim.avatar_count) {
             sim.avatar_count = int(sim.avatar_names.size());
         }
-    } else if (a == "--order") {
-        const char* v = value();
-        auto order = v ? parse_rotation_order(v) : std::nullopt;
-        if (v && !order) {
-            error = std::string("unknown --order '") + v + "' (XYZ, XZY, YXZ, YZX, ZXY, ZYX)";
-        } else if (order) {
-            sim.rotation_order = *order;
-        }
-    } else if (a == "--no-disp") {
-        sim.with_disp = false;
-    } else if (a == "--ref") {
+        return true;
+    });
+    args.add("--no-disp", "", "simulated BVH without displacement channels",
+             [&sim](const std::string&, std::string&) {
+                 sim.with_disp = false;
+                 return true;
+             });
+    args.add("--ref", "", "simulated BVH with a reference node", [&sim](const std::string&, std::string&) {
         sim.with_ref = true;
-    } else if (a == "--bvh" || a == "--capture") {
-        const char* v = value();
-        sim.source = a == "--bvh" ? SimSource::BvhFile : SimSource::Capture;
-        sim.path = v ? v : "";
-    } else if (a == "--once") {
-        sim.loop = false;
-    } else {
-        return false;
-    }
-    return true;
+        return true;
+    });
+    args.add("--bvh", "FILE", "motion source: a BVH file", [&sim](const std::string& v, std::string&) {
+        sim.source = SimSource::BvhFile;
+        sim.path = v;
+        return true;
+    });
+    args.add("--capture", "FILE", "motion source: a capture file, as recorded",
+             [&sim](const std::string& v, std::string&) {
+                 sim.source = SimSource::Capture;
+                 sim.path = v;
+                 return true;
+             });
+    args.add("--once", "", "play a file source once instead of looping",
+             [&sim](const std::string&, std::string&) {
+                 sim.loop = false;
+                 return true;
+             });
+}
+
+void add_live_source_options(ArgParser& args, ReceiverConfig& cfg, bool& have_source, bool with_kind,
+                             bool with_order) {
+    args.add("--udp", "PORT", "receive UDP datagrams on this local port",
+             [&cfg, &have_source](const std::string& v, std::string& why) {
+                 int64_t port = 0;
+                 if (!parse_integer(v, 1, 65535, port, why)) {
+                     why = "'" + v + "' is not a port number (1..65535)";
+                     return false;
+                 }
+                 cfg.transport = Transport::Udp;
+                 cfg.host = "0.0.0.0";
+                 cfg.port = uint16_t(port);
+                 have_source = true;
+                 return true;
+             });
+    args.add("--sim", "", "the built-in simulator instead of the network (with the options below)",
+             [&cfg, &have_source](const std::string&, std::string&) {
+                 cfg.transport = Transport::Simulated;
+                 have_source = true;
+                 return true;
+             });
+    add_sim_options(args, cfg.sim, with_kind, with_order);
 }
 
 bool parse_tcp_target(const std::string& text, ReceiverConfig& cfg) {
     std::string host;
     uint16_t port = 0;
-    if (!parse_host_port(text, host, port) || port == 0) {
+    const size_t colon = text.rfind(':');
+    int64_t n = 0;
+    std::string why;
+    // parse_host_port is lenient about the port; the CLI is not.
+    if (colon == std::string::npos || !parse_integer(text.substr(colon + 1), 1, 65535, n, why) ||
+        !parse_host_port(text, host, port) || port != n) {
         return false;
     }
     cfg.transport = Transport::Tcp;
@@ -114,56 +151,69 @@ bool parse_tcp_target(const std::string& text, ReceiverConfig& cfg) {
     return true;
 }
 
-bool parse_live_source_option(int argc, char** argv, int& i, ReceiverConfig& cfg, bool& have_source,
-                              std::string& error) {
-    const std::string a = argv[i];
-    if (a == "--udp" && i + 1 < argc) {
-        char* end = nullptr;
-        long port = std::strtol(argv[++i], &end, 10);
-        if (*end != 0 || port <= 0 || port > 65535) {
-            error = std::string("--udp wants a local port number, not '") + argv[i] + "'";
-            return true;
-        }
-        cfg.transport = Transport::Udp;
-        cfg.host = "0.0.0.0";
-        cfg.port = uint16_t(port);
-        have_source = true;
-        return true;
-    }
-    if (a == "--sim") {
-        cfg.transport = Transport::Simulated;
-        have_source = true;
-        return true;
-    }
-    if (parse_sim_option(argc, argv, i, cfg.sim, error)) {
-        return true;
-    }
-    if (!have_source && !a.empty() && a[0] != '-' && parse_tcp_target(a, cfg)) {
-        have_source = true;
-        return true;
-    }
-    return false;
+void add_tcp_target(ArgParser& args, ReceiverConfig& cfg, bool& have_source) {
+    args.positional("HOST:PORT", "a TCP server, e.g. Axis Studio's BVH broadcast at 127.0.0.1:7001",
+                    [&cfg, &have_source](const std::string& v, std::string& why) {
+                        if (have_source) {
+                            why = "more than one source ('" + v + "')";
+                            return false;
+                        }
+                        if (!parse_tcp_target(v, cfg)) {
+                            why = "'" + v + "' is not HOST:PORT (port 1..65535)";
+                            return false;
+                        }
+                        have_source = true;
+                        return true;
+                    });
+}
+
+void add_frames_option(ArgParser& args, uint64_t& frames, const char* what) {
+    args.integer("--frames", "N", std::string(what) + " (decoded frames, every avatar's counted)", 1,
+                 INT64_MAX, frames);
+}
+
+void add_duration_option(ArgParser& args, double& seconds) {
+    args.number("--duration", "S", "stop after S seconds", 1e-3, 1e9, seconds);
 }
 
 bool FileFrameReader::open(const std::string& path, std::string* error) {
-    std::FILE* f = path == "-" ? stdin : std::fopen(path.c_str(), "rb");
+    path_ = path;
+    const bool is_stdin = path == "-";
+    std::FILE* f = is_stdin ? stdin : std::fopen(path.c_str(), "rb");
     if (!f) {
         if (error) {
             *error = "cannot open '" + path + "': " + std::strerror(errno);
         }
         return false;
     }
-    uint8_t head[8] = {};
-    size_t n = f == stdin ? 0 : std::fread(head, 1, sizeof head, f);
+    // Sniff the format from the first bytes, then hand them on: nothing is read twice, so
+    // pipes, FIFOs and stdin work like files.
+    uint8_t head[sizeof kCaptureMagic] = {};
+    size_t n = 0;
+    while (n < sizeof head) {
+        size_t got = std::fread(head + n, 1, sizeof head - n, f);
+        if (got == 0) {
+            break;
+        }
+        n += got;
+    }
+    if (std::ferror(f)) {
+        if (error) {
+            *error = "cannot read '" + path + "': " + std::strerror(errno);
+        }
+        if (!is_stdin) {
+            std::fclose(f);
+        }
+        return false;
+    }
     capture_ = axis::is_capture(head, n);
     if (capture_) {
-        std::fclose(f);
-        return reader_.open(path, error);
+        reader_.set_report_boundaries(true);
+        return reader_.open_stream(f, !is_stdin, head, n, path, error);
     }
-    if (f != stdin) {
-        std::fseek(f, 0, SEEK_SET);
-    }
+    pending_.assign(head, head + n);
     raw_ = f;
+    raw_owned_ = !is_stdin;
     return true;
 }
 
@@ -177,12 +227,21 @@ Framer& FileFrameReader::framer_for(uint32_t ipv4, uint16_t port) {
     return *sources_.back().framer;
 }
 
-bool FileFrameReader::next_chunk(CaptureChunk& chunk) {
+void FileFrameReader::reset_framers(uint32_t ipv4, uint16_t port) {
+    for (Source& s : sources_) {
+        if ((ipv4 == 0 && port == 0) || (s.ipv4 == ipv4 && s.port == port)) {
+            s.framer->reset();
+        }
+    }
+}
+
+bool FileFrameReader::read_chunk(CaptureChunk& chunk) {
     if (capture_) {
         std::string error;
         bool ok = reader_.next(chunk, &error);
         if (!ok && !error.empty()) {
-            std::fprintf(stderr, "capture: %s\n", error.c_str());
+            read_failed_ = true;
+            read_error_ = error;
         }
         return ok;
     }
@@ -190,15 +249,36 @@ bool FileFrameReader::next_chunk(CaptureChunk& chunk) {
         return false;
     }
     chunk.bytes.resize(1 << 16);
-    size_t n = std::fread(chunk.bytes.data(), 1, chunk.bytes.size(), raw_);
+    size_t n = std::min(pending_.size(), chunk.bytes.size());
+    std::memcpy(chunk.bytes.data(), pending_.data(), n);
+    pending_.clear();
+    if (n == 0) {
+        n = std::fread(chunk.bytes.data(), 1, chunk.bytes.size(), raw_);
+    }
     chunk.bytes.resize(n);
     if (n == 0 && std::ferror(raw_)) {
         read_failed_ = true;
+        read_error_ = std::strerror(errno);
     }
     chunk.time_ns = 0;
     chunk.source_ipv4 = 0;
     chunk.source_port = 0;
+    chunk.boundary = false;
+    if (n == 0 && raw_owned_) {
+        std::fclose(raw_);
+        raw_ = nullptr;
+    }
     return n > 0;
+}
+
+bool FileFrameReader::next_chunk(CaptureChunk& chunk) {
+    while (read_chunk(chunk)) {
+        if (!chunk.boundary) {
+            return true;
+        }
+        ++boundaries_;
+    }
+    return false;
 }
 
 bool FileFrameReader::next(AnyFrame& frame, double& time_s, RawFrame* raw_out) {
@@ -221,8 +301,16 @@ bool FileFrameReader::next(AnyFrame& frame, double& time_s, RawFrame* raw_out) {
             }
             return true;
         }
-        if (!next_chunk(chunk_)) {
+        if (!read_chunk(chunk_)) {
             return false;
+        }
+        if (chunk_.boundary) {
+            // Where the live receiver reset its framer(s): a partial frame must not be spliced
+            // onto the next connection's bytes.
+            ++boundaries_;
+            reset_framers(chunk_.source_ipv4, chunk_.source_port);
+            current_ = nullptr;
+            continue;
         }
         current_ = &framer_for(chunk_.source_ipv4, chunk_.source_port);
         current_time_ = double(chunk_.time_ns) / 1e9;
@@ -249,6 +337,15 @@ size_t FileFrameReader::buffered() const {
         n += s.framer->buffered();
     }
     return n;
+}
+
+std::string damage_summary(const FileFrameReader& reader) {
+    const CaptureDamage d = reader.damage();
+    if (!d.any()) {
+        return "";
+    }
+    return ", " + std::to_string(d.chunks) + " damaged chunk(s) (" + std::to_string(d.bytes_skipped) +
+           " bytes) skipped" + (d.truncated ? ", the capture ends inside a chunk" : "");
 }
 
 } // namespace axis::cli

@@ -1,6 +1,8 @@
-// Shared by the network sub-commands (serve, record, replay, dump, csv): argument parsing for
-// simulator options and stream sources, Ctrl-C handling, and reading frames back from files.
+// Shared by the network sub-commands (serve, record, replay, dump, csv): the options for
+// simulator settings and stream sources, Ctrl-C handling, and reading frames back from files.
 #pragma once
+
+#include "args.h"
 
 #include "core/io/capture_file.h"
 #include "core/net/receiver_config.h"
@@ -15,28 +17,37 @@
 
 namespace axis::cli {
 
-// Ctrl-C / SIGTERM set this; long-running commands poll it and finish cleanly.
+// The first SIGINT / SIGTERM sets interrupted(): long-running commands poll it and finish
+// cleanly. A second one exits at once with kExitInterrupted.
 bool interrupted();
 void install_interrupt_handler();
+// After the first signal, exits with kExitError and a message if the process has not exited
+// within `grace_ms` (e.g. its output blocks). Call once, after install_interrupt_handler().
+void exit_if_stuck_after_interrupt(const char* command, int grace_ms);
 
-// Parses one simulator option at argv[i] (advancing i past its value). False if argv[i] is not
-// a simulator option; `error` is set when it is one but its value is bad.
-//   --kind bvh|bvh-a|string|calc  --rate HZ  --avatars N  --names a,b,c  --order YXZ
-//   --no-disp  --ref  --bvh FILE  --capture FILE  --once
-bool parse_sim_option(int argc, char** argv, int& i, SimulatorConfig& sim, std::string& error);
-extern const char* const kSimOptionsUsage;
+// --kind --rate --avatars --names --order --no-disp --ref --bvh --capture --once. Without
+// `with_kind` / `with_order`, --kind / --order are left to the command (csv and dump give them
+// a meaning of their own that also sets the simulator's).
+void add_sim_options(ArgParser& args, SimulatorConfig& sim, bool with_kind = true, bool with_order = true);
 
-// "HOST:PORT" -> TCP.
+// The live sources of record, dump and csv: --udp PORT, --sim and the simulator options.
+// HOST:PORT (a TCP server) is a positional argument: see parse_tcp_target.
+void add_live_source_options(ArgParser& args, ReceiverConfig& cfg, bool& have_source, bool with_kind = true,
+                             bool with_order = true);
+
+// "HOST:PORT" -> TCP (port 1..65535).
 bool parse_tcp_target(const std::string& text, ReceiverConfig& cfg);
+// HOST:PORT as the positional argument of record and dump.
+void add_tcp_target(ArgParser& args, ReceiverConfig& cfg, bool& have_source);
 
-// One option naming the live source of record, dump and csv, at argv[i] (advancing i past its
-// value): "--udp PORT", "--sim", a simulator option, or "HOST:PORT" while no source is chosen yet.
-// False when argv[i] is none of these; `error` is set when it is one but its value is bad.
-bool parse_live_source_option(int argc, char** argv, int& i, ReceiverConfig& cfg, bool& have_source,
-                              std::string& error);
+// --frames N (the same meaning in every command: N decoded frames, every avatar's counted) and
+// --duration S (seconds, > 0).
+void add_frames_option(ArgParser& args, uint64_t& frames, const char* what = "stop after N frames");
+void add_duration_option(ArgParser& args, double& seconds);
 
 // Frames from a capture file (per-sender framers, chunk times) or a raw stream file (one
-// framer, no times), in stream order.
+// framer, no times), in stream order. Reads files, pipes, FIFOs and stdin ("-") alike: the
+// bytes read to tell the formats apart are not lost.
 class FileFrameReader {
   public:
     bool open(const std::string& path, std::string* error);
@@ -44,13 +55,18 @@ class FileFrameReader {
     // Next frame that decodes; `time_s` is the chunk's receive time (0 for raw files).
     // Frames that do not decode are counted in undecodable().
     bool next(AnyFrame& frame, double& time_s, RawFrame* raw = nullptr);
-    // Next chunk of raw bytes, as recorded (raw files: blocks of 64 KiB).
+    // Next chunk of raw bytes, as recorded (raw files: blocks of 64 KiB). Skips boundaries.
     bool next_chunk(CaptureChunk& chunk);
     uint64_t undecodable() const { return undecodable_; }
     // When set, every frame that does not decode is reported there with the decoder's reason.
     void set_error_log(std::FILE* log) { error_log_ = log; }
-    // True when reading failed part-way (as opposed to reaching the end).
+    // True when reading failed part-way (as opposed to reaching the end); error() says why.
     bool read_failed() const { return read_failed_; }
+    const std::string& error() const { return read_error_; }
+    // Damaged capture chunks that were skipped (captures only).
+    CaptureDamage damage() const { return reader_.damage(); }
+    // Connection boundaries met (captures only): the framers were reset there.
+    uint64_t boundaries() const { return boundaries_; }
     // Framer statistics summed over every sender; bytes still waiting for the rest of a frame.
     FramerStats stats() const;
     size_t buffered() const;
@@ -62,19 +78,28 @@ class FileFrameReader {
         std::unique_ptr<Framer> framer;
     };
     Framer& framer_for(uint32_t ipv4, uint16_t port);
+    bool read_chunk(CaptureChunk& chunk);
+    void reset_framers(uint32_t ipv4, uint16_t port);
 
     bool capture_ = false;
+    std::string path_;
     CaptureReader reader_;
     std::FILE* raw_ = nullptr;
+    bool raw_owned_ = false;
+    std::vector<uint8_t> pending_; // the sniffed bytes of a raw stream, read again first
     std::vector<Source> sources_;
     Framer* current_ = nullptr;
     double current_time_ = 0;
     CaptureChunk chunk_;
-    uint64_t undecodable_ = 0;
+    uint64_t undecodable_ = 0, boundaries_ = 0;
     uint64_t frames_ = 0, bytes_ = 0;
     std::FILE* error_log_ = nullptr;
     bool read_failed_ = false;
-    std::string error_;
+    std::string error_, read_error_;
 };
+
+// The summary of what a file reader skipped, e.g. ", 2 damaged chunks (1234 bytes) skipped";
+// empty when nothing was damaged.
+std::string damage_summary(const FileFrameReader& reader);
 
 } // namespace axis::cli

@@ -56,7 +56,7 @@ def free_udp_port():
 
 
 def serve_and_record(tmp_path, *sim_args, frames=120):
-    """A live stream received by a raw client and by `record` at the same time."""
+    """A live stream received by a raw client and by `record` at the same time (frames: in total)."""
     server, port = start_server("serve", "--tcp", "0", "--frames", str(frames), "--wait-clients", "2", *sim_args)
     client = RawClient(port)
     capture = str(tmp_path / "take.axcap")
@@ -71,7 +71,7 @@ def serve_and_record(tmp_path, *sim_args, frames=120):
 
 @pytest.mark.parametrize("kind", ["bvh", "bvh-a", "string", "calc"])
 def test_record_replay_decode_is_identical_to_live_decode(tmp_path, kind):
-    capture, live, log = serve_and_record(tmp_path, "--kind", kind, "--avatars", "3", "--rate", "240")
+    capture, live, log = serve_and_record(tmp_path, "--kind", kind, "--avatars", "3", "--rate", "240", frames=360)
     assert "record: 360 frames" in log, log
     live_json = run("decode", live)
     assert live_json.returncode == 0
@@ -97,7 +97,7 @@ def test_record_replay_decode_is_identical_to_live_decode(tmp_path, kind):
 
 
 def test_replay_on_the_network_then_record_again(tmp_path):
-    capture, live, _ = serve_and_record(tmp_path, "--kind", "bvh", "--avatars", "2", "--rate", "240", frames=60)
+    capture, live, _ = serve_and_record(tmp_path, "--kind", "bvh", "--avatars", "2", "--rate", "240", frames=120)
     server, port = start_server("replay", capture, "--tcp", "0", "--wait-clients", "1")
     second = str(tmp_path / "second.axcap")
     rec = run("record", "127.0.0.1:%d" % port, "-o", second)
@@ -110,7 +110,7 @@ def test_replay_on_the_network_then_record_again(tmp_path):
 
 
 def test_csv_from_a_calc_capture_has_axis_studio_columns(tmp_path):
-    capture, live, _ = serve_and_record(tmp_path, "--kind", "calc", "--avatars", "2", "--rate", "120", frames=30)
+    capture, live, _ = serve_and_record(tmp_path, "--kind", "calc", "--avatars", "2", "--rate", "120", frames=60)
     out = tmp_path / "calc.csv"
     res = run("csv", capture, "-o", str(out))
     assert res.returncode == 0, res.stderr.decode()

@@ -26,14 +26,23 @@ std::string name_for(SkeletonKind kind, int bone) {
                                           : "Part" + std::to_string(bone);
 }
 
-// Quoted when needed, so names with commas or quotes stay one field.
+// Quoted when needed, so names with commas or quotes stay one field. A cell that a spreadsheet
+// would run as a formula (it starts with = + - @, or a tab or CR) gets a leading apostrophe:
+// avatar names come from the peer.
 void csv_text(std::FILE* out, std::string_view text) {
+    const bool formula = !text.empty() && std::string_view("=+-@\t\r").find(text[0]) != std::string_view::npos;
     bool quote = text.find_first_of(",\"\r\n") != std::string_view::npos;
     if (!quote) {
+        if (formula) {
+            std::fputc('\'', out);
+        }
         std::fwrite(text.data(), 1, text.size(), out);
         return;
     }
     std::fputc('"', out);
+    if (formula) {
+        std::fputc('\'', out);
+    }
     for (char c : text) {
         if (c == '"') {
             std::fputc('"', out);
