@@ -71,7 +71,7 @@ int run_record(int argc, char** argv) {
     }
     // Before start(): opening a FIFO blocks until someone reads it.
     install_interrupt_handler();
-    exit_if_stuck_after_interrupt("record", 1000);
+    exit_if_stuck_after_interrupt("record", 800);
     cfg.capture_path = out;
     Receiver rx;
     std::string error;
