@@ -42,7 +42,8 @@ void add_tcp_target(ArgParser& args, ReceiverConfig& cfg, bool& have_source);
 
 // --frames N (the same meaning in every command: N decoded frames, every avatar's counted) and
 // --duration S (seconds, > 0).
-void add_frames_option(ArgParser& args, uint64_t& frames, const char* what = "stop after N frames");
+void add_frames_option(ArgParser& args, uint64_t& frames,
+                       const char* what = "stop after N frames (every avatar's frames counted)");
 void add_duration_option(ArgParser& args, double& seconds);
 
 // Frames from a capture file (per-sender framers, chunk times) or a raw stream file (one
