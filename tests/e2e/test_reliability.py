@@ -297,7 +297,7 @@ def test_output_errors_give_a_non_zero_exit(tmp_path):
 
 def test_live_csv_after_a_record_queue_overflow_exits_non_zero():
     """csv's stdout is a pipe nobody reads for a while: csv blocks, the record queue overflows."""
-    proc = subprocess.Popen([CLI, "csv", "--sim", "--kind", "calc", "--avatars", "16", "--rate", "240",
+    proc = subprocess.Popen([CLI, "csv", "--sim", "--kind", "calc", "--avatars", "64", "--rate", "240",
                              "--duration", "4", "--progress", "0"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     time.sleep(3)
     stdout, stderr = proc.communicate(timeout=TIMEOUT)
