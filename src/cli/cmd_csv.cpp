@@ -172,8 +172,9 @@ int run_csv(int argc, char** argv) {
                     std::fprintf(stderr, "csv: %s\n", ev.message);
                 }
             }
-            // Frames that arrived before a disconnect are still written.
-            while (rx.pop_recorded(*frame, &info)) {
+            // Frames that arrived before a disconnect are still written. Bounded, so that a
+            // source faster than the output cannot keep the loop from seeing the deadline.
+            for (int n = 0; n < 1024 && rx.pop_recorded(*frame, &info); ++n) {
                 if (first_ns < 0) {
                     first_ns = info.receive_ns;
                 }
