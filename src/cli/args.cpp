@@ -165,6 +165,17 @@ void ArgParser::positional(std::string metavar, std::string help, Handler handle
     positional_ = std::move(handler);
 }
 
+void ArgParser::single_positional(std::string metavar, std::string help, std::string& out) {
+    positional(metavar, std::move(help), [metavar, &out](const std::string& v, std::string& why) {
+        if (!out.empty()) {
+            why = "only one " + metavar + " ('" + v + "')";
+            return false;
+        }
+        out = v;
+        return true;
+    });
+}
+
 ArgParser::Spec* ArgParser::find(std::string_view name) {
     for (Spec& s : specs_) {
         for (const std::string& n : s.names) {

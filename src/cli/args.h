@@ -56,6 +56,8 @@ class ArgParser {
     void choice(std::string names, std::string help, std::vector<std::string> choices, int& out);
     // Arguments that are not options, in order (the handler decides how many it takes).
     void positional(std::string metavar, std::string help, Handler handler);
+    // Exactly one such argument at most, into `out`.
+    void single_positional(std::string metavar, std::string help, std::string& out);
 
     // Parses argv[1..argc) (argv[0] is the sub-command). Returns -1 to go on, or the exit status
     // to return: kExitOk after --help / --version, kExitUsage after an error (told on stderr).

@@ -85,16 +85,8 @@ int run_csv(int argc, char** argv) {
                  return true;
              });
     args.integer("--avatar", "N", "only this avatar index", 0, UINT32_MAX, filter.avatar);
-    args.add("--order", "YXZ", "BVH rotation channel names (with --sim: the simulated order)",
-             [&](const std::string& v, std::string& why) {
-                 auto o = parse_rotation_order(v);
-                 if (!o) {
-                     why = "unknown --order '" + v + "' (XYZ, XZY, YXZ, YZX, ZXY, ZYX)";
-                     return false;
-                 }
-                 order = cfg.sim.rotation_order = *o;
-                 return true;
-             });
+    add_order_option(args, "BVH rotation channel names (with --sim: the simulated order)",
+                     {&order, &cfg.sim.rotation_order});
     args.choice("--skeleton", "bone names: Axis Studio or Axis Neuron (default studio)", {"studio", "neuron"},
                 skeleton);
     add_frames_option(args, max_frames, "stop after N rows (one per frame, every avatar's counted)");

@@ -21,15 +21,7 @@ int run_decode(int argc, char** argv) {
         "decode", "FILE|-",
         "Decodes a raw stream or a capture file: one JSON object per frame on stdout (the contract\n"
         "is docs/cli.md), a summary on stderr.");
-    args.positional("FILE", "a capture or raw stream file, a pipe or FIFO; - for stdin",
-                    [&path](const std::string& v, std::string& why) {
-                        if (!path.empty()) {
-                            why = "only one FILE ('" + v + "')";
-                            return false;
-                        }
-                        path = v;
-                        return true;
-                    });
+    args.single_positional("FILE", "a capture or raw stream file, a pipe or FIFO; - for stdin", path);
     if (int rc = args.parse(argc, argv); rc >= 0) {
         return rc;
     }

@@ -59,16 +59,8 @@ int run_dump(int argc, char** argv) {
                    "Live statistics per avatar and a few joint values, once a second, on stdout.");
     add_tcp_target(args, cfg, have_source);
     add_duration_option(args, duration);
-    args.add("--order", "YXZ", "Euler order of the printed rotations (with --sim: the simulated order)",
-             [&](const std::string& v, std::string& why) {
-                 auto o = parse_rotation_order(v);
-                 if (!o) {
-                     why = "unknown --order '" + v + "' (XYZ, XZY, YXZ, YZX, ZXY, ZYX)";
-                     return false;
-                 }
-                 order = cfg.sim.rotation_order = *o;
-                 return true;
-             });
+    add_order_option(args, "Euler order of the printed rotations (with --sim: the simulated order)",
+                     {&order, &cfg.sim.rotation_order});
     add_live_source_options(args, cfg, have_source, true, false);
     if (int rc = args.parse(argc, argv); rc >= 0) {
         return rc;

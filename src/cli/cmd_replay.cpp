@@ -50,30 +50,14 @@ int run_replay(int argc, char** argv) {
         "replay", "FILE [--fast | --speed X] [--json | --raw OUT | --tcp PORT | --udp HOST:PORT] [options]",
         "Plays a capture (or a raw stream file) back through the same framer as the live receiver,\n"
         "with its original timing unless --fast. FILE may be - for stdin.");
-    args.positional("FILE", "the capture or raw stream (- for stdin)",
-                    [&path](const std::string& v, std::string& why) {
-                        if (!path.empty()) {
-                            why = "only one FILE ('" + v + "')";
-                            return false;
-                        }
-                        path = v;
-                        return true;
-                    });
+    args.single_positional("FILE", "the capture or raw stream (- for stdin)", path);
     args.flag("--fast", "as fast as possible instead of the original timing", fast);
     args.number("--speed", "X", "timing scale: 2 = twice as fast (0.001..1000000; default 1)", kMinSpeed,
                 kMaxSpeed, speed);
     args.flag("--json", "one JSON object per frame on stdout, like decode (the default)", json);
     args.text("--raw", "OUT", "the recorded bytes, chunk by chunk, into OUT (- for stdout)", raw_out);
     args.port("--tcp", "serve it on this TCP port like Axis Studio (0: any free port)", net.tcp_port, true);
-    args.add("--udp", "HOST:PORT", "send it as UDP datagrams to HOST:PORT",
-             [&net](const std::string& v, std::string& why) {
-                 if (!parse_host_port(v, net.udp_host, net.udp_port) || net.udp_port == 0) {
-                     why = "'" + v + "' is not HOST:PORT";
-                     return false;
-                 }
-                 net.udp = true;
-                 return true;
-             });
+    add_udp_destination(args, "send it as UDP datagrams to HOST:PORT", net.udp_host, net.udp_port, net.udp);
     args.text("--host", "ADDR", "--tcp: the address to listen on (default 127.0.0.1)", net.tcp_host);
     args.integer("--wait-clients", "N", "--tcp: start once N clients are connected (default 1)", 1, 16,
                  net.wait_for_clients);

@@ -26,15 +26,7 @@ int run_serve(int argc, char** argv) {
     args.port("--tcp", "serve TCP on this port (0: any free port)", cfg.tcp_port, true);
     args.text("--host", "ADDR", "the TCP listen address (default 127.0.0.1; 0.0.0.0: every interface)",
               cfg.tcp_host);
-    args.add("--udp", "HOST:PORT", "send UDP datagrams to HOST:PORT",
-             [&cfg](const std::string& v, std::string& why) {
-                 if (!parse_host_port(v, cfg.udp_host, cfg.udp_port) || cfg.udp_port == 0) {
-                     why = "'" + v + "' is not HOST:PORT";
-                     return false;
-                 }
-                 cfg.udp = true;
-                 return true;
-             });
+    add_udp_destination(args, "send UDP datagrams to HOST:PORT", cfg.udp_host, cfg.udp_port, cfg.udp);
     args.integer("--split", "BYTES", "split UDP datagrams above BYTES, like Axis Neuron on macOS (1024)", 1,
                  65507, cfg.udp_split);
     add_frames_option(args, max_frames,

@@ -57,16 +57,7 @@ void add_sim_options(ArgParser& args, SimulatorConfig& sim, bool with_kind, bool
                  });
     }
     if (with_order) {
-        args.add("--order", "XYZ", "simulated BVH rotation order (default YXZ)",
-                 [&sim](const std::string& v, std::string& why) {
-                     auto order = parse_rotation_order(v);
-                     if (!order) {
-                         why = "unknown --order '" + v + "' (XYZ, XZY, YXZ, YZX, ZXY, ZYX)";
-                         return false;
-                     }
-                     sim.rotation_order = *order;
-                     return true;
-                 });
+        add_order_option(args, "simulated BVH rotation order (default YXZ)", {&sim.rotation_order});
     }
     args.integer("--rate", "HZ", "simulated frame rate (60, 90, 120, 240; default 60)", 1, 10000,
                  sim.rate_hz);
@@ -106,6 +97,33 @@ void add_sim_options(ArgParser& args, SimulatorConfig& sim, bool with_kind, bool
     args.add("--once", "", "play a file source once instead of looping",
              [&sim](const std::string&, std::string&) {
                  sim.loop = false;
+                 return true;
+             });
+}
+
+void add_order_option(ArgParser& args, std::string help, std::vector<RotationOrder*> targets) {
+    args.add("--order", "XYZ", std::move(help), [targets](const std::string& v, std::string& why) {
+        auto order = parse_rotation_order(v);
+        if (!order) {
+            why = "unknown --order '" + v + "' (XYZ, XZY, YXZ, YZX, ZXY, ZYX)";
+            return false;
+        }
+        for (RotationOrder* t : targets) {
+            *t = *order;
+        }
+        return true;
+    });
+}
+
+void add_udp_destination(ArgParser& args, std::string help, std::string& host, uint16_t& port,
+                         bool& enabled) {
+    args.add("--udp", "HOST:PORT", std::move(help),
+             [&host, &port, &enabled](const std::string& v, std::string& why) {
+                 if (!parse_host_port(v, host, port) || port == 0) {
+                     why = "'" + v + "' is not HOST:PORT";
+                     return false;
+                 }
+                 enabled = true;
                  return true;
              });
 }

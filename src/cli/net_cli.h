@@ -35,6 +35,11 @@ void add_sim_options(ArgParser& args, SimulatorConfig& sim, bool with_kind = tru
 void add_live_source_options(ArgParser& args, ReceiverConfig& cfg, bool& have_source, bool with_kind = true,
                              bool with_order = true);
 
+// An --order option: one of the six rotation orders into each of `targets`.
+void add_order_option(ArgParser& args, std::string help, std::vector<RotationOrder*> targets);
+// --udp HOST:PORT as a destination (serve, replay): sets `host`, `port` and `enabled`.
+void add_udp_destination(ArgParser& args, std::string help, std::string& host, uint16_t& port, bool& enabled);
+
 // "HOST:PORT" -> TCP (port 1..65535).
 bool parse_tcp_target(const std::string& text, ReceiverConfig& cfg);
 // HOST:PORT as the positional argument of record and dump.

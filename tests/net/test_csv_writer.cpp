@@ -152,3 +152,26 @@ TEST_CASE("csv: BVH frames get one column per channel in wire order") {
         REQUIRE(std::strtof(row[size_t(4 + i)].c_str(), nullptr) == b.values[size_t(i)]);
     }
 }
+
+TEST_CASE("csv: avatar names a spreadsheet would run as formulas are neutralised") {
+    SimulatorConfig c;
+    Simulator sim;
+    REQUIRE(sim.open(c));
+    BvhFrame b;
+    sim.bvh_frame(0, 0, b);
+    std::FILE* f = std::tmpfile();
+    CsvWriter w(f);
+    const std::vector<std::string> names = {"=1+1", "+SUM(A1)", "-2", "@cmd", "\tx", "=a,b", "ok-1", ""};
+    for (const std::string& name : names) {
+        b.avatar_name.assign(name);
+        REQUIRE(w.write(0.0, b));
+    }
+    auto lines = lines_of(f);
+    std::fclose(f);
+    REQUIRE(lines.size() == 1 + names.size());
+    std::vector<std::string> cells;
+    for (size_t i = 1; i < lines.size(); ++i) {
+        cells.push_back(split(lines[i])[2]);
+    }
+    CHECK(cells == std::vector<std::string>{"'=1+1", "'+SUM(A1)", "'-2", "'@cmd", "'\tx", "'=a,b", "ok-1", ""});
+}
