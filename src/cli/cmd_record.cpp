@@ -120,7 +120,8 @@ int run_record(int argc, char** argv) {
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    rx.stop();
+    rx.stop(); // closes the capture
+    output_unblocked();
     drain_events(); // a failed close is reported last
     const ReceiverStats s = rx.stats();
     uint64_t in_file = s.frames;

@@ -14,6 +14,7 @@ namespace axis::cli {
 
 namespace {
 volatile std::sig_atomic_t g_interrupted = 0;
+std::atomic<bool> g_output_unblocked{false};
 void on_signal(int) {
     if (g_interrupted) {
         std::_Exit(kExitInterrupted); // the second signal: the user means it
@@ -37,12 +38,19 @@ void exit_if_stuck_after_interrupt(const char* command, int grace_ms) {
             std::this_thread::sleep_for(std::chrono::milliseconds(20));
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(grace_ms));
+        if (g_output_unblocked.load()) {
+            return;
+        }
         // Still here: a write blocks (a full pipe, a stalled disk). What is buffered is lost.
         std::fprintf(stderr,
                      "axis-mocap %s: interrupted, but the output is blocked; exiting without finishing it\n",
                      command);
         std::_Exit(kExitError);
     }).detach();
+}
+
+void output_unblocked() {
+    g_output_unblocked.store(true);
 }
 
 void add_sim_options(ArgParser& args, SimulatorConfig& sim, bool with_kind, bool with_order) {

@@ -22,8 +22,11 @@ namespace axis::cli {
 bool interrupted();
 void install_interrupt_handler();
 // After the first signal, exits with kExitError and a message if the process has not exited
-// within `grace_ms` (e.g. its output blocks). Call once, after install_interrupt_handler().
+// or called output_unblocked() within `grace_ms` (e.g. its output blocks). Call once, after
+// install_interrupt_handler().
 void exit_if_stuck_after_interrupt(const char* command, int grace_ms);
+// The blocking part is over (e.g. the capture is closed): exit_if_stuck_after_interrupt() stands down.
+void output_unblocked();
 
 // --kind --rate --avatars --names --order --no-disp --ref --bvh --capture --once. Without
 // `with_kind` / `with_order`, --kind / --order are left to the command (csv and dump give them
