@@ -3,6 +3,7 @@
 #include "command.h"
 #include "net_cli.h"
 #include "progress.h"
+#include "terminal_text.h"
 
 #include "core/io/csv_writer.h"
 #include "core/net/receiver.h"
@@ -161,7 +162,7 @@ int run_csv(int argc, char** argv) {
                 was_connected |= ev.type == ReceiverEventType::Connected;
                 stop |= ev.type == ReceiverEventType::Disconnected && was_connected;
                 if (ev.type == ReceiverEventType::Error) {
-                    std::fprintf(stderr, "csv: %s\n", ev.message);
+                    std::fprintf(stderr, "csv: %s\n", terminal_safe(ev.message_view()).c_str());
                 }
             }
             // Frames that arrived before a disconnect are still written. Bounded, so that a
