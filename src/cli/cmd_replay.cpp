@@ -143,6 +143,9 @@ int run_replay(int argc, char** argv) {
             if (!fast) {
                 wait_for(start, double(chunk.time_ns) / 1e9, speed);
             }
+            if (interrupted()) {
+                break; // not yet due: stopped before it
+            }
             write_ok = std::fwrite(chunk.bytes.data(), 1, chunk.bytes.size(), out) == chunk.bytes.size() &&
                        (fast || std::fflush(out) == 0);
             if (!write_ok) {
@@ -172,6 +175,9 @@ int run_replay(int argc, char** argv) {
         while (!interrupted() && reader.next(*frame, t)) {
             if (!fast) {
                 wait_for(start, t, speed);
+            }
+            if (interrupted()) {
+                break; // not yet due: stopped before it
             }
             line.clear();
             append_frame_json(*frame, line);

@@ -381,6 +381,23 @@ def test_chunk_times_near_2_63_stay_finite_and_ordered(tmp_path):
     assert times[0] == 0 and times[1] > 1e9 and times[1] == times[2]  # clamped, not negative
 
 
+def test_replay_waits_for_a_far_future_chunk_instead_of_overflowing(tmp_path):
+    """A chunk time of 2^63 - 1 ns must mean "far in the future" (clamped), not wrap to the past."""
+    stream = frames(2)
+    path = tmp_path / "far.axcap"
+    path.write_bytes(capture_header(version=1) + chunk_v1(stream[0], t=0) + chunk_v1(stream[1], t=2**63 - 1))
+    proc = subprocess.Popen([CLI, "replay", str(path), "--speed", "1000000"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
+    first = proc.stdout.readline()
+    assert json.loads(first)["frame_index"] == 0
+    time.sleep(0.5)
+    proc.send_signal(signal.SIGINT)
+    rest, err = proc.communicate(timeout=TIMEOUT)
+    assert proc.returncode == 0, err.decode()
+    assert rest == b""  # the second frame is 1152 s away at this speed, not overdue
+    assert b"replay: 1 frames" in err
+
+
 # --- 14. number and option parsing --------------------------------------------------------------
 
 @pytest.mark.parametrize("args,option", [
