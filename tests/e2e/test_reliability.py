@@ -254,7 +254,7 @@ def test_avatar_names_with_terminal_escapes_are_printed_escaped(tmp_path):
     server, port = start_server("serve", "--tcp", "0", "--names", EVIL, "--rate", "120", "--duration", "30")
     try:
         rec = run("record", "127.0.0.1:%d" % port, "-o", str(tmp_path / "evil.axcap"), "--frames", "20")
-        dump = run("dump", "127.0.0.1:%d" % port, "--duration", "1.5")
+        dump = run("dump", "127.0.0.1:%d" % port, "--duration", "2.5")
     finally:
         server.terminate()
         server.wait(timeout=TIMEOUT)
