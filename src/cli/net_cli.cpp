@@ -253,11 +253,9 @@ Framer& FileFrameReader::framer_for(uint32_t ipv4, uint16_t port) {
     return *sources_.back().framer;
 }
 
-void FileFrameReader::reset_framers(uint32_t ipv4, uint16_t port) {
+void FileFrameReader::reset_framers() {
     for (Source& s : sources_) {
-        if ((ipv4 == 0 && port == 0) || (s.ipv4 == ipv4 && s.port == port)) {
-            s.framer->reset();
-        }
+        s.framer->reset();
     }
 }
 
@@ -334,7 +332,7 @@ bool FileFrameReader::next(AnyFrame& frame, double& time_s, RawFrame* raw_out) {
             // Where the live receiver reset its framer(s): a partial frame must not be spliced
             // onto the next connection's bytes.
             ++boundaries_;
-            reset_framers(chunk_.source_ipv4, chunk_.source_port);
+            reset_framers();
             current_ = nullptr;
             continue;
         }

@@ -88,7 +88,7 @@ class FileFrameReader {
     };
     Framer& framer_for(uint32_t ipv4, uint16_t port);
     bool read_chunk(CaptureChunk& chunk);
-    void reset_framers(uint32_t ipv4, uint16_t port);
+    void reset_framers();
 
     bool capture_ = false;
     std::string path_;

@@ -261,7 +261,7 @@ TEST_CASE("capture: version 1 files still read, and resync on the chunk magic") 
     std::remove(path.c_str());
 }
 
-TEST_CASE("capture: connection boundaries are recorded with their sender and skipped unless asked for") {
+TEST_CASE("capture: connection boundaries are recorded and skipped unless asked for") {
     const std::string path = temp_path("boundary.axcap");
     {
         CaptureWriter w;
@@ -269,7 +269,7 @@ TEST_CASE("capture: connection boundaries are recorded with their sender and ski
         const uint8_t a[3] = {1, 2, 3};
         REQUIRE(w.write_boundary(100));
         REQUIRE(w.write(200, 0, 0, a, 3));
-        REQUIRE(w.write_boundary(300, 0x7f000001, 9000));
+        REQUIRE(w.write_boundary(300));
         REQUIRE(w.write(400, 0, 0, a, 3));
         REQUIRE(w.close());
     }
@@ -291,7 +291,7 @@ TEST_CASE("capture: connection boundaries are recorded with their sender and ski
                            : "data " + std::to_string(c.bytes.size()));
         CHECK(c.bytes.size() == (c.boundary ? 0u : 3u));
     }
-    CHECK(seen == std::vector<std::string>{"boundary 0:0", "data 3", "boundary 2130706433:9000", "data 3"});
+    CHECK(seen == std::vector<std::string>{"boundary 0:0", "data 3", "boundary 0:0", "data 3"});
     std::remove(path.c_str());
 }
 

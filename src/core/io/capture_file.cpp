@@ -163,11 +163,11 @@ bool CaptureWriter::write(int64_t time_ns, uint32_t source_ipv4, uint16_t source
     return true;
 }
 
-bool CaptureWriter::write_boundary(int64_t time_ns, uint32_t source_ipv4, uint16_t source_port) {
+bool CaptureWriter::write_boundary(int64_t time_ns) {
     if (!file_ || failed_) {
         return false;
     }
-    return record(kTypeBoundary, time_ns, source_ipv4, source_port, nullptr, 0);
+    return record(kTypeBoundary, time_ns, 0, 0, nullptr, 0);
 }
 
 bool CaptureWriter::flush_if_due(int64_t now_ns) {

@@ -34,8 +34,8 @@ struct CaptureChunk {
     int64_t time_ns = 0;      // receive time, nanoseconds since the capture started
     uint32_t source_ipv4 = 0; // UDP sender (0 for a TCP stream)
     uint16_t source_port = 0;
-    // A connection boundary: the receiver reset the framer of this sender (0:0 = every
-    // sender) here, e.g. on a TCP reconnect. No bytes.
+    // A connection boundary: the receiver reset its framers here (a TCP reconnect), so a
+    // reader resets every framer too. No bytes.
     bool boundary = false;
     std::vector<uint8_t> bytes;
 };
@@ -64,7 +64,7 @@ class CaptureWriter {
     // Never allocates (the file buffer is allocated in open()). False once anything failed.
     bool write(int64_t time_ns, uint32_t source_ipv4, uint16_t source_port, const uint8_t* data, size_t size);
     // A connection-boundary record (see CaptureChunk::boundary).
-    bool write_boundary(int64_t time_ns, uint32_t source_ipv4 = 0, uint16_t source_port = 0);
+    bool write_boundary(int64_t time_ns);
     // Pushes buffered chunks to the OS when kCaptureFlushIntervalNs passed since the last flush.
     bool flush_if_due(int64_t now_ns);
     bool flush();

@@ -310,9 +310,6 @@ void Receiver::Impl::run_udp() {
                     s->used = true;
                     s->from = from;
                     s->framer.reset();
-                    if (capture.is_open()) {
-                        capture_checked(capture.write_boundary(now, from.ipv4, from.port), now);
-                    }
                 }
                 s->last_ns = now;
                 on_bytes(s->framer, buffer.get(), size_t(n), now, from.ipv4, from.port);
