@@ -75,6 +75,14 @@
 				The timecode of the newest BVH frame as [code]hour[/code], [code]minute[/code], [code]second[/code], [code]frame[/code] and [code]rate_code[/code]. Empty when the frame carries none.
 			</description>
 		</method>
+		<method name="get_xr_tracker_name" qualifiers="const">
+			<return type="String" />
+			<param index="0" name="avatar" type="int" />
+			<param index="1" name="tracker" type="int" enum="AxisMocapReceiver.XrTracker" default="0" />
+			<description>
+				The name under which the avatar's body tracker (or one of its hand trackers) is registered with [XRServer], for [member XRBodyModifier3D.body_tracker], [member XRHandModifier3D.hand_tracker] or [member XRNode3D.tracker]. Empty when the avatar has no trackers (unknown, lost, or [member publish_xr_trackers] is off). See [member xr_tracker_prefix] for how names are made.
+			</description>
+		</method>
 		<method name="is_running" qualifiers="const">
 			<return type="bool" />
 			<description>
@@ -113,6 +121,9 @@
 		<member name="port" type="int" setter="set_port" getter="get_port" default="7001">
 			TCP: Axis Studio's BVH broadcast port. UDP: the local port to bind (0 picks a free one, see [code]bound_port[/code] in [method get_stats]). Changing it while running reconnects.
 		</member>
+		<member name="publish_xr_trackers" type="bool" setter="set_publish_xr_trackers" getter="get_publish_xr_trackers" default="true">
+			If [code]true[/code], every avatar is also published on the [XRServer] as an [XRBodyTracker] and two [XRHandTracker]s while it is active, so that [XRBodyModifier3D], [XRHandModifier3D], [XRNode3D] and tools that take body trackers can use it. The trackers are added when the avatar appears and removed when it is lost or the receiver stops. Each stream frame updates them once, on the main thread; [member XRBodyTracker.has_tracking_data] turns [code]false[/code] when no frame came for half the [member stale_timeout]. Joints follow the Godot humanoid convention of [SkeletonProfileHumanoid]; the body tracker's [code]"default"[/code] pose is the hips on the floor, each hand tracker's is its palm. The conversion is described in [code]docs/xr_trackers.md[/code].
+		</member>
 		<member name="reconnect_interval" type="float" setter="set_reconnect_interval" getter="get_reconnect_interval" default="0.5">
 			Longest wait in seconds between two connection attempts; retries start faster and back off up to this.
 		</member>
@@ -136,6 +147,9 @@
 		</member>
 		<member name="stale_timeout" type="float" setter="set_stale_timeout" getter="get_stale_timeout" default="1.0">
 			Seconds without a frame after which an avatar is reported lost ([signal avatar_lost]).
+		</member>
+		<member name="xr_tracker_prefix" type="String" setter="set_xr_tracker_prefix" getter="get_xr_tracker_prefix" default="&quot;/axis&quot;">
+			Start of the XR tracker names: the body tracker of avatar [code]chr00[/code] is [code]&lt;prefix&gt;/chr00[/code], its hands [code]&lt;prefix&gt;/chr00/left_hand[/code] and [code]&lt;prefix&gt;/chr00/right_hand[/code] (an avatar without a name is [code]avatar&lt;index&gt;[/code]). When another tracker already has the name, for example the same performer through a second receiver, [code]_2[/code], [code]_3[/code], ... is appended, so names never collide; give each receiver its own prefix to make the names predictable. [method get_xr_tracker_name] returns the name in use.
 		</member>
 		<member name="transport" type="int" setter="set_transport" getter="get_transport" enum="AxisMocapReceiver.Transport" default="0">
 			Connect to Axis Studio over TCP, or receive its UDP datagrams. Changing it while running reconnects.
@@ -219,6 +233,15 @@
 		</constant>
 		<constant name="SIMULATOR_PACKETS_CALC" value="2" enum="SimulatorPackets">
 			Axis Studio calculation frames (sensor and bone quaternions, gyro, acceleration, velocity, position per body part).
+		</constant>
+		<constant name="XR_TRACKER_BODY" value="0" enum="XrTracker">
+			The avatar's [XRBodyTracker].
+		</constant>
+		<constant name="XR_TRACKER_LEFT_HAND" value="1" enum="XrTracker">
+			The avatar's left [XRHandTracker].
+		</constant>
+		<constant name="XR_TRACKER_RIGHT_HAND" value="2" enum="XrTracker">
+			The avatar's right [XRHandTracker].
 		</constant>
 	</constants>
 </class>

@@ -97,6 +97,43 @@ void AxisMocapReceiver::set_skeleton_kind(SkeletonKind p_kind) {
     refresh_source_skeleton();
 }
 
+void AxisMocapReceiver::set_publish_xr_trackers(bool p_publish) {
+    if (publish_xr_trackers == p_publish) {
+        return;
+    }
+    publish_xr_trackers = p_publish;
+    republish_xr_trackers();
+}
+
+void AxisMocapReceiver::set_xr_tracker_prefix(const String& p_prefix) {
+    if (xr_tracker_prefix == p_prefix) {
+        return;
+    }
+    xr_tracker_prefix = p_prefix;
+    republish_xr_trackers();
+}
+
+void AxisMocapReceiver::republish_xr_trackers() {
+    xr_publisher.remove_all();
+    xr_publisher.set_prefix(xr_tracker_prefix);
+    if (!publish_xr_trackers || !receiver->running()) {
+        return;
+    }
+    receiver->avatars(scratch_avatars);
+    for (const axis::AvatarInfo& avatar : scratch_avatars) {
+        if (avatar.active) {
+            xr_publisher.add_avatar(avatar.avatar_index, to_godot(avatar.name.view()));
+        }
+    }
+}
+
+String AxisMocapReceiver::get_xr_tracker_name(int p_avatar, XrTracker p_tracker) const {
+    if (p_avatar < 0) {
+        return String();
+    }
+    return xr_publisher.tracker_name(uint32_t(p_avatar), AxisMocapXrPublisher::Tracker(p_tracker));
+}
+
 void AxisMocapReceiver::set_simulate(bool p_simulate) {
     if (simulate == p_simulate) {
         return;
@@ -185,6 +222,7 @@ void AxisMocapReceiver::stop() {
         was_connected = false;
         emit_signal("disconnected", String("stopped"));
     }
+    xr_publisher.remove_all();
 }
 
 bool AxisMocapReceiver::is_running() const {
@@ -205,6 +243,10 @@ void AxisMocapReceiver::_notification(int p_what) {
         break;
     case NOTIFICATION_PROCESS:
         drain_events();
+        if (publish_xr_trackers) {
+            // Half the stale timeout: the trackers say "no data" before the avatar is dropped.
+            xr_publisher.update(*this, stale_timeout * 0.5);
+        }
         if (emit_calc_frames) {
             poll_calc_frames();
         }
@@ -214,6 +256,7 @@ void AxisMocapReceiver::_notification(int p_what) {
         break;
     case NOTIFICATION_PREDELETE:
         receiver->stop();
+        xr_publisher.remove_all();
         break;
     default:
         break;
@@ -233,9 +276,13 @@ void AxisMocapReceiver::drain_events() {
             emit_signal("disconnected", to_godot(event.message_view()));
             break;
         case axis::ReceiverEventType::AvatarAdded:
+            if (publish_xr_trackers) {
+                xr_publisher.add_avatar(event.avatar_index, to_godot(event.avatar_name.view()));
+            }
             emit_signal("avatar_added", int64_t(event.avatar_index), to_godot(event.avatar_name.view()));
             break;
         case axis::ReceiverEventType::AvatarLost:
+            xr_publisher.remove_avatar(event.avatar_index);
             emit_signal("avatar_lost", int64_t(event.avatar_index), to_godot(event.avatar_name.view()));
             break;
         case axis::ReceiverEventType::Error:
@@ -462,6 +509,14 @@ void AxisMocapReceiver::_bind_methods() {
                          &AxisMocapReceiver::set_emit_calc_frames);
     ClassDB::bind_method(D_METHOD("get_emit_calc_frames"), &AxisMocapReceiver::get_emit_calc_frames);
 
+    ClassDB::bind_method(D_METHOD("set_publish_xr_trackers", "enabled"),
+                         &AxisMocapReceiver::set_publish_xr_trackers);
+    ClassDB::bind_method(D_METHOD("get_publish_xr_trackers"), &AxisMocapReceiver::get_publish_xr_trackers);
+    ClassDB::bind_method(D_METHOD("set_xr_tracker_prefix", "prefix"), &AxisMocapReceiver::set_xr_tracker_prefix);
+    ClassDB::bind_method(D_METHOD("get_xr_tracker_prefix"), &AxisMocapReceiver::get_xr_tracker_prefix);
+    ClassDB::bind_method(D_METHOD("get_xr_tracker_name", "avatar", "tracker"),
+                         &AxisMocapReceiver::get_xr_tracker_name, DEFVAL(XR_TRACKER_BODY));
+
     ClassDB::bind_method(D_METHOD("start"), &AxisMocapReceiver::start);
     ClassDB::bind_method(D_METHOD("stop"), &AxisMocapReceiver::stop);
     ClassDB::bind_method(D_METHOD("is_running"), &AxisMocapReceiver::is_running);
@@ -509,6 +564,13 @@ void AxisMocapReceiver::_bind_methods() {
     ADD_PROPERTY(PropertyInfo(Variant::BOOL, "emit_calc_frames"), "set_emit_calc_frames",
                  "get_emit_calc_frames");
 
+    ADD_GROUP("XR Trackers", "");
+    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "publish_xr_trackers"), "set_publish_xr_trackers",
+                 "get_publish_xr_trackers");
+    ADD_PROPERTY(PropertyInfo(Variant::STRING, "xr_tracker_prefix"), "set_xr_tracker_prefix",
+                 "get_xr_tracker_prefix");
+    ADD_GROUP("", "");
+
     ADD_SIGNAL(MethodInfo("connected"));
     ADD_SIGNAL(MethodInfo("disconnected", PropertyInfo(Variant::STRING, "reason")));
     ADD_SIGNAL(MethodInfo("avatar_added", PropertyInfo(Variant::INT, "index"),
@@ -531,4 +593,7 @@ void AxisMocapReceiver::_bind_methods() {
     BIND_ENUM_CONSTANT(SIMULATOR_PACKETS_BVH);
     BIND_ENUM_CONSTANT(SIMULATOR_PACKETS_BVH_STRING);
     BIND_ENUM_CONSTANT(SIMULATOR_PACKETS_CALC);
+    BIND_ENUM_CONSTANT(XR_TRACKER_BODY);
+    BIND_ENUM_CONSTANT(XR_TRACKER_LEFT_HAND);
+    BIND_ENUM_CONSTANT(XR_TRACKER_RIGHT_HAND);
 }

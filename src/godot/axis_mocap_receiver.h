@@ -5,6 +5,7 @@
 #include "core/net/receiver.h"
 #include "core/retarget/source_pose.h"
 #include "core/retarget/source_skeleton.h"
+#include "axis_mocap_xr_publisher.h"
 
 #include <godot_cpp/classes/node.hpp>
 #include <godot_cpp/variant/dictionary.hpp>
@@ -33,6 +34,11 @@ class AxisMocapReceiver : public Node {
     };
     enum SkeletonKind { SKELETON_AXIS_STUDIO, SKELETON_AXIS_NEURON };
     enum SimulatorPackets { SIMULATOR_PACKETS_BVH, SIMULATOR_PACKETS_BVH_STRING, SIMULATOR_PACKETS_CALC };
+    enum XrTracker {
+        XR_TRACKER_BODY = AxisMocapXrPublisher::TRACKER_BODY,
+        XR_TRACKER_LEFT_HAND = AxisMocapXrPublisher::TRACKER_LEFT_HAND,
+        XR_TRACKER_RIGHT_HAND = AxisMocapXrPublisher::TRACKER_RIGHT_HAND,
+    };
 
     AxisMocapReceiver();
     ~AxisMocapReceiver() override;
@@ -63,6 +69,11 @@ class AxisMocapReceiver : public Node {
     SimulatorPackets get_simulator_packets() const { return simulator_packets; }
     void set_emit_calc_frames(bool p_emit) { emit_calc_frames = p_emit; }
     bool get_emit_calc_frames() const { return emit_calc_frames; }
+    void set_publish_xr_trackers(bool p_publish);
+    bool get_publish_xr_trackers() const { return publish_xr_trackers; }
+    void set_xr_tracker_prefix(const String& p_prefix);
+    String get_xr_tracker_prefix() const { return xr_tracker_prefix; }
+    String get_xr_tracker_name(int p_avatar, XrTracker p_tracker) const;
 
     bool start();
     void stop();
@@ -99,6 +110,7 @@ class AxisMocapReceiver : public Node {
     void poll_calc_frames();
     void restart_if_running();
     void refresh_source_skeleton();
+    void republish_xr_trackers();
 
     String host = "127.0.0.1";
     int port = 7001;
@@ -113,10 +125,13 @@ class AxisMocapReceiver : public Node {
     int simulator_rate = 60;
     SimulatorPackets simulator_packets = SIMULATOR_PACKETS_BVH;
     bool emit_calc_frames = false;
+    bool publish_xr_trackers = true;
+    String xr_tracker_prefix = "/axis";
 
     std::unique_ptr<axis::Receiver> receiver;
     axis::SourceSkeleton source;
     uint64_t source_revision = 1;
+    AxisMocapXrPublisher xr_publisher;
     bool was_connected = false;
 
     // Scratch, reused so that the per-frame paths do not allocate.
@@ -133,3 +148,4 @@ VARIANT_ENUM_CAST(AxisMocapReceiver::Transport);
 VARIANT_ENUM_CAST(AxisMocapReceiver::RotationOrder);
 VARIANT_ENUM_CAST(AxisMocapReceiver::SkeletonKind);
 VARIANT_ENUM_CAST(AxisMocapReceiver::SimulatorPackets);
+VARIANT_ENUM_CAST(AxisMocapReceiver::XrTracker);
