@@ -64,9 +64,12 @@ func add_axis_modifier(skeleton: Skeleton3D) -> MocapSkeleton:
 ## restored) and keeps what it returns with the frame indices around it; returns the list.
 func sample(skeleton: Skeleton3D, grab: Callable) -> Array:
 	var out: Array = []
-	skeleton.skeleton_updated.connect(func():
-		out.append({"frame": Engine.get_process_frames(), "before": index_at_process,
-				"after": newest_index(receiver), "data": grab.call(skeleton)}))
+	var record := func() -> void:
+		var entry := {"frame": Engine.get_process_frames(), "before": index_at_process}
+		entry["data"] = grab.call(skeleton)
+		entry["after"] = newest_index(receiver)
+		out.append(entry)
+	skeleton.skeleton_updated.connect(record)
 	return out
 
 
@@ -114,13 +117,14 @@ func test_body_modifier_matches_axis_modifier_within_one_degree() -> void:
 	var grab := func(s: Skeleton3D): return world_rotations(s)
 	var axis_samples := sample(axis_rig, grab)
 	var xr_samples := sample(xr_rig, grab)
-	var distinct := {}
-	await wait_until(func():
+	var enough := func() -> bool:
+		var seen := {}
 		for pair in settled_pairs(axis_samples, xr_samples):
-			distinct[pair[0]["before"]] = true
-		return distinct.size() >= 24, 30.0)
+			seen[pair[0]["before"]] = true
+		return seen.size() >= 24
+	await wait_until(enough, 30.0)
 	var pairs := settled_pairs(axis_samples, xr_samples)
-	distinct.clear()
+	var distinct := {}
 	var max_error := PackedFloat64Array()
 	max_error.resize(axis_rig.get_bone_count())
 	var moved := 0.0
@@ -257,15 +261,18 @@ func test_names_are_unique_across_two_receivers() -> void:
 			check(not names.has(n), "tracker name %s is unique" % n)
 			names[n] = true
 			check(XRServer.get_tracker(n) != null, "XRServer has %s" % n)
+	# Both simulators call their performer chr00: whichever appeared first has the plain name.
 	var avatar: String = receiver.get_avatars()[0]["name"]
-	check_eq(receiver.get_xr_tracker_name(0), "/axis/" + avatar, "default body name")
-	check_eq(receiver.get_xr_tracker_name(0, AxisMocapReceiver.XR_TRACKER_RIGHT_HAND), "/axis/%s/right_hand" % avatar,
-			"default right hand name")
-	check_eq(second.get_xr_tracker_name(0), "/axis/%s_2" % avatar, "the second receiver's body name")
+	var bodies := [receiver.get_xr_tracker_name(0), second.get_xr_tracker_name(0)]
+	bodies.sort()
+	check_eq(bodies, ["/axis/" + avatar, "/axis/%s_2" % avatar], "default body names")
+	var first_hand := receiver.get_xr_tracker_name(0, AxisMocapReceiver.XR_TRACKER_RIGHT_HAND)
+	check(first_hand.begins_with(receiver.get_xr_tracker_name(0) + "/right_hand"), "hand named after its body: %s" % first_hand)
 	# A prefix of its own renames the trackers at once.
+	var old_name := second.get_xr_tracker_name(0)
 	second.xr_tracker_prefix = "/stage2"
 	check_eq(second.get_xr_tracker_name(0), "/stage2/" + avatar, "renamed with the prefix")
-	check(XRServer.get_tracker("/axis/%s_2" % avatar) == null, "the old name is gone")
+	check(XRServer.get_tracker(old_name) == null, "the old name is gone")
 	check(XRServer.get_tracker("/stage2/" + avatar) != null, "the new name is registered")
 	# Off removes them; on brings them back.
 	second.publish_xr_trackers = false
