@@ -6,6 +6,7 @@ const SIM_RATE := 8 # Hz: a new pose every few frames, so most frames see a sett
 
 var receiver: AxisMocapReceiver
 var servers: Array[int] = []
+var server_connections: Array = []
 ## The newest frame index as this node's _process saw it; the receiver (a child) processes after.
 var index_at_process := -1
 
@@ -17,6 +18,19 @@ func _process(_delta: float) -> void:
 func _exit_tree() -> void:
 	for pid in servers:
 		OS.kill(pid)
+	# Connections to the XRServer singleton outlive this node unless undone.
+	for connection in server_connections:
+		XRServer.disconnect(connection[0], connection[1])
+
+
+## Collects the tracker names an XRServer signal reports.
+func record_xr_server_signal(signal_name: StringName) -> Array:
+	var names: Array = []
+	var collect := func(tracker_name: StringName, _type: int) -> void:
+		names.append(String(tracker_name))
+	XRServer.connect(signal_name, collect)
+	server_connections.append([signal_name, collect])
+	return names
 
 
 func newest_index(r: AxisMocapReceiver) -> int:
@@ -294,8 +308,8 @@ func test_lifecycle_appears_goes_stale_and_is_removed() -> void:
 	receiver.transport = AxisMocapReceiver.TRANSPORT_UDP
 	receiver.port = 0
 	receiver.stale_timeout = 2.0 # stale after 1 s, lost after 2 s
-	var added := record_signal(XRServer.tracker_added)
-	var removed := record_signal(XRServer.tracker_removed)
+	var added := record_xr_server_signal(&"tracker_added")
+	var removed := record_xr_server_signal(&"tracker_removed")
 	add_child(receiver)
 	check(receiver.is_running(), "UDP receiver bound")
 	var port: int = receiver.get_stats()["bound_port"]
@@ -311,7 +325,7 @@ func test_lifecycle_appears_goes_stale_and_is_removed() -> void:
 	check(body != null, "XRServer has the XRBodyTracker")
 	if body == null:
 		return
-	var ours := added.filter(func(args): return String(args[0]).begins_with("/axis/xr_performer"))
+	var ours := added.filter(func(n: String): return n.begins_with("/axis/xr_performer"))
 	check_eq(ours.size(), 3, "tracker_added for the body and both hands")
 	check(await wait_until(func(): return body.has_tracking_data, 5.0), "has_tracking_data while streaming")
 	check_eq(body.body_flags, XRBodyTracker.BODY_FLAG_UPPER_BODY_SUPPORTED | XRBodyTracker.BODY_FLAG_LOWER_BODY_SUPPORTED
@@ -336,7 +350,7 @@ func test_lifecycle_appears_goes_stale_and_is_removed() -> void:
 		check_eq(hand.hand_tracking_source, XRHandTracker.HAND_TRACKING_SOURCE_NOT_TRACKED, "hand not tracked")
 	check(await wait_until(func(): return XRServer.get_tracker("/axis/xr_performer") == null, 5.0),
 			"removed once the avatar is lost")
-	var gone := removed.filter(func(args): return String(args[0]).begins_with("/axis/xr_performer"))
+	var gone := removed.filter(func(n: String): return n.begins_with("/axis/xr_performer"))
 	check_eq(gone.size(), 3, "tracker_removed for the body and both hands")
 	check_eq(receiver.get_xr_tracker_name(0), "", "no name once lost")
 
