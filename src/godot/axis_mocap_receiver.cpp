@@ -512,7 +512,8 @@ void AxisMocapReceiver::_bind_methods() {
     ClassDB::bind_method(D_METHOD("set_publish_xr_trackers", "enabled"),
                          &AxisMocapReceiver::set_publish_xr_trackers);
     ClassDB::bind_method(D_METHOD("get_publish_xr_trackers"), &AxisMocapReceiver::get_publish_xr_trackers);
-    ClassDB::bind_method(D_METHOD("set_xr_tracker_prefix", "prefix"), &AxisMocapReceiver::set_xr_tracker_prefix);
+    ClassDB::bind_method(D_METHOD("set_xr_tracker_prefix", "prefix"),
+                         &AxisMocapReceiver::set_xr_tracker_prefix);
     ClassDB::bind_method(D_METHOD("get_xr_tracker_prefix"), &AxisMocapReceiver::get_xr_tracker_prefix);
     ClassDB::bind_method(D_METHOD("get_xr_tracker_name", "avatar", "tracker"),
                          &AxisMocapReceiver::get_xr_tracker_name, DEFVAL(XR_TRACKER_BODY));

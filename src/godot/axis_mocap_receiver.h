@@ -2,10 +2,10 @@
 // simulator) and turns its events into signals on the main thread.
 #pragma once
 
+#include "axis_mocap_xr_publisher.h"
 #include "core/net/receiver.h"
 #include "core/retarget/source_pose.h"
 #include "core/retarget/source_skeleton.h"
-#include "axis_mocap_xr_publisher.h"
 
 #include <godot_cpp/classes/node.hpp>
 #include <godot_cpp/variant/dictionary.hpp>
