@@ -48,18 +48,28 @@ TEST_CASE("take recorder: target poses become per-bone tracks, gaps are reported
     CHECK(take.length == doctest::Approx(10 / 60.0));
     REQUIRE(take.tracks.size() == size_t(t.size()));
     CHECK(take.tracks[0].bone == "Hips");
-    CHECK(take.tracks[0].position.size() == 7);
+    // 7 frames + one hold key per gap: the pose steps across a gap instead of blending over it.
+    CHECK(take.tracks[0].position.size() == 9);
     CHECK(take.tracks[1].position.empty());
+    const float frame_times[] = {0, 1 / 60.f, 2 / 60.f, 5 / 60.f, 6 / 60.f, 7 / 60.f, 10 / 60.f};
     for (size_t b = 0; b < take.tracks.size(); ++b) {
-        REQUIRE(take.tracks[b].rotation.size() == 7);
+        const std::vector<RotationKey>& keys = take.tracks[b].rotation;
+        REQUIRE(keys.size() == 9);
         for (size_t f = 0; f < kept.size(); ++f) {
-            CHECK(take.tracks[b].rotation[f].value == kept[f].local[b].rotation);
+            const size_t k = f + (f >= 3) + (f >= 6); // after the 1st and 2nd hold key
+            CHECK(keys[k].value == kept[f].local[b].rotation);
+            CHECK(keys[k].time == doctest::Approx(frame_times[f]));
         }
+        CHECK(keys[3].value == kept[2].local[b].rotation); // holds frame 102...
+        CHECK(keys[3].time == doctest::Approx(5 / 60.0 - TakeRecorder::kHoldSeconds));
+        CHECK(keys[7].value == kept[5].local[b].rotation); // ...and frame 107
+        // Half-way through the gap the take still shows the frame before it.
+        CHECK(rotation_angle_degrees(sample_track(keys, 3.5f / 60), kept[2].local[b].rotation) < 1e-3f);
     }
-    CHECK(take.tracks[0].rotation[3].time == doctest::Approx(5 / 60.0));
     // Reduced with the default bound, every key stays within it.
     Take reduced = rec.finish();
     for (size_t b = 0; b < reduced.tracks.size(); ++b) {
+        CHECK(reduced.tracks[b].rotation.size() >= 3 * 2 + 2); // each segment keeps its ends + holds
         for (const RotationKey& key : take.tracks[b].rotation) {
             CHECK(rotation_angle_degrees(sample_track(reduced.tracks[b].rotation, key.time), key.value) <=
                   0.1001f);

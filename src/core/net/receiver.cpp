@@ -494,6 +494,9 @@ bool Receiver::latest_calc_legacy(uint32_t avatar_index, LegacyCalcFrame& out, F
 bool Receiver::pop_recorded(AnyFrame& out, FrameInfo* info) {
     return impl_->pipeline.pop_recorded(out, info);
 }
+bool Receiver::pop_recorded_raw(std::vector<uint8_t>& bytes, FrameInfo* info) {
+    return impl_->pipeline.pop_recorded_raw(bytes, info);
+}
 size_t Receiver::recorded_pending() const {
     return impl_->pipeline.recorded_pending();
 }

@@ -71,6 +71,9 @@ class Receiver {
 
     // The oldest frame of the record queue, decoded (out.kind says which member is valid).
     bool pop_recorded(AnyFrame& out, FrameInfo* info = nullptr);
+    // Same, undecoded: the frame's bytes (resized; reuse it) and info (kind, avatar_index), so a
+    // consumer can skip the frames it does not want without decoding them.
+    bool pop_recorded_raw(std::vector<uint8_t>& bytes, FrameInfo* info = nullptr);
     size_t recorded_pending() const;
 
     ReceiverStats stats() const;

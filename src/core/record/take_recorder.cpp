@@ -20,6 +20,32 @@ glm::vec3 unwrap(glm::vec3 e, const glm::vec3& previous) {
     return e;
 }
 
+// Reduces the keys between gaps separately and joins the segments with hold keys, so that playback
+// shows the last pose before a gap until the first frame after it (nothing is invented in between).
+template <class Key> void reduce_across_gaps(std::vector<Key>& keys, const std::vector<FrameGap>& gaps, float bound) {
+    std::vector<Key> out;
+    out.reserve(keys.size() + gaps.size());
+    std::vector<Key> segment;
+    size_t begin = 0;
+    for (size_t g = 0; g <= gaps.size(); ++g) {
+        size_t end = begin;
+        while (end < keys.size() && (g == gaps.size() || keys[end].time < gaps[g].time)) {
+            ++end;
+        }
+        segment.assign(keys.begin() + long(begin), keys.begin() + long(end));
+        reduce_keys(segment, bound);
+        if (!out.empty() && !segment.empty()) {
+            Key hold = out.back();
+            const float room = (segment.front().time - hold.time) * 0.5f;
+            hold.time = segment.front().time - (room < TakeRecorder::kHoldSeconds ? room : TakeRecorder::kHoldSeconds);
+            out.push_back(hold);
+        }
+        out.insert(out.end(), segment.begin(), segment.end());
+        begin = end;
+    }
+    keys = std::move(out);
+}
+
 } // namespace
 
 glm::vec3 continuous_euler(const glm::vec3& e, const glm::vec3& previous) {
@@ -138,7 +164,10 @@ Take TakeRecorder::finish(const KeyReductionBounds& bounds) const {
     take.frame_count = frames_;
     take.length = frames_ > 0 ? last_time_ : 0;
     take.gaps = gaps_;
-    reduce_keys(take, bounds);
+    for (BoneTrack& track : take.tracks) {
+        reduce_across_gaps(track.rotation, gaps_, bounds.rotation_degrees);
+        reduce_across_gaps(track.position, gaps_, bounds.position_metres);
+    }
     return take;
 }
 

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "core/io/bvh_file.h"
+#include "applied_pose.h"
 #include "core/retarget/source_pose.h"
 #include "core/retarget/target_skeleton.h"
 #include "key_reduction.h"
@@ -25,6 +26,8 @@ glm::vec3 continuous_euler(const glm::vec3& euler, const glm::vec3& previous);
 
 class TakeRecorder {
   public:
+    static constexpr float kHoldSeconds = 0.0005f;
+
     // Position tracks for `position_bones` only (empty: every bone).
     void begin_target(const TargetSkeleton& skeleton, const std::vector<int>& position_bones = {});
     // Axis bone names; Hips gets a position track, and with record_offsets every bone does.
@@ -34,11 +37,16 @@ class TakeRecorder {
     // False (and nothing recorded) for a repeated frame_index or a time that does not advance.
     bool add_target_pose(double time_s, uint32_t frame_index, const TargetPose& pose);
     bool add_source_pose(double time_s, uint32_t frame_index, const SourcePose& pose);
+    bool add_applied(const AppliedPose& applied) {
+        return add_target_pose(applied.time_s, applied.frame_index, applied.pose);
+    }
 
     int frame_count() const { return frames_; }
     const std::vector<FrameGap>& gaps() const { return gaps_; }
 
-    // The take with keys reduced within `bounds` (bounds of 0 keep every key).
+    // The take with keys reduced within `bounds` (bounds of 0 keep every key). Across a gap in
+    // frame_index the pose steps instead of blending: each segment is reduced on its own and a hold
+    // key (the last value before the gap, kHoldSeconds before the first frame after it) joins them.
     Take finish(const KeyReductionBounds& bounds = {}) const;
 
     // A source take as BVH on the source skeleton: 6 channels per joint (cm, degrees in the skeleton's

@@ -1,0 +1,187 @@
+#include "performer_feed.h"
+
+#include "core/net/receiver.h"
+
+namespace {
+
+// The protocol decoder, named apart from PerformerFeed::decode.
+bool decode_frame(const axis::RawFrame& raw, axis::AnyFrame& out, std::string* error) {
+    return axis::decode(raw, out, error);
+}
+
+} // namespace
+
+namespace axis {
+
+struct PerformerFeed::Live {
+    uint32_t avatar = 0;
+    bool valid = false;
+    PerformerFrame frame;
+};
+
+struct PerformerFeed::Tap {
+    uint32_t avatar = 0;
+    std::vector<PerformerFrame> ring; // kTapFrames, allocated by open_tap()
+    uint64_t head = 0;                // frames written (monotonic)
+    uint64_t tail = 0;                // frames returned by next()
+    uint64_t overflows = 0;
+};
+
+PerformerFeed::PerformerFeed()
+    : skeleton_(SourceSkeleton::standard(SkeletonKind::AxisStudio)), scratch_(std::make_unique<BvhFrame>()),
+      recorded_(std::make_unique<AnyFrame>()) {
+    record_bytes_.reserve(16 * 1024); // above any BVH frame: pops never grow it
+}
+
+PerformerFeed::~PerformerFeed() = default;
+
+void PerformerFeed::set_skeleton(const SourceSkeleton& skeleton) {
+    skeleton_ = skeleton;
+    ++revision_;
+    clear();
+}
+
+void PerformerFeed::clear() {
+    for (auto& live : live_) {
+        live->valid = false;
+    }
+    for (auto& tap : taps_) {
+        if (tap) {
+            tap->tail = tap->head;
+        }
+    }
+}
+
+void PerformerFeed::decode(const BvhFrame& frame, const FrameInfo& info, PerformerFrame& out) {
+    out.sequence = info.sequence;
+    out.receive_ns = info.receive_ns;
+    out.frame_index = frame.frame_index;
+    out.timecode = frame.timecode;
+    pose_from_frame(skeleton_, frame, out.pose);
+    ++decodes_;
+}
+
+PerformerFeed::Live& PerformerFeed::live_slot(uint32_t avatar) {
+    for (auto& live : live_) {
+        if (live->avatar == avatar) {
+            return *live;
+        }
+    }
+    // Once per avatar and session: the only allocation of the live path.
+    live_.push_back(std::make_unique<Live>());
+    live_.back()->avatar = avatar;
+    return *live_.back();
+}
+
+const PerformerFrame* PerformerFeed::offer_latest(const BvhFrame& frame, const FrameInfo& info) {
+    Live& live = live_slot(info.avatar_index);
+    if (!live.valid || live.frame.sequence != info.sequence) {
+        decode(frame, info, live.frame);
+        live.valid = true;
+    }
+    return &live.frame;
+}
+
+const PerformerFrame* PerformerFeed::latest(const Receiver& receiver, int64_t avatar) {
+    if (avatar < 0 || avatar > int64_t(UINT32_MAX)) {
+        return nullptr;
+    }
+    FrameInfo info;
+    // Copying the mailbox value is a memcpy; the decode it may save is the expensive part.
+    if (!receiver.latest_bvh(uint32_t(avatar), *scratch_, &info)) {
+        return nullptr;
+    }
+    info.avatar_index = uint32_t(avatar);
+    return offer_latest(*scratch_, info);
+}
+
+int PerformerFeed::open_tap(uint32_t avatar) {
+    auto tap = std::make_unique<Tap>();
+    tap->avatar = avatar;
+    tap->ring.resize(kTapFrames);
+    for (size_t i = 0; i < taps_.size(); ++i) {
+        if (!taps_[i]) {
+            taps_[i] = std::move(tap);
+            return int(i);
+        }
+    }
+    taps_.push_back(std::move(tap));
+    return int(taps_.size() - 1);
+}
+
+void PerformerFeed::close_tap(int tap) {
+    if (tap >= 0 && size_t(tap) < taps_.size()) {
+        taps_[size_t(tap)].reset();
+    }
+}
+
+void PerformerFeed::offer_recorded(const AnyFrame& frame, const FrameInfo& info) {
+    if (frame.kind != FrameKind::Bvh && frame.kind != FrameKind::BvhString) {
+        return;
+    }
+    const uint32_t avatar = frame.avatar_index();
+    const PerformerFrame* decoded = nullptr;
+    for (auto& tap : taps_) {
+        if (!tap || tap->avatar != avatar) {
+            continue;
+        }
+        if (tap->head - tap->tail >= kTapFrames) {
+            ++tap->tail; // the oldest is overwritten: the recorder sees a frame_index gap
+            ++tap->overflows;
+        }
+        PerformerFrame& slot = tap->ring[size_t(tap->head % kTapFrames)];
+        if (decoded) {
+            slot = *decoded; // decoded once per frame, copied to the other taps of the avatar
+        } else {
+            FrameInfo fixed = info;
+            fixed.avatar_index = avatar;
+            decode(frame.bvh, fixed, slot);
+            decoded = &slot;
+        }
+        ++tap->head;
+    }
+}
+
+bool PerformerFeed::tapped(uint32_t avatar) const {
+    for (const auto& tap : taps_) {
+        if (tap && tap->avatar == avatar) {
+            return true;
+        }
+    }
+    return false;
+}
+
+void PerformerFeed::drain(Receiver& receiver) {
+    FrameInfo info;
+    while (receiver.pop_recorded_raw(record_bytes_, &info)) {
+        // Only the frames somebody records are decoded: untapped avatars cost a copy, not a decode.
+        if ((info.kind != FrameKind::Bvh && info.kind != FrameKind::BvhString) ||
+            !tapped(info.avatar_index)) {
+            continue;
+        }
+        const RawFrame raw{info.kind, record_bytes_.data(), record_bytes_.size()};
+        if (decode_frame(raw, *recorded_, nullptr)) {
+            offer_recorded(*recorded_, info);
+        }
+    }
+}
+
+const PerformerFrame* PerformerFeed::next(int tap) {
+    if (tap < 0 || size_t(tap) >= taps_.size() || !taps_[size_t(tap)]) {
+        return nullptr;
+    }
+    Tap& t = *taps_[size_t(tap)];
+    if (t.tail == t.head) {
+        return nullptr;
+    }
+    return &t.ring[size_t(t.tail++ % kTapFrames)];
+}
+
+uint64_t PerformerFeed::tap_overflows(int tap) const {
+    if (tap < 0 || size_t(tap) >= taps_.size() || !taps_[size_t(tap)]) {
+        return 0;
+    }
+    return taps_[size_t(tap)]->overflows;
+}
+
+} // namespace axis

@@ -1,0 +1,100 @@
+// PerformerFeed: the one owner of the performer's skeleton (kind + rotation order) and of the
+// decoded source poses of every avatar a Receiver hears. Every consumer of an avatar (modifiers,
+// XR publishers, recorders) takes the same decoded frame, so Euler -> quaternion and FK run once
+// per stream frame per avatar, whatever the number of consumers.
+//
+//   axis::PerformerFeed feed;
+//   feed.set_skeleton(axis::SourceSkeleton::standard(kind, order));
+//   // live path (render frames): decodes only when the avatar's mailbox sequence changed
+//   if (const axis::PerformerFrame* f = feed.latest(receiver, avatar)) use(f->pose);
+//   // lossless path (every stream frame, for recorders):
+//   int tap = feed.open_tap(avatar);              // allocates the tap's ring here, not later
+//   feed.drain(receiver);                         // record queue -> rings of the tapped avatars
+//   while (const axis::PerformerFrame* f = feed.next(tap)) record(*f);
+//   feed.close_tap(tap);
+//
+// Not thread-safe: one thread (the main thread) uses a feed. Steady state never allocates.
+#pragma once
+
+#include "core/net/frame_info.h"
+#include "core/protocol/decoder.h"
+#include "core/protocol/timecode.h"
+#include "source_pose.h"
+#include "source_skeleton.h"
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace axis {
+
+class Receiver;
+
+// One stream frame of one avatar, decoded onto the performer skeleton.
+struct PerformerFrame {
+    uint64_t sequence = 0; // the receiver's per-avatar sequence (FrameInfo::sequence)
+    int64_t receive_ns = 0;
+    uint32_t frame_index = 0;
+    std::optional<Timecode> timecode;
+    SourcePose pose;
+
+    double receive_s() const { return double(receive_ns) * 1e-9; }
+};
+
+class PerformerFeed {
+  public:
+    // Frames a tap can hold between two drains before the oldest are lost (and show as a gap).
+    static constexpr size_t kTapFrames = 512;
+
+    PerformerFeed();
+    ~PerformerFeed();
+
+    // A different skeleton drops every cached pose (they were decoded with the old one).
+    void set_skeleton(const SourceSkeleton& skeleton);
+    const SourceSkeleton& skeleton() const { return skeleton_; }
+    // Bumps whenever the skeleton changes.
+    uint64_t revision() const { return revision_; }
+    // Forgets cached frames and pending tap frames (a new receiver session); taps stay open.
+    void clear();
+
+    // The newest BVH frame of `avatar`, decoded; nullptr when none has arrived. The pointer stays
+    // valid until the next call for the same avatar, set_skeleton() or clear().
+    const PerformerFrame* latest(const Receiver& receiver, int64_t avatar);
+    // Same, from a mailbox value the caller read (for callers without a Receiver, e.g. tests).
+    const PerformerFrame* offer_latest(const BvhFrame& frame, const FrameInfo& info);
+
+    // Lossless path. A tap sees every BVH frame of its avatar queued after it opened.
+    int open_tap(uint32_t avatar);
+    void close_tap(int tap);
+    // Moves every frame of the receiver's record queue into the taps of its avatar (each frame is
+    // decoded once, however many taps share the avatar). Frames of untapped avatars are dropped.
+    void drain(Receiver& receiver);
+    // Same for one frame already popped from a record queue.
+    void offer_recorded(const AnyFrame& frame, const FrameInfo& info);
+    // The oldest frame of the tap not yet returned, or nullptr.
+    const PerformerFrame* next(int tap);
+    // Frames a tap lost because nobody called next() before its ring filled.
+    uint64_t tap_overflows(int tap) const;
+
+    // Source-pose decodes (Euler -> quaternion + FK) done so far, live and lossless paths.
+    uint64_t decode_count() const { return decodes_; }
+
+  private:
+    struct Live;
+    struct Tap;
+    void decode(const BvhFrame& frame, const FrameInfo& info, PerformerFrame& out);
+    Live& live_slot(uint32_t avatar);
+    bool tapped(uint32_t avatar) const;
+
+    SourceSkeleton skeleton_;
+    uint64_t revision_ = 1;
+    uint64_t decodes_ = 0;
+    std::vector<std::unique_ptr<Live>> live_;
+    std::vector<std::unique_ptr<Tap>> taps_; // index = tap id; nullptr when closed
+    std::unique_ptr<BvhFrame> scratch_;
+    std::unique_ptr<AnyFrame> recorded_;
+    std::vector<uint8_t> record_bytes_;
+};
+
+} // namespace axis

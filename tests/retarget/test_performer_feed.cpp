@@ -1,0 +1,201 @@
+// PerformerFeed: one decode (Euler -> quaternion + FK) per stream frame per avatar, however many
+// consumers read it, on frames from a real Receiver fed by the in-process simulator.
+#include "core/alloc_counter.h"
+#include "core/net/receiver.h"
+#include "core/retarget/performer_feed.h"
+#include "net/net_test_util.h"
+
+#include <doctest/doctest.h>
+#include <set>
+
+using namespace axis;
+using axis::test::wait_until;
+
+namespace {
+
+ReceiverConfig simulated(int rate_hz, int avatars, bool record) {
+    ReceiverConfig rc;
+    rc.transport = Transport::Simulated;
+    rc.sim.rate_hz = rate_hz;
+    rc.sim.avatar_count = avatars;
+    rc.sim.first_frame_index = 100;
+    rc.enable_record_queue = record;
+    return rc;
+}
+
+struct Run {
+    uint64_t new_frames = 0; // distinct sequences the consumers saw
+    uint64_t decodes = 0;
+};
+
+// A game loop at ~250 Hz against a 120 Hz stream: `consumers` readers of avatar 0 per tick.
+Run run_consumers(int consumers, int ms) {
+    Receiver rx;
+    std::string error;
+    REQUIRE_MESSAGE(rx.start(simulated(120, 1, false), &error), error);
+    PerformerFeed feed;
+    REQUIRE(wait_until([&] { return feed.latest(rx, 0) != nullptr; }, 5000));
+    const uint64_t decodes_before = feed.decode_count();
+    std::set<uint64_t> sequences;
+    auto check = std::make_unique<PerformerFrame>();
+    auto raw = std::make_unique<BvhFrame>();
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+    while (std::chrono::steady_clock::now() < until) {
+        for (int c = 0; c < consumers; ++c) {
+            const PerformerFrame* f = feed.latest(rx, 0);
+            REQUIRE(f != nullptr);
+            sequences.insert(f->sequence);
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(4));
+    }
+    rx.stop();
+    // The cached pose is the decode of the mailbox frame (nothing stale, nothing skipped).
+    FrameInfo info;
+    REQUIRE(rx.latest_bvh(0, *raw, &info));
+    const PerformerFrame* f = feed.latest(rx, 0);
+    CHECK(f->sequence == info.sequence);
+    CHECK(f->frame_index == raw->frame_index);
+    pose_from_frame(feed.skeleton(), *raw, check->pose);
+    for (int b = 0; b < kBoneCount; ++b) {
+        CHECK(f->pose.global_position[size_t(b)] == check->pose.global_position[size_t(b)]);
+    }
+    Run run;
+    run.new_frames = sequences.size() - 1; // minus the frame decoded before the window
+    run.decodes = feed.decode_count() - decodes_before;
+    return run;
+}
+
+} // namespace
+
+TEST_CASE("performer feed: FK runs once per stream frame with 1 and with 4 consumers of an avatar") {
+    const Run one = run_consumers(1, 300);
+    const Run four = run_consumers(4, 300);
+    MESSAGE("1 consumer: " << one.decodes << " decodes for " << one.new_frames << " new frames; 4 consumers: "
+                           << four.decodes << " decodes for " << four.new_frames << " new frames");
+    REQUIRE(one.new_frames > 10);
+    REQUIRE(four.new_frames > 10);
+    // Every decode is a new frame; the render ticks that found the same frame decoded nothing. The
+    // last latest() after stop() may find one more frame than the loop saw.
+    CHECK(one.decodes >= one.new_frames);
+    CHECK(one.decodes <= one.new_frames + 1);
+    CHECK(four.decodes >= four.new_frames);
+    CHECK(four.decodes <= four.new_frames + 1);
+}
+
+TEST_CASE("performer feed: a new skeleton re-decodes with its rotation order; clear() forgets") {
+    Receiver rx;
+    std::string error;
+    REQUIRE_MESSAGE(rx.start(simulated(60, 1, false), &error), error);
+    PerformerFeed feed;
+    REQUIRE(wait_until([&] { return feed.latest(rx, 0) != nullptr; }, 5000));
+    rx.stop();
+    const uint64_t revision = feed.revision();
+    const auto yxz = feed.latest(rx, 0)->pose.local_rotation;
+    const uint64_t decodes = feed.decode_count();
+    feed.latest(rx, 0);
+    CHECK(feed.decode_count() == decodes); // same sequence: cached
+    feed.set_skeleton(SourceSkeleton::standard(SkeletonKind::AxisNeuron, RotationOrder::ZXY));
+    CHECK(feed.revision() == revision + 1);
+    const PerformerFrame* f = feed.latest(rx, 0);
+    CHECK(feed.decode_count() == decodes + 1);
+    CHECK(feed.skeleton().kind == SkeletonKind::AxisNeuron);
+    int changed = 0; // decoded in ZXY now: every bone rotating about two or more axes differs
+    for (int b = 0; b < kBoneCount; ++b) {
+        changed += glm::abs(glm::dot(f->pose.local_rotation[size_t(b)], yxz[size_t(b)])) < 0.99999f;
+    }
+    CHECK(changed > 5);
+    feed.clear();
+    feed.latest(rx, 0);
+    CHECK(feed.decode_count() == decodes + 2);
+    CHECK(feed.latest(rx, 7) == nullptr); // no such avatar
+    CHECK(feed.latest(rx, -1) == nullptr);
+}
+
+TEST_CASE("performer feed: taps get every frame of their avatar in order, decoded once per frame") {
+    Receiver rx;
+    std::string error;
+    REQUIRE_MESSAGE(rx.start(simulated(240, 2, true), &error), error);
+    PerformerFeed feed;
+    const int a0 = feed.open_tap(0);
+    const int b0 = feed.open_tap(0); // a second consumer of avatar 0
+    const int a1 = feed.open_tap(1);
+    REQUIRE(wait_until([&] { return rx.recorded_pending() >= 2 * 60; }, 5000));
+    rx.stop();
+    const size_t pending = rx.recorded_pending();
+    feed.drain(rx);
+    CHECK(rx.recorded_pending() == 0);
+    std::vector<uint32_t> indices[3];
+    const int taps[3] = {a0, b0, a1};
+    for (int t = 0; t < 3; ++t) {
+        uint64_t last_sequence = 0;
+        while (const PerformerFrame* f = feed.next(taps[t])) {
+            CHECK(f->sequence > last_sequence);
+            last_sequence = f->sequence;
+            indices[t].push_back(f->frame_index);
+        }
+    }
+    CHECK(indices[0].size() + indices[2].size() == pending);
+    CHECK(indices[0] == indices[1]);
+    for (int t : {0, 2}) {
+        REQUIRE(!indices[t].empty());
+        CHECK(indices[t].front() == 100); // the first frame the simulator sent
+        for (size_t i = 1; i < indices[t].size(); ++i) {
+            CHECK(indices[t][i] == indices[t][i - 1] + 1); // no frame lost
+        }
+    }
+    // Avatar 0 had two taps: still one decode per frame.
+    CHECK(feed.decode_count() == pending);
+    CHECK(feed.tap_overflows(a0) == 0);
+    feed.close_tap(b0);
+    CHECK(feed.next(b0) == nullptr);
+}
+
+TEST_CASE("performer feed: a tap that is not read loses its oldest frames and counts them") {
+    Receiver rx;
+    std::string error;
+    REQUIRE_MESSAGE(rx.start(simulated(240, 1, true), &error), error);
+    PerformerFeed feed;
+    const int tap = feed.open_tap(0);
+    const size_t want = PerformerFeed::kTapFrames + 40;
+    REQUIRE(wait_until([&] { return rx.recorded_pending() >= want; }, 10000));
+    rx.stop();
+    const size_t pending = rx.recorded_pending();
+    feed.drain(rx);
+    CHECK(feed.tap_overflows(tap) == pending - PerformerFeed::kTapFrames);
+    size_t kept = 0;
+    uint32_t first = 0;
+    while (const PerformerFrame* f = feed.next(tap)) {
+        if (kept++ == 0) {
+            first = f->frame_index;
+        }
+    }
+    CHECK(kept == PerformerFeed::kTapFrames);
+    CHECK(first == 100 + (pending - PerformerFeed::kTapFrames)); // the newest frames survive
+}
+
+TEST_CASE("performer feed: the steady state makes no heap allocation") {
+    Receiver rx;
+    std::string error;
+    REQUIRE_MESSAGE(rx.start(simulated(240, 2, true), &error), error);
+    PerformerFeed feed;
+    const int tap = feed.open_tap(1);
+    REQUIRE(wait_until([&] { return feed.latest(rx, 0) && feed.latest(rx, 1); }, 5000));
+    feed.drain(rx);
+    while (feed.next(tap)) {
+    }
+    uint64_t decodes = feed.decode_count();
+    test::AllocationScope scope;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
+    while (std::chrono::steady_clock::now() < until) {
+        feed.latest(rx, 0);
+        feed.latest(rx, 1);
+        feed.drain(rx);
+        while (feed.next(tap)) {
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(3));
+    }
+    const uint64_t allocations = scope.count();
+    rx.stop();
+    CHECK(feed.decode_count() > decodes + 20);
+    CHECK(allocations == 0);
+}
