@@ -4,17 +4,30 @@
 		Records the output of an AxisMocapModifier3D into an Animation and an AnimationLibrary file.
 	</brief_description>
 	<description>
-		Between [method start] and [method stop] it keeps every new pose the [member modifier] writes (one per received frame, timed by when the frame arrived), then builds an [Animation] with a rotation-3D track for every bone and position-3D tracks for the bones whose position moves (the Hips, and the root with root motion). Keys are reduced within [member rotation_tolerance_deg] and [member position_tolerance_m] of the recorded curve. Track paths are relative to the root node of [member animation_player], so the clip plays back on that player.
+		Between [method start] and [method stop] it records every stream frame of the [member modifier]'s avatar, whatever the render rate: frames come from the [AxisMocapReceiver]'s lossless queue, not from render frames, and each is retargeted onto the rig with the modifier's mapping and settings (unfiltered). Keys sit at stream time (when each frame arrived), so a 120 Hz stream gives 120 keys per second before key reduction even with the main loop at 30 fps. Frames missing from the stream (a gap in the BVH frame_index) stay missing: the pose before the gap holds until the first frame after it, nothing is interpolated across it ([method get_dropped_frames] counts them). Then it builds an [Animation] with a rotation-3D track for every bone and position-3D tracks for the bones whose position moves (the Hips, and the root with root motion). Keys are reduced within [member rotation_tolerance_deg] and [member position_tolerance_m] of the recorded curve. Track paths are relative to the root node of [member animation_player], so the clip plays back on that player.
+		The animation carries metadata: [code]axis_first_frame_index[/code] (BVH frame_index of the first frame), [code]axis_dropped_frames[/code], and, when Axis Studio sends timecode, [code]axis_timecode[/code] (a [Dictionary] like [method AxisMocapReceiver.get_timecode]) of the first frame.
 		The take is added to the library [member library_name] of the player (created when missing) and saved to [member library_path]: [code].res[/code] (binary, compressed) by default, or [code].tres[/code]. The file is written next to the target as [code].&lt;name&gt;.saving.&lt;ext&gt;[/code] and then renamed over it, so a failed save never destroys an existing library. Existing takes are never replaced: a name already used gets a [code]_2[/code], [code]_3[/code], ... suffix.
 		It works in the editor as in a running game; in the editor the file system dock is told about the saved file.
 	</description>
 	<tutorials>
 	</tutorials>
 	<methods>
+		<method name="get_dropped_frames" qualifiers="const">
+			<return type="int" />
+			<description>
+				Stream frames missing from the current (or just stopped) take: the sum of its frame_index gaps.
+			</description>
+		</method>
+		<method name="get_last_bvh_path" qualifiers="const">
+			<return type="String" />
+			<description>
+				Path of the BVH file written for the last take (see [member export_bvh]), or empty.
+			</description>
+		</method>
 		<method name="get_recorded_frames" qualifiers="const">
 			<return type="int" />
 			<description>
-				Number of frames recorded in the current (or just stopped) take.
+				Number of stream frames recorded in the current (or just stopped) take, before key reduction.
 			</description>
 		</method>
 		<method name="get_recorded_length" qualifiers="const">
@@ -46,6 +59,9 @@
 	<members>
 		<member name="animation_player" type="NodePath" setter="set_animation_player" getter="get_animation_player" default="NodePath(&quot;&quot;)">
 			The [AnimationPlayer] that gets the take; track paths are relative to its [member AnimationMixer.root_node]. Without one, paths are relative to the skeleton's scene owner and only the file is written.
+		</member>
+		<member name="export_bvh" type="bool" setter="set_export_bvh" getter="get_export_bvh" default="false">
+			Also write each take as [code]&lt;take&gt;.bvh[/code] next to [member library_path] (or in [code]user://[/code] when that is empty): the performer's motion on the Axis skeleton the stream used (kind and rotation order of the receiver), 6 channels per joint in centimetres and degrees. [signal take_saved] is emitted with its path.
 		</member>
 		<member name="library_name" type="String" setter="set_library_name" getter="get_library_name" default="&quot;mocap&quot;">
 			Name of the [AnimationLibrary] in the player; the take plays as [code]"&lt;library_name&gt;/&lt;take&gt;"[/code].
@@ -83,7 +99,7 @@
 		<signal name="take_saved">
 			<param index="0" name="path" type="String" />
 			<description>
-				The library holding the take was saved to [param path].
+				The library holding the take, or its BVH file, was saved to [param path].
 			</description>
 		</signal>
 	</signals>

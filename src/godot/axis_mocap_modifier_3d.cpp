@@ -79,18 +79,24 @@ void AxisMocapModifier3D::_process_modification() {
     if (avatar != last_avatar) {
         last_avatar = avatar;
         stream.reset();
+        output_valid = false;
     }
-    axis::FrameInfo info;
-    uint32_t frame_index = 0;
-    if (!receiver->latest_pose(avatar, incoming_pose, &info, &frame_index)) {
+    // Decoded once per stream frame by the receiver, for every consumer of this avatar.
+    const axis::PerformerFrame* frame = receiver->shared_frame(avatar);
+    if (frame == nullptr) {
         pose_valid = false;
         return;
     }
-    if (stream.offer(source, info.sequence, double(info.receive_ns) * 1e-9, incoming_pose)) {
-        pose_frame_index = frame_index;
+    const bool fresh = stream.offer(source, frame->sequence, frame->receive_s(), frame->pose);
+    // Without a delay the shown pose only changes with a new frame: skip the retarget otherwise.
+    if (fresh || stream.delay() > 0 || !output_valid || output_setup != setup_revision) {
+        double shown_time = 0.0;
+        const axis::SourcePose& shown =
+            stream.sample(source, double(axis::monotonic_ns()) * 1e-9, shown_time);
+        rt.retarget(shown, output);
+        output_valid = true;
+        output_setup = setup_revision;
     }
-    const axis::SourcePose& shown = stream.sample(source, double(axis::monotonic_ns()) * 1e-9, pose_time);
-    rt.retarget(shown, output);
     const int count = target.size();
     for (int b = 0; b < count; ++b) {
         skeleton->set_bone_pose_rotation(b, to_godot(output.local[size_t(b)].rotation));
@@ -100,6 +106,36 @@ void AxisMocapModifier3D::_process_modification() {
     }
     pose_valid = true;
     emit_signal("pose_applied");
+}
+
+AxisMocapReceiver* AxisMocapModifier3D::followed_avatar(int64_t& r_avatar) const {
+    AxisMocapReceiver* receiver = find_receiver();
+    r_avatar = receiver ? receiver->resolve_avatar(avatar_index, avatar_name) : -1;
+    return receiver;
+}
+
+bool AxisMocapModifier3D::applied_pose(const axis::PerformerFrame& p_frame, axis::AppliedPose& r_applied) {
+    Skeleton3D* skeleton = get_skeleton();
+    AxisMocapReceiver* receiver = find_receiver();
+    if (skeleton == nullptr || receiver == nullptr || mocap_skeleton.is_null() ||
+        !ensure_setup(skeleton, receiver) || target.size() == 0) {
+        return false;
+    }
+    const size_t count = size_t(target.size());
+    r_applied.skeleton = &target;
+    r_applied.setup_revision = setup_revision;
+    r_applied.time_s = p_frame.receive_s();
+    r_applied.frame_index = p_frame.frame_index;
+    r_applied.timecode = p_frame.timecode;
+    if (r_applied.pose.local.size() != count) {
+        r_applied.pose.resize(int(count));
+        r_applied.carries_position.assign(count, 0);
+    }
+    rt.retarget(p_frame.pose, r_applied.pose);
+    for (size_t b = 0; b < count; ++b) {
+        r_applied.carries_position[b] = rt.drives_position(int(b)) ? 1 : 0;
+    }
+    return true;
 }
 
 bool AxisMocapModifier3D::calibrate() {
@@ -118,6 +154,7 @@ bool AxisMocapModifier3D::calibrate() {
 void AxisMocapModifier3D::_notification(int p_what) {
     if (p_what == NOTIFICATION_EXIT_TREE) {
         pose_valid = false;
+        output_valid = false;
         invalidate();
     }
 }

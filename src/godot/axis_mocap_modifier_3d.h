@@ -4,6 +4,7 @@
 #pragma once
 
 #include "axis_mocap_receiver.h"
+#include "core/record/applied_pose.h"
 #include "core/retarget/pose_stream.h"
 #include "core/retarget/retargeter.h"
 #include "mocap_skeleton.h"
@@ -32,15 +33,12 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
 
     void _process_modification() override;
 
-    // For AxisMocapRecorder (not bound): the rig and the pose written by the last pass.
-    const axis::TargetSkeleton& target_skeleton() const { return target; }
-    const axis::TargetPose& last_pose() const { return output; }
-    const axis::Retargeter& retargeter() const { return rt; }
-    // Seconds (steady clock) of the stream moment the last pose shows, and its BVH frame_index.
-    double last_pose_time() const { return pose_time; }
-    uint32_t last_frame_index() const { return pose_frame_index; }
-    // Bumps whenever the rig description (bones, names, rests) is rebuilt.
-    uint64_t get_setup_revision() const { return setup_revision; }
+    // For AxisMocapRecorder (not bound): one stream frame as this rig shows it (retargeted with
+    // this modifier's mapping and settings, unfiltered, at its stream time). False until the
+    // modifier is set up on its skeleton. Reuses `r_applied`'s storage.
+    bool applied_pose(const axis::PerformerFrame& p_frame, axis::AppliedPose& r_applied);
+    // The receiver and avatar this modifier follows (resolved now), or nullptr / -1.
+    AxisMocapReceiver* followed_avatar(int64_t& r_avatar) const;
 
   protected:
     static void _bind_methods();
@@ -66,14 +64,13 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     axis::TargetSkeleton target;
     axis::SourceSkeleton source;
     axis::Retargeter rt;
-    axis::SourcePose incoming_pose; // newest frame from the receiver's mailbox
-    axis::PoseStream stream;        // filtering and render-time resampling
+    axis::PoseStream stream; // per-rig filtering and render-time resampling of the shared pose
     axis::TargetPose output;
 
     int64_t last_avatar = -1;
     bool pose_valid = false;
-    double pose_time = 0.0;
-    uint32_t pose_frame_index = 0;
+    bool output_valid = false; // `output` is the retarget of the stream's current frame
+    uint64_t output_setup = 0;
 };
 
 } // namespace godot

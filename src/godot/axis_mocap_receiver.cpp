@@ -35,9 +35,8 @@ AxisMocapReceiver::~AxisMocapReceiver() {
 }
 
 void AxisMocapReceiver::refresh_source_skeleton() {
-    source =
-        axis::SourceSkeleton::standard(core_kind(skeleton_kind), axis::RotationOrder(int(rotation_order)));
-    ++source_revision;
+    feed.set_skeleton(
+        axis::SourceSkeleton::standard(core_kind(skeleton_kind), axis::RotationOrder(int(rotation_order))));
 }
 
 void AxisMocapReceiver::restart_if_running() {
@@ -153,12 +152,15 @@ bool AxisMocapReceiver::start() {
     config.sim.avatar_count = simulator_avatars;
     config.sim.rate_hz = simulator_rate;
     config.sim.rotation_order = axis::RotationOrder(int(rotation_order));
+    // Recorders read every frame from here (through the feed's taps); drained every process.
+    config.enable_record_queue = true;
     config.sim.kind = simulator_packets == SIMULATOR_PACKETS_CALC         ? axis::SimPacketKind::Calc
                       : simulator_packets == SIMULATOR_PACKETS_BVH_STRING ? axis::SimPacketKind::String
                                                                           : axis::SimPacketKind::BvhB;
 
     // A fresh core receiver per start: avatars, mailboxes and stats describe this session only.
     receiver = std::make_unique<axis::Receiver>();
+    feed.clear(); // sequences restart with the new session
     calc_sequence.clear();
     was_connected = false;
     std::string error;
@@ -205,6 +207,7 @@ void AxisMocapReceiver::_notification(int p_what) {
         break;
     case NOTIFICATION_PROCESS:
         drain_events();
+        feed.drain(*receiver); // keeps the record queue short whether or not anybody records
         if (emit_calc_frames) {
             poll_calc_frames();
         }
@@ -269,16 +272,43 @@ int64_t AxisMocapReceiver::resolve_avatar(int p_index, const String& p_name) con
     return receiver->find_avatar(axis_godot::to_std(p_name));
 }
 
-bool AxisMocapReceiver::latest_pose(int64_t p_avatar, axis::SourcePose& r_pose, axis::FrameInfo* r_info,
-                                    uint32_t* r_frame_index) const {
-    if (p_avatar < 0 || !receiver->latest_bvh(uint32_t(p_avatar), scratch_bvh, r_info)) {
+const axis::PerformerFrame* AxisMocapReceiver::shared_frame(int64_t p_avatar) const {
+    return feed.latest(*receiver, p_avatar);
+}
+
+const axis::SourcePose* AxisMocapReceiver::shared_pose(int p_avatar_index, uint64_t* r_sequence) const {
+    const axis::PerformerFrame* frame = shared_frame(p_avatar_index);
+    if (frame == nullptr) {
+        return nullptr;
+    }
+    if (r_sequence) {
+        *r_sequence = frame->sequence;
+    }
+    return &frame->pose;
+}
+
+bool AxisMocapReceiver::latest_pose(int64_t p_avatar, axis::SourcePose& r_pose) const {
+    const axis::PerformerFrame* frame = shared_frame(p_avatar);
+    if (frame == nullptr) {
         return false;
     }
-    if (r_frame_index) {
-        *r_frame_index = scratch_bvh.frame_index;
-    }
-    axis::pose_from_frame(source, scratch_bvh, r_pose);
+    r_pose = frame->pose;
     return true;
+}
+
+int AxisMocapReceiver::open_stream_tap(int64_t p_avatar) {
+    ERR_FAIL_COND_V_MSG(p_avatar < 0, -1, "AxisMocapReceiver: no such avatar.");
+    feed.drain(*receiver); // frames queued before the tap opened belong to nobody
+    return feed.open_tap(uint32_t(p_avatar));
+}
+
+void AxisMocapReceiver::close_stream_tap(int p_tap) {
+    feed.close_tap(p_tap);
+}
+
+const axis::PerformerFrame* AxisMocapReceiver::next_stream_frame(int p_tap) {
+    feed.drain(*receiver);
+    return feed.next(p_tap);
 }
 
 TypedArray<Dictionary> AxisMocapReceiver::get_avatars() const {
@@ -304,20 +334,20 @@ TypedArray<Dictionary> AxisMocapReceiver::get_avatars() const {
 
 Transform3D AxisMocapReceiver::get_bone_transform(int p_avatar, int p_bone) const {
     ERR_FAIL_INDEX_V(p_bone, axis::kBoneCount, Transform3D());
-    if (!latest_pose(p_avatar, scratch_pose)) {
+    const axis::SourcePose* pose = shared_pose(p_avatar);
+    if (pose == nullptr) {
         return Transform3D();
     }
-    return Transform3D(Basis(to_godot(scratch_pose.local_rotation[p_bone])),
-                       to_godot(scratch_pose.local_position[p_bone]));
+    return Transform3D(Basis(to_godot(pose->local_rotation[p_bone])), to_godot(pose->local_position[p_bone]));
 }
 
 Transform3D AxisMocapReceiver::get_bone_global_transform(int p_avatar, int p_bone) const {
     ERR_FAIL_INDEX_V(p_bone, axis::kBoneCount, Transform3D());
-    if (!latest_pose(p_avatar, scratch_pose)) {
+    const axis::SourcePose* pose = shared_pose(p_avatar);
+    if (pose == nullptr) {
         return Transform3D();
     }
-    return Transform3D(Basis(to_godot(scratch_pose.global_rotation[p_bone])),
-                       to_godot(scratch_pose.global_position[p_bone]));
+    return Transform3D(Basis(to_godot(pose->global_rotation[p_bone])), to_godot(pose->global_position[p_bone]));
 }
 
 Dictionary AxisMocapReceiver::get_calc_frame(int p_avatar) const {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/net/receiver.h"
+#include "core/retarget/performer_feed.h"
 #include "core/retarget/source_pose.h"
 #include "core/retarget/source_skeleton.h"
 
@@ -81,14 +82,26 @@ class AxisMocapReceiver : public Node {
 
     // For the other classes of the extension (not bound).
     const axis::Receiver& core() const { return *receiver; }
-    const axis::SourceSkeleton& source_skeleton() const { return source; }
+    // The performer skeleton (kind + rotation order): the one source of truth for every consumer.
+    const axis::SourceSkeleton& source_skeleton() const { return feed.skeleton(); }
     // Avatar index for a name ("" = p_index), or -1 when no avatar has that name.
     int64_t resolve_avatar(int p_index, const String& p_name) const;
     // Bumps whenever the source skeleton (kind or rotation order) changes.
-    uint64_t get_source_revision() const { return source_revision; }
-    // Source pose of the newest BVH frame of an avatar; false when none has arrived.
-    bool latest_pose(int64_t p_avatar, axis::SourcePose& r_pose, axis::FrameInfo* r_info = nullptr,
-                     uint32_t* r_frame_index = nullptr) const;
+    uint64_t get_source_revision() const { return feed.revision(); }
+    // The newest BVH frame of an avatar decoded onto the source skeleton, shared by every consumer
+    // (modifiers, XR publishers): decoded (Euler -> quaternion + FK) once per stream frame, when the
+    // mailbox sequence changes. nullptr when none has arrived. Valid until the next call.
+    const axis::PerformerFrame* shared_frame(int64_t p_avatar) const;
+    // The pose of shared_frame() and its sequence (changes with each new stream frame).
+    const axis::SourcePose* shared_pose(int p_avatar_index, uint64_t* r_sequence = nullptr) const;
+    // Source pose of the newest BVH frame of an avatar (a copy of shared_pose); false when none.
+    bool latest_pose(int64_t p_avatar, axis::SourcePose& r_pose) const;
+    // Lossless stream for recorders: every BVH frame of an avatar from now on, decoded once even
+    // when several taps share the avatar. open allocates; next_stream_frame never does.
+    int open_stream_tap(int64_t p_avatar);
+    void close_stream_tap(int p_tap);
+    // The oldest frame of the tap not yet returned (pulls the record queue first), or nullptr.
+    const axis::PerformerFrame* next_stream_frame(int p_tap);
 
   protected:
     static void _bind_methods();
@@ -115,13 +128,11 @@ class AxisMocapReceiver : public Node {
     bool emit_calc_frames = false;
 
     std::unique_ptr<axis::Receiver> receiver;
-    axis::SourceSkeleton source;
-    uint64_t source_revision = 1;
+    mutable axis::PerformerFeed feed;
     bool was_connected = false;
 
     // Scratch, reused so that the per-frame paths do not allocate.
     mutable axis::BvhFrame scratch_bvh;
-    mutable axis::SourcePose scratch_pose;
     mutable std::vector<axis::AvatarInfo> scratch_avatars;
     std::vector<uint64_t> calc_sequence; // last calc sequence announced, per avatar index
     mutable axis::CalcFrame scratch_calc;

@@ -1,5 +1,6 @@
 #include "axis_mocap_recorder.h"
 
+#include "core/io/bvh_file.h"
 #include "godot_conversions.h"
 
 #include <godot_cpp/classes/dir_access.hpp>
@@ -57,61 +58,88 @@ bool AxisMocapRecorder::start(const String& p_take_name) {
     if (current_take.is_empty()) {
         current_take = "take";
     }
-    // The modifier may not have run yet (no frame, or first pass pending): the rig is captured with
-    // the first recorded pose instead.
-    skeleton = axis::TargetSkeleton();
+    int64_t avatar = -1;
+    AxisMocapReceiver* receiver = modifier->followed_avatar(avatar);
+    ERR_FAIL_NULL_V_MSG(receiver, false, "AxisMocapRecorder: the modifier has no receiver.");
+    ERR_FAIL_COND_V_MSG(avatar < 0, false, "AxisMocapRecorder: the modifier's avatar is not in the stream.");
+    // Every stream frame of the avatar from now on, in order, whatever the render rate.
+    tap = receiver->open_stream_tap(avatar);
+    ERR_FAIL_COND_V_MSG(tap < 0, false, "AxisMocapRecorder: could not open the receiver's stream.");
+    recorded_receiver = ObjectID(receiver->get_instance_id());
     recorded_modifier = ObjectID(modifier->get_instance_id());
+    // The rig is captured with the first recorded frame (the modifier may not be set up yet).
     recorded_setup = 0;
     first_time = -1.0;
     last_time = 0.0;
-    last_pose_time = -1.0;
+    first_timecode = Dictionary();
+    first_frame_index = 0;
+    stopped_frames = 0;
+    stopped_dropped = 0;
     recorder = axis::TakeRecorder();
+    source_recorder = axis::TakeRecorder();
+    source_recorder.begin_source(receiver->source_skeleton());
     recording = true;
-    const Callable callback = callable_mp(this, &AxisMocapRecorder::on_pose_applied);
-    if (!modifier->is_connected("pose_applied", callback)) {
-        modifier->connect("pose_applied", callback);
-    }
+    set_process_internal(true);
     emit_signal("recording_started", current_take);
     return true;
 }
 
-void AxisMocapRecorder::on_pose_applied() {
-    if (!recording) {
-        return;
+uint64_t AxisMocapRecorder::dropped_frames() const {
+    uint64_t missing = 0;
+    for (const axis::FrameGap& gap : recorder.gaps()) {
+        missing += gap.missing();
     }
+    return missing;
+}
+
+void AxisMocapRecorder::end_tap() {
+    if (AxisMocapReceiver* receiver =
+            Object::cast_to<AxisMocapReceiver>(ObjectDB::get_instance(recorded_receiver))) {
+        receiver->close_stream_tap(tap);
+    }
+    tap = -1;
+    set_process_internal(false);
+}
+
+void AxisMocapRecorder::pull_stream() {
+    AxisMocapReceiver* receiver = Object::cast_to<AxisMocapReceiver>(ObjectDB::get_instance(recorded_receiver));
     AxisMocapModifier3D* modifier =
         Object::cast_to<AxisMocapModifier3D>(ObjectDB::get_instance(recorded_modifier));
-    if (modifier == nullptr) {
+    if (!recording || receiver == nullptr || modifier == nullptr || tap < 0) {
         return;
     }
-    if (recorded_setup == 0) {
-        recorded_setup = modifier->get_setup_revision();
-        skeleton = modifier->target_skeleton();
-        std::vector<int> position_bones;
-        for (int b = 0; b < skeleton.size(); ++b) {
-            if (modifier->retargeter().drives_position(b)) {
-                position_bones.push_back(b);
+    while (const axis::PerformerFrame* frame = receiver->next_stream_frame(tap)) {
+        if (!modifier->applied_pose(*frame, applied)) {
+            continue; // the modifier cannot drive its rig (yet): nothing to record for this frame
+        }
+        if (recorded_setup == 0) {
+            recorded_setup = applied.setup_revision;
+            recorder.begin_target(*applied.skeleton, applied.position_bones());
+            recorder.reserve(120 * 60);
+            first_time = applied.time_s;
+            first_frame_index = applied.frame_index;
+            if (applied.timecode) {
+                first_timecode["hour"] = int64_t(applied.timecode->hour);
+                first_timecode["minute"] = int64_t(applied.timecode->minute);
+                first_timecode["second"] = int64_t(applied.timecode->second);
+                first_timecode["frame"] = int64_t(applied.timecode->frame);
+                first_timecode["rate_code"] = int64_t(applied.timecode->rate_code);
+            }
+        } else if (recorded_setup != applied.setup_revision) {
+            // The rig or mapping changed under the take: its keys would no longer match the tracks.
+            UtilityFunctions::push_warning("AxisMocapRecorder: the modifier was reconfigured; the take ends here.");
+            recording = false;
+            end_tap();
+            return;
+        }
+        // Keys at stream time (when the frame arrived), not at render time.
+        if (recorder.add_applied(applied)) {
+            last_time = applied.time_s - first_time;
+            if (export_bvh) {
+                source_recorder.add_source_pose(frame->receive_s(), frame->frame_index, frame->pose);
             }
         }
-        recorder.begin_target(skeleton, position_bones);
-        recorder.reserve(60 * 60);
-    } else if (recorded_setup != modifier->get_setup_revision()) {
-        // The rig or mapping changed under the take: its keys would no longer match the tracks.
-        UtilityFunctions::push_warning(
-            "AxisMocapRecorder: the modifier was reconfigured; the take ends here.");
-        recording = false;
-        return;
     }
-    const double pose_time = modifier->last_pose_time();
-    if (pose_time <= last_pose_time) {
-        return; // the same stream frame, shown again
-    }
-    last_pose_time = pose_time;
-    if (first_time < 0.0) {
-        first_time = pose_time;
-    }
-    last_time = pose_time - first_time;
-    recorder.add_target_pose(last_time, modifier->last_frame_index(), modifier->last_pose());
 }
 
 Ref<Animation> AxisMocapRecorder::build_animation(const axis::Take& p_take) const {
@@ -189,19 +217,23 @@ bool AxisMocapRecorder::save_library(const Ref<AnimationLibrary>& p_library) {
 Ref<Animation> AxisMocapRecorder::stop() {
     ERR_FAIL_COND_V_MSG(!recording && recorder.frame_count() == 0, Ref<Animation>(),
                         "AxisMocapRecorder: not recording.");
+    pull_stream(); // the frames that arrived since the last process belong to the take
     recording = false;
-    if (Object* modifier = ObjectDB::get_instance(recorded_modifier)) {
-        const Callable callback = callable_mp(this, &AxisMocapRecorder::on_pose_applied);
-        if (modifier->is_connected("pose_applied", callback)) {
-            modifier->disconnect("pose_applied", callback);
-        }
-    }
+    end_tap();
+    stopped_frames = recorder.frame_count();
+    stopped_dropped = int(dropped_frames());
     axis::KeyReductionBounds bounds;
     bounds.rotation_degrees = float(rotation_tolerance_deg);
     bounds.position_metres = float(position_tolerance_m);
     const axis::Take take = recorder.finish(bounds);
     recorder = axis::TakeRecorder();
     const Ref<Animation> animation = build_animation(take);
+    // Where the take sits in the performance: the first frame's stream identity.
+    animation->set_meta("axis_first_frame_index", int64_t(first_frame_index));
+    animation->set_meta("axis_dropped_frames", int64_t(stopped_dropped));
+    if (!first_timecode.is_empty()) {
+        animation->set_meta("axis_timecode", first_timecode);
+    }
 
     AnimationPlayer* player = find_player();
     const StringName lib_name(library_name);
@@ -229,6 +261,12 @@ Ref<Animation> AxisMocapRecorder::stop() {
         player->add_animation_library(lib_name, library);
     }
     current_take = name;
+    last_bvh_path = String();
+    if (export_bvh && !write_take_bvh(name)) {
+        // The AnimationLibrary is still saved below: one failed export loses nothing else.
+        last_bvh_path = String();
+    }
+    source_recorder = axis::TakeRecorder();
     emit_signal("recording_stopped", name, animation);
     if (!library_path.is_empty() && save_library(library)) {
         emit_signal("take_saved", library_path);
@@ -236,7 +274,42 @@ Ref<Animation> AxisMocapRecorder::stop() {
     return animation;
 }
 
+bool AxisMocapRecorder::write_take_bvh(const String& p_name) {
+    // Next to the AnimationLibrary, on the performer's skeleton (the hierarchy the stream used).
+    const String dir = library_path.is_empty() ? String("user://") : library_path.get_base_dir();
+    const String path = dir.path_join(p_name.validate_filename() + ".bvh");
+    axis::BvhFile bvh;
+    std::string error;
+    if (!source_recorder.to_bvh(bvh, 0, &error)) {
+        UtilityFunctions::push_error("AxisMocapRecorder: BVH export failed: ", to_godot(error));
+        return false;
+    }
+    const std::string text = axis::write_bvh(bvh);
+    const Ref<FileAccess> file = FileAccess::open(path, FileAccess::WRITE);
+    if (file.is_null()) {
+        UtilityFunctions::push_error("AxisMocapRecorder: could not write ", path, " (error ",
+                                     int64_t(FileAccess::get_open_error()), ").");
+        return false;
+    }
+    PackedByteArray bytes;
+    bytes.resize(int64_t(text.size()));
+    memcpy(bytes.ptrw(), text.data(), text.size());
+    file->store_buffer(bytes);
+    file->close();
+    if (file->get_error() != OK && file->get_error() != ERR_FILE_EOF) {
+        UtilityFunctions::push_error("AxisMocapRecorder: could not write ", path, ".");
+        return false;
+    }
+    last_bvh_path = path;
+    emit_signal("take_saved", path);
+    return true;
+}
+
 void AxisMocapRecorder::_notification(int p_what) {
+    if (p_what == NOTIFICATION_INTERNAL_PROCESS) {
+        pull_stream();
+        return;
+    }
     if (p_what == NOTIFICATION_EXIT_TREE && recording) {
         // Leaving the scene (or closing the editor) ends the take; what was recorded is kept.
         stop();
@@ -266,6 +339,10 @@ void AxisMocapRecorder::_bind_methods() {
     ClassDB::bind_method(D_METHOD("is_recording"), &AxisMocapRecorder::is_recording);
     ClassDB::bind_method(D_METHOD("get_recorded_frames"), &AxisMocapRecorder::get_recorded_frames);
     ClassDB::bind_method(D_METHOD("get_recorded_length"), &AxisMocapRecorder::get_recorded_length);
+    ClassDB::bind_method(D_METHOD("get_dropped_frames"), &AxisMocapRecorder::get_dropped_frames);
+    ClassDB::bind_method(D_METHOD("get_last_bvh_path"), &AxisMocapRecorder::get_last_bvh_path);
+    ClassDB::bind_method(D_METHOD("set_export_bvh", "enabled"), &AxisMocapRecorder::set_export_bvh);
+    ClassDB::bind_method(D_METHOD("get_export_bvh"), &AxisMocapRecorder::get_export_bvh);
 
     ADD_PROPERTY(PropertyInfo(Variant::NODE_PATH, "modifier", PROPERTY_HINT_NODE_PATH_VALID_TYPES,
                               "AxisMocapModifier3D"),
@@ -283,6 +360,8 @@ void AxisMocapRecorder::_bind_methods() {
     ADD_PROPERTY(
         PropertyInfo(Variant::FLOAT, "position_tolerance_m", PROPERTY_HINT_RANGE, "0,0.05,0.0001,suffix:m"),
         "set_position_tolerance_m", "get_position_tolerance_m");
+
+    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "export_bvh"), "set_export_bvh", "get_export_bvh");
 
     ADD_SIGNAL(MethodInfo("recording_started", PropertyInfo(Variant::STRING, "take_name")));
     ADD_SIGNAL(

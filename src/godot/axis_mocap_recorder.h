@@ -34,18 +34,28 @@ class AxisMocapRecorder : public Node {
     void set_position_tolerance_m(double p_metres) { position_tolerance_m = p_metres < 0 ? 0 : p_metres; }
     double get_position_tolerance_m() const { return position_tolerance_m; }
 
+    void set_export_bvh(bool p_enabled) { export_bvh = p_enabled; }
+    bool get_export_bvh() const { return export_bvh; }
+
     bool start(const String& p_take_name = String());
     Ref<Animation> stop();
     bool is_recording() const { return recording; }
-    int get_recorded_frames() const { return recorder.frame_count(); }
+    // Stream frames in the current take, or in the one just stopped.
+    int get_recorded_frames() const { return recording ? recorder.frame_count() : stopped_frames; }
     double get_recorded_length() const { return last_time; }
+    int get_dropped_frames() const { return recording ? int(dropped_frames()) : stopped_dropped; }
+    String get_last_bvh_path() const { return last_bvh_path; }
 
   protected:
     static void _bind_methods();
     void _notification(int p_what);
 
   private:
-    void on_pose_applied();
+    // Takes every stream frame the receiver queued for this take since the last call.
+    void pull_stream();
+    void end_tap();
+    uint64_t dropped_frames() const;
+    bool write_take_bvh(const String& p_name);
     Ref<Animation> build_animation(const axis::Take& p_take) const;
     bool save_library(const Ref<AnimationLibrary>& p_library);
     String unique_name(const Ref<AnimationLibrary>& p_library, const String& p_name) const;
@@ -60,16 +70,25 @@ class AxisMocapRecorder : public Node {
     double rotation_tolerance_deg = 0.1;
     double position_tolerance_m = 0.0005;
 
+    bool export_bvh = false;
+
     bool recording = false;
     String current_take;
     ObjectID recorded_modifier;
+    ObjectID recorded_receiver;
+    int tap = -1; // the receiver's stream tap of this take
     uint64_t recorded_setup = 0;
     NodePath skeleton_path; // relative to the animation root, captured at start()
-    axis::TargetSkeleton skeleton;
     axis::TakeRecorder recorder;
+    axis::TakeRecorder source_recorder; // the performer's own motion, for the BVH export
+    axis::AppliedPose applied;
+    Dictionary first_timecode;
+    uint32_t first_frame_index = 0;
     double first_time = -1.0;
     double last_time = 0.0;
-    double last_pose_time = -1.0;
+    int stopped_frames = 0;
+    int stopped_dropped = 0;
+    String last_bvh_path;
 };
 
 } // namespace godot
