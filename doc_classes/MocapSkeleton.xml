@@ -49,19 +49,22 @@
 		</method>
 		<method name="get_axis_bone_names" qualifiers="static">
 			<return type="PackedStringArray" />
+			<param index="0" name="skeleton_kind" type="int" enum="AxisMocapReceiver.SkeletonKind" default="0" />
 			<description>
-				All 59 Axis Studio bone names, the keys [member bone_map] accepts.
+				All 59 bone names of [param skeleton_kind] (pass the receiver's [member AxisMocapReceiver.skeleton_kind]): the keys [member bone_map] accepts for that stream. Axis Studio has [code]Neck1[/code], Axis Neuron has [code]Spine3[/code].
 			</description>
 		</method>
 		<method name="get_body_bone_names" qualifiers="static">
 			<return type="PackedStringArray" />
+			<param index="0" name="skeleton_kind" type="int" enum="AxisMocapReceiver.SkeletonKind" default="0" />
 			<description>
-				The Axis bones that are not part of a hand's fingers (switched by [member enable_body]).
+				The bones of [param skeleton_kind] that are not part of a hand's fingers (switched by [member enable_body]).
 			</description>
 		</method>
 		<method name="get_hand_bone_names" qualifiers="static">
 			<return type="PackedStringArray" />
 			<param index="0" name="left" type="bool" />
+			<param index="1" name="skeleton_kind" type="int" enum="AxisMocapReceiver.SkeletonKind" default="0" />
 			<description>
 				The finger bones of the left or right hand (switched by [member enable_left_hand] and [member enable_right_hand]).
 			</description>
@@ -96,8 +99,9 @@
 		<method name="validate" qualifiers="const">
 			<return type="PackedStringArray" />
 			<param index="0" name="skeleton" type="Skeleton3D" />
+			<param index="1" name="skeleton_kind" type="int" default="-1" />
 			<description>
-				Human-readable problems of the mapping, empty when there are none: a required bone (Hips, Spine, Head, arms, legs) not mapped, a name that is not an Axis bone, a target that is not a bone of [param skeleton], a target bone used twice, and broken parent order (an Axis bone's target not below the target of its mapped Axis ancestor). Pass [code]null[/code] to check only what does not need the rig.
+				Human-readable problems of the mapping for a stream of [param skeleton_kind] (an [enum AxisMocapReceiver.SkeletonKind]; [code]-1[/code]: the kind the map was made for, [member source_skeleton]), empty when there are none: the map was made for the other skeleton kind, a required bone (Hips, Spine, Head, arms, legs) not mapped, a name that is not an Axis bone, a target that is not a bone of [param skeleton], a target bone used twice, and broken parent order (an Axis bone's target not below the target of its mapped Axis ancestor). Pass [code]null[/code] to check only what does not need the rig.
 			</description>
 		</method>
 	</methods>
@@ -153,8 +157,8 @@
 		<member name="root_motion" type="bool" setter="set_root_motion" getter="get_root_motion" default="false">
 			Put the horizontal Hips motion and the facing direction on the rig's root bone (an ancestor of the mapped Hips named "Root"); the Hips keep the same world transform.
 		</member>
-		<member name="source_skeleton" type="int" setter="set_source_skeleton" getter="get_source_skeleton" enum="AxisMocapReceiver.SkeletonKind" default="0">
-			Which Axis skeleton the bone names in [member bone_map] refer to.
+		<member name="source_skeleton" type="int" setter="set_source_skeleton" getter="get_source_skeleton" enum="AxisMocapReceiver.SkeletonKind" default="0" deprecated="The receiver's [member AxisMocapReceiver.skeleton_kind] decides which skeleton the stream uses.">
+			The skeleton kind the bone map was made for (the mapping editor sets it from the receiver; it is stored but not shown). When driving, the names in [member bone_map] are read as bones of the receiver's [member AxisMocapReceiver.skeleton_kind]; if that differs from this, the modifier and [method validate] warn that the map should be made again.
 		</member>
 	</members>
 	<constants>

@@ -347,7 +347,8 @@ Transform3D AxisMocapReceiver::get_bone_global_transform(int p_avatar, int p_bon
     if (pose == nullptr) {
         return Transform3D();
     }
-    return Transform3D(Basis(to_godot(pose->global_rotation[p_bone])), to_godot(pose->global_position[p_bone]));
+    return Transform3D(Basis(to_godot(pose->global_rotation[p_bone])),
+                       to_godot(pose->global_position[p_bone]));
 }
 
 Dictionary AxisMocapReceiver::get_calc_frame(int p_avatar) const {
@@ -380,7 +381,7 @@ Dictionary AxisMocapReceiver::get_calc_frame(int p_avatar) const {
         }
         for (int i = 0; i < legacy.bone_count; ++i) {
             const axis::LegacyCalcBone& bone = legacy.bones[i];
-            const Vector4 xyzw(bone.quat_wxyz.y, bone.quat_wxyz.z, bone.quat_wxyz.w, bone.quat_wxyz.x);
+            const Vector4 xyzw = to_godot(bone.quat_xyzw());
             sensor_quat.push_back(xyzw);
             bone_quat.push_back(xyzw);
             gyro.push_back(to_godot(bone.gyro));

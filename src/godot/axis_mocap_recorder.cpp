@@ -102,7 +102,8 @@ void AxisMocapRecorder::end_tap() {
 }
 
 void AxisMocapRecorder::pull_stream() {
-    AxisMocapReceiver* receiver = Object::cast_to<AxisMocapReceiver>(ObjectDB::get_instance(recorded_receiver));
+    AxisMocapReceiver* receiver =
+        Object::cast_to<AxisMocapReceiver>(ObjectDB::get_instance(recorded_receiver));
     AxisMocapModifier3D* modifier =
         Object::cast_to<AxisMocapModifier3D>(ObjectDB::get_instance(recorded_modifier));
     if (!recording || receiver == nullptr || modifier == nullptr || tap < 0) {
@@ -127,7 +128,8 @@ void AxisMocapRecorder::pull_stream() {
             }
         } else if (recorded_setup != applied.setup_revision) {
             // The rig or mapping changed under the take: its keys would no longer match the tracks.
-            UtilityFunctions::push_warning("AxisMocapRecorder: the modifier was reconfigured; the take ends here.");
+            UtilityFunctions::push_warning(
+                "AxisMocapRecorder: the modifier was reconfigured; the take ends here.");
             recording = false;
             end_tap();
             return;

@@ -4,6 +4,7 @@
 #include "core/retarget/auto_map.h"
 #include "core/retarget/bone_mask.h"
 #include "core/retarget/calibration.h"
+#include "core/retarget/mapping_validation.h"
 #include "godot_conversions.h"
 
 #include <algorithm>
@@ -18,21 +19,17 @@ using axis_godot::to_std;
 
 namespace {
 
-// Bones a humanoid cannot be driven without (the rest fold into their mapped neighbours).
-constexpr std::string_view kRequiredBones[] = {
-    "Hips",      "Spine",     "Head",    "LeftArm",  "LeftForeArm", "LeftHand", "RightArm",  "RightForeArm",
-    "RightHand", "LeftUpLeg", "LeftLeg", "LeftFoot", "RightUpLeg",  "RightLeg", "RightFoot",
-};
-
-PackedStringArray names_where(bool (*keep)(int bone)) {
-    PackedStringArray names;
-    const axis::BoneTable& table = axis::bone_table(axis::SkeletonKind::AxisStudio);
-    for (int i = 0; i < axis::kBoneCount; ++i) {
-        if (keep(i)) {
-            names.push_back(to_godot(table.names[size_t(i)]));
-        }
+PackedStringArray to_godot_names(const std::vector<std::string_view>& names) {
+    PackedStringArray out;
+    for (std::string_view name : names) {
+        out.push_back(to_godot(name));
     }
-    return names;
+    return out;
+}
+
+axis::SkeletonKind kind_of(AxisMocapReceiver::SkeletonKind kind) {
+    return kind == AxisMocapReceiver::SKELETON_AXIS_NEURON ? axis::SkeletonKind::AxisNeuron
+                                                           : axis::SkeletonKind::AxisStudio;
 }
 
 } // namespace
@@ -43,8 +40,7 @@ void MocapSkeleton::changed() {
 }
 
 axis::SkeletonKind MocapSkeleton::core_kind() const {
-    return source_skeleton == AxisMocapReceiver::SKELETON_AXIS_NEURON ? axis::SkeletonKind::AxisNeuron
-                                                                      : axis::SkeletonKind::AxisStudio;
+    return kind_of(source_skeleton);
 }
 
 void MocapSkeleton::set_source_skeleton(AxisMocapReceiver::SkeletonKind p_kind) {
@@ -137,13 +133,14 @@ void MocapSkeleton::set_calibration(const PackedFloat32Array& p_data) {
     changed();
 }
 
-axis::BoneMapping MocapSkeleton::build_mapping(const axis::TargetSkeleton& p_target) const {
+axis::BoneMapping MocapSkeleton::build_mapping(const axis::TargetSkeleton& p_target,
+                                               axis::SkeletonKind p_kind) const {
     axis::BoneMapping mapping;
     const Array keys = bone_map.keys();
     for (int64_t i = 0; i < keys.size(); ++i) {
         const String axis_name = keys[i];
         const String target_name = bone_map[keys[i]];
-        const int source = axis::find_bone(core_kind(), to_std(axis_name));
+        const int source = axis::find_bone(p_kind, to_std(axis_name));
         if (source >= 0 && !target_name.is_empty()) {
             mapping.set(source, to_std(target_name), p_target);
         }
@@ -174,12 +171,16 @@ axis::RetargetSettings MocapSkeleton::build_settings() const {
 bool MocapSkeleton::configure(axis::Retargeter& r_retargeter, const axis::SourceSkeleton& p_source,
                               const axis::TargetSkeleton& p_target, String* r_error) const {
     std::string error;
-    const axis::BoneMapping mapping = build_mapping(p_target);
+    // The receiver's skeleton kind decides which names the map's keys mean.
+    const axis::BoneMapping mapping = build_mapping(p_target, p_source.kind);
     if (!r_retargeter.setup(p_source, p_target, mapping, &error)) {
         if (r_error) {
             *r_error = to_godot(error);
         }
         return false;
+    }
+    if (r_error) {
+        *r_error = to_godot(axis::skeleton_kind_mismatch(core_kind(), p_source.kind));
     }
     r_retargeter.set_settings(build_settings());
     if (!calibration.is_empty()) {
@@ -252,78 +253,33 @@ String MocapSkeleton::get_target_bone(const String& p_axis_bone) const {
     return bone_map.get(p_axis_bone, String());
 }
 
-PackedStringArray MocapSkeleton::validate(Skeleton3D* p_skeleton) const {
-    PackedStringArray problems;
-    const axis::BoneTable& table = axis::bone_table(core_kind());
+std::vector<axis::MappingEntry> MocapSkeleton::mapping_entries() const {
+    std::vector<axis::MappingEntry> entries;
     const Array keys = bone_map.keys();
     for (int64_t i = 0; i < keys.size(); ++i) {
-        const String axis_name = keys[i];
-        if (axis::find_bone(core_kind(), to_std(axis_name)) < 0) {
-            problems.push_back("\"" + axis_name + String("\" is not a bone of the source skeleton."));
-        }
+        entries.push_back({to_std(String(keys[i])), to_std(String(bone_map[keys[i]]))});
     }
-    for (std::string_view required : kRequiredBones) {
-        if (String(bone_map.get(to_godot(required), String())).is_empty()) {
-            problems.push_back("Required bone \"" + to_godot(required) + String("\" is not mapped."));
-        }
+    return entries;
+}
+
+PackedStringArray MocapSkeleton::validate(Skeleton3D* p_skeleton, int p_skeleton_kind) const {
+    const axis::SkeletonKind kind =
+        p_skeleton_kind < 0 ? core_kind() : kind_of(AxisMocapReceiver::SkeletonKind(p_skeleton_kind));
+    PackedStringArray problems;
+    const std::string mismatch = axis::skeleton_kind_mismatch(core_kind(), kind);
+    if (!mismatch.empty()) {
+        problems.push_back(to_godot(mismatch));
     }
+    std::vector<std::string> found;
     if (p_skeleton == nullptr) {
-        return problems;
+        found = axis::validate_mapping(kind, mapping_entries());
+    } else {
+        const axis::TargetSkeleton target = axis_godot::target_from_skeleton(*p_skeleton);
+        found =
+            axis::validate_mapping(kind, mapping_entries(), &target, to_std(String(p_skeleton->get_name())));
     }
-    const axis::TargetSkeleton target = axis_godot::target_from_skeleton(*p_skeleton);
-    std::vector<int> used_by(size_t(target.size()), -1);
-    std::vector<int> target_of(axis::kBoneCount, -1);
-    for (int s = 0; s < axis::kBoneCount; ++s) {
-        const String axis_name = to_godot(table.names[size_t(s)]);
-        const String target_name = bone_map.get(axis_name, String());
-        if (target_name.is_empty()) {
-            continue;
-        }
-        const int t = target.find(to_std(target_name));
-        if (t < 0) {
-            problems.push_back("\"" + axis_name + String("\" maps to \"") + target_name +
-                               String("\", which is not a bone of ") + p_skeleton->get_name() + String("."));
-            continue;
-        }
-        if (used_by[size_t(t)] >= 0) {
-            problems.push_back("Target bone \"" + target_name + String("\" is used twice (by \"") +
-                               to_godot(table.names[size_t(used_by[size_t(t)])]) + String("\" and \"") +
-                               axis_name + String("\")."));
-            continue;
-        }
-        used_by[size_t(t)] = s;
-        target_of[size_t(s)] = t;
-    }
-    // A mapped Axis bone's nearest mapped Axis ancestor must drive an ancestor of its target bone,
-    // or motion would be applied in the wrong order.
-    for (int s = 1; s < axis::kBoneCount; ++s) {
-        const int t = target_of[size_t(s)];
-        if (t < 0) {
-            continue;
-        }
-        int a = table.parents[size_t(s)];
-        while (a >= 0 && target_of[size_t(a)] < 0) {
-            a = table.parents[size_t(a)];
-        }
-        if (a < 0) {
-            continue;
-        }
-        const int ta = target_of[size_t(a)];
-        bool is_ancestor = false;
-        int guard = 0;
-        for (int p = target.parents[size_t(t)]; p >= 0 && guard <= target.size();
-             p = target.parents[size_t(p)], ++guard) {
-            if (p == ta) {
-                is_ancestor = true;
-                break;
-            }
-        }
-        if (!is_ancestor) {
-            problems.push_back("Broken parent order: \"" + to_godot(target.names[size_t(t)]) +
-                               String("\" (") + to_godot(table.names[size_t(s)]) +
-                               String(") is not below \"") + to_godot(target.names[size_t(ta)]) +
-                               String("\" (") + to_godot(table.names[size_t(a)]) + String(")."));
-        }
+    for (const std::string& problem : found) {
+        problems.push_back(to_godot(problem));
     }
     return problems;
 }
@@ -377,19 +333,17 @@ void MocapSkeleton::clear_calibration() {
     changed();
 }
 
-PackedStringArray MocapSkeleton::get_axis_bone_names() {
-    return names_where([](int) { return true; });
+PackedStringArray MocapSkeleton::get_axis_bone_names(AxisMocapReceiver::SkeletonKind p_kind) {
+    return to_godot_names(axis::axis_bone_names(kind_of(p_kind), axis::kGroupAll));
 }
 
-PackedStringArray MocapSkeleton::get_body_bone_names() {
-    return names_where([](int bone) { return axis::bone_group(bone) == axis::kGroupBody; });
+PackedStringArray MocapSkeleton::get_body_bone_names(AxisMocapReceiver::SkeletonKind p_kind) {
+    return to_godot_names(axis::axis_bone_names(kind_of(p_kind), axis::kGroupBody));
 }
 
-PackedStringArray MocapSkeleton::get_hand_bone_names(bool p_left) {
-    if (p_left) {
-        return names_where([](int bone) { return (axis::bone_group(bone) & axis::kGroupLeftHand) != 0; });
-    }
-    return names_where([](int bone) { return (axis::bone_group(bone) & axis::kGroupRightHand) != 0; });
+PackedStringArray MocapSkeleton::get_hand_bone_names(bool p_left, AxisMocapReceiver::SkeletonKind p_kind) {
+    return to_godot_names(
+        axis::axis_bone_names(kind_of(p_kind), p_left ? axis::kGroupLeftHand : axis::kGroupRightHand));
 }
 
 PackedStringArray MocapSkeleton::get_preset_names() {
@@ -428,24 +382,30 @@ void MocapSkeleton::_bind_methods() {
     ClassDB::bind_method(D_METHOD("set_target_bone", "axis_bone", "target_bone"),
                          &MocapSkeleton::set_target_bone);
     ClassDB::bind_method(D_METHOD("get_target_bone", "axis_bone"), &MocapSkeleton::get_target_bone);
-    ClassDB::bind_method(D_METHOD("validate", "skeleton"), &MocapSkeleton::validate);
+    ClassDB::bind_method(D_METHOD("validate", "skeleton", "skeleton_kind"), &MocapSkeleton::validate,
+                         DEFVAL(-1));
     ClassDB::bind_method(D_METHOD("calibrate", "receiver", "avatar", "skeleton"), &MocapSkeleton::calibrate);
     ClassDB::bind_method(D_METHOD("calibrate_reference_pose", "skeleton"),
                          &MocapSkeleton::calibrate_reference_pose);
     ClassDB::bind_method(D_METHOD("clear_calibration"), &MocapSkeleton::clear_calibration);
     ClassDB::bind_method(D_METHOD("is_calibrated"), &MocapSkeleton::is_calibrated);
-    ClassDB::bind_static_method("MocapSkeleton", D_METHOD("get_axis_bone_names"),
-                                &MocapSkeleton::get_axis_bone_names);
-    ClassDB::bind_static_method("MocapSkeleton", D_METHOD("get_body_bone_names"),
-                                &MocapSkeleton::get_body_bone_names);
-    ClassDB::bind_static_method("MocapSkeleton", D_METHOD("get_hand_bone_names", "left"),
-                                &MocapSkeleton::get_hand_bone_names);
+    ClassDB::bind_static_method("MocapSkeleton", D_METHOD("get_axis_bone_names", "skeleton_kind"),
+                                &MocapSkeleton::get_axis_bone_names,
+                                DEFVAL(AxisMocapReceiver::SKELETON_AXIS_STUDIO));
+    ClassDB::bind_static_method("MocapSkeleton", D_METHOD("get_body_bone_names", "skeleton_kind"),
+                                &MocapSkeleton::get_body_bone_names,
+                                DEFVAL(AxisMocapReceiver::SKELETON_AXIS_STUDIO));
+    ClassDB::bind_static_method("MocapSkeleton", D_METHOD("get_hand_bone_names", "left", "skeleton_kind"),
+                                &MocapSkeleton::get_hand_bone_names,
+                                DEFVAL(AxisMocapReceiver::SKELETON_AXIS_STUDIO));
     ClassDB::bind_static_method("MocapSkeleton", D_METHOD("get_preset_names"),
                                 &MocapSkeleton::get_preset_names);
 
-    ADD_PROPERTY(
-        PropertyInfo(Variant::INT, "source_skeleton", PROPERTY_HINT_ENUM, "Axis Studio,Axis Neuron (legacy)"),
-        "set_source_skeleton", "get_source_skeleton");
+    // Deprecated: the receiver's skeleton_kind is the one source of truth. Kept (stored, not shown)
+    // as the kind the map was made for, so old files load and a mismatch can be reported.
+    ADD_PROPERTY(PropertyInfo(Variant::INT, "source_skeleton", PROPERTY_HINT_ENUM,
+                              "Axis Studio,Axis Neuron (legacy)", PROPERTY_USAGE_STORAGE),
+                 "set_source_skeleton", "get_source_skeleton");
     ADD_PROPERTY(PropertyInfo(Variant::DICTIONARY, "bone_map"), "set_bone_map", "get_bone_map");
     ADD_GROUP("Hips", "");
     ADD_PROPERTY(PropertyInfo(Variant::INT, "hips_mode", PROPERTY_HINT_ENUM, "Off,On,Scaled"),

@@ -4,6 +4,7 @@
 
 #include "axis_mocap_receiver.h"
 #include "core/retarget/bone_mapping.h"
+#include "core/retarget/mapping_validation.h"
 #include "core/retarget/retargeter.h"
 
 #include <godot_cpp/classes/resource.hpp>
@@ -61,21 +62,23 @@ class MocapSkeleton : public Resource {
     void clear_mapping();
     void set_target_bone(const String& p_axis_bone, const String& p_target_bone);
     String get_target_bone(const String& p_axis_bone) const;
-    PackedStringArray validate(Skeleton3D* p_skeleton) const;
+    // Problems of the map for a stream of p_skeleton_kind (-1: the kind the map was made for).
+    PackedStringArray validate(Skeleton3D* p_skeleton, int p_skeleton_kind = -1) const;
     bool calibrate(AxisMocapReceiver* p_receiver, int p_avatar, Skeleton3D* p_skeleton);
     bool calibrate_reference_pose(Skeleton3D* p_skeleton);
     void clear_calibration();
     bool is_calibrated() const { return !calibration.is_empty(); }
 
-    static PackedStringArray get_axis_bone_names();
-    static PackedStringArray get_body_bone_names();
-    static PackedStringArray get_hand_bone_names(bool p_left);
+    static PackedStringArray get_axis_bone_names(AxisMocapReceiver::SkeletonKind p_kind);
+    static PackedStringArray get_body_bone_names(AxisMocapReceiver::SkeletonKind p_kind);
+    static PackedStringArray get_hand_bone_names(bool p_left, AxisMocapReceiver::SkeletonKind p_kind);
     static PackedStringArray get_preset_names();
 
     // For the modifier (not bound). Bumps on every change, so users can rebuild lazily.
     uint64_t get_revision() const { return revision; }
     axis::SkeletonKind core_kind() const;
-    axis::BoneMapping build_mapping(const axis::TargetSkeleton& p_target) const;
+    // The map's keys read as bone names of p_kind (the streaming receiver's skeleton kind).
+    axis::BoneMapping build_mapping(const axis::TargetSkeleton& p_target, axis::SkeletonKind p_kind) const;
     axis::RetargetSettings build_settings() const;
     // setup() + settings + stored calibration. False with a message when the mapping is unusable.
     bool configure(axis::Retargeter& r_retargeter, const axis::SourceSkeleton& p_source,
@@ -86,6 +89,7 @@ class MocapSkeleton : public Resource {
 
   private:
     void changed();
+    std::vector<axis::MappingEntry> mapping_entries() const;
     bool store_calibration(const axis::SourceSkeleton& p_source, const axis::SourcePose& p_source_pose,
                            Skeleton3D* p_skeleton, const char* p_caller);
 

@@ -18,10 +18,13 @@ func _init(p_undo_redo: Object) -> void:
 	undo_redo = p_undo_redo
 
 
-## Runs MocapSkeleton.auto_map and records the change as one undo step.
+## Runs MocapSkeleton.auto_map for a stream of skeleton `kind` (the receiver's; -1 keeps the kind
+## the map was made for) and records the change as one undo step.
 ## Returns auto_map's report ({mapped, unmapped_axis, unmapped_target, scores}).
-func apply_auto_map(mocap: Resource, skeleton: Skeleton3D, preset: int = 0) -> Dictionary:
+func apply_auto_map(mocap: Resource, skeleton: Skeleton3D, preset: int = 0, kind: int = -1) -> Dictionary:
 	var before: Dictionary = _detach_map(mocap)
+	if kind >= 0:
+		mocap.set(&"source_skeleton", kind) # the names auto_map writes are that kind's
 	var report: Dictionary = mocap.auto_map(skeleton, preset)
 	var after: Dictionary = _map_of(mocap)
 	_commit_map(mocap, "Axis Mocap: auto-map bones", before, after)

@@ -188,7 +188,7 @@ func _build_table() -> void:
 	_row_options.clear()
 	_row_labels.clear()
 	_target_names = MappingModel.target_bone_names(_skeleton)
-	for group: Array in MappingModel.axis_bone_groups():
+	for group: Array in MappingModel.axis_bone_groups(MappingModel.stream_kind(get_mocap(), scene_root)):
 		var names: PackedStringArray = group[1]
 		var fold := Button.new()
 		fold.toggle_mode = true
@@ -259,7 +259,7 @@ func refresh() -> void:
 	_summary.text = "%d of %d Axis bones mapped" % [s.mapped, s.total]
 	for child in _problems.get_children():
 		child.queue_free()
-	var problems := MappingModel.problems(mocap, _skeleton)
+	var problems := MappingModel.problems(mocap, _skeleton, MappingModel.stream_kind(mocap, scene_root))
 	if problems.is_empty():
 		_add_problem_line("Mapping is valid.", COLOR_OK)
 	for p in problems:
@@ -303,7 +303,8 @@ func _on_auto_map() -> void:
 	if _skeleton == null:
 		_show_report("Auto-map needs a target Skeleton3D.")
 		return
-	var report := actions.apply_auto_map(get_mocap(), _skeleton, _preset_option.get_selected_id())
+	var report := actions.apply_auto_map(get_mocap(), _skeleton, _preset_option.get_selected_id(),
+			MappingModel.stream_kind(get_mocap(), scene_root))
 	var unmapped: PackedStringArray = report.get("unmapped_axis", PackedStringArray())
 	var text := "Auto-map: %d bones mapped." % int(report.get("mapped", 0))
 	if not unmapped.is_empty():

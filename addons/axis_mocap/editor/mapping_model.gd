@@ -7,13 +7,26 @@ extends RefCounted
 const NONE_LABEL := "(none)"
 
 
-## [[group title, PackedStringArray of Axis bone names], ...]: body, left hand, right hand.
-static func axis_bone_groups() -> Array:
+## [[group title, PackedStringArray of Axis bone names], ...]: body, left hand, right hand, for a
+## stream of skeleton `kind` (AxisMocapReceiver.SkeletonKind).
+static func axis_bone_groups(kind: int = AxisMocapReceiver.SKELETON_AXIS_STUDIO) -> Array:
 	return [
-		["Body", MocapSkeleton.get_body_bone_names()],
-		["Left hand", MocapSkeleton.get_hand_bone_names(true)],
-		["Right hand", MocapSkeleton.get_hand_bone_names(false)],
+		["Body", MocapSkeleton.get_body_bone_names(kind)],
+		["Left hand", MocapSkeleton.get_hand_bone_names(true, kind)],
+		["Right hand", MocapSkeleton.get_hand_bone_names(false, kind)],
 	]
+
+
+## The skeleton kind that drives `mocap` in `root`'s scene: the skeleton_kind of the receiver of a
+## modifier using it (the one source of truth), else the kind the map was made for.
+static func stream_kind(mocap: Resource, root: Node) -> int:
+	var modifier := find_modifier_for(mocap, root)
+	if modifier != null:
+		var path: NodePath = modifier.get(&"receiver")
+		var receiver := modifier.get_node_or_null(path) if not path.is_empty() else null
+		if receiver is AxisMocapReceiver:
+			return (receiver as AxisMocapReceiver).skeleton_kind
+	return mocap.get(&"source_skeleton") if mocap != null else AxisMocapReceiver.SKELETON_AXIS_STUDIO
 
 
 static func target_bone_names(skeleton: Skeleton3D) -> PackedStringArray:
@@ -56,11 +69,12 @@ static func missing_targets(mocap: Resource, skeleton: Skeleton3D) -> PackedStri
 	return out
 
 
-## The problems to show under the table; empty means the mapping is usable.
-static func problems(mocap: Resource, skeleton: Skeleton3D) -> PackedStringArray:
+## The problems to show under the table for a stream of skeleton `kind` (-1: the kind the map was
+## made for); empty means the mapping is usable.
+static func problems(mocap: Resource, skeleton: Skeleton3D, kind: int = -1) -> PackedStringArray:
 	if skeleton == null:
 		return PackedStringArray(["No target Skeleton3D: add the AxisMocapModifier3D as a child of one, or pick one above."])
-	return mocap.validate(skeleton)
+	return mocap.validate(skeleton, kind)
 
 
 ## Counts for the header line: {mapped, total}.

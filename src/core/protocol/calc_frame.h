@@ -53,6 +53,9 @@ struct LegacyCalcBone {
     glm::vec3 position{0}, velocity{0};
     glm::vec4 quat_wxyz{1, 0, 0, 0}; // stored w, x, y, z on the wire and here
     glm::vec3 accel{0}, gyro{0};
+
+    // The same quaternion as x, y, z, w: the order CalcBodyPart quaternions (and Godot) use.
+    glm::vec4 quat_xyzw() const { return {quat_wxyz.y, quat_wxyz.z, quat_wxyz.w, quat_wxyz.x}; }
 };
 
 struct LegacyCalcFrame {
