@@ -65,7 +65,7 @@
 		<method name="get_stats" qualifiers="const">
 			<return type="Dictionary" />
 			<description>
-				Totals of this session: [code]running[/code], [code]connected[/code], [code]bytes[/code], [code]frames[/code], [code]resyncs[/code], [code]bytes_skipped[/code], [code]command_packets[/code], [code]decode_errors[/code], [code]connects[/code], [code]disconnects[/code], [code]record_overflows[/code], [code]event_overflows[/code], [code]avatars_dropped[/code], [code]thread_cpu_ms[/code] (CPU time of the network thread) and [code]bound_port[/code] (UDP).
+				Totals of this session: [code]running[/code], [code]connected[/code], [code]bytes[/code], [code]frames[/code], [code]resyncs[/code], [code]bytes_skipped[/code], [code]command_packets[/code], [code]decode_errors[/code], [code]connects[/code], [code]disconnects[/code], [code]record_overflows[/code], [code]event_overflows[/code], [code]avatars_dropped[/code], [code]thread_cpu_ms[/code] (CPU time of the network thread), [code]bound_port[/code] (UDP) and [code]pose_decodes[/code]: how many times a BVH frame was turned into a source pose (Euler angles to quaternions and forward kinematics). Every consumer of an avatar (each [AxisMocapModifier3D], [method get_bone_transform], recorders) shares one decode per stream frame, so this grows with the stream rate, not with the number of consumers.
 			</description>
 		</method>
 		<method name="get_timecode" qualifiers="const">

@@ -434,6 +434,7 @@ Dictionary AxisMocapReceiver::get_stats() const {
     result["avatars_dropped"] = int64_t(stats.avatars_dropped);
     result["thread_cpu_ms"] = double(stats.thread_cpu_ns) / 1e6;
     result["bound_port"] = int64_t(receiver->bound_port());
+    result["pose_decodes"] = int64_t(feed.decode_count());
     return result;
 }
 

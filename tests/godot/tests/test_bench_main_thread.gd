@@ -1,0 +1,78 @@
+# Benchmark (printed, not asserted: machines are noisy): main-thread µs per driven skeleton per
+# render frame for 1, 8 and 32 rigs of 59 bones, each following its own avatar of a 120 Hz
+# simulator stream, with the main loop at 60 fps. Measured against a baseline in the same process:
+# the same scene with the modifiers inactive.
+extends "res://test_case.gd"
+
+const Rigs := preload("res://rigs.gd")
+const SAMPLE_FRAMES := 120
+
+var saved_max_fps := 0
+
+
+func _enter_tree() -> void:
+	saved_max_fps = Engine.max_fps
+
+
+func _exit_tree() -> void:
+	Engine.max_fps = saved_max_fps
+
+
+## Mean main-thread time per frame (process + physics process, which include the skeleton
+## updates that run the modifiers), in µs.
+func mean_frame_us(frames: int) -> float:
+	var total := 0.0
+	for i in frames:
+		await get_tree().process_frame
+		total += Performance.get_monitor(Performance.TIME_PROCESS) + Performance.get_monitor(Performance.TIME_PHYSICS_PROCESS)
+	return total / frames * 1e6
+
+
+func measure(rigs: int) -> Dictionary:
+	var receiver := AxisMocapReceiver.new()
+	receiver.simulate = true
+	receiver.simulator_rate = 120
+	receiver.simulator_avatars = rigs
+	add_child(receiver)
+	var modifiers: Array[AxisMocapModifier3D] = []
+	var skeletons: Array[Skeleton3D] = []
+	for i in rigs:
+		var skeleton := Rigs.axis_rig()
+		add_child(skeleton)
+		var mocap := MocapSkeleton.new()
+		mocap.hips_mode = MocapSkeleton.HIPS_ON
+		mocap.auto_map(skeleton)
+		var modifier := AxisMocapModifier3D.new()
+		modifier.mocap_skeleton = mocap
+		modifier.avatar_index = i
+		skeleton.add_child(modifier)
+		modifier.receiver = modifier.get_path_to(receiver)
+		modifiers.append(modifier)
+		skeletons.append(skeleton)
+	var ready := await wait_until(func(): return modifiers.all(func(m): return m.has_pose()), 10.0)
+	check(ready, "%d rigs driven" % rigs)
+	await wait_frames(30) # warm up
+	var decodes_before: int = receiver.get_stats()["pose_decodes"]
+	var memory_before := OS.get_static_memory_usage()
+	var driven := await mean_frame_us(SAMPLE_FRAMES)
+	var memory_after := OS.get_static_memory_usage()
+	var decodes: int = receiver.get_stats()["pose_decodes"] - decodes_before
+	for m in modifiers:
+		m.active = false
+	await wait_frames(5)
+	var baseline := await mean_frame_us(SAMPLE_FRAMES)
+	receiver.queue_free()
+	for s in skeletons:
+		s.queue_free()
+	await wait_frames(3)
+	return {"driven": driven, "baseline": baseline, "per_skeleton": (driven - baseline) / rigs,
+			"static_memory_delta": memory_after - memory_before, "decodes_per_frame": float(decodes) / SAMPLE_FRAMES}
+
+
+func test_bench_us_per_driven_skeleton() -> void:
+	Engine.max_fps = 60
+	print("  main-thread cost per render frame (59-bone rigs, 120 Hz, max_fps 60):")
+	for rigs in [1, 8, 32]:
+		var r: Dictionary = await measure(rigs)
+		print("  %2d rigs: %.1f µs/frame driven, %.1f µs/frame inactive -> %.2f µs per driven skeleton; %.2f decodes/frame; Godot static memory delta %d bytes" %
+				[rigs, r["driven"], r["baseline"], r["per_skeleton"], r["decodes_per_frame"], r["static_memory_delta"]])
