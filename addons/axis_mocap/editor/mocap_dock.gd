@@ -40,6 +40,7 @@ var _modifier_option: OptionButton
 var _player_option: OptionButton
 var _take_edit: LineEdit
 var _library_edit: LineEdit
+var _bvh_check: CheckBox
 var _record_button: Button
 var _play_button: Button
 var _record_status: Label
@@ -190,6 +191,12 @@ func _build() -> void:
 	_library_edit.text = DEFAULT_LIBRARY_PATH
 	_library_edit.tooltip_text = ".res (binary, default) or .tres (text)"
 	rec_grid.add_child(_library_edit)
+	rec_grid.add_child(_label("BVH"))
+	_bvh_check = CheckBox.new()
+	_bvh_check.text = "Also write <take>.bvh next to the library"
+	_bvh_check.tooltip_text = "The performer's motion on the Axis skeleton the stream uses, for other tools."
+	_bvh_check.toggled.connect(func(on: bool) -> void: session.export_bvh = on)
+	rec_grid.add_child(_bvh_check)
 	left.add_child(rec_grid)
 
 	var rec_row := HBoxContainer.new()
@@ -408,12 +415,16 @@ func _on_record_pressed() -> void:
 
 func _on_take_finished(take_name: String, animation: Animation, library_path: String) -> void:
 	_record_status.text = "Saved %s (%.1f s) to %s" % [take_name, animation.length, library_path]
+	if not session.last_bvh_path.is_empty():
+		_record_status.text += " and %s" % session.last_bvh_path.get_file()
 	_record_status.add_theme_color_override(&"font_color", COLOR_OK)
 	_take_edit.text = ""
 	_play_button.disabled = false
 	if Engine.is_editor_hint():
 		if library_path.begins_with("res://"):
 			EditorInterface.get_resource_filesystem().update_file(library_path)
+		if session.last_bvh_path.begins_with("res://"):
+			EditorInterface.get_resource_filesystem().update_file(session.last_bvh_path)
 		EditorInterface.mark_scene_as_unsaved()
 	_update_recording()
 

@@ -12,6 +12,10 @@ var recorder: Node
 var take_name := ""
 var library_path := ""
 var library_name := "mocap"
+## Also write each take as <take>.bvh next to the library (the performer's motion, Axis skeleton).
+var export_bvh := false
+## Path of the BVH file of the last take, or "".
+var last_bvh_path := ""
 var last_error := ""
 var _paused_modifiers: Array[Node] = []
 var _playing_player: AnimationPlayer
@@ -59,6 +63,8 @@ func start(host: Node, modifier: Node, player: AnimationPlayer, p_take_name: Str
 	recorder.set(&"library_path", library_path)
 	recorder.set(&"library_name", library_name)
 	recorder.set(&"take_name", take_name)
+	recorder.set(&"export_bvh", export_bvh)
+	last_bvh_path = ""
 	# The recorder renames a take whose name is already in the library ("take_001_2").
 	recorder.connect(&"recording_stopped", func(final_name: String, _animation: Animation) -> void: take_name = final_name)
 	if not bool(recorder.start(take_name)):
@@ -75,6 +81,7 @@ func stop() -> Animation:
 		return null
 	var player := recorder.get_node_or_null(recorder.get(&"animation_player")) as AnimationPlayer
 	var animation: Animation = recorder.stop() as Animation
+	last_bvh_path = String(recorder.get_last_bvh_path())
 	_discard_recorder()
 	if animation == null:
 		last_error = "No frames were recorded (is the stream running?)."
