@@ -4,13 +4,14 @@ extends RefCounted
 const STUDIO := AxisMocapReceiver.SKELETON_AXIS_STUDIO
 
 
-## The Axis Studio skeleton itself: Axis bone names, identity rest rotations, the standard offsets.
-static func axis_rig() -> Skeleton3D:
+## The Axis skeleton itself (Axis Studio by default, or `kind`'s: Axis Neuron has Spine3 where
+## Axis Studio has Neck1): Axis bone names, identity rest rotations, the standard offsets.
+static func axis_rig(kind: int = STUDIO) -> Skeleton3D:
 	var skeleton := Skeleton3D.new()
 	skeleton.name = "Skeleton3D"
-	var names := AxisMocapReceiver.get_bone_names(STUDIO)
-	var parents := AxisMocapReceiver.get_bone_parents(STUDIO)
-	var offsets := AxisMocapReceiver.get_bone_rest_offsets(STUDIO)
+	var names := AxisMocapReceiver.get_bone_names(kind)
+	var parents := AxisMocapReceiver.get_bone_parents(kind)
+	var offsets := AxisMocapReceiver.get_bone_rest_offsets(kind)
 	for i in names.size():
 		skeleton.add_bone(names[i])
 	for i in names.size():

@@ -9,22 +9,6 @@ const NEURON := AxisMocapReceiver.SKELETON_AXIS_NEURON
 const STUDIO := AxisMocapReceiver.SKELETON_AXIS_STUDIO
 
 
-## The Axis Neuron skeleton itself: its bone names (Spine3, no Neck1), identity rests.
-func neuron_rig() -> Skeleton3D:
-	var skeleton := Skeleton3D.new()
-	skeleton.name = "Skeleton3D"
-	var names := AxisMocapReceiver.get_bone_names(NEURON)
-	var parents := AxisMocapReceiver.get_bone_parents(NEURON)
-	var offsets := AxisMocapReceiver.get_bone_rest_offsets(NEURON)
-	for i in names.size():
-		skeleton.add_bone(names[i])
-	for i in names.size():
-		skeleton.set_bone_parent(i, parents[i])
-		skeleton.set_bone_rest(i, Transform3D(Basis(), offsets[i]))
-	skeleton.reset_bone_poses()
-	return skeleton
-
-
 func add_modifier(skeleton: Skeleton3D, receiver: AxisMocapReceiver, mocap: MocapSkeleton) -> AxisMocapModifier3D:
 	var modifier := AxisMocapModifier3D.new()
 	modifier.mocap_skeleton = mocap
@@ -33,28 +17,12 @@ func add_modifier(skeleton: Skeleton3D, receiver: AxisMocapReceiver, mocap: Moca
 	return modifier
 
 
-## Bone poses after all modifiers ran (Skeleton3D restores them after drawing).
-func capture(skeleton: Skeleton3D) -> Dictionary:
-	var out := {}
-	var grab := func():
-		if out.is_empty():
-			for i in skeleton.get_bone_count():
-				out[i] = skeleton.get_bone_global_pose(i)
-	skeleton.skeleton_updated.connect(grab)
-	await wait_until(func(): return not out.is_empty(), 3.0)
-	await wait_frames(2)
-	out.clear()
-	await wait_until(func(): return not out.is_empty(), 3.0)
-	skeleton.skeleton_updated.disconnect(grab)
-	return out
-
-
 func test_axis_neuron_stream_maps_validates_and_drives() -> void:
 	var receiver := AxisMocapReceiver.new()
 	receiver.simulate = true
 	receiver.skeleton_kind = NEURON
 	add_child(receiver)
-	var skeleton := neuron_rig()
+	var skeleton := Rigs.axis_rig(NEURON)
 	add_child(skeleton)
 	var mocap := MocapSkeleton.new()
 	mocap.hips_mode = MocapSkeleton.HIPS_ON
@@ -83,7 +51,7 @@ func test_axis_neuron_stream_maps_validates_and_drives() -> void:
 	check_eq(poses.size(), 59, "every bone")
 	for i in poses.size():
 		var expected := receiver.get_bone_global_transform(0, i)
-		var actual: Transform3D = poses[i]
+		var actual: Transform3D = poses[i][0]
 		if not check_rotation(actual.basis.get_rotation_quaternion(), expected.basis.get_rotation_quaternion(), 0.05,
 				"bone %s" % skeleton.get_bone_name(i)):
 			break
