@@ -60,8 +60,11 @@
 		<member name="animation_player" type="NodePath" setter="set_animation_player" getter="get_animation_player" default="NodePath(&quot;&quot;)">
 			The [AnimationPlayer] that gets the take; track paths are relative to its [member AnimationMixer.root_node]. Without one, paths are relative to the skeleton's scene owner and only the file is written.
 		</member>
+		<member name="bvh_on_rig" type="bool" setter="set_bvh_on_rig" getter="get_bvh_on_rig" default="false">
+			With [member export_bvh]: write the BVH on the rig's skeleton (its bones, rest positions as offsets, local pose rotations in YXZ order, every stream frame of the take) instead of on the performer's Axis skeleton. The rig must have a single root bone.
+		</member>
 		<member name="export_bvh" type="bool" setter="set_export_bvh" getter="get_export_bvh" default="false">
-			Also write each take as [code]&lt;take&gt;.bvh[/code] next to [member library_path] (or in [code]user://[/code] when that is empty): the performer's motion on the Axis skeleton the stream used (kind and rotation order of the receiver), 6 channels per joint in centimetres and degrees. [signal take_saved] is emitted with its path.
+			Also write each take as [code]&lt;take&gt;.bvh[/code] next to [member library_path] (or in [code]user://[/code] when that is empty): the performer's motion on the Axis skeleton the stream used (kind and rotation order of the receiver), 6 channels per joint in centimetres and degrees, or the rig's motion with [member bvh_on_rig]. [signal take_saved] is emitted with its path.
 		</member>
 		<member name="library_name" type="String" setter="set_library_name" getter="get_library_name" default="&quot;mocap&quot;">
 			Name of the [AnimationLibrary] in the player; the take plays as [code]"&lt;library_name&gt;/&lt;take&gt;"[/code].

@@ -228,7 +228,6 @@ Ref<Animation> AxisMocapRecorder::stop() {
     bounds.rotation_degrees = float(rotation_tolerance_deg);
     bounds.position_metres = float(position_tolerance_m);
     const axis::Take take = recorder.finish(bounds);
-    recorder = axis::TakeRecorder();
     const Ref<Animation> animation = build_animation(take);
     // Where the take sits in the performance: the first frame's stream identity.
     animation->set_meta("axis_first_frame_index", int64_t(first_frame_index));
@@ -251,6 +250,8 @@ Ref<Animation> AxisMocapRecorder::stop() {
         // Never overwrite a library file that cannot be read back: the take is only returned.
         UtilityFunctions::push_error("AxisMocapRecorder: ", library_path,
                                      " exists but is not an AnimationLibrary; the take was not saved.");
+        recorder = axis::TakeRecorder();
+        source_recorder = axis::TakeRecorder();
         emit_signal("recording_stopped", current_take, animation);
         return animation;
     }
@@ -268,6 +269,7 @@ Ref<Animation> AxisMocapRecorder::stop() {
         // The AnimationLibrary is still saved below: one failed export loses nothing else.
         last_bvh_path = String();
     }
+    recorder = axis::TakeRecorder();
     source_recorder = axis::TakeRecorder();
     emit_signal("recording_stopped", name, animation);
     if (!library_path.is_empty() && save_library(library)) {
@@ -277,12 +279,13 @@ Ref<Animation> AxisMocapRecorder::stop() {
 }
 
 bool AxisMocapRecorder::write_take_bvh(const String& p_name) {
-    // Next to the AnimationLibrary, on the performer's skeleton (the hierarchy the stream used).
+    // Next to the AnimationLibrary, on the performer's skeleton (the hierarchy the stream used) or
+    // on the rig's.
     const String dir = library_path.is_empty() ? String("user://") : library_path.get_base_dir();
     const String path = dir.path_join(p_name.validate_filename() + ".bvh");
     axis::BvhFile bvh;
     std::string error;
-    if (!source_recorder.to_bvh(bvh, 0, &error)) {
+    if (!(bvh_on_rig ? recorder : source_recorder).to_bvh(bvh, 0, &error)) {
         UtilityFunctions::push_error("AxisMocapRecorder: BVH export failed: ", to_godot(error));
         return false;
     }
@@ -345,6 +348,8 @@ void AxisMocapRecorder::_bind_methods() {
     ClassDB::bind_method(D_METHOD("get_last_bvh_path"), &AxisMocapRecorder::get_last_bvh_path);
     ClassDB::bind_method(D_METHOD("set_export_bvh", "enabled"), &AxisMocapRecorder::set_export_bvh);
     ClassDB::bind_method(D_METHOD("get_export_bvh"), &AxisMocapRecorder::get_export_bvh);
+    ClassDB::bind_method(D_METHOD("set_bvh_on_rig", "enabled"), &AxisMocapRecorder::set_bvh_on_rig);
+    ClassDB::bind_method(D_METHOD("get_bvh_on_rig"), &AxisMocapRecorder::get_bvh_on_rig);
 
     ADD_PROPERTY(PropertyInfo(Variant::NODE_PATH, "modifier", PROPERTY_HINT_NODE_PATH_VALID_TYPES,
                               "AxisMocapModifier3D"),
@@ -364,6 +369,7 @@ void AxisMocapRecorder::_bind_methods() {
         "set_position_tolerance_m", "get_position_tolerance_m");
 
     ADD_PROPERTY(PropertyInfo(Variant::BOOL, "export_bvh"), "set_export_bvh", "get_export_bvh");
+    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "bvh_on_rig"), "set_bvh_on_rig", "get_bvh_on_rig");
 
     ADD_SIGNAL(MethodInfo("recording_started", PropertyInfo(Variant::STRING, "take_name")));
     ADD_SIGNAL(

@@ -36,6 +36,8 @@ class AxisMocapRecorder : public Node {
 
     void set_export_bvh(bool p_enabled) { export_bvh = p_enabled; }
     bool get_export_bvh() const { return export_bvh; }
+    void set_bvh_on_rig(bool p_enabled) { bvh_on_rig = p_enabled; }
+    bool get_bvh_on_rig() const { return bvh_on_rig; }
 
     bool start(const String& p_take_name = String());
     Ref<Animation> stop();
@@ -71,6 +73,7 @@ class AxisMocapRecorder : public Node {
     double position_tolerance_m = 0.0005;
 
     bool export_bvh = false;
+    bool bvh_on_rig = false;
 
     bool recording = false;
     String current_take;

@@ -1,5 +1,6 @@
 // Take recorder: tracks from target and source poses, gap detection, reduction, BVH export.
 #include "core/record/take_recorder.h"
+#include "core/retarget/axis_space.h"
 #include "core/retarget/retargeter.h"
 #include "retarget/retarget_test_util.h"
 
@@ -119,7 +120,65 @@ TEST_CASE(
     TakeRecorder target_rec;
     TargetSkeleton t = copy_of_source(s);
     target_rec.begin_target(t);
-    CHECK_FALSE(target_rec.to_bvh(bvh, 0, &err));
+    CHECK_FALSE(target_rec.to_bvh(bvh, 0, &err)); // nothing recorded
+}
+
+TEST_CASE("take recorder: a target take writes a BVH on the rig that reads back as the same local poses") {
+    // A rig with rotated rests (not the Axis skeleton): BVH rotations are its local pose rotations.
+    SourceSkeleton s = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    std::mt19937 rng(32);
+    std::array<glm::quat, kBoneCount> rests;
+    for (auto& r : rests) {
+        r = random_pose(s, rng, 60).local_rotation[3];
+    }
+    TargetSkeleton t = copy_of_source(s, &rests);
+    BoneMapping m;
+    for (int i = 0; i < kBoneCount; ++i) {
+        m.set(i, bone_table(s.kind).names[size_t(i)], t);
+    }
+    Retargeter rt;
+    REQUIRE(rt.setup(s, t, m));
+    TakeRecorder rec;
+    rec.begin_target(t, {rt.target_hips()});
+    std::vector<TargetPose> poses;
+    TargetPose out;
+    out.resize(t.size());
+    for (int i = 0; i < 24; ++i) {
+        rt.retarget(random_pose(s, rng, 80), out);
+        poses.push_back(out);
+        REQUIRE(rec.add_target_pose(i / 120.0, uint32_t(i), out));
+    }
+    BvhFile bvh;
+    std::string err;
+    REQUIRE_MESSAGE(rec.to_bvh(bvh, 0, &err), err);
+    CHECK(bvh.frame_time == doctest::Approx(1 / 120.0));
+    BvhFile back;
+    REQUIRE_MESSAGE(parse_bvh(write_bvh(bvh), back, &err), err);
+    REQUIRE(back.joints.size() == size_t(t.size()));
+    CHECK(back.joints[0].channels.size() == 6); // the root (Hips) carries its position
+    CHECK(back.joints[1].channels.size() == 3);
+    float max_rot = 0, max_pos = 0;
+    for (int f = 0; f < back.frame_count; ++f) {
+        const float* row = back.frame(f);
+        int col = 0;
+        for (size_t j = 0; j < back.joints.size(); ++j) {
+            const int b = t.find(back.joints[j].name);
+            REQUIRE(b >= 0);
+            if (back.joints[j].channels.size() == 6) {
+                const glm::vec3 p = axis_to_godot_position(glm::vec3(row[col], row[col + 1], row[col + 2]));
+                max_pos = std::max(max_pos, glm::length(p - poses[size_t(f)].local[size_t(b)].position));
+                col += 3;
+            }
+            const glm::quat q =
+                euler_to_quat(glm::vec3(row[col], row[col + 1], row[col + 2]), kDefaultRotationOrder);
+            max_rot = std::max(max_rot, angle_deg(q, poses[size_t(f)].local[size_t(b)].rotation));
+            col += 3;
+        }
+    }
+    MESSAGE("target take -> BVH -> pose: max rotation error " << max_rot << " deg, position " << max_pos
+                                                              << " m");
+    CHECK(max_rot < 0.01f);
+    CHECK(max_pos < 1e-4f);
 }
 
 TEST_CASE("take recorder: BVH Euler curves stay continuous through a full turn") {

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <string>
 
 namespace axis {
 
@@ -22,7 +23,8 @@ glm::vec3 unwrap(glm::vec3 e, const glm::vec3& previous) {
 
 // Reduces the keys between gaps separately and joins the segments with hold keys, so that playback
 // shows the last pose before a gap until the first frame after it (nothing is invented in between).
-template <class Key> void reduce_across_gaps(std::vector<Key>& keys, const std::vector<FrameGap>& gaps, float bound) {
+template <class Key>
+void reduce_across_gaps(std::vector<Key>& keys, const std::vector<FrameGap>& gaps, float bound) {
     std::vector<Key> out;
     out.reserve(keys.size() + gaps.size());
     std::vector<Key> segment;
@@ -37,7 +39,8 @@ template <class Key> void reduce_across_gaps(std::vector<Key>& keys, const std::
         if (!out.empty() && !segment.empty()) {
             Key hold = out.back();
             const float room = (segment.front().time - hold.time) * 0.5f;
-            hold.time = segment.front().time - (room < TakeRecorder::kHoldSeconds ? room : TakeRecorder::kHoldSeconds);
+            hold.time = segment.front().time -
+                        (room < TakeRecorder::kHoldSeconds ? room : TakeRecorder::kHoldSeconds);
             out.push_back(hold);
         }
         out.insert(out.end(), segment.begin(), segment.end());
@@ -61,6 +64,7 @@ glm::vec3 continuous_euler(const glm::vec3& e, const glm::vec3& previous) {
 void TakeRecorder::begin_target(const TargetSkeleton& skeleton, const std::vector<int>& position_bones) {
     *this = TakeRecorder{};
     source_mode_ = false;
+    target_ = skeleton;
     raw_.tracks.resize(size_t(skeleton.size()));
     position_track_.assign(size_t(skeleton.size()), position_bones.empty());
     for (int b = 0; b < skeleton.size(); ++b) {
@@ -171,12 +175,74 @@ Take TakeRecorder::finish(const KeyReductionBounds& bounds) const {
     return take;
 }
 
-bool TakeRecorder::to_bvh(BvhFile& out, double frame_time_s, std::string* error) const {
-    if (!source_mode_) {
+double TakeRecorder::mean_frame_time(double given) const {
+    return given > 0 ? given : frames_ > 1 ? double(last_time_) / double(frames_ - 1) : 1.0 / 60;
+}
+
+bool TakeRecorder::target_to_bvh(BvhFile& out, double frame_time_s, std::string* error) const {
+    auto fail = [&](const std::string& why) {
         if (error) {
-            *error = "to_bvh needs a take recorded with begin_source";
+            *error = why;
         }
         return false;
+    };
+    if (frames_ == 0) {
+        return fail("the take has no frames");
+    }
+    const int bones = target_.size();
+    int roots = 0;
+    for (int b = 0; b < bones; ++b) {
+        roots += target_.parents[size_t(b)] < 0;
+    }
+    if (bones == 0 || roots != 1) {
+        return fail("BVH needs a rig with exactly one root bone (this one has " + std::to_string(roots) +
+                    ")");
+    }
+    const std::string_view order = to_string(kDefaultRotationOrder);
+    const auto default_order = kDefaultRotationOrder;
+    out = BvhFile{};
+    std::vector<bool> six(static_cast<size_t>(bones));
+    for (int b = 0; b < bones; ++b) {
+        BvhJoint j;
+        j.name = target_.names[size_t(b)];
+        j.parent = target_.parents[size_t(b)];
+        j.offset = godot_to_axis_position(target_.rests[size_t(b)].position);
+        six[size_t(b)] = j.parent < 0 || !raw_.tracks[size_t(b)].position.empty();
+        if (six[size_t(b)]) {
+            j.channels = {BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition};
+        }
+        for (char c : order) {
+            j.channels.push_back(BvhChannel(int(BvhChannel::Xrotation) + (c - 'X')));
+        }
+        out.joints.push_back(std::move(j));
+    }
+    out.frame_count = frames_;
+    out.frame_time = mean_frame_time(frame_time_s);
+    std::vector<glm::vec3> previous(static_cast<size_t>(bones));
+    for (int f = 0; f < frames_; ++f) {
+        for (int b = 0; b < bones; ++b) {
+            const BoneTrack& track = raw_.tracks[size_t(b)];
+            if (six[size_t(b)]) {
+                const glm::vec3 p =
+                    godot_to_axis_position(track.position.empty() ? target_.rests[size_t(b)].position
+                                                                  : track.position[size_t(f)].value);
+                out.motion.insert(out.motion.end(), {p.x, p.y, p.z});
+            }
+            glm::vec3 e =
+                quat_to_euler(godot_to_axis_rotation(track.rotation[size_t(f)].value), default_order);
+            if (f > 0) {
+                e = continuous_euler(e, previous[size_t(b)]);
+            }
+            previous[size_t(b)] = e;
+            out.motion.insert(out.motion.end(), {e.x, e.y, e.z});
+        }
+    }
+    return true;
+}
+
+bool TakeRecorder::to_bvh(BvhFile& out, double frame_time_s, std::string* error) const {
+    if (!source_mode_) {
+        return target_to_bvh(out, frame_time_s, error);
     }
     const BoneTable& table = bone_table(source_.kind);
     out = BvhFile{};
@@ -195,9 +261,7 @@ bool TakeRecorder::to_bvh(BvhFile& out, double frame_time_s, std::string* error)
         out.joints.push_back(std::move(j));
     }
     out.frame_count = frames_;
-    out.frame_time = frame_time_s > 0 ? frame_time_s
-                     : frames_ > 1    ? double(last_time_) / double(frames_ - 1)
-                                      : 1.0 / 60;
+    out.frame_time = mean_frame_time(frame_time_s);
     out.motion.reserve(size_t(frames_) * kBoneCount * 6);
     std::array<glm::vec3, kBoneCount> previous{};
     for (int f = 0; f < frames_; ++f) {

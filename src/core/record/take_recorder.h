@@ -51,13 +51,18 @@ class TakeRecorder {
 
     // A source take as BVH on the source skeleton: 6 channels per joint (cm, degrees in the skeleton's
     // rotation order), frame time = the mean frame interval unless given.
+    // A target take as BVH on the rig: its bones (one root), rest positions as offsets, the root and
+    // the position-tracked bones with 6 channels, the others with 3 (YXZ), local pose rotations.
     bool to_bvh(BvhFile& out, double frame_time_s = 0, std::string* error = nullptr) const;
 
   private:
     bool note_frame(double time_s, uint32_t frame_index, float& take_time);
+    bool target_to_bvh(BvhFile& out, double frame_time_s, std::string* error) const;
+    double mean_frame_time(double given) const;
 
     bool source_mode_ = false;
     SourceSkeleton source_;
+    TargetSkeleton target_;
     double start_time_ = 0;
     float last_time_ = 0;
     int frames_ = 0;
