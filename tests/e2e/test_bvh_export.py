@@ -99,3 +99,29 @@ def test_bvh_export_rejects_bad_input_clearly(capture, tmp_path):
     unwritable = run("bvh", capture, "-o", str(tmp_path / "no" / "dir" / "x.bvh"), check=False)
     assert unwritable.returncode == 1
     assert run("bvh", capture, check=False).returncode == 2  # no -o
+
+
+def test_bvh_export_holds_the_pose_through_missing_frames(tmp_path):
+    """A raw stream (no receive times) with frames 13..15 missing: the file keeps one row per frame
+    period at --rate, and the missing rows repeat the frame before the gap."""
+    from test_decode import bvh_frame  # the struct-built encoder of the decode tests
+
+    raw = b""
+    present = [i for i in range(20) if not 13 <= i <= 15]
+    for i in present:
+        values = [0.0] * 180
+        values[1] = 91.43
+        values[3] = float(i)  # Hips yaw = frame index, degrees
+        raw += bvh_frame(values, with_disp=0, with_ref=0, frame_index=100 + i)
+    src = tmp_path / "gaps.raw"
+    src.write_bytes(raw)
+    out = str(tmp_path / "gaps.bvh")
+    result = run("bvh", str(src), "-o", out, "--rate", "90")
+    assert "3 missing filled" in result.stderr
+    with open(out) as f:
+        mocap = bvh.Bvh(f.read())
+    assert mocap.nframes == 20
+    assert mocap.frame_time == pytest.approx(1 / 90)
+    yaw = [mocap.frame_joint_channel(i, "Hips", "Yrotation") for i in range(20)]
+    expected = [float(i) if i in present else 12.0 for i in range(20)]
+    assert yaw == pytest.approx(expected, abs=1e-3)
