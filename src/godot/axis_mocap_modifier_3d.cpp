@@ -105,7 +105,7 @@ void AxisMocapModifier3D::_process_modification() {
         }
     }
     pose_valid = true;
-    emit_signal("pose_applied");
+    emit_signal(pose_applied_name);
 }
 
 AxisMocapReceiver* AxisMocapModifier3D::followed_avatar(int64_t& r_avatar) const {
