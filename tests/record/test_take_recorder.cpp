@@ -220,3 +220,36 @@ TEST_CASE("take recorder: BVH Euler curves stay continuous through a full turn")
     CHECK(max_jump < 10.0f);             // 3 degrees of yaw per frame, plus the swing
     CHECK(bvh.frame(n - 1)[3] > 600.0f); // the Hips Y channel kept counting past 360
 }
+
+TEST_CASE("take recorder: keys sit on the stream clock even when frames arrive in bursts") {
+    SourceSkeleton s = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    TakeRecorder rec;
+    rec.begin_source(s);
+    const SourcePose rest = SourcePose::rest(s);
+    // 240 Hz frames read four at a time, 2 us apart, every 1/60 s; frames 50..52 lost.
+    int added = 0;
+    for (uint32_t i = 0; i < 120; ++i) {
+        if (i >= 50 && i <= 52) {
+            continue;
+        }
+        const double arrival = 100.0 + (i / 4 + 1) / 60.0 + (i % 4) * 2e-6;
+        added += rec.add_source_pose(arrival, 7000 + i, rest);
+    }
+    REQUIRE(added == 117);
+    CHECK(rec.stream_period() == doctest::Approx(1 / 240.0).epsilon(0.02));
+    const Take take = rec.finish(KeyReductionBounds{0, 0});
+    const std::vector<RotationKey>& keys = take.tracks[0].rotation;
+    REQUIRE(keys.size() == 117 + 1); // + the hold key of the gap
+    float smallest = 1, largest = 0;
+    for (size_t k = 1; k < keys.size(); ++k) {
+        const float step = keys[k].time - keys[k - 1].time;
+        if (step > TakeRecorder::kHoldSeconds * 2) {
+            smallest = std::min(smallest, step);
+            largest = std::max(largest, step);
+        }
+    }
+    CHECK(smallest > 0.9f / 240);        // no bunched keys...
+    CHECK(largest < 4.1f * 1.02f / 240); // ...and the gap spans its 4 frame periods
+    REQUIRE(take.gaps.size() == 1);
+    CHECK(take.gaps[0].time == doctest::Approx(53 * rec.stream_period()).epsilon(0.001));
+}

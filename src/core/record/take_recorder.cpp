@@ -97,6 +97,8 @@ void TakeRecorder::reserve(int frames) {
             raw_.tracks[t].position.reserve(size_t(frames));
         }
     }
+    frame_stream_index_.reserve(size_t(frames));
+    frame_receive_time_.reserve(size_t(frames));
     if (source_mode_) {
         source_rotations_.reserve(size_t(frames) * kBoneCount);
         source_positions_.reserve(size_t(frames) * kBoneCount);
@@ -119,8 +121,13 @@ bool TakeRecorder::note_frame(double time_s, uint32_t frame_index, float& take_t
         uint32_t step = frame_index - last_index_;
         if (step > 1 && step < 0x80000000u) {
             gaps_.push_back(FrameGap{last_index_, frame_index, take_time});
+            gap_frames_.push_back(frames_);
         }
+        // A backwards jump (the sender restarted its counter) continues the count.
+        stream_index_ += step < 0x80000000u ? step : 1;
     }
+    frame_stream_index_.push_back(stream_index_);
+    frame_receive_time_.push_back(double(take_time));
     last_index_ = frame_index;
     last_time_ = take_time;
     ++frames_;
@@ -163,20 +170,75 @@ bool TakeRecorder::add_source_pose(double time_s, uint32_t frame_index, const So
     return true;
 }
 
+bool TakeRecorder::stream_clock(double& offset_s, double& period_s) const {
+    // Least squares of receive time over the stream's frame counter: network and scheduling jitter
+    // (frames read in bursts) averages out, gaps keep their length.
+    if (frames_ < 2) {
+        return false;
+    }
+    double mean_i = 0, mean_t = 0;
+    for (int f = 0; f < frames_; ++f) {
+        mean_i += double(frame_stream_index_[size_t(f)]);
+        mean_t += frame_receive_time_[size_t(f)];
+    }
+    mean_i /= frames_;
+    mean_t /= frames_;
+    double sii = 0, sit = 0;
+    for (int f = 0; f < frames_; ++f) {
+        const double di = double(frame_stream_index_[size_t(f)]) - mean_i;
+        sii += di * di;
+        sit += di * (frame_receive_time_[size_t(f)] - mean_t);
+    }
+    if (!(sii > 0) || !(sit > 0)) {
+        return false;
+    }
+    period_s = sit / sii;
+    offset_s = mean_t - period_s * mean_i;
+    return true;
+}
+
+float TakeRecorder::frame_time(int frame) const {
+    double offset = 0, period = 0;
+    if (!stream_clock(offset, period)) {
+        return float(frame_receive_time_[size_t(frame)]);
+    }
+    return float(period * double(frame_stream_index_[size_t(frame)] - frame_stream_index_[0]));
+}
+
 Take TakeRecorder::finish(const KeyReductionBounds& bounds) const {
     Take take = raw_;
     take.frame_count = frames_;
-    take.length = frames_ > 0 ? last_time_ : 0;
     take.gaps = gaps_;
+    // Keys on the stream's own clock: frame k at period * (its frame counter - the first's).
+    std::vector<float> times(static_cast<size_t>(frames_));
+    for (int f = 0; f < frames_; ++f) {
+        times[size_t(f)] = frame_time(f);
+    }
+    take.length = frames_ > 0 ? times.back() : 0;
+    for (size_t g = 0; g < take.gaps.size(); ++g) {
+        take.gaps[g].time = times[size_t(gap_frames_[g])];
+    }
     for (BoneTrack& track : take.tracks) {
-        reduce_across_gaps(track.rotation, gaps_, bounds.rotation_degrees);
-        reduce_across_gaps(track.position, gaps_, bounds.position_metres);
+        for (size_t k = 0; k < track.rotation.size(); ++k) {
+            track.rotation[k].time = times[k];
+        }
+        for (size_t k = 0; k < track.position.size(); ++k) {
+            track.position[k].time = times[k];
+        }
+        reduce_across_gaps(track.rotation, take.gaps, bounds.rotation_degrees);
+        reduce_across_gaps(track.position, take.gaps, bounds.position_metres);
     }
     return take;
 }
 
+double TakeRecorder::stream_period() const {
+    double offset = 0, period = 0;
+    return stream_clock(offset, period) ? period : 0;
+}
+
 double TakeRecorder::mean_frame_time(double given) const {
-    return given > 0 ? given : frames_ > 1 ? double(last_time_) / double(frames_ - 1) : 1.0 / 60;
+    const double period = stream_period();
+    return given > 0 ? given : period > 0 ? period : 1.0 / 60;
 }
 
 bool TakeRecorder::target_to_bvh(BvhFile& out, double frame_time_s, std::string* error) const {

@@ -9,8 +9,8 @@
 // Recording appends to vectors (it allocates); reserve() beforehand for long takes.
 #pragma once
 
-#include "core/io/bvh_file.h"
 #include "applied_pose.h"
+#include "core/io/bvh_file.h"
 #include "core/retarget/source_pose.h"
 #include "core/retarget/target_skeleton.h"
 #include "key_reduction.h"
@@ -42,9 +42,13 @@ class TakeRecorder {
     }
 
     int frame_count() const { return frames_; }
+    // Seconds per stream frame, fitted to the receive times over the frame counter (0 below two
+    // frames). finish() keys every frame on this clock, so bursty arrival does not bunch keys.
+    double stream_period() const;
     const std::vector<FrameGap>& gaps() const { return gaps_; }
 
-    // The take with keys reduced within `bounds` (bounds of 0 keep every key). Across a gap in
+    // The take with keys reduced within `bounds` (bounds of 0 keep every key), keyed on the stream
+    // clock (stream_period()). Across a gap in
     // frame_index the pose steps instead of blending: each segment is reduced on its own and a hold
     // key (the last value before the gap, kHoldSeconds before the first frame after it) joins them.
     Take finish(const KeyReductionBounds& bounds = {}) const;
@@ -58,6 +62,8 @@ class TakeRecorder {
   private:
     bool note_frame(double time_s, uint32_t frame_index, float& take_time);
     bool target_to_bvh(BvhFile& out, double frame_time_s, std::string* error) const;
+    bool stream_clock(double& offset_s, double& period_s) const;
+    float frame_time(int frame) const;
     double mean_frame_time(double given) const;
 
     bool source_mode_ = false;
@@ -68,10 +74,14 @@ class TakeRecorder {
     int frames_ = 0;
     uint32_t last_index_ = 0;
     std::vector<FrameGap> gaps_;
-    Take raw_;                                // every key, reduced in finish()
-    std::vector<bool> position_track_;        // per track
-    std::vector<glm::quat> source_rotations_; // frames x 59 local rotations (source mode, for BVH)
-    std::vector<glm::vec3> source_positions_; // frames x 59 local positions, metres
+    std::vector<int> gap_frames_;              // per gap: the ordinal of the frame after it
+    uint64_t stream_index_ = 0;                // the frame counter, unwrapped, from the first frame
+    std::vector<uint64_t> frame_stream_index_; // per recorded frame
+    std::vector<double> frame_receive_time_;   // per recorded frame, seconds from the first
+    Take raw_;                                 // every key, reduced in finish()
+    std::vector<bool> position_track_;         // per track
+    std::vector<glm::quat> source_rotations_;  // frames x 59 local rotations (source mode, for BVH)
+    std::vector<glm::vec3> source_positions_;  // frames x 59 local positions, metres
 };
 
 } // namespace axis

@@ -55,7 +55,8 @@ void PerformerFeed::clear() {
 void PerformerFeed::decode(const BvhFrame& frame, const FrameInfo& info, PerformerFrame& out) {
     out.sequence = info.sequence;
     out.receive_ns = info.receive_ns;
-    out.frame_index = frame.frame_index;
+    // String frames carry no frame index: their per-avatar sequence counts the same way.
+    out.frame_index = frame.kind == FrameKind::BvhString ? uint32_t(info.sequence) : frame.frame_index;
     out.timecode = frame.timecode;
     pose_from_frame(skeleton_, frame, out.pose);
     ++decodes_;

@@ -85,11 +85,11 @@ func record_at(rate: int, fps: int, seconds: float) -> float:
 		check_eq(animation.track_get_key_count(track), frames, "one Hips key per stream frame")
 		# Keys sit at stream time: spaced by the stream period, not the render period.
 		var span := animation.track_get_key_time(track, animation.track_get_key_count(track) - 1) - animation.track_get_key_time(track, 0)
-		check_near(span / max(1, frames - 1), 1.0 / rate, 0.25 / rate, "mean key spacing")
-	var keys_per_second := frames / max(animation.length, 1e-6)
+		check_near(span / maxi(1, frames - 1), 1.0 / rate, 0.25 / rate, "mean key spacing")
+	var keys_per_second: float = frames / maxf(animation.length, 1e-6)
 	print("  %d Hz stream at max_fps %d: %d render frames, %d stream frames, %d keys, %.1f keys/s" %
 			[rate, fps, render_frames, stream_frames, frames, keys_per_second])
-	check(frames > render_frames * (rate / fps) * 0.6, "far more keys than render frames (%d vs %d)" % [frames, render_frames])
+	check(frames > render_frames * (float(rate) / fps) * 0.6, "far more keys than render frames (%d vs %d)" % [frames, render_frames])
 	return keys_per_second
 
 
