@@ -1,7 +1,8 @@
 # Benchmark (printed, not asserted: machines are noisy): main-thread µs per driven skeleton per
 # render frame for 1, 8 and 32 rigs of 59 bones, each following its own avatar of a 120 Hz
-# simulator stream, with the main loop at 60 fps. Measured against a baseline in the same process:
-# the same scene with the modifiers inactive.
+# simulator stream, with the main loop at 60 fps: the skeleton update (modifier + pose) timed
+# around Skeleton3D's own update notification, against a baseline in the same process (the same
+# skeletons with the modifiers inactive).
 extends "res://test_case.gd"
 
 const Rigs := preload("res://rigs.gd")
@@ -18,14 +19,19 @@ func _exit_tree() -> void:
 	Engine.max_fps = saved_max_fps
 
 
-## Mean main-thread time per frame (process + physics process, which include the skeleton
-## updates that run the modifiers), in µs.
-func mean_frame_us(frames: int) -> float:
-	var total := 0.0
+## Median over `frames` render frames of the time to update every skeleton once (the
+## notification Skeleton3D runs each frame: modifiers, then the pose), in µs. The median, because
+## a shared machine preempts some frames.
+func median_update_us(skeletons: Array[Skeleton3D], frames: int) -> float:
+	var samples := PackedFloat64Array()
 	for i in frames:
 		await get_tree().process_frame
-		total += Performance.get_monitor(Performance.TIME_PROCESS) + Performance.get_monitor(Performance.TIME_PHYSICS_PROCESS)
-	return total / frames * 1e6
+		var start := Time.get_ticks_usec()
+		for s in skeletons:
+			s.notification(Skeleton3D.NOTIFICATION_UPDATE_SKELETON)
+		samples.append(float(Time.get_ticks_usec() - start))
+	samples.sort()
+	return samples[frames / 2]
 
 
 func measure(rigs: int) -> Dictionary:
@@ -54,13 +60,13 @@ func measure(rigs: int) -> Dictionary:
 	await wait_frames(30) # warm up
 	var decodes_before: int = receiver.get_stats()["pose_decodes"]
 	var memory_before := OS.get_static_memory_usage()
-	var driven := await mean_frame_us(SAMPLE_FRAMES)
+	var driven := await median_update_us(skeletons, SAMPLE_FRAMES)
 	var memory_after := OS.get_static_memory_usage()
 	var decodes: int = receiver.get_stats()["pose_decodes"] - decodes_before
 	for m in modifiers:
 		m.active = false
 	await wait_frames(5)
-	var baseline := await mean_frame_us(SAMPLE_FRAMES)
+	var baseline := await median_update_us(skeletons, SAMPLE_FRAMES)
 	receiver.queue_free()
 	for s in skeletons:
 		s.queue_free()
