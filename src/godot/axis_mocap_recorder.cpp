@@ -228,6 +228,7 @@ Ref<Animation> AxisMocapRecorder::stop() {
     bounds.rotation_degrees = float(rotation_tolerance_deg);
     bounds.position_metres = float(position_tolerance_m);
     const axis::Take take = recorder.finish(bounds);
+    last_time = take.length; // on the stream clock the keys use
     const Ref<Animation> animation = build_animation(take);
     // Where the take sits in the performance: the first frame's stream identity.
     animation->set_meta("axis_first_frame_index", int64_t(first_frame_index));

@@ -194,3 +194,35 @@ func test_dropped_frames_stay_gaps_and_keys_match_the_stream() -> void:
 		var mid: float = (times[before] + times[after]) * 0.5
 		var q_mid: Quaternion = animation.rotation_track_interpolate(track, mid)
 		check_near(rad_to_deg(q_mid.get_angle()), 20.0, 0.01, "mid-gap pose is frame 1020's, not a blend")
+
+
+func bvh_frames(path: String) -> int:
+	for line in FileAccess.get_file_as_string(path).split("\n"):
+		if line.begins_with("Frames:"):
+			return int(line.get_slice(":", 1))
+	return -1
+
+
+func test_takes_export_as_bvh_on_the_performer_or_the_rig() -> void:
+	setup_scene(simulated(120))
+	if not check(await wait_until(func(): return modifier.has_pose(), 10.0), "the modifier drives the rig"):
+		return
+	recorder.library_path = "user://bvh_export_takes.res"
+	recorder.export_bvh = true
+	for on_rig in [false, true]:
+		recorder.bvh_on_rig = on_rig
+		var saved := record_signal(recorder.take_saved)
+		check(recorder.start("bvh_take"), "start()")
+		await wait_until(func(): return recorder.get_recorded_frames() >= 30, 5.0)
+		recorder.stop()
+		var path := recorder.get_last_bvh_path()
+		check(path.ends_with(".bvh") and FileAccess.file_exists(path), "BVH written next to the library: %s" % path)
+		check(saved.any(func(args): return args[0] == path), "take_saved with the BVH path")
+		var text := FileAccess.get_file_as_string(path)
+		check(text.begins_with("HIERARCHY\nROOT Hips"), "a BVH rooted at Hips")
+		check(text.contains("JOINT Neck1"), "the joints of the Axis-named rig / skeleton")
+		# The performer's BVH gives every joint 6 channels; the rig's only its root and Hips.
+		check_eq(text.contains("CHANNELS 3"), on_rig, "3-channel joints only on the rig (rig: %s)" % on_rig)
+		check_eq(bvh_frames(path), recorder.get_recorded_frames(), "one BVH frame per recorded stream frame (rig: %s)" % on_rig)
+		DirAccess.remove_absolute(path)
+	DirAccess.remove_absolute("user://bvh_export_takes.res")
