@@ -9,15 +9,24 @@
 using namespace axis;
 using namespace axis::test;
 
-TEST_CASE("take recorder: target poses become per-bone tracks, gaps are reported from frame_index") {
-    SourceSkeleton s = SourceSkeleton::standard(SkeletonKind::AxisStudio);
-    TargetSkeleton t = copy_of_source(s);
+namespace {
+
+// Every Axis bone onto the target bone of the same name.
+bool setup_by_name(Retargeter& rt, const SourceSkeleton& s, const TargetSkeleton& t) {
     BoneMapping m;
     for (int i = 0; i < kBoneCount; ++i) {
         m.set(i, bone_table(s.kind).names[size_t(i)], t);
     }
+    return rt.setup(s, t, m);
+}
+
+} // namespace
+
+TEST_CASE("take recorder: target poses become per-bone tracks, gaps are reported from frame_index") {
+    SourceSkeleton s = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    TargetSkeleton t = copy_of_source(s);
     Retargeter rt;
-    REQUIRE(rt.setup(s, t, m));
+    REQUIRE(setup_by_name(rt, s, t));
     TakeRecorder rec;
     rec.begin_target(t, {rt.target_hips()});
     rec.reserve(100);
@@ -132,12 +141,8 @@ TEST_CASE("take recorder: a target take writes a BVH on the rig that reads back 
         r = random_pose(s, rng, 60).local_rotation[3];
     }
     TargetSkeleton t = copy_of_source(s, &rests);
-    BoneMapping m;
-    for (int i = 0; i < kBoneCount; ++i) {
-        m.set(i, bone_table(s.kind).names[size_t(i)], t);
-    }
     Retargeter rt;
-    REQUIRE(rt.setup(s, t, m));
+    REQUIRE(setup_by_name(rt, s, t));
     TakeRecorder rec;
     rec.begin_target(t, {rt.target_hips()});
     std::vector<TargetPose> poses;
