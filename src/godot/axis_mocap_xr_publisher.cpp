@@ -219,8 +219,8 @@ void AxisMocapXrPublisher::set_tracking(Avatar& p_avatar, bool p_tracking) {
     }
 }
 
-void AxisMocapXrPublisher::publish(Avatar& p_avatar) {
-    map.convert(pose, joints);
+void AxisMocapXrPublisher::publish(Avatar& p_avatar, const axis::SourcePose& p_pose) {
+    map.convert(p_pose, joints);
     auto transform = [&](int j) {
         return Transform3D(Basis(to_godot(joints.rotation[size_t(j)])), to_godot(joints.position[size_t(j)]));
     };
@@ -262,19 +262,20 @@ void AxisMocapXrPublisher::update(const AxisMocapReceiver& p_receiver, double p_
         if (a.body.is_null()) {
             continue;
         }
-        axis::FrameInfo info;
-        // The one place the trackers read the stream.
-        if (!p_receiver.latest_pose(a.index, pose, &info)) {
+        // The one place the trackers read the stream: the receiver's shared, already decoded frame
+        // (no FK of its own).
+        const axis::PerformerFrame* frame = p_receiver.shared_frame(a.index);
+        if (frame == nullptr) {
             set_tracking(a, false);
             continue;
         }
-        if (double(now - info.receive_ns) * 1e-9 > p_stale_seconds) {
+        if (double(now - frame->receive_ns) * 1e-9 > p_stale_seconds) {
             set_tracking(a, false);
             continue;
         }
-        if (info.sequence != a.sequence || !a.tracking) {
-            a.sequence = info.sequence;
-            publish(a);
+        if (frame->sequence != a.sequence || !a.tracking) {
+            a.sequence = frame->sequence;
+            publish(a, frame->pose);
         }
     }
 }

@@ -54,7 +54,7 @@ class AxisMocapXrPublisher {
     Avatar* find(uint32_t p_avatar);
     const Avatar* find(uint32_t p_avatar) const;
     bool ensure_map(const AxisMocapReceiver& p_receiver);
-    void publish(Avatar& p_avatar);
+    void publish(Avatar& p_avatar, const axis::SourcePose& p_pose);
     void set_tracking(Avatar& p_avatar, bool p_tracking);
 
     String prefix = "/axis";
@@ -62,7 +62,6 @@ class AxisMocapXrPublisher {
 
     axis::XrBodyMap map;
     uint64_t map_revision = 0; // receiver source revision the map was built for; 0 = none
-    axis::SourcePose pose;
     axis::XrBodyPose joints;
     const StringName default_pose = "default";
 };

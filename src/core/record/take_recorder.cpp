@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <string>
 
 namespace axis {
 
@@ -18,6 +19,34 @@ glm::vec3 unwrap(glm::vec3 e, const glm::vec3& previous) {
         e[i] = nearest_turn(e[i], previous[i]);
     }
     return e;
+}
+
+// Reduces the keys between gaps separately and joins the segments with hold keys, so that playback
+// shows the last pose before a gap until the first frame after it (nothing is invented in between).
+template <class Key>
+void reduce_across_gaps(std::vector<Key>& keys, const std::vector<FrameGap>& gaps, float bound) {
+    std::vector<Key> out;
+    out.reserve(keys.size() + gaps.size());
+    std::vector<Key> segment;
+    size_t begin = 0;
+    for (size_t g = 0; g <= gaps.size(); ++g) {
+        size_t end = begin;
+        while (end < keys.size() && (g == gaps.size() || keys[end].time < gaps[g].time)) {
+            ++end;
+        }
+        segment.assign(keys.begin() + long(begin), keys.begin() + long(end));
+        reduce_keys(segment, bound);
+        if (!out.empty() && !segment.empty()) {
+            Key hold = out.back();
+            const float room = (segment.front().time - hold.time) * 0.5f;
+            hold.time = segment.front().time -
+                        (room < TakeRecorder::kHoldSeconds ? room : TakeRecorder::kHoldSeconds);
+            out.push_back(hold);
+        }
+        out.insert(out.end(), segment.begin(), segment.end());
+        begin = end;
+    }
+    keys = std::move(out);
 }
 
 } // namespace
@@ -35,6 +64,7 @@ glm::vec3 continuous_euler(const glm::vec3& e, const glm::vec3& previous) {
 void TakeRecorder::begin_target(const TargetSkeleton& skeleton, const std::vector<int>& position_bones) {
     *this = TakeRecorder{};
     source_mode_ = false;
+    target_ = skeleton;
     raw_.tracks.resize(size_t(skeleton.size()));
     position_track_.assign(size_t(skeleton.size()), position_bones.empty());
     for (int b = 0; b < skeleton.size(); ++b) {
@@ -67,6 +97,8 @@ void TakeRecorder::reserve(int frames) {
             raw_.tracks[t].position.reserve(size_t(frames));
         }
     }
+    frame_stream_index_.reserve(size_t(frames));
+    frame_receive_time_.reserve(size_t(frames));
     if (source_mode_) {
         source_rotations_.reserve(size_t(frames) * kBoneCount);
         source_positions_.reserve(size_t(frames) * kBoneCount);
@@ -89,8 +121,13 @@ bool TakeRecorder::note_frame(double time_s, uint32_t frame_index, float& take_t
         uint32_t step = frame_index - last_index_;
         if (step > 1 && step < 0x80000000u) {
             gaps_.push_back(FrameGap{last_index_, frame_index, take_time});
+            gap_frames_.push_back(frames_);
         }
+        // A backwards jump (the sender restarted its counter) continues the count.
+        stream_index_ += step < 0x80000000u ? step : 1;
     }
+    frame_stream_index_.push_back(stream_index_);
+    frame_receive_time_.push_back(double(take_time));
     last_index_ = frame_index;
     last_time_ = take_time;
     ++frames_;
@@ -133,21 +170,141 @@ bool TakeRecorder::add_source_pose(double time_s, uint32_t frame_index, const So
     return true;
 }
 
+bool TakeRecorder::stream_clock(double& offset_s, double& period_s) const {
+    // Least squares of receive time over the stream's frame counter: network and scheduling jitter
+    // (frames read in bursts) averages out, gaps keep their length.
+    if (frames_ < 2) {
+        return false;
+    }
+    double mean_i = 0, mean_t = 0;
+    for (int f = 0; f < frames_; ++f) {
+        mean_i += double(frame_stream_index_[size_t(f)]);
+        mean_t += frame_receive_time_[size_t(f)];
+    }
+    mean_i /= frames_;
+    mean_t /= frames_;
+    double sii = 0, sit = 0;
+    for (int f = 0; f < frames_; ++f) {
+        const double di = double(frame_stream_index_[size_t(f)]) - mean_i;
+        sii += di * di;
+        sit += di * (frame_receive_time_[size_t(f)] - mean_t);
+    }
+    if (!(sii > 0) || !(sit > 0)) {
+        return false;
+    }
+    period_s = sit / sii;
+    offset_s = mean_t - period_s * mean_i;
+    return true;
+}
+
+float TakeRecorder::frame_time(int frame) const {
+    double offset = 0, period = 0;
+    if (!stream_clock(offset, period)) {
+        return float(frame_receive_time_[size_t(frame)]);
+    }
+    return float(period * double(frame_stream_index_[size_t(frame)] - frame_stream_index_[0]));
+}
+
 Take TakeRecorder::finish(const KeyReductionBounds& bounds) const {
     Take take = raw_;
     take.frame_count = frames_;
-    take.length = frames_ > 0 ? last_time_ : 0;
     take.gaps = gaps_;
-    reduce_keys(take, bounds);
+    // Keys on the stream's own clock: frame k at period * (its frame counter - the first's).
+    std::vector<float> times(static_cast<size_t>(frames_));
+    for (int f = 0; f < frames_; ++f) {
+        times[size_t(f)] = frame_time(f);
+    }
+    take.length = frames_ > 0 ? times.back() : 0;
+    for (size_t g = 0; g < take.gaps.size(); ++g) {
+        take.gaps[g].time = times[size_t(gap_frames_[g])];
+    }
+    for (BoneTrack& track : take.tracks) {
+        for (size_t k = 0; k < track.rotation.size(); ++k) {
+            track.rotation[k].time = times[k];
+        }
+        for (size_t k = 0; k < track.position.size(); ++k) {
+            track.position[k].time = times[k];
+        }
+        reduce_across_gaps(track.rotation, take.gaps, bounds.rotation_degrees);
+        reduce_across_gaps(track.position, take.gaps, bounds.position_metres);
+    }
     return take;
+}
+
+double TakeRecorder::stream_period() const {
+    double offset = 0, period = 0;
+    return stream_clock(offset, period) ? period : 0;
+}
+
+double TakeRecorder::mean_frame_time(double given) const {
+    const double period = stream_period();
+    return given > 0 ? given : period > 0 ? period : 1.0 / 60;
+}
+
+bool TakeRecorder::target_to_bvh(BvhFile& out, double frame_time_s, std::string* error) const {
+    auto fail = [&](const std::string& why) {
+        if (error) {
+            *error = why;
+        }
+        return false;
+    };
+    if (frames_ == 0) {
+        return fail("the take has no frames");
+    }
+    const int bones = target_.size();
+    int roots = 0;
+    for (int b = 0; b < bones; ++b) {
+        roots += target_.parents[size_t(b)] < 0;
+    }
+    if (bones == 0 || roots != 1) {
+        return fail("BVH needs a rig with exactly one root bone (this one has " + std::to_string(roots) +
+                    ")");
+    }
+    const std::string_view order = to_string(kDefaultRotationOrder);
+    const auto default_order = kDefaultRotationOrder;
+    out = BvhFile{};
+    std::vector<bool> six(static_cast<size_t>(bones));
+    for (int b = 0; b < bones; ++b) {
+        BvhJoint j;
+        j.name = target_.names[size_t(b)];
+        j.parent = target_.parents[size_t(b)];
+        j.offset = godot_to_axis_position(target_.rests[size_t(b)].position);
+        six[size_t(b)] = j.parent < 0 || !raw_.tracks[size_t(b)].position.empty();
+        if (six[size_t(b)]) {
+            j.channels = {BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition};
+        }
+        for (char c : order) {
+            j.channels.push_back(BvhChannel(int(BvhChannel::Xrotation) + (c - 'X')));
+        }
+        out.joints.push_back(std::move(j));
+    }
+    out.frame_count = frames_;
+    out.frame_time = mean_frame_time(frame_time_s);
+    std::vector<glm::vec3> previous(static_cast<size_t>(bones));
+    for (int f = 0; f < frames_; ++f) {
+        for (int b = 0; b < bones; ++b) {
+            const BoneTrack& track = raw_.tracks[size_t(b)];
+            if (six[size_t(b)]) {
+                const glm::vec3 p =
+                    godot_to_axis_position(track.position.empty() ? target_.rests[size_t(b)].position
+                                                                  : track.position[size_t(f)].value);
+                out.motion.insert(out.motion.end(), {p.x, p.y, p.z});
+            }
+            glm::vec3 e =
+                quat_to_euler(godot_to_axis_rotation(track.rotation[size_t(f)].value), default_order);
+            if (f > 0) {
+                e = continuous_euler(e, previous[size_t(b)]);
+            }
+            previous[size_t(b)] = e;
+            out.motion.insert(out.motion.end(), {e.x, e.y, e.z});
+        }
+    }
+    return true;
 }
 
 bool TakeRecorder::to_bvh(BvhFile& out, double frame_time_s, std::string* error) const {
     if (!source_mode_) {
-        if (error) {
-            *error = "to_bvh needs a take recorded with begin_source";
-        }
-        return false;
+        return target_to_bvh(out, frame_time_s, error);
     }
     const BoneTable& table = bone_table(source_.kind);
     out = BvhFile{};
@@ -166,9 +323,7 @@ bool TakeRecorder::to_bvh(BvhFile& out, double frame_time_s, std::string* error)
         out.joints.push_back(std::move(j));
     }
     out.frame_count = frames_;
-    out.frame_time = frame_time_s > 0 ? frame_time_s
-                     : frames_ > 1    ? double(last_time_) / double(frames_ - 1)
-                                      : 1.0 / 60;
+    out.frame_time = mean_frame_time(frame_time_s);
     out.motion.reserve(size_t(frames_) * kBoneCount * 6);
     std::array<glm::vec3, kBoneCount> previous{};
     for (int f = 0; f < frames_; ++f) {

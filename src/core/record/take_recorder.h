@@ -9,6 +9,7 @@
 // Recording appends to vectors (it allocates); reserve() beforehand for long takes.
 #pragma once
 
+#include "applied_pose.h"
 #include "core/io/bvh_file.h"
 #include "core/retarget/source_pose.h"
 #include "core/retarget/target_skeleton.h"
@@ -25,6 +26,8 @@ glm::vec3 continuous_euler(const glm::vec3& euler, const glm::vec3& previous);
 
 class TakeRecorder {
   public:
+    static constexpr float kHoldSeconds = 0.0005f;
+
     // Position tracks for `position_bones` only (empty: every bone).
     void begin_target(const TargetSkeleton& skeleton, const std::vector<int>& position_bones = {});
     // Axis bone names; Hips gets a position track, and with record_offsets every bone does.
@@ -34,31 +37,51 @@ class TakeRecorder {
     // False (and nothing recorded) for a repeated frame_index or a time that does not advance.
     bool add_target_pose(double time_s, uint32_t frame_index, const TargetPose& pose);
     bool add_source_pose(double time_s, uint32_t frame_index, const SourcePose& pose);
+    bool add_applied(const AppliedPose& applied) {
+        return add_target_pose(applied.time_s, applied.frame_index, applied.pose);
+    }
 
     int frame_count() const { return frames_; }
+    // Seconds per stream frame, fitted to the receive times over the frame counter (0 below two
+    // frames). finish() keys every frame on this clock, so bursty arrival does not bunch keys.
+    double stream_period() const;
     const std::vector<FrameGap>& gaps() const { return gaps_; }
 
-    // The take with keys reduced within `bounds` (bounds of 0 keep every key).
+    // The take with keys reduced within `bounds` (bounds of 0 keep every key), keyed on the stream
+    // clock (stream_period()). Across a gap in
+    // frame_index the pose steps instead of blending: each segment is reduced on its own and a hold
+    // key (the last value before the gap, kHoldSeconds before the first frame after it) joins them.
     Take finish(const KeyReductionBounds& bounds = {}) const;
 
     // A source take as BVH on the source skeleton: 6 channels per joint (cm, degrees in the skeleton's
     // rotation order), frame time = the mean frame interval unless given.
+    // A target take as BVH on the rig: its bones (one root), rest positions as offsets, the root and
+    // the position-tracked bones with 6 channels, the others with 3 (YXZ), local pose rotations.
     bool to_bvh(BvhFile& out, double frame_time_s = 0, std::string* error = nullptr) const;
 
   private:
     bool note_frame(double time_s, uint32_t frame_index, float& take_time);
+    bool target_to_bvh(BvhFile& out, double frame_time_s, std::string* error) const;
+    bool stream_clock(double& offset_s, double& period_s) const;
+    float frame_time(int frame) const;
+    double mean_frame_time(double given) const;
 
     bool source_mode_ = false;
     SourceSkeleton source_;
+    TargetSkeleton target_;
     double start_time_ = 0;
     float last_time_ = 0;
     int frames_ = 0;
     uint32_t last_index_ = 0;
     std::vector<FrameGap> gaps_;
-    Take raw_;                                // every key, reduced in finish()
-    std::vector<bool> position_track_;        // per track
-    std::vector<glm::quat> source_rotations_; // frames x 59 local rotations (source mode, for BVH)
-    std::vector<glm::vec3> source_positions_; // frames x 59 local positions, metres
+    std::vector<int> gap_frames_;              // per gap: the ordinal of the frame after it
+    uint64_t stream_index_ = 0;                // the frame counter, unwrapped, from the first frame
+    std::vector<uint64_t> frame_stream_index_; // per recorded frame
+    std::vector<double> frame_receive_time_;   // per recorded frame, seconds from the first
+    Take raw_;                                 // every key, reduced in finish()
+    std::vector<bool> position_track_;         // per track
+    std::vector<glm::quat> source_rotations_;  // frames x 59 local rotations (source mode, for BVH)
+    std::vector<glm::vec3> source_positions_;  // frames x 59 local positions, metres
 };
 
 } // namespace axis
