@@ -1,6 +1,7 @@
 // Protocol benchmarks (group "protocol"): framing + decoding against a memcpy of the same bytes.
 #include "bench.h"
 
+#include "core/protocol/adversarial_input.h"
 #include "core/protocol/bone_table.h"
 #include "core/protocol/decoder.h"
 #include "core/protocol/encoder.h"
@@ -127,6 +128,36 @@ void run(std::vector<BenchResult>& out, bool quick) {
             },
             0, seconds);
         out.push_back({"protocol.framer_decode_bvh_in_256B_chunks", ns, "memcpy_1480B", memcpy_bvh, ""});
+    }
+    {
+        // Hostile streams against random bytes, fed as the receiver reads them (64 KiB at a time).
+        // The scan must stay linear: target at least 0.3x the throughput on random bytes.
+        const size_t size = quick ? (size_t(1) << 18) : (size_t(1) << 20);
+        std::vector<uint8_t> bytes;
+        auto scan_ns = [&](AdversarialInput kind) {
+            make_adversarial_input(kind, size, 7, bytes);
+            return measure_ns(
+                [&] {
+                    framer->reset();
+                    for (size_t at = 0; at < bytes.size(); at += 65536) {
+                        framer->feed(bytes.data() + at, std::min<size_t>(65536, bytes.size() - at));
+                        while (framer->next(raw)) {
+                            do_not_optimize(raw.size);
+                        }
+                    }
+                },
+                1, seconds);
+        };
+        const double random_ns = scan_ns(AdversarialInput::RandomBytes);
+        char baseline[64];
+        std::snprintf(baseline, sizeof baseline, "framer_scan_random_bytes_%zuKiB", size >> 10);
+        for (AdversarialInput kind : kAdversarialInputs) {
+            const double ns = scan_ns(kind);
+            char extra[96];
+            std::snprintf(extra, sizeof extra, "\"throughput_ratio\":%.3f,\"target_throughput_ratio\":0.3",
+                          ns > 0 ? random_ns / ns : 0.0);
+            out.push_back({"protocol.framer_scan_" + std::string(to_string(kind)), ns, baseline, random_ns, extra});
+        }
     }
 }
 

@@ -37,6 +37,18 @@ Bytes new_command_pack(uint32_t data_bytes) {
     return b;
 }
 
+// A remote-control message (protocol.md section 14) around `json`.
+Bytes remote_command(std::string_view json) {
+    Bytes b = {0xDF, 0xD4, 0x4A, 0x00, 0, 0, 0, 0};
+    for (int i = 0; i < 4; ++i) {
+        b[size_t(4 + i)] = uint8_t(json.size() >> (8 * i));
+    }
+    append(b, json);
+    b.push_back(0xDF);
+    b.push_back(0xE4);
+    return b;
+}
+
 // Frames of every kind, several avatars (one Chinese name, one 32-byte name), command packets and
 // filler in between: the reference stream for the chunking tests.
 struct Mixed {
@@ -182,26 +194,70 @@ TEST_CASE("framer: a truncated final frame is not reported, and completes when t
     CHECK_FALSE(framer.next(raw));
 }
 
-TEST_CASE("framer: command packets, both layouts, skipped whole and counted") {
+TEST_CASE("framer: command packets, every layout, skipped whole and counted") {
     Bytes a = encode(make_bvh(false, false, 0, "chr00", 1));
     Bytes stream;
     append(stream, old_command_pack());
     append(stream, a);
-    // A large CommandPackHeader payload that looks like frames must not be framed.
-    Bytes big = new_command_pack(20000);
-    for (size_t at = 16; at + a.size() < big.size(); at += a.size()) {
-        std::memcpy(big.data() + at, a.data(), a.size());
-    }
-    append(stream, big);
+    append(stream, new_command_pack(uint32_t(kMaxCommandDataBytes)));
     append(stream, a);
     append(stream, new_command_pack(0));
     append(stream, a);
+    append(stream, remote_command(R"({"Command":"ZeroPosition","Index":2143083897,"Type":"Command"})"));
+    append(stream, a);
     for (size_t chunk : {size_t(1), size_t(13), size_t(4096), stream.size()}) {
         FramedOutput out = run_framer(stream, [chunk](size_t) { return chunk; });
-        check_frames(out, {a, a, a});
-        CHECK(out.stats.command_packets == 3);
+        check_frames(out, {a, a, a, a});
+        CHECK(out.stats.command_packets == 4);
         CHECK(out.stats.bytes_skipped == 0);
         CHECK(out.stats.resyncs == 0);
+    }
+}
+
+TEST_CASE("framer: implausible command headers are garbage and swallow no frame") {
+    Bytes a = encode(make_bvh(false, false, 0, "chr00", 1));
+    Bytes s;
+    encode_bvh_string(make_bvh(true, false, 1, "Avatar01", 0, 1), s, true);
+    const Bytes s_body(s.begin(), s.end() - 2);
+    Bytes stream;
+    std::vector<Bytes> expect;
+    auto frames = [&](int count) {
+        for (int i = 0; i < count; ++i) {
+            append(stream, i % 5 == 4 ? s : a);
+            expect.push_back(i % 5 == 4 ? s_body : a);
+        }
+    };
+    // A CommandPackHeader announcing 1 MiB, then 250 frames (the issue's live loss: 200 of 250).
+    Bytes big = new_command_pack(0);
+    big[6] = 0;
+    big[7] = 0;
+    big[8] = 0x10; // 1 MiB
+    append(stream, big);
+    frames(250);
+    // A plausible size whose payload holds a frame: the frame wins.
+    Bytes holder = new_command_pack(uint32_t(a.size() + 40));
+    std::memcpy(holder.data() + 16 + 20, a.data(), a.size());
+    append(stream, Bytes(holder.begin(), holder.begin() + 16 + 20));
+    expect.push_back(a);
+    append(stream, a);
+    append(stream, Bytes(20, 0x5A));
+    frames(3);
+    // A remote-control header announcing 1 MiB, and one whose trailer is missing.
+    Bytes remote = remote_command("{}");
+    remote[6] = 0x10;
+    append(stream, Bytes(remote.begin(), remote.begin() + 8));
+    frames(5);
+    Bytes no_trailer = remote_command(R"({"Type":"Response"})");
+    no_trailer.back() = 0;
+    append(stream, no_trailer);
+    frames(5);
+    for (size_t chunk : {size_t(1), size_t(97), stream.size()}) {
+        CAPTURE(chunk);
+        FramedOutput out = run_framer(stream, [chunk](size_t) { return chunk; });
+        check_frames(out, expect);
+        CHECK(out.stats.command_packets == 0);
+        CHECK(out.stats.resyncs == 5);
+        CHECK(out.stats.bytes_skipped == 16 + (16 + 20) + 20 + 8 + no_trailer.size());
     }
 }
 
@@ -451,4 +507,115 @@ TEST_CASE("framer: random garbage of any bytes between random frames loses no fr
         check_frames(small, expect);
         CHECK(whole.stats.bytes_skipped == small.stats.bytes_skipped);
     }
+}
+
+namespace {
+
+// Streams made of the pieces that keep string candidates alive or kill them late: digits, names
+// that are also values, separator runs, bars, bytes that start binary packets, and real frames
+// of every kind with and without the garbage glued to them.
+Bytes token_soup(Rng& rng, size_t pieces, std::vector<Bytes>& frames) {
+    static const char* kWords[] = {"1", "23", "a", "nan", "Fa", "x", "-1.5e3", "|", "||", "12345678901", "Av", "e"};
+    Bytes s1, s2;
+    encode_bvh_string(make_bvh(true, false, 0, "Av", 0, 1), s1, false);
+    encode_bvh_string(make_bvh(false, false, 1, "\xCF\x80", 0, 2), s2, false);
+    const Bytes b = encode(make_bvh(true, false, 2, "chr02", 3));
+    Bytes stream;
+    for (size_t i = 0; i < pieces; ++i) {
+        const uint32_t r = rng.next();
+        switch (r % 16) {
+        case 0:
+            append(stream, (r >> 4) % 2 ? s1 : s2);
+            break;
+        case 1:
+            append(stream, b);
+            break;
+        case 2:
+            stream.insert(stream.end(), (r >> 4) % 8 == 0 ? 300 : 1 + (r >> 4) % 3, ' ');
+            break;
+        case 3:
+            stream.push_back((r >> 4) % 3 == 0 ? '\t' : (r >> 4) % 3 == 1 ? 0 : '\n');
+            break;
+        case 4:
+            stream.push_back(uint8_t((const uint8_t[]){0xFF, 0xCF, 0xDF, 0xDD, 0xD4}[(r >> 4) % 5]));
+            break;
+        case 5:
+            // A run of "1 a" long enough to exceed the value count, ending in a frame's tail.
+            for (uint32_t k = 0, n = 100 + (r >> 4) % 400; k < n; ++k) {
+                append(stream, std::string_view("1 a "));
+            }
+            break;
+        default:
+            append(stream, std::string_view(kWords[(r >> 4) % 12]));
+            if ((r >> 8) % 4 != 0) {
+                stream.push_back(' ');
+            }
+            break;
+        }
+    }
+    (void)frames;
+    return stream;
+}
+
+FramedOutput run_reference(const Bytes& stream) {
+    FramedOutput out;
+    Framer framer(true);
+    framer.feed(stream.data(), stream.size());
+    RawFrame raw;
+    while (framer.next(raw)) {
+        out.kinds.push_back(raw.kind);
+        out.frames.emplace_back(raw.data, raw.data + raw.size);
+    }
+    out.stats = framer.stats();
+    out.buffered = framer.buffered();
+    return out;
+}
+
+} // namespace
+
+TEST_CASE("framer: the linear scan emits exactly what scanning every candidate afresh emits") {
+    // The skips and the shared value runs must never pass over a frame the grammar accepts: the
+    // exhaustive (quadratic) framer is the reference, on streams built to stress both.
+    size_t frames = 0, skipped = 0;
+    for (uint32_t seed = 1; seed <= 60; ++seed) {
+        CAPTURE(seed);
+        Rng rng(seed);
+        std::vector<Bytes> unused;
+        const Bytes stream = token_soup(rng, 400, unused);
+        const FramedOutput ref = run_reference(stream);
+        for (size_t chunk : {size_t(1), size_t(7), size_t(1500), stream.size()}) {
+            CAPTURE(chunk);
+            FramedOutput out = run_framer(stream, [chunk](size_t) { return chunk; });
+            REQUIRE(out.frames.size() == ref.frames.size());
+            CHECK(out.frames == ref.frames);
+            CHECK(out.kinds == ref.kinds);
+            CHECK(out.stats.bytes_skipped == ref.stats.bytes_skipped);
+            CHECK(out.stats.resyncs == ref.stats.resyncs);
+            CHECK(out.buffered == ref.buffered);
+        }
+        frames += ref.frames.size();
+        skipped += ref.stats.bytes_skipped;
+    }
+    MESSAGE("frames compared: " << frames << ", garbage bytes: " << skipped);
+    CHECK(frames > 100);
+}
+
+TEST_CASE("framer: a frame right after a too-long run of values is still found") {
+    // "1 a" repeated past the value limit, then "||": the leftmost candidate with at most
+    // kMaxBvhValues values is the frame (what the grammar says), found without rescanning.
+    Bytes stream;
+    for (int k = 0; k < 1000; ++k) {
+        append(stream, std::string_view("1 a "));
+    }
+    append(stream, std::string_view("||"));
+    const FramedOutput ref = run_reference(stream);
+    REQUIRE(ref.frames.size() == 1);
+    for (size_t chunk : {size_t(1), size_t(64), stream.size()}) {
+        FramedOutput out = run_framer(stream, [chunk](size_t) { return chunk; });
+        CHECK(out.frames == ref.frames);
+        CHECK(out.stats.bytes_skipped == ref.stats.bytes_skipped);
+    }
+    // Index, name and exactly kMaxBvhValues values: the longest frame that fits.
+    CHECK(ref.frames[0].size() == 4 * (1 + kMaxBvhValues / 2) + 2);
+    CHECK(ref.stats.bytes_skipped == stream.size() - ref.frames[0].size());
 }

@@ -11,7 +11,9 @@ enum class StringScan { Frame, NeedMore, NotAFrame };
 
 struct StringScanResult {
     StringScan status;
-    size_t size; // Frame: bytes up to and including "||"
+    // Frame: bytes up to and including "||". NotAFrame: how many bytes (>= 1) at the start are
+    // proven unable to begin a frame of any kind, so a caller may drop them without looking.
+    size_t size;
 };
 
 // Separators inside a string frame: space, tab, and NUL (one emulator sends a NUL after each
@@ -33,13 +35,38 @@ StringScanResult scan_bvh_string(const uint8_t* p, size_t n);
 struct StringScanState {
     uint32_t at = 0; // bytes already accepted; 0 = start afresh
     uint32_t token_begin = 0;
+    uint32_t last_token_begin = 0; // the token before the current one (name or value)
     uint32_t name_begin = 0;
+    uint32_t first_binary = 0; // first byte of the name that may start a binary packet (0: none)
     uint16_t values = 0;
     uint8_t stage = 0;
     bool numeric = true;
+    bool extends_tail = false; // this candidate's values are being recorded in the StringTail
 };
 
-// As above; `state` must be fresh ({}) for a new candidate and is updated on NeedMore.
-StringScanResult scan_bvh_string(const uint8_t* p, size_t n, StringScanState& state);
+// The value tokens a rejected candidate has already checked, kept for the candidates that follow.
+// Text such as "1 a 1 a 1 a ..." makes every digit a candidate whose values run into the same
+// bytes; each later candidate picks up the checked run here (knowing how many of its tokens are
+// its values) instead of scanning it again, which keeps the framer linear on any input.
+// Positions are absolute stream offsets given by the caller.
+struct StringTail {
+    static constexpr uint32_t kTokens = 512; // more than kMaxBvhValues (static_assert in .cpp)
+    bool valid = false;
+    uint8_t stage = 0;        // scanner stage at `end`: between values or inside one
+    uint64_t begin = 0;       // where the checked value run starts (just after a name)
+    uint64_t end = 0;         // checked up to here, exclusive
+    uint64_t token_begin = 0; // inside a value at `end`: where it started
+    uint64_t pushed = 0;      // value tokens completed in [begin, end); the newest kTokens are kept
+    uint64_t cursor = 0;      // first token at or after the previous candidate's name (names only move on)
+    uint64_t starts[kTokens]; // start of token k at starts[k % kTokens]
+
+    void clear() { valid = false; }
+};
+
+// As above; `state` must be fresh ({}) for a new candidate and is updated on NeedMore. With a
+// `tail` (and `pos`, the stream offset of p[0]) successive candidates of one stream share their
+// checked value runs; candidates must then be scanned in increasing stream order.
+StringScanResult scan_bvh_string(const uint8_t* p, size_t n, StringScanState& state,
+                                 StringTail* tail = nullptr, uint64_t pos = 0);
 
 } // namespace axis

@@ -24,6 +24,15 @@ constexpr uint16_t kLegacyCalcToken1 = 0x88FF;
 constexpr uint16_t kLegacyCalcToken2 = 0x99FF;
 constexpr uint16_t kCommandToken1 = 0xAAFF;
 constexpr uint16_t kCommandToken2 = 0xBBFF;
+// Remote-control messages (protocol.md section 14): 0xD4DF, 0x004A, u32 N, N bytes of JSON, 0xE4DF.
+constexpr uint16_t kRemoteToken1 = 0xD4DF;
+constexpr uint16_t kRemoteToken2 = 0xE4DF;
+constexpr uint16_t kRemoteType = 0x004A;
+
+// First bytes (low byte of the LE token) of every binary packet the framer knows.
+constexpr bool is_binary_token_start(uint8_t c) {
+    return c == 0xFF || c == 0xCF || c == 0xDF;
+}
 
 constexpr size_t kHeaderSize = 64;
 

@@ -11,8 +11,34 @@ namespace axis {
 
 namespace {
 
-bool is_candidate_start(uint8_t c) {
-    return c == 0xFF || c == 0xCF || (c >= '0' && c <= '9');
+struct CandidateTable {
+    bool start[256] = {};
+    constexpr CandidateTable() {
+        for (int c = 0; c < 256; ++c) {
+            start[c] = is_binary_token_start(uint8_t(c)) || (c >= '0' && c <= '9');
+        }
+    }
+};
+constexpr CandidateTable kCandidates;
+
+// A byte that may begin a frame or packet; garbage runs stop at these.
+inline bool is_candidate_start(uint8_t c) {
+    return kCandidates.start[c];
+}
+
+// A command payload holding the start of a binary frame is taken for garbage: the frame is
+// then found by resynchronising instead of being skipped with the payload.
+bool holds_frame_token(const uint8_t* p, size_t n) {
+    for (size_t i = 0; i + 1 < n; ++i) {
+        if (is_binary_token_start(p[i])) {
+            const uint16_t t = wire::u16(p + i);
+            if (t == kBvhToken1 || t == kCalcToken1 || t == kLegacyCalcToken1 || t == kCommandToken1 ||
+                t == kRemoteToken1) {
+                return true;
+            }
+        }
+    }
+    return false;
 }
 
 bool is_filler(uint8_t c) {
@@ -21,7 +47,9 @@ bool is_filler(uint8_t c) {
 
 } // namespace
 
-Framer::Framer() {
+Framer::Framer() : Framer(false) {}
+
+Framer::Framer(bool exhaustive) : exhaustive_(exhaustive) {
     buf_.resize(kMaxBuffer);
 }
 
@@ -29,10 +57,11 @@ void Framer::reset() {
     begin_ = end_ = 0;
     in_ = nullptr;
     in_size_ = in_pos_ = 0;
-    skip_ = 0;
+    pos_ = 0;
     resyncing_ = false;
     after_string_ = false;
     string_scan_ = StringScanState{};
+    string_tail_.clear();
 }
 
 void Framer::feed(const uint8_t* data, size_t size) {
@@ -70,7 +99,10 @@ void Framer::top_up() {
 }
 
 void Framer::consume(size_t n, bool from_buffer) {
-    string_scan_ = StringScanState{}; // the stream position moves on: a new candidate
+    if (string_scan_.at != 0) {
+        string_scan_ = StringScanState{}; // the stream position moves on: a new candidate
+    }
+    pos_ += n;
     if (from_buffer) {
         begin_ += n;
         if (begin_ == end_) {
@@ -85,6 +117,26 @@ Framer::Step Framer::scan(const uint8_t* p, size_t n) {
     const Step need_more{Scan::NeedMore, 0, FrameKind::Bvh};
     const Step garbage1{Scan::Garbage, 1, FrameKind::Bvh};
     const uint8_t b0 = p[0];
+    if (b0 == 0xDF) {
+        // Remote-control message (protocol.md section 14): accepted only whole and well formed.
+        if (n < 8) {
+            return n < 2 || p[1] == 0xD4 ? need_more : garbage1;
+        }
+        const uint32_t json = wire::u32(p + 4);
+        if (wire::u16(p) != kRemoteToken1 || wire::u16(p + 2) != kRemoteType || json < 2 ||
+            json > kMaxRemoteJsonBytes) {
+            return garbage1;
+        }
+        const size_t size = 8 + size_t(json) + 2;
+        if (n < size) {
+            return need_more;
+        }
+        if (p[8] != '{' || p[8 + json - 1] != '}' || wire::u16(p + 8 + json) != kRemoteToken2 ||
+            holds_frame_token(p + 8, json)) {
+            return garbage1;
+        }
+        return {Scan::Command, size, FrameKind::Bvh};
+    }
     if (b0 == 0xFF || b0 == 0xCF) {
         if (n < 2) {
             return need_more;
@@ -96,11 +148,18 @@ Framer::Step Framer::scan(const uint8_t* p, size_t n) {
                 return need_more;
             }
             if (wire::u16(p + 14) == kCommandToken2) {
-                uint32_t data_bytes = wire::u32(p + 6);
+                const uint32_t data_bytes = wire::u32(p + 6);
                 if (data_bytes > kMaxCommandDataBytes) {
                     return garbage1;
                 }
-                return {Scan::Command, 16 + size_t(data_bytes), FrameKind::Bvh};
+                const size_t size = 16 + size_t(data_bytes);
+                if (n < size) {
+                    return need_more;
+                }
+                if (holds_frame_token(p + 16, data_bytes)) {
+                    return garbage1;
+                }
+                return {Scan::Command, size, FrameKind::Bvh};
             }
             // MocapApi tracker package: 0xBBFF at 32; its length is not known, so only the header
             // is skipped and whatever follows is resynchronised on.
@@ -198,11 +257,15 @@ Framer::Step Framer::scan(const uint8_t* p, size_t n) {
         return {Scan::Frame, size, kind};
     }
     if (b0 >= '0' && b0 <= '9') {
-        StringScanResult r = scan_bvh_string(p, n, string_scan_);
+        StringScanResult r = exhaustive_ ? scan_bvh_string(p, n, string_scan_)
+                                         : scan_bvh_string(p, n, string_scan_, &string_tail_, pos_);
         if (r.status == StringScan::Frame) {
             return {Scan::Frame, r.size, FrameKind::BvhString};
         }
-        return r.status == StringScan::NeedMore ? need_more : garbage1;
+        if (r.status == StringScan::NeedMore) {
+            return need_more;
+        }
+        return {Scan::Garbage, exhaustive_ ? 1 : r.size, FrameKind::Bvh};
     }
     size_t run = 1;
     if (after_string_ && is_filler(b0)) {
@@ -219,29 +282,19 @@ Framer::Step Framer::scan(const uint8_t* p, size_t n) {
 
 bool Framer::next(RawFrame& out) {
     for (;;) {
-        if (skip_ > 0) {
-            size_t held = end_ - begin_;
-            size_t n = skip_ < held ? skip_ : held;
-            consume(n, true);
-            skip_ -= n;
-            size_t avail = in_size_ - in_pos_;
-            n = skip_ < avail ? skip_ : avail;
-            consume(n, false);
-            skip_ -= n;
-            if (skip_ > 0) {
-                return false;
-            }
-        }
         const bool from_buffer = end_ > begin_;
-        if (from_buffer) {
-            top_up();
-        }
         const uint8_t* p = from_buffer ? buf_.data() + begin_ : in_ + in_pos_;
         const size_t n = from_buffer ? end_ - begin_ : in_size_ - in_pos_;
         if (n == 0) {
             return false;
         }
         Step step = scan(p, n);
+        if (step.scan == Scan::NeedMore && from_buffer && in_pos_ < in_size_ && n < kMaxBuffer) {
+            // Only a candidate that needs them pulls more input into the buffer: topping up
+            // before every step would compact the buffer once per candidate.
+            top_up();
+            continue;
+        }
         if (step.scan == Scan::NeedMore && from_buffer && n == kMaxBuffer) {
             step = {Scan::Garbage, 1, FrameKind::Bvh}; // cannot happen within the limits above
         }
@@ -257,10 +310,6 @@ bool Framer::next(RawFrame& out) {
             ++stats_.command_packets;
             resyncing_ = false;
             after_string_ = false;
-            if (step.size > n) {
-                skip_ = step.size - n;
-                step.size = n;
-            }
             consume(step.size, from_buffer);
             break;
         case Scan::Filler:
@@ -272,6 +321,11 @@ bool Framer::next(RawFrame& out) {
                 resyncing_ = true;
             }
             after_string_ = false;
+            // The garbage run goes on to the next byte that may start something (one step per
+            // candidate, which is what hostile input is made of).
+            while (step.size < n && !is_candidate_start(p[step.size])) {
+                ++step.size;
+            }
             stats_.bytes_skipped += step.size;
             consume(step.size, from_buffer);
             break;

@@ -1,6 +1,6 @@
 // Incremental framer: feed byte chunks of any size, get whole frames back in stream order.
 // Resynchronises after garbage, skips command packets and unknown tokens, never holds more
-// than kMaxBuffer bytes. Identical output whatever the chunking.
+// than kMaxBuffer bytes. Identical output whatever the chunking, and linear time on any input.
 #pragma once
 
 #include "bvh_string_scanner.h"
@@ -17,7 +17,7 @@ struct FramerStats {
     uint64_t bytes = 0;           // bytes fed
     uint64_t resyncs = 0;         // times framing was lost and a scan started
     uint64_t bytes_skipped = 0;   // bytes dropped as garbage (not counting command packets)
-    uint64_t command_packets = 0; // 0xAAFF packets skipped whole
+    uint64_t command_packets = 0; // 0xAAFF / 0xD4DF packets skipped whole
 };
 
 // A frame as bytes. `data` points into the framer's buffer (or into the bytes given to feed())
@@ -37,13 +37,19 @@ constexpr size_t kMaxCalcDataBytes = 8192;       // 60 body parts of at most 88 
 constexpr size_t kMaxLegacyCalcFloats = 1024;    // 60 bones x 16 + flags
 constexpr size_t kMaxStringFrameBytes = 8192;    // 366 values of up to 16 characters, name, "||"
 constexpr size_t kMaxStringNameBytes = 64;
-constexpr size_t kMaxCommandDataBytes = 1 << 20; // 0xAAFF payloads are skipped, never buffered
+// Command packets are buffered whole and skipped only when plausible; a header announcing more
+// is garbage, so it cannot swallow the frames behind it.
+constexpr size_t kMaxCommandDataBytes = 4096; // 0xAAFF CommandPackHeader payload
+constexpr size_t kMaxRemoteJsonBytes = 16384; // 0xD4DF remote-control JSON text
 
 class Framer {
   public:
     static constexpr size_t kMaxBuffer = 1 << 16;
 
     Framer();
+    // exhaustive: scan every string candidate from scratch, as the grammar reads; quadratic on
+    // some inputs. Only for tests, which check that the fast path emits exactly the same.
+    explicit Framer(bool exhaustive);
 
     // Hands the framer the next bytes of the stream. Never blocks, never fails; garbage is
     // counted and dropped. The bytes are not copied here: `data` must stay valid until next()
@@ -74,10 +80,12 @@ class Framer {
     size_t begin_ = 0, end_ = 0;
     const uint8_t* in_ = nullptr; // the chunk given to feed(), read in place
     size_t in_size_ = 0, in_pos_ = 0;
-    size_t skip_ = 0;             // bytes of a command packet still to skip
-    bool resyncing_ = false;      // inside a garbage run: counts one resync per run
-    bool after_string_ = false;   // CR/LF/NUL/space after a string frame are filler, not garbage
+    uint64_t pos_ = 0;          // stream offset of the next unconsumed byte
+    bool resyncing_ = false;    // inside a garbage run: counts one resync per run
+    bool after_string_ = false; // CR/LF/NUL/space after a string frame are filler, not garbage
+    bool exhaustive_ = false;
     StringScanState string_scan_; // progress on a string candidate at the stream position
+    StringTail string_tail_;      // value runs already checked, shared by later candidates
     FramerStats stats_;
 };
 
