@@ -167,16 +167,6 @@ bool FileFrameReader::open(const std::string& path, std::string* error) {
     return true;
 }
 
-Framer& FileFrameReader::framer_for(uint32_t ipv4, uint16_t port) {
-    for (Source& s : sources_) {
-        if (s.ipv4 == ipv4 && s.port == port) {
-            return *s.framer;
-        }
-    }
-    sources_.push_back(Source{ipv4, port, std::make_unique<Framer>()});
-    return *sources_.back().framer;
-}
-
 bool FileFrameReader::next_chunk(CaptureChunk& chunk) {
     if (capture_) {
         std::string error;
@@ -224,7 +214,7 @@ bool FileFrameReader::next(AnyFrame& frame, double& time_s, RawFrame* raw_out) {
         if (!next_chunk(chunk_)) {
             return false;
         }
-        current_ = &framer_for(chunk_.source_ipv4, chunk_.source_port);
+        current_ = &senders_.framer_for(chunk_.source_ipv4, chunk_.source_port);
         current_time_ = double(chunk_.time_ns) / 1e9;
         bytes_ += chunk_.bytes.size();
         current_->feed(chunk_.bytes.data(), chunk_.bytes.size());
@@ -232,23 +222,14 @@ bool FileFrameReader::next(AnyFrame& frame, double& time_s, RawFrame* raw_out) {
 }
 
 FramerStats FileFrameReader::stats() const {
-    FramerStats t;
+    FramerStats t = senders_.stats();
     t.frames = frames_;
     t.bytes = bytes_;
-    for (const Source& s : sources_) {
-        t.resyncs += s.framer->stats().resyncs;
-        t.bytes_skipped += s.framer->stats().bytes_skipped;
-        t.command_packets += s.framer->stats().command_packets;
-    }
     return t;
 }
 
 size_t FileFrameReader::buffered() const {
-    size_t n = 0;
-    for (const Source& s : sources_) {
-        n += s.framer->buffered();
-    }
-    return n;
+    return senders_.buffered();
 }
 
 } // namespace axis::cli

@@ -4,6 +4,7 @@
 
 #include "core/io/capture_file.h"
 #include "core/net/receiver_config.h"
+#include "core/net/sender_table.h"
 #include "core/protocol/decoder.h"
 #include "core/protocol/framer.h"
 #include "core/sim/simulator_config.h"
@@ -56,17 +57,10 @@ class FileFrameReader {
     size_t buffered() const;
 
   private:
-    struct Source {
-        uint32_t ipv4 = 0;
-        uint16_t port = 0;
-        std::unique_ptr<Framer> framer;
-    };
-    Framer& framer_for(uint32_t ipv4, uint16_t port);
-
     bool capture_ = false;
     CaptureReader reader_;
     std::FILE* raw_ = nullptr;
-    std::vector<Source> sources_;
+    SenderTable senders_; // the receiver's own bounded table: replay frames as live did
     Framer* current_ = nullptr;
     double current_time_ = 0;
     CaptureChunk chunk_;

@@ -298,6 +298,10 @@ void FramePipeline::count_connect() {
 void FramePipeline::count_disconnect() {
     ++totals_.disconnects;
 }
+void FramePipeline::count_sender_eviction(uint64_t bytes_lost) {
+    ++totals_.senders_evicted;
+    totals_.bytes_skipped += bytes_lost;
+}
 void FramePipeline::set_thread_cpu_ns(int64_t ns) {
     totals_.thread_cpu_ns = ns;
 }

@@ -47,6 +47,8 @@ class FramePipeline {
     void post_event(ReceiverEventType type, std::string_view message, int64_t now_ns);
     void count_connect();
     void count_disconnect();
+    // A UDP sender's reassembly state was taken for a new sender; `bytes_lost` were buffered.
+    void count_sender_eviction(uint64_t bytes_lost);
     void set_thread_cpu_ns(int64_t ns);
     // Publishes the totals for stats(); feed() does it too.
     void publish_totals();

@@ -2,6 +2,7 @@
 
 #include "core/io/capture_file.h"
 #include "core/net/frame_pipeline.h"
+#include "core/net/sender_table.h"
 #include "core/net/socket.h"
 #include "core/sim/simulator.h"
 
@@ -15,7 +16,6 @@ namespace axis {
 namespace {
 
 constexpr size_t kReadBuffer = 1 << 16;
-constexpr int kMaxUdpSenders = 8;
 // The longest the thread sleeps without looking at the clock: bounds stale detection delay.
 constexpr int kMaxPollMs = 50;
 constexpr int64_t kMs = 1000000;
@@ -48,13 +48,6 @@ CaptureTransport capture_transport(Transport t) {
     return CaptureTransport::Unknown;
 }
 
-struct UdpSender {
-    bool used = false;
-    Endpoint from;
-    int64_t last_ns = 0;
-    Framer framer;
-};
-
 } // namespace
 
 struct Receiver::Impl {
@@ -72,7 +65,7 @@ struct Receiver::Impl {
     std::unique_ptr<SimBatch> batch;
     std::unique_ptr<uint8_t[]> buffer;
     Framer stream_framer; // TCP connection / simulator
-    std::unique_ptr<UdpSender[]> senders;
+    SenderTable senders; // UDP: one framer per sender, bounded
     CaptureWriter capture;
     int64_t last_tick_ns = 0;
     std::string last_error; // thread only: suppresses repeats of the same connect error
@@ -281,26 +274,12 @@ void Receiver::Impl::run_udp() {
                 now = monotonic_ns();
                 // Per-sender framers: a frame split over datagrams is reassembled only with
                 // the datagrams of the same sender.
-                UdpSender* s = nullptr;
-                UdpSender* oldest = &senders[0];
-                for (int k = 0; k < kMaxUdpSenders; ++k) {
-                    UdpSender& c = senders[k];
-                    if (c.used && c.from == from) {
-                        s = &c;
-                        break;
-                    }
-                    if (!c.used || (oldest->used && c.last_ns < oldest->last_ns)) {
-                        oldest = &c;
-                    }
+                const uint64_t evictions = senders.evictions(), lost = senders.evicted_bytes();
+                Framer& framer = senders.framer_for(from.ipv4, from.port);
+                if (senders.evictions() != evictions) {
+                    pipeline.count_sender_eviction(senders.evicted_bytes() - lost);
                 }
-                if (!s) {
-                    s = oldest;
-                    s->used = true;
-                    s->from = from;
-                    s->framer.reset();
-                }
-                s->last_ns = now;
-                on_bytes(s->framer, buffer.get(), size_t(n), now, from.ipv4, from.port);
+                on_bytes(framer, buffer.get(), size_t(n), now, from.ipv4, from.port);
             }
         }
         tick(now);
@@ -324,8 +303,10 @@ void Receiver::Impl::run_sim() {
             pipeline.post_event(ReceiverEventType::Disconnected, "simulator source ended", now);
         }
         if (have && now >= start + batch->due_ns) {
-            on_bytes(stream_framer, batch->bytes.data(), batch->bytes.size(), now, batch->source_ipv4,
-                     batch->source_port);
+            // A replayed UDP capture keeps its senders apart, as the live receiver did.
+            const bool udp_sender = batch->source_ipv4 != 0 || batch->source_port != 0;
+            Framer& framer = udp_sender ? senders.framer_for(batch->source_ipv4, batch->source_port) : stream_framer;
+            on_bytes(framer, batch->bytes.data(), batch->bytes.size(), now, batch->source_ipv4, batch->source_port);
             have = sim->next(*batch);
             tick(now);
             continue;
@@ -405,16 +386,11 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
             return false;
         }
         d.bound_port.store(d.udp.local_endpoint().port);
-        if (!d.senders) {
-            d.senders.reset(new UdpSender[kMaxUdpSenders]);
-        }
-        for (int i = 0; i < kMaxUdpSenders; ++i) {
-            d.senders[i].used = false;
-            d.senders[i].framer.reset();
-        }
+        d.senders.clear();
         break;
     }
     case Transport::Simulated:
+        d.senders.clear();
         d.sim.reset(new Simulator);
         if (!d.sim->open(config.sim, error)) {
             d.sim.reset();
