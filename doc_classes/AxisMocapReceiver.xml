@@ -65,7 +65,7 @@
 		<method name="get_stats" qualifiers="const">
 			<return type="Dictionary" />
 			<description>
-				Totals of this session: [code]running[/code], [code]connected[/code], [code]bytes[/code], [code]frames[/code], [code]resyncs[/code], [code]bytes_skipped[/code], [code]command_packets[/code], [code]decode_errors[/code], [code]connects[/code], [code]disconnects[/code], [code]record_overflows[/code], [code]event_overflows[/code], [code]avatars_dropped[/code], [code]senders_evicted[/code] (UDP senders beyond the 64 tracked at once), [code]thread_cpu_ms[/code] (CPU time of the network thread) and [code]bound_port[/code] (UDP).
+				Totals of this session: [code]running[/code], [code]connected[/code], [code]bytes[/code], [code]frames[/code], [code]resyncs[/code], [code]bytes_skipped[/code], [code]command_packets[/code], [code]decode_errors[/code], [code]connects[/code], [code]disconnects[/code], [code]record_overflows[/code], [code]event_overflows[/code], [code]avatars_dropped[/code], [code]avatar_slots_reused[/code] (slots of lost or silent avatars given to new ones), [code]senders_evicted[/code] (UDP senders beyond the 64 tracked at once), [code]thread_cpu_ms[/code] (CPU time of the network thread) and [code]bound_port[/code] (UDP).
 			</description>
 		</method>
 		<method name="get_timecode" qualifiers="const">

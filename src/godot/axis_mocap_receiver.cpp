@@ -401,6 +401,7 @@ Dictionary AxisMocapReceiver::get_stats() const {
     result["record_overflows"] = int64_t(stats.record_overflows);
     result["event_overflows"] = int64_t(stats.event_overflows);
     result["avatars_dropped"] = int64_t(stats.avatars_dropped);
+    result["avatar_slots_reused"] = int64_t(stats.avatar_slots_reused);
     result["senders_evicted"] = int64_t(stats.senders_evicted);
     result["thread_cpu_ms"] = double(stats.thread_cpu_ns) / 1e6;
     result["bound_port"] = int64_t(receiver->bound_port());

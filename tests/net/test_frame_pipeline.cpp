@@ -212,3 +212,99 @@ TEST_CASE("udp: two senders interleave halves of split frames; each is reassembl
     REQUIRE(rx.avatar(1, info));
     CHECK(info.stats.frames_missing == 0);
 }
+
+TEST_CASE("pipeline: after 32 fake avatar indices a real avatar still gets a slot") {
+    FramePipeline p;
+    PipelineOptions o;
+    o.max_avatars = 32;
+    o.record_frames = 1024;
+    p.reset(o);
+    Framer framer;
+    // 32 fake indices, one frame each, take every slot.
+    for (uint32_t a = 0; a < 32; ++a) {
+        auto f = bvh_bytes(1000 + a, 1, "fake");
+        p.feed(framer, f.data(), f.size(), 10 * kMs);
+    }
+    drain(p);
+    // The real avatar streams at 240 Hz from right after the fakes.
+    int kept = 0;
+    for (uint32_t i = 0; i < 300; ++i) {
+        auto f = bvh_bytes(7, i, "real", 2.5f);
+        const int64_t now = 11 * kMs + int64_t(i) * 4166667;
+        p.feed(framer, f.data(), f.size(), now);
+        p.tick(now);
+    }
+    AnyFrame frame;
+    FrameInfo fi;
+    while (p.pop_recorded(frame, &fi)) {
+        kept += fi.avatar_index == 7;
+    }
+    const ReceiverStats st = p.stats();
+    MESSAGE("real avatar: " << kept << " of 300 frames kept, " << st.avatars_dropped
+                            << " dropped while every fake was still fresh");
+    CHECK(kept + int(st.avatars_dropped) == 300);
+    CHECK(kept >= 270); // only the frames of the first 100 ms may find every slot busy
+    CHECK(st.avatar_slots_reused == 1);
+    AvatarInfo info;
+    REQUIRE(p.avatar(7, info));
+    CHECK(info.active);
+    CHECK(info.name.view() == "real");
+    CHECK(info.stats.frames == uint64_t(kept));
+    CHECK(info.stats.frames_missing == 0); // the slot's old frame counters were not inherited
+    BvhFrame latest;
+    REQUIRE(p.latest_bvh(7, latest, nullptr));
+    CHECK(latest.values[0] == 2.5f);
+    // The fake that gave up its slot is reported lost and is no longer listed.
+    bool lost = false;
+    for (const ReceiverEvent& ev : drain(p)) {
+        lost |= ev.type == ReceiverEventType::AvatarLost && ev.avatar_index >= 1000;
+    }
+    CHECK(lost);
+    std::vector<AvatarInfo> all;
+    p.avatars(all);
+    CHECK(all.size() == 32);
+    // A streaming avatar is never displaced: 32 new indices take the 31 silent slots, and the
+    // last one, finding every slot fresh, is dropped.
+    auto r = bvh_bytes(7, 400, "real");
+    p.feed(framer, r.data(), r.size(), 2000 * kMs);
+    const uint64_t dropped = p.stats().avatars_dropped;
+    for (uint32_t a = 0; a < 32; ++a) {
+        auto f = bvh_bytes(2000 + a, 1, "late");
+        p.feed(framer, f.data(), f.size(), 2000 * kMs + 1);
+    }
+    CHECK(p.stats().avatars_dropped == dropped + 1);
+    REQUIRE(p.avatar(7, info));
+    CHECK(info.active);
+}
+
+TEST_CASE("udp: a real avatar after 32 fake avatar indices is received live") {
+    ReceiverConfig rc;
+    rc.transport = Transport::Udp;
+    rc.host = "127.0.0.1";
+    rc.port = 0;
+    rc.enable_record_queue = true;
+    Receiver rx;
+    REQUIRE(rx.start(rc));
+    const Endpoint to{0x7f000001, rx.bound_port()};
+    Socket s;
+    REQUIRE(s.open(Socket::Type::Udp));
+    for (uint32_t a = 0; a < 32; ++a) {
+        auto f = bvh_bytes(1000 + a, 1, "fake");
+        REQUIRE(s.send_to(f.data(), f.size(), to) == long(f.size()));
+    }
+    REQUIRE(wait_until([&] { return rx.stats().frames == 32; }, 5000));
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    for (uint32_t i = 0; i < 300; ++i) {
+        auto f = bvh_bytes(7, i, "real");
+        REQUIRE(s.send_to(f.data(), f.size(), to) == long(f.size()));
+        if (i % 50 == 49) {
+            REQUIRE(wait_until([&] { return rx.stats().frames == 33 + i; }, 5000));
+        }
+    }
+    REQUIRE(wait_until([&] { return rx.stats().frames == 332; }, 5000));
+    AvatarInfo info;
+    REQUIRE(rx.avatar(7, info));
+    CHECK(info.stats.frames == 300);
+    CHECK(rx.stats().avatars_dropped == 0);
+    rx.stop();
+}

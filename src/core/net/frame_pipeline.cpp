@@ -1,5 +1,6 @@
 #include "frame_pipeline.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -14,6 +15,9 @@ template <class F> struct Entry {
 constexpr int kKinds = 4;
 constexpr int64_t kNsPerSecond = 1000000000;
 constexpr int64_t kNever = -(int64_t(1) << 62); // "long ago", so the first report is never held back
+// An avatar silent this long (or lost) gives up its slot when a new avatar finds none free.
+// Streaming avatars send every 4-17 ms.
+constexpr int64_t kSlotReuseMs = 100;
 
 template <class F> void publish_frame(FrameMailbox<Entry<F>>& box, const F& frame, const FrameInfo& info) {
     Entry<F>& e = box.write_buffer();
@@ -102,19 +106,57 @@ FramePipeline::Slot* FramePipeline::slot_for(uint32_t avatar_index, const Avatar
             return &s;
         }
     }
-    if (slot_count_ >= options_.max_avatars) {
-        ++totals_.avatars_dropped;
-        return nullptr;
+    Slot* free_slot = nullptr;
+    const bool fresh = slot_count_ < options_.max_avatars;
+    if (fresh) {
+        free_slot = &slots_[slot_count_];
+    } else {
+        // All slots taken: the avatar silent the longest yields its slot if it is lost or has
+        // been silent for longer than any streaming avatar is, so fake or departed avatars can
+        // never lock a real one out.
+        const int64_t reuse_ns = std::min<int64_t>(int64_t(options_.stale_timeout_ms), kSlotReuseMs) * 1000000;
+        for (int i = 0; i < slot_count_; ++i) {
+            Slot& c = slots_[i];
+            if ((!c.info.active || now_ns - c.info.stats.last_receive_ns > reuse_ns) &&
+                (!free_slot || c.info.stats.last_receive_ns < free_slot->info.stats.last_receive_ns)) {
+                free_slot = &c;
+            }
+        }
+        if (!free_slot) {
+            ++totals_.avatars_dropped;
+            return nullptr;
+        }
+        ++totals_.avatar_slots_reused;
+        if (free_slot->info.active) {
+            ReceiverEvent lost;
+            lost.type = ReceiverEventType::AvatarLost;
+            lost.avatar_index = free_slot->info.avatar_index;
+            lost.avatar_name = free_slot->info.name;
+            lost.time_ns = now_ns;
+            if (!events_.push(lost)) {
+                ++totals_.event_overflows;
+            }
+        }
     }
-    Slot& s = slots_[slot_count_];
+    Slot& s = *free_slot;
     s.info = AvatarInfo{};
     s.info.avatar_index = avatar_index;
     s.info.name = name;
     s.info.active = true;
+    for (int k = 0; k < kKinds; ++k) {
+        s.have_index[k] = false;
+        s.last_index[k] = 0;
+    }
+    s.prev_interval_ns = -1;
     s.window_start_ns = now_ns;
+    s.window_frames = 0;
+    // Readers check the avatar_index of what they read, so the old avatar's mailboxes are never
+    // handed out as the new one's.
     s.key.store(int64_t(avatar_index), std::memory_order_release);
-    ++slot_count_;
-    published_slots_.store(slot_count_, std::memory_order_release);
+    if (fresh) {
+        ++slot_count_;
+        published_slots_.store(slot_count_, std::memory_order_release);
+    }
     ReceiverEvent ev;
     ev.type = ReceiverEventType::AvatarAdded;
     ev.avatar_index = avatar_index;
@@ -331,7 +373,7 @@ bool FramePipeline::avatar(uint32_t avatar_index, AvatarInfo& out) const {
     std::lock_guard<std::mutex> lock(reader_mutex_);
     Slot* s = find_slot(avatar_index);
     const AvatarInfo* info = s ? s->info_box.read() : nullptr;
-    if (!info) {
+    if (!info || info->avatar_index != avatar_index) { // a recycled slot, not yet republished
         return false;
     }
     out = *info;

@@ -57,7 +57,9 @@ class Receiver {
 
     bool poll_event(ReceiverEvent& out);
 
-    // Every avatar seen since start(), active or lost. The second form reuses `out`'s storage.
+    // Every avatar seen since start(), active or lost, as far as max_avatars slots hold them: when
+    // all are taken, a lost or long-silent avatar's slot goes to the new one. The second form
+    // reuses `out`'s storage.
     std::vector<AvatarInfo> avatars() const;
     void avatars(std::vector<AvatarInfo>& out) const;
     bool avatar(uint32_t avatar_index, AvatarInfo& out) const;

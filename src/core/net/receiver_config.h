@@ -28,7 +28,9 @@ struct ReceiverConfig {
     int inactivity_timeout_ms = 3000; // TCP: no byte for this long = half-open, reconnect (0: off)
     int stale_timeout_ms = 1000;      // an avatar without frames for this long is lost
 
-    int max_avatars = 32; // slots allocated at start(); frames of further avatars are counted and dropped
+    // Slots allocated at start(). A new avatar with every slot taken reuses the slot of one lost or
+    // silent for 100 ms; if every avatar is streaming, its frames are counted and dropped.
+    int max_avatars = 32;
     bool enable_record_queue = false; // lossless queue of every frame, for recorders
     int record_queue_capacity = 4096; // frames
     int event_queue_capacity = 256;
