@@ -213,8 +213,10 @@ void Receiver::Impl::run_tcp() {
             }
         } else if (state == State::Connected) {
             if (items[1].readable || items[1].failed) {
-                // Bounded so that a flood cannot starve stop() or the stale checks.
-                for (int i = 0; i < 64; ++i) {
+                // Bounded so that a flood cannot starve stop() or the stale checks; each read is
+                // at most kReadBuffer bytes of linear-time framing, and stop() is looked at
+                // between reads.
+                for (int i = 0; i < 64 && !stop_requested.load(std::memory_order_relaxed); ++i) {
                     long n = sock.recv(buffer.get(), kReadBuffer);
                     if (n > 0) {
                         now = monotonic_ns();
@@ -265,7 +267,7 @@ void Receiver::Impl::run_udp() {
         }
         int64_t now = monotonic_ns();
         if (items[1].readable) {
-            for (int i = 0; i < 256; ++i) {
+            for (int i = 0; i < 256 && !stop_requested.load(std::memory_order_relaxed); ++i) {
                 Endpoint from;
                 long n = udp.recv_from(buffer.get(), kReadBuffer, &from);
                 if (n <= 0) {
