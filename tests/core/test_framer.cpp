@@ -515,7 +515,8 @@ namespace {
 // that are also values, separator runs, bars, bytes that start binary packets, and real frames
 // of every kind with and without the garbage glued to them.
 Bytes token_soup(Rng& rng, size_t pieces, std::vector<Bytes>& frames) {
-    static const char* kWords[] = {"1", "23", "a", "nan", "Fa", "x", "-1.5e3", "|", "||", "12345678901", "Av", "e"};
+    static const char* kWords[] = {"1",      "23", "a",  "nan",         "Fa", "x",
+                                   "-1.5e3", "|",  "||", "12345678901", "Av", "e"};
     Bytes s1, s2;
     encode_bvh_string(make_bvh(true, false, 0, "Av", 0, 1), s1, false);
     encode_bvh_string(make_bvh(false, false, 1, "\xCF\x80", 0, 2), s2, false);
@@ -542,7 +543,11 @@ Bytes token_soup(Rng& rng, size_t pieces, std::vector<Bytes>& frames) {
         case 5:
             // A run of "1 a" long enough to exceed the value count, ending in a frame's tail.
             for (uint32_t k = 0, n = 100 + (r >> 4) % 400; k < n; ++k) {
-                append(stream, std::string_view("1 a "));
+                append(stream, (r >> 13) % 5 == 0 && k % 7 == 3 ? std::string_view("12 nan ")
+                                                                : std::string_view("1 a "));
+            }
+            if ((r >> 12) % 2 == 0) {
+                append(stream, std::string_view("||"));
             }
             break;
         default:

@@ -4,12 +4,14 @@
 #include "frame_kind.h"
 #include "framer.h"
 
+#include <cstring>
+
 namespace axis {
 
 namespace {
 
 // Byte classes of the grammar, one table lookup per byte.
-enum : uint8_t { kDigit = 1, kValue = 2, kNumeric = 4, kName = 8 };
+enum : uint8_t { kDigit = 1, kValue = 2, kNumeric = 4, kName = 8, kSeparator = 16 };
 
 struct ClassTable {
     uint8_t bits[256] = {};
@@ -32,6 +34,9 @@ struct ClassTable {
             if ((c > ' ' && c < 0x7F && c != '|') || (c >= 0x80 && c != 0xFF)) {
                 b |= kName;
             }
+            if (is_string_separator(uint8_t(c))) {
+                b |= kSeparator;
+            }
             bits[c] = b;
         }
     }
@@ -49,11 +54,32 @@ inline bool is_value_char(uint8_t c) {
 inline bool is_numeric_char(uint8_t c) {
     return kClasses.bits[c] & kNumeric;
 }
+inline bool is_separator(uint8_t c) {
+    return kClasses.bits[c] & kSeparator;
+}
 inline bool is_name_byte(uint8_t c) {
     return kClasses.bits[c] & kName;
 }
 
 constexpr StringScanResult kNeedMore{StringScan::NeedMore, 0};
+
+// The first byte at or after i (below limit) that is not a separator; runs of spaces, the
+// padding a hostile peer would send, eight at a time.
+inline size_t skip_separators(const uint8_t* p, size_t i, size_t limit) {
+    constexpr uint64_t kSpaces = 0x2020202020202020ull;
+    while (i + 8 <= limit) {
+        uint64_t w;
+        std::memcpy(&w, p + i, 8);
+        if (w != kSpaces) {
+            break;
+        }
+        i += 8;
+    }
+    while (i < limit && is_separator(p[i])) {
+        ++i;
+    }
+    return i;
+}
 
 // Tokens of the tail that start at or after `e`: the values a candidate whose name ends at `e`
 // has already seen. Names end further on with each candidate, so the cursor only moves forward.
@@ -110,6 +136,19 @@ StringScanResult scan_bvh_string(const uint8_t* p, size_t n, StringScanState& st
         }
         return StringScanResult{StringScan::NotAFrame, skip < 1 ? 1 : skip};
     };
+    // This candidate has K = s.values > kMaxBvhValues values t1..tK after its name t0. A later
+    // candidate whose name is tj has K - j of them, so it too fails by count once token
+    // kMaxBvhValues + 1 + j completes: every candidate whose index lies before token
+    // K - kMaxBvhValues - 1 is dead, all found in one pass over the run instead of one rescan each.
+    auto past_limit_skip = [&]() -> size_t {
+        const uint32_t dead =
+            uint32_t(s.values) - uint32_t(kMaxBvhValues) - 1; // index of the first live index token
+        if (dead == 0) {
+            return s.name_begin;
+        }
+        return size_t(tail->starts[(tail->pushed - (uint32_t(kMaxBvhValues) + 2)) % StringTail::kTokens] -
+                      pos);
+    };
     while (i < limit) {
         const uint8_t c = p[i];
         switch (s.stage) {
@@ -132,8 +171,20 @@ StringScanResult scan_bvh_string(const uint8_t* p, size_t n, StringScanState& st
             }
             break;
         case kAfterIndex:
-            if (is_string_separator(c)) {
-                ++i;
+            if (is_separator(c)) {
+                // Up to ten candidates (the digits of one index) cross the same separators: a
+                // long run is crossed once and remembered.
+                if (tail && pos + i >= tail->separators_begin && pos + i < tail->separators_end) {
+                    i = size_t(tail->separators_end - pos);
+                    i = i < limit ? i : limit;
+                    break;
+                }
+                const size_t from = i;
+                i = skip_separators(p, i + 1, limit);
+                if (tail) {
+                    tail->separators_begin = pos + from;
+                    tail->separators_end = pos + i;
+                }
             } else {
                 s.stage = kName;
                 s.name_begin = uint32_t(i);
@@ -183,38 +234,52 @@ StringScanResult scan_bvh_string(const uint8_t* p, size_t n, StringScanState& st
             }
             break;
         case kBetween:
-            if (is_string_separator(c)) {
-                ++i;
-            } else if (c == '|') {
-                save_tail(); // the bar ends the run other candidates may share
-                s.extends_tail = false;
-                s.stage = kBar;
-                ++i;
-            } else if (is_value_char(c)) {
-                s.stage = kValue;
-                s.token_begin = uint32_t(i);
-            } else {
-                return reject(s.last_token_begin); // a byte that belongs to no part of the grammar
-            }
-            break;
         case kValue:
-            if (is_value_char(c)) {
-                if (i - s.token_begin >= 32) {
-                    return reject(s.last_token_begin);
+            // The values: one tight loop over tokens and separators, no dispatch per byte.
+            for (;;) {
+                if (s.stage == kBetween) {
+                    i = skip_separators(p, i, limit);
+                    if (i >= limit) {
+                        break;
+                    }
+                    const uint8_t b = p[i];
+                    if (b == '|') {
+                        save_tail(); // the bar ends the run other candidates may share
+                        if (s.values > kMaxBvhValues) {
+                            return reject(past_limit_skip());
+                        }
+                        s.extends_tail = false;
+                        s.stage = kBar;
+                        ++i;
+                        break;
+                    }
+                    if (!is_value_char(b)) {
+                        return reject(s.last_token_begin); // a byte that belongs to no part of the grammar
+                    }
+                    s.stage = kValue;
+                    s.token_begin = uint32_t(i);
                 }
-                ++i;
-            } else if (!is_string_separator(c) && c != '|') {
-                return reject(s.last_token_begin);
-            } else {
+                // The rest of the token, up to its 32-byte limit.
+                const size_t cap = s.token_begin + 32 < limit ? s.token_begin + 32 : limit;
+                while (i < cap && is_value_char(p[i])) {
+                    ++i;
+                }
+                if (i >= limit) {
+                    break;
+                }
+                const uint8_t b = p[i];
+                if (is_value_char(b) || (!is_separator(b) && b != '|')) {
+                    return reject(s.last_token_begin); // too long, or a byte no value has
+                }
                 if (tail && s.extends_tail) {
                     push_token(*tail, pos + s.token_begin);
                 }
                 s.last_token_begin = s.token_begin;
                 s.stage = kBetween;
-                if (++s.values > kMaxBvhValues) {
-                    // Later candidates have fewer values here: they may still be frames.
-                    return reject(1);
+                if (++s.values > kMaxBvhValues && !tail) {
+                    return reject(1); // later candidates have fewer values here: they may be frames
                 }
+                // With a tail, a candidate over the limit reads on (see past_limit_skip).
             }
             break;
         case kBar:
@@ -223,6 +288,9 @@ StringScanResult scan_bvh_string(const uint8_t* p, size_t n, StringScanState& st
             }
             return {StringScan::Frame, i + 1};
         }
+    }
+    if (s.values > kMaxBvhValues) {
+        return reject(past_limit_skip());
     }
     if (n >= kMaxStringFrameBytes) {
         return reject(1); // later candidates have room left

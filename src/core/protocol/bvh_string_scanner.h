@@ -18,7 +18,7 @@ struct StringScanResult {
 
 // Separators inside a string frame: space, tab, and NUL (one emulator sends a NUL after each
 // literal it writes).
-inline bool is_string_separator(uint8_t c) {
+constexpr bool is_string_separator(uint8_t c) {
     return c == ' ' || c == '\t' || c == 0;
 }
 
@@ -59,8 +59,14 @@ struct StringTail {
     uint64_t pushed = 0;      // value tokens completed in [begin, end); the newest kTokens are kept
     uint64_t cursor = 0;      // first token at or after the previous candidate's name (names only move on)
     uint64_t starts[kTokens]; // start of token k at starts[k % kTokens]
+    // The last run of separators after an index, [begin, end): its end may be short of the
+    // run's real end when the bytes ran out, which is still a safe place to go on from.
+    uint64_t separators_begin = 0, separators_end = 0;
 
-    void clear() { valid = false; }
+    void clear() {
+        valid = false;
+        separators_begin = separators_end = 0;
+    }
 };
 
 // As above; `state` must be fresh ({}) for a new candidate and is updated on NeedMore. With a

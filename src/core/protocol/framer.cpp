@@ -22,9 +22,47 @@ struct CandidateTable {
 constexpr CandidateTable kCandidates;
 
 // A byte that may begin a frame or packet; garbage runs stop at these.
-inline bool is_candidate_start(uint8_t c) {
+constexpr bool is_candidate_start(uint8_t c) {
     return kCandidates.start[c];
 }
+
+// Whether `second` may follow `first` in anything scan() would accept: the token pairs, and an
+// index digit followed by a digit or the space or tab that ends the index.
+constexpr bool can_follow(uint8_t first, uint8_t second) {
+    auto second_of = [second](uint16_t token) { return second == uint8_t(token >> 8); };
+    switch (first) {
+    case uint8_t(kBvhToken1 & 0xFF): // also Legacy Calc and command tokens
+        return second_of(kBvhToken1) || second_of(kLegacyCalcToken1) || second_of(kCommandToken1);
+    case uint8_t(kCalcToken1 & 0xFF):
+        return second_of(kCalcToken1);
+    case uint8_t(kRemoteToken1 & 0xFF):
+        return second_of(kRemoteToken1);
+    default:
+        return (second >= '0' && second <= '9') || second == ' ' || second == '\t';
+    }
+}
+
+struct PairTable {
+    uint64_t bits[1024] = {};
+    constexpr PairTable() {
+        for (int a = 0; a < 256; ++a) {
+            if (!is_candidate_start(uint8_t(a))) {
+                continue;
+            }
+            for (int b = 0; b < 256; ++b) {
+                if (can_follow(uint8_t(a), uint8_t(b))) {
+                    const int k = a << 8 | b;
+                    bits[k >> 6] |= uint64_t(1) << (k & 63);
+                }
+            }
+        }
+    }
+    bool viable(uint8_t a, uint8_t b) const {
+        const int k = a << 8 | b;
+        return (bits[k >> 6] >> (k & 63)) & 1;
+    }
+};
+constexpr PairTable kPairs;
 
 // A command payload holding the start of a binary frame is taken for garbage: the frame is
 // then found by resynchronising instead of being skipped with the payload.
@@ -323,7 +361,13 @@ bool Framer::next(RawFrame& out) {
             after_string_ = false;
             // The garbage run goes on to the next byte that may start something (one step per
             // candidate, which is what hostile input is made of).
-            while (step.size < n && !is_candidate_start(p[step.size])) {
+            // A candidate whose second byte already rules it out is garbage too (the verdict
+            // scan() would give, without a step of its own): one table bit per byte pair keeps
+            // this loop free of unpredictable branches on hostile input.
+            while (step.size + 1 < n && !kPairs.viable(p[step.size], p[step.size + 1])) {
+                ++step.size;
+            }
+            if (step.size + 1 == n && !is_candidate_start(p[step.size])) {
                 ++step.size;
             }
             stats_.bytes_skipped += step.size;
