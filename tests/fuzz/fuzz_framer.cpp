@@ -1,6 +1,7 @@
 // libFuzzer target: the framer and every decoder on arbitrary streams. Beyond "no crash, no UB"
 // it checks the framer's chunking invariance (whole buffer vs. input-driven chunks give the same
-// frames), the buffer bound, and that every decoded BVH frame re-encodes to the bytes it came from.
+// frames), that the linear scan emits exactly what the exhaustive (quadratic) reference emits, the
+// buffer bound, and that every decoded BVH frame re-encodes to the bytes it came from.
 #include "core/protocol/decoder.h"
 #include "core/protocol/encoder.h"
 #include "core/protocol/framer.h"
@@ -52,10 +53,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     static auto frame = std::make_unique<AnyFrame>();
     static auto whole = std::make_unique<Framer>();
     static auto chunked = std::make_unique<Framer>();
+    static auto reference = std::make_unique<Framer>(true);
     static std::vector<uint8_t> copy, piece;
     whole->reset();
     chunked->reset();
-    const FramerStats w0 = whole->stats(), c0 = chunked->stats();
+    reference->reset();
+    const FramerStats w0 = whole->stats(), c0 = chunked->stats(), r0 = reference->stats();
 
     Out a;
     // A private copy, so that a read past the fed range is caught by ASan.
@@ -74,6 +77,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         at += n;
     }
     if (a.kinds != b.kinds || a.frames != b.frames) {
+        std::abort();
+    }
+    Out r;
+    reference->feed(copy.data(), copy.size());
+    drain(*reference, r, *frame);
+    const FramerStats& rs = reference->stats();
+    if (r.kinds != a.kinds || r.frames != a.frames ||
+        rs.bytes_skipped - r0.bytes_skipped != whole->stats().bytes_skipped - w0.bytes_skipped ||
+        rs.resyncs - r0.resyncs != whole->stats().resyncs - w0.resyncs || reference->buffered() != whole->buffered()) {
         std::abort();
     }
     const FramerStats& w = whole->stats();

@@ -48,6 +48,11 @@ def command_new(k):
     return struct.pack("<HHHIIH", 0xAAFF, 1, 1001, k, 0, 0xBBFF) + b"\x01" * k
 
 
+def remote(text):
+    body = text.encode()
+    return struct.pack("<HHI", 0xD4DF, 0x004A, len(body)) + body + struct.pack("<H", 0xE4DF)
+
+
 def gen_c():
     f = bvh(354, 1, 0, version=(2, 1, 0, 4), raw58=0x40000000)
     return f + struct.pack("<I", 1) + b"\0" * 44 + struct.pack("<I", 1) + b"\0" * 128 + struct.pack("<I", 2) + b"\0" * 8
@@ -65,6 +70,12 @@ SEEDS = {
     "string": string(180),
     "mixed": b"junk" + command_old() + bvh(180, 0, 0)[:700] + bvh(180, 0, 0) + command_new(8) + string(6)
     + calc(0x80, 4) + legacy(1)[:90],
+    # Remote-control messages and implausible command sizes around frames.
+    "commands": remote('{"Type":"Response","Command":"ZeroPosition","Index":7}') + bvh(180, 0, 0)
+    + struct.pack("<HHHIIH", 0xAAFF, 1, 1001, 1 << 20, 0, 0xBBFF) + bvh(180, 0, 0)
+    + struct.pack("<HHI", 0xD4DF, 0x004A, 1 << 20) + string(4),
+    # Runs that keep many string candidates alive: over the value limit, then a bar.
+    "value_run": b"1 a " * 500 + b"||" + b"12 nan 3 " * 20 + b"1234567890123" + b" " * 300 + b"x 1 ||",
 }
 
 for target in ("fuzz_framer", "fuzz_decoders"):
