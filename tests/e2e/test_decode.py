@@ -227,7 +227,8 @@ def test_multiple_avatars_garbage_commands_and_names(tmp_path):
             values = random_values(rng, 180)
             stream += bvh_frame(values, 0, 0, idx, name, i)
             expect.append((idx, name, i, values))
-        stream += command_pack_old() if i % 2 else command_pack_new(b"\xff\xdd" * 20)
+        # (A payload holding a frame token would be resynchronised on instead: see test_framer.)
+        stream += command_pack_old() if i % 2 else command_pack_new(b"\x01\xdd" * 20)
         stream += b"\xff\xee junk \x00\x01"
     # A frame with a broken token2, then DataCount 65535, then a truncated tail.
     broken = bytearray(bvh_frame(random_values(rng, 180), 0, 0))
