@@ -4,6 +4,7 @@
 #include "core/net/receiver.h"
 #include "core/net/socket.h"
 #include "core/protocol/adversarial_input.h"
+#include "core/protocol/encoder.h"
 #include "net_test_util.h"
 
 #include <atomic>
@@ -135,4 +136,45 @@ TEST_CASE("tcp: a peer streaming adversarial bytes: the receiver keeps up and st
 
 TEST_CASE("udp: a peer streaming adversarial bytes: the receiver keeps up and stop() is prompt") {
     report(Transport::Udp);
+}
+
+TEST_CASE("tcp: a command header announcing 1 MiB swallows none of the 250 frames after it") {
+    // The issue's live loss was 200 of 250: the framer skipped the announced megabyte.
+    Socket listener;
+    REQUIRE(listener.open(Socket::Type::Tcp));
+    REQUIRE(listener.bind(Endpoint{0x7f000001, 0}));
+    REQUIRE(listener.listen(1));
+    ReceiverConfig rc;
+    rc.port = listener.local_endpoint().port;
+    rc.enable_record_queue = true;
+    Receiver rx;
+    REQUIRE(rx.start(rc));
+    Socket peer;
+    REQUIRE(wait_until([&] { return (peer = listener.accept()).valid(); }, 5000));
+    std::vector<uint8_t> stream = {0xFF, 0xAA, 1, 0, 0xE9, 0x03, 0, 0, 0x10, 0, 0, 0, 0, 0, 0xFF, 0xBB};
+    for (uint32_t i = 0; i < 250; ++i) {
+        BvhFrame f;
+        f.version = kVersionAxisStudio;
+        f.with_disp = true;
+        f.data_count = 180;
+        f.avatar_name.assign("chr00");
+        f.frame_index = i;
+        std::vector<uint8_t> bytes;
+        encode_bvh(f, bytes);
+        stream.insert(stream.end(), bytes.begin(), bytes.end());
+    }
+    size_t at = 0;
+    REQUIRE(wait_until(
+        [&] {
+            long n = peer.send(stream.data() + at, stream.size() - at);
+            at += n > 0 ? size_t(n) : 0;
+            return at == stream.size();
+        },
+        5000));
+    REQUIRE(wait_until([&] { return rx.recorded_pending() == 250; }, 5000));
+    const ReceiverStats st = rx.stats();
+    CHECK(st.frames == 250);
+    CHECK(st.command_packets == 0);
+    CHECK(st.bytes_skipped == 16);
+    rx.stop();
 }
