@@ -3,6 +3,8 @@
 #pragma once
 
 #include "core/net/receiver.h"
+#include "core/protocol/bone_table.h"
+#include "core/protocol/encoder.h"
 #include "core/sim/simulator.h"
 
 #include <chrono>
@@ -77,6 +79,35 @@ inline bool same_calc(const CalcFrame& a, const CalcFrame& b, std::string* why) 
         }
     }
     return true;
+}
+
+// A UDP receiver on 127.0.0.1, any free port, keeping every frame in its record queue.
+inline ReceiverConfig udp_loopback_config() {
+    ReceiverConfig rc;
+    rc.transport = Transport::Udp;
+    rc.host = "127.0.0.1";
+    rc.port = 0;
+    rc.enable_record_queue = true;
+    return rc;
+}
+
+// A binary BVH frame (Axis Studio skeleton, displacement) whose values are first_value + i.
+inline std::vector<uint8_t> bvh_bytes(uint32_t avatar, uint32_t frame_index, const std::string& name,
+                                      float first_value = 1.5f) {
+    BvhFrame f;
+    f.generation = HeaderGeneration::B;
+    f.version = kVersionAxisStudio;
+    f.with_disp = true;
+    f.data_count = uint16_t(bvh_value_count(kBoneCount, true, false));
+    f.avatar_index = avatar;
+    f.avatar_name.assign(name);
+    f.frame_index = frame_index;
+    for (int i = 0; i < f.data_count; ++i) {
+        f.values[size_t(i)] = first_value + float(i);
+    }
+    std::vector<uint8_t> out;
+    encode_bvh(f, out);
+    return out;
 }
 
 } // namespace axis::test

@@ -11,29 +11,12 @@
 #include <vector>
 
 using namespace axis;
+using axis::test::bvh_bytes;
 using axis::test::wait_until;
 
 namespace {
 
 constexpr int64_t kMs = 1000000;
-
-std::vector<uint8_t> bvh_bytes(uint32_t avatar, uint32_t frame_index, const char* name,
-                               float first_value = 1.5f) {
-    BvhFrame f;
-    f.generation = HeaderGeneration::B;
-    f.version = kVersionAxisStudio;
-    f.with_disp = true;
-    f.data_count = uint16_t(bvh_value_count(kBoneCount, true, false));
-    f.avatar_index = avatar;
-    f.avatar_name.assign(name);
-    f.frame_index = frame_index;
-    for (int i = 0; i < f.data_count; ++i) {
-        f.values[size_t(i)] = first_value + float(i);
-    }
-    std::vector<uint8_t> out;
-    encode_bvh(f, out);
-    return out;
-}
 
 std::vector<ReceiverEvent> drain(FramePipeline& p) {
     std::vector<ReceiverEvent> out;
@@ -278,13 +261,8 @@ TEST_CASE("pipeline: after 32 fake avatar indices a real avatar still gets a slo
 }
 
 TEST_CASE("udp: a real avatar after 32 fake avatar indices is received live") {
-    ReceiverConfig rc;
-    rc.transport = Transport::Udp;
-    rc.host = "127.0.0.1";
-    rc.port = 0;
-    rc.enable_record_queue = true;
     Receiver rx;
-    REQUIRE(rx.start(rc));
+    REQUIRE(rx.start(test::udp_loopback_config()));
     const Endpoint to{0x7f000001, rx.bound_port()};
     Socket s;
     REQUIRE(s.open(Socket::Type::Udp));

@@ -22,20 +22,16 @@ using axis::test::wait_until;
 namespace {
 
 std::vector<uint8_t> sender_frame(uint32_t sender, uint32_t frame_index) {
-    BvhFrame f;
-    f.generation = HeaderGeneration::B;
-    f.version = kVersionAxisStudio;
-    f.with_disp = true;
-    f.data_count = uint16_t(bvh_value_count(kBoneCount, true, false));
-    f.avatar_index = sender;
-    f.avatar_name.assign("sender" + std::to_string(sender));
-    f.frame_index = frame_index;
-    for (int i = 0; i < f.data_count; ++i) {
-        f.values[size_t(i)] = float(sender * 1000 + frame_index) + float(i);
-    }
-    std::vector<uint8_t> out;
-    encode_bvh(f, out);
-    return out;
+    return test::bvh_bytes(sender, frame_index, "sender" + std::to_string(sender),
+                           float(sender * 1000 + frame_index));
+}
+
+// A UDP receiver that also writes the capture a reader will replay.
+ReceiverConfig capturing_udp(const std::string& path, int max_avatars) {
+    ReceiverConfig rc = test::udp_loopback_config();
+    rc.max_avatars = max_avatars;
+    rc.capture_path = path;
+    return rc;
 }
 
 struct Seen {
@@ -118,15 +114,8 @@ TEST_CASE("sender table: least recently active sender is evicted; counts and byt
 TEST_CASE(
     "udp: 40 interleaved senders with split frames all get through live, and the capture replays the same") {
     const std::string path = temp_path("40.axcap");
-    ReceiverConfig rc;
-    rc.transport = Transport::Udp;
-    rc.host = "127.0.0.1";
-    rc.port = 0;
-    rc.enable_record_queue = true;
-    rc.max_avatars = 64;
-    rc.capture_path = path;
     Receiver rx;
-    REQUIRE(rx.start(rc));
+    REQUIRE(rx.start(capturing_udp(path, 64)));
     const Endpoint to{0x7f000001, rx.bound_port()};
     constexpr int kSenders = 40, kRounds = 10;
     std::vector<Socket> socks(kSenders);
@@ -158,15 +147,8 @@ TEST_CASE(
 
 TEST_CASE("udp: more senders than the table holds: frames are lost and counted, live and replay alike") {
     const std::string path = temp_path("80.axcap");
-    ReceiverConfig rc;
-    rc.transport = Transport::Udp;
-    rc.host = "127.0.0.1";
-    rc.port = 0;
-    rc.enable_record_queue = true;
-    rc.max_avatars = 128;
-    rc.capture_path = path;
     Receiver rx;
-    REQUIRE(rx.start(rc));
+    REQUIRE(rx.start(capturing_udp(path, 128)));
     const Endpoint to{0x7f000001, rx.bound_port()};
     const int senders = int(SenderTable::kDefaultCapacity) + 16;
     std::vector<Socket> socks(static_cast<size_t>(senders));
