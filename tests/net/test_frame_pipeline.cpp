@@ -152,11 +152,7 @@ TEST_CASE("pipeline: avatars beyond max_avatars are counted, and a full record q
 }
 
 TEST_CASE("udp: two senders interleave halves of split frames; each is reassembled from its own datagrams") {
-    ReceiverConfig rc;
-    rc.transport = Transport::Udp;
-    rc.host = "127.0.0.1";
-    rc.port = 0;
-    rc.enable_record_queue = true;
+    ReceiverConfig rc = test::udp_loopback_config();
     Receiver rx;
     REQUIRE(rx.start(rc));
     const Endpoint to{0x7f000001, rx.bound_port()};

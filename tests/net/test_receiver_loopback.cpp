@@ -177,11 +177,7 @@ TEST_CASE("loopback UDP: every value of every packet kind arrives equal, 3 avata
 }
 
 TEST_CASE("loopback UDP: frames split at 1024 bytes (Axis Neuron on macOS) are reassembled") {
-    ReceiverConfig rc;
-    rc.transport = Transport::Udp;
-    rc.host = "127.0.0.1";
-    rc.port = 0;
-    rc.enable_record_queue = true;
+    ReceiverConfig rc = test::udp_loopback_config();
     Receiver rx;
     std::string error;
     REQUIRE_MESSAGE(rx.start(rc, &error), error);

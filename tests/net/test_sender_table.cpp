@@ -11,6 +11,7 @@
 
 #include <cstdio>
 #include <doctest/doctest.h>
+#include <functional>
 #include <malloc.h>
 #include <memory>
 #include <unistd.h>
@@ -44,7 +45,8 @@ struct Seen {
 };
 
 // What a file reader gets from the receiver's capture, framed through its own SenderTable.
-std::vector<Seen> replay(const std::string& path, SenderTable& table) {
+std::vector<Seen> replay(const std::string& path, SenderTable& table,
+                         const std::function<void()>& after_chunk = {}) {
     std::vector<Seen> out;
     CaptureReader reader;
     REQUIRE(reader.open(path));
@@ -58,6 +60,9 @@ std::vector<Seen> replay(const std::string& path, SenderTable& table) {
             if (decode(raw, *frame)) {
                 out.push_back({frame->avatar_index(), frame->frame_index(), frame->bvh.values[0]});
             }
+        }
+        if (after_chunk) {
+            after_chunk();
         }
     }
     return out;
@@ -204,24 +209,10 @@ TEST_CASE("capture: 16,000 UDP senders are read back in bounded memory") {
     const size_t heap_before = mallinfo2().uordblks;
     SenderTable table;
     size_t peak = 0;
-    std::vector<Seen> frames;
-    {
-        CaptureReader reader;
-        REQUIRE(reader.open(path));
-        CaptureChunk chunk;
-        auto frame = std::make_unique<AnyFrame>();
-        while (reader.next(chunk)) {
-            Framer& framer = table.framer_for(chunk.source_ipv4, chunk.source_port);
-            framer.feed(chunk.bytes.data(), chunk.bytes.size());
-            RawFrame raw;
-            while (framer.next(raw)) {
-                REQUIRE(decode(raw, *frame));
-                frames.push_back({frame->avatar_index(), frame->frame_index(), frame->bvh.values[0]});
-            }
-            const size_t heap = mallinfo2().uordblks;
-            peak = heap > peak ? heap : peak;
-        }
-    }
+    const std::vector<Seen> frames = replay(path, table, [&] {
+        const size_t heap = mallinfo2().uordblks;
+        peak = heap > peak ? heap : peak;
+    });
     const size_t grown = peak > heap_before ? peak - heap_before : 0;
     MESSAGE("16000 senders: table holds " << table.memory_bytes() / 1024 << " KiB (bound "
                                           << table.capacity() * SenderTable::bytes_per_sender() / 1024
