@@ -148,11 +148,15 @@ void run(std::vector<BenchResult>& out, bool quick) {
                 },
                 1, seconds);
         };
-        const double random_ns = scan_ns(AdversarialInput::RandomBytes);
         char baseline[64];
         std::snprintf(baseline, sizeof baseline, "framer_scan_random_bytes_%zuKiB", size >> 10);
         for (AdversarialInput kind : kAdversarialInputs) {
+            // The baseline right before and after, the faster taken: a busy machine slows
+            // a run, never speeds it up.
+            const double before = scan_ns(AdversarialInput::RandomBytes);
             const double ns = scan_ns(kind);
+            const double after = scan_ns(AdversarialInput::RandomBytes);
+            const double random_ns = before < after ? before : after;
             char extra[96];
             std::snprintf(extra, sizeof extra, "\"throughput_ratio\":%.3f,\"target_throughput_ratio\":0.3",
                           ns > 0 ? random_ns / ns : 0.0);
