@@ -243,22 +243,6 @@ bool FileFrameReader::open(const std::string& path, std::string* error) {
     return true;
 }
 
-Framer& FileFrameReader::framer_for(uint32_t ipv4, uint16_t port) {
-    for (Source& s : sources_) {
-        if (s.ipv4 == ipv4 && s.port == port) {
-            return *s.framer;
-        }
-    }
-    sources_.push_back(Source{ipv4, port, std::make_unique<Framer>()});
-    return *sources_.back().framer;
-}
-
-void FileFrameReader::reset_framers() {
-    for (Source& s : sources_) {
-        s.framer->reset();
-    }
-}
-
 bool FileFrameReader::read_chunk(CaptureChunk& chunk) {
     if (capture_) {
         std::string error;
@@ -332,11 +316,11 @@ bool FileFrameReader::next(AnyFrame& frame, double& time_s, RawFrame* raw_out) {
             // Where the live receiver reset its framer(s): a partial frame must not be spliced
             // onto the next connection's bytes.
             ++boundaries_;
-            reset_framers();
+            senders_.clear();
             current_ = nullptr;
             continue;
         }
-        current_ = &framer_for(chunk_.source_ipv4, chunk_.source_port);
+        current_ = &senders_.framer_for(chunk_.source_ipv4, chunk_.source_port);
         current_time_ = double(chunk_.time_ns) / 1e9;
         bytes_ += chunk_.bytes.size();
         current_->feed(chunk_.bytes.data(), chunk_.bytes.size());
@@ -344,23 +328,14 @@ bool FileFrameReader::next(AnyFrame& frame, double& time_s, RawFrame* raw_out) {
 }
 
 FramerStats FileFrameReader::stats() const {
-    FramerStats t;
+    FramerStats t = senders_.stats();
     t.frames = frames_;
     t.bytes = bytes_;
-    for (const Source& s : sources_) {
-        t.resyncs += s.framer->stats().resyncs;
-        t.bytes_skipped += s.framer->stats().bytes_skipped;
-        t.command_packets += s.framer->stats().command_packets;
-    }
     return t;
 }
 
 size_t FileFrameReader::buffered() const {
-    size_t n = 0;
-    for (const Source& s : sources_) {
-        n += s.framer->buffered();
-    }
-    return n;
+    return senders_.buffered();
 }
 
 std::string damage_summary(const FileFrameReader& reader) {

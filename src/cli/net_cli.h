@@ -6,6 +6,7 @@
 
 #include "core/io/capture_file.h"
 #include "core/net/receiver_config.h"
+#include "core/net/sender_table.h"
 #include "core/protocol/decoder.h"
 #include "core/protocol/framer.h"
 #include "core/sim/simulator_config.h"
@@ -81,14 +82,7 @@ class FileFrameReader {
     size_t buffered() const;
 
   private:
-    struct Source {
-        uint32_t ipv4 = 0;
-        uint16_t port = 0;
-        std::unique_ptr<Framer> framer;
-    };
-    Framer& framer_for(uint32_t ipv4, uint16_t port);
     bool read_chunk(CaptureChunk& chunk);
-    void reset_framers();
 
     bool capture_ = false;
     std::string path_;
@@ -96,7 +90,7 @@ class FileFrameReader {
     std::FILE* raw_ = nullptr;
     bool raw_owned_ = false;
     std::vector<uint8_t> pending_; // the sniffed bytes of a raw stream, read again first
-    std::vector<Source> sources_;
+    SenderTable senders_; // the receiver's own bounded table: replay frames as live did
     Framer* current_ = nullptr;
     double current_time_ = 0;
     CaptureChunk chunk_;
