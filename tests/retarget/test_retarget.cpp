@@ -427,7 +427,7 @@ TEST_CASE("retarget: enable masks leave disabled fingers at the reference pose")
     }
 }
 
-TEST_CASE("retarget: a rig facing -Z needs target_facing_yaw_degrees = 180") {
+TEST_CASE("retarget: a rig facing -Z is detected; facing_yaw turns on top; raw skeleton space is wrong") {
     SourceSkeleton s = SourceSkeleton::standard(SkeletonKind::AxisStudio);
     std::array<glm::quat, kBoneCount> rests;
     rests.fill(glm::quat(1, 0, 0, 0));
@@ -439,22 +439,36 @@ TEST_CASE("retarget: a rig facing -Z needs target_facing_yaw_degrees = 180") {
     }
     Retargeter rt;
     REQUIRE(rt.setup(s, t, identity_mapping(t, s.kind)));
+    CHECK(rt.rig_frame().description == "up +Y, forward -Z (faces -Z in the model)");
     SourcePose p = SourcePose::rest(s);
     p.local_rotation[size_t(bone("LeftArm"))] = glm::angleAxis(glm::radians(90.0f), glm::vec3(0, 0, 1));
     p.local_position[0] += glm::vec3(0, 0, 0.5f); // walks forward
     forward_kinematics(s, p);
     TargetPose out;
     out.resize(t.size());
-    rt.retarget(p, out);
     const int lh = bone("LeftHand"), la = bone("LeftArm");
-    CHECK(out.global[size_t(lh)].position.y < out.global[size_t(la)].position.y); // wrong: the arm went down
+    auto check_right = [&] {
+        rt.retarget(p, out);
+        CHECK(out.global[size_t(la)].position.x < -0.1f); // the rig's left is -X
+        CHECK(out.global[size_t(lh)].position.y > out.global[size_t(la)].position.y + 0.5f);
+        CHECK(out.global[0].position.z == doctest::Approx(-0.5f)); // forward is -Z for this rig
+    };
+    check_right();
+    // The raw skeleton space (the behaviour before rig frames) lowers the raised arm...
     RetargetSettings st;
-    st.target_facing_yaw_degrees = 180;
+    st.rig_frame = RigFrameMode::Skeleton;
     rt.set_settings(st);
     rt.retarget(p, out);
-    CHECK(out.global[size_t(la)].position.x < -0.1f); // the rig's left is -X
-    CHECK(out.global[size_t(lh)].position.y > out.global[size_t(la)].position.y + 0.5f);
-    CHECK(out.global[0].position.z == doctest::Approx(-0.5f)); // forward is -Z for this rig
+    CHECK(out.global[size_t(lh)].position.y < out.global[size_t(la)].position.y);
+    // ... which a facing yaw of 180 degrees corrects by hand.
+    st.target_facing_yaw_degrees = 180;
+    rt.set_settings(st);
+    check_right();
+    // On the detected frame the same yaw turns the motion around: walking forward goes to +Z.
+    st.rig_frame = RigFrameMode::Auto;
+    rt.set_settings(st);
+    rt.retarget(p, out);
+    CHECK(out.global[0].position.z == doctest::Approx(0.5f));
 }
 
 TEST_CASE("retarget: setup rejects a target bone mapped twice; retarget() does not allocate") {

@@ -71,8 +71,29 @@ bool Retargeter::setup(const SourceSkeleton& source, const TargetSkeleton& targe
         mirror_[size_t(i)] = mirror_bone(source.kind, i);
     }
     reference_.resize(target.size());
+    rest_.resize(target.size());
+    rest_.local = target.rests;
+    forward_kinematics(target_, order_, rest_);
+    rig_frame_ =
+        detect_rig_frame(target_, rest_, mapping_, source_.kind, model_transform_, settings_.rig_frame);
     reset_calibration();
     return true;
+}
+
+void Retargeter::set_settings(const RetargetSettings& settings) {
+    settings_ = settings;
+    refresh_frame();
+}
+
+void Retargeter::set_model_transform(const BoneTransform& skeleton_to_model) {
+    model_transform_ = skeleton_to_model;
+    refresh_frame();
+}
+
+void Retargeter::refresh_frame() {
+    rig_frame_ =
+        detect_rig_frame(target_, rest_, mapping_, source_.kind, model_transform_, settings_.rig_frame);
+    refresh_reference();
 }
 
 void Retargeter::reset_calibration() {
@@ -118,35 +139,50 @@ void Retargeter::refresh_reference() {
         source_reference_inverse_[size_t(i)] =
             glm::inverse(glm::normalize(calibration_.source_global[size_t(i)]));
     }
-    hips_scale_ = 1;
+    // Units per metre: the rig's Hips height (along its up, in skeleton units) over the performer's.
+    hips_scale_ = 1 / rig_frame_.metres_per_unit;
     if (hips_target_ >= 0 && calibration_.source_hips.y > 1e-6f) {
-        float t = reference_.global[size_t(hips_target_)].position.y;
+        float t = glm::dot(rig_frame_.up(), reference_.global[size_t(hips_target_)].position);
         if (t > 1e-6f) {
             hips_scale_ = t / calibration_.source_hips.y;
         }
     }
 }
 
+bool Retargeter::drives_rotation(int b) const {
+    if (b < 0 || b >= int(driver_.size())) {
+        return false;
+    }
+    const int s = driver_[size_t(b)];
+    return (s >= 0 && (bone_group(s) & settings_.enabled_groups)) ||
+           (settings_.root_motion && b == root_bone_ && hips_target_ >= 0);
+}
+
 bool Retargeter::drives_position(int b) const {
     return b >= 0 && (b == hips_target_ || (settings_.root_motion && b == root_bone_));
 }
 
-void Retargeter::retarget(const SourcePose& source, TargetPose& out) const {
+void Retargeter::retarget(const SourcePose& source, TargetPose& out, UndrivenBones undriven) const {
     const RetargetSettings& st = settings_;
-    const glm::quat facing = glm::angleAxis(glm::radians(st.target_facing_yaw_degrees), glm::vec3(0, 1, 0));
+    // Character frame -> skeleton space, with the user's yaw about the character's up on top.
+    const glm::quat facing =
+        rig_frame_.rotation * glm::angleAxis(glm::radians(st.target_facing_yaw_degrees), glm::vec3(0, 1, 0));
     const glm::quat facing_inv = glm::conjugate(facing);
+    const float units_per_metre = 1 / rig_frame_.metres_per_unit;
 
-    // World-space delta of source bone s against the reference, in the rig's frame.
-    auto delta = [&](int s) {
+    // World-space delta of source bone s against the reference, in the performer's frame.
+    auto performer_delta = [&](int s) {
         int m = st.mirror ? mirror_[size_t(s)] : s;
         glm::quat d = source.global_rotation[size_t(m)] * source_reference_inverse_[size_t(m)];
         if (st.mirror) {
             d = mirror_rotation(d);
         }
-        return facing * d * facing_inv;
+        return d;
     };
+    // ... and in the rig's skeleton space.
+    auto delta = [&](int s) { return facing * performer_delta(s) * facing_inv; };
 
-    // Hips motion from the reference position, in the rig's frame.
+    // Hips motion from the reference position, in the character's frame, skeleton units.
     glm::vec3 hips_motion = source.global_position[0] - calibration_.source_hips;
     if (st.mirror) {
         hips_motion.x = -hips_motion.x;
@@ -156,6 +192,7 @@ void Retargeter::retarget(const SourcePose& source, TargetPose& out) const {
         hips_motion = glm::vec3(0);
         break;
     case HipsTranslation::On:
+        hips_motion *= units_per_metre;
         break;
     case HipsTranslation::Scaled:
         hips_motion *= hips_scale_;
@@ -168,13 +205,16 @@ void Retargeter::retarget(const SourcePose& source, TargetPose& out) const {
     if (st.lock_vertical) {
         hips_motion.y = 0;
     }
+    const glm::vec3 floor = facing * glm::vec3(0, st.floor_offset * units_per_metre, 0);
+    const glm::vec3 horizontal = facing * glm::vec3(hips_motion.x, 0, hips_motion.z);
     hips_motion = facing * hips_motion;
     const bool root_motion = st.root_motion && root_bone_ >= 0 && hips_target_ >= 0;
+    const bool keep_given = undriven == UndrivenBones::Given;
 
     for (int j : order_) {
         const int p = target_.parents[size_t(j)];
-        const BoneTransform& ref_local = reference_.local[size_t(j)];
         BoneTransform& local = out.local[size_t(j)];
+        const BoneTransform& ref_local = keep_given ? local : reference_.local[size_t(j)];
         BoneTransform& global = out.global[size_t(j)];
         static const BoneTransform identity;
         const BoneTransform& parent = p < 0 ? identity : out.global[size_t(p)];
@@ -185,24 +225,24 @@ void Retargeter::retarget(const SourcePose& source, TargetPose& out) const {
         }
         const bool is_root = root_motion && j == root_bone_;
         if (s < 0 && !is_root) {
-            local = ref_local;
+            if (!keep_given) {
+                local = ref_local;
+            }
             global = compose(parent, local);
             continue;
         }
 
         if (is_root) {
-            // Facing: the yaw of the Hips delta, measured on the rig's forward axis.
-            glm::vec3 f = delta(0) * (facing * glm::vec3(0, 0, 1));
-            glm::vec3 f0 = facing * glm::vec3(0, 0, 1);
-            float yaw = std::atan2(f.x, f.z) - std::atan2(f0.x, f0.z);
-            global.rotation = glm::angleAxis(yaw, glm::vec3(0, 1, 0)) * reference_.global[size_t(j)].rotation;
-            global.position =
-                reference_.global[size_t(j)].position + glm::vec3(hips_motion.x, 0, hips_motion.z);
+            // Facing: the yaw of the Hips delta about the character's up, measured on its forward.
+            glm::vec3 f = performer_delta(0) * glm::vec3(0, 0, 1);
+            float yaw = std::atan2(f.x, f.z);
+            global.rotation =
+                glm::angleAxis(yaw, facing * glm::vec3(0, 1, 0)) * reference_.global[size_t(j)].rotation;
+            global.position = reference_.global[size_t(j)].position + horizontal;
         } else {
             global.rotation = delta(s) * reference_.global[size_t(j)].rotation;
             if (j == hips_target_) {
-                global.position =
-                    reference_.global[size_t(j)].position + hips_motion + glm::vec3(0, st.floor_offset, 0);
+                global.position = reference_.global[size_t(j)].position + hips_motion + floor;
             } else {
                 global.position = parent.position + parent.rotation * (parent.scale * ref_local.position);
             }

@@ -25,9 +25,10 @@
 //   rt.calibrate(src, current_target_pose);            // store rt.calibration().to_floats() in a resource
 //
 // The maths: for a target bone j driven by source bone i,
-//   world_j = F * (S_i * S0_i^-1) * F^-1 * T0_j
+//   world_j = F * (S_i * S0_i^-1) * F^-1 * T0_j,   F = C * Y(facing_yaw)
 // where S_i is the source's global rotation now, S0_i in the source reference pose, T0_j the
-// target bone's global rotation in the target reference pose and F the rig's facing yaw. The local
+// target bone's global rotation in the target reference pose, C the rig frame (rig_frame.h: the
+// character's left/up/forward in skeleton space) and Y(facing_yaw) a user yaw on top. The local
 // rotation is then parent_world^-1 * world_j. Because only world-space deltas move between the
 // skeletons, any rest orientation works (Mixamo, Blender axes, odd roll), unmapped source bones
 // (Neck1, InHand*) fold into their mapped descendants automatically, and unmapped target bones keep
@@ -36,6 +37,7 @@
 
 #include "bone_mapping.h"
 #include "calibration.h"
+#include "rig_frame.h"
 #include "source_pose.h"
 #include "source_skeleton.h"
 #include "target_skeleton.h"
@@ -63,9 +65,21 @@ struct RetargetSettings {
     // Put the horizontal Hips motion and the facing yaw on the root bone (set_root_bone; by default
     // a bone named "Root" above Hips). Hips keep the same world transform.
     bool root_motion = false;
-    bool mirror = false;                 // swap left and right
-    uint32_t enabled_groups = 0x7ff;     // BoneGroup bits (kGroupAll): disabled bones keep the reference
-    float target_facing_yaw_degrees = 0; // 0: the rig faces +Z like SkeletonProfileHumanoid; 180: -Z
+    bool mirror = false;             // swap left and right
+    uint32_t enabled_groups = 0x7ff; // BoneGroup bits (kGroupAll): disabled bones are not driven
+    // A yaw about the character's up on top of the rig frame: 0 keeps the detected facing, 180 turns
+    // the motion around (for a rig the detection gets backwards).
+    float target_facing_yaw_degrees = 0;
+    // How the character's frame is found (rig_frame.h); Auto works for Blender armatures, rigs
+    // facing -Z or +-X and scaled armatures.
+    RigFrameMode rig_frame = RigFrameMode::Auto;
+};
+
+// What retarget() does with the target bones it does not drive (unmapped, disabled by a mask).
+enum class UndrivenBones {
+    Reference, // set them to the reference pose (calibration or rest)
+    Given,     // keep out.local as the caller filled it (the rig's current pose, e.g. from an
+               // AnimationPlayer); mapped children still get the right world rotation
 };
 
 class Retargeter {
@@ -74,7 +88,8 @@ class Retargeter {
     // default (source T-pose == target rest).
     bool setup(const SourceSkeleton& source, const TargetSkeleton& target, const BoneMapping& mapping,
                std::string* error = nullptr);
-    void set_settings(const RetargetSettings& settings) { settings_ = settings; }
+    // Also redetects the rig frame (allocates: call it at setup, not every frame).
+    void set_settings(const RetargetSettings& settings);
     const RetargetSettings& settings() const { return settings_; }
 
     // The bone that root motion goes to, or -1. setup() picks an ancestor of the mapped Hips named
@@ -91,12 +106,25 @@ class Retargeter {
     bool set_calibration(const Calibration& calibration, std::string* error = nullptr);
     const Calibration& calibration() const { return calibration_; }
 
-    // Hips height ratio used by HipsTranslation::Scaled (target reference / source reference).
-    float hips_scale() const { return hips_scale_; }
+    // The skeleton's transform in its model root (for Godot: the Node3D chain from the Skeleton3D
+    // up to the model's root). Its rotation and scale enter the rig frame. Allocates.
+    void set_model_transform(const BoneTransform& skeleton_to_model);
+    const BoneTransform& model_transform() const { return model_transform_; }
+    // The character's frame in skeleton space, detected at setup / set_settings / set_model_transform.
+    const RigFrame& rig_frame() const { return rig_frame_; }
+
+    // Hips height ratio used by HipsTranslation::Scaled (target reference / source reference, the
+    // target's height measured along the rig's up in model units).
+    float hips_scale() const { return hips_scale_ * rig_frame_.metres_per_unit; }
 
     // Writes out.local and out.global for every target bone (out must have target.size() bones).
-    void retarget(const SourcePose& source, TargetPose& out) const;
+    // With UndrivenBones::Given, out.local of the bones it does not drive is read, not written.
+    void retarget(const SourcePose& source, TargetPose& out,
+                  UndrivenBones undriven = UndrivenBones::Reference) const;
 
+    // True for bones whose rotation retarget() drives: mapped and enabled, and the root bone with
+    // root motion. The others are what UndrivenBones says.
+    bool drives_rotation(int target_bone) const;
     // True for bones whose position retarget() changes (the mapped Hips and the root bone); the others
     // keep their reference position, which the caller may skip setting.
     bool drives_position(int target_bone) const;
@@ -104,6 +132,7 @@ class Retargeter {
 
   private:
     void refresh_reference();
+    void refresh_frame();
 
     SourceSkeleton source_;
     TargetSkeleton target_;
@@ -113,10 +142,13 @@ class Retargeter {
     std::vector<int> order_;
     std::vector<int> driver_; // source bone per target bone, -1
     TargetPose reference_;    // FK of calibration_.target_local
+    TargetPose rest_;         // FK of the target's rests: the rig frame's landmarks
+    BoneTransform model_transform_;
+    RigFrame rig_frame_;
     std::array<glm::quat, kBoneCount> source_reference_inverse_;
     int root_bone_ = -1;
     int hips_target_ = -1;
-    float hips_scale_ = 1;
+    float hips_scale_ = 1; // skeleton units of hips motion per metre of performer hips motion
     std::array<int, kBoneCount> mirror_{};
 };
 
