@@ -1,0 +1,272 @@
+// Retargeting onto rigs whose skeleton space is not the character's: a Blender-style armature
+// (rotated 90 degrees about X, scaled 0.01, mixamorig names), a rig facing -Z, a rig with +X along
+// its bones and random rolls facing -X, and a rig with extra bones under an armature scaled 100.
+// The rigs and poses are the ones the Godot tests import (tests/godot/rigs/make_rigs.py writes
+// tests/godot/project/rigs/*.glb and, for these tests, the same rigs as *.rig text).
+//
+// The criterion, per rig and pose: each mapped bone's world rotation equals the performer's
+// world-space delta, expressed in the character's frame, applied to the bone's reference world
+// rotation (within 0.5 degrees), and the Hips follow the scaled Hips motion in that frame (1 cm).
+#include "core/io/bvh_file.h"
+#include "core/retarget/auto_map.h"
+#include "retarget_test_util.h"
+
+#include <doctest/doctest.h>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+using namespace axis;
+using namespace axis::test;
+
+namespace {
+
+std::string rigs_dir() {
+    std::string here = __FILE__;
+    return here.substr(0, here.rfind("tests/retarget/")) + "tests/godot/project/rigs/";
+}
+
+struct RigFile {
+    std::string name;
+    TargetSkeleton target;
+    glm::quat frame{1, 0, 0, 0}; // the truth: character frame -> skeleton space
+    BoneTransform armature;      // skeleton -> model root
+};
+
+bool load_rig(const std::string& name, RigFile& rig) {
+    std::ifstream in(rigs_dir() + name + ".rig");
+    if (!in) {
+        return false;
+    }
+    rig.name = name;
+    std::string line;
+    while (std::getline(in, line)) {
+        std::istringstream s(line);
+        std::string key;
+        s >> key;
+        glm::quat q;
+        if (key == "frame") {
+            s >> q.x >> q.y >> q.z >> q.w;
+            rig.frame = q;
+        } else if (key == "armature") {
+            float sc = 1;
+            s >> q.x >> q.y >> q.z >> q.w >> sc;
+            rig.armature.rotation = q;
+            rig.armature.scale = glm::vec3(sc);
+        } else if (key == "bone") {
+            std::string bone;
+            int parent = -1;
+            BoneTransform r;
+            s >> bone >> parent >> r.rotation.x >> r.rotation.y >> r.rotation.z >> r.rotation.w >>
+                r.position.x >> r.position.y >> r.position.z;
+            rig.target.add_bone(bone, parent, r);
+        }
+    }
+    return rig.target.size() > 0;
+}
+
+struct PoseResult {
+    float worst_degrees = 0;
+    std::string worst_bone;
+    float hips_error_m = 0;
+};
+
+// Retargets `pose` onto the rig and measures against the criterion above.
+PoseResult measure(const RigFile& rig, const SourceSkeleton& source, const BoneMapping& mapping,
+                   const Retargeter& rt, const SourcePose& pose) {
+    std::vector<int> order;
+    REQUIRE(rig.target.processing_order(order));
+    TargetPose rest;
+    rest.resize(rig.target.size());
+    rest.local = rig.target.rests;
+    forward_kinematics(rig.target, order, rest);
+    TargetPose out;
+    out.resize(rig.target.size());
+    rt.retarget(pose, out);
+    // What Skeleton3D shows: FK of the locals we hand over.
+    forward_kinematics(rig.target, order, out);
+    const SourcePose reference = SourcePose::rest(source);
+    const glm::quat c = rig.frame, c_inv = glm::conjugate(rig.frame);
+    PoseResult r;
+    for (int s = 0; s < kBoneCount; ++s) {
+        const int j = mapping.target[size_t(s)];
+        if (j < 0) {
+            continue;
+        }
+        const glm::quat delta =
+            pose.global_rotation[size_t(s)] * glm::inverse(reference.global_rotation[size_t(s)]);
+        const glm::quat want = c * delta * c_inv * rest.global[size_t(j)].rotation;
+        const float e = angle_deg(out.global[size_t(j)].rotation, want);
+        if (e >= r.worst_degrees) {
+            r.worst_degrees = e;
+            r.worst_bone = rig.target.names[size_t(j)];
+        }
+    }
+    // Hips: reference + the performer's Hips motion scaled by the height ratio, in the character frame.
+    const int hips = mapping.target[0];
+    const glm::vec3 up = c * glm::vec3(0, 1, 0);
+    const float units_height = glm::dot(up, rest.global[size_t(hips)].position);
+    const glm::vec3 motion = pose.global_position[0] - reference.global_position[0];
+    const glm::vec3 want =
+        rest.global[size_t(hips)].position + c * (motion * (units_height / reference.global_position[0].y));
+    r.hips_error_m = glm::length(out.global[size_t(hips)].position - want) * rig.armature.scale.x;
+    return r;
+}
+
+const char* const kRigs[] = {"blender_mixamo", "facing_neg_z", "rolls_ue", "extras_scaled"};
+
+} // namespace
+
+TEST_CASE("rig frames: imported-style rigs follow the performer in the character's frame, every pose") {
+    BvhFile poses;
+    std::string err;
+    REQUIRE_MESSAGE(read_bvh_file(rigs_dir() + "poses.bvh", poses, &err), err);
+    std::vector<std::string> pose_names;
+    {
+        std::ifstream in(rigs_dir() + "poses.txt");
+        std::string line;
+        while (std::getline(in, line)) {
+            if (!line.empty() && line[0] != '#') {
+                pose_names.push_back(line);
+            }
+        }
+    }
+    REQUIRE(int(pose_names.size()) == poses.frame_count);
+    REQUIRE(poses.frame_count >= 10);
+    const SourceSkeleton source = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    const std::map<std::string, std::string> expected_frame = {
+        {"blender_mixamo", "up +Z, forward -Y (armature rotated, scale 0.01)"},
+        {"facing_neg_z", "up +Y, forward -Z (faces -Z in the model)"},
+        {"rolls_ue", "up +Y, forward -X (faces -X in the model)"},
+        {"extras_scaled", "up +Y, forward +Z (scale 100)"},
+    };
+    float worst_overall = 0, worst_hips = 0;
+    for (const std::string name : kRigs) {
+        RigFile rig;
+        REQUIRE_MESSAGE(load_rig(name, rig), name);
+        const AutoMapResult am = auto_map(source.kind, rig.target);
+        CHECK_MESSAGE(am.mapping.mapped_count() >= 45,
+                      name << ": " << am.mapping.mapped_count() << " mapped");
+        Retargeter rt;
+        rt.set_model_transform(rig.armature);
+        REQUIRE_MESSAGE(rt.setup(source, rig.target, am.mapping, &err), err);
+        const RigFrame& frame = rt.rig_frame();
+        MESSAGE(name << ": " << am.mapping.mapped_count() << " bones mapped, detected frame \""
+                     << frame.description << "\", off the truth by " << angle_deg(frame.rotation, rig.frame)
+                     << " deg, hips scale " << rt.hips_scale());
+        CHECK(frame.description == expected_frame.at(name));
+        CHECK(angle_deg(frame.rotation, rig.frame) < 0.01f);
+        CHECK(rt.hips_scale() == doctest::Approx(1.1f).epsilon(1e-3));
+        for (int row = 0; row < poses.frame_count; ++row) {
+            SourcePose pose;
+            REQUIRE(pose_from_bvh_row(source, poses, row, pose));
+            const PoseResult r = measure(rig, source, am.mapping, rt, pose);
+            MESSAGE(name << " / " << pose_names[size_t(row)] << ": worst bone " << r.worst_degrees << " deg ("
+                         << r.worst_bone << "), hips " << r.hips_error_m * 100 << " cm");
+            CHECK(r.worst_degrees < 0.5f);
+            CHECK(r.hips_error_m < 0.01f);
+            worst_overall = std::max(worst_overall, r.worst_degrees);
+            worst_hips = std::max(worst_hips, r.hips_error_m);
+        }
+    }
+    MESSAGE("all rigs and poses: worst bone " << worst_overall << " deg, worst hips " << worst_hips * 100
+                                              << " cm");
+}
+
+TEST_CASE("rig frames: the raw skeleton space turns a Blender armature's motion about the wrong axis") {
+    RigFile rig;
+    REQUIRE(load_rig("blender_mixamo", rig));
+    const SourceSkeleton source = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    const AutoMapResult am = auto_map(source.kind, rig.target);
+    Retargeter rt;
+    rt.set_model_transform(rig.armature);
+    REQUIRE(rt.setup(source, rig.target, am.mapping));
+    RetargetSettings st;
+    st.rig_frame = RigFrameMode::Skeleton; // what the retargeter did before rig frames
+    rt.set_settings(st);
+    CHECK(rt.rig_frame().description == "up +Y, forward +Z (raw skeleton space, scale 0.01)");
+    SourcePose up = SourcePose::rest(source);
+    up.local_rotation[size_t(find_bone(source.kind, "LeftArm"))] =
+        glm::angleAxis(glm::radians(90.0f), glm::vec3(0, 0, 1));
+    forward_kinematics(source, up);
+    const PoseResult wrong = measure(rig, source, am.mapping, rt, up);
+    MESSAGE("raw skeleton space, left arm raised: worst bone " << wrong.worst_degrees << " deg");
+    CHECK(wrong.worst_degrees > 45);
+    // The model root's axes (an override) and the rest pose as it is agree with the detection here.
+    for (RigFrameMode mode : {RigFrameMode::ModelRoot, RigFrameMode::RestPose, RigFrameMode::Auto}) {
+        st.rig_frame = mode;
+        rt.set_settings(st);
+        CHECK(angle_deg(rt.rig_frame().rotation, rig.frame) < 0.01f);
+        CHECK(measure(rig, source, am.mapping, rt, up).worst_degrees < 0.5f);
+    }
+    st.rig_frame = RigFrameMode::ModelRoot;
+    rt.set_settings(st);
+    CHECK(rt.rig_frame().description == "up +Z, forward -Y (model root axes, armature rotated, scale 0.01)");
+    // facing_yaw stays an offset on top of the detected frame: 90 degrees turns the character left.
+    st.rig_frame = RigFrameMode::Auto;
+    st.target_facing_yaw_degrees = 90;
+    rt.set_settings(st);
+    RigFile turned = rig;
+    turned.frame = rig.frame * glm::angleAxis(glm::radians(90.0f), glm::vec3(0, 1, 0));
+    CHECK(measure(turned, source, am.mapping, rt, up).worst_degrees < 0.5f);
+}
+
+TEST_CASE(
+    "rig frames: a rest pose that leans is squared to the model's axes; without landmarks, model axes") {
+    RigFile rig;
+    REQUIRE(load_rig("facing_neg_z", rig));
+    const SourceSkeleton source = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    // Lean the rig's rest forward 12 degrees at the hips (its forward is -Z).
+    TargetSkeleton leaning = rig.target;
+    const int hips = leaning.find("Hips");
+    leaning.rests[size_t(hips)].rotation =
+        glm::angleAxis(glm::radians(12.0f), glm::vec3(-1, 0, 0)) * leaning.rests[size_t(hips)].rotation;
+    AutoMapResult am = auto_map(source.kind, leaning);
+    Retargeter rt;
+    REQUIRE(rt.setup(source, leaning, am.mapping));
+    CHECK(angle_deg(rt.rig_frame().rotation, rig.frame) < 0.01f);
+    RetargetSettings st;
+    st.rig_frame = RigFrameMode::RestPose; // as it is: tilted by the lean
+    rt.set_settings(st);
+    const float tilt = angle_deg(rt.rig_frame().rotation, rig.frame);
+    MESSAGE("rest pose frame of a rig leaning 12 deg: " << rt.rig_frame().description << ", " << tilt
+                                                        << " deg");
+    CHECK(tilt > 5);
+    // No Head mapped: the frame falls back to the model root's axes and says so.
+    am.mapping.target[size_t(find_bone(source.kind, "Head"))] = -1;
+    am.mapping.target[size_t(find_bone(source.kind, "Neck"))] = -1;
+    am.mapping.target[size_t(find_bone(source.kind, "Spine2"))] = -1;
+    am.mapping.target[size_t(find_bone(source.kind, "Spine1"))] = -1;
+    REQUIRE(rt.setup(source, leaning, am.mapping));
+    CHECK_FALSE(rt.rig_frame().from_rest_pose);
+    CHECK(rt.rig_frame().description.find("not mapped") != std::string::npos);
+}
+
+TEST_CASE("rig frames: a real Axis Neuron frame (shared data) on every rig") {
+    if (shared_data_dir().empty()) {
+        MESSAGE("SKIPPED: ../shared/data not found (set AXIS_SHARED_DATA)");
+        return;
+    }
+    BvhFile f;
+    std::string err;
+    REQUIRE_MESSAGE(read_bvh_file(shared_data_dir() + "/axis_neuron_sample_motion.bvh", f, &err), err);
+    SourceSkeleton source = SourceSkeleton::standard(SkeletonKind::AxisNeuron);
+    REQUIRE(source.set_from_bvh(f, &err));
+    for (const std::string name : kRigs) {
+        RigFile rig;
+        REQUIRE(load_rig(name, rig));
+        const AutoMapResult am = auto_map(source.kind, rig.target);
+        Retargeter rt;
+        rt.set_model_transform(rig.armature);
+        REQUIRE(rt.setup(source, rig.target, am.mapping));
+        for (int row = 0; row < f.frame_count; ++row) {
+            SourcePose pose;
+            REQUIRE(pose_from_bvh_row(source, f, row, pose));
+            const PoseResult r = measure(rig, source, am.mapping, rt, pose);
+            MESSAGE(name << " / Axis Neuron sample row " << row << ": worst bone " << r.worst_degrees
+                         << " deg (" << r.worst_bone << "), hips " << r.hips_error_m * 100 << " cm");
+            CHECK(r.worst_degrees < 0.5f);
+            CHECK(r.hips_error_m < 0.01f);
+        }
+    }
+}
