@@ -4,7 +4,9 @@
 		Drives its parent Skeleton3D with live motion capture from an AxisMocapReceiver.
 	</brief_description>
 	<description>
-		Add it as a child of the [Skeleton3D] to drive, point [member receiver] at an [AxisMocapReceiver] and give it a [MocapSkeleton] with the bone map. In every modification pass of the skeleton it takes the newest frame of the chosen avatar, retargets it onto the rig and sets the bone poses (rotations of every bone, positions of the Hips and, with root motion, the root bone).
+		Add it as a child of the [Skeleton3D] to drive, point [member receiver] at an [AxisMocapReceiver] and give it a [MocapSkeleton] with the bone map. In every modification pass of the skeleton it takes the newest frame of the chosen avatar, retargets it onto the rig and sets the poses of the bones the mapping drives (their rotations, and the positions of the Hips and, with root motion, the root bone).
+		It touches only those bones: unmapped bones (face, eyes, tail, props, twist bones) and bones switched off by [member MocapSkeleton.enable_body], [member MocapSkeleton.enable_left_hand] or [member MocapSkeleton.enable_right_hand] keep whatever an [AnimationPlayer] or an earlier modifier set, and the driven bones below them still get the performer's world rotation. Turn on [member reset_undriven_bones] to put them in the reference pose instead.
+		The motion is applied in the character's own frame, not in the raw skeleton space: see [member detected_rig_frame] and [member MocapSkeleton.rig_frame]. A Blender armature (rotated 90 degrees about X, scaled 0.01), a rig facing -Z or +-X, and a model placed and turned anywhere all follow the performer relative to the character's own facing.
 		As for every [SkeletonModifier3D], it runs after animation playback, [member SkeletonModifier3D.influence] blends its result with the pose underneath and [member SkeletonModifier3D.active] switches it off. It works in the editor (the model follows the performer in the viewport without running the scene) and in exported games.
 		Until a frame has arrived the skeleton keeps its pose. Changing the rig's bones or rests, the mapping or the receiver's skeleton settings is picked up on the next pass.
 	</description>
@@ -31,8 +33,14 @@
 		<member name="avatar_name" type="String" setter="set_avatar_name" getter="get_avatar_name" default="&quot;&quot;">
 			When not empty, follow the avatar with this name instead of [member avatar_index].
 		</member>
+		<member name="detected_rig_frame" type="String" setter="" getter="get_detected_rig_frame" default="&quot;&quot;">
+			Read-only: the character's frame the retargeter uses, in the skeleton's own space and in words, for example [code]up +Z, forward -Y (armature rotated, scale 0.01)[/code] for a Blender export, or [code]up +Y, forward -Z (faces -Z in the model)[/code]. It is worked out from the rest pose (up from Hips to Head, left from the right thigh to the left thigh) and squared to the axes of the model root (the skeleton's owner, i.e. the imported scene's root) through the node transforms between them. Empty until the first pass with a receiver and a mapping. If it is wrong, set [member MocapSkeleton.rig_frame] and [member MocapSkeleton.facing_yaw].
+		</member>
 		<member name="mocap_skeleton" type="MocapSkeleton" setter="set_mocap_skeleton" getter="get_mocap_skeleton">
 			The bone map, retarget options and calibration for this rig.
+		</member>
+		<member name="reset_undriven_bones" type="bool" setter="set_reset_undriven_bones" getter="get_reset_undriven_bones" default="false">
+			When on, bones the mapping does not drive (unmapped, or switched off by the [MocapSkeleton]'s [code]enable_*[/code] options) are set to the reference pose (the calibration's, else the rest) in every pass. When off (the default) they are not touched, so animations and other modifiers keep control of them.
 		</member>
 		<member name="receiver" type="NodePath" setter="set_receiver" getter="get_receiver" default="NodePath(&quot;&quot;)">
 			Path (relative to this node) of the [AxisMocapReceiver] to read frames from.

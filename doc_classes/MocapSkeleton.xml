@@ -109,16 +109,16 @@
 			The reference poses recorded by [method calibrate], in an opaque layout. Empty: the Axis T-pose maps onto the rig's rest.
 		</member>
 		<member name="enable_body" type="bool" setter="set_enable_body" getter="get_enable_body" default="true">
-			Drive the body (everything but the fingers). Disabled bones keep their reference pose.
+			Drive the body (everything but the fingers). When off, the modifier does not touch those bones: they keep what an [AnimationPlayer] or another modifier sets (or the reference pose with [member AxisMocapModifier3D.reset_undriven_bones]).
 		</member>
 		<member name="enable_left_hand" type="bool" setter="set_enable_left_hand" getter="get_enable_left_hand" default="true">
-			Drive the left hand's fingers.
+			Drive the left hand's fingers. When off, the modifier does not touch them (see [member enable_body]), e.g. to let a hand animation play.
 		</member>
 		<member name="enable_right_hand" type="bool" setter="set_enable_right_hand" getter="get_enable_right_hand" default="true">
-			Drive the right hand's fingers.
+			Drive the right hand's fingers. When off, the modifier does not touch them (see [member enable_body]).
 		</member>
 		<member name="facing_yaw" type="float" setter="set_facing_yaw" getter="get_facing_yaw" default="0.0">
-			The direction the rig faces in its rest pose, in degrees about Y: 0 for +Z (Godot's humanoid convention), 180 for rigs that face -Z.
+			A yaw in degrees about the character's up, on top of the detected [member rig_frame]. The detection already handles rigs that face -Z or +-X, so leave it at 0 unless the character comes out turned (then 180 or +-90), or to turn the motion on purpose.
 		</member>
 		<member name="filter_beta" type="float" setter="set_filter_beta" getter="get_filter_beta" default="0.0">
 			One-Euro filter speed coefficient: how much the cutoff rises with speed (higher keeps fast motion sharper).
@@ -150,6 +150,9 @@
 		<member name="mirror" type="bool" setter="set_mirror" getter="get_mirror" default="false">
 			Swap left and right: the rig moves like the performer's mirror image.
 		</member>
+		<member name="rig_frame" type="int" setter="set_rig_frame" getter="get_rig_frame" enum="MocapSkeleton.RigFrame" default="0">
+			How the character's frame (its left, up and forward in the skeleton's space) is found; the performer's motion is applied in that frame. [constant RIG_FRAME_AUTO] works for Blender armatures, rigs facing -Z or +-X and scaled armatures; [member AxisMocapModifier3D.detected_rig_frame] shows the result. Use another value when the result is wrong, e.g. for a rig whose rest pose is not standing.
+		</member>
 		<member name="root_motion" type="bool" setter="set_root_motion" getter="get_root_motion" default="false">
 			Put the horizontal Hips motion and the facing direction on the rig's root bone (an ancestor of the mapped Hips named "Root"); the Hips keep the same world transform.
 		</member>
@@ -166,6 +169,18 @@
 		</constant>
 		<constant name="HIPS_SCALED" value="2" enum="HipsMode">
 			The performer's Hips motion scaled by the ratio of the rig's Hips height to the performer's, so feet stay planted on rigs of a different size.
+		</constant>
+		<constant name="RIG_FRAME_AUTO" value="0" enum="RigFrame">
+			From the rest pose (up from Hips to Head, left from the right thigh to the left thigh, forward from the two), squared to the model root's axes when within 30 degrees of them, so a slightly leaning rest pose does not tilt the motion. Falls back to [constant RIG_FRAME_MODEL_ROOT] when Hips, Head and the thighs (or arms) are not mapped.
+		</constant>
+		<constant name="RIG_FRAME_REST_POSE" value="1" enum="RigFrame">
+			From the rest pose exactly as it is, not squared to the model's axes (for a rig standing at an angle in its own model).
+		</constant>
+		<constant name="RIG_FRAME_MODEL_ROOT" value="2" enum="RigFrame">
+			The model root's axes: +Y up, the character facing +Z (the glTF and [SkeletonProfileHumanoid] convention), through the node transforms between the skeleton and the model root. Ignores the rest pose.
+		</constant>
+		<constant name="RIG_FRAME_SKELETON" value="3" enum="RigFrame">
+			The raw skeleton space, +Y up, facing +Z, ignoring the node transforms' rotation (the behaviour before rig frames). Combine with [member facing_yaw] for rigs built in code.
 		</constant>
 	</constants>
 </class>

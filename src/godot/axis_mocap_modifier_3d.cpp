@@ -27,7 +27,28 @@ AxisMocapReceiver* AxisMocapModifier3D::find_receiver() const {
     return Object::cast_to<AxisMocapReceiver>(get_node_or_null(receiver_path));
 }
 
+Transform3D AxisMocapModifier3D::skeleton_to_model(const Skeleton3D* p_skeleton) const {
+    const Node* root = p_skeleton->get_owner();
+    if (root == nullptr || !root->is_ancestor_of(const_cast<Skeleton3D*>(p_skeleton))) {
+        return Transform3D();
+    }
+    Transform3D chain;
+    for (const Node* node = p_skeleton; node != nullptr && node != root; node = node->get_parent()) {
+        if (const Node3D* spatial = Object::cast_to<Node3D>(node)) {
+            chain = spatial->get_transform() * chain;
+        }
+    }
+    return chain;
+}
+
 bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver* p_receiver) {
+    const Transform3D model = skeleton_to_model(p_skeleton);
+    if (configured && target.size() > 0 && model != configured_model_transform) {
+        // Only the node chain moved (e.g. the armature was rotated): a new frame, same setup.
+        configured_model_transform = model;
+        rt.set_model_transform(axis_godot::to_core(model));
+        detected_rig_frame = axis_godot::to_godot(rt.rig_frame().description);
+    }
     const bool fresh = configured && configured_skeleton == ObjectID(p_skeleton->get_instance_id()) &&
                        configured_skeleton_version == p_skeleton->get_version() &&
                        configured_mapping_revision == mocap_skeleton->get_revision() &&
@@ -56,6 +77,9 @@ bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver
     if (!error.is_empty()) {
         UtilityFunctions::push_warning("AxisMocapModifier3D: ", error);
     }
+    configured_model_transform = model;
+    rt.set_model_transform(axis_godot::to_core(model));
+    detected_rig_frame = axis_godot::to_godot(rt.rig_frame().description);
     axis::OneEuroParams filter_params;
     filter_params.min_cutoff = float(mocap_skeleton->get_filter_min_cutoff());
     filter_params.beta = float(mocap_skeleton->get_filter_beta());
@@ -90,16 +114,34 @@ void AxisMocapModifier3D::_process_modification() {
         pose_frame_index = frame_index;
     }
     const axis::SourcePose& shown = stream.sample(source, double(axis::monotonic_ns()) * 1e-9, pose_time);
-    rt.retarget(shown, output);
-    const int count = target.size();
-    for (int b = 0; b < count; ++b) {
-        skeleton->set_bone_pose_rotation(b, to_godot(output.local[size_t(b)].rotation));
-        if (rt.drives_position(b)) {
-            skeleton->set_bone_pose_position(b, to_godot(output.local[size_t(b)].position));
-        }
-    }
+    apply_pose(skeleton, shown);
     pose_valid = true;
     emit_signal("pose_applied");
+}
+
+void AxisMocapModifier3D::apply_pose(Skeleton3D* p_skeleton, const axis::SourcePose& p_pose) {
+    const int count = target.size();
+    if (reset_undriven_bones) {
+        rt.retarget(p_pose, output, axis::UndrivenBones::Reference);
+    } else {
+        // The current pose (animations, earlier modifiers) is what undriven bones keep, and what
+        // the driven bones below them are computed against.
+        axis_godot::pose_from_skeleton(*p_skeleton, output);
+        rt.retarget(p_pose, output, axis::UndrivenBones::Given);
+    }
+    for (int b = 0; b < count; ++b) {
+        const axis::BoneTransform& local = output.local[size_t(b)];
+        if (rt.drives_rotation(b)) {
+            p_skeleton->set_bone_pose_rotation(b, to_godot(local.rotation));
+            if (rt.drives_position(b)) {
+                p_skeleton->set_bone_pose_position(b, to_godot(local.position));
+            }
+        } else if (reset_undriven_bones) {
+            p_skeleton->set_bone_pose_rotation(b, to_godot(local.rotation));
+            p_skeleton->set_bone_pose_position(b, to_godot(local.position));
+            p_skeleton->set_bone_pose_scale(b, to_godot(local.scale));
+        }
+    }
 }
 
 bool AxisMocapModifier3D::calibrate() {
@@ -132,6 +174,11 @@ void AxisMocapModifier3D::_bind_methods() {
     ClassDB::bind_method(D_METHOD("set_mocap_skeleton", "mocap_skeleton"),
                          &AxisMocapModifier3D::set_mocap_skeleton);
     ClassDB::bind_method(D_METHOD("get_mocap_skeleton"), &AxisMocapModifier3D::get_mocap_skeleton);
+    ClassDB::bind_method(D_METHOD("set_reset_undriven_bones", "reset"),
+                         &AxisMocapModifier3D::set_reset_undriven_bones);
+    ClassDB::bind_method(D_METHOD("get_reset_undriven_bones"),
+                         &AxisMocapModifier3D::get_reset_undriven_bones);
+    ClassDB::bind_method(D_METHOD("get_detected_rig_frame"), &AxisMocapModifier3D::get_detected_rig_frame);
     ClassDB::bind_method(D_METHOD("calibrate"), &AxisMocapModifier3D::calibrate);
     ClassDB::bind_method(D_METHOD("has_pose"), &AxisMocapModifier3D::has_pose);
 
@@ -144,6 +191,11 @@ void AxisMocapModifier3D::_bind_methods() {
     ADD_PROPERTY(
         PropertyInfo(Variant::OBJECT, "mocap_skeleton", PROPERTY_HINT_RESOURCE_TYPE, "MocapSkeleton"),
         "set_mocap_skeleton", "get_mocap_skeleton");
+    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "reset_undriven_bones"), "set_reset_undriven_bones",
+                 "get_reset_undriven_bones");
+    ADD_PROPERTY(PropertyInfo(Variant::STRING, "detected_rig_frame", PROPERTY_HINT_NONE, "",
+                              PROPERTY_USAGE_EDITOR | PROPERTY_USAGE_READ_ONLY),
+                 "", "get_detected_rig_frame");
 
     ADD_SIGNAL(MethodInfo("pose_applied"));
 }

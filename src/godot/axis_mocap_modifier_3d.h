@@ -26,6 +26,11 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     void set_mocap_skeleton(const Ref<MocapSkeleton>& p_skeleton);
     Ref<MocapSkeleton> get_mocap_skeleton() const { return mocap_skeleton; }
 
+    void set_reset_undriven_bones(bool p_reset) { reset_undriven_bones = p_reset; }
+    bool get_reset_undriven_bones() const { return reset_undriven_bones; }
+    // The rig frame the retargeter uses, in words (read-only in the inspector).
+    String get_detected_rig_frame() const { return detected_rig_frame; }
+
     bool calibrate();
     bool has_pose() const { return pose_valid; }
     AxisMocapReceiver* find_receiver() const;
@@ -49,11 +54,20 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
   private:
     bool ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver* p_receiver);
     void invalidate() { configured = false; }
+    // The skeleton's transform in its model root: the Node3D chain up to the skeleton's owner
+    // (the imported scene's root), identity for a skeleton without one.
+    Transform3D skeleton_to_model(const Skeleton3D* p_skeleton) const;
+    // Writes the retargeted pose: the bones the mapping drives, and the others only when
+    // reset_undriven_bones is on (else they keep what animations and earlier modifiers set).
+    void apply_pose(Skeleton3D* p_skeleton, const axis::SourcePose& p_pose);
 
     NodePath receiver_path;
     int avatar_index = 0;
     String avatar_name;
     Ref<MocapSkeleton> mocap_skeleton;
+    bool reset_undriven_bones = false;
+    String detected_rig_frame;
+    Transform3D configured_model_transform;
 
     // What the current setup was built from; a change of any of them rebuilds.
     bool configured = false;

@@ -87,6 +87,17 @@ void MocapSkeleton::set_facing_yaw(double p_degrees) {
     changed();
 }
 
+static_assert(int(axis::RigFrameMode::Auto) == MocapSkeleton::RIG_FRAME_AUTO &&
+                  int(axis::RigFrameMode::RestPose) == MocapSkeleton::RIG_FRAME_REST_POSE &&
+                  int(axis::RigFrameMode::ModelRoot) == MocapSkeleton::RIG_FRAME_MODEL_ROOT &&
+                  int(axis::RigFrameMode::Skeleton) == MocapSkeleton::RIG_FRAME_SKELETON,
+              "MocapSkeleton::RigFrame follows axis::RigFrameMode");
+
+void MocapSkeleton::set_rig_frame(RigFrame p_frame) {
+    rig_frame = p_frame;
+    changed();
+}
+
 void MocapSkeleton::set_root_motion(bool p_enabled) {
     root_motion = p_enabled;
     changed();
@@ -163,6 +174,7 @@ axis::RetargetSettings MocapSkeleton::build_settings() const {
     settings.root_motion = root_motion;
     settings.mirror = mirror;
     settings.target_facing_yaw_degrees = float(facing_yaw);
+    settings.rig_frame = axis::RigFrameMode(int(rig_frame));
     uint32_t groups = 0;
     groups |= enable_body ? uint32_t(axis::kGroupBody) : 0u;
     groups |= enable_left_hand ? uint32_t(axis::kGroupLeftHand) : 0u;
@@ -411,6 +423,7 @@ void MocapSkeleton::_bind_methods() {
     AXIS_BIND_PROPERTY(lock_vertical, set_lock_vertical, get_lock_vertical, "enabled")
     AXIS_BIND_PROPERTY(floor_offset, set_floor_offset, get_floor_offset, "metres")
     AXIS_BIND_PROPERTY(facing_yaw, set_facing_yaw, get_facing_yaw, "degrees")
+    AXIS_BIND_PROPERTY(rig_frame, set_rig_frame, get_rig_frame, "frame")
     AXIS_BIND_PROPERTY(root_motion, set_root_motion, get_root_motion, "enabled")
     AXIS_BIND_PROPERTY(mirror, set_mirror, get_mirror, "enabled")
     AXIS_BIND_PROPERTY(enable_body, set_enable_body, get_enable_body, "enabled")
@@ -460,6 +473,9 @@ void MocapSkeleton::_bind_methods() {
                  "set_floor_offset", "get_floor_offset");
     ADD_PROPERTY(PropertyInfo(Variant::FLOAT, "facing_yaw", PROPERTY_HINT_RANGE, "-180,180,0.1,degrees"),
                  "set_facing_yaw", "get_facing_yaw");
+    ADD_PROPERTY(PropertyInfo(Variant::INT, "rig_frame", PROPERTY_HINT_ENUM,
+                              "Auto,Rest Pose,Model Root,Skeleton Space"),
+                 "set_rig_frame", "get_rig_frame");
     ADD_PROPERTY(PropertyInfo(Variant::BOOL, "root_motion"), "set_root_motion", "get_root_motion");
     ADD_GROUP("Bones", "");
     ADD_PROPERTY(PropertyInfo(Variant::BOOL, "mirror"), "set_mirror", "get_mirror");
@@ -485,4 +501,8 @@ void MocapSkeleton::_bind_methods() {
     BIND_ENUM_CONSTANT(HIPS_OFF);
     BIND_ENUM_CONSTANT(HIPS_ON);
     BIND_ENUM_CONSTANT(HIPS_SCALED);
+    BIND_ENUM_CONSTANT(RIG_FRAME_AUTO);
+    BIND_ENUM_CONSTANT(RIG_FRAME_REST_POSE);
+    BIND_ENUM_CONSTANT(RIG_FRAME_MODEL_ROOT);
+    BIND_ENUM_CONSTANT(RIG_FRAME_SKELETON);
 }

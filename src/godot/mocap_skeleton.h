@@ -19,6 +19,8 @@ class MocapSkeleton : public Resource {
 
   public:
     enum HipsMode { HIPS_OFF, HIPS_ON, HIPS_SCALED };
+    // Order as axis::RigFrameMode.
+    enum RigFrame { RIG_FRAME_AUTO, RIG_FRAME_REST_POSE, RIG_FRAME_MODEL_ROOT, RIG_FRAME_SKELETON };
 
     void set_source_skeleton(AxisMocapReceiver::SkeletonKind p_kind);
     AxisMocapReceiver::SkeletonKind get_source_skeleton() const { return source_skeleton; }
@@ -36,6 +38,8 @@ class MocapSkeleton : public Resource {
     double get_floor_offset() const { return floor_offset; }
     void set_facing_yaw(double p_degrees);
     double get_facing_yaw() const { return facing_yaw; }
+    void set_rig_frame(RigFrame p_frame);
+    RigFrame get_rig_frame() const { return rig_frame; }
     void set_root_motion(bool p_enabled);
     bool get_root_motion() const { return root_motion; }
     void set_mirror(bool p_enabled);
@@ -97,6 +101,7 @@ class MocapSkeleton : public Resource {
     bool lock_vertical = false;
     double floor_offset = 0.0;
     double facing_yaw = 0.0;
+    RigFrame rig_frame = RIG_FRAME_AUTO;
     bool root_motion = false;
     bool mirror = false;
     bool enable_body = true;
@@ -113,3 +118,4 @@ class MocapSkeleton : public Resource {
 } // namespace godot
 
 VARIANT_ENUM_CAST(MocapSkeleton::HipsMode);
+VARIANT_ENUM_CAST(MocapSkeleton::RigFrame);

@@ -544,6 +544,16 @@ def write_bonemap(path):
     open(path, "w").write("\n".join(lines) + "\n")
 
 
+def write_bonemap_import(path):
+    """Import settings only (Godot fills in the rest on its first import): the skeleton goes through
+    Godot's retargeting with the BoneMap above and the default rest fixer (apply node transforms,
+    overwrite axis), as a user would set it up in the Advanced Import Settings."""
+    open(path, "w").write("\n".join([
+        "[remap]", "", 'importer="scene"', 'type="PackedScene"', "", "[params]", "",
+        "_subresources={", '"nodes": {', '"PATH:Armature/Skeleton3D": {',
+        '"retarget/bone_map": Resource("res://rigs/mixamo_bone_map.tres")', "}", "}", "}", ""]))
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     for rig in RIGS:
@@ -553,6 +563,7 @@ def main():
     with open(os.path.join(OUT, "blender_mixamo.glb"), "rb") as src:
         open(os.path.join(OUT, "blender_bonemap.glb"), "wb").write(src.read())
     write_bonemap(os.path.join(OUT, "mixamo_bone_map.tres"))
+    write_bonemap_import(os.path.join(OUT, "blender_bonemap.glb.import"))
     write_poses(os.path.join(OUT, "poses.bvh"))
     print("wrote", OUT)
 
