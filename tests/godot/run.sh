@@ -43,6 +43,10 @@ echo "res://addons/axis_mocap/axis_mocap.gdextension" >project/.godot/extension_
 
 log_dir=$repo/build/test-logs/godot
 mkdir -p "$log_dir"
+# The imported test models (project/rigs/*.glb, see tests/godot/rigs/make_rigs.py) need the editor's
+# import pass before a test can load them; it only reimports what changed.
+timeout -k 10 "$timeout_s" "$godot" --headless --import --path project >"$log_dir/import.log" 2>&1 ||
+    echo "WARNING: the import pass failed (see $log_dir/import.log); tests of imported rigs will skip"
 echo "Godot $version; library $(basename "$lib")"
 passed=0 failed=0 skipped=0
 for file in tests/test_*.gd; do

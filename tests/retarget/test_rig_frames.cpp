@@ -9,6 +9,7 @@
 // rotation (within 0.5 degrees), and the Hips follow the scaled Hips motion in that frame (1 cm).
 #include "core/io/bvh_file.h"
 #include "core/retarget/auto_map.h"
+#include "core/retarget/bone_mask.h"
 #include "retarget_test_util.h"
 
 #include <doctest/doctest.h>
@@ -269,4 +270,53 @@ TEST_CASE("rig frames: a real Axis Neuron frame (shared data) on every rig") {
             CHECK(r.hips_error_m < 0.01f);
         }
     }
+}
+
+TEST_CASE("rig frames: undriven bones keep a given pose (an animation); driven bones below them stay right") {
+    RigFile rig;
+    REQUIRE(load_rig("extras_scaled", rig));
+    const SourceSkeleton source = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    const AutoMapResult am = auto_map(source.kind, rig.target);
+    for (const char* unmapped : {"Tail", "LeftUpperArmTwist", "LeftEye", "Root", "Jaw"}) {
+        CHECK_MESSAGE(am.mapping.source_of(rig.target.find(unmapped)) < 0, unmapped);
+    }
+    Retargeter rt;
+    rt.set_model_transform(rig.armature);
+    REQUIRE(rt.setup(source, rig.target, am.mapping));
+    RetargetSettings st;
+    st.enabled_groups = kGroupAll & ~uint32_t(kGroupLeftHand);
+    rt.set_settings(st);
+    const int tail = rig.target.find("Tail"), twist = rig.target.find("LeftUpperArmTwist"),
+              finger = rig.target.find("LeftIndexProximal"), lower = rig.target.find("LeftLowerArm");
+    CHECK_FALSE(rt.drives_rotation(tail));
+    CHECK_FALSE(rt.drives_rotation(finger));
+    CHECK(rt.drives_rotation(lower));
+    std::mt19937 rng(12);
+    const SourcePose pose = random_pose(source, rng);
+    // The rig's current pose: its rest, with an animation on the tail, the twist bone and a finger.
+    TargetPose out;
+    out.resize(rig.target.size());
+    out.local = rig.target.rests;
+    const glm::quat animated = glm::angleAxis(0.8f, glm::normalize(glm::vec3(1, 2, 3)));
+    for (int b : {tail, twist, finger}) {
+        out.local[size_t(b)].rotation = animated;
+    }
+    rt.retarget(pose, out, UndrivenBones::Given);
+    for (int b : {tail, twist, finger}) {
+        CHECK(angle_deg(out.local[size_t(b)].rotation, animated) < 1e-4f);
+    }
+    // Below the animated twist bone, LeftLowerArm still has the performer's world rotation.
+    std::vector<int> order;
+    REQUIRE(rig.target.processing_order(order));
+    TargetPose rest;
+    rest.resize(rig.target.size());
+    rest.local = rig.target.rests;
+    forward_kinematics(rig.target, order, rest);
+    forward_kinematics(rig.target, order, out);
+    const glm::quat want = rig.frame * pose.global_rotation[size_t(find_bone(source.kind, "LeftForeArm"))] *
+                           glm::conjugate(rig.frame) * rest.global[size_t(lower)].rotation;
+    CHECK(angle_deg(out.global[size_t(lower)].rotation, want) < 0.01f);
+    // Reference instead: the undriven bones go back to the rest.
+    rt.retarget(pose, out, UndrivenBones::Reference);
+    CHECK(angle_deg(out.local[size_t(tail)].rotation, rig.target.rests[size_t(tail)].rotation) < 1e-4f);
 }

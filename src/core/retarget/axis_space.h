@@ -8,7 +8,8 @@
 // Both frames are the same right-handed left-up-forward frame, so the rotation part of the mapping is
 // the identity and only the unit changes. This is written down here once, and
 // tests/retarget/test_axis_space.cpp proves it with a known pose (a raised left arm ends at +X, +Y).
-// Rigs that do not face +Z are handled by RetargetSettings::target_facing_yaw_degrees, not here.
+// Rigs whose skeleton space is another frame (Z up, facing -Z or +-X) are handled by the rig frame
+// (rig_frame.h), not here.
 #pragma once
 
 #include <glm/gtc/quaternion.hpp>

@@ -1,0 +1,288 @@
+# Imported glTF rigs (tests/godot/project/rigs/*.glb, written by tests/godot/rigs/make_rigs.py and
+# imported by the editor's import pass in run.sh) driven by AxisMocapModifier3D with an auto-mapped
+# MocapSkeleton and every option at its default, fed the test poses (rigs/poses.bvh) by
+# `axis-mocap serve` over loopback TCP. Each model is placed and turned somewhere in the world.
+#
+# The criterion, per rig and pose: each mapped bone's world rotation equals the performer's
+# world-space rotation delta, in the character's frame, applied to the bone's reference world
+# rotation within 0.5 degrees; the Hips' world position follows the scaled Hips motion within 1 cm.
+extends "res://test_case.gd"
+
+const POSES := "res://rigs/poses.bvh"
+const POSE_NAMES := "res://rigs/poses.txt"
+## make_rigs.py builds every rig as the Axis template scaled by this.
+const RIG_SIZE := 1.1
+## The character's facing in its model root, as make_rigs.py built it: yaw in degrees about +Y
+## (0: facing +Z), and the frame the modifier must detect.
+const RIGS := {
+	"blender_mixamo": [0.0, "up +Z, forward -Y (armature rotated, scale 0.01)"],
+	"facing_neg_z": [180.0, "up +Y, forward -Z (faces -Z in the model)"],
+	"rolls_ue": [-90.0, "up +Y, forward -X (faces -X in the model)"],
+	"extras_scaled": [0.0, "up +Y, forward +Z (scale 100)"],
+	"blender_bonemap": [0.0, "up +Y, forward +Z"],
+}
+## Source bones that tell the poses apart.
+const SIGNATURE_BONES := [0, 4, 8, 12, 15, 37, 44]
+
+var servers: Array[int] = []
+var receiver: AxisMocapReceiver
+var rows: Array = [] # per pose row: PackedFloat32Array of channel values
+var pose_names: PackedStringArray
+
+
+func _exit_tree() -> void:
+	for pid in servers:
+		OS.kill(pid)
+
+
+func cli() -> String:
+	return ProjectSettings.globalize_path("res://").path_join("../../../bin/axis-mocap").simplify_path()
+
+
+func free_tcp_port() -> int:
+	var server := TCPServer.new()
+	server.listen(0, "127.0.0.1")
+	var port := server.get_local_port()
+	server.stop()
+	return port
+
+
+func load_poses() -> void:
+	var text := FileAccess.get_file_as_string(POSES)
+	var motion := text.substr(text.find("MOTION"))
+	var lines := motion.split("\n", false)
+	for i in range(3, lines.size()):
+		rows.append(PackedFloat32Array(Array(lines[i].split(" ", false)).map(func(v): return float(v))))
+	for line in FileAccess.get_file_as_string(POSE_NAMES).split("\n", false):
+		if not line.begins_with("#"):
+			pose_names.append(line)
+
+
+## Local rotation of a source bone in a row (6 channels per joint: X Y Z position, Y X Z rotation).
+func row_rotation(row: int, bone: int) -> Quaternion:
+	var v: PackedFloat32Array = rows[row]
+	var k := bone * 6 + 3
+	return (Quaternion(Vector3.UP, deg_to_rad(v[k])) * Quaternion(Vector3.RIGHT, deg_to_rad(v[k + 1]))
+			* Quaternion(Vector3.BACK, deg_to_rad(v[k + 2])))
+
+
+## The row the receiver shows now, or -1.
+func current_row() -> int:
+	var best := -1
+	var best_error := 0.05
+	for r in rows.size():
+		var worst := 0.0
+		for b in SIGNATURE_BONES:
+			worst = maxf(worst, angle_deg(receiver.get_bone_transform(0, b).basis.get_rotation_quaternion(), row_rotation(r, b)))
+		if worst < best_error:
+			best = r
+			best_error = worst
+	return best
+
+
+func instance_rig(rig_name: String, index: int) -> Node3D:
+	var scene: PackedScene = load("res://rigs/%s.glb" % rig_name)
+	if scene == null:
+		return null
+	var model: Node3D = scene.instantiate()
+	add_child(model)
+	# Somewhere in the world, turned about a tilted axis: the motion must not depend on it.
+	model.global_transform = Transform3D(Basis(Vector3(0.3, 1.0, 0.2).normalized(), deg_to_rad(37.0 + 50.0 * index)),
+			Vector3(3.0 * index, 0.5, -2.0))
+	return model
+
+
+func find_skeleton(model: Node) -> Skeleton3D:
+	var found := model.find_children("*", "Skeleton3D", true, false)
+	return found[0] if found.size() > 0 else null
+
+
+## Worst bone error (degrees, bone name) and Hips error (cm) on the frame the receiver shows.
+func measure(model: Node3D, skeleton: Skeleton3D, mocap: MocapSkeleton, yaw_deg: float, hips_reference: Vector3) -> Array:
+	var world := skeleton.global_transform
+	var frame := model.global_basis.get_rotation_quaternion() * Quaternion(Vector3.UP, deg_to_rad(yaw_deg))
+	var axis_names := AxisMocapReceiver.get_bone_names(receiver.skeleton_kind)
+	var worst := 0.0
+	var worst_bone := ""
+	for s in axis_names.size():
+		var target := mocap.get_target_bone(axis_names[s])
+		if target.is_empty():
+			continue
+		var j := skeleton.find_bone(target)
+		var actual := (world * skeleton.get_bone_global_pose(j)).basis.get_rotation_quaternion()
+		var reference := (world * skeleton.get_bone_global_rest(j)).basis.get_rotation_quaternion()
+		var delta := receiver.get_bone_global_transform(0, s).basis.get_rotation_quaternion()
+		var expected := frame * delta * frame.inverse() * reference
+		var e := angle_deg(actual, expected)
+		if e >= worst:
+			worst = e
+			worst_bone = target
+	var hips := skeleton.find_bone(mocap.get_target_bone("Hips"))
+	var motion := receiver.get_bone_global_transform(0, 0).origin - hips_reference
+	var expected_hips := world * skeleton.get_bone_global_rest(hips).origin + frame * (motion * RIG_SIZE) * model.global_basis.get_scale().x
+	var hips_cm := (world * skeleton.get_bone_global_pose(hips).origin).distance_to(expected_hips) * 100.0
+	return [worst, worst_bone, hips_cm]
+
+
+func test_imported_rigs_follow_the_performer_in_their_own_frame() -> void:
+	if not FileAccess.file_exists(cli()):
+		skip("bin/axis-mocap is not built")
+		return
+	if not ResourceLoader.exists("res://rigs/blender_mixamo.glb"):
+		skip("the rigs are not imported (run.sh runs `godot --headless --import` first)")
+		return
+	load_poses()
+	check(rows.size() >= 10 and rows.size() == pose_names.size(), "%d poses, %d names" % [rows.size(), pose_names.size()])
+	var hips_reference := Vector3(rows[0][0], rows[0][1], rows[0][2]) * 0.01 # the T-pose row
+
+	var port := free_tcp_port()
+	var pid := OS.create_process(cli(), PackedStringArray(["serve", "--tcp", str(port), "--host", "127.0.0.1",
+			"--bvh", ProjectSettings.globalize_path(POSES), "--rate", "60"]))
+	check(pid > 0, "serve started")
+	servers.append(pid)
+	receiver = AxisMocapReceiver.new()
+	receiver.host = "127.0.0.1"
+	receiver.port = port
+	receiver.reconnect_interval = 0.1
+	add_child(receiver)
+
+	var rigs := []
+	var index := 0
+	for rig_name in RIGS:
+		var model := instance_rig(rig_name, index)
+		index += 1
+		if not check(model != null, "%s.glb loads as a scene" % rig_name):
+			continue
+		var skeleton := find_skeleton(model)
+		if not check(skeleton != null, "%s has a Skeleton3D" % rig_name):
+			continue
+		var mocap := MocapSkeleton.new()
+		var mapped: Dictionary = mocap.auto_map(skeleton)
+		check(mapped["mapped"] >= 45, "%s: %d Axis bones mapped" % [rig_name, mapped["mapped"]])
+		check(mocap.validate(skeleton).is_empty(), "%s: mapping valid: %s" % [rig_name, str(mocap.validate(skeleton))])
+		var modifier := AxisMocapModifier3D.new()
+		modifier.mocap_skeleton = mocap
+		skeleton.add_child(modifier)
+		modifier.receiver = modifier.get_path_to(receiver)
+		var rig := {"name": rig_name, "model": model, "skeleton": skeleton, "mocap": mocap, "modifier": modifier,
+				"yaw": RIGS[rig_name][0], "last_row": -1, "results": {}}
+		rigs.append(rig)
+		# Bone poses after the modifiers are readable only while the skeleton reports its update.
+		skeleton.skeleton_updated.connect(func():
+			var row := current_row()
+			# The same pose before and after this pass: the modifier's frame was that pose too.
+			var stable: bool = row >= 0 and row == rig["last_row"]
+			rig["last_row"] = row
+			if stable and not rig["results"].has(row) and modifier.has_pose():
+				rig["results"][row] = measure(model, skeleton, mocap, rig["yaw"], hips_reference))
+
+	var all_seen := func() -> bool:
+		for rig in rigs:
+			if rig["results"].size() < rows.size():
+				return false
+		return true
+	check(await wait_until(all_seen, 30.0), "every pose was shown on every rig")
+
+	var worst_all := 0.0
+	for rig in rigs:
+		var rig_name: String = rig["name"]
+		check_eq(rig["modifier"].detected_rig_frame, RIGS[rig_name][1], "%s: detected frame" % rig_name)
+		if rig_name == "blender_bonemap":
+			var skeleton: Skeleton3D = rig["skeleton"]
+			check(skeleton.find_bone("Hips") >= 0 and skeleton.find_bone("mixamorig:Hips") < 0,
+					"blender_bonemap went through Godot's retarget (bones renamed to the profile)")
+		var results: Dictionary = rig["results"]
+		check(results.size() >= 10, "%s: %d poses measured" % [rig_name, results.size()])
+		var worst_rig := 0.0
+		for row in results:
+			var r: Array = results[row]
+			print("%s / %s: worst bone %.5f deg (%s), hips %.5f cm" % [rig_name, pose_names[row], r[0], r[1], r[2]])
+			check(r[0] < 0.5, "%s / %s: worst bone %.4f deg (%s)" % [rig_name, pose_names[row], r[0], r[1]])
+			check(r[2] < 1.0, "%s / %s: hips off by %.4f cm" % [rig_name, pose_names[row], r[2]])
+			worst_rig = maxf(worst_rig, r[0])
+		print("%s: worst bone over all poses %.5f deg" % [rig_name, worst_rig])
+		worst_all = maxf(worst_all, worst_rig)
+	print("imported rigs: worst bone over all rigs and poses %.5f deg" % worst_all)
+
+
+## Bone poses after all modifiers ran, read inside skeleton_updated (as in test_modifier.gd).
+func capture(skeleton: Skeleton3D) -> Dictionary:
+	var out := {}
+	var grab := func():
+		if out.is_empty():
+			for i in skeleton.get_bone_count():
+				out[i] = [skeleton.get_bone_global_pose(i), skeleton.get_bone_pose(i)]
+	skeleton.skeleton_updated.connect(grab)
+	await wait_until(func(): return not out.is_empty(), 3.0)
+	await wait_frames(2)
+	out.clear()
+	await wait_until(func(): return not out.is_empty(), 3.0)
+	skeleton.skeleton_updated.disconnect(grab)
+	return out
+
+
+func test_unmapped_and_disabled_bones_keep_the_animation() -> void:
+	if not ResourceLoader.exists("res://rigs/extras_scaled.glb"):
+		skip("the rigs are not imported (run.sh runs `godot --headless --import` first)")
+		return
+	var model := instance_rig("extras_scaled", 1)
+	var skeleton := find_skeleton(model)
+	receiver = AxisMocapReceiver.new()
+	receiver.simulate = true
+	add_child(receiver)
+	var mocap := MocapSkeleton.new()
+	mocap.auto_map(skeleton)
+	mocap.enable_left_hand = false
+	check_eq(mocap.get_target_bone("LeftForeArm"), "LeftLowerArm", "LeftForeArm -> LeftLowerArm")
+	check_eq(mocap.get_target_bone("LeftHandIndex1"), "LeftIndexProximal", "LeftHandIndex1 -> LeftIndexProximal")
+	for bone in ["Tail", "LeftUpperArmTwist", "LeftEye", "Root"]:
+		check(not mocap.get_bone_map().values().has(bone), "%s is not mapped" % bone)
+	var modifier := AxisMocapModifier3D.new()
+	modifier.mocap_skeleton = mocap
+	skeleton.add_child(modifier)
+	modifier.receiver = modifier.get_path_to(receiver)
+
+	# An animation on an unmapped tail, an unmapped twist bone inside the arm chain, and a finger
+	# of the disabled left hand.
+	var animated := {"Tail": Quaternion(Vector3(1, 0, 0), 0.7), "LeftUpperArmTwist": Quaternion(Vector3(0, 1, 0), 0.9),
+			"LeftIndexProximal": Quaternion(Vector3(0, 0, 1), -1.1)}
+	var animation := Animation.new()
+	animation.length = 1.0
+	animation.loop_mode = Animation.LOOP_LINEAR
+	for bone in animated:
+		var track := animation.add_track(Animation.TYPE_ROTATION_3D)
+		animation.track_set_path(track, NodePath("%s:%s" % [model.get_path_to(skeleton), bone]))
+		animation.rotation_track_insert_key(track, 0.0, animated[bone])
+	var library := AnimationLibrary.new()
+	library.add_animation("pose", animation)
+	var player := AnimationPlayer.new()
+	model.add_child(player)
+	player.root_node = player.get_path_to(model)
+	player.add_animation_library("", library)
+	player.play("pose")
+
+	await wait_until(func(): return receiver.get_avatars().size() > 0)
+	await wait_until(func(): return receiver.get_avatars()[0]["last_frame_index"] >= 20)
+	receiver.stop() # the newest frame stays readable: the skeleton and the receiver agree
+	var poses: Dictionary = await capture(skeleton)
+	check(modifier.has_pose(), "modifier has a pose")
+	for bone in animated:
+		var j := skeleton.find_bone(bone)
+		check_rotation(poses[j][1].basis.get_rotation_quaternion(), animated[bone], 0.01, "%s keeps the animation" % bone)
+	# A driven bone below the animated twist bone still gets the performer's world rotation.
+	var frame := model.global_basis.get_rotation_quaternion()
+	var lower := skeleton.find_bone("LeftLowerArm")
+	var world := skeleton.global_transform
+	var expected := (frame * receiver.get_bone_global_transform(0, 38).basis.get_rotation_quaternion() * frame.inverse()
+			* (world * skeleton.get_bone_global_rest(lower)).basis.get_rotation_quaternion())
+	check_rotation((world * poses[lower][0]).basis.get_rotation_quaternion(), expected, 0.5,
+			"LeftLowerArm below the animated twist bone")
+	check_eq(AxisMocapReceiver.get_bone_names(receiver.skeleton_kind)[38], "LeftForeArm", "bone 38 is LeftForeArm")
+
+	# Reset instead: the undriven bones show the reference (rest) pose.
+	modifier.reset_undriven_bones = true
+	poses = await capture(skeleton)
+	for bone in animated:
+		var j := skeleton.find_bone(bone)
+		check_rotation(poses[j][1].basis.get_rotation_quaternion(), skeleton.get_bone_rest(j).basis.get_rotation_quaternion(),
+				0.01, "%s reset to the reference pose" % bone)
