@@ -66,6 +66,17 @@ bool load_rig(const std::string& name, RigFile& rig) {
     return rig.target.size() > 0;
 }
 
+// The rig's rest pose in skeleton space (FK of the rests).
+TargetPose rest_pose(const RigFile& rig) {
+    std::vector<int> order;
+    REQUIRE(rig.target.processing_order(order));
+    TargetPose rest;
+    rest.resize(rig.target.size());
+    rest.local = rig.target.rests;
+    forward_kinematics(rig.target, order, rest);
+    return rest;
+}
+
 struct PoseResult {
     float worst_degrees = 0;
     std::string worst_bone;
@@ -77,10 +88,7 @@ PoseResult measure(const RigFile& rig, const SourceSkeleton& source, const BoneM
                    const Retargeter& rt, const SourcePose& pose) {
     std::vector<int> order;
     REQUIRE(rig.target.processing_order(order));
-    TargetPose rest;
-    rest.resize(rig.target.size());
-    rest.local = rig.target.rests;
-    forward_kinematics(rig.target, order, rest);
+    const TargetPose rest = rest_pose(rig);
     TargetPose out;
     out.resize(rig.target.size());
     rt.retarget(pose, out);
@@ -308,10 +316,7 @@ TEST_CASE("rig frames: undriven bones keep a given pose (an animation); driven b
     // Below the animated twist bone, LeftLowerArm still has the performer's world rotation.
     std::vector<int> order;
     REQUIRE(rig.target.processing_order(order));
-    TargetPose rest;
-    rest.resize(rig.target.size());
-    rest.local = rig.target.rests;
-    forward_kinematics(rig.target, order, rest);
+    const TargetPose rest = rest_pose(rig);
     forward_kinematics(rig.target, order, out);
     const glm::quat want = rig.frame * pose.global_rotation[size_t(find_bone(source.kind, "LeftForeArm"))] *
                            glm::conjugate(rig.frame) * rest.global[size_t(lower)].rotation;

@@ -6,7 +6,7 @@
 # The criterion, per rig and pose: each mapped bone's world rotation equals the performer's
 # world-space rotation delta, in the character's frame, applied to the bone's reference world
 # rotation within 0.5 degrees; the Hips' world position follows the scaled Hips motion within 1 cm.
-extends "res://test_case.gd"
+extends "res://serve_case.gd"
 
 const POSES := "res://rigs/poses.bvh"
 const POSE_NAMES := "res://rigs/poses.txt"
@@ -24,27 +24,9 @@ const RIGS := {
 ## Source bones that tell the poses apart.
 const SIGNATURE_BONES := [0, 4, 8, 12, 15, 37, 44]
 
-var servers: Array[int] = []
 var receiver: AxisMocapReceiver
 var rows: Array = [] # per pose row: PackedFloat32Array of channel values
 var pose_names: PackedStringArray
-
-
-func _exit_tree() -> void:
-	for pid in servers:
-		OS.kill(pid)
-
-
-func cli() -> String:
-	return ProjectSettings.globalize_path("res://").path_join("../../../bin/axis-mocap").simplify_path()
-
-
-func free_tcp_port() -> int:
-	var server := TCPServer.new()
-	server.listen(0, "127.0.0.1")
-	var port := server.get_local_port()
-	server.stop()
-	return port
 
 
 func load_poses() -> void:
@@ -136,10 +118,9 @@ func test_imported_rigs_follow_the_performer_in_their_own_frame() -> void:
 	var hips_reference := Vector3(rows[0][0], rows[0][1], rows[0][2]) * 0.01 # the T-pose row
 
 	var port := free_tcp_port()
-	var pid := OS.create_process(cli(), PackedStringArray(["serve", "--tcp", str(port), "--host", "127.0.0.1",
+	var pid := serve(PackedStringArray(["serve", "--tcp", str(port), "--host", "127.0.0.1",
 			"--bvh", ProjectSettings.globalize_path(POSES), "--rate", "60"]))
 	check(pid > 0, "serve started")
-	servers.append(pid)
 	receiver = AxisMocapReceiver.new()
 	receiver.host = "127.0.0.1"
 	receiver.port = port
@@ -203,22 +184,6 @@ func test_imported_rigs_follow_the_performer_in_their_own_frame() -> void:
 		print("%s: worst bone over all poses %.5f deg" % [rig_name, worst_rig])
 		worst_all = maxf(worst_all, worst_rig)
 	print("imported rigs: worst bone over all rigs and poses %.5f deg" % worst_all)
-
-
-## Bone poses after all modifiers ran, read inside skeleton_updated (as in test_modifier.gd).
-func capture(skeleton: Skeleton3D) -> Dictionary:
-	var out := {}
-	var grab := func():
-		if out.is_empty():
-			for i in skeleton.get_bone_count():
-				out[i] = [skeleton.get_bone_global_pose(i), skeleton.get_bone_pose(i)]
-	skeleton.skeleton_updated.connect(grab)
-	await wait_until(func(): return not out.is_empty(), 3.0)
-	await wait_frames(2)
-	out.clear()
-	await wait_until(func(): return not out.is_empty(), 3.0)
-	skeleton.skeleton_updated.disconnect(grab)
-	return out
 
 
 func test_unmapped_and_disabled_bones_keep_the_animation() -> void:

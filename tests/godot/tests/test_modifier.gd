@@ -27,23 +27,6 @@ func run_then_freeze(frames: int) -> void:
 	receiver.stop()
 
 
-## Bone poses after all modifiers ran: Skeleton3D restores the unmodified poses once it has
-## drawn, so they are only readable inside skeleton_updated.
-func capture(skeleton: Skeleton3D) -> Dictionary:
-	var out := {}
-	var grab := func():
-		if out.is_empty():
-			for i in skeleton.get_bone_count():
-				out[i] = [skeleton.get_bone_global_pose(i), skeleton.get_bone_pose(i)]
-	skeleton.skeleton_updated.connect(grab)
-	await wait_until(func(): return not out.is_empty(), 3.0)
-	await wait_frames(2) # a second update, in case the first one ran before the freeze
-	out.clear()
-	await wait_until(func(): return not out.is_empty(), 3.0)
-	skeleton.skeleton_updated.disconnect(grab)
-	return out
-
-
 func test_axis_rig_matches_source_pose() -> void:
 	var skeleton := Rigs.axis_rig()
 	var mocap := MocapSkeleton.new()

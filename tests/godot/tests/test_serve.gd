@@ -1,31 +1,5 @@
 # AxisMocapReceiver over real loopback TCP and UDP against the CLI simulator `bin/axis-mocap serve`.
-extends "res://test_case.gd"
-
-var servers: Array[int] = []
-
-
-func cli() -> String:
-	return ProjectSettings.globalize_path("res://").path_join("../../../bin/axis-mocap").simplify_path()
-
-
-func free_tcp_port() -> int:
-	var server := TCPServer.new()
-	server.listen(0, "127.0.0.1")
-	var port := server.get_local_port()
-	server.stop()
-	return port
-
-
-func serve(args: PackedStringArray) -> int:
-	var pid := OS.create_process(cli(), args)
-	if pid > 0:
-		servers.append(pid)
-	return pid
-
-
-func _exit_tree() -> void:
-	for pid in servers:
-		OS.kill(pid)
+extends "res://serve_case.gd"
 
 
 func test_tcp_connects_streams_calc_and_survives_a_server_restart() -> void:
