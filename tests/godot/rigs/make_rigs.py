@@ -540,7 +540,8 @@ def write_bonemap(path):
     for key, parent, pos in character():
         target = profile_name(key)
         if target is not None and "mixamorig:" + key in names:
-            lines.append('bone_map/%s = &"mixamorig:%s"' % (target, key))
+            # Godot's glTF importer turns ":" in bone names into "_".
+            lines.append('bone_map/%s = &"mixamorig_%s"' % (target, key))
     open(path, "w").write("\n".join(lines) + "\n")
 
 

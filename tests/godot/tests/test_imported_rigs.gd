@@ -170,7 +170,7 @@ func test_imported_rigs_follow_the_performer_in_their_own_frame() -> void:
 		check_eq(rig["modifier"].detected_rig_frame, RIGS[rig_name][1], "%s: detected frame" % rig_name)
 		if rig_name == "blender_bonemap":
 			var skeleton: Skeleton3D = rig["skeleton"]
-			check(skeleton.find_bone("Hips") >= 0 and skeleton.find_bone("mixamorig:Hips") < 0,
+			check(skeleton.find_bone("Hips") >= 0 and skeleton.find_bone("mixamorig_Hips") < 0,
 					"blender_bonemap went through Godot's retarget (bones renamed to the profile)")
 		var results: Dictionary = rig["results"]
 		check(results.size() >= 10, "%s: %d poses measured" % [rig_name, results.size()])
