@@ -41,13 +41,21 @@ Transform3D AxisMocapModifier3D::skeleton_to_model(const Skeleton3D* p_skeleton)
     return chain;
 }
 
+void AxisMocapModifier3D::set_model_transform(const Transform3D& p_model) {
+    configured_model_transform = p_model;
+    rt.set_model_transform(axis_godot::to_core(p_model));
+    const String detected = axis_godot::to_godot(rt.rig_frame().description);
+    if (detected != detected_rig_frame) {
+        detected_rig_frame = detected;
+        notify_property_list_changed(); // the inspector shows the new frame
+    }
+}
+
 bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver* p_receiver) {
     const Transform3D model = skeleton_to_model(p_skeleton);
     if (configured && target.size() > 0 && model != configured_model_transform) {
         // Only the node chain moved (e.g. the armature was rotated): a new frame, same setup.
-        configured_model_transform = model;
-        rt.set_model_transform(axis_godot::to_core(model));
-        detected_rig_frame = axis_godot::to_godot(rt.rig_frame().description);
+        set_model_transform(model);
     }
     const bool fresh = configured && configured_skeleton == ObjectID(p_skeleton->get_instance_id()) &&
                        configured_skeleton_version == p_skeleton->get_version() &&
@@ -77,9 +85,7 @@ bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver
     if (!error.is_empty()) {
         UtilityFunctions::push_warning("AxisMocapModifier3D: ", error);
     }
-    configured_model_transform = model;
-    rt.set_model_transform(axis_godot::to_core(model));
-    detected_rig_frame = axis_godot::to_godot(rt.rig_frame().description);
+    set_model_transform(model);
     axis::OneEuroParams filter_params;
     filter_params.min_cutoff = float(mocap_skeleton->get_filter_min_cutoff());
     filter_params.beta = float(mocap_skeleton->get_filter_beta());

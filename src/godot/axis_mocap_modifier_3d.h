@@ -57,6 +57,8 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     // The skeleton's transform in its model root: the Node3D chain up to the skeleton's owner
     // (the imported scene's root), identity for a skeleton without one.
     Transform3D skeleton_to_model(const Skeleton3D* p_skeleton) const;
+    // Hands the chain to the retargeter and refreshes detected_rig_frame.
+    void set_model_transform(const Transform3D& p_model);
     // Writes the retargeted pose: the bones the mapping drives, and the others only when
     // reset_undriven_bones is on (else they keep what animations and earlier modifiers set).
     void apply_pose(Skeleton3D* p_skeleton, const axis::SourcePose& p_pose);
