@@ -44,11 +44,7 @@ Transform3D AxisMocapModifier3D::skeleton_to_model(const Skeleton3D* p_skeleton)
 void AxisMocapModifier3D::set_model_transform(const Transform3D& p_model) {
     configured_model_transform = p_model;
     rt.set_model_transform(axis_godot::to_core(p_model));
-    const String detected = axis_godot::to_godot(rt.rig_frame().description);
-    if (detected != detected_rig_frame) {
-        detected_rig_frame = detected;
-        notify_property_list_changed(); // the inspector shows the new frame
-    }
+    detected_rig_frame = axis_godot::to_godot(rt.rig_frame().description);
 }
 
 bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver* p_receiver) {

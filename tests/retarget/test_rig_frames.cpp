@@ -325,3 +325,20 @@ TEST_CASE("rig frames: undriven bones keep a given pose (an animation); driven b
     rt.retarget(pose, out, UndrivenBones::Reference);
     CHECK(angle_deg(out.local[size_t(tail)].rotation, rig.target.rests[size_t(tail)].rotation) < 1e-4f);
 }
+
+TEST_CASE("rig frames: a rest pose that is not upright falls back to the model root's axes") {
+    RigFile rig;
+    REQUIRE(load_rig("facing_neg_z", rig));
+    const SourceSkeleton source = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    TargetSkeleton lying = rig.target;
+    const int hips = lying.find("Hips");
+    lying.rests[size_t(hips)].rotation =
+        glm::angleAxis(glm::radians(50.0f), glm::vec3(1, 0, 0)) * lying.rests[size_t(hips)].rotation;
+    const AutoMapResult am = auto_map(source.kind, lying);
+    Retargeter rt;
+    REQUIRE(rt.setup(source, lying, am.mapping));
+    MESSAGE("rest pose tilted 50 deg: " << rt.rig_frame().description);
+    CHECK_FALSE(rt.rig_frame().from_rest_pose);
+    CHECK(angle_deg(rt.rig_frame().rotation, glm::quat(1, 0, 0, 0)) < 1e-4f);
+    CHECK(rt.rig_frame().description.find("not upright") != std::string::npos);
+}

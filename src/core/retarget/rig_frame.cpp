@@ -10,7 +10,8 @@ namespace axis {
 
 namespace {
 
-// Closer than this to a model axis, a rest-pose direction is taken to mean that axis.
+// Closer than this to a model axis, a rest-pose direction is taken to mean that axis; an up
+// further than this from every axis is not trusted at all (RigFrameMode::Auto).
 constexpr float kSquareDegrees = 30;
 
 // The first of `names` that is a mapped source bone, as a target bone index, or -1.
@@ -110,8 +111,16 @@ RigFrame detect_rig_frame(const TargetSkeleton& target, const TargetPose& rest, 
         if (glm::length(u) > 1e-9f && glm::length(l) > 1e-6f * glm::length(u) + 1e-12f) {
             l = glm::normalize(l);
             glm::vec3 f = glm::normalize(glm::cross(l, u));
+            bool use = true;
             if (mode == RigFrameMode::Auto) {
-                u = square(u, -1);
+                const glm::vec3 squared = square(u, -1);
+                if (axis_index(squared) < 0) {
+                    // Up far from every model axis: the rest pose is not a standing pose (or not a
+                    // humanoid's), so it says nothing reliable about the character's frame.
+                    note = "model root axes: the rest pose's up " + describe_direction(u) + " is not upright";
+                    use = false;
+                }
+                u = squared;
                 f = f - glm::dot(f, u) * u; // perpendicular to the (squared) up
                 if (glm::length(f) < 1e-6f) {
                     f = glm::cross(l, u);
@@ -120,9 +129,11 @@ RigFrame detect_rig_frame(const TargetSkeleton& target, const TargetPose& rest, 
             } else {
                 note = "rest pose as it is";
             }
-            up = u;
-            forward = f;
-            frame.from_rest_pose = true;
+            if (use) {
+                up = u;
+                forward = f;
+                frame.from_rest_pose = true;
+            }
         } else {
             note = "model root axes: Hips, Head and the thighs or arms are not mapped";
         }

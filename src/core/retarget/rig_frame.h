@@ -26,7 +26,8 @@
 namespace axis {
 
 enum class RigFrameMode {
-    Auto,      // the rest pose's landmarks, squared to the model root's axes when close (default)
+    Auto,      // the rest pose's landmarks, squared to the model root's axes when close (default);
+               // the model root's axes when the rest pose's up is not within 30 degrees of an axis
     RestPose,  // the rest pose's landmarks exactly as they are
     ModelRoot, // the model root's axes: +Y up, +Z forward (the glTF and SkeletonProfileHumanoid rule)
     Skeleton,  // the raw skeleton space, +Y up, +Z forward, ignoring the node transforms' rotation

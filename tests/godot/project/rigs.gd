@@ -49,19 +49,26 @@ const HUMANOID := [
 
 
 ## A humanoid with Godot's profile names whose rests are rotated arbitrarily (every bone a
-## different axis and angle, like a rig exported from another tool), positions kept.
+## different axis and angle, like a rig exported from another tool), joint positions kept: each
+## offset is expressed in the parent's rotated frame, so the rig still stands upright facing +Z.
 static func rotated_humanoid_rig() -> Skeleton3D:
 	var skeleton := Skeleton3D.new()
 	skeleton.name = "Skeleton3D"
 	for entry in HUMANOID:
 		skeleton.add_bone(entry[0])
+	var global_rotation := []
 	for i in HUMANOID.size():
 		var entry: Array = HUMANOID[i]
+		var parent_rotation := Quaternion()
 		if entry[1] != "":
-			skeleton.set_bone_parent(i, skeleton.find_bone(entry[1]))
+			var parent := skeleton.find_bone(entry[1])
+			skeleton.set_bone_parent(i, parent)
+			parent_rotation = global_rotation[parent]
 		var axis := Vector3(sin(i * 1.7 + 0.3), cos(i * 0.9), sin(i * 2.3 + 1.0)).normalized()
 		var angle := 0.4 + 0.35 * float(i % 5)
-		skeleton.set_bone_rest(i, Transform3D(Basis(axis, angle), entry[2]))
+		var local := Quaternion(axis, angle)
+		global_rotation.append(parent_rotation * local)
+		skeleton.set_bone_rest(i, Transform3D(Basis(local), parent_rotation.inverse() * (entry[2] as Vector3)))
 	skeleton.reset_bone_poses()
 	return skeleton
 

@@ -226,7 +226,7 @@ def profile_name(key):
             rest = key[len(side) + 4:]
             finger, k = rest[:-1], int(rest[-1])
             parts = PROFILE_FINGER.get(finger, PROFILE_FINGER["Index"])
-            return side + finger + parts[k - 1]
+            return side + ("Little" if finger == "Pinky" else finger) + parts[k - 1]
         if key.startswith(side):
             part = key[len(side):]
             return side + PROFILE.get(part, part)
@@ -546,9 +546,12 @@ def write_bonemap(path):
 
 
 def write_bonemap_import(path):
-    """Import settings only (Godot fills in the rest on its first import): the skeleton goes through
-    Godot's retargeting with the BoneMap above and the default rest fixer (apply node transforms,
-    overwrite axis), as a user would set it up in the Advanced Import Settings."""
+    """Import settings only, when the file is absent (Godot completes it on its first import, and the
+    completed file is committed): the skeleton goes through Godot's retargeting with the BoneMap above
+    and the default rest fixer (apply node transforms, overwrite axis), as a user would set it up in
+    the Advanced Import Settings."""
+    if os.path.exists(path):
+        return
     open(path, "w").write("\n".join([
         "[remap]", "", 'importer="scene"', 'type="PackedScene"', "", "[params]", "",
         "_subresources={", '"nodes": {', '"PATH:Armature/Skeleton3D": {',
