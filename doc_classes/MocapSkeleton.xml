@@ -171,7 +171,7 @@
 			The performer's Hips motion scaled by the ratio of the rig's Hips height to the performer's, so feet stay planted on rigs of a different size.
 		</constant>
 		<constant name="RIG_FRAME_AUTO" value="0" enum="RigFrame">
-			From the rest pose (up from Hips to Head, left from the right thigh to the left thigh, forward from the two), squared to the model root's axes when within 30 degrees of them, so a slightly leaning rest pose does not tilt the motion. Falls back to [constant RIG_FRAME_MODEL_ROOT] when Hips, Head and the thighs (or arms) are not mapped.
+			From the rest pose (up from Hips to Head, left from the right thigh to the left thigh, forward from the two), squared to the model root's axes when within 30 degrees of them, so a slightly leaning rest pose does not tilt the motion. Falls back to [constant RIG_FRAME_MODEL_ROOT] when Hips, Head and the thighs (or arms) are not mapped, or when the rest pose's up is more than 30 degrees from every axis of the model (not a standing pose).
 		</constant>
 		<constant name="RIG_FRAME_REST_POSE" value="1" enum="RigFrame">
 			From the rest pose exactly as it is, not squared to the model's axes (for a rig standing at an angle in its own model).
