@@ -122,6 +122,15 @@ PoseResult measure(const RigFile& rig, const SourceSkeleton& source, const BoneM
     return r;
 }
 
+// The rig with its whole rest pose pitched about the skeleton's X axis at the hips (positive: about -X).
+TargetSkeleton pitched(const RigFile& rig, float degrees) {
+    TargetSkeleton t = rig.target;
+    const int hips = t.find("Hips");
+    t.rests[size_t(hips)].rotation =
+        glm::angleAxis(glm::radians(degrees), glm::vec3(-1, 0, 0)) * t.rests[size_t(hips)].rotation;
+    return t;
+}
+
 const char* const kRigs[] = {"blender_mixamo", "facing_neg_z", "rolls_ue", "extras_scaled"};
 
 } // namespace
@@ -225,11 +234,7 @@ TEST_CASE(
     RigFile rig;
     REQUIRE(load_rig("facing_neg_z", rig));
     const SourceSkeleton source = SourceSkeleton::standard(SkeletonKind::AxisStudio);
-    // Lean the rig's rest forward 12 degrees at the hips (its forward is -Z).
-    TargetSkeleton leaning = rig.target;
-    const int hips = leaning.find("Hips");
-    leaning.rests[size_t(hips)].rotation =
-        glm::angleAxis(glm::radians(12.0f), glm::vec3(-1, 0, 0)) * leaning.rests[size_t(hips)].rotation;
+    const TargetSkeleton leaning = pitched(rig, 12); // leaning forward (its forward is -Z)
     AutoMapResult am = auto_map(source.kind, leaning);
     Retargeter rt;
     REQUIRE(rt.setup(source, leaning, am.mapping));
@@ -330,10 +335,7 @@ TEST_CASE("rig frames: a rest pose that is not upright falls back to the model r
     RigFile rig;
     REQUIRE(load_rig("facing_neg_z", rig));
     const SourceSkeleton source = SourceSkeleton::standard(SkeletonKind::AxisStudio);
-    TargetSkeleton lying = rig.target;
-    const int hips = lying.find("Hips");
-    lying.rests[size_t(hips)].rotation =
-        glm::angleAxis(glm::radians(50.0f), glm::vec3(1, 0, 0)) * lying.rests[size_t(hips)].rotation;
+    const TargetSkeleton lying = pitched(rig, -50);
     const AutoMapResult am = auto_map(source.kind, lying);
     Retargeter rt;
     REQUIRE(rt.setup(source, lying, am.mapping));
