@@ -12,15 +12,17 @@ const POSES := "res://rigs/poses.bvh"
 const POSE_NAMES := "res://rigs/poses.txt"
 ## make_rigs.py builds every rig as the Axis template scaled by this.
 const RIG_SIZE := 1.1
-## The character's facing in its model root, as make_rigs.py built it: yaw in degrees about +Y
-## (0: facing +Z), and the frame the modifier must detect.
-const RIGS := {
-	"blender_mixamo": [0.0, "up +Z, forward -Y (armature rotated, scale 0.01)"],
-	"facing_neg_z": [180.0, "up +Y, forward -Z (faces -Z in the model)"],
-	"rolls_ue": [-90.0, "up +Y, forward -X (faces -X in the model)"],
-	"extras_scaled": [0.0, "up +Y, forward +Z (scale 100)"],
-	"blender_bonemap": [0.0, "up +Y, forward +Z"],
-}
+## Per case: the file, the character's facing in its model root as make_rigs.py built it (yaw in
+## degrees about +Y, 0: facing +Z), the frame the modifier must report, and MocapSkeleton.rig_frame.
+## The last case is the control: the raw skeleton space must be visibly wrong on a Blender armature.
+const CASES := [
+	["blender_mixamo", 0.0, "up +Z, forward -Y (armature rotated, scale 0.01)", MocapSkeleton.RIG_FRAME_AUTO],
+	["facing_neg_z", 180.0, "up +Y, forward -Z (faces -Z in the model)", MocapSkeleton.RIG_FRAME_AUTO],
+	["rolls_ue", -90.0, "up +Y, forward -X (faces -X in the model)", MocapSkeleton.RIG_FRAME_AUTO],
+	["extras_scaled", 0.0, "up +Y, forward +Z (scale 100)", MocapSkeleton.RIG_FRAME_AUTO],
+	["blender_bonemap", 0.0, "up +Y, forward +Z", MocapSkeleton.RIG_FRAME_AUTO],
+	["blender_mixamo", 0.0, "up +Y, forward +Z (raw skeleton space, scale 0.01)", MocapSkeleton.RIG_FRAME_SKELETON],
+]
 ## Source bones that tell the poses apart.
 const SIGNATURE_BONES := [0, 4, 8, 12, 15, 37, 44]
 
@@ -129,7 +131,8 @@ func test_imported_rigs_follow_the_performer_in_their_own_frame() -> void:
 
 	var rigs := []
 	var index := 0
-	for rig_name in RIGS:
+	for case in CASES:
+		var rig_name: String = case[0]
 		var model := instance_rig(rig_name, index)
 		index += 1
 		if not check(model != null, "%s.glb loads as a scene" % rig_name):
@@ -138,6 +141,7 @@ func test_imported_rigs_follow_the_performer_in_their_own_frame() -> void:
 		if not check(skeleton != null, "%s has a Skeleton3D" % rig_name):
 			continue
 		var mocap := MocapSkeleton.new()
+		mocap.rig_frame = case[3]
 		var mapped: Dictionary = mocap.auto_map(skeleton)
 		check(mapped["mapped"] >= 45, "%s: %d Axis bones mapped" % [rig_name, mapped["mapped"]])
 		check(mocap.validate(skeleton).is_empty(), "%s: mapping valid: %s" % [rig_name, str(mocap.validate(skeleton))])
@@ -145,8 +149,8 @@ func test_imported_rigs_follow_the_performer_in_their_own_frame() -> void:
 		modifier.mocap_skeleton = mocap
 		skeleton.add_child(modifier)
 		modifier.receiver = modifier.get_path_to(receiver)
-		var rig := {"name": rig_name, "model": model, "skeleton": skeleton, "mocap": mocap, "modifier": modifier,
-				"yaw": RIGS[rig_name][0], "last_row": -1, "results": {}}
+		var rig := {"name": rig_name, "case": case, "model": model, "skeleton": skeleton, "mocap": mocap,
+				"modifier": modifier, "yaw": case[1], "last_row": -1, "results": {}}
 		rigs.append(rig)
 		# Bone poses after the modifiers are readable only while the skeleton reports its update.
 		skeleton.skeleton_updated.connect(func():
@@ -167,7 +171,10 @@ func test_imported_rigs_follow_the_performer_in_their_own_frame() -> void:
 	var worst_all := 0.0
 	for rig in rigs:
 		var rig_name: String = rig["name"]
-		check_eq(rig["modifier"].detected_rig_frame, RIGS[rig_name][1], "%s: detected frame" % rig_name)
+		var control: bool = rig["case"][3] == MocapSkeleton.RIG_FRAME_SKELETON
+		if control:
+			rig_name += " (raw skeleton space)"
+		check_eq(rig["modifier"].detected_rig_frame, rig["case"][2], "%s: detected frame" % rig_name)
 		if rig_name == "blender_bonemap":
 			var skeleton: Skeleton3D = rig["skeleton"]
 			check(skeleton.find_bone("Hips") >= 0 and skeleton.find_bone("mixamorig_Hips") < 0,
@@ -178,11 +185,15 @@ func test_imported_rigs_follow_the_performer_in_their_own_frame() -> void:
 		for row in results:
 			var r: Array = results[row]
 			print("%s / %s: worst bone %.5f deg (%s), hips %.5f cm" % [rig_name, pose_names[row], r[0], r[1], r[2]])
-			check(r[0] < 0.5, "%s / %s: worst bone %.4f deg (%s)" % [rig_name, pose_names[row], r[0], r[1]])
-			check(r[2] < 1.0, "%s / %s: hips off by %.4f cm" % [rig_name, pose_names[row], r[2]])
+			if not control:
+				check(r[0] < 0.5, "%s / %s: worst bone %.4f deg (%s)" % [rig_name, pose_names[row], r[0], r[1]])
+				check(r[2] < 1.0, "%s / %s: hips off by %.4f cm" % [rig_name, pose_names[row], r[2]])
 			worst_rig = maxf(worst_rig, r[0])
 		print("%s: worst bone over all poses %.5f deg" % [rig_name, worst_rig])
-		worst_all = maxf(worst_all, worst_rig)
+		if control:
+			check(worst_rig > 45.0, "the raw skeleton space turns a Blender armature's motion (%.1f deg off)" % worst_rig)
+		else:
+			worst_all = maxf(worst_all, worst_rig)
 	print("imported rigs: worst bone over all rigs and poses %.5f deg" % worst_all)
 
 
