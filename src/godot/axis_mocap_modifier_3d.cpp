@@ -27,7 +27,32 @@ AxisMocapReceiver* AxisMocapModifier3D::find_receiver() const {
     return Object::cast_to<AxisMocapReceiver>(get_node_or_null(receiver_path));
 }
 
+Transform3D AxisMocapModifier3D::skeleton_to_model(const Skeleton3D* p_skeleton) const {
+    const Node* root = p_skeleton->get_owner();
+    if (root == nullptr || !root->is_ancestor_of(const_cast<Skeleton3D*>(p_skeleton))) {
+        return Transform3D();
+    }
+    Transform3D chain;
+    for (const Node* node = p_skeleton; node != nullptr && node != root; node = node->get_parent()) {
+        if (const Node3D* spatial = Object::cast_to<Node3D>(node)) {
+            chain = spatial->get_transform() * chain;
+        }
+    }
+    return chain;
+}
+
+void AxisMocapModifier3D::set_model_transform(const Transform3D& p_model) {
+    configured_model_transform = p_model;
+    rt.set_model_transform(axis_godot::to_core(p_model));
+    detected_rig_frame = axis_godot::to_godot(rt.rig_frame().description);
+}
+
 bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver* p_receiver) {
+    const Transform3D model = skeleton_to_model(p_skeleton);
+    if (configured && target.size() > 0 && model != configured_model_transform) {
+        // Only the node chain moved (e.g. the armature was rotated): a new frame, same setup.
+        set_model_transform(model);
+    }
     const bool fresh = configured && configured_skeleton == ObjectID(p_skeleton->get_instance_id()) &&
                        configured_skeleton_version == p_skeleton->get_version() &&
                        configured_mapping_revision == mocap_skeleton->get_revision() &&
@@ -56,6 +81,7 @@ bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver
     if (!error.is_empty()) {
         UtilityFunctions::push_warning("AxisMocapModifier3D: ", error);
     }
+    set_model_transform(model);
     axis::OneEuroParams filter_params;
     filter_params.min_cutoff = float(mocap_skeleton->get_filter_min_cutoff());
     filter_params.beta = float(mocap_skeleton->get_filter_beta());
@@ -88,22 +114,19 @@ void AxisMocapModifier3D::_process_modification() {
         return;
     }
     const bool fresh = stream.offer(source, frame->sequence, frame->receive_s(), frame->pose);
-    // Without a delay the shown pose only changes with a new frame: skip the retarget otherwise.
-    if (fresh || stream.delay() > 0 || !output_valid || output_setup != setup_revision) {
+    // Without a delay the shown pose only changes with a new frame. When undriven bones are reset to
+    // the reference, the output depends on nothing else, so the retarget can be skipped; otherwise
+    // the driven bones are computed against the current (animated) pose of the undriven ones.
+    const bool reuse = !fresh && stream.delay() <= 0 && output_valid && output_setup == setup_revision &&
+                       reset_undriven_bones;
+    if (!reuse) {
         double shown_time = 0.0;
-        const axis::SourcePose& shown =
-            stream.sample(source, double(axis::monotonic_ns()) * 1e-9, shown_time);
-        rt.retarget(shown, output);
+        const axis::SourcePose& shown = stream.sample(source, double(axis::monotonic_ns()) * 1e-9, shown_time);
+        retarget_output(skeleton, shown);
         output_valid = true;
         output_setup = setup_revision;
     }
-    const int count = target.size();
-    for (int b = 0; b < count; ++b) {
-        skeleton->set_bone_pose_rotation(b, to_godot(output.local[size_t(b)].rotation));
-        if (rt.drives_position(b)) {
-            skeleton->set_bone_pose_position(b, to_godot(output.local[size_t(b)].position));
-        }
-    }
+    write_output(skeleton);
     pose_valid = true;
     emit_signal(pose_applied_name);
 }
@@ -138,6 +161,34 @@ bool AxisMocapModifier3D::applied_pose(const axis::PerformerFrame& p_frame, axis
     return true;
 }
 
+void AxisMocapModifier3D::retarget_output(Skeleton3D* p_skeleton, const axis::SourcePose& p_pose) {
+    if (reset_undriven_bones) {
+        rt.retarget(p_pose, output, axis::UndrivenBones::Reference);
+    } else {
+        // The current pose (animations, earlier modifiers) is what undriven bones keep, and what
+        // the driven bones below them are computed against.
+        axis_godot::pose_from_skeleton(*p_skeleton, output);
+        rt.retarget(p_pose, output, axis::UndrivenBones::Given);
+    }
+}
+
+void AxisMocapModifier3D::write_output(Skeleton3D* p_skeleton) {
+    const int count = target.size();
+    for (int b = 0; b < count; ++b) {
+        const axis::BoneTransform& local = output.local[size_t(b)];
+        if (rt.drives_rotation(b)) {
+            p_skeleton->set_bone_pose_rotation(b, to_godot(local.rotation));
+            if (rt.drives_position(b)) {
+                p_skeleton->set_bone_pose_position(b, to_godot(local.position));
+            }
+        } else if (reset_undriven_bones) {
+            p_skeleton->set_bone_pose_rotation(b, to_godot(local.rotation));
+            p_skeleton->set_bone_pose_position(b, to_godot(local.position));
+            p_skeleton->set_bone_pose_scale(b, to_godot(local.scale));
+        }
+    }
+}
+
 bool AxisMocapModifier3D::calibrate() {
     Skeleton3D* skeleton = get_skeleton();
     AxisMocapReceiver* receiver = find_receiver();
@@ -169,6 +220,11 @@ void AxisMocapModifier3D::_bind_methods() {
     ClassDB::bind_method(D_METHOD("set_mocap_skeleton", "mocap_skeleton"),
                          &AxisMocapModifier3D::set_mocap_skeleton);
     ClassDB::bind_method(D_METHOD("get_mocap_skeleton"), &AxisMocapModifier3D::get_mocap_skeleton);
+    ClassDB::bind_method(D_METHOD("set_reset_undriven_bones", "reset"),
+                         &AxisMocapModifier3D::set_reset_undriven_bones);
+    ClassDB::bind_method(D_METHOD("get_reset_undriven_bones"),
+                         &AxisMocapModifier3D::get_reset_undriven_bones);
+    ClassDB::bind_method(D_METHOD("get_detected_rig_frame"), &AxisMocapModifier3D::get_detected_rig_frame);
     ClassDB::bind_method(D_METHOD("calibrate"), &AxisMocapModifier3D::calibrate);
     ClassDB::bind_method(D_METHOD("has_pose"), &AxisMocapModifier3D::has_pose);
 
@@ -181,6 +237,11 @@ void AxisMocapModifier3D::_bind_methods() {
     ADD_PROPERTY(
         PropertyInfo(Variant::OBJECT, "mocap_skeleton", PROPERTY_HINT_RESOURCE_TYPE, "MocapSkeleton"),
         "set_mocap_skeleton", "get_mocap_skeleton");
+    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "reset_undriven_bones"), "set_reset_undriven_bones",
+                 "get_reset_undriven_bones");
+    ADD_PROPERTY(PropertyInfo(Variant::STRING, "detected_rig_frame", PROPERTY_HINT_NONE, "",
+                              PROPERTY_USAGE_EDITOR | PROPERTY_USAGE_READ_ONLY),
+                 "", "get_detected_rig_frame");
 
     ADD_SIGNAL(MethodInfo("pose_applied"));
 }

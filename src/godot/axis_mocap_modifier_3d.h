@@ -27,6 +27,17 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     void set_mocap_skeleton(const Ref<MocapSkeleton>& p_skeleton);
     Ref<MocapSkeleton> get_mocap_skeleton() const { return mocap_skeleton; }
 
+    void set_reset_undriven_bones(bool p_reset) {
+        if (reset_undriven_bones == p_reset) {
+            return;
+        }
+        reset_undriven_bones = p_reset;
+        output_valid = false; // the cached output was computed under the other policy
+    }
+    bool get_reset_undriven_bones() const { return reset_undriven_bones; }
+    // The rig frame the retargeter uses, in words (read-only in the inspector).
+    String get_detected_rig_frame() const { return detected_rig_frame; }
+
     bool calibrate();
     bool has_pose() const { return pose_valid; }
     AxisMocapReceiver* find_receiver() const;
@@ -47,11 +58,24 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
   private:
     bool ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver* p_receiver);
     void invalidate() { configured = false; }
+    // The skeleton's transform in its model root: the Node3D chain up to the skeleton's owner
+    // (the imported scene's root), identity for a skeleton without one.
+    Transform3D skeleton_to_model(const Skeleton3D* p_skeleton) const;
+    // Hands the chain to the retargeter and refreshes detected_rig_frame.
+    void set_model_transform(const Transform3D& p_model);
+    // The retarget of a source pose into `output` (undriven bones per reset_undriven_bones).
+    void retarget_output(Skeleton3D* p_skeleton, const axis::SourcePose& p_pose);
+    // `output` onto the skeleton: the bones the mapping drives, and the others only when
+    // reset_undriven_bones is on (else they keep what animations and earlier modifiers set).
+    void write_output(Skeleton3D* p_skeleton);
 
     NodePath receiver_path;
     int avatar_index = 0;
     String avatar_name;
     Ref<MocapSkeleton> mocap_skeleton;
+    bool reset_undriven_bones = false;
+    String detected_rig_frame;
+    Transform3D configured_model_transform;
 
     // What the current setup was built from; a change of any of them rebuilds.
     bool configured = false;
