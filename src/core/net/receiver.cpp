@@ -3,6 +3,9 @@
 #include "core/io/capture_file.h"
 #include "core/net/frame_pipeline.h"
 #include "core/net/socket.h"
+#include "core/remote/remote_channel.h"
+#include "core/remote/remote_message.h"
+#include "core/sim/sim_commands.h"
 #include "core/sim/simulator.h"
 
 #include <algorithm>
@@ -77,11 +80,76 @@ struct Receiver::Impl {
     int64_t last_tick_ns = 0;
     std::string last_error; // thread only: suppresses repeats of the same connect error
 
+    // Remote control: requests from any thread, sent and answered on the network thread.
+    RemoteChannel remote;
+    std::vector<uint8_t> command_out; // TCP: bytes of commands not yet accepted by the socket
+    size_t command_out_sent = 0;
+    Endpoint command_to; // UDP: Axis Studio's address (port 0: none configured)
+    std::unique_ptr<SimCommands> sim_commands; // Simulated: answers like Axis Studio
+    RemoteMessageReader sim_command_reader;
+    std::vector<uint8_t> sim_replies;
+
+    // TCP: queue what the main thread asked for and push it into the socket. Without a
+    // connection the requests fail at once (while connecting they wait).
+    void send_commands_tcp(Socket& sock, bool connected, bool connecting, int64_t now) {
+        RemoteChannel::Outgoing out;
+        if (!connected) {
+            if (!connecting) {
+                while (remote.take_outgoing(out)) {
+                    remote.fail(out.index, "not connected to Axis Studio", now);
+                }
+            }
+            return;
+        }
+        while (command_out.size() < (1 << 16) && remote.take_outgoing(out)) {
+            command_out.insert(command_out.end(), out.bytes.begin(), out.bytes.end());
+        }
+        while (command_out_sent < command_out.size()) {
+            long n = sock.send(command_out.data() + command_out_sent, command_out.size() - command_out_sent);
+            if (n <= 0) {
+                break; // would block (poll for writable) or an error the read side reports
+            }
+            command_out_sent += size_t(n);
+        }
+        if (command_out_sent == command_out.size()) {
+            command_out.clear();
+            command_out_sent = 0;
+        }
+    }
+
+    void send_commands_udp(int64_t now) {
+        RemoteChannel::Outgoing out;
+        while (remote.take_outgoing(out)) {
+            if (command_to.port == 0) {
+                remote.fail(out.index, "no Axis Studio address for UDP commands (command_host)", now);
+            } else if (udp.send_to(out.bytes.data(), out.bytes.size(), command_to) != long(out.bytes.size())) {
+                remote.fail(out.index, "UDP send to " + command_to.to_string() + " failed: " + last_socket_error(), now);
+            }
+        }
+    }
+
+    // Simulated: the request bytes go through the simulator's own message reader, and its
+    // replies into the same framer as the frames, as if they had come down a connection.
+    void run_sim_commands(int64_t now) {
+        RemoteChannel::Outgoing out;
+        while (remote.take_outgoing(out)) {
+            sim_command_reader.feed(out.bytes.data(), out.bytes.size());
+            std::string_view json;
+            while (sim_command_reader.next(json)) {
+                sim_commands->handle(json, now);
+            }
+        }
+        if (sim_commands->take(now, sim_replies)) {
+            on_bytes(stream_framer, sim_replies.data(), sim_replies.size(), now, 0, 0);
+        }
+    }
+
     void tick(int64_t now) {
         if (now - last_tick_ns >= 20 * kMs) {
             last_tick_ns = now;
             pipeline.set_thread_cpu_ns(thread_cpu_ns());
             pipeline.tick(now);
+            remote.tick(now);
         }
     }
 
@@ -132,6 +200,8 @@ void Receiver::Impl::run_tcp() {
 
     auto fail = [&](const std::string& why, int64_t now) {
         sock.close();
+        command_out.clear(); // its requests report "no reply" when they time out
+        command_out_sent = 0;
         if (state == State::Connected) {
             connected.store(false);
             pipeline.count_disconnect();
@@ -181,6 +251,7 @@ void Receiver::Impl::run_tcp() {
             }
         }
 
+        send_commands_tcp(sock, state == State::Connected, state == State::Connecting, now);
         PollItem items[2];
         items[0].socket = &wake.socket();
         items[0].want_read = true;
@@ -194,6 +265,7 @@ void Receiver::Impl::run_tcp() {
         } else if (state == State::Connected) {
             items[1].socket = &sock;
             items[1].want_read = true;
+            items[1].want_write = !command_out.empty();
             count = 2;
             if (cfg.inactivity_timeout_ms > 0) {
                 wake_at = std::min(wake_at, last_rx + int64_t(cfg.inactivity_timeout_ms) * kMs);
@@ -261,6 +333,7 @@ void Receiver::Impl::run_udp() {
     pipeline.post_event(ReceiverEventType::Connected, "udp " + udp.local_endpoint().to_string(),
                         monotonic_ns());
     while (!stop_requested.load(std::memory_order_acquire)) {
+        send_commands_udp(monotonic_ns());
         PollItem items[2];
         items[0].socket = &wake.socket();
         items[0].want_read = true;
@@ -323,9 +396,11 @@ void Receiver::Impl::run_sim() {
             pipeline.count_disconnect();
             pipeline.post_event(ReceiverEventType::Disconnected, "simulator source ended", now);
         }
+        run_sim_commands(now);
         if (have && now >= start + batch->due_ns) {
             on_bytes(stream_framer, batch->bytes.data(), batch->bytes.size(), now, batch->source_ipv4,
                      batch->source_port);
+            sim_commands->on_stream(batch->bytes.data(), batch->bytes.size(), now);
             have = sim->next(*batch);
             tick(now);
             continue;
@@ -334,6 +409,7 @@ void Receiver::Impl::run_sim() {
         item.socket = &wake.socket();
         item.want_read = true;
         int64_t wake_at = have ? start + batch->due_ns : now + kMaxPollMs * kMs;
+        wake_at = std::min(wake_at, sim_commands->next_due_ns());
         poll_sockets(&item, 1, poll_timeout(now, wake_at));
         if (item.readable) {
             wake.drain();
@@ -381,8 +457,15 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
         d.buffer.reset(new uint8_t[kReadBuffer]);
     }
     d.stream_framer.reset();
+    d.stream_framer.set_remote_sink(&RemoteChannel::sink, &d.remote);
+    d.remote.reset();
+    d.remote.set_timeout_ms(config.command_timeout_ms);
+    d.command_out.clear();
+    d.command_out_sent = 0;
+    d.command_to = Endpoint{};
     d.udp.close();
     d.sim.reset();
+    d.sim_commands.reset();
 
     switch (config.transport) {
     case Transport::Tcp:
@@ -411,6 +494,12 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
         for (int i = 0; i < kMaxUdpSenders; ++i) {
             d.senders[i].used = false;
             d.senders[i].framer.reset();
+            d.senders[i].framer.set_remote_sink(&RemoteChannel::sink, &d.remote);
+        }
+        if (!config.command_host.empty() &&
+            !resolve_ipv4(config.command_host, config.command_port, d.command_to, error)) {
+            d.udp.close();
+            return false;
         }
         break;
     }
@@ -423,6 +512,9 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
         if (!d.batch) {
             d.batch.reset(new SimBatch);
         }
+        d.sim_commands.reset(new SimCommands);
+        d.sim_commands->configure(config.sim.commands, d.sim.get(), CaptureTransport::Simulated);
+        d.sim_command_reader.reset();
         break;
     }
     if (!config.capture_path.empty() &&
@@ -449,6 +541,9 @@ void Receiver::stop() {
     d.stop_requested.store(true, std::memory_order_release);
     d.wake.signal();
     d.thread.join();
+    if (d.sim_commands) {
+        d.sim_commands->close(); // a take still recording ends complete
+    }
     d.udp.close();
     d.running.store(false);
     d.connected.store(false);
@@ -499,6 +594,27 @@ size_t Receiver::recorded_pending() const {
 }
 ReceiverStats Receiver::stats() const {
     return impl_->pipeline.stats();
+}
+
+uint32_t Receiver::send_command(const RemoteRequest& request) {
+    Impl& d = *impl_;
+    const int64_t now = monotonic_ns();
+    uint32_t index = d.remote.request(request, now);
+    if (!d.running.load()) {
+        RemoteChannel::Outgoing out;
+        while (d.remote.take_outgoing(out)) {
+            d.remote.fail(out.index, "the receiver is not running", now);
+        }
+    } else {
+        d.wake.signal();
+    }
+    return index;
+}
+bool Receiver::poll_command_event(RemoteEvent& out) {
+    return impl_->remote.poll(out);
+}
+RemoteStats Receiver::command_stats() const {
+    return impl_->remote.stats();
 }
 
 } // namespace axis

@@ -29,6 +29,7 @@
 #include "core/net/receiver_config.h"
 #include "core/net/receiver_event.h"
 #include "core/protocol/decoder.h"
+#include "core/remote/request_tracker.h"
 
 #include <memory>
 #include <string>
@@ -74,6 +75,13 @@ class Receiver {
     size_t recorded_pending() const;
 
     ReceiverStats stats() const;
+
+    // Remote control (protocol.md §14): queues a command for Axis Studio (any thread, never
+    // blocks) and returns its request Index; its replies, timeouts and Notify messages come
+    // out of poll_command_event(). Works while running; otherwise a SendFailed event follows.
+    uint32_t send_command(const RemoteRequest& request);
+    bool poll_command_event(RemoteEvent& out);
+    RemoteStats command_stats() const;
 
     struct Impl;
 

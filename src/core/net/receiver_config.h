@@ -37,6 +37,12 @@ struct ReceiverConfig {
     // (io/capture_file.h) by the network thread.
     std::string capture_path;
 
+    // Remote control (core/remote): over TCP commands go up the same connection; over UDP they
+    // are datagrams to this Axis Studio address (empty host: UDP commands fail at once).
+    std::string command_host;
+    uint16_t command_port = 7003;
+    int command_timeout_ms = 3000; // a request silent this long reports "no reply"
+
     SimulatorConfig sim; // Transport::Simulated only
 };
 

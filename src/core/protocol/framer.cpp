@@ -5,6 +5,8 @@
 #include "byte_io.h"
 #include "version.h"
 
+#include "core/remote/remote_message.h"
+
 #include <cstring>
 
 namespace axis {
@@ -12,7 +14,7 @@ namespace axis {
 namespace {
 
 bool is_candidate_start(uint8_t c) {
-    return c == 0xFF || c == 0xCF || (c >= '0' && c <= '9');
+    return c == 0xFF || c == 0xCF || c == 0xDF || (c >= '0' && c <= '9');
 }
 
 bool is_filler(uint8_t c) {
@@ -85,6 +87,13 @@ Framer::Step Framer::scan(const uint8_t* p, size_t n) {
     const Step need_more{Scan::NeedMore, 0, FrameKind::Bvh};
     const Step garbage1{Scan::Garbage, 1, FrameKind::Bvh};
     const uint8_t b0 = p[0];
+    if (b0 == 0xDF) {
+        const RemoteScanResult r = scan_remote_message(p, n);
+        if (r.status == RemoteScan::Message) {
+            return {Scan::Remote, r.size, FrameKind::Bvh};
+        }
+        return r.status == RemoteScan::NeedMore ? need_more : garbage1;
+    }
     if (b0 == 0xFF || b0 == 0xCF) {
         if (n < 2) {
             return need_more;
@@ -260,6 +269,15 @@ bool Framer::next(RawFrame& out) {
             if (step.size > n) {
                 skip_ = step.size - n;
                 step.size = n;
+            }
+            consume(step.size, from_buffer);
+            break;
+        case Scan::Remote:
+            ++stats_.remote_messages;
+            resyncing_ = false;
+            after_string_ = false;
+            if (remote_sink_) {
+                remote_sink_(remote_context_, p, step.size);
             }
             consume(step.size, from_buffer);
             break;

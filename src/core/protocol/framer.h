@@ -18,6 +18,7 @@ struct FramerStats {
     uint64_t resyncs = 0;         // times framing was lost and a scan started
     uint64_t bytes_skipped = 0;   // bytes dropped as garbage (not counting command packets)
     uint64_t command_packets = 0; // 0xAAFF packets skipped whole
+    uint64_t remote_messages = 0; // 0xD4DF remote-control messages (core/remote), handed to the sink
 };
 
 // A frame as bytes. `data` points into the framer's buffer (or into the bytes given to feed())
@@ -55,12 +56,20 @@ class Framer {
     // Forget everything buffered (e.g. on reconnect). Stats are kept.
     void reset();
 
+    // Receives every whole 0xD4DF message (core/remote/remote_message.h) in stream order, during
+    // next(); without a sink they are skipped.
+    using RemoteSink = void (*)(void* context, const uint8_t* message, size_t size);
+    void set_remote_sink(RemoteSink sink, void* context) {
+        remote_sink_ = sink;
+        remote_context_ = context;
+    }
+
     const FramerStats& stats() const { return stats_; }
     // Bytes held for an incomplete frame (plus unread input), e.g. a truncated final frame.
     size_t buffered() const { return end_ - begin_ + (in_size_ - in_pos_); }
 
   private:
-    enum class Scan { Frame, NeedMore, Garbage, Command, Filler };
+    enum class Scan { Frame, NeedMore, Garbage, Command, Filler, Remote };
     struct Step {
         Scan scan;
         size_t size; // bytes of the frame / packet / garbage run
@@ -79,6 +88,8 @@ class Framer {
     bool after_string_ = false;   // CR/LF/NUL/space after a string frame are filler, not garbage
     StringScanState string_scan_; // progress on a string candidate at the stream position
     FramerStats stats_;
+    RemoteSink remote_sink_ = nullptr;
+    void* remote_context_ = nullptr;
 };
 
 } // namespace axis

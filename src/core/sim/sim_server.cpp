@@ -2,6 +2,8 @@
 
 #include "core/net/frame_info.h"
 #include "core/net/socket.h"
+#include "core/remote/remote_message.h"
+#include "core/sim/sim_commands.h"
 #include "core/sim/simulator.h"
 
 #include <algorithm>
@@ -21,6 +23,7 @@ struct Client {
     Socket socket;
     std::vector<uint8_t> pending;
     size_t sent = 0; // of pending
+    RemoteMessageReader commands;
 };
 } // namespace
 
@@ -32,6 +35,8 @@ struct SimServer::Impl {
     Endpoint udp_to;
     Wakeup wake;
     std::vector<Client> clients;
+    SimCommands commands;
+    std::vector<uint8_t> replies;
     std::thread thread;
     std::atomic<bool> stop_requested{false}, running{false};
     std::atomic<uint16_t> port{0};
@@ -111,6 +116,27 @@ struct SimServer::Impl {
         }
         batches.fetch_add(1);
         bytes.fetch_add(batch.bytes.size());
+        commands.on_stream(batch.bytes.data(), batch.bytes.size(), monotonic_ns());
+    }
+
+    // Replies to remote-control commands that are due go to every TCP client (UDP: to the
+    // stream's destination).
+    void send_replies(int64_t now) {
+        if (!commands.take(now, replies)) {
+            return;
+        }
+        for (size_t i = 0; i < clients.size();) {
+            if (!send_to_client(clients[i], replies.data(), replies.size())) {
+                clients.erase(clients.begin() + long(i));
+                client_count.store(int(clients.size()));
+            } else {
+                ++i;
+            }
+        }
+        if (udp.valid()) {
+            udp.send_to(replies.data(), replies.size(), udp_to);
+        }
+        commands.on_stream(replies.data(), replies.size(), now);
     }
 
     void run() {
@@ -122,6 +148,7 @@ struct SimServer::Impl {
                 break;
             }
             int64_t now = monotonic_ns();
+            send_replies(now);
             if (started && now >= start + batch.due_ns) {
                 send_batch();
                 have = sim.next(batch);
@@ -145,9 +172,13 @@ struct SimServer::Impl {
                 items[n++].want_write = !c.pending.empty();
             }
             int timeout = kMaxPollMs;
+            const int64_t reply_due = commands.next_due_ns();
+            if (reply_due != INT64_MAX) {
+                timeout = int(std::min<int64_t>(timeout, reply_due <= now ? 0 : (reply_due - now + kMs - 1) / kMs));
+            }
             if (started) {
                 int64_t left = start + batch.due_ns - now;
-                timeout = int(std::min<int64_t>(kMaxPollMs, left <= 0 ? 0 : (left + kMs - 1) / kMs));
+                timeout = int(std::min<int64_t>(timeout, left <= 0 ? 0 : (left + kMs - 1) / kMs));
                 // Sub-millisecond waits: spin-free short sleep keeps 240 Hz on time.
                 if (left > 0 && left < kMs) {
                     std::this_thread::sleep_for(std::chrono::nanoseconds(left));
@@ -169,9 +200,17 @@ struct SimServer::Impl {
                 Client& c = clients[k];
                 bool drop = false;
                 if (items[i].readable || items[i].failed) {
-                    char sink[512];
-                    long r = c.socket.recv(sink, sizeof sink);
+                    uint8_t in[2048];
+                    long r = c.socket.recv(in, sizeof in);
                     drop = r == 0 || r == kIoError;
+                    if (r > 0) {
+                        // What a client sends is remote-control commands (anything else is skipped).
+                        c.commands.feed(in, size_t(r));
+                        std::string_view json;
+                        while (c.commands.next(json)) {
+                            commands.handle(json, monotonic_ns());
+                        }
+                    }
                 }
                 if (!drop && items[i].writable) {
                     drop = !flush(c);
@@ -198,6 +237,7 @@ struct SimServer::Impl {
             }
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
         }
+        commands.close();
         {
             std::lock_guard<std::mutex> lock(done_mutex);
             done = true;
@@ -224,6 +264,7 @@ bool SimServer::start(const SimServerConfig& config, std::string* error) {
     if (!d.sim.open(config.sim, error)) {
         return false;
     }
+    d.commands.configure(config.sim.commands, &d.sim, config.tcp ? CaptureTransport::Tcp : CaptureTransport::Udp);
     if (!d.wake.socket().valid() && !d.wake.open(error)) {
         return false;
     }

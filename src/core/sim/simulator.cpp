@@ -71,11 +71,19 @@ struct Simulator::Impl {
     CaptureChunk chunk;
     int64_t capture_offset_ns = 0, capture_last_ns = 0;
     bool capture_ended = false;
+    std::vector<glm::vec3> root_shift; // per avatar, from zero_position()
     // Scratch, reused every batch.
     mutable BvhFrame bvh;
     mutable CalcFrame calc;
 
     void pose(int avatar, double seconds, SkeletonPose& out) const {
+        raw_pose(avatar, seconds, out);
+        if (size_t(avatar) < root_shift.size()) {
+            out.offset[0] += root_shift[size_t(avatar)];
+        }
+    }
+
+    void raw_pose(int avatar, double seconds, SkeletonPose& out) const {
         if (cfg.source != SimSource::BvhFile) {
             procedural_walk(seconds, avatar, out);
             return;
@@ -245,6 +253,7 @@ bool Simulator::open(const SimulatorConfig& config, std::string* error) {
         return false;
     }
     d.period = 1.0 / config.rate_hz;
+    d.root_shift.assign(size_t(config.avatar_count), glm::vec3(0));
     d.names.clear();
     for (int a = 0; a < config.avatar_count; ++a) {
         if (size_t(a) < config.avatar_names.size() && !config.avatar_names[size_t(a)].empty()) {
@@ -364,6 +373,18 @@ bool Simulator::next(SimBatch& out) {
     }
     ++d.tick;
     return true;
+}
+
+void Simulator::zero_position(const std::string& name) {
+    Impl& d = *impl_;
+    for (int a = 0; a < d.cfg.avatar_count; ++a) {
+        if (!name.empty() && d.names[size_t(a)] != name) {
+            continue;
+        }
+        SkeletonPose p;
+        d.raw_pose(a, double(d.tick) * d.period, p);
+        d.root_shift[size_t(a)] = glm::vec3(-p.offset[0].x, 0, -p.offset[0].z);
+    }
 }
 
 void Simulator::bvh_frame(int avatar, uint64_t tick, BvhFrame& out) const {

@@ -50,6 +50,10 @@ class Simulator {
     // The same for Calc.
     void calc_frame(int avatar, uint64_t tick, CalcFrame& out) const;
     std::string avatar_name(int avatar) const;
+    // Axis Studio's "back to origin" (remote command ZeroPosition): from the next frame on, the
+    // Hips of the avatars called `name` (all when empty) are shifted so that they stand over
+    // the origin now, and move on from there.
+    void zero_position(const std::string& name);
 
     struct Impl;
 

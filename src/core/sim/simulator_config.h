@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/protocol/rotation_order.h"
+#include "core/sim/sim_commands_config.h"
 
 #include <cstdint>
 #include <string>
@@ -34,6 +35,7 @@ struct SimulatorConfig {
     std::string path; // the .bvh or capture file for those sources
     bool loop = true; // restart file sources at their end; false: the simulator ends
     uint32_t first_frame_index = 0;
+    SimCommandsConfig commands; // how remote-control commands are answered (sim_commands.h)
 };
 
 // Parses "bvh", "bvh-a", "string", "calc".

@@ -1,0 +1,61 @@
+// The receiver's half of the remote-control channel, shared between the main thread (which
+// asks for commands and polls events) and the network thread (which sends the bytes, hands
+// every received 0xD4DF message in and checks timeouts). Every call takes a short mutex and
+// none waits for the network: request() only queues.
+#pragma once
+
+#include "core/remote/request_tracker.h"
+
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <vector>
+
+namespace axis {
+
+class RemoteChannel {
+  public:
+    static constexpr size_t kMaxEvents = 1024; // oldest dropped beyond this
+
+    RemoteChannel();
+    void set_timeout_ms(int ms);
+    // Forget pending requests, queued bytes and events (a new start()).
+    void reset();
+
+    // ---- main thread ----
+    // Queues a request and returns its Index (never 0). A request that cannot be built or
+    // queued still gets an Index, and a SendFailed event says why.
+    uint32_t request(const RemoteRequest& request, int64_t now_ns);
+    bool poll(RemoteEvent& out);
+    RemoteStats stats() const;
+
+    // ---- network thread ----
+    struct Outgoing {
+        uint32_t index = 0;
+        std::vector<uint8_t> bytes;
+    };
+    bool take_outgoing(Outgoing& out);
+    // The request could not be sent (no connection, send error).
+    void fail(uint32_t index, std::string_view why, int64_t now_ns);
+    // One whole 0xD4DF message as the framer found it.
+    void on_message(const uint8_t* message, size_t size, int64_t now_ns);
+    // The JSON text of one message (the simulator path uses it too).
+    void on_json(std::string_view json, int64_t now_ns);
+    void tick(int64_t now_ns);
+    bool has_outgoing() const;
+
+    // A C-style sink for Framer::set_remote_sink (context = the channel, time = now).
+    static void sink(void* channel, const uint8_t* message, size_t size);
+
+  private:
+    void push_events();
+
+    mutable std::mutex mutex_;
+    RequestTracker tracker_;
+    std::deque<Outgoing> outbox_;
+    std::deque<RemoteEvent> events_;
+    std::vector<RemoteEvent> scratch_;
+    uint64_t events_dropped_ = 0;
+};
+
+} // namespace axis

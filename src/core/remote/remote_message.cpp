@@ -1,0 +1,107 @@
+#include "remote_message.h"
+
+#include "core/protocol/byte_io.h"
+
+#include <algorithm>
+
+namespace axis {
+
+RemoteScanResult scan_remote_message(const uint8_t* p, size_t n) {
+    if (n < kRemoteHeaderSize) {
+        // Reject early what cannot become a message, so garbage is not held back.
+        if (n >= 2 && wire::u16(p) != kRemoteToken1) {
+            return {RemoteScan::Invalid, 0};
+        }
+        if (n >= 4 && wire::u16(p + 2) != kRemoteSubtype) {
+            return {RemoteScan::Invalid, 0};
+        }
+        return {RemoteScan::NeedMore, 0};
+    }
+    if (wire::u16(p) != kRemoteToken1 || wire::u16(p + 2) != kRemoteSubtype) {
+        return {RemoteScan::Invalid, 0};
+    }
+    const uint32_t json_size = wire::u32(p + 4);
+    if (json_size == 0 || json_size > kMaxRemoteJsonBytes) {
+        return {RemoteScan::Invalid, 0};
+    }
+    const size_t size = kRemoteHeaderSize + json_size + kRemoteTrailerSize;
+    if (n < size) {
+        return {RemoteScan::NeedMore, 0};
+    }
+    if (wire::u16(p + size - 2) != kRemoteToken2) {
+        return {RemoteScan::Invalid, 0};
+    }
+    return {RemoteScan::Message, size};
+}
+
+std::string_view remote_message_json(const uint8_t* message, size_t size) {
+    return {reinterpret_cast<const char*>(message + kRemoteHeaderSize),
+            size - kRemoteHeaderSize - kRemoteTrailerSize};
+}
+
+bool encode_remote_message(std::string_view json, std::vector<uint8_t>& out) {
+    if (json.empty() || json.size() > kMaxRemoteJsonBytes) {
+        return false;
+    }
+    uint8_t header[kRemoteHeaderSize];
+    wire::put_u16(header, kRemoteToken1);
+    wire::put_u16(header + 2, kRemoteSubtype);
+    wire::put_u32(header + 4, uint32_t(json.size()));
+    out.insert(out.end(), header, header + kRemoteHeaderSize);
+    out.insert(out.end(), json.begin(), json.end());
+    uint8_t trailer[2];
+    wire::put_u16(trailer, kRemoteToken2);
+    out.insert(out.end(), trailer, trailer + 2);
+    return true;
+}
+
+void RemoteMessageReader::reset() {
+    buf_.clear();
+    begin_ = 0;
+    resyncing_ = false;
+}
+
+void RemoteMessageReader::feed(const uint8_t* data, size_t size) {
+    if (begin_ > 0) {
+        buf_.erase(buf_.begin(), buf_.begin() + long(begin_));
+        begin_ = 0;
+    }
+    buf_.insert(buf_.end(), data, data + size);
+}
+
+void RemoteMessageReader::skip(size_t n) {
+    if (!resyncing_) {
+        resyncing_ = true;
+        ++stats_.resyncs;
+    }
+    stats_.bytes_skipped += n;
+    begin_ += n;
+}
+
+bool RemoteMessageReader::next(std::string_view& json) {
+    while (begin_ < buf_.size()) {
+        const uint8_t* p = buf_.data() + begin_;
+        const size_t n = buf_.size() - begin_;
+        if (p[0] != 0xDF) {
+            const uint8_t* hit = std::find(p + 1, p + n, uint8_t(0xDF));
+            skip(size_t(hit - p));
+            continue;
+        }
+        RemoteScanResult r = scan_remote_message(p, n);
+        if (r.status == RemoteScan::NeedMore) {
+            return false; // at most header + kMaxRemoteJsonBytes + trailer are held
+        }
+        if (r.status == RemoteScan::Invalid) {
+            skip(1);
+            continue;
+        }
+        json = remote_message_json(p, r.size);
+        begin_ += r.size;
+        resyncing_ = false;
+        ++stats_.messages;
+        return true;
+    }
+    return false;
+}
+
+} // namespace axis
