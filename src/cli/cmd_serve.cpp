@@ -1,6 +1,7 @@
 // axis-mocap serve: the built-in Axis Studio simulator on the network (TCP server and/or UDP).
 #include "command.h"
 #include "net_cli.h"
+#include "sim_commands_cli.h"
 
 #include "core/net/socket.h"
 #include "core/sim/sim_server.h"
@@ -19,9 +20,10 @@ int usage() {
     std::fprintf(stderr,
                  "usage: axis-mocap serve [--tcp PORT] [--host ADDR] [--udp HOST:PORT] [--split BYTES]\n"
                  "                        [--frames N] [--duration S] [--wait-clients N] %s\n"
+                 "                        %s\n"
                  "  Streams like Axis Studio: a TCP server (default port 7001; 0 picks a free port) and/or\n"
                  "  UDP datagrams to HOST:PORT. Prints \"serving tcp ADDR:PORT\" once listening.\n",
-                 kSimOptionsUsage);
+                 kSimOptionsUsage, kSimCommandsUsage);
     return 2;
 }
 
@@ -33,7 +35,8 @@ int run_serve(int argc, char** argv) {
     std::string error;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
-        if (parse_sim_option(argc, argv, i, cfg.sim, error)) {
+        if (parse_sim_option(argc, argv, i, cfg.sim, error) ||
+            parse_sim_commands_option(argc, argv, i, cfg.sim.commands, error)) {
             if (!error.empty()) {
                 std::fprintf(stderr, "axis-mocap serve: %s\n", error.c_str());
                 return 2;
