@@ -12,6 +12,14 @@
 	<tutorials>
 	</tutorials>
 	<methods>
+		<method name="calibrate">
+			<return type="int" />
+			<param index="0" name="avatar" type="Variant" default="&quot;&quot;" />
+			<param index="1" name="manual" type="bool" default="false" />
+			<description>
+				Asks Axis Studio to calibrate the performer ([code]CalibrateMotion[/code], [code]RunModel[/code] "Auto" or "Manual"). [param avatar] is an avatar index, an avatar name, or [code]""[/code] for Axis Studio's default. Returns the request id. Progress arrives through [signal calibration_progress], then a final [signal command_replied] with stage [code]"result"[/code].
+			</description>
+		</method>
 		<method name="get_avatars" qualifiers="const">
 			<return type="Dictionary[]" />
 			<description>
@@ -75,6 +83,12 @@
 				The timecode of the newest BVH frame as [code]hour[/code], [code]minute[/code], [code]second[/code], [code]frame[/code] and [code]rate_code[/code]. Empty when the frame carries none.
 			</description>
 		</method>
+		<method name="is_axis_recording" qualifiers="const">
+			<return type="bool" />
+			<description>
+				True between Axis Studio's "record started" and "record stopped" notifications (see [signal axis_recording_changed]).
+			</description>
+		</method>
 		<method name="is_running" qualifiers="const">
 			<return type="bool" />
 			<description>
@@ -87,10 +101,30 @@
 				TCP: connected to Axis Studio right now. UDP and simulator: running.
 			</description>
 		</method>
+		<method name="resume_original_posture">
+			<return type="int" />
+			<param index="0" name="avatar" type="Variant" default="&quot;&quot;" />
+			<description>
+				Asks Axis Studio to resume the performer's original posture ([code]ResumeOriginalPosture[/code]). [param avatar] as in [method calibrate]. Returns the request id.
+			</description>
+		</method>
 		<method name="start">
 			<return type="bool" />
 			<description>
 				Starts receiving with the current properties (a fresh session: avatars and statistics start empty). Returns at once; the connection is made in the background and reported by [signal connected]. Returns [code]false[/code] and emits [signal error_occurred] when the settings are invalid or the UDP port cannot be bound. Does nothing when already running.
+			</description>
+		</method>
+		<method name="start_capture">
+			<return type="int" />
+			<description>
+				Asks Axis Studio to start capturing ([code]StartCapture[/code]). Returns the request id.
+			</description>
+		</method>
+		<method name="start_recording">
+			<return type="int" />
+			<param index="0" name="take_name" type="String" default="&quot;&quot;" />
+			<description>
+				Asks Axis Studio to record a take ([code]StartRecored[/code], Noitom's spelling) under [param take_name] (Axis Studio picks one when empty). Returns the request id. [signal axis_recording_changed] follows when Axis Studio reports that recording started.
 			</description>
 		</method>
 		<method name="stop">
@@ -99,10 +133,38 @@
 				Stops the network thread (joined within about 100 ms). The newest frames, avatars and statistics stay readable until the next [method start]. Emits [signal disconnected] with the reason [code]"stopped"[/code] if the source was connected.
 			</description>
 		</method>
+		<method name="stop_capture">
+			<return type="int" />
+			<description>
+				Asks Axis Studio to stop capturing ([code]StopCapture[/code], sensors hibernate). Returns the request id.
+			</description>
+		</method>
+		<method name="stop_recording">
+			<return type="int" />
+			<description>
+				Asks Axis Studio to stop recording the take ([code]StopRecored[/code]). Returns the request id.
+			</description>
+		</method>
+		<method name="zero_position">
+			<return type="int" />
+			<param index="0" name="avatar" type="Variant" default="&quot;&quot;" />
+			<description>
+				Asks Axis Studio to bring the performer back to the origin ([code]ZeroPosition[/code]). [param avatar] as in [method calibrate]. Returns the request id (0 only when too many requests are waiting; a [signal command_replied] with stage [code]"send_failed"[/code] says so).
+			</description>
+		</method>
 	</methods>
 	<members>
 		<member name="autostart" type="bool" setter="set_autostart" getter="get_autostart" default="true">
 			Start when entering the scene tree, in the editor as well as in the running game.
+		</member>
+		<member name="command_host" type="String" setter="set_command_host" getter="get_command_host" default="&quot;&quot;">
+			UDP only: the address of Axis Studio that remote-control commands are sent to (over TCP they go up the connection to [member host]). Empty: commands fail with stage [code]"send_failed"[/code].
+		</member>
+		<member name="command_port" type="int" setter="set_command_port" getter="get_command_port" default="7003">
+			UDP only: the port of Axis Studio for remote-control commands (see [member command_host]).
+		</member>
+		<member name="command_timeout" type="float" setter="set_command_timeout" getter="get_command_timeout" default="3.0">
+			A remote-control request that hears nothing for this long (since it was sent or since its last reply) reports stage [code]"no_reply"[/code].
 		</member>
 		<member name="emit_calc_frames" type="bool" setter="set_emit_calc_frames" getter="get_emit_calc_frames" default="false">
 			Emit [signal calc_frame_received] when a new calculation frame has arrived (checked once per process frame).
@@ -156,10 +218,38 @@
 				No frame of the avatar arrived for [member stale_timeout] seconds.
 			</description>
 		</signal>
+		<signal name="axis_recording_changed">
+			<param index="0" name="recording" type="bool" />
+			<param index="1" name="take_name" type="String" />
+			<param index="2" name="path" type="String" />
+			<description>
+				Axis Studio reported that recording a take started ([param recording] true) or stopped. [param path] is Axis Studio's take folder, name and suffix as it reports them (a path on the machine running Axis Studio).
+			</description>
+		</signal>
 		<signal name="calc_frame_received">
 			<param index="0" name="index" type="int" />
 			<description>
 				A new calculation frame of the avatar is available from [method get_calc_frame]. Only with [member emit_calc_frames].
+			</description>
+		</signal>
+		<signal name="calibration_progress">
+			<param index="0" name="id" type="int" />
+			<param index="1" name="poses" type="PackedStringArray" />
+			<param index="2" name="pose" type="String" />
+			<param index="3" name="step" type="String" />
+			<param index="4" name="value" type="int" />
+			<description>
+				Progress of the calibration request [param id]: [param step] is [code]"PreparePoses"[/code] (the list of [param poses] was announced), [code]"PreparePose"[/code] ([param value] is the countdown before [param pose]) or [code]"PoseCollect"[/code] ([param value] is 0 to 100 while [param pose] is collected). Pose names are Axis Studio's and not documented.
+			</description>
+		</signal>
+		<signal name="command_replied">
+			<param index="0" name="id" type="int" />
+			<param index="1" name="command" type="String" />
+			<param index="2" name="stage" type="String" />
+			<param index="3" name="code" type="int" />
+			<param index="4" name="message" type="String" />
+			<description>
+				A reply to the request [param id] ([param command] is the wire name, e.g. [code]"ZeroPosition"[/code]). [param stage] is [code]"response"[/code] (accepted), [code]"progress"[/code] (calibration, see [signal calibration_progress]), or a final one: [code]"result"[/code] ([param code] as Axis Studio sent it; 0 is taken as success, which is an inference), [code]"no_reply"[/code] (timed out, see [member command_timeout]) or [code]"send_failed"[/code] (not connected, or the request could not be sent; [param message] says why). [param code] is -1 when not given.
 			</description>
 		</signal>
 		<signal name="connected">

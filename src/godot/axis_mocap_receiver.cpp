@@ -156,6 +156,7 @@ bool AxisMocapReceiver::start() {
     config.sim.kind = simulator_packets == SIMULATOR_PACKETS_CALC         ? axis::SimPacketKind::Calc
                       : simulator_packets == SIMULATOR_PACKETS_BVH_STRING ? axis::SimPacketKind::String
                                                                           : axis::SimPacketKind::BvhB;
+    apply_remote_config(config);
 
     // A fresh core receiver per start: avatars, mailboxes and stats describe this session only.
     receiver = std::make_unique<axis::Receiver>();
@@ -221,6 +222,7 @@ void AxisMocapReceiver::_notification(int p_what) {
 }
 
 void AxisMocapReceiver::drain_events() {
+    drain_command_events();
     axis::ReceiverEvent event;
     while (receiver->poll_event(event)) {
         switch (event.type) {
@@ -509,6 +511,7 @@ void AxisMocapReceiver::_bind_methods() {
     ADD_PROPERTY(PropertyInfo(Variant::BOOL, "emit_calc_frames"), "set_emit_calc_frames",
                  "get_emit_calc_frames");
 
+    bind_remote_methods();
     ADD_SIGNAL(MethodInfo("connected"));
     ADD_SIGNAL(MethodInfo("disconnected", PropertyInfo(Variant::STRING, "reason")));
     ADD_SIGNAL(MethodInfo("avatar_added", PropertyInfo(Variant::INT, "index"),

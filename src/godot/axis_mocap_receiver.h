@@ -79,6 +79,23 @@ class AxisMocapReceiver : public Node {
     static PackedInt32Array get_bone_parents(SkeletonKind p_kind);
     static PackedVector3Array get_bone_rest_offsets(SkeletonKind p_kind);
 
+    // Remote control of Axis Studio (axis_mocap_receiver_remote.cpp). Each returns the request id
+    // that command_replied reports; p_avatar is an avatar index (int), a name, or "" for all.
+    void set_command_host(const String& p_host) { command_host = p_host; }
+    String get_command_host() const { return command_host; }
+    void set_command_port(int p_port) { command_port = p_port; }
+    int get_command_port() const { return command_port; }
+    void set_command_timeout(double p_seconds) { command_timeout = p_seconds; }
+    double get_command_timeout() const { return command_timeout; }
+    int64_t zero_position(const Variant& p_avatar);
+    int64_t calibrate(const Variant& p_avatar, bool p_manual);
+    int64_t start_capture();
+    int64_t stop_capture();
+    int64_t start_recording(const String& p_take_name);
+    int64_t stop_recording();
+    int64_t resume_original_posture(const Variant& p_avatar);
+    bool is_axis_recording() const { return axis_recording; }
+
     // For the other classes of the extension (not bound).
     const axis::Receiver& core() const { return *receiver; }
     const axis::SourceSkeleton& source_skeleton() const { return source; }
@@ -96,6 +113,11 @@ class AxisMocapReceiver : public Node {
 
   private:
     void drain_events();
+    static void bind_remote_methods();
+    void apply_remote_config(axis::ReceiverConfig& r_config) const;
+    void drain_command_events();
+    int64_t send_remote(const axis::RemoteRequest& p_request);
+    std::string remote_avatar_name(const Variant& p_avatar) const;
     void poll_calc_frames();
     void restart_if_running();
     void refresh_source_skeleton();
@@ -113,6 +135,10 @@ class AxisMocapReceiver : public Node {
     int simulator_rate = 60;
     SimulatorPackets simulator_packets = SIMULATOR_PACKETS_BVH;
     bool emit_calc_frames = false;
+    String command_host; // UDP: Axis Studio's address for commands
+    int command_port = 7003;
+    double command_timeout = 3.0;
+    bool axis_recording = false;
 
     std::unique_ptr<axis::Receiver> receiver;
     axis::SourceSkeleton source;
