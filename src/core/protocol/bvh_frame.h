@@ -4,6 +4,7 @@
 
 #include "avatar_name.h"
 #include "frame_kind.h"
+#include "gen_c_sections.h"
 #include "rotation_order.h"
 #include "timecode.h"
 #include "version.h"
@@ -33,6 +34,7 @@ struct BvhFrame {
     uint32_t raw50 = 0, raw54 = 0, raw58 = 0;
     std::optional<Timecode> timecode; // from raw54; absent when 0
     std::array<float, kMaxBvhValues> values{};
+    GenCSections gen_c; // generation C only: rigid bodies (props) and grounding; empty otherwise
 
     // Per-bone accessors over the value layout (180/186/354/360, protocol.md §2.5).
     // Bones are 0..joint_count()-1 in the order of bone_table().

@@ -92,6 +92,13 @@ bool decode_bvh(const uint8_t* p, size_t size, BvhFrame& out, std::string* error
     out.version = version;
     out.data_count = uint16_t(count);
     wire::load_floats(p + kHeaderSize, out.values.data(), count);
+    if (out.generation == HeaderGeneration::C) {
+        // Damaged counts only lose the sections (gen_c.damaged), never the pose.
+        decode_gen_c_sections(p, size, kHeaderSize + 4 * size_t(count),
+                              version >= kVersionGenCGrounding && (out.raw58 & 0x40000000u), out.gen_c);
+    } else if (out.gen_c.rigid_total || out.gen_c.has_grounding || out.gen_c.damaged) {
+        out.gen_c.clear();
+    }
     return true;
 }
 

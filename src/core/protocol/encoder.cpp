@@ -67,9 +67,9 @@ void encode_bvh(const BvhFrame& frame, std::vector<uint8_t>& out) {
     wire::put_u16(h + 62, kBvhToken2);
     wire::store_floats(h + kHeaderSize, frame.values.data(), count);
     if (frame.generation == HeaderGeneration::C) {
-        // Empty trailing sections: no rigid bodies, and no grounding data when flagged.
+        // Trailing sections: the rigid bodies, and grounding data when flagged.
         bool grounding = frame.version >= kVersionGenCGrounding && (frame.raw58 & 0x40000000u);
-        wire::grow(out, grounding ? 12 : 4);
+        encode_gen_c_sections(frame.gen_c, grounding, out);
     }
 }
 

@@ -199,6 +199,22 @@ Framer::Step Framer::scan(const uint8_t* p, size_t n) {
                     }
                     size += 4 + 4 * size_t(bones);
                 }
+                // A damaged count that still fits would swallow the frame after it: a frame
+                // header inside the sections ends this frame there (it then decodes without them).
+                const size_t sections = kHeaderSize + 4 * size_t(count);
+                if (n < size) {
+                    return need_more;
+                }
+                for (size_t q = sections; q + 1 < size; ++q) {
+                    if (p[q] == 0xFF && p[q + 1] == 0xDD) {
+                        if (n < q + kHeaderSize) {
+                            return need_more; // decide once the whole candidate header is here
+                        }
+                        if (wire::u16(p + q + 62) == kBvhToken2) {
+                            return {Scan::Frame, q, kind};
+                        }
+                    }
+                }
             }
         }
         if (n < size) {
