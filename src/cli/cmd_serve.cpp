@@ -36,7 +36,7 @@ int run_serve(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (parse_sim_option(argc, argv, i, cfg.sim, error) ||
-            parse_sim_commands_option(argc, argv, i, cfg.sim.commands, error)) {
+            parse_sim_commands_option(argc, argv, i, cfg.sim, error)) {
             if (!error.empty()) {
                 std::fprintf(stderr, "axis-mocap serve: %s\n", error.c_str());
                 return 2;

@@ -1,4 +1,5 @@
 #include "frame_json.h"
+#include "gen_c_json.h"
 
 #include <cmath>
 #include <cstdio>
@@ -157,6 +158,9 @@ void append_frame_json(const AnyFrame& frame, std::string& out) {
         append_uint(b.data_count, out);
         key("values", out);
         floats(b.values.data(), b.data_count, out);
+        if (b.generation == HeaderGeneration::C) {
+            append_gen_c_json(b.gen_c, out);
+        }
         break;
     }
     case FrameKind::Calc: {

@@ -5,10 +5,15 @@
 namespace axis::cli {
 
 const char* const kSimCommandsUsage =
-    "[--commands answer|refuse|silent] [--refuse-code N] [--calibration-step MS] [--take-dir DIR]";
+    "[--commands answer|refuse|silent] [--refuse-code N] [--calibration-step MS] [--take-dir DIR] [--prop]";
 
-bool parse_sim_commands_option(int argc, char** argv, int& i, SimCommandsConfig& cfg, std::string& error) {
+bool parse_sim_commands_option(int argc, char** argv, int& i, SimulatorConfig& sim, std::string& error) {
     const std::string a = argv[i];
+    if (a == "--prop") {
+        sim.prop = true;
+        return true;
+    }
+    SimCommandsConfig& cfg = sim.commands;
     if (a != "--commands" && a != "--refuse-code" && a != "--calibration-step" && a != "--take-dir") {
         return false;
     }

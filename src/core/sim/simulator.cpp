@@ -4,6 +4,7 @@
 #include "core/io/capture_file.h"
 #include "core/protocol/encoder.h"
 #include "core/sim/procedural_motion.h"
+#include "core/sim/sim_prop.h"
 #include "core/sim/skeleton_pose.h"
 
 #include <algorithm>
@@ -148,6 +149,12 @@ struct Simulator::Impl {
             out.generation = HeaderGeneration::B;
             out.version = kVersionAxisStudio;
             out.raw50 = 1;
+            if (cfg.prop) {
+                out.generation = HeaderGeneration::C;
+                out.version = kVersionGenCGrounding;
+                out.raw58 = 0x40000000u; // grounding sections present
+                simulate_gen_c_sections(p, out.gen_c);
+            }
             break;
         }
         out.with_disp = cfg.with_disp;

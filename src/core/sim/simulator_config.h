@@ -36,6 +36,9 @@ struct SimulatorConfig {
     bool loop = true; // restart file sources at their end; false: the simulator ends
     uint32_t first_frame_index = 0;
     SimCommandsConfig commands; // how remote-control commands are answered (sim_commands.h)
+    // Binary BVH only: generation C frames (2.1.0.4) with a prop in the right hand and foot
+    // grounding (sim_prop.h).
+    bool prop = false;
 };
 
 // Parses "bvh", "bvh-a", "string", "calc".
