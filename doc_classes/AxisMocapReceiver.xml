@@ -70,6 +70,20 @@
 				The newest calculation ("Calc") frame of the avatar, one entry per body part: [code]sensor_quat[/code] and [code]bone_quat[/code] ([PackedVector4Array], quaternions as x, y, z, w), [code]gyro[/code], [code]accel[/code], [code]velocity[/code] and [code]position[/code] ([PackedVector3Array], in Axis units as sent), [code]lost[/code] ([PackedInt32Array]), plus [code]frame_index[/code]. Legacy Axis Neuron calc frames are returned the same way. Empty when the avatar has sent none.
 			</description>
 		</method>
+		<method name="get_grounded_bones" qualifiers="const">
+			<return type="PackedInt32Array" />
+			<param index="0" name="avatar" type="int" />
+			<description>
+				Bone indices (Axis Studio skeleton, see [method get_bone_names]) that the newest generation C frame lists as grounded (touching the floor), sorted. Empty when the frame carries no grounding data.
+			</description>
+		</method>
+		<method name="get_rigid_bodies" qualifiers="const">
+			<return type="Dictionary[]" />
+			<param index="0" name="avatar" type="int" />
+			<description>
+				The props (rigid bodies) of the newest generation C frame of [param avatar], one Dictionary each: [code]id[/code], [code]status[/code] (raw; values unknown), [code]bone[/code] and [code]bone_name[/code] (the joint it is attached to, or -1 and [code]""[/code]), [code]position[/code] (metres), [code]rotation[/code] (normalised), [code]transform[/code] (in the space of [method get_bone_global_transform]) and [code]frame_index[/code]. Empty for generation A/B frames. See [AxisMocapProp3D].
+			</description>
+		</method>
 		<method name="get_stats" qualifiers="const">
 			<return type="Dictionary" />
 			<description>
@@ -189,6 +203,9 @@
 		</member>
 		<member name="simulator_packets" type="int" setter="set_simulator_packets" getter="get_simulator_packets" enum="AxisMocapReceiver.SimulatorPackets" default="0">
 			What the simulator sends: binary BVH (the default), BVH string frames, or calculation ("Calc") frames. With Calc only, [method get_calc_frame] and [signal calc_frame_received] have data but there is no BVH pose for modifiers; use a second receiver for that. Changing it while simulating restarts.
+		</member>
+		<member name="simulator_prop" type="bool" setter="set_simulator_prop" getter="get_simulator_prop" default="false">
+			The simulator sends generation C frames (version 2.1.0.4) with a stick in the right hand as rigid body 1 and foot grounding.
 		</member>
 		<member name="simulator_rate" type="int" setter="set_simulator_rate" getter="get_simulator_rate" default="60">
 			Frames per second the simulator sends.

@@ -95,6 +95,14 @@ class AxisMocapReceiver : public Node {
     int64_t stop_recording();
     int64_t resume_original_posture(const Variant& p_avatar);
     bool is_axis_recording() const { return axis_recording; }
+    // Generation C props and grounding (axis_mocap_receiver_props.cpp).
+    void set_simulator_prop(bool p_prop);
+    bool get_simulator_prop() const { return simulator_prop; }
+    TypedArray<Dictionary> get_rigid_bodies(int p_avatar) const;
+    PackedInt32Array get_grounded_bones(int p_avatar) const;
+    // The rigid body's transform in the receiver's space (metres, like get_bone_global_transform);
+    // false when the newest frame of the avatar does not carry it.
+    bool rigid_body_transform(int64_t p_avatar, int32_t p_id, Transform3D& r_transform) const;
 
     // For the other classes of the extension (not bound).
     const axis::Receiver& core() const { return *receiver; }
@@ -114,6 +122,7 @@ class AxisMocapReceiver : public Node {
   private:
     void drain_events();
     static void bind_remote_methods();
+    static void bind_prop_methods();
     void apply_remote_config(axis::ReceiverConfig& r_config) const;
     void drain_command_events();
     int64_t send_remote(const axis::RemoteRequest& p_request);
@@ -139,6 +148,7 @@ class AxisMocapReceiver : public Node {
     int command_port = 7003;
     double command_timeout = 3.0;
     bool axis_recording = false;
+    bool simulator_prop = false;
 
     std::unique_ptr<axis::Receiver> receiver;
     axis::SourceSkeleton source;

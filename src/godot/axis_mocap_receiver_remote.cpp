@@ -18,6 +18,7 @@ void AxisMocapReceiver::apply_remote_config(axis::ReceiverConfig& r_config) cons
     r_config.command_port = uint16_t(std::clamp(command_port, 0, 65535));
     r_config.command_timeout_ms = int(std::clamp(std::lround(command_timeout * 1000.0), 1L, 3600000L));
     // The in-process simulator records its takes under user:// rather than the working folder.
+    r_config.sim.prop = simulator_prop;
     if (r_config.transport == axis::Transport::Simulated) {
         const String takes = ProjectSettings::get_singleton()->globalize_path("user://axis_simulator_takes");
         DirAccess::make_dir_recursive_absolute(takes);
@@ -126,6 +127,7 @@ void AxisMocapReceiver::drain_command_events() {
 }
 
 void AxisMocapReceiver::bind_remote_methods() {
+    bind_prop_methods();
     ClassDB::bind_method(D_METHOD("set_command_host", "host"), &AxisMocapReceiver::set_command_host);
     ClassDB::bind_method(D_METHOD("get_command_host"), &AxisMocapReceiver::get_command_host);
     ClassDB::bind_method(D_METHOD("set_command_port", "port"), &AxisMocapReceiver::set_command_port);

@@ -1,6 +1,7 @@
 #include "register_types.h"
 
 #include "axis_mocap_modifier_3d.h"
+#include "axis_mocap_prop_3d.h"
 #include "axis_mocap_receiver.h"
 #include "axis_mocap_recorder.h"
 #include "mocap_skeleton.h"
@@ -22,6 +23,7 @@ void initialize_axis_mocap(ModuleInitializationLevel p_level) {
     GDREGISTER_CLASS(MocapSkeleton);
     GDREGISTER_CLASS(AxisMocapModifier3D);
     GDREGISTER_CLASS(AxisMocapRecorder);
+    GDREGISTER_CLASS(AxisMocapProp3D);
 }
 
 void uninitialize_axis_mocap(ModuleInitializationLevel p_level) {}

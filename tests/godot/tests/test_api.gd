@@ -2,7 +2,7 @@
 # method, signal and constant exists in ClassDB, and every bound one is documented.
 extends "res://test_case.gd"
 
-const CLASSES := ["AxisMocapReceiver", "MocapSkeleton", "AxisMocapModifier3D", "AxisMocapRecorder"]
+const CLASSES := ["AxisMocapReceiver", "MocapSkeleton", "AxisMocapModifier3D", "AxisMocapRecorder", "AxisMocapProp3D"]
 
 
 func doc_dir() -> String:

@@ -1,0 +1,61 @@
+# Generation C props end to end: the in-process simulator sends a stick in the right hand, the
+# receiver decodes it, and an AxisMocapProp3D follows it next to the hand.
+extends "res://test_case.gd"
+
+
+func test_prop_node_follows_the_simulated_stick_in_the_right_hand() -> void:
+	var receiver := AxisMocapReceiver.new()
+	receiver.name = "Receiver"
+	receiver.simulate = true
+	receiver.simulator_prop = true
+	receiver.simulator_rate = 60
+	add_child(receiver)
+	var prop := AxisMocapProp3D.new()
+	check(not prop.get_configuration_warnings().is_empty(), "a warning without a receiver")
+	prop.receiver = NodePath("../Receiver")
+	prop.rigid_body_id = 1
+	add_child(prop)
+	check(prop.get_configuration_warnings().is_empty(), "no warning with a receiver")
+	check(await wait_until(func(): return prop.is_tracking()), "the prop is tracked")
+	var bodies := receiver.get_rigid_bodies(0)
+	check_eq(bodies.size(), 1, "one rigid body")
+	if bodies.size() == 1:
+		var b: Dictionary = bodies[0]
+		check_eq(b["id"], 1, "id 1")
+		check_eq(b["bone_name"], "RightHand", "attached to the right hand")
+		check(b["rotation"].is_normalized(), "rotation normalised")
+	# The stick sits a few centimetres from the right hand, in the skeleton's space, as both move.
+	var hand := AxisMocapReceiver.get_bone_names(AxisMocapReceiver.SKELETON_AXIS_STUDIO).find("RightHand")
+	var start := prop.transform.origin
+	var moved: bool = await wait_until(func(): return prop.transform.origin.distance_to(start) > 0.05, 10.0)
+	check(moved, "the prop moves")
+	receiver.stop() # freeze the newest frame so prop and hand are read from the same one
+	await wait_frames(2)
+	var hand_t := receiver.get_bone_global_transform(0, hand)
+	var offset := hand_t.origin.distance_to(prop.transform.origin)
+	check(offset > 0.05 and offset < 0.15, "prop %.3f m from the right hand" % offset)
+	check_rotation(prop.transform.basis.get_rotation_quaternion(), hand_t.basis.get_rotation_quaternion(), 0.5,
+			"the prop turns with the hand")
+	var grounded := receiver.get_grounded_bones(0)
+	var feet := [3, 6] # RightFoot, LeftFoot
+	for bone in grounded:
+		check(bone in feet, "only feet are grounded, got %d" % bone)
+	check(prop.is_tracking(), "still tracking the last frame after stop")
+
+
+func test_prop_with_an_unknown_id_is_not_tracked() -> void:
+	var receiver := AxisMocapReceiver.new()
+	receiver.name = "Receiver"
+	receiver.simulate = true
+	receiver.simulator_prop = true
+	add_child(receiver)
+	var prop := AxisMocapProp3D.new()
+	prop.receiver = NodePath("../Receiver")
+	prop.rigid_body_id = 99
+	add_child(prop)
+	check(await wait_until(func(): return receiver.get_rigid_bodies(0).size() > 0), "frames with a prop arrive")
+	await wait_frames(3)
+	check(not prop.is_tracking(), "id 99 is not tracked")
+	check_eq(prop.transform, Transform3D(), "the transform is left alone")
+	receiver.simulator_prop = false
+	check(await wait_until(func(): return receiver.get_rigid_bodies(0).is_empty()), "gen B frames carry no props")
