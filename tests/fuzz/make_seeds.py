@@ -73,3 +73,29 @@ for target in ("fuzz_framer", "fuzz_decoders"):
     for name, data in SEEDS.items():
         with open(os.path.join(d, name + ".bin"), "wb") as f:
             f.write(data)
+
+
+# fuzz_remote: remote-control messages (protocol.md §14), with garbage and a huge N.
+def remote(text):
+    body = text.encode("utf-8")
+    return struct.pack("<HHI", 0xD4DF, 0x004A, len(body)) + body + struct.pack("<H", 0xE4DF)
+
+
+REMOTE_SEEDS = {
+    "zero_request": remote('{"Command":"ZeroPosition","Index":2143083897,"TimeStamp":-1644312004.9694314,'
+                           '"Type":"Command"}'),
+    "replies": remote('{"Type":"Response","Command":"ZeroPosition","Index":1}') + b"\0garbage"
+    + remote('{"Type":"Result","Command":"ZeroPosition","Index":1,"Code":0,"Message":"","TimeStamp":1.5}'),
+    "calibration": remote('{"Type":"Progress","Command":"CalibrateMotion","Index":2,"ExtraType":"PreparePoses",'
+                          '"Poses":["APose","TPose"]}')
+    + remote('{"Type":"Progress","Command":"CalibrateMotion","Index":2,"ExtraType":"PoseCollect","Pose":"APose",'
+             '"Progress":50}'),
+    "notify": b'{"Type":"Notify","RecordStarted":{"TakeDir":"D:/t","TakeName":"\\u6f14\\ud83d\\ude00","Suffix":"raw"}}',
+    "huge_n": struct.pack("<HHI", 0xD4DF, 0x004A, 0xFFFFFFFF)
+    + remote('{"Type":"Result","Command":"StopRecored","Index":3,"Code":1}'),
+}
+d = os.path.join(HERE, "seeds", "fuzz_remote")
+os.makedirs(d, exist_ok=True)
+for name, data in REMOTE_SEEDS.items():
+    with open(os.path.join(d, name + ".bin"), "wb") as f:
+        f.write(data)
