@@ -1,6 +1,8 @@
 #include "frame_json.h"
 #include "gen_c_json.h"
 
+#include "core/protocol/utf8.h"
+
 #include <cmath>
 #include <cstdio>
 
@@ -41,41 +43,6 @@ void vec4(const glm::vec4& v, std::string& out) {
     floats(f, 4, out);
 }
 
-// Length of the valid UTF-8 sequence at s[0..n), or 0.
-size_t utf8_sequence(const unsigned char* s, size_t n) {
-    unsigned char c = s[0];
-    size_t len;
-    uint32_t cp;
-    if (c < 0x80) {
-        return 1;
-    } else if (c >= 0xC2 && c <= 0xDF) {
-        len = 2;
-        cp = c & 0x1F;
-    } else if (c >= 0xE0 && c <= 0xEF) {
-        len = 3;
-        cp = c & 0x0F;
-    } else if (c >= 0xF0 && c <= 0xF4) {
-        len = 4;
-        cp = c & 0x07;
-    } else {
-        return 0;
-    }
-    if (n < len) {
-        return 0;
-    }
-    for (size_t i = 1; i < len; ++i) {
-        if ((s[i] & 0xC0) != 0x80) {
-            return 0;
-        }
-        cp = cp << 6 | (s[i] & 0x3F);
-    }
-    if ((len == 3 && (cp < 0x800 || (cp >= 0xD800 && cp <= 0xDFFF))) ||
-        (len == 4 && (cp < 0x10000 || cp > 0x10FFFF))) {
-        return 0;
-    }
-    return len;
-}
-
 } // namespace
 
 void append_json_float(float value, std::string& out) {
@@ -104,7 +71,7 @@ void append_json_string(std::string_view text, std::string& out) {
             out += esc;
             ++i;
         } else {
-            size_t len = utf8_sequence(s + i, text.size() - i);
+            size_t len = utf8_sequence_length(s + i, text.size() - i);
             if (len == 0) {
                 out += "\xEF\xBF\xBD";
                 ++i;

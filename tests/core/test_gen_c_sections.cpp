@@ -147,18 +147,14 @@ TEST_CASE("gen C framing: a rigid-body count too large but within limits does no
     stream.insert(stream.end(), second.begin(), second.end());
     stream.insert(stream.end(), third.begin(), third.end());
     for (size_t chunk : {size_t(1), size_t(50), size_t(700), stream.size()}) {
-        Framer framer;
+        const FramedOutput out = run_framer(stream, [chunk](size_t) { return chunk; });
         std::vector<uint32_t> frames;
         std::vector<bool> damaged;
-        RawFrame raw;
-        for (size_t off = 0; off < stream.size(); off += chunk) {
-            framer.feed(stream.data() + off, std::min(chunk, stream.size() - off));
-            while (framer.next(raw)) {
-                AnyFrame any;
-                REQUIRE(decode(raw, any));
-                frames.push_back(any.frame_index());
-                damaged.push_back(any.bvh.gen_c.damaged);
-            }
+        for (const Bytes& f : out.frames) {
+            BvhFrame bvh;
+            REQUIRE(decode_bvh(f.data(), f.size(), bvh));
+            frames.push_back(bvh.frame_index);
+            damaged.push_back(bvh.gen_c.damaged);
         }
         CHECK(frames == std::vector<uint32_t>{1, 2, 3});
         CHECK(damaged == std::vector<bool>{true, false, false});

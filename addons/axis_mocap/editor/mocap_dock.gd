@@ -10,6 +10,7 @@ const TakeSession := preload("res://addons/axis_mocap/editor/take_session.gd")
 const CalcSampler := preload("res://addons/axis_mocap/editor/calc_sampler.gd")
 const CalcCsv := preload("res://addons/axis_mocap/editor/calc_csv.gd")
 const CalcPlot := preload("res://addons/axis_mocap/editor/calc_plot.gd")
+const AxisStudioRow := preload("res://addons/axis_mocap/editor/axis_studio_row.gd")
 
 const DEFAULT_LIBRARY_PATH := "res://mocap_takes.res"
 const STATS_INTERVAL := 0.25
@@ -50,6 +51,7 @@ var _plot: CalcPlot
 var _export_button: Button
 var _export_status: Label
 var _file_dialog: EditorFileDialog
+var _axis_studio_row: AxisStudioRow
 
 
 func _init() -> void:
@@ -167,6 +169,8 @@ func _build() -> void:
 	_avatar_tree.custom_minimum_size.y = 70
 	_avatar_tree.size_flags_vertical = Control.SIZE_EXPAND_FILL
 	left.add_child(_avatar_tree)
+	_axis_studio_row = AxisStudioRow.new()
+	left.add_child(_axis_studio_row)
 
 	left.add_child(HSeparator.new())
 	var rec_grid := GridContainer.new()
@@ -361,6 +365,7 @@ func _on_receiver_selected(_index: int) -> void:
 			_plot_part.add_item(names[i], i)
 		_plot_part.select(clampi(sampler.body_part, 0, names.size() - 1))
 	_avatar_ids = PackedInt32Array([-1])
+	_axis_studio_row.set_receiver(receiver)
 	_update_status(receiver)
 
 
@@ -392,6 +397,7 @@ func _on_simulate_toggled(on: bool) -> void:
 func _on_record_pressed() -> void:
 	if session.is_recording():
 		var animation := session.stop()
+		_axis_studio_row.editor_recording_changed(false, "")
 		if animation == null:
 			_record_status.text = session.last_error
 		return
@@ -399,6 +405,7 @@ func _on_record_pressed() -> void:
 	var player := _selected(_player_option, _players) as AnimationPlayer
 	if session.start(self, modifier, player, _take_edit.text, _library_edit.text.strip_edges()):
 		_record_status.text = "● REC %s" % session.take_name
+		_axis_studio_row.editor_recording_changed(true, session.take_name)
 		_record_status.add_theme_color_override(&"font_color", COLOR_REC)
 	else:
 		_record_status.text = session.last_error

@@ -1,5 +1,7 @@
 #include "json.h"
 
+#include "core/protocol/utf8.h"
+
 #include <charconv>
 #include <cmath>
 
@@ -74,34 +76,8 @@ struct Parser {
 
     // One UTF-8 sequence starting at p (validated: no overlongs, no surrogates, <= U+10FFFF).
     bool utf8(std::string& out) {
-        const auto* u = reinterpret_cast<const unsigned char*>(p);
-        size_t left = size_t(end - p);
-        unsigned char c = u[0];
-        size_t len;
-        uint32_t cp;
-        if (c >= 0xC2 && c <= 0xDF) {
-            len = 2;
-            cp = c & 0x1F;
-        } else if (c >= 0xE0 && c <= 0xEF) {
-            len = 3;
-            cp = c & 0x0F;
-        } else if (c >= 0xF0 && c <= 0xF4) {
-            len = 4;
-            cp = c & 0x07;
-        } else {
-            return fail("invalid UTF-8");
-        }
-        if (left < len) {
-            return fail("truncated UTF-8");
-        }
-        for (size_t i = 1; i < len; ++i) {
-            if ((u[i] & 0xC0) != 0x80) {
-                return fail("invalid UTF-8");
-            }
-            cp = cp << 6 | (u[i] & 0x3F);
-        }
-        if ((len == 3 && (cp < 0x800 || (cp >= 0xD800 && cp <= 0xDFFF))) ||
-            (len == 4 && (cp < 0x10000 || cp > 0x10FFFF))) {
+        const size_t len = utf8_sequence_length(reinterpret_cast<const unsigned char*>(p), size_t(end - p));
+        if (len == 0) {
             return fail("invalid UTF-8");
         }
         out.append(p, len);

@@ -1,25 +1,9 @@
 #include "remote_command.h"
 
+#include "core/protocol/utf8.h"
 #include "core/remote/json.h"
 
 namespace axis {
-
-bool is_valid_utf8(std::string_view text) {
-    // Re-use the strict parser: a JSON string of exactly these bytes must parse.
-    std::string quoted;
-    quoted.reserve(text.size() + 2);
-    quoted += '"';
-    for (char c : text) {
-        if (c == '"' || c == '\\' || static_cast<unsigned char>(c) < 0x20) {
-            quoted += 'x'; // escaping is the writer's job; only the UTF-8 is checked here
-        } else {
-            quoted += c;
-        }
-    }
-    quoted += '"';
-    JsonValue v;
-    return parse_json(quoted, v);
-}
 
 bool build_request_json(const RemoteRequest& request, uint32_t index, double timestamp, std::string& out,
                         std::string* error) {

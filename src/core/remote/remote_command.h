@@ -3,6 +3,8 @@
 // a missing or oddly typed key is reported as absent, never trusted and never fatal.
 #pragma once
 
+#include "core/protocol/utf8.h"
+
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -62,8 +64,5 @@ struct RemoteReply {
 // False (with a reason) when the text is not a JSON object. Anything else parses, with what
 // is missing left empty; type Unknown when Type is absent or not one of the above.
 bool parse_remote_message(std::string_view json, RemoteReply& out, std::string* error = nullptr);
-
-// True when every byte sequence is valid UTF-8.
-bool is_valid_utf8(std::string_view text);
 
 } // namespace axis

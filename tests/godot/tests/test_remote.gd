@@ -117,3 +117,34 @@ func test_commands_without_a_running_receiver_fail_with_a_reason() -> void:
 	if not r.is_empty():
 		check_eq(r[2], "send_failed", "send_failed stage")
 		check(r[4] != "", "with a message")
+
+
+func test_axis_studio_row_buttons_drive_the_receiver_and_show_the_replies() -> void:
+	var Row: GDScript = load("res://addons/axis_mocap/editor/axis_studio_row.gd")
+	var row = Row.new()
+	add_child(row)
+	check(row.zero_button.disabled, "buttons disabled without a receiver")
+	var receiver := make_receiver()
+	var replies := record_replies(receiver)
+	add_child(receiver)
+	row.set_receiver(receiver)
+	check(not row.zero_button.disabled, "buttons enabled with a receiver")
+	row.zero_button.pressed.emit()
+	check(await wait_until(func(): return row.status_label.text == "ZeroPosition: done"), "zero shows done, got " + row.status_label.text)
+	check_eq(replies.filter(func(r): return r[1] == "ZeroPosition" and r[2] == "result").size(), 1, "one ZeroPosition result")
+	row.calibrate_button.pressed.emit()
+	var saw_progress: bool = await wait_until(func(): return row.calibration_bar.visible and row.calibration_bar.value > 0, 20.0)
+	check(saw_progress, "calibration progress shown")
+	check(await wait_until(func(): return row.status_label.text == "CalibrateMotion: done", 20.0), "calibration done")
+	check(not row.calibration_bar.visible, "progress bar hidden after the result")
+	# The panel's Record button records in Axis Studio too when asked.
+	row.editor_recording_changed(true, "ignored")
+	await wait_frames(5)
+	check(not receiver.is_axis_recording(), "not recording in Axis Studio unless the box is ticked")
+	row.record_too_check.button_pressed = true
+	row.editor_recording_changed(true, "panel_take")
+	check(await wait_until(func(): return receiver.is_axis_recording()), "Axis Studio records with the panel")
+	check(await wait_until(func(): return row.status_label.text == "Axis Studio: recording panel_take"), "row shows the take")
+	row.editor_recording_changed(false, "")
+	check(await wait_until(func(): return not receiver.is_axis_recording()), "Axis Studio stops with the panel")
+	DirAccess.remove_absolute(ProjectSettings.globalize_path("user://axis_simulator_takes/panel_take.axcap"))
