@@ -23,8 +23,9 @@ class RemoteChannel {
     void reset();
 
     // ---- main thread ----
-    // Queues a request and returns its Index (never 0). A request that cannot be built or
-    // queued still gets an Index, and a SendFailed event says why.
+    // Queues a request and returns its Index. A request that cannot be built still gets an
+    // Index, and a SendFailed event says why; with RequestTracker::kMaxPending requests waiting
+    // it returns 0 and the SendFailed event carries id 0.
     uint32_t request(const RemoteRequest& request, int64_t now_ns);
     bool poll(RemoteEvent& out);
     RemoteStats stats() const;
