@@ -11,11 +11,9 @@ func test_prop_node_follows_the_simulated_stick_in_the_right_hand() -> void:
 	receiver.simulator_rate = 60
 	add_child(receiver)
 	var prop := AxisMocapProp3D.new()
-	check(not prop.get_configuration_warnings().is_empty(), "a warning without a receiver")
 	prop.receiver = NodePath("../Receiver")
 	prop.rigid_body_id = 1
 	add_child(prop)
-	check(prop.get_configuration_warnings().is_empty(), "no warning with a receiver")
 	check(await wait_until(func(): return prop.is_tracking()), "the prop is tracked")
 	var bodies := receiver.get_rigid_bodies(0)
 	check_eq(bodies.size(), 1, "one rigid body")

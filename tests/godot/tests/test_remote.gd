@@ -44,8 +44,8 @@ func test_zero_position_replies_and_brings_the_hips_to_the_origin() -> void:
 		check_eq(mine[0].slice(1, 4), ["ZeroPosition", "response", 0], "first the response")
 		check_eq(mine[1].slice(1, 4), ["ZeroPosition", "result", 0], "then the result, code 0")
 	await wait_frames(5)
-	var o := receiver.get_bone_global_transform(0, 0).origin
-	check(Vector2(o.x, o.z).length() < 0.1, "hips at the origin after ZeroPosition, got %s" % str(o))
+	var hips := receiver.get_bone_global_transform(0, 0).origin
+	check(Vector2(hips.x, hips.z).length() < 0.1, "hips at the origin after ZeroPosition, got %s" % str(hips))
 	var other := receiver.resume_original_posture("chr00")
 	check(other != id, "each request has its own id")
 	check(await wait_until(func(): return not final_reply(replies, other).is_empty()), "resume_original_posture answered")
