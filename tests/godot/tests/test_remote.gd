@@ -43,7 +43,9 @@ func test_zero_position_replies_and_brings_the_hips_to_the_origin() -> void:
 	if mine.size() == 2:
 		check_eq(mine[0].slice(1, 4), ["ZeroPosition", "response", 0], "first the response")
 		check_eq(mine[1].slice(1, 4), ["ZeroPosition", "result", 0], "then the result, code 0")
-	await wait_frames(5)
+	# Every frame after the Result was produced after the zeroing: wait for the next one.
+	var after: int = receiver.get_avatars()[0]["last_frame_index"] + 1
+	check(await wait_until(func(): return receiver.get_avatars()[0]["last_frame_index"] >= after), "a newer frame")
 	var hips := receiver.get_bone_global_transform(0, 0).origin
 	check(Vector2(hips.x, hips.z).length() < 0.1, "hips at the origin after ZeroPosition, got %s" % str(hips))
 	var other := receiver.resume_original_posture("chr00")
