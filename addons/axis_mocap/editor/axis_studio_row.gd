@@ -16,6 +16,7 @@ var stop_capture_button: Button
 var resume_button: Button
 var record_too_check: CheckBox
 var status_label: Label
+var axis_recording_label: Label  # Axis Studio's own recording state, from its notifications
 var calibration_bar: ProgressBar
 
 var _receiver: Node
@@ -41,6 +42,8 @@ func _init() -> void:
 	status_label.size_flags_horizontal = Control.SIZE_EXPAND_FILL
 	status_label.clip_text = true
 	state.add_child(status_label)
+	axis_recording_label = _label("")
+	state.add_child(axis_recording_label)
 	calibration_bar = ProgressBar.new()
 	calibration_bar.custom_minimum_size.x = 90
 	calibration_bar.visible = false
@@ -117,8 +120,8 @@ func _on_calibration_progress(id: int, poses: PackedStringArray, pose: String, s
 
 
 func _on_axis_recording_changed(recording: bool, take_name: String, _path: String) -> void:
-	_show("Axis Studio: recording %s" % take_name if recording else "Axis Studio: take %s stopped" % take_name,
-			COLOR_OK)
+	axis_recording_label.text = "● Axis Studio: recording %s" % take_name if recording else ""
+	axis_recording_label.add_theme_color_override(&"font_color", COLOR_BAD)
 
 
 func _update_enabled() -> void:

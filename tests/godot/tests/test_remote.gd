@@ -43,8 +43,9 @@ func test_zero_position_replies_and_brings_the_hips_to_the_origin() -> void:
 	if mine.size() == 2:
 		check_eq(mine[0].slice(1, 4), ["ZeroPosition", "response", 0], "first the response")
 		check_eq(mine[1].slice(1, 4), ["ZeroPosition", "result", 0], "then the result, code 0")
-	# Every frame after the Result was produced after the zeroing: wait for the next one.
-	var after: int = receiver.get_avatars()[0]["last_frame_index"] + 1
+	# The simulator computes each frame one period ahead, so the second frame after the Result is
+	# the first one certainly produced after the zeroing.
+	var after: int = receiver.get_avatars()[0]["last_frame_index"] + 2
 	check(await wait_until(func(): return receiver.get_avatars()[0]["last_frame_index"] >= after), "a newer frame")
 	var hips := receiver.get_bone_global_transform(0, 0).origin
 	check(Vector2(hips.x, hips.z).length() < 0.1, "hips at the origin after ZeroPosition, got %s" % str(hips))
@@ -146,7 +147,9 @@ func test_axis_studio_row_buttons_drive_the_receiver_and_show_the_replies() -> v
 	row.record_too_check.button_pressed = true
 	row.editor_recording_changed(true, "panel_take")
 	check(await wait_until(func(): return receiver.is_axis_recording()), "Axis Studio records with the panel")
-	check(await wait_until(func(): return row.status_label.text == "Axis Studio: recording panel_take"), "row shows the take")
+	check(await wait_until(func(): return row.axis_recording_label.text == "● Axis Studio: recording panel_take"),
+			"row shows the take, got " + row.axis_recording_label.text)
 	row.editor_recording_changed(false, "")
 	check(await wait_until(func(): return not receiver.is_axis_recording()), "Axis Studio stops with the panel")
+	check(await wait_until(func(): return row.axis_recording_label.text == ""), "row shows the stop")
 	DirAccess.remove_absolute(ProjectSettings.globalize_path("user://axis_simulator_takes/panel_take.axcap"))
