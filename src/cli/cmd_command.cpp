@@ -175,19 +175,26 @@ int run_command(int argc, char** argv) {
         return 1;
     }
     install_interrupt_handler();
+    // Wait for the network thread to report the connection (UDP: its socket loop running), so the
+    // command's round trip does not include the thread's start.
     const auto deadline =
         std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg.command_timeout_ms);
-    while (!rx.connected() && std::chrono::steady_clock::now() < deadline && !interrupted()) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    if (!rx.connected()) {
+    bool up = false;
+    std::string why = "timed out";
+    while (!up && std::chrono::steady_clock::now() < deadline && !interrupted()) {
         ReceiverEvent ev;
-        std::string why = "timed out";
         while (rx.poll_event(ev)) {
-            if (ev.type == ReceiverEventType::Error) {
+            if (ev.type == ReceiverEventType::Connected) {
+                up = true;
+            } else if (ev.type == ReceiverEventType::Error) {
                 why = std::string(ev.message_view());
             }
         }
+        if (!up) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        }
+    }
+    if (!up) {
         std::fprintf(stderr, "axis-mocap command: could not connect to %s: %s\n", argv[1], why.c_str());
         return 1;
     }

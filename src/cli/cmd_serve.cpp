@@ -78,6 +78,7 @@ int run_serve(int argc, char** argv) {
     }
     if (cfg.udp) {
         std::printf("serving udp to %s:%u\n", cfg.udp_host.c_str(), unsigned(cfg.udp_port));
+        std::printf("commands udp %s:%u\n", cfg.tcp_host.c_str(), unsigned(server.udp_port()));
     }
     std::fflush(stdout);
     const auto start = std::chrono::steady_clock::now();

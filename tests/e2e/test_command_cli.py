@@ -179,3 +179,25 @@ def test_udp_commands_are_datagrams_and_replies_come_back_to_the_receive_port():
     assert got["data"][:4] == b"\xdf\xd4\x4a\x00" and got["data"][-2:] == b"\xdf\xe4"
     assert got["request"]["Type"] == "Command" and got["request"]["AvatarName"] == "chr00"
     assert [l["stage"] for l in replies(res)] == ["response", "result"]
+
+
+def test_serve_answers_udp_commands_sent_to_its_command_port():
+    probe = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    probe.bind(("127.0.0.1", 0))
+    local = probe.getsockname()[1]
+    probe.close()
+    proc = subprocess.Popen([CLI, "serve", "--udp", "127.0.0.1:%d" % local], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
+    try:
+        assert proc.stdout.readline().decode().startswith("serving udp to ")
+        line = proc.stdout.readline().decode()
+        assert line.startswith("commands udp "), line
+        target = line.split()[-1]
+        res = run("command", target, "zero-position", "--udp", str(local))
+        assert res.returncode == 0, res.stderr.decode()
+        lines = replies(res)
+        assert [l["stage"] for l in lines] == ["response", "result"] and lines[1]["code"] == 0
+        print("\nUDP command round trip on loopback: %.3f ms" % lines[1]["elapsed_ms"])
+    finally:
+        proc.terminate()
+        proc.wait(timeout=TIMEOUT)

@@ -39,7 +39,8 @@ struct SimServer::Impl {
     std::vector<uint8_t> replies;
     std::thread thread;
     std::atomic<bool> stop_requested{false}, running{false};
-    std::atomic<uint16_t> port{0};
+    std::atomic<uint16_t> port{0}, udp_local_port{0};
+    RemoteMessageReader udp_commands;
     std::atomic<int> client_count{0};
     std::atomic<uint64_t> batches{0}, bytes{0};
     std::mutex done_mutex;
@@ -75,6 +76,24 @@ struct SimServer::Impl {
         }
         c.pending.insert(c.pending.end(), data, data + size);
         return flush(c);
+    }
+
+    // Each datagram is one command message (protocol.md §14); replies go to the stream's destination.
+    void read_udp_commands() {
+        uint8_t in[2048];
+        for (int i = 0; i < 64; ++i) {
+            Endpoint from;
+            long r = udp.recv_from(in, sizeof in, &from);
+            if (r <= 0) {
+                return;
+            }
+            udp_commands.reset();
+            udp_commands.feed(in, size_t(r));
+            std::string_view json;
+            while (udp_commands.next(json)) {
+                commands.handle(json, monotonic_ns());
+            }
+        }
     }
 
     void accept_clients() {
@@ -162,6 +181,11 @@ struct SimServer::Impl {
                 items[n].socket = &listener;
                 items[n++].want_read = true;
             }
+            const size_t udp_item = n;
+            if (udp.valid()) {
+                items[n].socket = &udp;
+                items[n++].want_read = true;
+            }
             size_t first_client = n;
             for (Client& c : clients) {
                 if (n >= kMaxPollItems) {
@@ -188,6 +212,9 @@ struct SimServer::Impl {
             poll_sockets(items, n, timeout);
             if (items[0].readable) {
                 wake.drain();
+            }
+            if (udp.valid() && items[udp_item].readable) {
+                read_udp_commands();
             }
             if (listener.valid() && items[1].readable) {
                 accept_clients();
@@ -296,6 +323,13 @@ bool SimServer::start(const SimServerConfig& config, std::string* error) {
             return false;
         }
         d.udp.set_send_buffer(4 << 20);
+        Endpoint local;
+        if (!resolve_ipv4(config.tcp_host, 0, local, error) || !d.udp.bind(local, error)) {
+            d.udp.close();
+            d.listener.close();
+            return false;
+        }
+        d.udp_local_port.store(d.udp.local_endpoint().port);
     }
     d.running.store(true);
     d.thread = std::thread([&d] {
@@ -330,6 +364,9 @@ bool SimServer::wait_finished(int timeout_ms) {
 
 uint16_t SimServer::tcp_port() const {
     return impl_->port.load();
+}
+uint16_t SimServer::udp_port() const {
+    return impl_->udp_local_port.load();
 }
 int SimServer::clients() const {
     return impl_->client_count.load();

@@ -40,6 +40,9 @@ class SimServer {
     bool wait_finished(int timeout_ms);
 
     uint16_t tcp_port() const;
+    // UDP: the local port the stream is sent from, where remote-control commands are answered
+    // (bound on tcp_host). 0 without UDP.
+    uint16_t udp_port() const;
     int clients() const;
     uint64_t batches_sent() const;
     uint64_t bytes_sent() const;
