@@ -1,6 +1,7 @@
 // axis-mocap serve: the built-in Axis Studio simulator on the network (TCP server and/or UDP).
 #include "command.h"
 #include "net_cli.h"
+#include "sim_commands_cli.h"
 
 #include "core/net/socket.h"
 #include "core/sim/sim_server.h"
@@ -35,6 +36,7 @@ int run_serve(int argc, char** argv) {
     args.integer("--wait-clients", "N", "TCP: hold the stream until N clients are connected", 0, 16,
                  cfg.wait_for_clients);
     add_sim_options(args, cfg.sim);
+    add_sim_commands_options(args, cfg.sim);
     if (int rc = args.parse(argc, argv); rc >= 0) {
         return rc;
     }
@@ -54,6 +56,7 @@ int run_serve(int argc, char** argv) {
     }
     if (cfg.udp) {
         std::printf("serving udp to %s:%u\n", cfg.udp_host.c_str(), unsigned(cfg.udp_port));
+        std::printf("commands udp %s:%u\n", cfg.tcp_host.c_str(), unsigned(server.udp_port()));
     }
     std::fflush(stdout);
     const auto start = std::chrono::steady_clock::now();

@@ -1,6 +1,7 @@
 #include "frame_json.h"
+#include "gen_c_json.h"
 
-#include "utf8.h"
+#include "core/protocol/utf8.h"
 
 #include <cmath>
 #include <cstdio>
@@ -71,7 +72,7 @@ void append_json_string(std::string_view text, std::string& out) {
             out += esc;
             ++i;
         } else {
-            size_t len = utf8_sequence(s + i, text.size() - i);
+            size_t len = utf8_sequence_length(s + i, text.size() - i);
             if (len == 0) {
                 out += "\xEF\xBF\xBD";
                 ++i;
@@ -125,6 +126,9 @@ void append_frame_json(const AnyFrame& frame, std::string& out) {
         append_uint(b.data_count, out);
         key("values", out);
         floats(b.values.data(), b.data_count, out);
+        if (b.generation == HeaderGeneration::C) {
+            append_gen_c_json(b.gen_c, out);
+        }
         break;
     }
     case FrameKind::Calc: {

@@ -1,6 +1,6 @@
 #include "terminal_text.h"
 
-#include "utf8.h"
+#include "core/protocol/utf8.h"
 
 #include <cstdint>
 #include <cstdio>

@@ -91,6 +91,31 @@ class AxisMocapReceiver : public Node {
     static PackedInt32Array get_bone_parents(SkeletonKind p_kind);
     static PackedVector3Array get_bone_rest_offsets(SkeletonKind p_kind);
 
+    // Remote control of Axis Studio (axis_mocap_receiver_remote.cpp). Each returns the request id
+    // that command_replied reports; p_avatar is an avatar index (int), a name, or "" for all.
+    void set_command_host(const String& p_host) { command_host = p_host; }
+    String get_command_host() const { return command_host; }
+    void set_command_port(int p_port) { command_port = p_port; }
+    int get_command_port() const { return command_port; }
+    void set_command_timeout(double p_seconds) { command_timeout = p_seconds; }
+    double get_command_timeout() const { return command_timeout; }
+    int64_t zero_position(const Variant& p_avatar);
+    int64_t calibrate(const Variant& p_avatar, bool p_manual);
+    int64_t start_capture();
+    int64_t stop_capture();
+    int64_t start_recording(const String& p_take_name);
+    int64_t stop_recording();
+    int64_t resume_original_posture(const Variant& p_avatar);
+    bool is_axis_recording() const { return axis_recording; }
+    // Generation C props and grounding (axis_mocap_receiver_props.cpp).
+    void set_simulator_prop(bool p_prop);
+    bool get_simulator_prop() const { return simulator_prop; }
+    TypedArray<Dictionary> get_rigid_bodies(int p_avatar) const;
+    PackedInt32Array get_grounded_bones(int p_avatar) const;
+    // The rigid body's transform in the receiver's space (metres, like get_bone_global_transform);
+    // false when the newest frame of the avatar does not carry it.
+    bool rigid_body_transform(int64_t p_avatar, int32_t p_id, Transform3D& r_transform) const;
+
     // For the other classes of the extension (not bound).
     const axis::Receiver& core() const { return *receiver; }
     // The performer skeleton (kind + rotation order): the one source of truth for every consumer.
@@ -120,6 +145,12 @@ class AxisMocapReceiver : public Node {
 
   private:
     void drain_events();
+    static void bind_remote_methods();
+    static void bind_prop_methods();
+    void apply_remote_config(axis::ReceiverConfig& r_config) const;
+    void drain_command_events();
+    int64_t send_remote(const axis::RemoteRequest& p_request);
+    std::string remote_avatar_name(const Variant& p_avatar) const;
     void poll_calc_frames();
     void restart_if_running();
     void refresh_source_skeleton();
@@ -140,6 +171,11 @@ class AxisMocapReceiver : public Node {
     bool emit_calc_frames = false;
     bool publish_xr_trackers = true;
     String xr_tracker_prefix = "/axis";
+    String command_host; // UDP: Axis Studio's address for commands
+    int command_port = 7003;
+    double command_timeout = 3.0;
+    bool axis_recording = false;
+    bool simulator_prop = false;
 
     std::unique_ptr<axis::Receiver> receiver;
     mutable axis::PerformerFeed feed;

@@ -208,7 +208,8 @@ TEST_CASE("framer: command packets, every layout, skipped whole and counted") {
     for (size_t chunk : {size_t(1), size_t(13), size_t(4096), stream.size()}) {
         FramedOutput out = run_framer(stream, [chunk](size_t) { return chunk; });
         check_frames(out, {a, a, a, a});
-        CHECK(out.stats.command_packets == 4);
+        CHECK(out.stats.command_packets == 3); // 0xAAFF
+        CHECK(out.stats.remote_messages == 1); // 0xD4DF, handed to the remote-control sink
         CHECK(out.stats.bytes_skipped == 0);
         CHECK(out.stats.resyncs == 0);
     }

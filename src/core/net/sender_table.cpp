@@ -28,6 +28,7 @@ Framer& SenderTable::framer_for(uint32_t ipv4, uint16_t port) {
         entries_.push_back(Entry{});
         e = &entries_.back();
         e->framer = std::make_unique<Framer>();
+        e->framer->set_remote_sink(remote_sink_, remote_context_);
     }
     if (!e) {
         e = oldest;
@@ -40,6 +41,14 @@ Framer& SenderTable::framer_for(uint32_t ipv4, uint16_t port) {
     e->last_use = uses_;
     e->used = true;
     return *e->framer;
+}
+
+void SenderTable::set_remote_sink(Framer::RemoteSink p_sink, void* p_context) {
+    remote_sink_ = p_sink;
+    remote_context_ = p_context;
+    for (Entry& e : entries_) {
+        e.framer->set_remote_sink(p_sink, p_context);
+    }
 }
 
 void SenderTable::clear() {

@@ -26,6 +26,8 @@ class SenderTable {
     Framer& framer_for(uint32_t ipv4, uint16_t port);
     // Every sender forgotten and every framer reset (a connection boundary). Stats are kept.
     void clear();
+    // Remote-control messages (0xD4DF) seen by any sender's framer go to this sink.
+    void set_remote_sink(Framer::RemoteSink p_sink, void* p_context);
 
     size_t capacity() const { return capacity_; }
     size_t senders() const;
@@ -52,6 +54,8 @@ class SenderTable {
     uint64_t evictions_ = 0;
     uint64_t evicted_bytes_ = 0;
     std::vector<Entry> entries_; // reserved to capacity_ at construction
+    Framer::RemoteSink remote_sink_ = nullptr;
+    void* remote_context_ = nullptr;
 };
 
 } // namespace axis

@@ -5,6 +5,8 @@
 #include "byte_io.h"
 #include "version.h"
 
+#include "core/remote/remote_message.h"
+
 #include <cstring>
 
 namespace axis {
@@ -156,24 +158,14 @@ Framer::Step Framer::scan(const uint8_t* p, size_t n) {
     const Step garbage1{Scan::Garbage, 1, FrameKind::Bvh};
     const uint8_t b0 = p[0];
     if (b0 == 0xDF) {
-        // Remote-control message (protocol.md section 14): accepted only whole and well formed.
-        if (n < 8) {
-            return n < 2 || p[1] == 0xD4 ? need_more : garbage1;
+        // Remote-control message (protocol.md section 14): accepted only whole and well formed,
+        // and not when it holds the start of a frame (that frame is then found by resyncing).
+        const RemoteScanResult r = scan_remote_message(p, n);
+        if (r.status == RemoteScan::Message &&
+            !holds_frame_token(p + kRemoteHeaderSize, r.size - kRemoteHeaderSize - kRemoteTrailerSize)) {
+            return {Scan::Remote, r.size, FrameKind::Bvh};
         }
-        const uint32_t json = wire::u32(p + 4);
-        if (wire::u16(p) != kRemoteToken1 || wire::u16(p + 2) != kRemoteType || json < 2 ||
-            json > kMaxRemoteJsonBytes) {
-            return garbage1;
-        }
-        const size_t size = 8 + size_t(json) + 2;
-        if (n < size) {
-            return need_more;
-        }
-        if (p[8] != '{' || p[8 + json - 1] != '}' || wire::u16(p + 8 + json) != kRemoteToken2 ||
-            holds_frame_token(p + 8, json)) {
-            return garbage1;
-        }
-        return {Scan::Command, size, FrameKind::Bvh};
+        return r.status == RemoteScan::NeedMore ? need_more : garbage1;
     }
     if (b0 == 0xFF || b0 == 0xCF) {
         if (n < 2) {
@@ -287,6 +279,22 @@ Framer::Step Framer::scan(const uint8_t* p, size_t n) {
                     }
                     size += 4 + 4 * size_t(bones);
                 }
+                // A damaged count that still fits would swallow the frame after it: a frame
+                // header inside the sections ends this frame there (it then decodes without them).
+                const size_t sections = kHeaderSize + 4 * size_t(count);
+                if (n < size) {
+                    return need_more;
+                }
+                for (size_t q = sections; q + 1 < size; ++q) {
+                    if (p[q] == 0xFF && p[q + 1] == 0xDD) {
+                        if (n < q + kHeaderSize) {
+                            return need_more; // decide once the whole candidate header is here
+                        }
+                        if (wire::u16(p + q + 62) == kBvhToken2) {
+                            return {Scan::Frame, q, kind};
+                        }
+                    }
+                }
             }
         }
         if (n < size) {
@@ -348,6 +356,15 @@ bool Framer::next(RawFrame& out) {
             ++stats_.command_packets;
             resyncing_ = false;
             after_string_ = false;
+            consume(step.size, from_buffer);
+            break;
+        case Scan::Remote:
+            ++stats_.remote_messages;
+            resyncing_ = false;
+            after_string_ = false;
+            if (remote_sink_) {
+                remote_sink_(remote_context_, p, step.size);
+            }
             consume(step.size, from_buffer);
             break;
         case Scan::Filler:

@@ -1,10 +1,12 @@
-// UTF-8 validation shared by the JSON output and the terminal escaping.
+// UTF-8 validation, the one home for it: names and texts from the network are checked here
+// before they are printed as JSON or used as file names.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 
-namespace axis::cli {
+namespace axis {
 
 // Length of the valid UTF-8 sequence at s[0..n) (and its code point), or 0 when the bytes there
 // are not valid UTF-8 (overlong forms, surrogates and values past U+10FFFF included).
@@ -48,4 +50,21 @@ inline size_t utf8_sequence(const unsigned char* s, size_t n, uint32_t* code_poi
     return len;
 }
 
-} // namespace axis::cli
+// Length (1-4) of the valid UTF-8 sequence at s[0..n), or 0. n must be at least 1.
+inline size_t utf8_sequence_length(const unsigned char* s, size_t n) {
+    return utf8_sequence(s, n);
+}
+
+inline bool is_valid_utf8(std::string_view text) {
+    const auto* s = reinterpret_cast<const unsigned char*>(text.data());
+    for (size_t i = 0; i < text.size();) {
+        const size_t len = utf8_sequence_length(s + i, text.size() - i);
+        if (len == 0) {
+            return false;
+        }
+        i += len;
+    }
+    return true;
+}
+
+} // namespace axis
