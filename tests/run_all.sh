@@ -54,6 +54,13 @@ run_unit() { # $1 = variant name, $2 = scons args
 
 run_unit release
 
+stage "version (src/core/version.h, plugin.cfg, CHANGELOG.md)"
+if python3 tools/check_version.py; then
+    passed=$((passed + 1))
+else
+    failed=$((failed + 1))
+fi
+
 stage "CLI end-to-end tests (pytest)"
 if ls tests/e2e/test_*.py >/dev/null 2>&1; then
     python3 -m pytest -q tests/e2e -p no:cacheprovider >"$log_dir/e2e.log" 2>&1
