@@ -8,8 +8,9 @@
 #     a Node under the SceneTree root, freed afterwards;
 #   - fails by calling check*() with a false condition, or by raising a SCRIPT ERROR.
 # Each file runs in its own Godot process (--headless --path tests/godot/project, hard timeout
-# GODOT_TEST_TIMEOUT seconds, default 120), which sees the addon through the committed symlink
-# tests/godot/project/addons/axis_mocap -> ../../../../addons/axis_mocap.
+# GODOT_TEST_TIMEOUT seconds, default 120). Before the run, tools/install_addon.py copies the
+# addon (with the built bin/) into tests/godot/project/addons/ and demo_project/addons/, and the
+# tests into tests/godot/project/tests/ (copies, gitignored: the repository holds no symlinks).
 #
 # Uses $GODOT, else `godot` on PATH. It builds nothing: when godot-cpp, a Godot binary or the
 # built library is missing it prints one "SKIPPED: <reason>" line and exits 0. Otherwise the last
@@ -36,10 +37,9 @@ esac
 lib=$(ls "$repo"/addons/axis_mocap/bin/libaxis_mocap.linux.template_debug.*.so 2>/dev/null | head -n 1)
 [ -n "$lib" ] || skip "addons/axis_mocap/bin/libaxis_mocap.linux.template_debug.*.so is not built (scons godot target=template_debug)"
 
-# Running a project (not the editor) loads only the extensions listed here; the editor would write
-# it on its first scan, so write it directly instead of needing an import pass.
-mkdir -p project/.godot
-echo "res://addons/axis_mocap/axis_mocap.gdextension" >project/.godot/extension_list.cfg
+# Fresh copies of the addon and the tests, and .godot/extension_list.cfg (running a project, not
+# the editor, loads only the extensions listed there), so edits need no rebuild to be tested.
+python3 "$repo/tools/install_addon.py" || { echo "FAIL: tools/install_addon.py"; exit 1; }
 
 log_dir=$repo/build/test-logs/godot
 mkdir -p "$log_dir"
