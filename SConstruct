@@ -7,6 +7,13 @@
 #   scons sanitize=address,undefined tests   ASan/UBSan build (in build/asan-ubsan/)
 #   scons sanitize=thread tests              TSan build (in build/tsan/)
 #   scons fuzz           libFuzzer targets (clang)
+#   scons core_platform=windows cli tests    Windows x86_64 cross-build with mingw-w64 (in
+#                                            build/windows-x86_64/: axis-mocap.exe, unit_tests.exe)
+#   scons package        dist/axis_mocap-<version>.zip (tools/package.py; needs the cross compilers)
+#
+# On Windows the host compiler is SCons' default (MSVC when installed); `use_mingw=yes` picks MinGW,
+# as it does for godot-cpp. GLM is the system's when a compiler finds it, else the pinned
+# submodule thirdparty/glm (git submodule update --init thirdparty/glm).
 #
 # GDExtension options are godot-cpp's own: target, platform, arch, dev_build, use_mingw, ...
 import os
@@ -15,10 +22,26 @@ import sys
 core_vars = Variables(None, ARGUMENTS)
 core_vars.Add("sanitize", "Comma-separated sanitizers for the core build (address, undefined, thread)", "")
 core_vars.Add(BoolVariable("core_debug", "Build the core, CLI and tests without optimisation", False))
-core_vars.Add("core_cxx", "C++ compiler for the engine-free core build", os.environ.get("CXX", "g++"))
+core_vars.Add("core_cxx", "C++ compiler for the engine-free core build (default: $CXX, else SCons' choice)", os.environ.get("CXX", ""))
+core_vars.Add(EnumVariable("core_platform", "Build the core, CLI and tests for this host, or cross-build them for Windows with mingw-w64", "host", allowed_values=("host", "windows")))
+core_vars.Add(BoolVariable("use_mingw", "On a Windows host, build with MinGW instead of MSVC", False))
 
-core_env = Environment(variables=core_vars, ENV=os.environ)
+host_windows = sys.platform == "win32"
+cross_windows = ARGUMENTS.get("core_platform", "host") == "windows" and not host_windows
+tools = ["mingw"] if (host_windows and ARGUMENTS.get("use_mingw", "no") in ("yes", "true", "1")) else ["default"]
+core_env = Environment(variables=core_vars, ENV=os.environ, tools=tools)
 Help(core_vars.GenerateHelpText(core_env))
+if core_env["core_cxx"]:
+    core_env["CXX"] = core_env["core_cxx"]
+if cross_windows:
+    # The -posix variant has std::thread and std::mutex (GCC 12's win32 thread model has not).
+    for key, tool in (("CXX", "g++"), ("CC", "gcc"), ("AR", "ar"), ("RANLIB", "ranlib")):
+        name = "x86_64-w64-mingw32-" + tool
+        core_env[key] = name + "-posix" if core_env.WhereIs(name + "-posix") else name
+    core_env["LINK"] = core_env["CXX"]
+    core_env["PROGSUFFIX"] = ".exe"
+msvc = core_env.subst("$CXX") in ("cl", "$CC") or os.path.basename(core_env.subst("$CXX")).lower() == "cl.exe"
+targets_windows = host_windows or cross_windows
 
 sanitizers = [s for s in core_env["sanitize"].split(",") if s]
 variant = "-".join(sanitizers) if sanitizers else ("debug" if core_env["core_debug"] else "release")
@@ -26,25 +49,65 @@ if sanitizers == ["address", "undefined"]:
     variant = "asan-ubsan"
 elif sanitizers == ["thread"]:
     variant = "tsan"
+if cross_windows:
+    variant = "windows-x86_64"
 build_root = "build/" + variant
 
-core_env["CXX"] = core_env["core_cxx"]
-core_env.Append(CPPPATH=["#src"], CXXFLAGS=["-std=c++17", "-Wall", "-Wextra", "-Wno-unused-parameter"])
+
+def glm_include(env, cross):
+    """Where GLM's headers come from: [] when the compiler finds a system GLM, else the submodule.
+
+    A cross compiler must not search the build machine's /usr/include, so it sees only a folder
+    holding links to the header-only libraries there (glm, doctest) when the submodule is absent.
+    """
+    submodule = os.path.join(Dir("#").abspath, "thirdparty", "glm")
+    if os.path.isfile(os.path.join(submodule, "glm", "glm.hpp")):
+        return [submodule]
+    if cross:
+        shim = os.path.join(Dir("#").abspath, "build", "cross-include")
+        for lib in ("glm", "doctest"):
+            if not os.path.lexists(os.path.join(shim, lib)) and os.path.isdir("/usr/include/" + lib):
+                os.makedirs(shim, exist_ok=True)
+                os.symlink("/usr/include/" + lib, os.path.join(shim, lib))
+        return [shim]
+    if env.GetOption("help") or env.GetOption("clean"):
+        return []
+    conf = env.Configure(log_file=None)
+    found = conf.CheckCXXHeader("glm/glm.hpp")
+    conf.Finish()
+    if not found:
+        print("axis_mocap: GLM not found; fetch the pinned copy with: git submodule update --init thirdparty/glm")
+        Exit(1)
+    return []
+
+
+core_env.Append(CPPPATH=["#src"] + glm_include(core_env, cross_windows))
 core_env.Append(CPPDEFINES=["GLM_FORCE_CXX17", "GLM_ENABLE_EXPERIMENTAL"])
-if core_env["core_debug"] or sanitizers:
-    core_env.Append(CXXFLAGS=["-O1", "-g", "-fno-omit-frame-pointer"])
+if msvc:
+    core_env.Append(CXXFLAGS=["/std:c++17", "/EHsc", "/W3", "/utf-8", "/O2" if variant == "release" else "/Od", "/Zi"])
+    core_env.Append(CPPDEFINES=["NOMINMAX", "_CRT_SECURE_NO_WARNINGS"])
 else:
-    core_env.Append(CXXFLAGS=["-O2", "-g"])
+    core_env.Append(CXXFLAGS=["-std=c++17", "-Wall", "-Wextra", "-Wno-unused-parameter"])
+    if core_env["core_debug"] or sanitizers:
+        core_env.Append(CXXFLAGS=["-O1", "-g", "-fno-omit-frame-pointer"])
+    else:
+        core_env.Append(CXXFLAGS=["-O2", "-g"])
 if sanitizers:
     flags = ["-fsanitize=" + ",".join(sanitizers)]
     if "undefined" in sanitizers:
         flags.append("-fno-sanitize-recover=undefined")
     core_env.Append(CXXFLAGS=flags, LINKFLAGS=flags)
-core_env.Append(LIBS=["pthread"])
+if targets_windows:
+    core_env.Append(LIBS=["ws2_32"])
+    if not msvc:
+        # One self-contained .exe: no libstdc++/winpthread DLLs to ship next to it.
+        core_env.Append(LINKFLAGS=["-static"])
+else:
+    core_env.Append(LIBS=["pthread"])
 if "SCONS_CACHE" in os.environ:
     CacheDir(os.environ["SCONS_CACHE"])
 
-Export("core_env", "build_root")
+Export("core_env", "build_root", "glm_include")
 core_targets = SConscript("src/core/SCsub", variant_dir=build_root + "/core", duplicate=0)
 Export("core_targets")
 cli = SConscript("src/cli/SCsub", variant_dir=build_root + "/cli", duplicate=0)

@@ -61,11 +61,13 @@ else
     failed=$((failed + 1))
 fi
 
-stage "CLI end-to-end tests (pytest)"
-if ls tests/e2e/test_*.py >/dev/null 2>&1; then
-    python3 -m pytest -q tests/e2e -p no:cacheprovider >"$log_dir/e2e.log" 2>&1
-    tail -n 15 "$log_dir/e2e.log"
-    line=$(tail -n 1 "$log_dir/e2e.log")
+# pytest's closing line ("5 passed, 1 skipped in 3.2s") added to the totals.
+run_pytest() { # $1 = log name, $2 = test folder
+    python3 -m pytest -q "$2" -p no:cacheprovider -rs >"$log_dir/$1.log" 2>&1
+    grep -a '^SKIPPED' "$log_dir/$1.log" | head -n 5
+    tail -n 15 "$log_dir/$1.log"
+    local line p f e s
+    line=$(tail -n 1 "$log_dir/$1.log")
     p=$(grep -o '[0-9]* passed' <<<"$line" | grep -o '[0-9]*')
     f=$(grep -o '[0-9]* failed' <<<"$line" | grep -o '[0-9]*')
     e=$(grep -o '[0-9]* error' <<<"$line" | grep -o '[0-9]*')
@@ -73,9 +75,30 @@ if ls tests/e2e/test_*.py >/dev/null 2>&1; then
     passed=$((passed + ${p:-0}))
     failed=$((failed + ${f:-0} + ${e:-0}))
     skipped=$((skipped + ${s:-0}))
-    [ -z "$p$f$e" ] && { echo "FAILED: pytest printed no result"; failed=$((failed + 1)); }
+    [ -z "$p$f$e$s" ] && { echo "FAILED: pytest printed no result"; failed=$((failed + 1)); }
+}
+
+stage "CLI end-to-end tests (pytest)"
+if ls tests/e2e/test_*.py >/dev/null 2>&1; then
+    run_pytest e2e tests/e2e
 else
     skip "no tests/e2e/test_*.py"
+fi
+
+stage "Windows CLI (axis-mocap.exe, mingw-w64) under Wine, on loopback"
+t0=$SECONDS
+if ! command -v x86_64-w64-mingw32-g++ >/dev/null; then
+    skip "Windows CLI: mingw-w64 not installed"
+elif ! scons -Q -j"$JOBS" core_platform=windows cli >"$log_dir/build-windows-cli.log" 2>&1; then
+    tail -n 30 "$log_dir/build-windows-cli.log"
+    echo "FAILED: build of axis-mocap.exe"
+    failed=$((failed + 1))
+else
+    passed=$((passed + 1))
+    echo "passed: build of axis-mocap.exe ($((SECONDS - t0)) s)"
+    # Without Wine (or where it cannot start a program) every test reports a skip with the reason.
+    run_pytest wine tests/windows
+    echo "Wine stage: $((SECONDS - t0)) s"
 fi
 
 if [ "${SKIP_SANITIZERS:-0}" = 1 ]; then

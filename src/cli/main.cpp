@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#ifdef _WIN32
+#include <fcntl.h>
+#include <io.h>
+#endif
 
 namespace axis::cli {
 std::vector<Command>& commands() {
@@ -22,6 +26,12 @@ static int usage(FILE* out) {
 }
 
 int main(int argc, char** argv) {
+#ifdef _WIN32
+    // Captures go through stdin (`decode -`) and stdout (`replay --raw -`) as raw bytes, and the
+    // JSON/CSV output is the same bytes as on Linux: no CRLF translation, no ^Z end of file.
+    _setmode(_fileno(stdin), _O_BINARY);
+    _setmode(_fileno(stdout), _O_BINARY);
+#endif
     if (argc < 2) {
         return usage(stderr);
     }

@@ -1,0 +1,3 @@
+
+#include "glm/glm.hpp"
+
