@@ -1,104 +1,103 @@
-""
-    "The Windows CLI (axis-mocap.exe, mingw-w64) really run, under Wine, on loopback.
+"""The Windows CLI (axis-mocap.exe, mingw-w64) really run, under Wine, on loopback.
 
-    - `decode` of byte -
-    exact test vectors(the Python - built frames of tests / e2e / test_decode.py,
-                       and captures of every `serve-- kind` recorded by the Linux
-                           CLI) prints the same bytes as Linux's; - `axis
-    - mocap.exe serve` -> `axis - mocap.exe record` -> `decode` round trip over TCP;
-- a Linux <->Windows
-           mix:the Windows `serve` feeding the Linux `record`, over TCP and UDP,
-               and the Linux `serve` feeding the Windows `record`.
+- `decode` of byte-exact test vectors (the Python-built frames of tests/e2e/test_decode.py, and
+  captures of every `serve --kind` recorded by the Linux CLI) prints the same bytes as Linux's;
+- `axis-mocap.exe serve` -> `axis-mocap.exe record` -> `decode` round trip over TCP;
+- a Linux <-> Windows mix: the Windows `serve` feeding the Linux `record`, over TCP and UDP, and
+  the Linux `serve` feeding the Windows `record`.
 
-                   Skipped(with the reason)when Wine
-                   or the.exe is missing or
-                   Wine cannot start a program here.AXIS_MOCAP_EXE
-                   the.exe(default build / windows - x86_64 / cli / axis - mocap.exe)WINE the Wine
-                   loader(default `wine` on PATH) ""
-                                                  "
-                   import importlib.util import os import random import shutil import socket import subprocess
-                   import tempfile
+Skipped (with the reason) when Wine or the .exe is missing or Wine cannot start a program here.
+    AXIS_MOCAP_EXE   the .exe (default build/windows-x86_64/cli/axis-mocap.exe)
+    WINE             the Wine loader (default `wine` on PATH)
+"""
+import importlib.util
+import os
+import random
+import shutil
+import socket
+import subprocess
+import tempfile
 
-                   import pytest
+import pytest
 
-                   ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))LINUX =
-                   os.environ.get("AXIS_MOCAP_CLI")or
-                   os.path.join(ROOT, "bin", "axis-mocap")
-                       EXE = os.environ.get("AXIS_MOCAP_EXE")or
-                             os.path.join(ROOT, "build", "windows-x86_64", "cli", "axis-mocap.exe")
-                                 WINE = shutil.which(os.environ.get("WINE", "wine"))TIMEOUT = 120 #a bound,
-                   not a timed
-        assert:Wine's first start creates its prefix
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+LINUX = os.environ.get("AXIS_MOCAP_CLI") or os.path.join(ROOT, "bin", "axis-mocap")
+EXE = os.environ.get("AXIS_MOCAP_EXE") or os.path.join(ROOT, "build", "windows-x86_64", "cli", "axis-mocap.exe")
+WINE = shutil.which(os.environ.get("WINE", "wine"))
+TIMEOUT = 120  # a bound, not a timed assert
 
-               _spec = importlib.util.spec_from_file_location("e2e_decode", os.path.join(ROOT, "tests", "e2e",
-                                                                                         "test_decode.py"))
-                           vectors = importlib.util.module_from_spec(_spec)_spec.loader.exec_module(vectors)
+_spec = importlib.util.spec_from_file_location("e2e_decode", os.path.join(ROOT, "tests", "e2e", "test_decode.py"))
+vectors = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(vectors)
 
-                                         def wine_env():env =
-                   dict(os.environ)env.setdefault("WINEPREFIX", os.path.join(ROOT, "build", "wine-prefix"))
-                       env.setdefault("WINEDEBUG", "-all")env.pop("DISPLAY", None) #no window,
-                   no X needed return env
 
-                   def windows(*args):return [ WINE, EXE, *args ]
+def wine_env():
+    env = dict(os.environ)
+    env.setdefault("WINEPREFIX", os.path.join(ROOT, "build", "wine-prefix"))
+    env.setdefault("WINEDEBUG", "-all")
+    env.pop("DISPLAY", None)  # no window, no X needed
+    return env
 
-                   def linux(*args):return [ LINUX, *args ]
 
-                   @pytest.fixture(scope = "session", autouse = True)def wine_runs():
-                       if not os.path.isfile(LINUX):
-                           pytest.skip("the Linux CLI is not built (%s)" %
-                                       LINUX)if not os.path.isfile(EXE):
-                               pytest.skip(
-                                   "axis-mocap.exe is not built (scons core_platform=windows cli)")if WINE is
-          None:pytest.skip("Wine is not installed (apt-get install wine wine64)")
-#One wineserver for the whole session.The first Wine program also starts Wine's services
-#(winedevice.exe, ...), which inherit its stdout and stderr and outlive it : give that first
-#program files, not pipes, or every later capture_output waits for the services to exit.
-                   wineserver = shutil.which("wineserver")if
-    wineserver:subprocess
-                   .run(
-                       [
-                           wineserver, "-p"
-                       ],
-                       env = wine_env(), timeout = TIMEOUT, stdout = subprocess.DEVNULL,
-                       stderr = subprocess.DEVNULL)with tempfile.TemporaryFile()as
-           out:try
-              :rc
-    = subprocess
-          .run(windows("help"), stdin = subprocess.DEVNULL, stdout = out, stderr = out, timeout = 300,
-               env = wine_env())
-          .returncode except subprocess.TimeoutExpired
-        : pytest.skip("Wine did not start axis-mocap.exe within 300 s") out.seek(0) said =
-        out.read() if rc != 0 or
-        b "usage: axis-mocap" not in said : pytest
-                                                .skip("Wine cannot run axis-mocap.exe here (exit %d): %s" %
-                                                      (rc, said.decode(errors = "replace")[-300:]))
-                                                    yield if wineserver
-        : subprocess.run([ wineserver, "-k" ], env = wine_env(), timeout = TIMEOUT)
+def windows(*args):
+    return [WINE, EXE, *args]
 
-              def
-              run(cmd, **kw)
-        : return subprocess.run(cmd, capture_output = True, timeout = TIMEOUT, env = wine_env(), **kw)
 
-              def
-              text(stream)
-        : ""
-          "stderr is a text stream: Windows ends its lines with CRLF."
-          "" return stream.decode(errors = "replace")
-                                                .replace("\r\n", "\n")
+def linux(*args):
+    return [LINUX, *args]
 
-                                                    def
-                                                    start_server(cmd)
-        : proc =
-            subprocess.Popen(cmd, stdout = subprocess.PIPE, stderr = subprocess.PIPE, env = wine_env()) line =
-                proc.stdout.readline().decode().strip() if not line.startswith("serving tcp ")
-        : proc.kill() pytest.fail("server did not start: %r %s" %
-                                  (line, proc.stderr.read().decode(errors = "replace"))) return proc,
-                                                                                    int(line.rsplit(":",
-                                                                                                    1)[1])
 
-                                                                                        def
-                                                                                        finish(proc)
-        : try : _, err = proc.communicate(timeout=TIMEOUT)
+@pytest.fixture(scope="session", autouse=True)
+def wine_runs():
+    if not os.path.isfile(LINUX):
+        pytest.skip("the Linux CLI is not built (%s)" % LINUX)
+    if not os.path.isfile(EXE):
+        pytest.skip("axis-mocap.exe is not built (scons core_platform=windows cli)")
+    if WINE is None:
+        pytest.skip("Wine is not installed (apt-get install wine wine64)")
+    # One wineserver for the whole session. The first Wine program also starts Wine's services
+    # (winedevice.exe, ...), which inherit its stdout and stderr and outlive it: give that first
+    # program files, not pipes, or every later capture_output waits for the services to exit.
+    wineserver = shutil.which("wineserver")
+    if wineserver:
+        subprocess.run([wineserver, "-p"], env=wine_env(), timeout=TIMEOUT,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    with tempfile.TemporaryFile() as out:
+        try:
+            rc = subprocess.run(windows("help"), stdin=subprocess.DEVNULL, stdout=out, stderr=out, timeout=300,
+                                env=wine_env()).returncode
+        except subprocess.TimeoutExpired:
+            pytest.skip("Wine did not start axis-mocap.exe within 300 s")
+        out.seek(0)
+        said = out.read()
+    if rc != 0 or b"usage: axis-mocap" not in said:
+        pytest.skip("Wine cannot run axis-mocap.exe here (exit %d): %s" % (rc, said.decode(errors="replace")[-300:]))
+    yield
+    if wineserver:
+        subprocess.run([wineserver, "-k"], env=wine_env(), timeout=TIMEOUT)
+
+
+def run(cmd, **kw):
+    return subprocess.run(cmd, capture_output=True, timeout=TIMEOUT, env=wine_env(), **kw)
+
+
+def text(stream):
+    """stderr is a text stream: Windows ends its lines with CRLF."""
+    return stream.decode(errors="replace").replace("\r\n", "\n")
+
+
+def start_server(cmd):
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=wine_env())
+    line = proc.stdout.readline().decode().strip()
+    if not line.startswith("serving tcp "):
+        proc.kill()
+        pytest.fail("server did not start: %r %s" % (line, proc.stderr.read().decode(errors="replace")))
+    return proc, int(line.rsplit(":", 1)[1])
+
+
+def finish(proc):
+    try:
+        _, err = proc.communicate(timeout=TIMEOUT)
     except subprocess.TimeoutExpired:
         proc.kill()
         _, err = proc.communicate()
@@ -113,7 +112,7 @@ def free_udp_port():
 
 
 def raw_vectors():
-    """Streams built independently of the C++ encoders, one per wire layout, plus a mix."""
+    """Frames built independently of the C++ encoders, one per wire layout, in one stream."""
     rng = random.Random(12)
     v = vectors
     out = {}  # layout name -> one frame
@@ -128,7 +127,7 @@ def raw_vectors():
     bone = {"position": [1, 2, 3], "velocity": [0, 0, 0], "quat": [1, 0, 0, 0], "accel": [0, 0, 0], "gyro": [0, 0, 0]}
     out["calc_legacy"] = v.legacy_calc_frame([bone] * 21, [0.0] * 3)
     garbage = b"garbage" + v.command_pack_old() + b"\x00\xff" * 5 + v.command_pack_new(b"hi")
-#One stream(decode frames it like a live one) and a frame cut short at the end.
+    # One stream (decode frames it like a live one) and a frame cut short at the end.
     return garbage.join(out[k] for k in sorted(out)) + out["bvh_gen_a"][:40]
 
 
@@ -191,22 +190,21 @@ def test_windows_serve_feeds_linux_record_over_udp(tmp_path):
     server = subprocess.Popen(windows("serve", "--udp", "127.0.0.1:%d" % port, "--rate", "120", "--duration", "60"),
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=wine_env())
     try:
-        _, err
-= rec.communicate(timeout = TIMEOUT) finally : server.kill() server.communicate()
-                                                   assert rec.returncode == 0 and
-  "record: 40 frames" in text(err),
-    text(err) dec = run(linux("decode", capture)) assert "40 frames (bvh 40" in text(dec.stderr) and
-                    "0 undecodable" in text(dec.stderr),
-              text(dec.stderr)
+        _, err = rec.communicate(timeout=TIMEOUT)
+    finally:
+        server.kill()
+        server.communicate()
+    assert rec.returncode == 0 and "record: 40 frames" in text(err), text(err)
+    dec = run(linux("decode", capture))
+    assert "40 frames (bvh 40" in text(dec.stderr) and "0 undecodable" in text(dec.stderr), text(dec.stderr)
 
-                  def test_linux_serve_feeds_windows_record(tmp_path)
-    : capture = str(tmp_path / "l2w.bin") server,
-              port = start_server(linux("serve", "--tcp", "0", "--frames", "50", "--kind", "string",
-                                        "--wait-clients", "1")) rec =
-                  run(windows("record", "127.0.0.1:%d" % port, "-o", capture))
-                          finish(server) assert rec.returncode
-                      == 0 and
-                  "record: 50 frames" in text(rec.stderr),
-              text(rec.stderr) dec =
-                  run(linux("decode", capture)) assert "50 frames (bvh 0, bvh_string 50" in text(dec.stderr),
-              text(dec.stderr)
+
+def test_linux_serve_feeds_windows_record(tmp_path):
+    capture = str(tmp_path / "l2w.bin")
+    server, port = start_server(linux("serve", "--tcp", "0", "--frames", "50", "--kind", "string",
+                                      "--wait-clients", "1"))
+    rec = run(windows("record", "127.0.0.1:%d" % port, "-o", capture))
+    finish(server)
+    assert rec.returncode == 0 and "record: 50 frames" in text(rec.stderr), text(rec.stderr)
+    dec = run(linux("decode", capture))
+    assert "50 frames (bvh 0, bvh_string 50" in text(dec.stderr), text(dec.stderr)

@@ -1,3 +1,0 @@
-
-#include "glm/glm.hpp"
-
