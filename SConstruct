@@ -55,15 +55,17 @@ build_root = "build/" + variant
 
 
 def glm_include(env, cross):
-    """Where GLM's headers come from: [] when the compiler finds a system GLM, else the submodule.
+    """Where GLM's headers come from: [] when the compiler finds a system GLM, else the pinned
+    submodule thirdparty/glm (git submodule update --init thirdparty/glm).
 
-    A cross compiler must not search the build machine's /usr/include, so it sees only a folder
-    holding links to the header-only libraries there (glm, doctest) when the submodule is absent.
+    A cross compiler must not search the build machine's /usr/include: it takes the submodule
+    when it is checked out, else a folder holding links to the header-only libraries there.
     """
     submodule = os.path.join(Dir("#").abspath, "thirdparty", "glm")
-    if os.path.isfile(os.path.join(submodule, "glm", "glm.hpp")):
-        return [submodule]
+    have_submodule = os.path.isfile(os.path.join(submodule, "glm", "glm.hpp"))
     if cross:
+        if have_submodule:
+            return [submodule]
         shim = os.path.join(Dir("#").abspath, "build", "cross-include")
         for lib in ("glm", "doctest"):
             if not os.path.lexists(os.path.join(shim, lib)) and os.path.isdir("/usr/include/" + lib):
@@ -72,13 +74,15 @@ def glm_include(env, cross):
         return [shim]
     if env.GetOption("help") or env.GetOption("clean"):
         return []
-    conf = env.Configure(log_file=None)
+    conf = env.Configure(conf_dir="#build/sconf_temp", log_file="#build/config.log")
     found = conf.CheckCXXHeader("glm/glm.hpp")
     conf.Finish()
-    if not found:
-        print("axis_mocap: GLM not found; fetch the pinned copy with: git submodule update --init thirdparty/glm")
-        Exit(1)
-    return []
+    if found:
+        return []
+    if have_submodule:
+        return [submodule]
+    print("axis_mocap: GLM not found; fetch the pinned copy with: git submodule update --init thirdparty/glm")
+    Exit(1)
 
 
 core_env.Append(CPPPATH=["#src"] + glm_include(core_env, cross_windows))
@@ -122,7 +126,12 @@ core_env.AlwaysBuild("test-run-" + variant)
 fuzz = SConscript("tests/fuzz/SCsub", variant_dir="build/fuzz", duplicate=0)
 core_env.Alias("fuzz", fuzz)
 
-engine_free_goals = {"core", "cli", "tests", "test", "fuzz"}
+# The release zip: tools/package.py runs the scons builds of every variant, then zips them.
+package = core_env.Command("package-zip", [], '"%s" tools/package.py' % sys.executable)
+core_env.AlwaysBuild(package)
+core_env.Alias("package", package)
+
+engine_free_goals = {"core", "cli", "tests", "test", "fuzz", "package"}
 wants_godot = not COMMAND_LINE_TARGETS or not set(COMMAND_LINE_TARGETS) <= engine_free_goals
 if wants_godot:
     if os.path.isfile("godot-cpp/SConstruct"):

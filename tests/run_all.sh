@@ -78,6 +78,20 @@ run_pytest() { # $1 = log name, $2 = test folder
     [ -z "$p$f$e$s" ] && { echo "FAILED: pytest printed no result"; failed=$((failed + 1)); }
 }
 
+stage "formatting (tools/check_format.sh: clang-format, gdformat, gdlint)"
+if bash tools/check_format.sh >"$log_dir/format.log" 2>&1; then
+    cat "$log_dir/format.log"
+    if grep -q '^SKIPPED' "$log_dir/format.log"; then
+        skipped=$((skipped + 1))
+    else
+        passed=$((passed + 1))
+    fi
+else
+    head -n 40 "$log_dir/format.log"
+    echo "FAILED: formatting (fix with: tools/check_format.sh --fix)"
+    failed=$((failed + 1))
+fi
+
 stage "CLI end-to-end tests (pytest)"
 if ls tests/e2e/test_*.py >/dev/null 2>&1; then
     run_pytest e2e tests/e2e
@@ -164,6 +178,22 @@ elif [ -x tests/godot/run.sh ]; then
             build_extension windows-x86_64 platform=windows use_mingw=yes arch=x86_64
         else
             skip "Windows GDExtension build: mingw-w64 not installed"
+        fi
+        # The release zip: the remaining variants (Linux release, Linux arm64), then its checks
+        # (layout, architectures, entry symbols, an empty Godot project using it).
+        if command -v aarch64-linux-gnu-g++ >/dev/null && command -v x86_64-w64-mingw32-g++ >/dev/null; then
+            t0=$SECONDS
+            if python3 tools/package.py --jobs "$JOBS" >"$log_dir/package.log" 2>&1; then
+                passed=$((passed + 1))
+                echo "passed: $(tail -n 1 "$log_dir/package.log") ($((SECONDS - t0)) s)"
+                run_pytest package tests/package
+            else
+                tail -n 30 "$log_dir/package.log"
+                echo "FAILED: release package (tools/package.py)"
+                failed=$((failed + 1))
+            fi
+        else
+            skip "release package: needs g++-aarch64-linux-gnu and mingw-w64"
         fi
     else
         skip "GDExtension builds: no Godot extension_api.json ($(tail -n 1 "$log_dir/fetch-godot-deps.log"))"
