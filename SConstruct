@@ -12,8 +12,8 @@
 #   scons package        dist/axis_mocap-<version>.zip (tools/package.py; needs the cross compilers)
 #
 # On Windows the host compiler is SCons' default (MSVC when installed); `use_mingw=yes` picks MinGW,
-# as it does for godot-cpp. GLM is the system's when a compiler finds it, else the pinned
-# submodule thirdparty/glm (git submodule update --init thirdparty/glm).
+# as it does for godot-cpp. GLM and doctest are the system's when the compiler finds them, else
+# the pinned submodules thirdparty/glm and thirdparty/doctest (git submodule update --init ...).
 #
 # GDExtension options are godot-cpp's own: target, platform, arch, dev_build, use_mingw, ...
 import os
@@ -54,35 +54,45 @@ if cross_windows:
 build_root = "build/" + variant
 
 
-def glm_include(env, cross):
-    """Where GLM's headers come from: [] when the compiler finds a system GLM, else the pinned
-    submodule thirdparty/glm (git submodule update --init thirdparty/glm).
+# Header-only third-party libraries: the system's copy when the compiler finds it, else the
+# pinned submodule (git submodule update --init thirdparty/<name>).
+THIRD_PARTY = {"glm": "glm/glm.hpp", "doctest": "doctest/doctest.h"}
+
+
+def third_party_include(env, cross, name):
+    """[] when the compiler finds the system's `name`, else the submodule's include folder.
 
     A cross compiler must not search the build machine's /usr/include: it takes the submodule
-    when it is checked out, else a folder holding links to the header-only libraries there.
+    when it is checked out, else a folder holding a link to the system's copy of that library.
     """
-    submodule = os.path.join(Dir("#").abspath, "thirdparty", "glm")
-    have_submodule = os.path.isfile(os.path.join(submodule, "glm", "glm.hpp"))
+    header = THIRD_PARTY[name]
+    submodule = os.path.join(Dir("#").abspath, "thirdparty", name)
+    have_submodule = os.path.isfile(os.path.join(submodule, header))
     if cross:
         if have_submodule:
             return [submodule]
-        shim = os.path.join(Dir("#").abspath, "build", "cross-include")
-        for lib in ("glm", "doctest"):
-            if not os.path.lexists(os.path.join(shim, lib)) and os.path.isdir("/usr/include/" + lib):
-                os.makedirs(shim, exist_ok=True)
-                os.symlink("/usr/include/" + lib, os.path.join(shim, lib))
+        shim = os.path.join(Dir("#").abspath, "build", "cross-include", name)
+        system = "/usr/include/" + os.path.dirname(header)
+        if not os.path.lexists(os.path.join(shim, os.path.dirname(header))) and os.path.isdir(system):
+            os.makedirs(shim, exist_ok=True)
+            os.symlink(system, os.path.join(shim, os.path.dirname(header)))
         return [shim]
     if env.GetOption("help") or env.GetOption("clean"):
         return []
     conf = env.Configure(conf_dir="#build/sconf_temp", log_file="#build/config.log")
-    found = conf.CheckCXXHeader("glm/glm.hpp")
+    found = conf.CheckCXXHeader(header)
     conf.Finish()
     if found:
         return []
     if have_submodule:
         return [submodule]
-    print("axis_mocap: GLM not found; fetch the pinned copy with: git submodule update --init thirdparty/glm")
+    print("axis_mocap: %s not found; fetch the pinned copy with: git submodule update --init thirdparty/%s"
+          % (name, name))
     Exit(1)
+
+
+def glm_include(env, cross):
+    return third_party_include(env, cross, "glm")
 
 
 core_env.Append(CPPPATH=["#src"] + glm_include(core_env, cross_windows))
@@ -111,7 +121,7 @@ else:
 if "SCONS_CACHE" in os.environ:
     CacheDir(os.environ["SCONS_CACHE"])
 
-Export("core_env", "build_root", "glm_include")
+Export("core_env", "build_root", "glm_include", "third_party_include", "cross_windows")
 core_targets = SConscript("src/core/SCsub", variant_dir=build_root + "/core", duplicate=0)
 Export("core_targets")
 cli = SConscript("src/cli/SCsub", variant_dir=build_root + "/cli", duplicate=0)

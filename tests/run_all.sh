@@ -54,12 +54,6 @@ run_unit() { # $1 = variant name, $2 = scons args
 
 run_unit release
 
-stage "version (src/core/version.h, plugin.cfg, CHANGELOG.md)"
-if python3 tools/check_version.py; then
-    passed=$((passed + 1))
-else
-    failed=$((failed + 1))
-fi
 
 # pytest's closing line ("5 passed, 1 skipped in 3.2s") added to the totals.
 run_pytest() { # $1 = log name, $2 = test folder
@@ -77,6 +71,14 @@ run_pytest() { # $1 = log name, $2 = test folder
     skipped=$((skipped + ${s:-0}))
     [ -z "$p$f$e$s" ] && { echo "FAILED: pytest printed no result"; failed=$((failed + 1)); }
 }
+
+stage "version (src/core/version.h, plugin.cfg, CHANGELOG.md) and tools/ tests"
+if python3 tools/check_version.py; then
+    passed=$((passed + 1))
+else
+    failed=$((failed + 1))
+fi
+run_pytest tools tests/tools
 
 stage "formatting (tools/check_format.sh: clang-format, gdformat, gdlint)"
 if bash tools/check_format.sh >"$log_dir/format.log" 2>&1; then

@@ -3,7 +3,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <sys/stat.h>
+#ifdef _WIN32
+#define WIN32_LEAN_AND_MEAN
+#include <windows.h>
+#else
 #include <unistd.h>
+#endif
+#ifndef S_ISDIR // MSVC
+#define S_ISDIR(m) (((m)&S_IFMT) == S_IFDIR)
+#endif
 
 namespace axis::test {
 
@@ -26,7 +34,14 @@ std::string shared_data_dir() {
     }
     // The runner lives in <root>/build/<variant>/tests/; also try the working directory as root.
     char exe[4096];
+#ifdef _WIN32
+    long n = long(GetModuleFileNameA(nullptr, exe, sizeof exe - 1));
+    for (long i = 0; i < n; ++i) {
+        exe[i] = exe[i] == '\\' ? '/' : exe[i];
+    }
+#else
     ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+#endif
     std::string candidates[2] = {"../shared/data", ""};
     if (n > 0) {
         exe[n] = 0;

@@ -167,17 +167,7 @@ func _run() -> void:
 	receiver = ClassDB.instantiate("AxisMocapReceiver")
 	receiver.set("simulate", true)
 	root.add_child(receiver)
-	skeleton = Skeleton3D.new()
-	var kind: int = receiver.get("skeleton_kind")
-	var names: PackedStringArray = receiver.get_bone_names(kind)
-	var parents: PackedInt32Array = receiver.get_bone_parents(kind)
-	var offsets: PackedVector3Array = receiver.get_bone_rest_offsets(kind)
-	for i in names.size():
-		skeleton.add_bone(names[i])
-	for i in names.size():
-		skeleton.set_bone_parent(i, parents[i])
-		skeleton.set_bone_rest(i, Transform3D(Basis(), offsets[i]))
-	skeleton.reset_bone_poses()
+	skeleton = preload("res://rigs.gd").axis_rig()  # tests/godot/project/rigs.gd, copied here
 	root.add_child(skeleton)
 	var mocap: Resource = ClassDB.instantiate("MocapSkeleton")
 	var mapped: Dictionary = mocap.auto_map(skeleton)
@@ -187,7 +177,8 @@ func _run() -> void:
 	skeleton.add_child(modifier)
 	modifier.set("receiver", modifier.get_path_to(receiver))
 	skeleton.skeleton_updated.connect(_measure)
-	for frame in 600:
+	var start := Time.get_ticks_msec()
+	while Time.get_ticks_msec() - start < 20000:  # a bound: the simulator's frames come at 60 Hz
 		await process_frame
 		if moved > 5.0:
 			print("CHECK rig driven: LeftUpLeg %.1f deg from its rest" % moved)
@@ -224,6 +215,7 @@ def test_in_an_empty_godot_project(package, tmp_path):
                                            'config/features=PackedStringArray("4.4")\n')
     package.extractall(project)
     (project / "check.gd").write_text(CHECK_GD)
+    shutil.copy(os.path.join(ROOT, "tests", "godot", "project", "rigs.gd"), project / "rigs.gd")
     # What opening the project in the editor does first: scan, import, list the extension.
     imp = subprocess.run([godot, "--headless", "--path", str(project), "--import"], capture_output=True,
                          timeout=300)

@@ -13,6 +13,7 @@ Skipped (with the reason) when Wine or the .exe is missing or Wine cannot start 
 import importlib.util
 import os
 import random
+import re
 import shutil
 import socket
 import subprocess
@@ -105,6 +106,15 @@ def finish(proc):
     assert proc.returncode == 0, text(err)
 
 
+def serve_then_record(server_cmd, recorder_cmd):
+    """Runs the server (--wait-clients 1) and a `record` of it to completion; record's result."""
+    server, port = start_server(server_cmd)
+    rec = run(recorder_cmd("127.0.0.1:%d" % port))
+    finish(server)
+    assert rec.returncode == 0, text(rec.stderr)
+    return rec
+
+
 def free_udp_port():
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
         s.bind(("127.0.0.1", 0))
@@ -135,11 +145,8 @@ def test_decode_matches_linux_byte_for_byte(tmp_path):
     cases = {"raw_vectors": raw_vectors()}
     for kind in ("bvh", "bvh-a", "string", "calc"):  # captures in the capture-file format
         capture = str(tmp_path / ("capture_%s.bin" % kind))
-        server, port = start_server(linux("serve", "--tcp", "0", "--frames", "20", "--kind", kind, "--avatars", "2",
-                                          "--wait-clients", "1"))
-        rec = run(linux("record", "127.0.0.1:%d" % port, "-o", capture))
-        finish(server)
-        assert rec.returncode == 0, text(rec.stderr)
+        serve_then_record(linux("serve", "--tcp", "0", "--frames", "20", "--kind", kind, "--avatars", "2",
+                                "--wait-clients", "1"), lambda addr: linux("record", addr, "-o", capture))
         with open(capture, "rb") as f:
             cases["capture_" + kind] = f.read()
     for name, data in sorted(cases.items()):
@@ -158,11 +165,8 @@ def test_decode_matches_linux_byte_for_byte(tmp_path):
 
 def test_windows_serve_windows_record_decode_round_trip(tmp_path):
     capture = str(tmp_path / "win.bin")
-    server, port = start_server(windows("serve", "--tcp", "0", "--frames", "90", "--kind", "bvh", "--avatars", "3",
-                                        "--rate", "240", "--wait-clients", "1"))
-    rec = run(windows("record", "127.0.0.1:%d" % port, "-o", capture))
-    finish(server)
-    assert rec.returncode == 0, text(rec.stderr)
+    rec = serve_then_record(windows("serve", "--tcp", "0", "--frames", "90", "--kind", "bvh", "--avatars", "3",
+                                    "--rate", "240", "--wait-clients", "1"), lambda a: windows("record", a, "-o", capture))
     assert "record: 270 frames" in text(rec.stderr), text(rec.stderr)
     win = run(windows("decode", capture))
     lin = run(linux("decode", capture))
@@ -173,11 +177,9 @@ def test_windows_serve_windows_record_decode_round_trip(tmp_path):
 
 def test_windows_serve_feeds_linux_record_over_tcp(tmp_path):
     capture = str(tmp_path / "mix.bin")
-    server, port = start_server(windows("serve", "--tcp", "0", "--frames", "60", "--kind", "calc", "--avatars", "2",
-                                        "--wait-clients", "1"))
-    rec = run(linux("record", "127.0.0.1:%d" % port, "-o", capture))
-    finish(server)
-    assert rec.returncode == 0 and "record: 120 frames" in text(rec.stderr), text(rec.stderr)
+    rec = serve_then_record(windows("serve", "--tcp", "0", "--frames", "60", "--kind", "calc", "--avatars", "2",
+                                    "--wait-clients", "1"), lambda a: linux("record", a, "-o", capture))
+    assert "record: 120 frames" in text(rec.stderr), text(rec.stderr)
     dec = run(linux("decode", capture))
     assert "120 frames (bvh 0, bvh_string 0, calc 120" in text(dec.stderr), text(dec.stderr)
 
@@ -194,17 +196,18 @@ def test_windows_serve_feeds_linux_record_over_udp(tmp_path):
     finally:
         server.kill()
         server.communicate()
-    assert rec.returncode == 0 and "record: 40 frames" in text(err), text(err)
+    # --frames stops at the end of the read that reached 40; a read may hold one datagram more.
+    got = re.search(r"record: (\d+) frames", text(err))
+    assert rec.returncode == 0 and got and int(got.group(1)) >= 40, text(err)
     dec = run(linux("decode", capture))
-    assert "40 frames (bvh 40" in text(dec.stderr) and "0 undecodable" in text(dec.stderr), text(dec.stderr)
+    n = got.group(1)
+    assert "%s frames (bvh %s," % (n, n) in text(dec.stderr) and "0 undecodable" in text(dec.stderr), text(dec.stderr)
 
 
 def test_linux_serve_feeds_windows_record(tmp_path):
     capture = str(tmp_path / "l2w.bin")
-    server, port = start_server(linux("serve", "--tcp", "0", "--frames", "50", "--kind", "string",
-                                      "--wait-clients", "1"))
-    rec = run(windows("record", "127.0.0.1:%d" % port, "-o", capture))
-    finish(server)
-    assert rec.returncode == 0 and "record: 50 frames" in text(rec.stderr), text(rec.stderr)
+    rec = serve_then_record(linux("serve", "--tcp", "0", "--frames", "50", "--kind", "string", "--wait-clients", "1"),
+                            lambda a: windows("record", a, "-o", capture))
+    assert "record: 50 frames" in text(rec.stderr), text(rec.stderr)
     dec = run(linux("decode", capture))
     assert "50 frames (bvh 0, bvh_string 50" in text(dec.stderr), text(dec.stderr)
