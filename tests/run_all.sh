@@ -13,7 +13,7 @@ passed=0 failed=0 skipped=0
 log_dir=build/test-logs
 mkdir -p "$log_dir"
 
-stage() { printf '\n=== %s\n' "$*"; }
+stage() { printf '\n=== %s (at %d s)\n' "$*" "$SECONDS"; }
 skip() { echo "SKIPPED: $*"; skipped=$((skipped + 1)); }
 
 # doctest's summary line: "[doctest] test cases: 12 | 11 passed | 1 failed | 0 skipped"
@@ -183,6 +183,7 @@ elif [ -x tests/godot/run.sh ]; then
         fi
         # The release zip: the remaining variants (Linux release, Linux arm64), then its checks
         # (layout, architectures, entry symbols, an empty Godot project using it).
+        stage "release package (tools/package.py) and its checks (tests/package)"
         if command -v aarch64-linux-gnu-g++ >/dev/null && command -v x86_64-w64-mingw32-g++ >/dev/null; then
             t0=$SECONDS
             if python3 tools/package.py --jobs "$JOBS" >"$log_dir/package.log" 2>&1; then
@@ -200,6 +201,7 @@ elif [ -x tests/godot/run.sh ]; then
     else
         skip "GDExtension builds: no Godot extension_api.json ($(tail -n 1 "$log_dir/fetch-godot-deps.log"))"
     fi
+    stage "headless Godot tests (tests/godot/run.sh)"
     bash tests/godot/run.sh >"$log_dir/godot.log" 2>&1
     rc=$?
     cat "$log_dir/godot.log" | tail -n 60
