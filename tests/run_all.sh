@@ -101,19 +101,33 @@ else
     skip "no tests/e2e/test_*.py"
 fi
 
-stage "Windows CLI (axis-mocap.exe, mingw-w64) under Wine, on loopback"
+stage "Windows CLI and unit tests (mingw-w64) under Wine, on loopback"
 t0=$SECONDS
 if ! command -v x86_64-w64-mingw32-g++ >/dev/null; then
     skip "Windows CLI: mingw-w64 not installed"
-elif ! scons -Q -j"$JOBS" core_platform=windows cli >"$log_dir/build-windows-cli.log" 2>&1; then
+elif ! scons -Q -j"$JOBS" core_platform=windows cli tests >"$log_dir/build-windows-cli.log" 2>&1; then
     tail -n 30 "$log_dir/build-windows-cli.log"
-    echo "FAILED: build of axis-mocap.exe"
+    echo "FAILED: build of axis-mocap.exe and unit_tests.exe"
     failed=$((failed + 1))
 else
     passed=$((passed + 1))
-    echo "passed: build of axis-mocap.exe ($((SECONDS - t0)) s)"
+    echo "passed: build of axis-mocap.exe and unit_tests.exe ($((SECONDS - t0)) s)"
     # Without Wine (or where it cannot start a program) every test reports a skip with the reason.
     run_pytest wine tests/windows
+    # The unit tests too (Winsock loopback, threads, files), from the repository root as on Linux.
+    if grep -q '^SKIPPED' "$log_dir/wine.log" || ! command -v wine >/dev/null; then
+        skip "unit_tests.exe under Wine: Wine cannot run programs here (see above)"
+    else
+        # Two cases bound wall-clock time or frames per time window; under Wine on a loaded machine
+        # those bounds measure the machine, so they run on Linux only (counted as one skip).
+        wall_clock="receiver: destruction while connecting*,no heap allocation per frame in steady state"
+        skip "under Wine, the wall-clock-bound unit tests: $wall_clock"
+        WINEPREFIX=${WINEPREFIX:-$PWD/build/wine-prefix} WINEDEBUG=-all timeout -k 10 1200 \
+            wine build/windows-x86_64/tests/unit_tests.exe --no-intro=true --test-case-exclude="$wall_clock" \
+            </dev/null >"$log_dir/unit-windows-wine.log" 2>&1
+        grep -a -E 'ERROR|FATAL|test cases' "$log_dir/unit-windows-wine.log" | head -n 30
+        count_doctest "$log_dir/unit-windows-wine.log"
+    fi
     echo "Wine stage: $((SECONDS - t0)) s"
 fi
 

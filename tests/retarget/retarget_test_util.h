@@ -66,7 +66,7 @@ inline bool file_exists(const std::string& p) {
 }
 
 // ../shared/data relative to the repository root, or $AXIS_SHARED_DATA; empty when absent.
-inline std::string shared_data_dir() {
+static inline std::string shared_data_dir() { // not tests/core/shared_data.h's: internal linkage
     if (const char* env = std::getenv("AXIS_SHARED_DATA")) {
         if (file_exists(env)) {
             return env;
