@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
-"""Check that plugin.cfg and CHANGELOG.md's newest entry carry src/core/version.h's version.
+"""Check that plugin.cfg, CHANGELOG.md's newest entry and `bin/axis-mocap --version` (when it is
+built and knows the option) carry src/core/version.h's version.
 
-Exit 0 and print "version x.y.z: plugin.cfg and CHANGELOG.md agree", else exit 1 naming each
-file that disagrees. `--fix` rewrites plugin.cfg's version line (the changelog needs words).
+Exit 0 and print "version x.y.z: ... agree", else exit 1 naming each place that disagrees.
+`--fix` rewrites plugin.cfg's version line (the changelog needs words).
 """
 import os
 import re
+import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -33,10 +35,20 @@ def main():
     if not newest or newest.group(1) != want:
         errors.append("CHANGELOG.md's newest entry is %r, want a '## %s' section first"
                       % (newest.group(1) if newest else None, want))
+    agree = ["plugin.cfg", "CHANGELOG.md"]
+    cli = os.path.join(REPO, "bin", "axis-mocap")
+    if os.path.isfile(cli):
+        res = subprocess.run([cli, "--version"], capture_output=True, timeout=30)
+        if res.returncode == 0:
+            if want not in res.stdout.decode(errors="replace"):
+                errors.append("axis-mocap --version prints %r, want %r" % (res.stdout.decode().strip(), want))
+            agree.append("axis-mocap --version")
+        else:
+            print("note: bin/axis-mocap has no --version yet, so it is not compared")
     for e in errors:
         print("FAILED: " + e)
     if not errors:
-        print("version %s: plugin.cfg and CHANGELOG.md agree" % want)
+        print("version %s: %s agree" % (want, ", ".join(agree)))
     return 1 if errors else 0
 
 
