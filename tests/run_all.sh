@@ -13,7 +13,7 @@ passed=0 failed=0 skipped=0
 log_dir=build/test-logs
 mkdir -p "$log_dir"
 
-stage() { printf '\n=== %s\n' "$*"; }
+stage() { printf '\n=== %s (at %d s)\n' "$*" "$SECONDS"; }
 skip() { echo "SKIPPED: $*"; skipped=$((skipped + 1)); }
 
 # doctest's summary line: "[doctest] test cases: 12 | 11 passed | 1 failed | 0 skipped"
@@ -54,11 +54,14 @@ run_unit() { # $1 = variant name, $2 = scons args
 
 run_unit release
 
-stage "CLI end-to-end tests (pytest)"
-if ls tests/e2e/test_*.py >/dev/null 2>&1; then
-    python3 -m pytest -q tests/e2e -p no:cacheprovider >"$log_dir/e2e.log" 2>&1
-    tail -n 15 "$log_dir/e2e.log"
-    line=$(tail -n 1 "$log_dir/e2e.log")
+
+# pytest's closing line ("5 passed, 1 skipped in 3.2s") added to the totals.
+run_pytest() { # $1 = log name, $2 = test folder
+    python3 -m pytest -q "$2" -p no:cacheprovider -rs >"$log_dir/$1.log" 2>&1
+    grep -a '^SKIPPED' "$log_dir/$1.log" | head -n 5
+    tail -n 15 "$log_dir/$1.log"
+    local line p f e s
+    line=$(tail -n 1 "$log_dir/$1.log")
     p=$(grep -o '[0-9]* passed' <<<"$line" | grep -o '[0-9]*')
     f=$(grep -o '[0-9]* failed' <<<"$line" | grep -o '[0-9]*')
     e=$(grep -o '[0-9]* error' <<<"$line" | grep -o '[0-9]*')
@@ -66,9 +69,66 @@ if ls tests/e2e/test_*.py >/dev/null 2>&1; then
     passed=$((passed + ${p:-0}))
     failed=$((failed + ${f:-0} + ${e:-0}))
     skipped=$((skipped + ${s:-0}))
-    [ -z "$p$f$e" ] && { echo "FAILED: pytest printed no result"; failed=$((failed + 1)); }
+    [ -z "$p$f$e$s" ] && { echo "FAILED: pytest printed no result"; failed=$((failed + 1)); }
+}
+
+stage "version (src/core/version.h, plugin.cfg, CHANGELOG.md) and tools/ tests"
+if python3 tools/check_version.py; then
+    passed=$((passed + 1))
+else
+    failed=$((failed + 1))
+fi
+run_pytest tools tests/tools
+
+stage "formatting (tools/check_format.sh: clang-format, gdformat, gdlint)"
+if bash tools/check_format.sh >"$log_dir/format.log" 2>&1; then
+    cat "$log_dir/format.log"
+    if grep -q '^SKIPPED' "$log_dir/format.log"; then
+        skipped=$((skipped + 1))
+    else
+        passed=$((passed + 1))
+    fi
+else
+    head -n 40 "$log_dir/format.log"
+    echo "FAILED: formatting (fix with: tools/check_format.sh --fix)"
+    failed=$((failed + 1))
+fi
+
+stage "CLI end-to-end tests (pytest)"
+if ls tests/e2e/test_*.py >/dev/null 2>&1; then
+    run_pytest e2e tests/e2e
 else
     skip "no tests/e2e/test_*.py"
+fi
+
+stage "Windows CLI and unit tests (mingw-w64) under Wine, on loopback"
+t0=$SECONDS
+if ! command -v x86_64-w64-mingw32-g++ >/dev/null; then
+    skip "Windows CLI: mingw-w64 not installed"
+elif ! scons -Q -j"$JOBS" core_platform=windows cli tests >"$log_dir/build-windows-cli.log" 2>&1; then
+    tail -n 30 "$log_dir/build-windows-cli.log"
+    echo "FAILED: build of axis-mocap.exe and unit_tests.exe"
+    failed=$((failed + 1))
+else
+    passed=$((passed + 1))
+    echo "passed: build of axis-mocap.exe and unit_tests.exe ($((SECONDS - t0)) s)"
+    # Without Wine (or where it cannot start a program) every test reports a skip with the reason.
+    run_pytest wine tests/windows
+    # The unit tests too (Winsock loopback, threads, files), from the repository root as on Linux.
+    if grep -q '^SKIPPED' "$log_dir/wine.log" || ! command -v wine >/dev/null; then
+        skip "unit_tests.exe under Wine: Wine cannot run programs here (see above)"
+    else
+        # Two cases bound wall-clock time or frames per time window; under Wine on a loaded machine
+        # those bounds measure the machine, so they run on Linux only (counted as one skip).
+        wall_clock="receiver: destruction while connecting*,no heap allocation per frame in steady state"
+        skip "under Wine, the wall-clock-bound unit tests: $wall_clock"
+        WINEPREFIX=${WINEPREFIX:-$PWD/build/wine-prefix} WINEDEBUG=-all timeout -k 10 1200 \
+            wine build/windows-x86_64/tests/unit_tests.exe --no-intro=true --test-case-exclude="$wall_clock" \
+            </dev/null >"$log_dir/unit-windows-wine.log" 2>&1
+        grep -a -E 'ERROR|FATAL|test cases' "$log_dir/unit-windows-wine.log" | head -n 30
+        count_doctest "$log_dir/unit-windows-wine.log"
+    fi
+    echo "Wine stage: $((SECONDS - t0)) s"
 fi
 
 if [ "${SKIP_SANITIZERS:-0}" = 1 ]; then
@@ -135,9 +195,27 @@ elif [ -x tests/godot/run.sh ]; then
         else
             skip "Windows GDExtension build: mingw-w64 not installed"
         fi
+        # The release zip: the remaining variants (Linux release, Linux arm64), then its checks
+        # (layout, architectures, entry symbols, an empty Godot project using it).
+        stage "release package (tools/package.py) and its checks (tests/package)"
+        if command -v aarch64-linux-gnu-g++ >/dev/null && command -v x86_64-w64-mingw32-g++ >/dev/null; then
+            t0=$SECONDS
+            if python3 tools/package.py --jobs "$JOBS" >"$log_dir/package.log" 2>&1; then
+                passed=$((passed + 1))
+                echo "passed: $(tail -n 1 "$log_dir/package.log") ($((SECONDS - t0)) s)"
+                run_pytest package tests/package
+            else
+                tail -n 30 "$log_dir/package.log"
+                echo "FAILED: release package (tools/package.py)"
+                failed=$((failed + 1))
+            fi
+        else
+            skip "release package: needs g++-aarch64-linux-gnu and mingw-w64"
+        fi
     else
         skip "GDExtension builds: no Godot extension_api.json ($(tail -n 1 "$log_dir/fetch-godot-deps.log"))"
     fi
+    stage "headless Godot tests (tests/godot/run.sh)"
     bash tests/godot/run.sh >"$log_dir/godot.log" 2>&1
     rc=$?
     cat "$log_dir/godot.log" | tail -n 60
