@@ -52,6 +52,23 @@ const HUMANOID := [
 ## A humanoid with Godot's profile names whose rests are rotated arbitrarily (every bone a
 ## different axis and angle, like a rig exported from another tool), joint positions kept: each
 ## offset is expressed in the parent's rotated frame, so the rig still stands upright facing +Z.
+## Every SkeletonProfileHumanoid bone, with the profile's reference pose as the rest: the rig
+## Godot's own retarget, XRBodyModifier3D and XRHandModifier3D are made for.
+static func profile_rig(rig_name: String = "Skeleton3D") -> Skeleton3D:
+	var profile := SkeletonProfileHumanoid.new()
+	var skeleton := Skeleton3D.new()
+	skeleton.name = rig_name
+	for i in profile.bone_size:
+		skeleton.add_bone(profile.get_bone_name(i))
+	for i in profile.bone_size:
+		var parent := profile.get_bone_parent(i)
+		if parent != &"":
+			skeleton.set_bone_parent(i, skeleton.find_bone(parent))
+		skeleton.set_bone_rest(i, profile.get_reference_pose(i))
+	skeleton.reset_bone_poses()
+	return skeleton
+
+
 static func rotated_humanoid_rig() -> Skeleton3D:
 	var skeleton := Skeleton3D.new()
 	skeleton.name = "Skeleton3D"

@@ -4,31 +4,17 @@
 # here the same MappingActions run on a plain UndoRedo, which has the same property API.
 extends "res://test_case.gd"
 
+const Rigs := preload("res://rigs.gd")
+
 const MappingActions := preload("res://addons/axis_mocap/editor/mapping_actions.gd")
 const MappingModel := preload("res://addons/axis_mocap/editor/mapping_model.gd")
-
-
-## A Skeleton3D with Godot's humanoid profile bones in the profile's reference T-pose.
-static func humanoid_skeleton() -> Skeleton3D:
-	var profile := SkeletonProfileHumanoid.new()
-	var skeleton := Skeleton3D.new()
-	skeleton.name = "Skeleton3D"
-	for i in profile.bone_size:
-		skeleton.add_bone(profile.get_bone_name(i))
-	for i in profile.bone_size:
-		var parent := profile.get_bone_parent(i)
-		if parent != &"":
-			skeleton.set_bone_parent(i, skeleton.find_bone(parent))
-		skeleton.set_bone_rest(i, profile.get_reference_pose(i))
-	skeleton.reset_bone_poses()
-	return skeleton
 
 
 var _undo: UndoRedo  # an Object, not reference-counted: freed with the test
 
 
 func _setup() -> Array:
-	var skeleton := humanoid_skeleton()
+	var skeleton := Rigs.profile_rig()
 	add_child(skeleton)
 	_undo = UndoRedo.new()
 	return [skeleton, MocapSkeleton.new(), _undo, MappingActions.new(_undo)]

@@ -4,25 +4,12 @@
 # stream off, posing the rig as its keys say.
 extends "res://test_case.gd"
 
+const Rigs := preload("res://rigs.gd")
+
 const TakeSession := preload("res://addons/axis_mocap/editor/take_session.gd")
 const MappingActions := preload("res://addons/axis_mocap/editor/mapping_actions.gd")
 
 var library_path := ""
-
-
-static func humanoid_skeleton() -> Skeleton3D:
-	var profile := SkeletonProfileHumanoid.new()
-	var skeleton := Skeleton3D.new()
-	skeleton.name = "Skeleton3D"
-	for i in profile.bone_size:
-		skeleton.add_bone(profile.get_bone_name(i))
-	for i in profile.bone_size:
-		var parent := profile.get_bone_parent(i)
-		if parent != &"":
-			skeleton.set_bone_parent(i, skeleton.find_bone(parent))
-		skeleton.set_bone_rest(i, profile.get_reference_pose(i))
-	skeleton.reset_bone_poses()
-	return skeleton
 
 
 ## Scene: receiver (simulator), Rig/Skeleton3D/AxisMocapModifier3D, AnimationPlayer (root: this node).
@@ -35,7 +22,7 @@ func _scene() -> Dictionary:
 	var rig := Node3D.new()
 	rig.name = "Rig"
 	add_child(rig)
-	var skeleton := humanoid_skeleton()
+	var skeleton := Rigs.profile_rig()
 	rig.add_child(skeleton)
 	var mocap := MocapSkeleton.new()
 	var undo := UndoRedo.new()

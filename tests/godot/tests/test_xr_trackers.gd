@@ -2,6 +2,8 @@
 # AxisMocapModifier3D, XRHandModifier3D against the stream, lifecycle, names, XRNode3D.
 extends "res://test_case.gd"
 
+const Rigs := preload("res://rigs.gd")
+
 const SIM_RATE := 8 # Hz: a new pose every few frames, so most frames see a settled stream
 
 var receiver: AxisMocapReceiver
@@ -45,23 +47,6 @@ func make_receiver(rate: int = SIM_RATE) -> AxisMocapReceiver:
 	r.simulate = true
 	r.simulator_rate = rate
 	return r
-
-
-## Every SkeletonProfileHumanoid bone, with the profile's reference pose as the rest: the rig
-## XRBodyModifier3D and XRHandModifier3D are made for.
-static func profile_rig(rig_name: String) -> Skeleton3D:
-	var profile := SkeletonProfileHumanoid.new()
-	var skeleton := Skeleton3D.new()
-	skeleton.name = rig_name
-	for i in profile.bone_size:
-		skeleton.add_bone(profile.get_bone_name(i))
-	for i in profile.bone_size:
-		var parent := profile.get_bone_parent(i)
-		if parent != &"":
-			skeleton.set_bone_parent(i, skeleton.find_bone(parent))
-		skeleton.set_bone_rest(i, profile.get_reference_pose(i))
-	skeleton.reset_bone_poses()
-	return skeleton
 
 
 func add_axis_modifier(skeleton: Skeleton3D) -> MocapSkeleton:
@@ -114,7 +99,7 @@ func world_rotations(skeleton: Skeleton3D) -> Array[Quaternion]:
 func test_body_modifier_matches_axis_modifier_within_one_degree() -> void:
 	receiver = make_receiver()
 	add_child(receiver)
-	var axis_rig := profile_rig("AxisRig")
+	var axis_rig := Rigs.profile_rig("AxisRig")
 	add_child(axis_rig)
 	add_axis_modifier(axis_rig)
 	check(await wait_until(func(): return receiver.get_xr_tracker_name(0) != ""), "body tracker published")
@@ -122,7 +107,7 @@ func test_body_modifier_matches_axis_modifier_within_one_degree() -> void:
 	var node := XRNode3D.new()
 	node.tracker = tracker_name
 	add_child(node)
-	var xr_rig := profile_rig("XrRig")
+	var xr_rig := Rigs.profile_rig("XrRig")
 	node.add_child(xr_rig)
 	var body := XRBodyModifier3D.new()
 	body.body_tracker = tracker_name
@@ -174,7 +159,7 @@ func test_hand_modifier_curls_fingers_like_the_stream() -> void:
 	if tracker == null:
 		return
 	check_eq(tracker.hand, XRPositionalTracker.TRACKER_HAND_LEFT, "tracker hand")
-	var rig := profile_rig("HandRig")
+	var rig := Rigs.profile_rig("HandRig")
 	add_child(rig)
 	var hand := XRHandModifier3D.new()
 	hand.hand_tracker = hand_name # before entering the tree: the modifier reads the hand side then
@@ -382,7 +367,7 @@ func test_demo_xr_mannequin_follows_the_performer() -> void:
 	check_eq(script.reload(), OK, "demo_project/xr_mannequin.gd compiles")
 	receiver = make_receiver()
 	add_child(receiver)
-	var axis_rig := profile_rig("AxisRig")
+	var axis_rig := Rigs.profile_rig("AxisRig")
 	add_child(axis_rig)
 	add_axis_modifier(axis_rig)
 	check(await wait_until(func(): return receiver.get_xr_tracker_name(0) != ""), "body tracker published")
