@@ -9,26 +9,12 @@
 #include "core/retarget/source_pose.h"
 
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <string>
 
 namespace axis::cli {
 
 namespace {
-
-int usage() {
-    std::fprintf(
-        stderr,
-        "usage: axis-mocap bvh FILE -o OUT.bvh [--avatar N] [--order YXZ] [--skeleton studio|neuron]\n"
-        "                      [--rate HZ]\n"
-        "  FILE is a capture (.axcap) or raw stream file. Without --avatar, the first avatar\n"
-        "  with a BVH frame. Joint offsets come from the stream when its frames carry\n"
-        "  displacement, else from the standard skeleton. Frames missing from the stream\n"
-        "  (frame_index gaps) repeat the previous pose, so the file keeps the stream's timing.\n"
-        "  --rate: frame rate when FILE has no receive times (raw files); default 60.\n");
-    return 2;
-}
 
 // The skeleton of the stream: its kind and order, and the joint offsets its first frame carries.
 SourceSkeleton stream_skeleton(SkeletonKind kind, RotationOrder order, const BvhFrame& first) {
@@ -46,49 +32,38 @@ int run_bvh(int argc, char** argv) {
     std::string file, out_path;
     int64_t avatar = -1;
     RotationOrder order = kDefaultRotationOrder;
-    SkeletonKind kind = SkeletonKind::AxisStudio;
+    int skeleton_choice = 0;
     double rate = 60;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "-o" && i + 1 < argc) {
-            out_path = argv[++i];
-        } else if (a == "--avatar" && i + 1 < argc) {
-            char* end = nullptr;
-            avatar = std::strtoll(argv[++i], &end, 10);
-            if (*end != '\0' || avatar < 0) {
-                return usage();
-            }
-        } else if (a == "--order" && i + 1 < argc) {
-            auto o = parse_rotation_order(argv[++i]);
-            if (!o) {
-                return usage();
-            }
-            order = *o;
-        } else if (a == "--skeleton" && i + 1 < argc) {
-            const std::string k = argv[++i];
-            if (k != "studio" && k != "neuron") {
-                return usage();
-            }
-            kind = k == "neuron" ? SkeletonKind::AxisNeuron : SkeletonKind::AxisStudio;
-        } else if (a == "--rate" && i + 1 < argc) {
-            rate = std::atof(argv[++i]);
-            if (!(rate > 0 && rate <= 10000)) {
-                return usage();
-            }
-        } else if (file.empty() && (a == "-" || a[0] != '-')) {
-            file = a;
-        } else {
-            return usage();
-        }
+    ArgParser args(
+        "bvh", "FILE -o OUT.bvh [--avatar N] [--order YXZ] [--skeleton studio|neuron] [--rate HZ]",
+        "One avatar's BVH frames of a capture (.axcap) or raw stream file as a BVH motion file.\n"
+        "Without --avatar, the first avatar with a BVH frame. Joint offsets come from the stream when\n"
+        "its frames carry displacement, else from the standard skeleton. Frames missing from the\n"
+        "stream (frame_index gaps) repeat the previous pose, so the file keeps the stream's timing.");
+    args.single_positional("FILE", "a capture or raw stream file (- for stdin)", file);
+    args.text("-o,--output", "OUT.bvh", "the BVH file to write (required)", out_path);
+    args.integer("--avatar", "N", "this avatar index (default: the first with a BVH frame)", 0, UINT32_MAX,
+                 avatar);
+    add_order_option(args, "the stream's BVH rotation order (default YXZ)", {&order});
+    args.choice("--skeleton", "the stream's skeleton: Axis Studio or Axis Neuron (default studio)",
+                {"studio", "neuron"}, skeleton_choice);
+    args.number("--rate", "HZ", "frame rate when FILE has no receive times (raw files); default 60", 0.001,
+                10000, rate);
+    if (int rc = args.parse(argc, argv); rc >= 0) {
+        return rc;
     }
-    if (file.empty() || out_path.empty()) {
-        return usage();
+    if (file.empty()) {
+        return args.usage_error("no FILE");
     }
+    if (out_path.empty()) {
+        return args.usage_error("no output: give -o OUT.bvh");
+    }
+    const SkeletonKind kind = skeleton_choice == 1 ? SkeletonKind::AxisNeuron : SkeletonKind::AxisStudio;
     FileFrameReader reader;
     std::string error;
     if (!reader.open(file, &error)) {
-        std::fprintf(stderr, "axis-mocap bvh: %s\n", error.c_str());
-        return 1;
+        print_error("bvh", error);
+        return kExitError;
     }
     auto frame = std::make_unique<AnyFrame>();
     auto pose = std::make_unique<SourcePose>();
@@ -136,24 +111,24 @@ int run_bvh(int argc, char** argv) {
         last_time = time;
     }
     if (reader.read_failed()) {
-        std::fprintf(stderr, "axis-mocap bvh: reading %s failed part-way\n", file.c_str());
-        return 1;
+        print_error("bvh", "reading " + file + " failed part-way: " + reader.error());
+        return kExitError;
     }
     if (!started || frames == 0) {
-        std::fprintf(stderr, "axis-mocap bvh: no BVH frame%s in %s\n",
-                     avatar >= 0 ? (" of avatar " + std::to_string(avatar)).c_str() : "", file.c_str());
-        return 1;
+        print_error("bvh", "no BVH frame" + (avatar >= 0 ? " of avatar " + std::to_string(avatar) : "") +
+                               " in " + file);
+        return kExitError;
     }
     BvhFile out;
     const double frame_time = reader.is_capture() ? 0 : 1.0 / rate; // captures: the mean interval
     if (!take.to_bvh(out, frame_time, &error) || !write_bvh_file(out_path, out, &error)) {
-        std::fprintf(stderr, "axis-mocap bvh: %s\n", error.c_str());
-        return 1;
+        print_error("bvh", error);
+        return kExitError;
     }
     std::fprintf(stderr, "bvh: avatar %lld, %llu frames (%llu missing filled), %.6f s per frame -> %s\n",
                  static_cast<long long>(avatar), static_cast<unsigned long long>(frames + filled),
                  static_cast<unsigned long long>(filled), out.frame_time, out_path.c_str());
-    return 0;
+    return kExitOk;
 }
 
 } // namespace

@@ -2,6 +2,7 @@
 // every reply as a JSON line (protocol.md §14, docs/remote_control.md).
 #include "command.h"
 #include "net_cli.h"
+#include "terminal_text.h"
 
 #include "core/net/receiver.h"
 #include "core/net/socket.h"
@@ -10,24 +11,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <thread>
 
 namespace axis::cli {
 
 namespace {
-
-int usage() {
-    std::fprintf(stderr,
-                 "usage: axis-mocap command HOST:PORT ACTION [--avatar NAME] [--take NAME] [--manual]\n"
-                 "                          [--cancel | --next] [--timeout MS] [--udp LOCAL_PORT]\n"
-                 "  ACTION: zero-position, calibrate, start-capture, stop-capture, start-recording,\n"
-                 "  stop-recording, resume-posture (or --raw WIRE_NAME). Prints each reply as a JSON line;\n"
-                 "  exits 0 on a Result with code 0, 1 on a non-zero code, no reply or no connection.\n"
-                 "  Over TCP the command goes up the BVH connection to HOST:PORT; with --udp the receiver\n"
-                 "  binds LOCAL_PORT and sends datagrams to HOST:PORT.\n");
-    return 2;
-}
 
 bool action_command(const std::string& action, std::string& out) {
     namespace rc = remote_command;
@@ -91,72 +79,76 @@ void print_event(const RemoteEvent& ev) {
 }
 
 int run_command(int argc, char** argv) {
-    if (argc < 3) {
-        return usage();
-    }
     ReceiverConfig cfg;
-    if (!parse_tcp_target(argv[1], cfg)) {
-        std::fprintf(stderr, "axis-mocap command: '%s' is not HOST:PORT\n", argv[1]);
-        return 2;
-    }
     RemoteRequest request;
-    const std::string action = argv[2];
-    int first_option = 3;
-    if (action == "--raw" && argc > 3) {
-        request.command = argv[3];
-        first_option = 4;
-    } else if (!action_command(action, request.command)) {
-        std::fprintf(stderr, "axis-mocap command: unknown action '%s'\n", action.c_str());
-        return usage();
-    }
+    std::string target, action, raw, take, operation;
     bool manual = false;
-    std::string take, operation;
-    for (int i = first_option; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-        if (a == "--avatar") {
-            const char* v = value();
-            if (!v) {
-                return usage();
-            }
-            request.avatar_name = v;
-        } else if (a == "--take") {
-            const char* v = value();
-            if (!v) {
-                return usage();
-            }
-            take = v;
-        } else if (a == "--manual") {
-            manual = true;
-        } else if (a == "--cancel" || a == "--next") {
-            operation = a == "--cancel" ? "Cancel" : "Next";
-        } else if (a == "--timeout") {
-            const char* v = value();
-            char* end = nullptr;
-            long ms = v ? std::strtol(v, &end, 10) : 0;
-            if (!v || *end || ms < 1 || ms > 3600000) {
-                std::fprintf(stderr, "axis-mocap command: --timeout wants milliseconds (1 to 3600000)\n");
-                return 2;
-            }
-            cfg.command_timeout_ms = int(ms);
-        } else if (a == "--udp") {
-            const char* v = value();
-            char* end = nullptr;
-            long port = v ? std::strtol(v, &end, 10) : -1;
-            if (!v || *end || port < 0 || port > 65535) {
-                std::fprintf(stderr, "axis-mocap command: --udp wants a local port\n");
-                return 2;
-            }
-            cfg.transport = Transport::Udp;
-            cfg.command_host = cfg.host;
-            cfg.command_port = cfg.port;
-            // Replies come back to this port; stay on loopback when Axis Studio is local.
-            cfg.host = cfg.command_host.rfind("127.", 0) == 0 || cfg.command_host == "localhost" ? "127.0.0.1"
-                                                                                                 : "0.0.0.0";
-            cfg.port = uint16_t(port);
-        } else {
-            return usage();
-        }
+    uint16_t udp_port = 0;
+    ArgParser args(
+        "command", "HOST:PORT (ACTION | --raw WIRE_NAME) [options]",
+        "Sends one remote-control command to Axis Studio (or `serve`) and prints each reply as a JSON\n"
+        "line. Exits 0 on a Result with code 0, 1 on a non-zero code, no reply or no connection.\n"
+        "Over TCP the command goes up the BVH connection to HOST:PORT; with --udp PORT it binds that\n"
+        "local port and sends datagrams to HOST:PORT.");
+    args.positional("HOST:PORT ACTION",
+                    "ACTION: zero-position, calibrate, start-capture, stop-capture, start-recording, "
+                    "stop-recording, resume-posture",
+                    [&](const std::string& v, std::string& why) {
+                        if (target.empty()) {
+                            if (!parse_tcp_target(v, cfg)) {
+                                why = "'" + v + "' is not HOST:PORT (port 1..65535)";
+                                return false;
+                            }
+                            target = v;
+                        } else if (action.empty()) {
+                            if (!action_command(v, request.command)) {
+                                why = "unknown action '" + v + "'";
+                                return false;
+                            }
+                            action = v;
+                        } else {
+                            why = "only one ACTION ('" + v + "')";
+                            return false;
+                        }
+                        return true;
+                    });
+    args.text("--raw", "WIRE_NAME", "a command not listed, by its wire name, instead of ACTION", raw);
+    args.text("--avatar", "NAME", "the avatar the command is for", request.avatar_name);
+    args.text("--take", "NAME", "start-recording: the take's name", take);
+    args.flag("--manual", "calibrate: manual rather than automatic", manual);
+    args.add("--cancel", "", "calibrate: cancel the running calibration",
+             [&](const std::string&, std::string&) {
+                 operation = "Cancel";
+                 return true;
+             });
+    args.add("--next", "", "calibrate: go on to the next pose", [&](const std::string&, std::string&) {
+        operation = "Next";
+        return true;
+    });
+    args.integer("--timeout", "MS", "the \"no reply\" time in milliseconds (1..3600000)", 1, 3600000,
+                 cfg.command_timeout_ms);
+    args.port("--udp", "over UDP: receive the replies on this local port (0: any free port)", udp_port, true);
+    if (int rc = args.parse(argc, argv); rc >= 0) {
+        return rc;
+    }
+    if (target.empty()) {
+        return args.usage_error("no HOST:PORT");
+    }
+    if (action.empty() == raw.empty()) {
+        return args.usage_error(action.empty() ? "no ACTION (or --raw WIRE_NAME)"
+                                               : "give ACTION or --raw, not both");
+    }
+    if (!raw.empty()) {
+        request.command = raw;
+    }
+    if (args.given("--udp")) {
+        cfg.transport = Transport::Udp;
+        cfg.command_host = cfg.host;
+        cfg.command_port = cfg.port;
+        // Replies come back to this port; stay on loopback when Axis Studio is local.
+        cfg.host = cfg.command_host.rfind("127.", 0) == 0 || cfg.command_host == "localhost" ? "127.0.0.1"
+                                                                                             : "0.0.0.0";
+        cfg.port = udp_port;
     }
     if (request.command == remote_command::kCalibrateMotion) {
         request.params.push_back({"RunModel", manual ? "Manual" : "Auto"});
@@ -171,8 +163,8 @@ int run_command(int argc, char** argv) {
     Receiver rx;
     std::string error;
     if (!rx.start(cfg, &error)) {
-        std::fprintf(stderr, "axis-mocap command: %s\n", error.c_str());
-        return 1;
+        print_error("command", error);
+        return kExitError;
     }
     install_interrupt_handler();
     // Wait for the network thread to report the connection (UDP: its socket loop running), so the
@@ -195,8 +187,8 @@ int run_command(int argc, char** argv) {
         }
     }
     if (!up) {
-        std::fprintf(stderr, "axis-mocap command: could not connect to %s: %s\n", argv[1], why.c_str());
-        return 1;
+        print_error("command", "could not connect to " + target + ": " + terminal_safe(why));
+        return kExitError;
     }
     const uint32_t id = rx.send_command(request);
     int status = -1;
@@ -213,7 +205,8 @@ int run_command(int argc, char** argv) {
         if (ev.stage == RemoteStage::Result) {
             status = ev.code == 0 ? 0 : 1;
         } else if (ev.stage == RemoteStage::NoReply || ev.stage == RemoteStage::SendFailed) {
-            std::fprintf(stderr, "axis-mocap command: %s: %s\n", request.command.c_str(), ev.message.c_str());
+            // The message may come from the network: escaped for the terminal.
+            print_error("command", terminal_safe(request.command) + ": " + terminal_safe(ev.message));
             status = 1;
         }
     }
@@ -231,8 +224,8 @@ int run_command(int argc, char** argv) {
     }
     rx.stop();
     if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-        std::fprintf(stderr, "axis-mocap command: cannot write the replies\n");
-        return 1;
+        print_error("command", "cannot write the replies");
+        return kExitError;
     }
     return status < 0 ? 1 : status;
 }

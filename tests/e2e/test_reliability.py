@@ -414,15 +414,24 @@ def test_replay_waits_for_a_far_future_chunk_instead_of_overflowing(tmp_path):
     (["serve", "--rate", "0"], "--rate"),
     (["serve", "--split", "1e3"], "--split"),
     (["dump", "--sim", "--bogus"], "--bogus"),
+    (["bvh", "x.axcap", "-o", "x.bvh", "--avatar", "-1"], "--avatar"),
+    (["bvh", "x.axcap", "-o", "x.bvh", "--rate", "nan"], "--rate"),
+    (["bvh", "x.axcap", "-o", "x.bvh", "--skeleton", "foo"], "--skeleton"),
+    (["command", "127.0.0.1:7001", "zero-position", "--timeout", "5s"], "--timeout"),
+    (["command", "127.0.0.1:7001", "zero-position", "--udp", "70000"], "--udp"),
+    (["command", "127.0.0.1:99999", "zero-position"], "HOST:PORT"),
 ])
 def test_bad_numbers_and_options_are_rejected_naming_the_option(args, option):
     res = run(*args)
     assert res.returncode == 2, res.stderr.decode()
-    assert option.encode() in res.stderr
+    # The first line is the error itself (not a usage text that happens to list the option).
+    first = res.stderr.splitlines()[0]
+    assert first.startswith(b"axis-mocap %s: " % args[0].encode()) and option.encode() in first, first
     assert res.stdout == b""
 
 
-@pytest.mark.parametrize("command", ["serve", "record", "replay", "dump", "csv", "decode", "bench"])
+@pytest.mark.parametrize("command", ["serve", "record", "replay", "dump", "csv", "decode", "bench", "bvh",
+                                     "command"])
 def test_help_goes_to_stdout_and_version_exists(command):
     res = run(command, "--help")
     assert res.returncode == 0
