@@ -40,6 +40,14 @@ std::string shared_data_dir() {
     return {};
 }
 
+bool shared_data_absent(const char* what) {
+    if (!shared_data_dir().empty()) {
+        return false;
+    }
+    std::printf("SKIPPED: %s: ../shared/data not found (set AXIS_SHARED_DATA)\n", what);
+    return true;
+}
+
 bool read_text_file(const std::string& path, std::string& out) {
     FILE* f = std::fopen(path.c_str(), "rb");
     if (!f) {

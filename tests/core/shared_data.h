@@ -8,6 +8,10 @@ namespace axis::test {
 
 // The data directory with a trailing '/', or "" when it cannot be found.
 std::string shared_data_dir();
+// True when that directory is absent, after printing "SKIPPED: <what> ..." once per call site.
+// For doctest's skip decorator, so a missing directory shows in the run's skipped count:
+//   TEST_CASE("..." * doctest::skip(axis::test::shared_data_absent("what the test checks")))
+bool shared_data_absent(const char* what);
 // Whole file contents, or false.
 bool read_text_file(const std::string& path, std::string& out);
 

@@ -1,4 +1,4 @@
-// The two 59-joint bone tables, checked against protocol.md §5 and, when present, against the
+// The two 59-joint bone tables, checked against docs/protocol.md §5 and, when present, against the
 // reference BVH hierarchies in ../shared/data (parsed here with a minimal reader of our own).
 #include "core/protocol/bone_table.h"
 #include "shared_data.h"
@@ -83,7 +83,7 @@ void check_against_file(SkeletonKind kind, const char* file) {
 
 } // namespace
 
-TEST_CASE("Axis Studio bone table matches protocol.md §5.1") {
+TEST_CASE("Axis Studio bone table matches docs/protocol.md §5.1") {
     const BoneTable& t = bone_table(SkeletonKind::AxisStudio);
     CHECK(t.kind == SkeletonKind::AxisStudio);
     CHECK(t.names[0] == "Hips");
@@ -128,7 +128,7 @@ TEST_CASE("Axis Neuron (legacy) bone table: Spine3, no Neck1, shoulders under Sp
     }
 }
 
-TEST_CASE("legacy calc body-part order maps onto BVH indices (protocol.md §5.3)") {
+TEST_CASE("legacy calc body-part order maps onto BVH indices (docs/protocol.md §5.3)") {
     CHECK(legacy_calc_to_bvh_index(0) == 0);
     CHECK(legacy_calc_to_bvh_index(7) == find_bone(SkeletonKind::AxisStudio, "RightShoulder"));
     CHECK(legacy_calc_to_bvh_index(14) == find_bone(SkeletonKind::AxisStudio, "LeftHand"));
@@ -144,7 +144,8 @@ TEST_CASE("legacy calc body-part order maps onto BVH indices (protocol.md §5.3)
     CHECK(std::count(seen.begin(), seen.end(), 1) == kBoneCount); // a permutation
 }
 
-TEST_CASE("bone tables match ../shared/data hierarchies (skips when absent)") {
+TEST_CASE("bone tables match ../shared/data hierarchies (skips when absent)" *
+          doctest::skip(axis::test::shared_data_absent("bone tables match ../shared/data hierarchies"))) {
     check_against_file(SkeletonKind::AxisStudio, "axis_hierarchy_PNS.bvh");
     check_against_file(SkeletonKind::AxisNeuron, "axis_hierarchy_PN_Pro.bvh");
 }

@@ -122,7 +122,7 @@ TEST_CASE("generation A header (1.0.0.3) decodes its wider fields") {
     CHECK(std::memcmp(f.values.data(), src.values.data(), 180 * 4) == 0);
 }
 
-TEST_CASE("generation B byte layout matches protocol.md §2.2") {
+TEST_CASE("generation B byte layout matches docs/protocol.md §2.2") {
     BvhFrame src = make_bvh(true, true, 0x01020304, "abc", 0x0A0B0C0D, 9);
     src.raw50 = 0x11223344;
     src.raw58 = 0x55667788;

@@ -39,7 +39,9 @@ std::vector<std::vector<std::string>> motion_rows(const std::string& text) {
 
 } // namespace
 
-TEST_CASE("real Axis Neuron motion rows as string and binary frames (skips without ../shared)") {
+TEST_CASE("real Axis Neuron motion rows as string and binary frames (skips without ../shared)" *
+          doctest::skip(
+              axis::test::shared_data_absent("real Axis Neuron motion rows as string and binary frames"))) {
     std::string dir = shared_data_dir();
     if (dir.empty()) {
         MESSAGE("../shared/data not found: skipping");

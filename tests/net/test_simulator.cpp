@@ -205,7 +205,9 @@ TEST_CASE("simulator: a capture source replays its chunks with their timing, and
     std::remove(path.c_str());
 }
 
-TEST_CASE("simulator: an Axis Neuron BVH file source streams the file's rows") {
+TEST_CASE("simulator: an Axis Neuron BVH file source streams the file's rows" *
+          doctest::skip(axis::test::shared_data_absent(
+              "simulator: an Axis Neuron BVH file source streams the file's rows"))) {
     const std::string dir = test::shared_data_dir();
     if (dir.empty()) {
         MESSAGE("skipped: ../shared/data not found");

@@ -186,7 +186,7 @@ const BoneTable& axis_neuron() {
     return table;
 }
 
-// protocol.md §5.3: Axis Neuron calc order. The head/neck/spine chain runs top-down there.
+// docs/protocol.md §5.3: Axis Neuron calc order. The head/neck/spine chain runs top-down there.
 constexpr int kLegacyCalcToBvh[kBoneCount] = {
     0,  1,  2,  3,  4,  5,  6,  13, 14, 15, 16, 36, 37, 38, 39, 12, 11, 10, 9,  8,
     7,  17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35,

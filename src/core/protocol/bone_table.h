@@ -1,4 +1,4 @@
-// The two 59-joint source skeletons that Axis software streams (protocol.md §5).
+// The two 59-joint source skeletons that Axis software streams (docs/protocol.md §5).
 #pragma once
 
 #include <array>
@@ -28,7 +28,7 @@ const BoneTable& bone_table(SkeletonKind kind);
 // Index of the bone called `name` in that skeleton, or -1.
 int find_bone(SkeletonKind kind, std::string_view name);
 
-// Axis Neuron calc frames order body parts differently from the BVH payload (protocol.md §5.3).
+// Axis Neuron calc frames order body parts differently from the BVH payload (docs/protocol.md §5.3).
 // Maps a legacy calc body-part index to the BVH joint index.
 int legacy_calc_to_bvh_index(int calc_index);
 

@@ -34,7 +34,7 @@ struct BvhFrame {
     std::optional<Timecode> timecode; // from raw54; absent when 0
     std::array<float, kMaxBvhValues> values{};
 
-    // Per-bone accessors over the value layout (180/186/354/360, protocol.md §2.5).
+    // Per-bone accessors over the value layout (180/186/354/360, docs/protocol.md §2.5).
     // Bones are 0..joint_count()-1 in the order of bone_table().
     int joint_count() const;
     bool has_position(int bone) const;  // Hips always; others only with_disp

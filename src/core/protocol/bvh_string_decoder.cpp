@@ -17,7 +17,7 @@ bool fail(std::string* error, const char* message) {
     return false;
 }
 
-// The four layouts of protocol.md §2.5; any other count is taken as rotations only.
+// The four layouts of docs/protocol.md §2.5; any other count is taken as rotations only.
 void infer_layout(int count, bool& with_disp, bool& with_ref) {
     with_disp = count == 354 || count == 360;
     with_ref = count == 186 || count == 360;

@@ -14,7 +14,7 @@ int calc_block_size(uint32_t category, uint32_t mask) {
         return size;
     }
     if (category == 2) {
-        // "PNL" layout (protocol.md §4.2): framed and sized, fields not decoded.
+        // "PNL" layout (docs/protocol.md §4.2): framed and sized, fields not decoded.
         static constexpr int kBytes[8] = {4, 4, 4, 16, 12, 12, 12, 4};
         int size = 0;
         for (int bit = 0; bit < 8; ++bit) {

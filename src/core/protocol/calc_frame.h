@@ -13,7 +13,7 @@ namespace axis {
 
 constexpr int kMaxCalcBodyParts = 60;
 
-// Mask bits of byte 54 for category 1 ("PNS"), in wire order inside a block (protocol.md §4.2).
+// Mask bits of byte 54 for category 1 ("PNS"), in wire order inside a block (docs/protocol.md §4.2).
 enum CalcField : uint8_t {
     kCalcUnknown01 = 0x01,  // 4 bytes, meaning unknown, kept raw
     kCalcSensorQuat = 0x02, // x, y, z, w

@@ -60,7 +60,7 @@ bool decode_bvh(const uint8_t* p, size_t size, BvhFrame& out, std::string* error
         return fail(error, "BVH frame shorter than 64 + 4 * DataCount");
     }
     if (gen_a) {
-        // Generation A (protocol.md §2.3): wider fields, no frame index.
+        // Generation A (docs/protocol.md §2.3): wider fields, no frame index.
         out.generation = HeaderGeneration::A;
         out.with_disp = wire::u32(p + 10) != 0;
         out.with_ref = wire::u32(p + 14) != 0;

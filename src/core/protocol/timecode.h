@@ -1,4 +1,4 @@
-// SMTPE-like timecode packed into u32@54 of a BVH header (protocol.md §2.6).
+// SMTPE-like timecode packed into u32@54 of a BVH header (docs/protocol.md §2.6).
 #pragma once
 
 #include <cstdint>

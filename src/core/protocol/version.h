@@ -1,4 +1,4 @@
-// DATA_VER: four bytes on the wire, b2 b3 b4 b5 = build, revision, minor, major (protocol.md §2.1).
+// DATA_VER: four bytes on the wire, b2 b3 b4 b5 = build, revision, minor, major (docs/protocol.md §2.1).
 #pragma once
 
 #include <cstdint>

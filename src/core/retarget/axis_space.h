@@ -1,6 +1,6 @@
 // The one conversion from Axis space to Godot space, used by everything downstream.
 //
-// Axis space (BVH stream and files, protocol.md §6): Y up, +Z the character's forward, +X the
+// Axis space (BVH stream and files, docs/protocol.md §6): Y up, +Z the character's forward, +X the
 // character's left, centimetres, right-handed.
 // Godot space (SkeletonProfileHumanoid reference pose): Y up, the character faces +Z, right-handed,
 // so the character's left is +X (the viewer's right when the default camera looks down -Z), metres.

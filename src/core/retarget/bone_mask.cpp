@@ -5,7 +5,7 @@
 namespace axis {
 
 BoneGroup bone_group(int b) {
-    // Finger indices are the same in both skeletons (protocol.md §5.1, §5.2).
+    // Finger indices are the same in both skeletons (docs/protocol.md §5.1, §5.2).
     static const BoneGroup right[] = {kGroupRightThumb, kGroupRightIndex, kGroupRightMiddle, kGroupRightRing,
                                       kGroupRightPinky};
     static const BoneGroup left[] = {kGroupLeftThumb, kGroupLeftIndex, kGroupLeftMiddle, kGroupLeftRing,

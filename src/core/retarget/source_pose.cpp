@@ -51,7 +51,7 @@ void pose_from_frame(const SourceSkeleton& skeleton, const BvhFrame& frame, Sour
         }
     }
     if (frame.with_ref) {
-        // The reference node is the parent of Hips (protocol.md §2.5).
+        // The reference node is the parent of Hips (docs/protocol.md §2.5).
         glm::quat rr = axis_to_godot_rotation(euler_to_quat(frame.reference_euler(), skeleton.order));
         glm::vec3 rp = axis_to_godot_position(frame.reference_position());
         out.local_position[0] = rp + rr * out.local_position[0];
