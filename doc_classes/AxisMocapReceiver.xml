@@ -126,7 +126,7 @@
 			Number of avatars the simulator sends, named [code]chr00[/code], [code]chr01[/code], ...
 		</member>
 		<member name="simulator_packets" type="int" setter="set_simulator_packets" getter="get_simulator_packets" enum="AxisMocapReceiver.SimulatorPackets" default="0">
-			What the simulator sends: binary BVH (the default), BVH string frames, or calculation ("Calc") frames. With Calc only, [method get_calc_frame] and [signal calc_frame_received] have data but there is no BVH pose for modifiers; use a second receiver for that. Changing it while simulating restarts.
+			What the simulator sends: binary BVH (the default), BVH string frames, calculation ("Calc") frames, or binary BVH and Calc together (one of each per avatar and frame, as Axis Studio sends with both broadcasts on one connection). With Calc only, [method get_calc_frame] and [signal calc_frame_received] have data but there is no BVH pose for modifiers. Changing it while simulating restarts.
 		</member>
 		<member name="simulator_rate" type="int" setter="set_simulator_rate" getter="get_simulator_rate" default="60">
 			Frames per second the simulator sends.
@@ -219,6 +219,9 @@
 		</constant>
 		<constant name="SIMULATOR_PACKETS_CALC" value="2" enum="SimulatorPackets">
 			Axis Studio calculation frames (sensor and bone quaternions, gyro, acceleration, velocity, position per body part).
+		</constant>
+		<constant name="SIMULATOR_PACKETS_BVH_AND_CALC" value="3" enum="SimulatorPackets">
+			Binary BVH frames and Calc frames of the same instant: modifiers get a pose and the Calc plot gets data from one receiver.
 		</constant>
 	</constants>
 </class>

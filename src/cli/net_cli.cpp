@@ -37,7 +37,7 @@ void install_interrupt_handler() {
 }
 
 const char* const kSimOptionsUsage =
-    "[--kind bvh|bvh-a|string|calc] [--rate 60|90|120|240] [--avatars N] [--names a,b,...] [--order YXZ] "
+    "[--kind bvh|bvh-a|string|calc|bvh+calc] [--rate 60|90|120|240] [--avatars N] [--names a,b,...] [--order YXZ] "
     "[--no-disp] [--ref] [--bvh FILE | --capture FILE] [--once]";
 
 bool parse_sim_option(int argc, char** argv, int& i, SimulatorConfig& sim, std::string& error) {
@@ -52,8 +52,8 @@ bool parse_sim_option(int argc, char** argv, int& i, SimulatorConfig& sim, std::
     long n = 0;
     if (a == "--kind") {
         const char* v = value();
-        if (v && !parse_sim_packet_kind(v, sim.kind)) {
-            error = std::string("unknown --kind '") + v + "' (bvh, bvh-a, string, calc)";
+        if (v && !parse_sim_packets(v, sim)) {
+            error = std::string("unknown --kind '") + v + "' (bvh, bvh-a, string, calc, or bvh+calc)";
         }
     } else if (a == "--rate") {
         const char* v = value();

@@ -21,7 +21,7 @@ void install_interrupt_handler();
 
 // Parses one simulator option at argv[i] (advancing i past its value). False if argv[i] is not
 // a simulator option; `error` is set when it is one but its value is bad.
-//   --kind bvh|bvh-a|string|calc  --rate HZ  --avatars N  --names a,b,c  --order YXZ
+//   --kind bvh|bvh-a|string|calc|bvh+calc  --rate HZ  --avatars N  --names a,b,c  --order YXZ
 //   --no-disp  --ref  --bvh FILE  --capture FILE  --once
 bool parse_sim_option(int argc, char** argv, int& i, SimulatorConfig& sim, std::string& error);
 extern const char* const kSimOptionsUsage;

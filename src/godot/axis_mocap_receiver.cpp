@@ -156,6 +156,7 @@ bool AxisMocapReceiver::start() {
     config.sim.kind = simulator_packets == SIMULATOR_PACKETS_CALC         ? axis::SimPacketKind::Calc
                       : simulator_packets == SIMULATOR_PACKETS_BVH_STRING ? axis::SimPacketKind::String
                                                                           : axis::SimPacketKind::BvhB;
+    config.sim.with_calc = simulator_packets == SIMULATOR_PACKETS_BVH_AND_CALC;
 
     // A fresh core receiver per start: avatars, mailboxes and stats describe this session only.
     receiver = std::make_unique<axis::Receiver>();
@@ -503,7 +504,7 @@ void AxisMocapReceiver::_bind_methods() {
     ADD_PROPERTY(PropertyInfo(Variant::INT, "simulator_rate", PROPERTY_HINT_RANGE, "1,240,1,suffix:Hz"),
                  "set_simulator_rate", "get_simulator_rate");
     ADD_PROPERTY(
-        PropertyInfo(Variant::INT, "simulator_packets", PROPERTY_HINT_ENUM, "Binary BVH,BVH string,Calc"),
+        PropertyInfo(Variant::INT, "simulator_packets", PROPERTY_HINT_ENUM, "Binary BVH,BVH string,Calc,Binary BVH + Calc"),
         "set_simulator_packets", "get_simulator_packets");
     ADD_GROUP("", "");
     ADD_PROPERTY(PropertyInfo(Variant::BOOL, "emit_calc_frames"), "set_emit_calc_frames",
@@ -531,4 +532,5 @@ void AxisMocapReceiver::_bind_methods() {
     BIND_ENUM_CONSTANT(SIMULATOR_PACKETS_BVH);
     BIND_ENUM_CONSTANT(SIMULATOR_PACKETS_BVH_STRING);
     BIND_ENUM_CONSTANT(SIMULATOR_PACKETS_CALC);
+    BIND_ENUM_CONSTANT(SIMULATOR_PACKETS_BVH_AND_CALC);
 }

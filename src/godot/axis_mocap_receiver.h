@@ -32,7 +32,12 @@ class AxisMocapReceiver : public Node {
         ROTATION_ORDER_ZYX,
     };
     enum SkeletonKind { SKELETON_AXIS_STUDIO, SKELETON_AXIS_NEURON };
-    enum SimulatorPackets { SIMULATOR_PACKETS_BVH, SIMULATOR_PACKETS_BVH_STRING, SIMULATOR_PACKETS_CALC };
+    enum SimulatorPackets {
+        SIMULATOR_PACKETS_BVH,
+        SIMULATOR_PACKETS_BVH_STRING,
+        SIMULATOR_PACKETS_CALC,
+        SIMULATOR_PACKETS_BVH_AND_CALC, // both kinds on one connection, as with both broadcasts on
+    };
 
     AxisMocapReceiver();
     ~AxisMocapReceiver() override;

@@ -187,3 +187,14 @@ def test_bad_inputs_fail_with_a_message(tmp_path):
     assert res.returncode == 2
     res = run("serve", "--bvh", str(tmp_path / "missing.bvh"), "--tcp", "0")
     assert res.returncode == 1
+
+
+def test_serve_sends_bvh_and_calc_together(tmp_path):
+    capture, live, log = serve_and_record(tmp_path, "--kind", "bvh+calc", "--avatars", "2", "--rate", "240", frames=20)
+    lines = [json.loads(l) for l in run("decode", live).stdout.decode().splitlines()]
+    assert len(lines) == 80
+    # Per tick and avatar: its BVH frame, then its Calc frame of the same index.
+    assert [l["kind"] for l in lines[:4]] == ["bvh", "calc", "bvh", "calc"]
+    assert [(l["avatar_index"], l["frame_index"]) for l in lines[:4]] == [(0, 0), (0, 0), (1, 0), (1, 0)]
+    calc = next(l for l in lines if l["kind"] == "calc")
+    assert sum(b["lost"] for b in calc["bones"]) == 42

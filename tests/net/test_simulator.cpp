@@ -222,9 +222,13 @@ TEST_CASE("simulator: an Axis Neuron BVH file source streams the file's rows" *
     c.rate_hz = 125; // the file's 8 ms frame time: tick n is row n
     Simulator sim;
     REQUIRE_MESSAGE(sim.open(c, &error), error);
+    // Sent as Axis Neuron sends it: its version and its skeleton (docs/protocol.md §2.1, §5.2).
+    CHECK(sim.skeleton() == SkeletonKind::AxisNeuron);
     for (int row = 0; row < file.frame_count; ++row) {
         BvhFrame f;
         sim.bvh_frame(0, uint64_t(row), f);
+        CHECK(f.version == kVersionAxisNeuron);
+        CHECK(f.raw50 == 0);
         const float* values = file.frame(row);
         int channel = 0;
         for (size_t j = 0; j < file.joints.size(); ++j) {

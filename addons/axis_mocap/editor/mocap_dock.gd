@@ -442,7 +442,7 @@ func _on_plot_selection() -> void:
 
 func _on_export_pressed() -> void:
 	if csv.frame_count() == 0:
-		_export_status.text = "No Calc frames yet: enable Calculation data broadcasting in Axis Studio. (Without a suit: a receiver with simulate on and simulator_packets = Calc.)"
+		_export_status.text = "No Calc frames yet: enable Calculation data broadcasting in Axis Studio. (Without a suit: a receiver with simulate on and simulator_packets = Binary BVH + Calc.)"
 		return
 	_file_dialog.current_file = "calc_avatar%d.csv" % sampler.avatar
 	_file_dialog.popup_file_dialog()

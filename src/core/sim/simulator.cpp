@@ -4,6 +4,7 @@
 #include "core/io/capture_file.h"
 #include "core/protocol/encoder.h"
 #include "core/sim/procedural_motion.h"
+#include "core/sim/sensor_layout.h"
 #include "core/sim/skeleton_pose.h"
 
 #include <algorithm>
@@ -24,6 +25,25 @@ bool parse_sim_packet_kind(const std::string& text, SimPacketKind& out) {
     } else {
         return false;
     }
+    return true;
+}
+
+bool parse_sim_packets(const std::string& text, SimulatorConfig& config) {
+    const size_t plus = text.find('+');
+    if (plus == std::string::npos) {
+        if (!parse_sim_packet_kind(text, config.kind)) {
+            return false;
+        }
+        config.with_calc = false;
+        return true;
+    }
+    SimPacketKind bvh;
+    if (text.compare(plus + 1, std::string::npos, "calc") != 0 ||
+        !parse_sim_packet_kind(text.substr(0, plus), bvh) || bvh == SimPacketKind::Calc) {
+        return false;
+    }
+    config.kind = bvh;
+    config.with_calc = true;
     return true;
 }
 
@@ -60,6 +80,8 @@ struct Simulator::Impl {
     SimulatorConfig cfg;
     uint64_t tick = 0;
     double period = 1.0 / 60;
+    // The skeleton the stream is in: Axis Studio, or Axis Neuron for an Axis Neuron file.
+    SkeletonKind skeleton = SkeletonKind::AxisStudio;
     std::vector<std::string> names;
     // BVH file source: the 59 bones' joint in the file (-1 when absent) and its rotation order.
     BvhFile file;
@@ -80,7 +102,7 @@ struct Simulator::Impl {
             procedural_walk(seconds, avatar, out);
             return;
         }
-        const BoneTable& table = bone_table(SkeletonKind::AxisStudio);
+        const BoneTable& table = bone_table(skeleton);
         int row = int(std::floor(seconds / (file.frame_time > 0 ? file.frame_time : period)));
         row = file.frame_count > 0 ? (cfg.loop ? row % file.frame_count : std::min(row, file.frame_count - 1))
                                    : 0;
@@ -138,8 +160,13 @@ struct Simulator::Impl {
         default:
             out.kind = FrameKind::Bvh;
             out.generation = HeaderGeneration::B;
-            out.version = kVersionAxisStudio;
-            out.raw50 = 1;
+            // Axis Neuron's own version and header for an Axis Neuron skeleton (docs/protocol.md §2.1).
+            if (skeleton == SkeletonKind::AxisNeuron) {
+                out.version = kVersionAxisNeuron;
+            } else {
+                out.version = kVersionAxisStudio;
+                out.raw50 = 1;
+            }
             break;
         }
         out.with_disp = cfg.with_disp;
@@ -168,8 +195,12 @@ struct Simulator::Impl {
         }
     }
 
+    // docs/protocol.md §4.2: global positions (m) and velocities of each part's joint, the
+    // sensor's gravity-free acceleration and angular velocity in the sensor's frame, and lost = 1
+    // for the parts a suit has no sensor on. Derivatives are backward differences over the
+    // simulator's own steps, so integrating velocity and gyro reproduces the stream's motion.
     void fill_calc(int avatar, uint64_t t, CalcFrame& out) const {
-        const BoneTable& table = bone_table(SkeletonKind::AxisStudio);
+        const BoneTable& table = bone_table(skeleton);
         SkeletonPose p[3];
         std::array<glm::quat, kBoneCount> rot[3];
         std::array<glm::vec3, kBoneCount> pos[3];
@@ -199,9 +230,8 @@ struct Simulator::Impl {
             glm::vec3 v0 = (x0 - x1) / dt, v1 = (x1 - x2) / dt;
             part.position = x0;
             part.velocity = v0;
-            // An accelerometer at rest reads +1 g upwards; in the module frame.
-            glm::vec3 world_acc = (v0 - v1) / dt + glm::vec3(0, 9.81f, 0);
-            part.accel = glm::inverse(q) * world_acc;
+            // Axis Studio removes gravity: a part at rest reads 0.
+            part.accel = glm::inverse(q) * ((v0 - v1) / dt);
             glm::quat dq = glm::inverse(rot[1][size_t(b)]) * q;
             if (dq.w < 0) {
                 dq = -dq;
@@ -210,7 +240,7 @@ struct Simulator::Impl {
             glm::vec3 ax(dq.x, dq.y, dq.z);
             float len = glm::length(ax);
             part.gyro = len > 1e-7f ? ax / len * (angle / dt) : glm::vec3(0);
-            part.lost = 0;
+            part.lost = has_body_sensor(b) ? 0 : 1;
         }
     }
 };
@@ -223,6 +253,9 @@ const SimulatorConfig& Simulator::config() const {
 }
 uint64_t Simulator::tick() const {
     return impl_->tick;
+}
+SkeletonKind Simulator::skeleton() const {
+    return impl_->skeleton;
 }
 std::string Simulator::avatar_name(int avatar) const {
     return avatar >= 0 && size_t(avatar) < impl_->names.size() ? impl_->names[size_t(avatar)] : std::string();
@@ -245,6 +278,7 @@ bool Simulator::open(const SimulatorConfig& config, std::string* error) {
         return false;
     }
     d.period = 1.0 / config.rate_hz;
+    d.skeleton = SkeletonKind::AxisStudio;
     d.names.clear();
     for (int a = 0; a < config.avatar_count; ++a) {
         if (size_t(a) < config.avatar_names.size() && !config.avatar_names[size_t(a)].empty()) {
@@ -273,6 +307,7 @@ bool Simulator::open(const SimulatorConfig& config, std::string* error) {
         // Axis Neuron), so pick the file's skeleton first and match names within it.
         const SkeletonKind kind =
             d.file.find_joint("Spine3") >= 0 ? SkeletonKind::AxisNeuron : SkeletonKind::AxisStudio;
+        d.skeleton = kind;
         const SkeletonKind other =
             kind == SkeletonKind::AxisNeuron ? SkeletonKind::AxisStudio : SkeletonKind::AxisNeuron;
         for (int b = 0; b < kBoneCount; ++b) {
@@ -349,18 +384,21 @@ bool Simulator::next(SimBatch& out) {
     out.due_ns = int64_t(double(d.tick) * d.period * 1e9);
     for (int a = 0; a < d.cfg.avatar_count; ++a) {
         uint32_t begin = uint32_t(out.bytes.size());
-        if (d.cfg.kind == SimPacketKind::Calc) {
-            d.fill_calc(a, d.tick, d.calc);
-            encode_calc(d.calc, out.bytes);
-        } else {
+        if (d.cfg.kind != SimPacketKind::Calc) {
             d.fill_bvh(a, d.tick, d.bvh);
             if (d.cfg.kind == SimPacketKind::String) {
                 encode_bvh_string(d.bvh, out.bytes, true);
             } else {
                 encode_bvh(d.bvh, out.bytes);
             }
+            out.packets.push_back({begin, uint32_t(out.bytes.size()) - begin});
+            begin = uint32_t(out.bytes.size());
         }
-        out.packets.push_back({begin, uint32_t(out.bytes.size()) - begin});
+        if (d.cfg.kind == SimPacketKind::Calc || d.cfg.with_calc) {
+            d.fill_calc(a, d.tick, d.calc);
+            encode_calc(d.calc, out.bytes);
+            out.packets.push_back({begin, uint32_t(out.bytes.size()) - begin});
+        }
     }
     ++d.tick;
     return true;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "core/protocol/bvh_frame.h"
+#include "core/protocol/bone_table.h"
 #include "core/protocol/calc_frame.h"
 #include "core/sim/simulator_config.h"
 
@@ -39,7 +40,8 @@ class Simulator {
 
     // Loads the source (BVH file, capture) and prepares every buffer. False with a message.
     bool open(const SimulatorConfig& config, std::string* error = nullptr);
-    // The next batch: one frame per avatar for generated sources, one chunk for captures.
+    // The next batch: one frame per avatar for generated sources (a BVH then a Calc frame each
+    // with config.with_calc), one chunk for captures.
     // False when a non-looping source has ended. Never allocates once warm.
     bool next(SimBatch& out);
     const SimulatorConfig& config() const;
@@ -50,6 +52,9 @@ class Simulator {
     // The same for Calc.
     void calc_frame(int avatar, uint64_t tick, CalcFrame& out) const;
     std::string avatar_name(int avatar) const;
+    // The skeleton of the stream: Axis Neuron when streaming an Axis Neuron file (Spine3),
+    // Axis Studio otherwise.
+    SkeletonKind skeleton() const;
 
     struct Impl;
 

@@ -24,6 +24,9 @@ enum class SimSource : uint8_t {
 
 struct SimulatorConfig {
     SimPacketKind kind = SimPacketKind::BvhB;
+    // Also send a Calc frame after each avatar's BVH frame, as Axis Studio does with both
+    // broadcasts on one connection. Ignored when `kind` is Calc already.
+    bool with_calc = false;
     int rate_hz = 60; // 60, 90, 120 or 240 (any positive rate works)
     int avatar_count = 1;
     std::vector<std::string> avatar_names; // missing names default to "chr00", "chr01", ...
@@ -38,5 +41,8 @@ struct SimulatorConfig {
 
 // Parses "bvh", "bvh-a", "string", "calc".
 bool parse_sim_packet_kind(const std::string& text, SimPacketKind& out);
+// Parses one kind or a BVH kind plus Calc ("bvh+calc", "string+calc", "bvh-a+calc") into
+// config.kind and config.with_calc.
+bool parse_sim_packets(const std::string& text, SimulatorConfig& config);
 
 } // namespace axis

@@ -197,3 +197,21 @@ func test_simulated_calc_and_string_packets() -> void:
 	check(receiver.is_running(), "restarted")
 	check(await wait_until(func(): return not receiver.get_bone_transform(0, 0).is_equal_approx(Transform3D()), 5.0),
 			"string frames give a pose")
+
+
+func test_simulated_bvh_and_calc_together() -> void:
+	var receiver := make_receiver()
+	receiver.simulator_packets = AxisMocapReceiver.SIMULATOR_PACKETS_BVH_AND_CALC
+	receiver.emit_calc_frames = true
+	var calc := record_signal(receiver.calc_frame_received)
+	add_child(receiver)
+	check(await wait_until(func(): return calc.size() >= 3, 5.0), "Calc frames alongside BVH (%d)" % calc.size())
+	check(await wait_until(func(): return not receiver.get_bone_transform(0, 0).is_equal_approx(Transform3D()), 5.0),
+			"and a BVH pose from the same receiver")
+	var frame := receiver.get_calc_frame(0)
+	check(not frame.is_empty(), "get_calc_frame has data")
+	if not frame.is_empty():
+		var lost := 0
+		for flag in frame["lost"]:
+			lost += int(flag)
+		check_eq(lost, 42, "lost on the 42 parts without a suit sensor")
