@@ -1,5 +1,6 @@
 #include "axis_mocap_modifier_3d.h"
 
+#include "configuration_warnings.h"
 #include "core/net/frame_info.h"
 #include "godot_conversions.h"
 
@@ -13,11 +14,25 @@ using axis_godot::to_godot;
 void AxisMocapModifier3D::set_receiver(const NodePath& p_path) {
     receiver_path = p_path;
     invalidate();
+    update_configuration_warnings();
 }
 
 void AxisMocapModifier3D::set_mocap_skeleton(const Ref<MocapSkeleton>& p_skeleton) {
+    // An edit of the mapping can make it valid or invalid: re-check the warnings on each change.
+    const Callable recheck = callable_mp(static_cast<Node*>(this), &Node::update_configuration_warnings);
+    if (mocap_skeleton.is_valid() && mocap_skeleton->is_connected("changed", recheck)) {
+        mocap_skeleton->disconnect("changed", recheck);
+    }
     mocap_skeleton = p_skeleton;
+    if (mocap_skeleton.is_valid()) {
+        mocap_skeleton->connect("changed", recheck);
+    }
     invalidate();
+    update_configuration_warnings();
+}
+
+PackedStringArray AxisMocapModifier3D::_get_configuration_warnings() const {
+    return modifier_warnings(*this);
 }
 
 AxisMocapReceiver* AxisMocapModifier3D::find_receiver() const {
@@ -119,6 +134,8 @@ void AxisMocapModifier3D::_notification(int p_what) {
     if (p_what == NOTIFICATION_EXIT_TREE) {
         pose_valid = false;
         invalidate();
+    } else if (p_what == NOTIFICATION_ENTER_TREE) {
+        update_configuration_warnings(); // the receiver path resolves only inside the tree
     }
 }
 
@@ -134,6 +151,9 @@ void AxisMocapModifier3D::_bind_methods() {
     ClassDB::bind_method(D_METHOD("get_mocap_skeleton"), &AxisMocapModifier3D::get_mocap_skeleton);
     ClassDB::bind_method(D_METHOD("calibrate"), &AxisMocapModifier3D::calibrate);
     ClassDB::bind_method(D_METHOD("has_pose"), &AxisMocapModifier3D::has_pose);
+    // Callable from scripts and tests too (Node does not bind the virtual).
+    ClassDB::bind_method(D_METHOD("_get_configuration_warnings"),
+                         &AxisMocapModifier3D::_get_configuration_warnings);
 
     ADD_PROPERTY(PropertyInfo(Variant::NODE_PATH, "receiver", PROPERTY_HINT_NODE_PATH_VALID_TYPES,
                               "AxisMocapReceiver"),

@@ -31,6 +31,7 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     AxisMocapReceiver* find_receiver() const;
 
     void _process_modification() override;
+    PackedStringArray _get_configuration_warnings() const override;
 
     // For AxisMocapRecorder (not bound): the rig and the pose written by the last pass.
     const axis::TargetSkeleton& target_skeleton() const { return target; }

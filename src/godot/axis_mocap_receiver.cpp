@@ -1,5 +1,6 @@
 #include "axis_mocap_receiver.h"
 
+#include "configuration_warnings.h"
 #include "core/net/frame_info.h"
 #include "core/protocol/bone_table.h"
 #include "godot_conversions.h"
@@ -53,6 +54,7 @@ void AxisMocapReceiver::set_host(const String& p_host) {
     }
     host = p_host;
     restart_if_running();
+    update_configuration_warnings();
 }
 
 void AxisMocapReceiver::set_port(int p_port) {
@@ -62,6 +64,7 @@ void AxisMocapReceiver::set_port(int p_port) {
     }
     port = p_port;
     restart_if_running();
+    update_configuration_warnings();
 }
 
 void AxisMocapReceiver::set_transport(Transport p_transport) {
@@ -70,6 +73,7 @@ void AxisMocapReceiver::set_transport(Transport p_transport) {
     }
     transport = p_transport;
     restart_if_running();
+    update_configuration_warnings();
 }
 
 void AxisMocapReceiver::set_reconnect_interval(double p_seconds) {
@@ -103,6 +107,7 @@ void AxisMocapReceiver::set_simulate(bool p_simulate) {
     }
     simulate = p_simulate;
     restart_if_running();
+    update_configuration_warnings();
 }
 
 void AxisMocapReceiver::set_simulator_avatars(int p_count) {
@@ -194,6 +199,10 @@ bool AxisMocapReceiver::is_running() const {
 
 bool AxisMocapReceiver::is_source_connected() const {
     return receiver->connected();
+}
+
+PackedStringArray AxisMocapReceiver::_get_configuration_warnings() const {
+    return receiver_warnings(*this);
 }
 
 void AxisMocapReceiver::_notification(int p_what) {
@@ -432,6 +441,8 @@ PackedVector3Array AxisMocapReceiver::get_bone_rest_offsets(SkeletonKind p_kind)
 }
 
 void AxisMocapReceiver::_bind_methods() {
+    ClassDB::bind_method(D_METHOD("_get_configuration_warnings"),
+                         &AxisMocapReceiver::_get_configuration_warnings);
     ClassDB::bind_method(D_METHOD("set_host", "host"), &AxisMocapReceiver::set_host);
     ClassDB::bind_method(D_METHOD("get_host"), &AxisMocapReceiver::get_host);
     ClassDB::bind_method(D_METHOD("set_port", "port"), &AxisMocapReceiver::set_port);

@@ -95,6 +95,8 @@ class AxisMocapReceiver : public Node {
     bool latest_pose(int64_t p_avatar, axis::SourcePose& r_pose, axis::FrameInfo* r_info = nullptr,
                      uint32_t* r_frame_index = nullptr) const;
 
+    PackedStringArray _get_configuration_warnings() const override;
+
   protected:
     static void _bind_methods();
     void _notification(int p_what);

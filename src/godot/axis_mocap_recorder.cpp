@@ -1,5 +1,6 @@
 #include "axis_mocap_recorder.h"
 
+#include "configuration_warnings.h"
 #include "godot_conversions.h"
 
 #include <godot_cpp/classes/dir_access.hpp>
@@ -236,7 +237,14 @@ Ref<Animation> AxisMocapRecorder::stop() {
     return animation;
 }
 
+PackedStringArray AxisMocapRecorder::_get_configuration_warnings() const {
+    return recorder_warnings(*this);
+}
+
 void AxisMocapRecorder::_notification(int p_what) {
+    if (p_what == NOTIFICATION_ENTER_TREE) {
+        update_configuration_warnings(); // node paths resolve only inside the tree
+    }
     if (p_what == NOTIFICATION_EXIT_TREE && recording) {
         // Leaving the scene (or closing the editor) ends the take; what was recorded is kept.
         stop();
@@ -244,6 +252,8 @@ void AxisMocapRecorder::_notification(int p_what) {
 }
 
 void AxisMocapRecorder::_bind_methods() {
+    ClassDB::bind_method(D_METHOD("_get_configuration_warnings"),
+                         &AxisMocapRecorder::_get_configuration_warnings);
     ClassDB::bind_method(D_METHOD("set_modifier", "path"), &AxisMocapRecorder::set_modifier);
     ClassDB::bind_method(D_METHOD("get_modifier"), &AxisMocapRecorder::get_modifier);
     ClassDB::bind_method(D_METHOD("set_animation_player", "path"), &AxisMocapRecorder::set_animation_player);

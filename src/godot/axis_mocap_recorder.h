@@ -17,9 +17,15 @@ class AxisMocapRecorder : public Node {
     GDCLASS(AxisMocapRecorder, Node)
 
   public:
-    void set_modifier(const NodePath& p_path) { modifier_path = p_path; }
+    void set_modifier(const NodePath& p_path) {
+        modifier_path = p_path;
+        update_configuration_warnings();
+    }
     NodePath get_modifier() const { return modifier_path; }
-    void set_animation_player(const NodePath& p_path) { animation_player_path = p_path; }
+    void set_animation_player(const NodePath& p_path) {
+        animation_player_path = p_path;
+        update_configuration_warnings();
+    }
     NodePath get_animation_player() const { return animation_player_path; }
     void set_library_path(const String& p_path) { library_path = p_path; }
     String get_library_path() const { return library_path; }
@@ -39,6 +45,8 @@ class AxisMocapRecorder : public Node {
     bool is_recording() const { return recording; }
     int get_recorded_frames() const { return recorder.frame_count(); }
     double get_recorded_length() const { return last_time; }
+
+    PackedStringArray _get_configuration_warnings() const override;
 
   protected:
     static void _bind_methods();

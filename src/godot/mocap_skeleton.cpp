@@ -446,7 +446,10 @@ void MocapSkeleton::_bind_methods() {
     ADD_PROPERTY(
         PropertyInfo(Variant::INT, "source_skeleton", PROPERTY_HINT_ENUM, "Axis Studio,Axis Neuron (legacy)"),
         "set_source_skeleton", "get_source_skeleton");
-    ADD_PROPERTY(PropertyInfo(Variant::DICTIONARY, "bone_map"), "set_bone_map", "get_bone_map");
+    // Stored, not shown: the mapping table (addons/axis_mocap/editor) is its editor.
+    ADD_PROPERTY(
+        PropertyInfo(Variant::DICTIONARY, "bone_map", PROPERTY_HINT_NONE, "", PROPERTY_USAGE_STORAGE),
+        "set_bone_map", "get_bone_map");
     ADD_GROUP("Hips", "");
     ADD_PROPERTY(PropertyInfo(Variant::INT, "hips_mode", PROPERTY_HINT_ENUM, "Off,On,Scaled"),
                  "set_hips_mode", "get_hips_mode");
@@ -479,8 +482,10 @@ void MocapSkeleton::_bind_methods() {
         PropertyInfo(Variant::FLOAT, "interpolation_delay", PROPERTY_HINT_RANGE, "0,0.5,0.001,suffix:s"),
         "set_interpolation_delay", "get_interpolation_delay");
     ADD_GROUP("", "");
-    ADD_PROPERTY(PropertyInfo(Variant::PACKED_FLOAT32_ARRAY, "calibration"), "set_calibration",
-                 "get_calibration");
+    // Stored, not shown: an opaque float layout (core/retarget/calibration.h), edited by Calibrate.
+    ADD_PROPERTY(PropertyInfo(Variant::PACKED_FLOAT32_ARRAY, "calibration", PROPERTY_HINT_NONE, "",
+                              PROPERTY_USAGE_STORAGE),
+                 "set_calibration", "get_calibration");
 
     BIND_ENUM_CONSTANT(HIPS_OFF);
     BIND_ENUM_CONSTANT(HIPS_ON);
