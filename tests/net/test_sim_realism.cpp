@@ -251,3 +251,26 @@ TEST_CASE("simulator: BVH and Calc together, one of each per avatar per tick") {
         CHECK_FALSE(framer.next(raw));
     }
 }
+
+TEST_CASE("simulator: generation B frames carry a running timecode from 01:00:00:00") {
+    SimulatorConfig c;
+    c.rate_hz = 60;
+    Simulator sim;
+    REQUIRE(sim.open(c));
+    SimBatch batch;
+    Framer framer;
+    auto any = std::make_unique<AnyFrame>();
+    for (uint64_t tick = 0; tick < 3 * 60 + 1; ++tick) {
+        REQUIRE(sim.next(batch));
+        framer.feed(batch.bytes.data(), batch.bytes.size());
+        RawFrame raw;
+        REQUIRE(framer.next(raw));
+        REQUIRE(decode(raw, *any));
+        REQUIRE(any->bvh.timecode.has_value());
+        const Timecode& tc = *any->bvh.timecode;
+        CHECK(tc.hour == 1);
+        CHECK(tc.minute == 0);
+        CHECK(tc.second == tick / 60);
+        CHECK(tc.frame == (tick % 60) / 2); // 30 timecode frames per second at 60 Hz
+    }
+}

@@ -50,6 +50,21 @@ bool parse_sim_packets(const std::string& text, SimulatorConfig& config) {
 namespace {
 
 constexpr Version kCalcVersion{2, 0, 0, 0};
+// Timecode of generation B frames (docs/protocol.md §2.6): 30 timecode frames per second, starting
+// at 01:00:00:00 as studio timecode usually does (and so never the packed 0 that means "none").
+// The rate code's mapping to a rate is unknown, so it is left 0.
+constexpr int kTimecodeFps = 30;
+
+Timecode timecode_at(double seconds) {
+    const int64_t frames = int64_t(std::floor(seconds * kTimecodeFps + 1e-6));
+    const int64_t total_seconds = 3600 + frames / kTimecodeFps;
+    Timecode t;
+    t.frame = uint16_t(frames % kTimecodeFps);
+    t.second = uint8_t(total_seconds % 60);
+    t.minute = uint8_t(total_seconds / 60 % 60);
+    t.hour = uint8_t(total_seconds / 3600 % 24);
+    return t;
+}
 
 // Which rotation order a BVH joint's rotation channels spell.
 bool channel_order(const std::vector<BvhChannel>& channels, RotationOrder& out) {
@@ -167,6 +182,8 @@ struct Simulator::Impl {
                 out.version = kVersionAxisStudio;
                 out.raw50 = 1;
             }
+            out.timecode = timecode_at(double(t) * period);
+            out.raw54 = out.timecode->pack();
             break;
         }
         out.with_disp = cfg.with_disp;
