@@ -1,7 +1,11 @@
 extends Node3D
 ## Axis Mocap demo: three T-pose mannequins follow avatars 0, 1 and 2, and an A-pose rig with
 ## different bone axes follows the selected avatar. Live from Axis Studio at live_host:live_port;
-## when no avatar has appeared after fallback_seconds, the built-in simulator takes over.
+## when no avatar has appeared after fallback_seconds, the built-in simulator takes over, sending
+## BVH and Calc (the receiver's simulator_packets in main.tscn). Everything the workflow needs is
+## saved in main.tscn: the mannequin scenes, each with an AxisMocapModifier3D and a MocapSkeleton
+## .tres (click a modifier to see its mapping table), the receiver, the recorder and the player.
+## The selected performer's hips leave a trail, and its timecode shows at the top right.
 
 const Mannequin := preload("res://mannequin/mannequin.gd")
 
@@ -18,6 +22,13 @@ const Mannequin := preload("res://mannequin/mannequin.gd")
 @onready var recorder: AxisMocapRecorder = $AxisMocapRecorder
 @onready var status_label: Label = $HUD/Status
 @onready var note_label: Label = $HUD/Note
+@onready var timecode_label: Label = $HUD/Timecode
+@onready var hips_trail: MeshInstance3D = $HipsTrail
+
+## Hips positions of the selected performer, oldest first (at most TRAIL_POINTS, TRAIL_STEP apart).
+var trail: PackedVector3Array = []
+const TRAIL_POINTS := 300
+const TRAIL_STEP := 0.02
 
 var selected_avatar := 0
 var fell_back := false
@@ -54,6 +65,8 @@ func _process(_delta: float) -> void:
 		if Time.get_ticks_msec() - _start_msec >= int(fallback_seconds * 1000.0):
 			fall_back_to_simulator()
 	status_label.text = hud_text()
+	timecode_label.text = timecode_text()
+	_update_trail()
 	if _self_check:
 		_run_self_check()
 
@@ -90,6 +103,37 @@ func _unhandled_input(event: InputEvent) -> void:
 func _select_avatar(index: int) -> void:
 	selected_avatar = clampi(index, 0, performers.size() - 1)
 	a_rig.avatar_index = selected_avatar
+	trail.clear()
+
+
+## "TC hh:mm:ss:ff" of the selected avatar's newest frame, or dashes without a timecode.
+func timecode_text() -> String:
+	var tc := receiver.get_timecode(selected_avatar)
+	if tc.is_empty():
+		return "TC --:--:--:--"
+	return "TC %02d:%02d:%02d:%02d" % [int(tc.hour), int(tc.minute), int(tc.second), int(tc.frame)]
+
+
+## Extends the trail with the selected performer's hips (where its bone attachment was put, i.e.
+## the modified pose) and redraws it as a line strip fading towards its oldest point.
+func _update_trail() -> void:
+	var hips := performers[selected_avatar].skeleton.get_node_or_null(^"Hips_attachment") as Node3D
+	if hips == null:
+		return
+	var p := hips.global_position
+	if trail.is_empty() or trail[trail.size() - 1].distance_to(p) >= TRAIL_STEP:
+		trail.append(p)
+		if trail.size() > TRAIL_POINTS:
+			trail.remove_at(0)
+	var mesh := hips_trail.mesh as ImmediateMesh
+	mesh.clear_surfaces()
+	if trail.size() < 2:
+		return
+	mesh.surface_begin(Mesh.PRIMITIVE_LINE_STRIP)
+	for i in trail.size():
+		mesh.surface_set_color(Color(1.0, 0.85, 0.4, float(i + 1) / trail.size()))
+		mesh.surface_add_vertex(trail[i])
+	mesh.surface_end()
 
 
 ## Between walking in place (the horizontal hips motion dropped) and the full hips translation.
@@ -153,11 +197,7 @@ func hud_text() -> String:
 		var mark := "▶" if int(a.index) == selected_avatar else " "
 		lines.append("%s avatar %d  %-10s %5.1f fps  latency %5.1f ms  missing %d" % [
 			mark, int(a.index), String(a.name), float(a.fps), float(a.latency_ms), int(a.frames_missing)])
-	var tc := receiver.get_timecode(selected_avatar)
-	var tc_text := "none"
-	if not tc.is_empty():
-		tc_text = "%02d:%02d:%02d:%02d" % [int(tc.hour), int(tc.minute), int(tc.second), int(tc.frame)]
-	lines.append("Selected avatar %d (the A-pose rig follows it)   timecode %s" % [selected_avatar, tc_text])
+	lines.append("Selected avatar %d (the A-pose rig follows it; its hips leave the trail)" % selected_avatar)
 	var in_place: bool = performers[0].mocap_skeleton.lock_horizontal
 	lines.append("Hips translation: %s" % ("in place (H: full)" if in_place else "full (H: in place)"))
 	if recorder.is_recording():
@@ -193,7 +233,13 @@ func _run_self_check() -> void:
 		var moved := 0.0
 		for sample in _check_samples:
 			moved = maxf(moved, rad_to_deg((a.thigh as Vector3).angle_to(sample.rigs[name].thigh as Vector3)))
+		var rig: Mannequin = get_node(NodePath(name))
 		rigs[name] = {
+			# Saved with main.tscn, not generated: owned by the scene root, mapping from a .tres.
+			"modifier_saved": rig.modifier != null and rig.modifier.owner == self,
+			"skeleton_saved": rig.skeleton != null and rig.skeleton.owner == rig and rig.scene_file_path.ends_with(".tscn"),
+			"mapping_path": rig.mocap_skeleton.resource_path if rig.mocap_skeleton != null else "",
+			"mapped_bones": rig.mocap_skeleton.bone_map.size() if rig.mocap_skeleton != null else 0,
 			"avatar": b.avatar,
 			"has_pose": b.has_pose,
 			"moved_deg": moved,
@@ -217,10 +263,23 @@ func _run_self_check() -> void:
 		"hud": status_label.text,
 		"rigs": rigs,
 		"a_rig_arm_vs_performer0_deg": rad_to_deg(arm_a.angle_to(arm_p)),
+		"timecode": timecode_label.text,
+		"trail_points": trail.size(),
+		"calc_lost_parts": _lost_parts(receiver.get_calc_frame(selected_avatar)),
 	}
 	print("AXIS_DEMO_CHECK " + JSON.stringify(report))
 	_self_check = false
 	get_tree().quit(0)
+
+
+## How many body parts of a Calc frame are flagged lost (-1 without a frame).
+static func _lost_parts(frame: Dictionary) -> int:
+	if frame.is_empty():
+		return -1
+	var lost := 0
+	for flag in frame["lost"]:
+		lost += int(flag)
+	return lost
 
 
 func _snapshot() -> Dictionary:

@@ -46,10 +46,10 @@ func select(p_avatar: int, p_body_part: int, p_quantity: int) -> void:
 
 ## Reads the receiver's newest Calc frame for the selected avatar and pushes it at `time` if it
 ## is a frame not seen before. Returns true when a sample was added.
-func sample(receiver: Object, time: float) -> bool:
+func sample(receiver: AxisMocapReceiver, time: float) -> bool:
 	if receiver == null:
 		return false
-	var frame: Dictionary = receiver.get_calc_frame(avatar)
+	var frame := receiver.get_calc_frame(avatar)
 	return sample_frame(frame, time)
 
 

@@ -7,6 +7,7 @@ extends RefCounted
 ## same code works with the editor's EditorUndoRedoManager and with a plain UndoRedo (headless
 ## tests): both share create_action / add_do_property / add_undo_property / commit_action.
 
+## Property names for the undo history (add_do_property takes names).
 const BONE_MAP := &"bone_map"
 const CALIBRATION := &"calibration"
 
@@ -20,7 +21,7 @@ func _init(p_undo_redo: Object) -> void:
 
 ## Runs MocapSkeleton.auto_map and records the change as one undo step.
 ## Returns auto_map's report ({mapped, unmapped_axis, unmapped_target, scores}).
-func apply_auto_map(mocap: Resource, skeleton: Skeleton3D, preset: int = 0) -> Dictionary:
+func apply_auto_map(mocap: MocapSkeleton, skeleton: Skeleton3D, preset: int = 0) -> Dictionary:
 	var before: Dictionary = _detach_map(mocap)
 	var report: Dictionary = mocap.auto_map(skeleton, preset)
 	var after: Dictionary = _map_of(mocap)
@@ -29,7 +30,7 @@ func apply_auto_map(mocap: Resource, skeleton: Skeleton3D, preset: int = 0) -> D
 
 
 ## Maps one Axis bone to a target bone; an empty target removes the entry.
-func set_target_bone(mocap: Resource, axis_bone: String, target_bone: String) -> void:
+func set_target_bone(mocap: MocapSkeleton, axis_bone: String, target_bone: String) -> void:
 	var before: Dictionary = _map_of(mocap)
 	var after: Dictionary = before.duplicate()
 	if target_bone.is_empty():
@@ -39,7 +40,7 @@ func set_target_bone(mocap: Resource, axis_bone: String, target_bone: String) ->
 	_commit_map(mocap, "Axis Mocap: map %s" % axis_bone, before, after)
 
 
-func clear_mapping(mocap: Resource) -> void:
+func clear_mapping(mocap: MocapSkeleton) -> void:
 	var before: Dictionary = _detach_map(mocap)
 	mocap.clear_mapping()
 	var after: Dictionary = _map_of(mocap)
@@ -49,15 +50,16 @@ func clear_mapping(mocap: Resource) -> void:
 ## Captures the performer's current pose as the T-pose reference, through the modifier when there
 ## is one (it knows its receiver, avatar and skeleton), otherwise through MocapSkeleton.calibrate.
 ## Returns false (and leaves no undo step) when the C++ side could not calibrate, e.g. no frame yet.
-func calibrate(mocap: Resource, modifier: Node, receiver: Node, avatar: int, skeleton: Skeleton3D) -> bool:
+func calibrate(mocap: MocapSkeleton, modifier: AxisMocapModifier3D, receiver: AxisMocapReceiver, avatar: int,
+		skeleton: Skeleton3D) -> bool:
 	var before: PackedFloat32Array = _calibration_of(mocap)
 	var ok := false
-	if modifier != null and modifier.has_method(&"calibrate"):
+	if modifier != null:
 		ok = modifier.calibrate()
 	elif receiver != null and skeleton != null:
 		ok = mocap.calibrate(receiver, avatar, skeleton)
 	if not ok:
-		mocap.set(CALIBRATION, before)
+		mocap.calibration = before
 		return false
 	var after: PackedFloat32Array = _calibration_of(mocap)
 	_commit_property(mocap, CALIBRATION, "Axis Mocap: calibrate (T-pose)", before, after)
@@ -67,17 +69,17 @@ func calibrate(mocap: Resource, modifier: Node, receiver: Node, avatar: int, ske
 ## The rig's current pose becomes its reference and the performer's stays the default Axis
 ## T-pose (MocapSkeleton.calibrate_reference_pose): for A-pose rigs posed into a T-pose, no
 ## performer needed.
-func calibrate_reference_pose(mocap: Resource, skeleton: Skeleton3D) -> bool:
+func calibrate_reference_pose(mocap: MocapSkeleton, skeleton: Skeleton3D) -> bool:
 	var before: PackedFloat32Array = _calibration_of(mocap)
-	if skeleton == null or not mocap.has_method(&"calibrate_reference_pose") or not mocap.calibrate_reference_pose(skeleton):
-		mocap.set(CALIBRATION, before)
+	if skeleton == null or not mocap.calibrate_reference_pose(skeleton):
+		mocap.calibration = before
 		return false
 	var after: PackedFloat32Array = _calibration_of(mocap)
 	_commit_property(mocap, CALIBRATION, "Axis Mocap: rig pose as reference", before, after)
 	return true
 
 
-func clear_calibration(mocap: Resource) -> void:
+func clear_calibration(mocap: MocapSkeleton) -> void:
 	var before: PackedFloat32Array = _calibration_of(mocap)
 	_commit_property(mocap, CALIBRATION, "Axis Mocap: clear calibration", before, PackedFloat32Array())
 
@@ -87,27 +89,25 @@ func set_property(object: Object, property: StringName, value: Variant, action_n
 	_commit_property(object, property, action_name, object.get(property), value)
 
 
-static func _map_of(mocap: Resource) -> Dictionary:
-	var map: Variant = mocap.get(BONE_MAP)
+static func _map_of(mocap: MocapSkeleton) -> Dictionary:
 	# A copy, because the C++ getter may hand out the very Dictionary that auto_map then mutates.
-	return (map as Dictionary).duplicate() if map is Dictionary else {}
+	return mocap.bone_map.duplicate()
 
 
 ## The resource's map as a copy, after giving the resource a fresh copy of its own: C++ mutators such
 ## as clear_mapping() change the Dictionary in place, and the one the resource holds may be the
 ## very object stored in an earlier undo step.
-static func _detach_map(mocap: Resource) -> Dictionary:
+static func _detach_map(mocap: MocapSkeleton) -> Dictionary:
 	var before := _map_of(mocap)
-	mocap.set(BONE_MAP, before.duplicate())
+	mocap.bone_map = before.duplicate()
 	return before
 
 
-static func _calibration_of(mocap: Resource) -> PackedFloat32Array:
-	var value: Variant = mocap.get(CALIBRATION)
-	return PackedFloat32Array(value) if value is PackedFloat32Array else PackedFloat32Array()
+static func _calibration_of(mocap: MocapSkeleton) -> PackedFloat32Array:
+	return mocap.calibration.duplicate()
 
 
-func _commit_map(mocap: Resource, action_name: String, before: Dictionary, after: Dictionary) -> void:
+func _commit_map(mocap: MocapSkeleton, action_name: String, before: Dictionary, after: Dictionary) -> void:
 	_commit_property(mocap, BONE_MAP, action_name, before, after)
 
 

@@ -31,7 +31,7 @@ var _row_options := {}  # Axis bone name -> OptionButton
 var _row_labels := {}  # Axis bone name -> Label
 var _target_names := PackedStringArray()
 var _undo_signal_owner: Object
-var _built_for: Resource  # the MocapSkeleton the widgets were made for
+var _built_for: MocapSkeleton  # the one the widgets were made for
 
 
 func setup(p_target: Object, p_undo_redo: Object, p_scene_root: Node) -> void:
@@ -49,17 +49,17 @@ func _exit_tree() -> void:
 		_undo_signal_owner.disconnect(&"version_changed", _on_history_changed)
 
 
-func get_mocap() -> Resource:
-	if target == null:
-		return null
-	if target.is_class("MocapSkeleton"):
-		return target as Resource
-	return target.get(&"mocap_skeleton") as Resource
+func get_mocap() -> MocapSkeleton:
+	if target is MocapSkeleton:
+		return target
+	if target is AxisMocapModifier3D:
+		return (target as AxisMocapModifier3D).mocap_skeleton
+	return null
 
 
-func get_modifier() -> Node:
-	if target != null and target.is_class("AxisMocapModifier3D"):
-		return target as Node
+func get_modifier() -> AxisMocapModifier3D:
+	if target is AxisMocapModifier3D:
+		return target
 	return MappingModel.find_modifier_for(get_mocap(), scene_root) if get_mocap() != null else null
 
 
@@ -228,7 +228,7 @@ func refresh() -> void:
 		return
 	if mocap == null or _table == null:
 		return
-	var map: Dictionary = mocap.get(&"bone_map")
+	var map: Dictionary = mocap.bone_map
 	var dups := MappingModel.duplicate_targets(mocap)
 	for axis_bone: String in _row_options:
 		var option: OptionButton = _row_options[axis_bone]
@@ -264,7 +264,7 @@ func refresh() -> void:
 		_add_problem_line("Mapping is valid.", COLOR_OK)
 	for p in problems:
 		_add_problem_line("• " + p, COLOR_PROBLEM)
-	var calibrated: bool = mocap.is_calibrated()
+	var calibrated := mocap.is_calibrated()
 	_calibration_state.text = "calibrated" if calibrated else "not calibrated (rest = T-pose)"
 
 
@@ -320,15 +320,14 @@ func _on_clear() -> void:
 
 func _on_calibrate() -> void:
 	var modifier := get_modifier()
-	var receiver: Node = null
+	var receiver: AxisMocapReceiver = null
 	var avatar := 0
 	if modifier != null:
-		var path: NodePath = modifier.get(&"receiver")
-		receiver = modifier.get_node_or_null(path)
-		avatar = int(modifier.get(&"avatar_index"))
+		receiver = modifier.get_node_or_null(modifier.receiver) as AxisMocapReceiver
+		avatar = modifier.avatar_index
 	else:
 		var receivers := MappingModel.nodes_of_class(scene_root, "AxisMocapReceiver")
-		receiver = receivers[0] if not receivers.is_empty() else null
+		receiver = receivers[0] as AxisMocapReceiver if not receivers.is_empty() else null
 	if receiver == null:
 		_show_report("Calibration needs a running AxisMocapReceiver (live data or the simulator).")
 		return
@@ -350,9 +349,9 @@ func _on_clear_calibration() -> void:
 
 
 func _on_create_mocap() -> void:
-	var modifier := target as Node
-	var mocap: Resource = MocapSkeleton.new()
-	var skeleton := (modifier as SkeletonModifier3D).get_skeleton()
+	var modifier := target as AxisMocapModifier3D
+	var mocap := MocapSkeleton.new()
+	var skeleton := modifier.get_skeleton()
 	if skeleton != null:
 		mocap.auto_map(skeleton, 0)
 	actions.set_property(modifier, &"mocap_skeleton", mocap, "Axis Mocap: create MocapSkeleton")

@@ -15,14 +15,13 @@ func _init(p_undo_redo: EditorUndoRedoManager) -> void:
 func _can_handle(object: Object) -> bool:
 	if object == null:
 		return false
-	if object.is_class("AxisMocapModifier3D"):
+	if object is AxisMocapModifier3D:
 		return true
-	if object.is_class("MocapSkeleton"):
+	if object is MocapSkeleton:
 		# Inside a modifier's inspector the modifier already shows the table; do not repeat it in
 		# the expanded sub-resource.
-		var edited := EditorInterface.get_inspector().get_edited_object()
-		return not (edited != null and edited != object and edited.is_class("AxisMocapModifier3D")
-				and edited.get(&"mocap_skeleton") == object)
+		var edited := EditorInterface.get_inspector().get_edited_object() as AxisMocapModifier3D
+		return not (edited != null and edited.mocap_skeleton == object)
 	return false
 
 

@@ -26,9 +26,9 @@ static func target_bone_names(skeleton: Skeleton3D) -> PackedStringArray:
 
 
 ## Target bone name -> Array of Axis bones mapped onto it, for the target bones used more than once.
-static func duplicate_targets(mocap: Resource) -> Dictionary:
+static func duplicate_targets(mocap: MocapSkeleton) -> Dictionary:
 	var users := {}
-	var map: Dictionary = mocap.get(&"bone_map")
+	var map: Dictionary = mocap.bone_map
 	for axis_bone: Variant in map:
 		var target := String(map[axis_bone])
 		if target.is_empty():
@@ -44,11 +44,11 @@ static func duplicate_targets(mocap: Resource) -> Dictionary:
 
 
 ## Mapped target names that the skeleton does not have (e.g. a mapping made for another rig).
-static func missing_targets(mocap: Resource, skeleton: Skeleton3D) -> PackedStringArray:
+static func missing_targets(mocap: MocapSkeleton, skeleton: Skeleton3D) -> PackedStringArray:
 	var out := PackedStringArray()
 	if skeleton == null:
 		return out
-	var map: Dictionary = mocap.get(&"bone_map")
+	var map: Dictionary = mocap.bone_map
 	for axis_bone: Variant in map:
 		var target := String(map[axis_bone])
 		if not target.is_empty() and skeleton.find_bone(target) < 0:
@@ -57,15 +57,15 @@ static func missing_targets(mocap: Resource, skeleton: Skeleton3D) -> PackedStri
 
 
 ## The problems to show under the table; empty means the mapping is usable.
-static func problems(mocap: Resource, skeleton: Skeleton3D) -> PackedStringArray:
+static func problems(mocap: MocapSkeleton, skeleton: Skeleton3D) -> PackedStringArray:
 	if skeleton == null:
 		return PackedStringArray(["No target Skeleton3D: add the AxisMocapModifier3D as a child of one, or pick one above."])
 	return mocap.validate(skeleton)
 
 
 ## Counts for the header line: {mapped, total}.
-static func summary(mocap: Resource) -> Dictionary:
-	var map: Dictionary = mocap.get(&"bone_map")
+static func summary(mocap: MocapSkeleton) -> Dictionary:
+	var map: Dictionary = mocap.bone_map
 	var mapped := 0
 	for axis_bone: Variant in map:
 		if not String(map[axis_bone]).is_empty():
@@ -75,12 +75,12 @@ static func summary(mocap: Resource) -> Dictionary:
 
 ## The Skeleton3D that a MocapSkeleton is meant for, searched in `root`'s scene: the skeleton of an
 ## AxisMocapModifier3D using it, else the first Skeleton3D.
-static func find_skeleton_for(mocap: Resource, root: Node) -> Skeleton3D:
+static func find_skeleton_for(mocap: MocapSkeleton, root: Node) -> Skeleton3D:
 	if root == null:
 		return null
 	var modifier := find_modifier_for(mocap, root)
 	if modifier != null:
-		return (modifier as SkeletonModifier3D).get_skeleton()
+		return modifier.get_skeleton()
 	if root is Skeleton3D:
 		return root
 	var found := root.find_children("*", "Skeleton3D", true, false)
@@ -89,12 +89,13 @@ static func find_skeleton_for(mocap: Resource, root: Node) -> Skeleton3D:
 	return found[0] as Skeleton3D
 
 
-static func find_modifier_for(mocap: Resource, root: Node) -> Node:
+static func find_modifier_for(mocap: MocapSkeleton, root: Node) -> AxisMocapModifier3D:
 	if root == null:
 		return null
 	for node: Node in root.find_children("*", "AxisMocapModifier3D", true, false):
-		if node.get(&"mocap_skeleton") == mocap:
-			return node
+		var modifier := node as AxisMocapModifier3D
+		if modifier.mocap_skeleton == mocap:
+			return modifier
 	return null
 
 

@@ -18,7 +18,7 @@ const COLOR_WAIT := Color(1.0, 0.8, 0.35)
 const COLOR_OFF := Color(0.7, 0.7, 0.7)
 const COLOR_REC := Color(1.0, 0.35, 0.3)
 
-var undo_redo: Object  # EditorUndoRedoManager
+var undo_redo: EditorUndoRedoManager
 var session := TakeSession.new()
 var sampler := CalcSampler.new()
 var csv := CalcCsv.new()
@@ -91,11 +91,11 @@ func refresh_scene() -> void:
 			_receivers.size(), _modifiers.size(), _players.size(), _scene_root.scene_file_path])
 
 
-func get_receiver() -> Node:
+func get_receiver() -> AxisMocapReceiver:
 	var i := _receiver_option.selected
 	if i < 0 or i >= _receivers.size() or not is_instance_valid(_receivers[i]):
 		return null
-	return _receivers[i]
+	return _receivers[i] as AxisMocapReceiver
 
 
 func _fill_nodes(option: OptionButton, nodes: Array[Node], empty_text: String) -> void:
@@ -263,7 +263,7 @@ func _process(delta: float) -> void:
 		return
 	_clock += delta
 	var receiver := get_receiver()
-	if receiver != null and receiver.is_inside_tree() and bool(receiver.is_running()):
+	if receiver != null and receiver.is_inside_tree() and receiver.is_running():
 		if sampler.sample(receiver, _clock):
 			_plot.queue_redraw()
 		csv.capture(receiver.get_calc_frame(sampler.avatar), _clock)
@@ -274,7 +274,7 @@ func _process(delta: float) -> void:
 		_update_recording()
 
 
-func _update_status(receiver: Node) -> void:
+func _update_status(receiver: AxisMocapReceiver) -> void:
 	if receiver == null:
 		_status.text = "No receiver: add an AxisMocapReceiver node to the scene."
 		_status.add_theme_color_override(&"font_color", COLOR_OFF)
@@ -284,20 +284,19 @@ func _update_status(receiver: Node) -> void:
 		return
 	_connect_button.disabled = false
 	_simulate_check.disabled = false
-	_simulate_check.set_pressed_no_signal(bool(receiver.get(&"simulate")))
-	var running := bool(receiver.is_running())
+	_simulate_check.set_pressed_no_signal(receiver.simulate)
+	var running := receiver.is_running()
 	_connect_button.text = "Disconnect" if running else "Connect"
-	var endpoint := "%s:%d %s" % [receiver.get(&"host"), int(receiver.get(&"port")),
-			"UDP" if int(receiver.get(&"transport")) == 1 else "TCP"]
+	var udp := receiver.transport == AxisMocapReceiver.TRANSPORT_UDP
+	var endpoint := "%s:%d %s" % [receiver.host, receiver.port, "UDP" if udp else "TCP"]
 	if not running:
 		_status.text = "Stopped (%s)" % endpoint
 		_status.add_theme_color_override(&"font_color", COLOR_OFF)
-	elif bool(receiver.get(&"simulate")):
-		_status.text = "Simulator: %d avatar(s) at %d Hz" % [int(receiver.get(&"simulator_avatars")), int(receiver.get(&"simulator_rate"))]
+	elif receiver.simulate:
+		_status.text = "Simulator: %d avatar(s) at %d Hz" % [receiver.simulator_avatars, receiver.simulator_rate]
 		_status.add_theme_color_override(&"font_color", COLOR_OK)
 	else:
-		var udp := int(receiver.get(&"transport")) == 1
-		var receiving := not (receiver.get_avatars() as Array).is_empty()
+		var receiving := not receiver.get_avatars().is_empty()
 		if receiving:
 			_status.text = ("Receiving on %s" if udp else "Connected to %s") % endpoint
 			_status.add_theme_color_override(&"font_color", COLOR_OK)
@@ -305,7 +304,7 @@ func _update_status(receiver: Node) -> void:
 			# A bound UDP socket counts as connected; what matters is whether anything arrives.
 			_status.text = "Listening on %s, nothing received yet" % endpoint
 			_status.add_theme_color_override(&"font_color", COLOR_WAIT)
-		elif bool(receiver.is_source_connected()):
+		elif receiver.is_source_connected():
 			_status.text = "Connected to %s, no frames yet (is BVH broadcasting on?)" % endpoint
 			_status.add_theme_color_override(&"font_color", COLOR_WAIT)
 		else:
@@ -356,7 +355,7 @@ func _on_receiver_selected(_index: int) -> void:
 	var receiver := get_receiver()
 	_plot_part.clear()
 	if receiver != null:
-		var names: PackedStringArray = AxisMocapReceiver.get_bone_names(int(receiver.get(&"skeleton_kind")))
+		var names := AxisMocapReceiver.get_bone_names(receiver.skeleton_kind)
 		for i in names.size():
 			_plot_part.add_item(names[i], i)
 		_plot_part.select(clampi(sampler.body_part, 0, names.size() - 1))
@@ -368,7 +367,7 @@ func _on_connect_pressed() -> void:
 	var receiver := get_receiver()
 	if receiver == null:
 		return
-	if bool(receiver.is_running()):
+	if receiver.is_running():
 		receiver.stop()
 	else:
 		receiver.start()
@@ -379,7 +378,7 @@ func _on_simulate_toggled(on: bool) -> void:
 	var receiver := get_receiver()
 	if receiver == null:
 		return
-	var was_running := bool(receiver.is_running())
+	var was_running := receiver.is_running()
 	if was_running:
 		receiver.stop()
 	MappingActions.new(undo_redo).set_property(receiver, &"simulate", on,
@@ -395,7 +394,7 @@ func _on_record_pressed() -> void:
 		if animation == null:
 			_record_status.text = session.last_error
 		return
-	var modifier := _selected(_modifier_option, _modifiers)
+	var modifier := _selected(_modifier_option, _modifiers) as AxisMocapModifier3D
 	var player := _selected(_player_option, _players) as AnimationPlayer
 	if session.start(self, modifier, player, _take_edit.text, _library_edit.text.strip_edges()):
 		_record_status.text = "● REC %s" % session.take_name
@@ -450,7 +449,7 @@ func _on_export_pressed() -> void:
 
 func _on_export_file_selected(path: String) -> void:
 	var receiver := get_receiver()
-	var names: PackedStringArray = AxisMocapReceiver.get_bone_names(int(receiver.get(&"skeleton_kind")) if receiver != null else 0)
+	var names := AxisMocapReceiver.get_bone_names(receiver.skeleton_kind if receiver != null else AxisMocapReceiver.SKELETON_AXIS_STUDIO)
 	var avatar_name := ""
 	if receiver != null:
 		for a: Dictionary in receiver.get_avatars():

@@ -8,32 +8,32 @@ extends RefCounted
 
 signal take_finished(take_name: String, animation: Animation, library_path: String)
 
-var recorder: Node
+var recorder: AxisMocapRecorder
 var take_name := ""
 var library_path := ""
 var library_name := "mocap"
 var last_error := ""
-var _paused_modifiers: Array[Node] = []
+var _paused_modifiers: Array[AxisMocapModifier3D] = []
 var _playing_player: AnimationPlayer
 
 
 func is_recording() -> bool:
-	return recorder != null and bool(recorder.is_recording())
+	return recorder != null and recorder.is_recording()
 
 
 func recorded_frames() -> int:
-	return int(recorder.get_recorded_frames()) if recorder != null else 0
+	return recorder.get_recorded_frames() if recorder != null else 0
 
 
 ## `host` is any node inside the same tree as modifier and player (the dock uses itself, so the
 ## temporary recorder never ends up in the user's scene file). Returns false and sets last_error.
-func start(host: Node, modifier: Node, player: AnimationPlayer, p_take_name: String,
+func start(host: Node, modifier: AxisMocapModifier3D, player: AnimationPlayer, p_take_name: String,
 		p_library_path: String, p_library_name: String = "mocap") -> bool:
 	last_error = ""
 	if is_recording():
 		last_error = "Already recording."
 		return false
-	if modifier == null or not modifier.is_class("AxisMocapModifier3D"):
+	if modifier == null:
 		last_error = "Pick the AxisMocapModifier3D to record."
 		return false
 	if player == null:
@@ -51,17 +51,17 @@ func start(host: Node, modifier: Node, player: AnimationPlayer, p_take_name: Str
 	library_path = p_library_path
 	library_name = p_library_name
 	_discard_recorder()
-	recorder = ClassDB.instantiate(&"AxisMocapRecorder")
+	recorder = AxisMocapRecorder.new()
 	recorder.name = "AxisMocapTakeRecorder"
 	host.add_child(recorder)
-	recorder.set(&"modifier", recorder.get_path_to(modifier))
-	recorder.set(&"animation_player", recorder.get_path_to(player))
-	recorder.set(&"library_path", library_path)
-	recorder.set(&"library_name", library_name)
-	recorder.set(&"take_name", take_name)
+	recorder.modifier = recorder.get_path_to(modifier)
+	recorder.animation_player = recorder.get_path_to(player)
+	recorder.library_path = library_path
+	recorder.library_name = library_name
+	recorder.take_name = take_name
 	# The recorder renames a take whose name is already in the library ("take_001_2").
-	recorder.connect(&"recording_stopped", func(final_name: String, _animation: Animation) -> void: take_name = final_name)
-	if not bool(recorder.start(take_name)):
+	recorder.recording_stopped.connect(func(final_name: String, _animation: Animation) -> void: take_name = final_name)
+	if not recorder.start(take_name):
 		last_error = "The recorder did not start (see the Output panel)."
 		_discard_recorder()
 		return false
@@ -73,8 +73,8 @@ func start(host: Node, modifier: Node, player: AnimationPlayer, p_take_name: Str
 func stop() -> Animation:
 	if recorder == null:
 		return null
-	var player := recorder.get_node_or_null(recorder.get(&"animation_player")) as AnimationPlayer
-	var animation: Animation = recorder.stop() as Animation
+	var player := recorder.get_node_or_null(recorder.animation_player) as AnimationPlayer
+	var animation := recorder.stop()
 	_discard_recorder()
 	if animation == null:
 		last_error = "No frames were recorded (is the stream running?)."
@@ -110,9 +110,10 @@ func play(player: AnimationPlayer, scene_root: Node, p_take_name: String = "") -
 		return false
 	stop_playback()
 	for node: Node in scene_root.find_children("*", "AxisMocapModifier3D", true, false):
-		if (node as SkeletonModifier3D).active:
-			(node as SkeletonModifier3D).active = false
-			_paused_modifiers.append(node)
+		var modifier := node as AxisMocapModifier3D
+		if modifier.active:
+			modifier.active = false
+			_paused_modifiers.append(modifier)
 	_playing_player = player
 	player.play(key)
 	return true
@@ -126,9 +127,9 @@ func stop_playback() -> void:
 	if _playing_player != null and is_instance_valid(_playing_player):
 		_playing_player.stop()
 	_playing_player = null
-	for node in _paused_modifiers:
-		if is_instance_valid(node):
-			(node as SkeletonModifier3D).active = true
+	for modifier in _paused_modifiers:
+		if is_instance_valid(modifier):
+			modifier.active = true
 	_paused_modifiers.clear()
 
 

@@ -101,10 +101,19 @@ func test_game_falls_back_to_simulator() -> void:
 		check(bool(r.has_pose), "%s has a pose from the stream" % name)
 		check(float(r.moved_deg) > 1.0, "%s moves (left thigh swung %.2f° over 0.8 s)" % [name, float(r.moved_deg)])
 		check(float(r.hips_height) > 0.5 and float(r.hips_height) < 1.5, "%s stands on the floor (hips at %.2f m)" % [name, float(r.hips_height)])
+		check(bool(r.get("modifier_saved", false)), "%s: its AxisMocapModifier3D is a saved node of main.tscn" % name)
+		check(bool(r.get("skeleton_saved", false)), "%s: its Skeleton3D comes from a saved mannequin scene" % name)
+		check(String(r.get("mapping_path", "")).ends_with(".tres"), "%s: the mapping is a saved MocapSkeleton .tres (%s)" % [name, r.get("mapping_path", "")])
+		check(int(r.get("mapped_bones", 0)) >= 20, "%s: the saved mapping maps the body (%d bones)" % [name, int(r.get("mapped_bones", 0))])
 		if name != "ARig":
 			seen_avatars.append(int(r.avatar))
 	seen_avatars.sort()
 	check_eq(seen_avatars, [0, 1, 2], "the three performers follow avatars 0, 1, 2")
+	# The simulator sends BVH and Calc together: Calc arrives, with Axis Studio's lost flags, and the
+	# BVH frames carry a timecode the HUD shows; the selected performer's hips leave a trail.
+	check_eq(int(report.get("calc_lost_parts", -1)), 42, "Calc frames arrive alongside BVH (parts flagged lost)")
+	check(String(report.get("timecode", "")).begins_with("TC 01:"), "the timecode display runs: " + String(report.get("timecode", "")))
+	check(int(report.get("trail_points", 0)) >= 2, "the hips trail has points (%d)" % int(report.get("trail_points", 0)))
 	check(float(report.a_rig_arm_vs_performer0_deg) < 15.0,
 			"the A-pose rig's upper arm points like Performer0's (%.2f° apart)" % float(report.a_rig_arm_vs_performer0_deg))
 

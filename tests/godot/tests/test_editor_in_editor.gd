@@ -118,10 +118,9 @@ func _run() -> void:
 	dock._on_play_pressed()
 	result.modifier_back_on = modifier.active
 
-	# The live Calc plot and the CSV export: a Calc-sending simulator, the panel shown.
-	receiver.stop()
-	receiver.simulator_packets = 2  # SIMULATOR_PACKETS_CALC
-	receiver.start()
+	# The live Calc plot and the CSV export: the demo's receiver already simulates BVH and Calc
+	# together (simulator_packets saved in main.tscn); show the panel.
+	result.simulator_packets = receiver.simulator_packets
 	for b in EditorInterface.get_base_control().find_children("*", "Button", true, false):
 		if b.text == "Axis Mocap" and b.toggle_mode:
 			b.button_pressed = true
@@ -159,7 +158,9 @@ func test_inspector_and_panel_in_a_real_editor() -> void:
 		skip("demo_project/ not found")
 		return
 	var dir := ProjectSettings.globalize_path("user://editor_probe_%d" % Time.get_ticks_usec())
-	for f in ["main.tscn", "main.gd", "mannequin/mannequin.gd"]:
+	for f in ["main.tscn", "main.gd", "main.gd.uid", "mannequin/mannequin.gd", "mannequin/mannequin.gd.uid",
+			"mannequin/mannequin_builder.gd", "mannequin/mannequin_t_pose.tscn", "mannequin/mannequin_a_pose.tscn",
+			"mannequin/t_pose_mapping.tres", "mannequin/a_pose_mapping.tres"]:
 		_copy(demo.path_join(f), dir.path_join(f))
 	var project := FileAccess.get_file_as_string(demo.path_join("project.godot")).replace(
 			'enabled=PackedStringArray("res://addons/axis_mocap/plugin.cfg")',
@@ -212,7 +213,7 @@ func test_inspector_and_panel_in_a_real_editor() -> void:
 	check(bool(report.get("modifier_posed_in_editor", false)), "live preview: the modifier poses the rig in the editor")
 	check(String(report.get("status", "")).begins_with("Simulator"), "status line: %s" % report.get("status", ""))
 	check_eq(int(report.get("avatar_rows", 0)), 1, "one avatar row (the receiver's simulator_avatars)")
-	check(bool(report.get("modifier_listed", false)), "the panel lists the generated modifier")
+	check(bool(report.get("modifier_listed", false)), "the panel lists the saved modifier")
 	check(bool(report.get("recording", false)), "Record starts a take")
 	check(bool(report.get("take_in_player", false)), "Stop puts mocap/take_001 in the AnimationPlayer: %s" % report.get("record_status", ""))
 	check(bool(report.get("library_file", false)), "and saves res://mocap_takes.res")
@@ -220,6 +221,7 @@ func test_inspector_and_panel_in_a_real_editor() -> void:
 	check(bool(report.get("modifier_off_while_playing", false)), "with the modifier switched off")
 	check(bool(report.get("modifier_back_on", false)), "stopping playback switches it back on")
 	check(bool(report.get("dock_visible", false)), "the panel opens from its bottom-bar button")
+	check_eq(int(report.get("simulator_packets", -1)), AxisMocapReceiver.SIMULATOR_PACKETS_BVH_AND_CALC, "the demo simulates BVH and Calc")
 	check(int(report.get("plot_samples", 0)) >= 10, "the live Calc plot fills from the stream (%s samples)" % report.get("plot_samples"))
 	check(int(report.get("csv_frames", 0)) > 0, "the panel keeps Calc frames for export")
 	check(String(report.get("csv_header_start", "")).begins_with("Timestamp,Avatar-Index,Avatar-Name,Frame-Index,Hips-Sensor-Lost"),
