@@ -38,6 +38,30 @@ float median(std::vector<float> v) {
     return v[v.size() / 2];
 }
 
+// The simulator's bytes as a receiver decodes them: one batch at a time through a framer.
+struct DecodedStream {
+    Simulator sim;
+    SimBatch batch;
+    Framer framer;
+    std::unique_ptr<AnyFrame> frame = std::make_unique<AnyFrame>();
+    RawFrame raw{};
+
+    // Sends the next batch into the framer; its packet count.
+    size_t next_batch() {
+        REQUIRE(sim.next(batch));
+        framer.feed(batch.bytes.data(), batch.bytes.size());
+        return batch.packets.size();
+    }
+    // Decodes the next frame into `frame`; false when the batch is used up.
+    bool next_frame() {
+        if (!framer.next(raw)) {
+            return false;
+        }
+        REQUIRE(decode(raw, *frame));
+        return true;
+    }
+};
+
 SimulatorConfig calc_config(int rate) {
     SimulatorConfig c;
     c.kind = SimPacketKind::Calc;
@@ -105,8 +129,8 @@ TEST_CASE("simulated Calc: accelerations carry no gravity and no spikes") {
     // No part spikes to the hundreds of m/s² that a kinked gait curve produces.
     CAPTURE(peak);
     CHECK(peak < 40.0f);
-    MESSAGE("hips |accel| median ", median(hips), " m/s2, mean vertical ", mean.y, " m/s2, peak over all parts ",
-            peak, " m/s2");
+    MESSAGE("hips |accel| median ", median(hips), " m/s2, mean vertical ", mean.y,
+            " m/s2, peak over all parts ", peak, " m/s2");
 }
 
 TEST_CASE("simulated Calc: a performer standing still reads zero acceleration and zero gyro") {
@@ -222,52 +246,38 @@ TEST_CASE("simulator: BVH and Calc together, one of each per avatar per tick") {
     CHECK_FALSE(s.with_calc);
 
     c.avatar_count = 2;
-    Simulator sim;
-    REQUIRE(sim.open(c));
-    SimBatch batch;
-    Framer framer;
-    auto any = std::make_unique<AnyFrame>();
+    DecodedStream stream;
+    REQUIRE(stream.sim.open(c));
+    const AnyFrame& any = *stream.frame;
     for (uint32_t tick = 0; tick < 3; ++tick) {
-        REQUIRE(sim.next(batch));
-        REQUIRE(batch.packets.size() == 4);
-        framer.feed(batch.bytes.data(), batch.bytes.size());
+        REQUIRE(stream.next_batch() == 4);
         for (uint32_t a = 0; a < 2; ++a) {
-            RawFrame raw;
-            REQUIRE(framer.next(raw));
-            CHECK(raw.kind == FrameKind::Bvh);
-            REQUIRE(decode(raw, *any));
-            CHECK(any->avatar_index() == a);
-            CHECK(any->frame_index() == tick);
-            const glm::vec3 hips_cm = any->bvh.position(0);
-            REQUIRE(framer.next(raw));
-            CHECK(raw.kind == FrameKind::Calc);
-            REQUIRE(decode(raw, *any));
-            CHECK(any->avatar_index() == a);
-            CHECK(any->frame_index() == tick);
+            REQUIRE(stream.next_frame());
+            CHECK(any.kind == FrameKind::Bvh);
+            CHECK(any.avatar_index() == a);
+            CHECK(any.frame_index() == tick);
+            const glm::vec3 hips_cm = any.bvh.position(0);
+            REQUIRE(stream.next_frame());
+            CHECK(any.kind == FrameKind::Calc);
+            CHECK(any.avatar_index() == a);
+            CHECK(any.frame_index() == tick);
             // The same instant: the Calc Hips position is the BVH Hips position in metres.
-            CHECK(glm::length(any->calc.parts[0].position - hips_cm * 0.01f) < 1e-5f);
+            CHECK(glm::length(any.calc.parts[0].position - hips_cm * 0.01f) < 1e-5f);
         }
-        RawFrame raw;
-        CHECK_FALSE(framer.next(raw));
+        CHECK_FALSE(stream.next_frame());
     }
 }
 
 TEST_CASE("simulator: generation B frames carry a running timecode from 01:00:00:00") {
     SimulatorConfig c;
     c.rate_hz = 60;
-    Simulator sim;
-    REQUIRE(sim.open(c));
-    SimBatch batch;
-    Framer framer;
-    auto any = std::make_unique<AnyFrame>();
+    DecodedStream stream;
+    REQUIRE(stream.sim.open(c));
     for (uint64_t tick = 0; tick < 3 * 60 + 1; ++tick) {
-        REQUIRE(sim.next(batch));
-        framer.feed(batch.bytes.data(), batch.bytes.size());
-        RawFrame raw;
-        REQUIRE(framer.next(raw));
-        REQUIRE(decode(raw, *any));
-        REQUIRE(any->bvh.timecode.has_value());
-        const Timecode& tc = *any->bvh.timecode;
+        stream.next_batch();
+        REQUIRE(stream.next_frame());
+        REQUIRE(stream.frame->bvh.timecode.has_value());
+        const Timecode& tc = *stream.frame->bvh.timecode;
         CHECK(tc.hour == 1);
         CHECK(tc.minute == 0);
         CHECK(tc.second == tick / 60);

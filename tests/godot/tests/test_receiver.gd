@@ -175,13 +175,19 @@ func test_unreachable_hosts_do_not_stall_frames() -> void:
 	silent.stop()
 
 
-func test_simulated_calc_and_string_packets() -> void:
+## A simulating receiver sending `packets`, in the tree, once it has emitted three Calc frames.
+func _calc_receiver(packets: AxisMocapReceiver.SimulatorPackets) -> AxisMocapReceiver:
 	var receiver := make_receiver()
-	receiver.simulator_packets = AxisMocapReceiver.SIMULATOR_PACKETS_CALC
+	receiver.simulator_packets = packets
 	receiver.emit_calc_frames = true
 	var calc := record_signal(receiver.calc_frame_received)
 	add_child(receiver)
 	check(await wait_until(func(): return calc.size() >= 3, 5.0), "calc_frame_received from the simulator (%d)" % calc.size())
+	return receiver
+
+
+func test_simulated_calc_and_string_packets() -> void:
+	var receiver := await _calc_receiver(AxisMocapReceiver.SIMULATOR_PACKETS_CALC)
 	var frame := receiver.get_calc_frame(0)
 	check(not frame.is_empty(), "get_calc_frame has data")
 	if not frame.is_empty():
@@ -200,12 +206,7 @@ func test_simulated_calc_and_string_packets() -> void:
 
 
 func test_simulated_bvh_and_calc_together() -> void:
-	var receiver := make_receiver()
-	receiver.simulator_packets = AxisMocapReceiver.SIMULATOR_PACKETS_BVH_AND_CALC
-	receiver.emit_calc_frames = true
-	var calc := record_signal(receiver.calc_frame_received)
-	add_child(receiver)
-	check(await wait_until(func(): return calc.size() >= 3, 5.0), "Calc frames alongside BVH (%d)" % calc.size())
+	var receiver := await _calc_receiver(AxisMocapReceiver.SIMULATOR_PACKETS_BVH_AND_CALC)
 	check(await wait_until(func(): return not receiver.get_bone_transform(0, 0).is_equal_approx(Transform3D()), 5.0),
 			"and a BVH pose from the same receiver")
 	var frame := receiver.get_calc_frame(0)
