@@ -11,6 +11,14 @@
 	<tutorials>
 	</tutorials>
 	<methods>
+		<method name="free_take_name" qualifiers="static">
+			<return type="String" />
+			<param index="0" name="library" type="AnimationLibrary" />
+			<param index="1" name="name" type="String" />
+			<description>
+				The name a take gets in [param library]: [param name] when it is free, else [param name] followed by [code]_2[/code], [code]_3[/code]...; an empty [param name] gives the first free [code]take_001[/code], [code]take_002[/code]... [method stop] names takes this way, and the editor's panel uses it to propose a name. [param library] may be [code]null[/code] (every name is free).
+			</description>
+		</method>
 		<method name="get_recorded_frames" qualifiers="const">
 			<return type="int" />
 			<description>

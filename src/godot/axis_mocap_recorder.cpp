@@ -140,13 +140,24 @@ Ref<Animation> AxisMocapRecorder::build_animation(const axis::Take& p_take) cons
     return animation;
 }
 
-String AxisMocapRecorder::unique_name(const Ref<AnimationLibrary>& p_library, const String& p_name) const {
-    if (!p_library->has_animation(p_name)) {
+String AxisMocapRecorder::free_take_name(const Ref<AnimationLibrary>& p_library, const String& p_name) {
+    auto taken = [&p_library](const String& p_candidate) {
+        return p_library.is_valid() && p_library->has_animation(p_candidate);
+    };
+    if (p_name.is_empty()) {
+        for (int i = 1;; ++i) {
+            const String candidate = "take_" + String::num_int64(i).pad_zeros(3);
+            if (!taken(candidate)) {
+                return candidate;
+            }
+        }
+    }
+    if (!taken(p_name)) {
         return p_name;
     }
     for (int i = 2;; ++i) {
         const String candidate = p_name + String("_") + String::num_int64(i);
-        if (!p_library->has_animation(candidate)) {
+        if (!taken(candidate)) {
             return candidate;
         }
     }
@@ -224,7 +235,7 @@ Ref<Animation> AxisMocapRecorder::stop() {
     if (library.is_null()) {
         library.instantiate();
     }
-    const String name = unique_name(library, current_take);
+    const String name = free_take_name(library, current_take);
     library->add_animation(name, animation);
     if (player && !player->has_animation_library(lib_name)) {
         player->add_animation_library(lib_name, library);
@@ -254,6 +265,8 @@ void AxisMocapRecorder::_notification(int p_what) {
 void AxisMocapRecorder::_bind_methods() {
     ClassDB::bind_method(D_METHOD("_get_configuration_warnings"),
                          &AxisMocapRecorder::_get_configuration_warnings);
+    ClassDB::bind_static_method("AxisMocapRecorder", D_METHOD("free_take_name", "library", "name"),
+                                &AxisMocapRecorder::free_take_name);
     ClassDB::bind_method(D_METHOD("set_modifier", "path"), &AxisMocapRecorder::set_modifier);
     ClassDB::bind_method(D_METHOD("get_modifier"), &AxisMocapRecorder::get_modifier);
     ClassDB::bind_method(D_METHOD("set_animation_player", "path"), &AxisMocapRecorder::set_animation_player);

@@ -56,7 +56,14 @@ class AxisMocapRecorder : public Node {
     void on_pose_applied();
     Ref<Animation> build_animation(const axis::Take& p_take) const;
     bool save_library(const Ref<AnimationLibrary>& p_library);
-    String unique_name(const Ref<AnimationLibrary>& p_library, const String& p_name) const;
+
+  public:
+    // The name a take gets in `p_library`: `p_name` when free, else p_name_2, p_name_3...; an
+    // empty `p_name` picks the first free take_001, take_002... One rule for the recorder and the
+    // editor's panel, which proposes the name before recording.
+    static String free_take_name(const Ref<AnimationLibrary>& p_library, const String& p_name);
+
+  private:
     AxisMocapModifier3D* find_modifier() const;
     AnimationPlayer* find_player() const;
 

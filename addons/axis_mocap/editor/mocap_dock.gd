@@ -411,8 +411,7 @@ func _on_take_finished(take_name: String, animation: Animation, library_path: St
 	_take_edit.text = ""
 	_play_button.disabled = false
 	if Engine.is_editor_hint():
-		if library_path.begins_with("res://"):
-			EditorInterface.get_resource_filesystem().update_file(library_path)
+		# The recorder saved the library and told the FileSystem dock; the scene now refers to it.
 		EditorInterface.mark_scene_as_unsaved()
 	_update_recording()
 

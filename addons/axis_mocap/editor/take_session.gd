@@ -47,7 +47,7 @@ func start(host: Node, modifier: AxisMocapModifier3D, player: AnimationPlayer, p
 		return false
 	take_name = p_take_name.strip_edges()
 	if take_name.is_empty():
-		take_name = next_take_name(player, p_library_name, "take")
+		take_name = next_take_name(player, p_library_name)
 	library_path = p_library_path
 	library_name = p_library_name
 	_discard_recorder()
@@ -79,20 +79,8 @@ func stop() -> Animation:
 	if animation == null:
 		last_error = "No frames were recorded (is the stream running?)."
 		return null
-	_link_library_to_file(player)
 	take_finished.emit(take_name, animation, library_path)
 	return animation
-
-
-## The recorder saves the library to a file but the copy in the player has no path, so saving the
-## scene would embed every take in it. Pointing the resource at its file makes the scene refer to
-## the library file instead.
-func _link_library_to_file(player: AnimationPlayer) -> void:
-	if player == null or not player.has_animation_library(library_name):
-		return
-	var library := player.get_animation_library(library_name)
-	if library.resource_path.is_empty() and FileAccess.file_exists(library_path):
-		library.take_over_path(library_path)
 
 
 ## The player's animation name for a take ("mocap/take_001").
@@ -133,18 +121,13 @@ func stop_playback() -> void:
 	_paused_modifiers.clear()
 
 
-## "take_001", "take_002", ...: the first name not yet in the player's library.
-static func next_take_name(player: AnimationPlayer, p_library_name: String, base: String) -> String:
+## "take_001", "take_002", ...: the first name not yet in the player's library (the recorder's
+## own rule, AxisMocapRecorder.free_take_name).
+static func next_take_name(player: AnimationPlayer, p_library_name: String) -> String:
 	var library: AnimationLibrary = null
 	if player != null and player.has_animation_library(p_library_name):
 		library = player.get_animation_library(p_library_name)
-	var i := 1
-	while true:
-		var candidate := "%s_%03d" % [base, i]
-		if library == null or not library.has_animation(candidate):
-			return candidate
-		i += 1
-	return base
+	return AxisMocapRecorder.free_take_name(library, "")
 
 
 func _discard_recorder() -> void:

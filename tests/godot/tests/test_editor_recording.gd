@@ -87,7 +87,7 @@ func test_record_save_reload_play() -> void:
 
 	# In the player's library right away.
 	check(player.has_animation("mocap/take_001"), "the player has mocap/take_001")
-	check_eq(TakeSession.next_take_name(player, "mocap", "take"), "take_002", "the next take name")
+	check_eq(TakeSession.next_take_name(player, "mocap"), "take_002", "the next take name")
 	check_eq(player.get_animation_library("mocap").resource_path, library_path, "the library in the player refers to its file")
 
 	# Saved and reloadable.
