@@ -284,3 +284,47 @@ TEST_CASE("simulator: generation B frames carry a running timecode from 01:00:00
         CHECK(tc.frame == (tick % 60) / 2); // 30 timecode frames per second at 60 Hz
     }
 }
+
+TEST_CASE("simulator: Calc of an Axis Neuron file is Axis Neuron's own Calc frame") {
+    // A file with Spine3 is an Axis Neuron skeleton (docs/protocol.md §5.2).
+    const std::string path = "/tmp/axis_sim_neuron_" + std::to_string(::getpid()) + ".bvh";
+    {
+        FILE* out = std::fopen(path.c_str(), "w");
+        REQUIRE(out);
+        std::fputs(
+            "HIERARCHY\nROOT Hips\n{\n OFFSET 0 95 0\n CHANNELS 6 Xposition Yposition Zposition Yrotation "
+            "Xrotation Zrotation\n JOINT Spine\n {\n  OFFSET 0 10 0\n  CHANNELS 3 Yrotation Xrotation "
+            "Zrotation\n  JOINT Spine3\n  {\n   OFFSET 0 30 0\n   CHANNELS 3 Yrotation Xrotation Zrotation\n"
+            "   End Site\n   {\n    OFFSET 0 10 0\n   }\n  }\n }\n}\nMOTION\nFrames: 2\nFrame Time: "
+            "0.0166667\n",
+            out);
+        std::fputs("0 95 0 0 0 0 0 10 0 0 0 20\n0 96 0 5 0 0 0 12 0 0 0 25\n", out);
+        REQUIRE(std::fclose(out) == 0);
+    }
+    SimulatorConfig c = calc_config(60);
+    c.source = SimSource::BvhFile;
+    c.path = path;
+    DecodedStream stream;
+    std::string error;
+    REQUIRE_MESSAGE(stream.sim.open(c, &error), error);
+    CHECK(stream.sim.skeleton() == SkeletonKind::AxisNeuron);
+    stream.next_batch();
+    stream.next_batch();
+    REQUIRE(stream.next_frame());
+    const LegacyCalcFrame& legacy = stream.frame->legacy;
+    CHECK(stream.frame->kind == FrameKind::CalcLegacy);
+    CHECK(legacy.version == kVersionAxisNeuron);
+    CHECK(legacy.bone_count == kBoneCount);
+    CHECK(legacy.extra_count == 2); // the foot contact flags
+    auto studio = std::make_unique<CalcFrame>();
+    stream.sim.calc_frame(0, 1, *studio);
+    for (int i = 0; i < kBoneCount; ++i) {
+        // Axis Neuron's body order, quaternions w first, the same motion.
+        const CalcBodyPart& part = studio->parts[size_t(legacy_calc_to_bvh_index(i))];
+        const LegacyCalcBone& bone = legacy.bones[size_t(i)];
+        CHECK(glm::length(bone.position - part.position) < 1e-6f);
+        CHECK(bone.quat_wxyz.x == part.bone_quat.w);
+        CHECK(glm::length(bone.gyro - part.gyro) < 1e-6f);
+    }
+    std::remove(path.c_str());
+}

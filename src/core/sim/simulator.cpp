@@ -111,6 +111,7 @@ struct Simulator::Impl {
     // Scratch, reused every batch.
     mutable BvhFrame bvh;
     mutable CalcFrame calc;
+    mutable LegacyCalcFrame legacy;
 
     void pose(int avatar, double seconds, SkeletonPose& out) const {
         if (cfg.source != SimSource::BvhFile) {
@@ -216,6 +217,7 @@ struct Simulator::Impl {
     // sensor's gravity-free acceleration and angular velocity in the sensor's frame, and lost = 1
     // for the parts a suit has no sensor on. Derivatives are backward differences over the
     // simulator's own steps, so integrating velocity and gyro reproduces the stream's motion.
+    void fill_calc_legacy(int avatar, uint64_t t, LegacyCalcFrame& out) const;
     void fill_calc(int avatar, uint64_t t, CalcFrame& out) const {
         const BoneTable& table = bone_table(skeleton);
         SkeletonPose p[3];
@@ -261,6 +263,40 @@ struct Simulator::Impl {
         }
     }
 };
+
+void Simulator::Impl::fill_calc_legacy(int avatar, uint64_t t, LegacyCalcFrame& out) const {
+    // The same quantities as Axis Studio's Calc, in Axis Neuron's frame (docs/protocol.md §4.1):
+    // 16 floats per bone in its own body order (§5.3), quaternions w first, then the two foot
+    // contact flags (1 = on the floor).
+    fill_calc(avatar, t, calc);
+    out = LegacyCalcFrame{};
+    out.version = kVersionAxisNeuron;
+    out.avatar_index = calc.avatar_index;
+    out.avatar_name = calc.avatar_name;
+    out.frame_index = calc.frame_index;
+    out.bone_count = kBoneCount;
+    for (int i = 0; i < kBoneCount; ++i) {
+        const CalcBodyPart& part = calc.parts[size_t(legacy_calc_to_bvh_index(i))];
+        LegacyCalcBone& bone = out.bones[size_t(i)];
+        bone.position = part.position;
+        bone.velocity = part.velocity;
+        bone.quat_wxyz = glm::vec4(part.bone_quat.w, part.bone_quat.x, part.bone_quat.y, part.bone_quat.z);
+        bone.accel = part.accel;
+        bone.gyro = part.gyro;
+    }
+    SkeletonPose p;
+    pose(avatar, double(t) * period, p);
+    std::array<glm::quat, kBoneCount> rot;
+    std::array<glm::vec3, kBoneCount> pos;
+    p.global(bone_table(skeleton), rot, pos);
+    out.extra_count = 2;
+    for (int side = 0; side < 2; ++side) {
+        const size_t foot = size_t(side == 0 ? 6 : 3); // left foot first
+        const float lowest = std::min(toe_point(rot[foot], pos[foot]).y, heel_point(rot[foot], pos[foot]).y);
+        out.extra[size_t(side)] = lowest < 2.0f ? 1.0f : 0.0f;
+    }
+    out.data_count = uint32_t(16 * kBoneCount + out.extra_count);
+}
 
 Simulator::Simulator() : impl_(new Impl) {}
 Simulator::~Simulator() = default;
@@ -412,8 +448,13 @@ bool Simulator::next(SimBatch& out) {
             begin = uint32_t(out.bytes.size());
         }
         if (d.cfg.kind == SimPacketKind::Calc || d.cfg.with_calc) {
-            d.fill_calc(a, d.tick, d.calc);
-            encode_calc(d.calc, out.bytes);
+            if (d.skeleton == SkeletonKind::AxisNeuron) {
+                d.fill_calc_legacy(a, d.tick, d.legacy);
+                encode_calc_legacy(d.legacy, out.bytes);
+            } else {
+                d.fill_calc(a, d.tick, d.calc);
+                encode_calc(d.calc, out.bytes);
+            }
             out.packets.push_back({begin, uint32_t(out.bytes.size()) - begin});
         }
     }
@@ -426,6 +467,9 @@ void Simulator::bvh_frame(int avatar, uint64_t tick, BvhFrame& out) const {
 }
 void Simulator::calc_frame(int avatar, uint64_t tick, CalcFrame& out) const {
     impl_->fill_calc(avatar, tick, out);
+}
+void Simulator::legacy_calc_frame(int avatar, uint64_t tick, LegacyCalcFrame& out) const {
+    impl_->fill_calc_legacy(avatar, tick, out);
 }
 
 } // namespace axis

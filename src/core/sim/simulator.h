@@ -6,8 +6,8 @@
 // so a test can rebuild exactly what was sent with bvh_frame()/calc_frame().
 #pragma once
 
-#include "core/protocol/bvh_frame.h"
 #include "core/protocol/bone_table.h"
+#include "core/protocol/bvh_frame.h"
 #include "core/protocol/calc_frame.h"
 #include "core/sim/simulator_config.h"
 
@@ -51,6 +51,8 @@ class Simulator {
     void bvh_frame(int avatar, uint64_t tick, BvhFrame& out) const;
     // The same for Calc.
     void calc_frame(int avatar, uint64_t tick, CalcFrame& out) const;
+    // What Calc sends for an Axis Neuron skeleton: Axis Neuron's own Calc frame (0x88FF).
+    void legacy_calc_frame(int avatar, uint64_t tick, LegacyCalcFrame& out) const;
     std::string avatar_name(int avatar) const;
     // The skeleton of the stream: Axis Neuron when streaming an Axis Neuron file (Spine3),
     // Axis Studio otherwise.
