@@ -62,6 +62,22 @@ struct DecodedStream {
     }
 };
 
+// A Calc simulator streaming a BVH file with this text, written to a temporary path (removed
+// by the caller through `path`).
+SimulatorConfig file_calc_config(const char* tag, const std::string& text, std::string& path) {
+    path = "/tmp/axis_sim_" + std::string(tag) + "_" + std::to_string(::getpid()) + ".bvh";
+    FILE* out = std::fopen(path.c_str(), "w");
+    REQUIRE(out);
+    REQUIRE(std::fputs(text.c_str(), out) >= 0);
+    REQUIRE(std::fclose(out) == 0);
+    SimulatorConfig c;
+    c.kind = SimPacketKind::Calc;
+    c.rate_hz = 60;
+    c.source = SimSource::BvhFile;
+    c.path = path;
+    return c;
+}
+
 SimulatorConfig calc_config(int rate) {
     SimulatorConfig c;
     c.kind = SimPacketKind::Calc;
@@ -134,24 +150,16 @@ TEST_CASE("simulated Calc: accelerations carry no gravity and no spikes") {
 }
 
 TEST_CASE("simulated Calc: a performer standing still reads zero acceleration and zero gyro") {
-    // A BVH file whose rows all hold the rest pose: nothing moves.
-    const std::string path = "/tmp/axis_sim_still_" + std::to_string(::getpid()) + ".bvh";
-    {
-        FILE* out = std::fopen(path.c_str(), "w");
-        REQUIRE(out);
-        std::fputs("HIERARCHY\nROOT Hips\n{\n OFFSET 0 91.43 0\n CHANNELS 6 Xposition Yposition Zposition "
-                   "Yrotation Xrotation Zrotation\n JOINT RightUpLeg\n {\n  OFFSET -9.25 0 0\n  CHANNELS 3 "
-                   "Yrotation Xrotation Zrotation\n  End Site\n  {\n   OFFSET 0 -41.87 0\n  }\n }\n}\n"
-                   "MOTION\nFrames: 3\nFrame Time: 0.0166667\n",
-                   out);
-        for (int i = 0; i < 3; ++i) {
-            std::fputs("0 91.43 0 10 5 0 0 -20 0\n", out);
-        }
-        REQUIRE(std::fclose(out) == 0);
-    }
-    SimulatorConfig c = calc_config(60);
-    c.source = SimSource::BvhFile;
-    c.path = path;
+    // A BVH file whose rows all hold the same pose: nothing moves.
+    std::string path;
+    const SimulatorConfig c = file_calc_config(
+        "still",
+        "HIERARCHY\nROOT Hips\n{\n OFFSET 0 91.43 0\n CHANNELS 6 Xposition Yposition Zposition Yrotation "
+        "Xrotation Zrotation\n JOINT RightUpLeg\n {\n  OFFSET -9.25 0 0\n  CHANNELS 3 Yrotation Xrotation "
+        "Zrotation\n  End Site\n  {\n   OFFSET 0 -41.87 0\n  }\n }\n}\nMOTION\nFrames: 3\nFrame Time: "
+        "0.0166667\n"
+        "0 91.43 0 10 5 0 0 -20 0\n0 91.43 0 10 5 0 0 -20 0\n0 91.43 0 10 5 0 0 -20 0\n",
+        path);
     Simulator sim;
     std::string error;
     REQUIRE_MESSAGE(sim.open(c, &error), error);
@@ -287,23 +295,16 @@ TEST_CASE("simulator: generation B frames carry a running timecode from 01:00:00
 
 TEST_CASE("simulator: Calc of an Axis Neuron file is Axis Neuron's own Calc frame") {
     // A file with Spine3 is an Axis Neuron skeleton (docs/protocol.md §5.2).
-    const std::string path = "/tmp/axis_sim_neuron_" + std::to_string(::getpid()) + ".bvh";
-    {
-        FILE* out = std::fopen(path.c_str(), "w");
-        REQUIRE(out);
-        std::fputs(
-            "HIERARCHY\nROOT Hips\n{\n OFFSET 0 95 0\n CHANNELS 6 Xposition Yposition Zposition Yrotation "
-            "Xrotation Zrotation\n JOINT Spine\n {\n  OFFSET 0 10 0\n  CHANNELS 3 Yrotation Xrotation "
-            "Zrotation\n  JOINT Spine3\n  {\n   OFFSET 0 30 0\n   CHANNELS 3 Yrotation Xrotation Zrotation\n"
-            "   End Site\n   {\n    OFFSET 0 10 0\n   }\n  }\n }\n}\nMOTION\nFrames: 2\nFrame Time: "
-            "0.0166667\n",
-            out);
-        std::fputs("0 95 0 0 0 0 0 10 0 0 0 20\n0 96 0 5 0 0 0 12 0 0 0 25\n", out);
-        REQUIRE(std::fclose(out) == 0);
-    }
-    SimulatorConfig c = calc_config(60);
-    c.source = SimSource::BvhFile;
-    c.path = path;
+    std::string path;
+    const SimulatorConfig c = file_calc_config(
+        "neuron",
+        "HIERARCHY\nROOT Hips\n{\n OFFSET 0 95 0\n CHANNELS 6 Xposition Yposition Zposition Yrotation "
+        "Xrotation "
+        "Zrotation\n JOINT Spine\n {\n  OFFSET 0 10 0\n  CHANNELS 3 Yrotation Xrotation Zrotation\n  JOINT "
+        "Spine3\n  {\n   OFFSET 0 30 0\n   CHANNELS 3 Yrotation Xrotation Zrotation\n   End Site\n   {\n    "
+        "OFFSET 0 10 0\n   }\n  }\n }\n}\nMOTION\nFrames: 2\nFrame Time: 0.0166667\n"
+        "0 95 0 0 0 0 0 10 0 0 0 20\n0 96 0 5 0 0 0 12 0 0 0 25\n",
+        path);
     DecodedStream stream;
     std::string error;
     REQUIRE_MESSAGE(stream.sim.open(c, &error), error);
