@@ -11,6 +11,12 @@
 	<tutorials>
 	</tutorials>
 	<methods>
+		<method name="get_configuration_warnings" qualifiers="const">
+			<return type="PackedStringArray" />
+			<description>
+				The configuration warnings the Scene dock shows for this node (no receiver, a path that is not an [AxisMocapReceiver], no [member mocap_skeleton], or a mapping that [method MocapSkeleton.validate] rejects; the missing [Skeleton3D] parent is [SkeletonModifier3D]'s own warning); empty when the setup is complete. They are re-checked whenever one of their causes changes.
+			</description>
+		</method>
 		<method name="calibrate">
 			<return type="bool" />
 			<description>

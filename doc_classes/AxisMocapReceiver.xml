@@ -12,6 +12,12 @@
 	<tutorials>
 	</tutorials>
 	<methods>
+		<method name="get_configuration_warnings" qualifiers="const">
+			<return type="PackedStringArray" />
+			<description>
+				The configuration warnings the Scene dock shows for this node (port 0 or no host when not simulating); empty when the setup is complete. They are re-checked whenever one of their causes changes.
+			</description>
+		</method>
 		<method name="get_avatars" qualifiers="const">
 			<return type="Dictionary[]" />
 			<description>

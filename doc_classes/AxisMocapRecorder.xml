@@ -11,6 +11,12 @@
 	<tutorials>
 	</tutorials>
 	<methods>
+		<method name="get_configuration_warnings" qualifiers="const">
+			<return type="PackedStringArray" />
+			<description>
+				The configuration warnings the Scene dock shows for this node (no [member modifier] or [member animation_player], or paths that point at nodes of another type); empty when the setup is complete. They are re-checked whenever one of their causes changes.
+			</description>
+		</method>
 		<method name="free_take_name" qualifiers="static">
 			<return type="String" />
 			<param index="0" name="library" type="AnimationLibrary" />

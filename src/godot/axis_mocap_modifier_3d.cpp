@@ -151,9 +151,8 @@ void AxisMocapModifier3D::_bind_methods() {
     ClassDB::bind_method(D_METHOD("get_mocap_skeleton"), &AxisMocapModifier3D::get_mocap_skeleton);
     ClassDB::bind_method(D_METHOD("calibrate"), &AxisMocapModifier3D::calibrate);
     ClassDB::bind_method(D_METHOD("has_pose"), &AxisMocapModifier3D::has_pose);
-    // Callable from scripts and tests too (Node does not bind the virtual).
-    ClassDB::bind_method(D_METHOD("_get_configuration_warnings"),
-                         &AxisMocapModifier3D::_get_configuration_warnings);
+    // The Scene dock calls the virtual; this makes the same list readable from scripts and tests.
+    ClassDB::bind_method(D_METHOD("get_configuration_warnings"), &AxisMocapModifier3D::get_configuration_warnings);
 
     ADD_PROPERTY(PropertyInfo(Variant::NODE_PATH, "receiver", PROPERTY_HINT_NODE_PATH_VALID_TYPES,
                               "AxisMocapReceiver"),

@@ -32,6 +32,7 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
 
     void _process_modification() override;
     PackedStringArray _get_configuration_warnings() const override;
+    PackedStringArray get_configuration_warnings() const { return _get_configuration_warnings(); }
 
     // For AxisMocapRecorder (not bound): the rig and the pose written by the last pass.
     const axis::TargetSkeleton& target_skeleton() const { return target; }

@@ -441,8 +441,8 @@ PackedVector3Array AxisMocapReceiver::get_bone_rest_offsets(SkeletonKind p_kind)
 }
 
 void AxisMocapReceiver::_bind_methods() {
-    ClassDB::bind_method(D_METHOD("_get_configuration_warnings"),
-                         &AxisMocapReceiver::_get_configuration_warnings);
+    // The Scene dock calls the virtual; this makes the same list readable from scripts and tests.
+    ClassDB::bind_method(D_METHOD("get_configuration_warnings"), &AxisMocapReceiver::get_configuration_warnings);
     ClassDB::bind_method(D_METHOD("set_host", "host"), &AxisMocapReceiver::set_host);
     ClassDB::bind_method(D_METHOD("get_host"), &AxisMocapReceiver::get_host);
     ClassDB::bind_method(D_METHOD("set_port", "port"), &AxisMocapReceiver::set_port);

@@ -96,6 +96,7 @@ class AxisMocapReceiver : public Node {
                      uint32_t* r_frame_index = nullptr) const;
 
     PackedStringArray _get_configuration_warnings() const override;
+    PackedStringArray get_configuration_warnings() const { return _get_configuration_warnings(); }
 
   protected:
     static void _bind_methods();

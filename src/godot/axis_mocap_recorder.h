@@ -47,6 +47,7 @@ class AxisMocapRecorder : public Node {
     double get_recorded_length() const { return last_time; }
 
     PackedStringArray _get_configuration_warnings() const override;
+    PackedStringArray get_configuration_warnings() const { return _get_configuration_warnings(); }
 
   protected:
     static void _bind_methods();

@@ -43,34 +43,34 @@ func test_modifier_warns_about_receiver_and_mapping() -> void:
 	var modifier := AxisMocapModifier3D.new()
 	skeleton.add_child(modifier)
 
-	var w: PackedStringArray = modifier._get_configuration_warnings()
+	var w: PackedStringArray = modifier.get_configuration_warnings()
 	check(_has(w, "No receiver"), "no receiver is reported: %s" % str(w))
 	check(_has(w, "No mocap_skeleton"), "no mapping resource is reported: %s" % str(w))
 
 	var before := _updates_of(modifier)
 	modifier.receiver = modifier.get_path_to(skeleton)
 	check(_updates_of(modifier) > before, "setting receiver re-checks the warnings")
-	w = modifier._get_configuration_warnings()
+	w = modifier.get_configuration_warnings()
 	check(_has(w, "is not an AxisMocapReceiver"), "a path to another node is reported: %s" % str(w))
 	modifier.receiver = modifier.get_path_to(receiver)
-	w = modifier._get_configuration_warnings()
+	w = modifier.get_configuration_warnings()
 	check(not _has(w, "receiver"), "a valid receiver clears its warning: %s" % str(w))
 
 	var mapping := MocapSkeleton.new()
 	before = _updates_of(modifier)
 	modifier.mocap_skeleton = mapping
 	check(_updates_of(modifier) > before, "setting mocap_skeleton re-checks the warnings")
-	w = modifier._get_configuration_warnings()
+	w = modifier.get_configuration_warnings()
 	check(_has(w, "The bone mapping is invalid") and _has(w, "Hips"), "an empty mapping is invalid: %s" % str(w))
 
 	before = _updates_of(modifier)
 	mapping.auto_map(skeleton)
 	check(_updates_of(modifier) > before, "editing the mapping re-checks the modifier's warnings")
-	w = modifier._get_configuration_warnings()
+	w = modifier.get_configuration_warnings()
 	check_eq(w.size(), 0, "auto-mapped onto a humanoid with a receiver: no warnings (%s)" % str(w))
 
 	mapping.set_target_bone("Hips", "NoSuchBone")
-	w = modifier._get_configuration_warnings()
+	w = modifier.get_configuration_warnings()
 	check(_has(w, "NoSuchBone"), "a mapping to a missing bone is reported: %s" % str(w))
 
 	# A replaced resource no longer drives this modifier's warnings.
@@ -84,7 +84,7 @@ func test_modifier_without_a_skeleton_parent() -> void:
 	var modifier := AxisMocapModifier3D.new()
 	add_child(modifier)
 	# SkeletonModifier3D's own warning covers the parent; ours do not repeat it.
-	var w: PackedStringArray = modifier._get_configuration_warnings()
+	var w: PackedStringArray = modifier.get_configuration_warnings()
 	check(_has(w, "No receiver") and _has(w, "No mocap_skeleton"), "still names what else is missing: %s" % str(w))
 
 
@@ -92,7 +92,7 @@ func test_recorder_warns_without_modifier_or_player() -> void:
 	_watch_updates(self)
 	var recorder := AxisMocapRecorder.new()
 	add_child(recorder)
-	var w: PackedStringArray = recorder._get_configuration_warnings()
+	var w: PackedStringArray = recorder.get_configuration_warnings()
 	check(_has(w, "No modifier"), "no modifier: %s" % str(w))
 	check(_has(w, "No animation_player"), "no player: %s" % str(w))
 
@@ -106,11 +106,11 @@ func test_recorder_warns_without_modifier_or_player() -> void:
 	recorder.modifier = recorder.get_path_to(player)
 	recorder.animation_player = recorder.get_path_to(modifier)
 	check(_updates_of(recorder) >= before + 2, "each path change re-checks the warnings")
-	w = recorder._get_configuration_warnings()
+	w = recorder.get_configuration_warnings()
 	check(_has(w, "is not an AxisMocapModifier3D") and _has(w, "is not an AnimationPlayer"), "swapped paths: %s" % str(w))
 	recorder.modifier = recorder.get_path_to(modifier)
 	recorder.animation_player = recorder.get_path_to(player)
-	check_eq(recorder._get_configuration_warnings().size(), 0, "a modifier and a player: no warnings")
+	check_eq(recorder.get_configuration_warnings().size(), 0, "a modifier and a player: no warnings")
 
 
 func test_receiver_warns_about_port_and_host() -> void:
@@ -119,20 +119,20 @@ func test_receiver_warns_about_port_and_host() -> void:
 	receiver.autostart = false
 	receiver.simulate = false
 	add_child(receiver)
-	check_eq(receiver._get_configuration_warnings().size(), 0, "the defaults (TCP 127.0.0.1:7001) are fine")
+	check_eq(receiver.get_configuration_warnings().size(), 0, "the defaults (TCP 127.0.0.1:7001) are fine")
 	var before := _updates_of(receiver)
 	receiver.port = 0
 	check(_updates_of(receiver) > before, "a port change re-checks the warnings")
-	var w: PackedStringArray = receiver._get_configuration_warnings()
+	var w: PackedStringArray = receiver.get_configuration_warnings()
 	check(_has(w, "Port 0") and _has(w, "7001"), "TCP port 0: %s" % str(w))
 	receiver.transport = AxisMocapReceiver.TRANSPORT_UDP
-	w = receiver._get_configuration_warnings()
+	w = receiver.get_configuration_warnings()
 	check(_has(w, "Port 0") and _has(w, "7004"), "UDP port 0: %s" % str(w))
 	receiver.host = ""
-	w = receiver._get_configuration_warnings()
+	w = receiver.get_configuration_warnings()
 	check(_has(w, "No host"), "an empty host: %s" % str(w))
 	receiver.simulate = true
-	check_eq(receiver._get_configuration_warnings().size(), 0, "the simulator needs no host or port")
+	check_eq(receiver.get_configuration_warnings().size(), 0, "the simulator needs no host or port")
 
 
 func test_bone_map_and_calibration_are_stored_but_not_in_the_inspector() -> void:
