@@ -1,6 +1,7 @@
 #!/bin/sh
-# Takes the editor screenshots of docs/user_guide.md (docs/images/editor_*.png) in a real Godot
-# editor under Xvfb: a copy of demo_project/ with screenshot_probe.gd as a second plugin.
+# Takes the screenshots of docs/user_guide.md in a real Godot under Xvfb: the editor ones
+# (docs/images/editor_*.png) in a copy of demo_project/ with screenshot_probe.gd as a second
+# plugin, then the running demo (docs/images/demo_walk.png).
 #   docs/images/capture/capture.sh            (GODOT=/path/to/godot to pick the binary)
 # Needs xvfb-run, a Godot 4.4 editor build with OpenGL, and the extension built
 # (scons godot target=template_debug).
@@ -9,7 +10,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../../.." && pwd)
 godot=${GODOT:-godot}
 work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+log=$(mktemp)
+trap 'rm -rf "$work" "$log"' EXIT
 
 (cd "$root/demo_project" && tar --exclude=.godot --exclude=addons -cf - .) | (cd "$work" && tar -xf -)
 mkdir -p "$work/addons/screenshot_probe" "$work/.godot"
@@ -24,5 +26,18 @@ timeout 300 "$godot" --headless --editor --path "$work" --quit-after 300 >/dev/n
 sed -i 's|enabled=PackedStringArray("res://addons/axis_mocap/plugin.cfg")|enabled=PackedStringArray("res://addons/axis_mocap/plugin.cfg", "res://addons/screenshot_probe/plugin.cfg")|' \
     "$work/project.godot"
 AXIS_SCREENSHOT_DIR="$root/docs/images" timeout 300 xvfb-run -a -s "-screen 0 1600x1000x24" "$godot" \
-    --rendering-driver opengl3 --editor --resolution 1600x1000 --path "$work" res://main.tscn 2>&1 |
-    grep -E "^SCREENSHOT|ERROR|SCRIPT" || true
+    --rendering-driver opengl3 --editor --resolution 1600x1000 --path "$work" res://main.tscn \
+    >"$log" 2>&1 || true
+grep -E "^SCREENSHOT|SCRIPT ERROR" "$log" || tail -n 20 "$log"
+
+# The running demo (docs/images/demo_walk.png): frame 100 of a movie written at 30 fps, by
+# then the simulator fallback has been running for about two seconds of game time.
+mkdir -p "$work/movie"
+timeout 300 xvfb-run -a -s "-screen 0 1600x1000x24" "$godot" --rendering-driver opengl3 --path "$work" \
+    --resolution 1200x675 --write-movie "$work/movie/frame.png" --fixed-fps 30 --quit-after 101 >"$log" 2>&1 || true
+if [ -f "$work/movie/frame00000100.png" ]; then
+    cp "$work/movie/frame00000100.png" "$root/docs/images/demo_walk.png"
+    echo "SCREENSHOT $root/docs/images/demo_walk.png"
+else
+    tail -n 20 "$log"
+fi

@@ -51,7 +51,7 @@ func _run() -> void:
 	await _seconds(1.5)
 	await _shot("editor_mapping_inspector.png", EditorInterface.get_inspector())
 
-	# 2. The bottom panel while recording, with the simulator on.
+	# 2. The editor with the simulator on: the saved rigs move (live preview); the idle ones stand.
 	# The panel names itself "AxisMocap" (mocap_dock.gd).
 	var dock := EditorInterface.get_base_control().find_child("AxisMocap", true, false) as Control
 	if dock == null:
@@ -65,18 +65,23 @@ func _run() -> void:
 	deadline = Time.get_ticks_msec() + 10000
 	while not modifier.has_pose() and Time.get_ticks_msec() < deadline:
 		await get_tree().process_frame
+	await _seconds(3.0)
+	await _shot("editor_overview.png", null)
+
+	# 3. The bottom panel while recording. The Script screen renders no 3D viewport, which keeps
+	# a software-rendered editor (Xvfb, llvmpipe) fast enough for a smooth plot.
+	EditorInterface.set_main_screen_editor("Script")
 	var modifiers: Array = dock.get(&"_modifiers")
 	var option := dock.get(&"_modifier_option") as OptionButton
 	if modifiers.find(modifier) >= 0:
 		option.select(modifiers.find(modifier))
 	dock.call(&"_on_record_pressed")
-	await _seconds(2.5)
+	await _seconds(6.0)
 	await _shot("editor_panel_recording.png", dock)
-	await _shot("editor_overview.png", null)
 	dock.call(&"_on_record_pressed")
 
-	# 3. The Calc plot after a few more seconds of simulated BVH + Calc.
-	await _seconds(4.0)
+	# 4. The Calc plot after a few more seconds of simulated BVH + Calc.
+	await _seconds(6.0)
 	await _shot("editor_calc_plot.png", dock.get(&"_plot") as Control)
 	dock.call(&"_on_simulate_toggled", false)
 	print("SCREENSHOTS_DONE")
