@@ -231,7 +231,9 @@ func _run_self_check() -> void:
 		var b: Dictionary = last.rigs[name]
 		# How far the left thigh swung away from its first direction: the walk swings it.
 		var moved := 0.0
+		var lowest_toe := INF
 		for sample in _check_samples:
+			lowest_toe = minf(lowest_toe, float(sample.rigs[name].toe_height))
 			moved = maxf(moved, rad_to_deg((a.thigh as Vector3).angle_to(sample.rigs[name].thigh as Vector3)))
 		var rig: Mannequin = get_node(NodePath(name))
 		rigs[name] = {
@@ -244,6 +246,7 @@ func _run_self_check() -> void:
 			"has_pose": b.has_pose,
 			"moved_deg": moved,
 			"hips_height": b.hips_height,
+			"lowest_toe": lowest_toe,
 		}
 	# The A-pose rig follows the selected avatar (0) like Performer0: their upper arms must point
 	# the same way if retargeting handles the different rest pose and bone axes.
@@ -297,5 +300,7 @@ func _snapshot() -> Dictionary:
 			"thigh": pos.call("LeftLowerLeg") - pos.call("LeftUpperLeg"),
 			"upper_arm": pos.call("LeftLowerArm") - pos.call("LeftUpperArm"),
 			"hips_height": (pos.call("Hips") as Vector3).y,
+			# Where the toe capsules' bones start (the ball of the foot), relative to the floor.
+			"toe_height": minf((pos.call("LeftToes") as Vector3).y, (pos.call("RightToes") as Vector3).y),
 		}
 	return {"rigs": rigs}

@@ -101,6 +101,8 @@ func test_game_falls_back_to_simulator() -> void:
 		check(bool(r.has_pose), "%s has a pose from the stream" % name)
 		check(float(r.moved_deg) > 1.0, "%s moves (left thigh swung %.2f° over 0.8 s)" % [name, float(r.moved_deg)])
 		check(float(r.hips_height) > 0.5 and float(r.hips_height) < 1.5, "%s stands on the floor (hips at %.2f m)" % [name, float(r.hips_height)])
+		# The toe bones start 3 cm above the sole (their capsules' radius): lower would be through the floor.
+		check(float(r.get("lowest_toe", -1.0)) > 0.02, "%s keeps its toes out of the floor (lowest %.3f m)" % [name, float(r.get("lowest_toe", -1.0))])
 		check(bool(r.get("modifier_saved", false)), "%s: its AxisMocapModifier3D is a saved node of main.tscn" % name)
 		check(bool(r.get("skeleton_saved", false)), "%s: its Skeleton3D comes from a saved mannequin scene" % name)
 		check(String(r.get("mapping_path", "")).ends_with(".tres"), "%s: the mapping is a saved MocapSkeleton .tres (%s)" % [name, r.get("mapping_path", "")])
