@@ -1,6 +1,5 @@
 #include "axis_mocap_modifier_3d.h"
 
-#include "configuration_warnings.h"
 #include "core/net/frame_info.h"
 #include "godot_conversions.h"
 
@@ -29,10 +28,6 @@ void AxisMocapModifier3D::set_mocap_skeleton(const Ref<MocapSkeleton>& p_skeleto
     }
     invalidate();
     update_configuration_warnings();
-}
-
-PackedStringArray AxisMocapModifier3D::_get_configuration_warnings() const {
-    return modifier_warnings(*this);
 }
 
 AxisMocapReceiver* AxisMocapModifier3D::find_receiver() const {

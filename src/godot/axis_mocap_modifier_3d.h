@@ -4,6 +4,7 @@
 #pragma once
 
 #include "axis_mocap_receiver.h"
+#include "configuration_warnings.h"
 #include "core/retarget/pose_stream.h"
 #include "core/retarget/retargeter.h"
 #include "mocap_skeleton.h"
@@ -31,8 +32,7 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     AxisMocapReceiver* find_receiver() const;
 
     void _process_modification() override;
-    PackedStringArray _get_configuration_warnings() const override;
-    PackedStringArray get_configuration_warnings() const { return _get_configuration_warnings(); }
+    AXIS_CONFIGURATION_WARNINGS(modifier_warnings)
 
     // For AxisMocapRecorder (not bound): the rig and the pose written by the last pass.
     const axis::TargetSkeleton& target_skeleton() const { return target; }

@@ -1,6 +1,5 @@
 #include "axis_mocap_receiver.h"
 
-#include "configuration_warnings.h"
 #include "core/net/frame_info.h"
 #include "core/protocol/bone_table.h"
 #include "godot_conversions.h"
@@ -199,10 +198,6 @@ bool AxisMocapReceiver::is_running() const {
 
 bool AxisMocapReceiver::is_source_connected() const {
     return receiver->connected();
-}
-
-PackedStringArray AxisMocapReceiver::_get_configuration_warnings() const {
-    return receiver_warnings(*this);
 }
 
 void AxisMocapReceiver::_notification(int p_what) {

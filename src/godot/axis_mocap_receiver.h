@@ -2,6 +2,7 @@
 // simulator) and turns its events into signals on the main thread.
 #pragma once
 
+#include "configuration_warnings.h"
 #include "core/net/receiver.h"
 #include "core/retarget/source_pose.h"
 #include "core/retarget/source_skeleton.h"
@@ -95,8 +96,7 @@ class AxisMocapReceiver : public Node {
     bool latest_pose(int64_t p_avatar, axis::SourcePose& r_pose, axis::FrameInfo* r_info = nullptr,
                      uint32_t* r_frame_index = nullptr) const;
 
-    PackedStringArray _get_configuration_warnings() const override;
-    PackedStringArray get_configuration_warnings() const { return _get_configuration_warnings(); }
+    AXIS_CONFIGURATION_WARNINGS(receiver_warnings)
 
   protected:
     static void _bind_methods();

@@ -1,6 +1,5 @@
 #include "axis_mocap_recorder.h"
 
-#include "configuration_warnings.h"
 #include "godot_conversions.h"
 
 #include <godot_cpp/classes/dir_access.hpp>
@@ -246,10 +245,6 @@ Ref<Animation> AxisMocapRecorder::stop() {
         emit_signal("take_saved", library_path);
     }
     return animation;
-}
-
-PackedStringArray AxisMocapRecorder::_get_configuration_warnings() const {
-    return recorder_warnings(*this);
 }
 
 void AxisMocapRecorder::_notification(int p_what) {

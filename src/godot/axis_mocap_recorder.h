@@ -3,6 +3,7 @@
 #pragma once
 
 #include "axis_mocap_modifier_3d.h"
+#include "configuration_warnings.h"
 #include "core/record/take_recorder.h"
 
 #include <godot_cpp/classes/animation.hpp>
@@ -46,8 +47,7 @@ class AxisMocapRecorder : public Node {
     int get_recorded_frames() const { return recorder.frame_count(); }
     double get_recorded_length() const { return last_time; }
 
-    PackedStringArray _get_configuration_warnings() const override;
-    PackedStringArray get_configuration_warnings() const { return _get_configuration_warnings(); }
+    AXIS_CONFIGURATION_WARNINGS(recorder_warnings)
 
   protected:
     static void _bind_methods();
