@@ -20,6 +20,10 @@ PackedStringArray recorder_warnings(const AxisMocapRecorder& p_recorder);
 // In a node class: the Scene dock's virtual, answered by `m_rules` (one of the functions above),
 // and the same list as a method scripts and tests can call (binding the virtual's own name would
 // hide the override from the engine).
-#define AXIS_CONFIGURATION_WARNINGS(m_rules)                                                               \
-    PackedStringArray _get_configuration_warnings() const override { return m_rules(*this); }              \
-    PackedStringArray get_configuration_warnings() const { return _get_configuration_warnings(); }
+#define AXIS_CONFIGURATION_WARNINGS(m_rules)                                                                 \
+    PackedStringArray _get_configuration_warnings() const override {                                         \
+        return m_rules(*this);                                                                               \
+    }                                                                                                        \
+    PackedStringArray get_configuration_warnings() const {                                                   \
+        return _get_configuration_warnings();                                                                \
+    }
