@@ -20,6 +20,12 @@
 				Asks Axis Studio to calibrate the performer ([code]CalibrateMotion[/code], [code]RunModel[/code] "Auto" or "Manual"). [param avatar] is an avatar index, an avatar name, or [code]""[/code] for Axis Studio's default. Returns the request id. Progress arrives through [signal calibration_progress], then a final [signal command_replied] with stage [code]"result"[/code].
 			</description>
 		</method>
+		<method name="get_configuration_warnings" qualifiers="const">
+			<return type="PackedStringArray" />
+			<description>
+				The configuration warnings the Scene dock shows for this node (port 0 or no host when not simulating); empty when the setup is complete. They are re-checked whenever one of their causes changes.
+			</description>
+		</method>
 		<method name="get_avatars" qualifiers="const">
 			<return type="Dictionary[]" />
 			<description>
@@ -213,7 +219,7 @@
 			Number of avatars the simulator sends, named [code]chr00[/code], [code]chr01[/code], ...
 		</member>
 		<member name="simulator_packets" type="int" setter="set_simulator_packets" getter="get_simulator_packets" enum="AxisMocapReceiver.SimulatorPackets" default="0">
-			What the simulator sends: binary BVH (the default), BVH string frames, or calculation ("Calc") frames. With Calc only, [method get_calc_frame] and [signal calc_frame_received] have data but there is no BVH pose for modifiers; use a second receiver for that. Changing it while simulating restarts.
+			What the simulator sends: binary BVH (the default), BVH string frames, calculation ("Calc") frames, or binary BVH and Calc together (one of each per avatar and frame, as Axis Studio sends with both broadcasts on one connection). With Calc only, [method get_calc_frame] and [signal calc_frame_received] have data but there is no BVH pose for modifiers. Changing it while simulating restarts.
 		</member>
 		<member name="simulator_prop" type="bool" setter="set_simulator_prop" getter="get_simulator_prop" default="false">
 			The simulator sends generation C frames (version 2.1.0.4) with a stick in the right hand as rigid body 1 and foot grounding.
@@ -349,6 +355,9 @@
 		</constant>
 		<constant name="XR_TRACKER_RIGHT_HAND" value="2" enum="XrTracker">
 			The avatar's right [XRHandTracker].
+		</constant>
+		<constant name="SIMULATOR_PACKETS_BVH_AND_CALC" value="3" enum="SimulatorPackets">
+			Binary BVH frames and Calc frames of the same instant: modifiers get a pose and the Calc plot gets data from one receiver.
 		</constant>
 	</constants>
 </class>

@@ -41,8 +41,11 @@ int run_serve(int argc, char** argv) {
         return rc;
     }
     cfg.tcp = args.given("--tcp") || !cfg.udp; // TCP 7001: Axis Studio's usual BVH broadcast port
-    // One batch holds one frame per avatar (a capture source: one recorded chunk).
-    const uint64_t per_batch = cfg.sim.source == SimSource::Capture ? 1 : uint64_t(cfg.sim.avatar_count);
+    // One batch holds one frame per avatar, two with BVH and Calc together (a capture source: one
+    // recorded chunk).
+    const uint64_t per_batch = cfg.sim.source == SimSource::Capture
+                                   ? 1
+                                   : uint64_t(cfg.sim.avatar_count) * (cfg.sim.with_calc ? 2 : 1);
     cfg.max_batches = (max_frames + per_batch - 1) / per_batch;
     SimServer server;
     std::string error;

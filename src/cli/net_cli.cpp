@@ -55,10 +55,10 @@ void output_unblocked() {
 
 void add_sim_options(ArgParser& args, SimulatorConfig& sim, bool with_kind, bool with_order) {
     if (with_kind) {
-        args.add("--kind", "bvh|bvh-a|string|calc", "simulated packets (default bvh)",
+        args.add("--kind", "bvh|bvh-a|string|calc|bvh+calc", "simulated packets (default bvh)",
                  [&sim](const std::string& v, std::string& why) {
-                     if (!parse_sim_packet_kind(v, sim.kind)) {
-                         why = "unknown --kind '" + v + "' (bvh, bvh-a, string, calc)";
+                     if (!parse_sim_packets(v, sim)) {
+                         why = "unknown --kind '" + v + "' (bvh, bvh-a, string, calc, or bvh+calc)";
                          return false;
                      }
                      return true;

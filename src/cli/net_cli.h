@@ -29,7 +29,7 @@ void exit_if_stuck_after_interrupt(const char* command, int grace_ms);
 // The blocking part is over (e.g. the capture is closed): exit_if_stuck_after_interrupt() stands down.
 void output_unblocked();
 
-// --kind --rate --avatars --names --order --no-disp --ref --bvh --capture --once. Without
+// --kind (bvh|bvh-a|string|calc|bvh+calc) --rate --avatars --names --order --no-disp --ref --bvh --capture --once. Without
 // `with_kind` / `with_order`, --kind / --order are left to the command (csv and dump give them
 // a meaning of their own that also sets the simulator's).
 void add_sim_options(ArgParser& args, SimulatorConfig& sim, bool with_kind = true, bool with_order = true);

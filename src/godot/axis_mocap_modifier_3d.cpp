@@ -13,11 +13,21 @@ using axis_godot::to_godot;
 void AxisMocapModifier3D::set_receiver(const NodePath& p_path) {
     receiver_path = p_path;
     invalidate();
+    update_configuration_warnings();
 }
 
 void AxisMocapModifier3D::set_mocap_skeleton(const Ref<MocapSkeleton>& p_skeleton) {
+    // An edit of the mapping can make it valid or invalid: re-check the warnings on each change.
+    const Callable recheck = callable_mp(static_cast<Node*>(this), &Node::update_configuration_warnings);
+    if (mocap_skeleton.is_valid() && mocap_skeleton->is_connected("changed", recheck)) {
+        mocap_skeleton->disconnect("changed", recheck);
+    }
     mocap_skeleton = p_skeleton;
+    if (mocap_skeleton.is_valid()) {
+        mocap_skeleton->connect("changed", recheck);
+    }
     invalidate();
+    update_configuration_warnings();
 }
 
 AxisMocapReceiver* AxisMocapModifier3D::find_receiver() const {
@@ -207,6 +217,8 @@ void AxisMocapModifier3D::_notification(int p_what) {
         pose_valid = false;
         output_valid = false;
         invalidate();
+    } else if (p_what == NOTIFICATION_ENTER_TREE) {
+        update_configuration_warnings(); // the receiver path resolves only inside the tree
     }
 }
 
@@ -227,6 +239,8 @@ void AxisMocapModifier3D::_bind_methods() {
     ClassDB::bind_method(D_METHOD("get_detected_rig_frame"), &AxisMocapModifier3D::get_detected_rig_frame);
     ClassDB::bind_method(D_METHOD("calibrate"), &AxisMocapModifier3D::calibrate);
     ClassDB::bind_method(D_METHOD("has_pose"), &AxisMocapModifier3D::has_pose);
+    // The Scene dock calls the virtual; this makes the same list readable from scripts and tests.
+    ClassDB::bind_method(D_METHOD("get_configuration_warnings"), &AxisMocapModifier3D::get_configuration_warnings);
 
     ADD_PROPERTY(PropertyInfo(Variant::NODE_PATH, "receiver", PROPERTY_HINT_NODE_PATH_VALID_TYPES,
                               "AxisMocapReceiver"),

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "axis_mocap_receiver.h"
+#include "configuration_warnings.h"
 #include "core/record/applied_pose.h"
 #include "core/retarget/pose_stream.h"
 #include "core/retarget/retargeter.h"
@@ -43,6 +44,7 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     AxisMocapReceiver* find_receiver() const;
 
     void _process_modification() override;
+    AXIS_CONFIGURATION_WARNINGS(modifier_warnings)
 
     // For AxisMocapRecorder (not bound): one stream frame as this rig shows it (retargeted with
     // this modifier's mapping and settings, unfiltered, at its stream time). False until the

@@ -52,6 +52,7 @@ void AxisMocapReceiver::set_host(const String& p_host) {
     }
     host = p_host;
     restart_if_running();
+    update_configuration_warnings();
 }
 
 void AxisMocapReceiver::set_port(int p_port) {
@@ -61,6 +62,7 @@ void AxisMocapReceiver::set_port(int p_port) {
     }
     port = p_port;
     restart_if_running();
+    update_configuration_warnings();
 }
 
 void AxisMocapReceiver::set_transport(Transport p_transport) {
@@ -69,6 +71,7 @@ void AxisMocapReceiver::set_transport(Transport p_transport) {
     }
     transport = p_transport;
     restart_if_running();
+    update_configuration_warnings();
 }
 
 void AxisMocapReceiver::set_reconnect_interval(double p_seconds) {
@@ -139,6 +142,7 @@ void AxisMocapReceiver::set_simulate(bool p_simulate) {
     }
     simulate = p_simulate;
     restart_if_running();
+    update_configuration_warnings();
 }
 
 void AxisMocapReceiver::set_simulator_avatars(int p_count) {
@@ -195,6 +199,7 @@ bool AxisMocapReceiver::start() {
                       : simulator_packets == SIMULATOR_PACKETS_BVH_STRING ? axis::SimPacketKind::String
                                                                           : axis::SimPacketKind::BvhB;
     apply_remote_config(config);
+    config.sim.with_calc = simulator_packets == SIMULATOR_PACKETS_BVH_AND_CALC;
 
     // A fresh core receiver per start: avatars, mailboxes and stats describe this session only.
     receiver = std::make_unique<axis::Receiver>();
@@ -514,6 +519,8 @@ PackedVector3Array AxisMocapReceiver::get_bone_rest_offsets(SkeletonKind p_kind)
 }
 
 void AxisMocapReceiver::_bind_methods() {
+    // The Scene dock calls the virtual; this makes the same list readable from scripts and tests.
+    ClassDB::bind_method(D_METHOD("get_configuration_warnings"), &AxisMocapReceiver::get_configuration_warnings);
     ClassDB::bind_method(D_METHOD("set_host", "host"), &AxisMocapReceiver::set_host);
     ClassDB::bind_method(D_METHOD("get_host"), &AxisMocapReceiver::get_host);
     ClassDB::bind_method(D_METHOD("set_port", "port"), &AxisMocapReceiver::set_port);
@@ -595,7 +602,7 @@ void AxisMocapReceiver::_bind_methods() {
     ADD_PROPERTY(PropertyInfo(Variant::INT, "simulator_rate", PROPERTY_HINT_RANGE, "1,240,1,suffix:Hz"),
                  "set_simulator_rate", "get_simulator_rate");
     ADD_PROPERTY(
-        PropertyInfo(Variant::INT, "simulator_packets", PROPERTY_HINT_ENUM, "Binary BVH,BVH string,Calc"),
+        PropertyInfo(Variant::INT, "simulator_packets", PROPERTY_HINT_ENUM, "Binary BVH,BVH string,Calc,Binary BVH + Calc"),
         "set_simulator_packets", "get_simulator_packets");
     ADD_GROUP("", "");
     ADD_PROPERTY(PropertyInfo(Variant::BOOL, "emit_calc_frames"), "set_emit_calc_frames",
@@ -634,4 +641,5 @@ void AxisMocapReceiver::_bind_methods() {
     BIND_ENUM_CONSTANT(XR_TRACKER_BODY);
     BIND_ENUM_CONSTANT(XR_TRACKER_LEFT_HAND);
     BIND_ENUM_CONSTANT(XR_TRACKER_RIGHT_HAND);
+    BIND_ENUM_CONSTANT(SIMULATOR_PACKETS_BVH_AND_CALC);
 }

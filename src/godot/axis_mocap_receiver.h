@@ -3,6 +3,7 @@
 #pragma once
 
 #include "axis_mocap_xr_publisher.h"
+#include "configuration_warnings.h"
 #include "core/net/receiver.h"
 #include "core/retarget/performer_feed.h"
 #include "core/retarget/source_pose.h"
@@ -34,7 +35,12 @@ class AxisMocapReceiver : public Node {
         ROTATION_ORDER_ZYX,
     };
     enum SkeletonKind { SKELETON_AXIS_STUDIO, SKELETON_AXIS_NEURON };
-    enum SimulatorPackets { SIMULATOR_PACKETS_BVH, SIMULATOR_PACKETS_BVH_STRING, SIMULATOR_PACKETS_CALC };
+    enum SimulatorPackets {
+        SIMULATOR_PACKETS_BVH,
+        SIMULATOR_PACKETS_BVH_STRING,
+        SIMULATOR_PACKETS_CALC,
+        SIMULATOR_PACKETS_BVH_AND_CALC, // both kinds on one connection, as with both broadcasts on
+    };
     enum XrTracker {
         XR_TRACKER_BODY = AxisMocapXrPublisher::TRACKER_BODY,
         XR_TRACKER_LEFT_HAND = AxisMocapXrPublisher::TRACKER_LEFT_HAND,
@@ -138,6 +144,8 @@ class AxisMocapReceiver : public Node {
     void close_stream_tap(int p_tap);
     // The oldest frame of the tap not yet returned (pulls the record queue first), or nullptr.
     const axis::PerformerFrame* next_stream_frame(int p_tap);
+
+    AXIS_CONFIGURATION_WARNINGS(receiver_warnings)
 
   protected:
     static void _bind_methods();

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "axis_mocap_modifier_3d.h"
+#include "configuration_warnings.h"
 #include "core/record/take_recorder.h"
 
 #include <godot_cpp/classes/animation.hpp>
@@ -17,9 +18,15 @@ class AxisMocapRecorder : public Node {
     GDCLASS(AxisMocapRecorder, Node)
 
   public:
-    void set_modifier(const NodePath& p_path) { modifier_path = p_path; }
+    void set_modifier(const NodePath& p_path) {
+        modifier_path = p_path;
+        update_configuration_warnings();
+    }
     NodePath get_modifier() const { return modifier_path; }
-    void set_animation_player(const NodePath& p_path) { animation_player_path = p_path; }
+    void set_animation_player(const NodePath& p_path) {
+        animation_player_path = p_path;
+        update_configuration_warnings();
+    }
     NodePath get_animation_player() const { return animation_player_path; }
     void set_library_path(const String& p_path) { library_path = p_path; }
     String get_library_path() const { return library_path; }
@@ -48,6 +55,8 @@ class AxisMocapRecorder : public Node {
     int get_dropped_frames() const { return recording ? int(dropped_frames()) : stopped_dropped; }
     String get_last_bvh_path() const { return last_bvh_path; }
 
+    AXIS_CONFIGURATION_WARNINGS(recorder_warnings)
+
   protected:
     static void _bind_methods();
     void _notification(int p_what);
@@ -60,7 +69,14 @@ class AxisMocapRecorder : public Node {
     bool write_take_bvh(const String& p_name);
     Ref<Animation> build_animation(const axis::Take& p_take) const;
     bool save_library(const Ref<AnimationLibrary>& p_library);
-    String unique_name(const Ref<AnimationLibrary>& p_library, const String& p_name) const;
+
+  public:
+    // The name a take gets in `p_library`: `p_name` when free, else p_name_2, p_name_3...; an
+    // empty `p_name` picks the first free take_001, take_002... One rule for the recorder and the
+    // editor's panel, which proposes the name before recording.
+    static String free_take_name(const Ref<AnimationLibrary>& p_library, const String& p_name);
+
+  private:
     AxisMocapModifier3D* find_modifier() const;
     AnimationPlayer* find_player() const;
 

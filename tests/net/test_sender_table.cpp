@@ -12,7 +12,9 @@
 #include <cstdio>
 #include <doctest/doctest.h>
 #include <functional>
+#if defined(__GLIBC__)
 #include <malloc.h>
+#endif
 #include <memory>
 #include <unistd.h>
 #include <vector>
@@ -206,11 +208,19 @@ TEST_CASE("capture: 16,000 UDP senders are read back in bounded memory") {
         }
         REQUIRE(w.close());
     }
-    const size_t heap_before = mallinfo2().uordblks;
+    // glibc tells the heap in use; elsewhere (mingw) only the table's own bound is checked.
+    auto heap_in_use = []() -> size_t {
+#if defined(__GLIBC__)
+        return mallinfo2().uordblks;
+#else
+        return 0;
+#endif
+    };
+    const size_t heap_before = heap_in_use();
     SenderTable table;
     size_t peak = 0;
     const std::vector<Seen> frames = replay(path, table, [&] {
-        const size_t heap = mallinfo2().uordblks;
+        const size_t heap = heap_in_use();
         peak = heap > peak ? heap : peak;
     });
     const size_t grown = peak > heap_before ? peak - heap_before : 0;

@@ -19,14 +19,14 @@ static func axis_bone_groups(kind: int = AxisMocapReceiver.SKELETON_AXIS_STUDIO)
 
 ## The skeleton kind that drives `mocap` in `root`'s scene: the skeleton_kind of the receiver of a
 ## modifier using it (the one source of truth), else the kind the map was made for.
-static func stream_kind(mocap: Resource, root: Node) -> int:
+static func stream_kind(mocap: MocapSkeleton, root: Node) -> int:
 	var modifier := find_modifier_for(mocap, root)
 	if modifier != null:
-		var path: NodePath = modifier.get(&"receiver")
+		var path: NodePath = modifier.receiver
 		var receiver := modifier.get_node_or_null(path) if not path.is_empty() else null
 		if receiver is AxisMocapReceiver:
 			return (receiver as AxisMocapReceiver).skeleton_kind
-	return mocap.get(&"source_skeleton") if mocap != null else AxisMocapReceiver.SKELETON_AXIS_STUDIO
+	return mocap.source_skeleton if mocap != null else AxisMocapReceiver.SKELETON_AXIS_STUDIO
 
 
 static func target_bone_names(skeleton: Skeleton3D) -> PackedStringArray:
@@ -39,9 +39,9 @@ static func target_bone_names(skeleton: Skeleton3D) -> PackedStringArray:
 
 
 ## Target bone name -> Array of Axis bones mapped onto it, for the target bones used more than once.
-static func duplicate_targets(mocap: Resource) -> Dictionary:
+static func duplicate_targets(mocap: MocapSkeleton) -> Dictionary:
 	var users := {}
-	var map: Dictionary = mocap.get(&"bone_map")
+	var map: Dictionary = mocap.bone_map
 	for axis_bone: Variant in map:
 		var target := String(map[axis_bone])
 		if target.is_empty():
@@ -57,11 +57,11 @@ static func duplicate_targets(mocap: Resource) -> Dictionary:
 
 
 ## Mapped target names that the skeleton does not have (e.g. a mapping made for another rig).
-static func missing_targets(mocap: Resource, skeleton: Skeleton3D) -> PackedStringArray:
+static func missing_targets(mocap: MocapSkeleton, skeleton: Skeleton3D) -> PackedStringArray:
 	var out := PackedStringArray()
 	if skeleton == null:
 		return out
-	var map: Dictionary = mocap.get(&"bone_map")
+	var map: Dictionary = mocap.bone_map
 	for axis_bone: Variant in map:
 		var target := String(map[axis_bone])
 		if not target.is_empty() and skeleton.find_bone(target) < 0:
@@ -71,15 +71,15 @@ static func missing_targets(mocap: Resource, skeleton: Skeleton3D) -> PackedStri
 
 ## The problems to show under the table for a stream of skeleton `kind` (-1: the kind the map was
 ## made for); empty means the mapping is usable.
-static func problems(mocap: Resource, skeleton: Skeleton3D, kind: int = -1) -> PackedStringArray:
+static func problems(mocap: MocapSkeleton, skeleton: Skeleton3D, kind: int = -1) -> PackedStringArray:
 	if skeleton == null:
 		return PackedStringArray(["No target Skeleton3D: add the AxisMocapModifier3D as a child of one, or pick one above."])
 	return mocap.validate(skeleton, kind)
 
 
 ## Counts for the header line: {mapped, total}.
-static func summary(mocap: Resource) -> Dictionary:
-	var map: Dictionary = mocap.get(&"bone_map")
+static func summary(mocap: MocapSkeleton) -> Dictionary:
+	var map: Dictionary = mocap.bone_map
 	var mapped := 0
 	for axis_bone: Variant in map:
 		if not String(map[axis_bone]).is_empty():
@@ -89,12 +89,12 @@ static func summary(mocap: Resource) -> Dictionary:
 
 ## The Skeleton3D that a MocapSkeleton is meant for, searched in `root`'s scene: the skeleton of an
 ## AxisMocapModifier3D using it, else the first Skeleton3D.
-static func find_skeleton_for(mocap: Resource, root: Node) -> Skeleton3D:
+static func find_skeleton_for(mocap: MocapSkeleton, root: Node) -> Skeleton3D:
 	if root == null:
 		return null
 	var modifier := find_modifier_for(mocap, root)
 	if modifier != null:
-		return (modifier as SkeletonModifier3D).get_skeleton()
+		return modifier.get_skeleton()
 	if root is Skeleton3D:
 		return root
 	var found := root.find_children("*", "Skeleton3D", true, false)
@@ -103,12 +103,13 @@ static func find_skeleton_for(mocap: Resource, root: Node) -> Skeleton3D:
 	return found[0] as Skeleton3D
 
 
-static func find_modifier_for(mocap: Resource, root: Node) -> Node:
+static func find_modifier_for(mocap: MocapSkeleton, root: Node) -> AxisMocapModifier3D:
 	if root == null:
 		return null
 	for node: Node in root.find_children("*", "AxisMocapModifier3D", true, false):
-		if node.get(&"mocap_skeleton") == mocap:
-			return node
+		var modifier := node as AxisMocapModifier3D
+		if modifier.mocap_skeleton == mocap:
+			return modifier
 	return null
 
 

@@ -5,6 +5,7 @@
 #include "core/protocol/encoder.h"
 #include "core/sim/procedural_motion.h"
 #include "core/sim/sim_prop.h"
+#include "core/sim/sensor_layout.h"
 #include "core/sim/skeleton_pose.h"
 
 #include <algorithm>
@@ -28,9 +29,43 @@ bool parse_sim_packet_kind(const std::string& text, SimPacketKind& out) {
     return true;
 }
 
+bool parse_sim_packets(const std::string& text, SimulatorConfig& config) {
+    const size_t plus = text.find('+');
+    if (plus == std::string::npos) {
+        if (!parse_sim_packet_kind(text, config.kind)) {
+            return false;
+        }
+        config.with_calc = false;
+        return true;
+    }
+    SimPacketKind bvh;
+    if (text.compare(plus + 1, std::string::npos, "calc") != 0 ||
+        !parse_sim_packet_kind(text.substr(0, plus), bvh) || bvh == SimPacketKind::Calc) {
+        return false;
+    }
+    config.kind = bvh;
+    config.with_calc = true;
+    return true;
+}
+
 namespace {
 
 constexpr Version kCalcVersion{2, 0, 0, 0};
+// Timecode of generation B frames (docs/protocol.md §2.6): 30 timecode frames per second, starting
+// at 01:00:00:00 as studio timecode usually does (and so never the packed 0 that means "none").
+// The rate code's mapping to a rate is unknown, so it is left 0.
+constexpr int kTimecodeFps = 30;
+
+Timecode timecode_at(double seconds) {
+    const int64_t frames = int64_t(std::floor(seconds * kTimecodeFps + 1e-6));
+    const int64_t total_seconds = 3600 + frames / kTimecodeFps;
+    Timecode t;
+    t.frame = uint16_t(frames % kTimecodeFps);
+    t.second = uint8_t(total_seconds % 60);
+    t.minute = uint8_t(total_seconds / 60 % 60);
+    t.hour = uint8_t(total_seconds / 3600 % 24);
+    return t;
+}
 
 // Which rotation order a BVH joint's rotation channels spell.
 bool channel_order(const std::vector<BvhChannel>& channels, RotationOrder& out) {
@@ -61,6 +96,8 @@ struct Simulator::Impl {
     SimulatorConfig cfg;
     uint64_t tick = 0;
     double period = 1.0 / 60;
+    // The skeleton the stream is in: Axis Studio, or Axis Neuron for an Axis Neuron file.
+    SkeletonKind skeleton = SkeletonKind::AxisStudio;
     std::vector<std::string> names;
     // BVH file source: the 59 bones' joint in the file (-1 when absent) and its rotation order.
     BvhFile file;
@@ -76,6 +113,7 @@ struct Simulator::Impl {
     // Scratch, reused every batch.
     mutable BvhFrame bvh;
     mutable CalcFrame calc;
+    mutable LegacyCalcFrame legacy;
 
     void pose(int avatar, double seconds, SkeletonPose& out) const {
         raw_pose(avatar, seconds, out);
@@ -89,7 +127,7 @@ struct Simulator::Impl {
             procedural_walk(seconds, avatar, out);
             return;
         }
-        const BoneTable& table = bone_table(SkeletonKind::AxisStudio);
+        const BoneTable& table = bone_table(skeleton);
         int row = int(std::floor(seconds / (file.frame_time > 0 ? file.frame_time : period)));
         row = file.frame_count > 0 ? (cfg.loop ? row % file.frame_count : std::min(row, file.frame_count - 1))
                                    : 0;
@@ -147,8 +185,15 @@ struct Simulator::Impl {
         default:
             out.kind = FrameKind::Bvh;
             out.generation = HeaderGeneration::B;
-            out.version = kVersionAxisStudio;
-            out.raw50 = 1;
+            // Axis Neuron's own version and header for an Axis Neuron skeleton (docs/protocol.md §2.1).
+            if (skeleton == SkeletonKind::AxisNeuron) {
+                out.version = kVersionAxisNeuron;
+            } else {
+                out.version = kVersionAxisStudio;
+                out.raw50 = 1;
+            }
+            out.timecode = timecode_at(double(t) * period);
+            out.raw54 = out.timecode->pack();
             if (cfg.prop) {
                 out.generation = HeaderGeneration::C;
                 out.version = kVersionGenCGrounding;
@@ -183,8 +228,13 @@ struct Simulator::Impl {
         }
     }
 
+    // docs/protocol.md §4.2: global positions (m) and velocities of each part's joint, the
+    // sensor's gravity-free acceleration and angular velocity in the sensor's frame, and lost = 1
+    // for the parts a suit has no sensor on. Derivatives are backward differences over the
+    // simulator's own steps, so integrating velocity and gyro reproduces the stream's motion.
+    void fill_calc_legacy(int avatar, uint64_t t, LegacyCalcFrame& out) const;
     void fill_calc(int avatar, uint64_t t, CalcFrame& out) const {
-        const BoneTable& table = bone_table(SkeletonKind::AxisStudio);
+        const BoneTable& table = bone_table(skeleton);
         SkeletonPose p[3];
         std::array<glm::quat, kBoneCount> rot[3];
         std::array<glm::vec3, kBoneCount> pos[3];
@@ -214,9 +264,8 @@ struct Simulator::Impl {
             glm::vec3 v0 = (x0 - x1) / dt, v1 = (x1 - x2) / dt;
             part.position = x0;
             part.velocity = v0;
-            // An accelerometer at rest reads +1 g upwards; in the module frame.
-            glm::vec3 world_acc = (v0 - v1) / dt + glm::vec3(0, 9.81f, 0);
-            part.accel = glm::inverse(q) * world_acc;
+            // Axis Studio removes gravity: a part at rest reads 0.
+            part.accel = glm::inverse(q) * ((v0 - v1) / dt);
             glm::quat dq = glm::inverse(rot[1][size_t(b)]) * q;
             if (dq.w < 0) {
                 dq = -dq;
@@ -225,10 +274,44 @@ struct Simulator::Impl {
             glm::vec3 ax(dq.x, dq.y, dq.z);
             float len = glm::length(ax);
             part.gyro = len > 1e-7f ? ax / len * (angle / dt) : glm::vec3(0);
-            part.lost = 0;
+            part.lost = has_body_sensor(b) ? 0 : 1;
         }
     }
 };
+
+void Simulator::Impl::fill_calc_legacy(int avatar, uint64_t t, LegacyCalcFrame& out) const {
+    // The same quantities as Axis Studio's Calc, in Axis Neuron's frame (docs/protocol.md §4.1):
+    // 16 floats per bone in its own body order (§5.3), quaternions w first, then the two foot
+    // contact flags (1 = on the floor).
+    fill_calc(avatar, t, calc);
+    out = LegacyCalcFrame{};
+    out.version = kVersionAxisNeuron;
+    out.avatar_index = calc.avatar_index;
+    out.avatar_name = calc.avatar_name;
+    out.frame_index = calc.frame_index;
+    out.bone_count = kBoneCount;
+    for (int i = 0; i < kBoneCount; ++i) {
+        const CalcBodyPart& part = calc.parts[size_t(legacy_calc_to_bvh_index(i))];
+        LegacyCalcBone& bone = out.bones[size_t(i)];
+        bone.position = part.position;
+        bone.velocity = part.velocity;
+        bone.quat_wxyz = glm::vec4(part.bone_quat.w, part.bone_quat.x, part.bone_quat.y, part.bone_quat.z);
+        bone.accel = part.accel;
+        bone.gyro = part.gyro;
+    }
+    SkeletonPose p;
+    pose(avatar, double(t) * period, p);
+    std::array<glm::quat, kBoneCount> rot;
+    std::array<glm::vec3, kBoneCount> pos;
+    p.global(bone_table(skeleton), rot, pos);
+    out.extra_count = 2;
+    for (int side = 0; side < 2; ++side) {
+        const size_t foot = size_t(side == 0 ? 6 : 3); // left foot first
+        const float lowest = std::min(toe_point(rot[foot], pos[foot]).y, heel_point(rot[foot], pos[foot]).y);
+        out.extra[size_t(side)] = lowest < 2.0f ? 1.0f : 0.0f;
+    }
+    out.data_count = uint32_t(16 * kBoneCount + out.extra_count);
+}
 
 Simulator::Simulator() : impl_(new Impl) {}
 Simulator::~Simulator() = default;
@@ -238,6 +321,9 @@ const SimulatorConfig& Simulator::config() const {
 }
 uint64_t Simulator::tick() const {
     return impl_->tick;
+}
+SkeletonKind Simulator::skeleton() const {
+    return impl_->skeleton;
 }
 std::string Simulator::avatar_name(int avatar) const {
     return avatar >= 0 && size_t(avatar) < impl_->names.size() ? impl_->names[size_t(avatar)] : std::string();
@@ -261,6 +347,7 @@ bool Simulator::open(const SimulatorConfig& config, std::string* error) {
     }
     d.period = 1.0 / config.rate_hz;
     d.root_shift.assign(size_t(config.avatar_count), glm::vec3(0));
+    d.skeleton = SkeletonKind::AxisStudio;
     d.names.clear();
     for (int a = 0; a < config.avatar_count; ++a) {
         if (size_t(a) < config.avatar_names.size() && !config.avatar_names[size_t(a)].empty()) {
@@ -289,6 +376,7 @@ bool Simulator::open(const SimulatorConfig& config, std::string* error) {
         // Axis Neuron), so pick the file's skeleton first and match names within it.
         const SkeletonKind kind =
             d.file.find_joint("Spine3") >= 0 ? SkeletonKind::AxisNeuron : SkeletonKind::AxisStudio;
+        d.skeleton = kind;
         const SkeletonKind other =
             kind == SkeletonKind::AxisNeuron ? SkeletonKind::AxisStudio : SkeletonKind::AxisNeuron;
         for (int b = 0; b < kBoneCount; ++b) {
@@ -365,18 +453,26 @@ bool Simulator::next(SimBatch& out) {
     out.due_ns = int64_t(double(d.tick) * d.period * 1e9);
     for (int a = 0; a < d.cfg.avatar_count; ++a) {
         uint32_t begin = uint32_t(out.bytes.size());
-        if (d.cfg.kind == SimPacketKind::Calc) {
-            d.fill_calc(a, d.tick, d.calc);
-            encode_calc(d.calc, out.bytes);
-        } else {
+        if (d.cfg.kind != SimPacketKind::Calc) {
             d.fill_bvh(a, d.tick, d.bvh);
             if (d.cfg.kind == SimPacketKind::String) {
                 encode_bvh_string(d.bvh, out.bytes, true);
             } else {
                 encode_bvh(d.bvh, out.bytes);
             }
+            out.packets.push_back({begin, uint32_t(out.bytes.size()) - begin});
+            begin = uint32_t(out.bytes.size());
         }
-        out.packets.push_back({begin, uint32_t(out.bytes.size()) - begin});
+        if (d.cfg.kind == SimPacketKind::Calc || d.cfg.with_calc) {
+            if (d.skeleton == SkeletonKind::AxisNeuron) {
+                d.fill_calc_legacy(a, d.tick, d.legacy);
+                encode_calc_legacy(d.legacy, out.bytes);
+            } else {
+                d.fill_calc(a, d.tick, d.calc);
+                encode_calc(d.calc, out.bytes);
+            }
+            out.packets.push_back({begin, uint32_t(out.bytes.size()) - begin});
+        }
     }
     ++d.tick;
     return true;
@@ -399,6 +495,9 @@ void Simulator::bvh_frame(int avatar, uint64_t tick, BvhFrame& out) const {
 }
 void Simulator::calc_frame(int avatar, uint64_t tick, CalcFrame& out) const {
     impl_->fill_calc(avatar, tick, out);
+}
+void Simulator::legacy_calc_frame(int avatar, uint64_t tick, LegacyCalcFrame& out) const {
+    impl_->fill_calc_legacy(avatar, tick, out);
 }
 
 } // namespace axis

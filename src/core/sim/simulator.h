@@ -6,6 +6,7 @@
 // so a test can rebuild exactly what was sent with bvh_frame()/calc_frame().
 #pragma once
 
+#include "core/protocol/bone_table.h"
 #include "core/protocol/bvh_frame.h"
 #include "core/protocol/calc_frame.h"
 #include "core/sim/simulator_config.h"
@@ -39,7 +40,8 @@ class Simulator {
 
     // Loads the source (BVH file, capture) and prepares every buffer. False with a message.
     bool open(const SimulatorConfig& config, std::string* error = nullptr);
-    // The next batch: one frame per avatar for generated sources, one chunk for captures.
+    // The next batch: one frame per avatar for generated sources (a BVH then a Calc frame each
+    // with config.with_calc), one chunk for captures.
     // False when a non-looping source has ended. Never allocates once warm.
     bool next(SimBatch& out);
     const SimulatorConfig& config() const;
@@ -49,11 +51,16 @@ class Simulator {
     void bvh_frame(int avatar, uint64_t tick, BvhFrame& out) const;
     // The same for Calc.
     void calc_frame(int avatar, uint64_t tick, CalcFrame& out) const;
+    // What Calc sends for an Axis Neuron skeleton: Axis Neuron's own Calc frame (0x88FF).
+    void legacy_calc_frame(int avatar, uint64_t tick, LegacyCalcFrame& out) const;
     std::string avatar_name(int avatar) const;
     // Axis Studio's "back to origin" (remote command ZeroPosition): from the next frame on, the
     // Hips of the avatars called `name` (all when empty) are shifted so that they stand over
     // the origin now, and move on from there.
     void zero_position(const std::string& name);
+    // The skeleton of the stream: Axis Neuron when streaming an Axis Neuron file (Spine3),
+    // Axis Studio otherwise.
+    SkeletonKind skeleton() const;
 
     struct Impl;
 
