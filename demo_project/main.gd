@@ -269,10 +269,20 @@ func _run_self_check() -> void:
 		"timecode": timecode_label.text,
 		"trail_points": trail.size(),
 		"calc_lost_parts": _lost_parts(receiver.get_calc_frame(selected_avatar)),
+		"xr_tracker_live": _xr_tracker_live(),
 	}
 	print("AXIS_DEMO_CHECK " + JSON.stringify(report))
 	_self_check = false
 	get_tree().quit(0)
+
+
+## Whether the XR mannequin's body tracker is published and carries data (the XR path of the demo).
+func _xr_tracker_live() -> bool:
+	var xr := get_node_or_null(^"XrMannequin")
+	if xr == null:
+		return false
+	var tracker := XRServer.get_tracker(StringName(xr.get(&"tracker_name"))) as XRBodyTracker
+	return tracker != null and tracker.has_tracking_data
 
 
 ## How many body parts of a Calc frame are flagged lost (-1 without a frame).

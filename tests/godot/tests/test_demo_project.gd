@@ -87,6 +87,7 @@ func test_game_falls_back_to_simulator() -> void:
 		return
 	check(not bool(report.timed_out), "every performer got a pose before the self-check timeout")
 	check(bool(report.fell_back), "fell back to the simulator (nothing listens on port %d)" % port)
+	check(bool(report.get("xr_tracker_live", false)), "the XR mannequin's body tracker is published with data")
 	check(bool(report.simulate) and bool(report.running), "the receiver runs the simulator")
 	check_eq((report.avatars as Array).size(), 3, "three simulated performers")
 	check(bool(report.note_visible), "the on-screen note is shown")
