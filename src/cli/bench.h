@@ -54,7 +54,9 @@ template <class Op> double measure_ns(Op&& op, uint64_t iterations_hint = 0, dou
 }
 
 // Keeps the optimiser from deleting benchmarked work.
-template <class T> inline void do_not_optimize(const T& value) { asm volatile("" : : "r,m"(value) : "memory"); }
+template <class T> inline void do_not_optimize(const T& value) {
+    asm volatile("" : : "r,m"(value) : "memory");
+}
 
 } // namespace axis::cli
 

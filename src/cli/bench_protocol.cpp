@@ -160,7 +160,8 @@ void run(std::vector<BenchResult>& out, bool quick) {
             char extra[96];
             std::snprintf(extra, sizeof extra, "\"throughput_ratio\":%.3f,\"target_throughput_ratio\":0.3",
                           ns > 0 ? random_ns / ns : 0.0);
-            out.push_back({"protocol.framer_scan_" + std::string(to_string(kind)), ns, baseline, random_ns, extra});
+            out.push_back(
+                {"protocol.framer_scan_" + std::string(to_string(kind)), ns, baseline, random_ns, extra});
         }
     }
 }

@@ -24,4 +24,5 @@ struct RegisterCommand {
 
 } // namespace axis::cli
 
-#define AXIS_CLI_COMMAND(ident, name, usage, fn) static ::axis::cli::RegisterCommand ident##_registration(name, usage, fn)
+#define AXIS_CLI_COMMAND(ident, name, usage, fn)                                                             \
+    static ::axis::cli::RegisterCommand ident##_registration(name, usage, fn)

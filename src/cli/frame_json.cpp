@@ -43,7 +43,6 @@ void vec4(const glm::vec4& v, std::string& out) {
     floats(f, 4, out);
 }
 
-
 } // namespace
 
 void append_json_float(float value, std::string& out) {

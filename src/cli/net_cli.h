@@ -29,9 +29,9 @@ void exit_if_stuck_after_interrupt(const char* command, int grace_ms);
 // The blocking part is over (e.g. the capture is closed): exit_if_stuck_after_interrupt() stands down.
 void output_unblocked();
 
-// --kind (bvh|bvh-a|string|calc|bvh+calc) --rate --avatars --names --order --no-disp --ref --bvh --capture --once. Without
-// `with_kind` / `with_order`, --kind / --order are left to the command (csv and dump give them
-// a meaning of their own that also sets the simulator's).
+// --kind (bvh|bvh-a|string|calc|bvh+calc) --rate --avatars --names --order --no-disp --ref --bvh --capture
+// --once. Without `with_kind` / `with_order`, --kind / --order are left to the command (csv and dump give
+// them a meaning of their own that also sets the simulator's).
 void add_sim_options(ArgParser& args, SimulatorConfig& sim, bool with_kind = true, bool with_order = true);
 
 // The live sources of record, dump and csv: --udp PORT, --sim and the simulator options.
@@ -90,7 +90,7 @@ class FileFrameReader {
     std::FILE* raw_ = nullptr;
     bool raw_owned_ = false;
     std::vector<uint8_t> pending_; // the sniffed bytes of a raw stream, read again first
-    SenderTable senders_; // the receiver's own bounded table: replay frames as live did
+    SenderTable senders_;          // the receiver's own bounded table: replay frames as live did
     Framer* current_ = nullptr;
     double current_time_ = 0;
     CaptureChunk chunk_;

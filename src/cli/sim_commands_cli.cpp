@@ -16,7 +16,8 @@ void add_sim_commands_options(ArgParser& args, SimulatorConfig& sim) {
     args.integer("--calibration-step", "MS", "time between calibration progress messages", 1, 60000,
                  cfg.step_ms);
     args.text("--take-dir", "DIR", "where StartRecored/StopRecored write the take's capture", cfg.take_dir);
-    args.flag("--prop", "generation C frames with a prop (a stick in the right hand) and grounding", sim.prop);
+    args.flag("--prop", "generation C frames with a prop (a stick in the right hand) and grounding",
+              sim.prop);
 }
 
 } // namespace axis::cli

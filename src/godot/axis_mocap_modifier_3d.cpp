@@ -131,7 +131,8 @@ void AxisMocapModifier3D::_process_modification() {
                        reset_undriven_bones;
     if (!reuse) {
         double shown_time = 0.0;
-        const axis::SourcePose& shown = stream.sample(source, double(axis::monotonic_ns()) * 1e-9, shown_time);
+        const axis::SourcePose& shown =
+            stream.sample(source, double(axis::monotonic_ns()) * 1e-9, shown_time);
         retarget_output(skeleton, shown);
         output_valid = true;
         output_setup = setup_revision;
@@ -240,7 +241,8 @@ void AxisMocapModifier3D::_bind_methods() {
     ClassDB::bind_method(D_METHOD("calibrate"), &AxisMocapModifier3D::calibrate);
     ClassDB::bind_method(D_METHOD("has_pose"), &AxisMocapModifier3D::has_pose);
     // The Scene dock calls the virtual; this makes the same list readable from scripts and tests.
-    ClassDB::bind_method(D_METHOD("get_configuration_warnings"), &AxisMocapModifier3D::get_configuration_warnings);
+    ClassDB::bind_method(D_METHOD("get_configuration_warnings"),
+                         &AxisMocapModifier3D::get_configuration_warnings);
 
     ADD_PROPERTY(PropertyInfo(Variant::NODE_PATH, "receiver", PROPERTY_HINT_NODE_PATH_VALID_TYPES,
                               "AxisMocapReceiver"),

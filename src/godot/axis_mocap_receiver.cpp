@@ -520,7 +520,8 @@ PackedVector3Array AxisMocapReceiver::get_bone_rest_offsets(SkeletonKind p_kind)
 
 void AxisMocapReceiver::_bind_methods() {
     // The Scene dock calls the virtual; this makes the same list readable from scripts and tests.
-    ClassDB::bind_method(D_METHOD("get_configuration_warnings"), &AxisMocapReceiver::get_configuration_warnings);
+    ClassDB::bind_method(D_METHOD("get_configuration_warnings"),
+                         &AxisMocapReceiver::get_configuration_warnings);
     ClassDB::bind_method(D_METHOD("set_host", "host"), &AxisMocapReceiver::set_host);
     ClassDB::bind_method(D_METHOD("get_host"), &AxisMocapReceiver::get_host);
     ClassDB::bind_method(D_METHOD("set_port", "port"), &AxisMocapReceiver::set_port);
@@ -601,9 +602,9 @@ void AxisMocapReceiver::_bind_methods() {
                  "set_simulator_avatars", "get_simulator_avatars");
     ADD_PROPERTY(PropertyInfo(Variant::INT, "simulator_rate", PROPERTY_HINT_RANGE, "1,240,1,suffix:Hz"),
                  "set_simulator_rate", "get_simulator_rate");
-    ADD_PROPERTY(
-        PropertyInfo(Variant::INT, "simulator_packets", PROPERTY_HINT_ENUM, "Binary BVH,BVH string,Calc,Binary BVH + Calc"),
-        "set_simulator_packets", "get_simulator_packets");
+    ADD_PROPERTY(PropertyInfo(Variant::INT, "simulator_packets", PROPERTY_HINT_ENUM,
+                              "Binary BVH,BVH string,Calc,Binary BVH + Calc"),
+                 "set_simulator_packets", "get_simulator_packets");
     ADD_GROUP("", "");
     ADD_PROPERTY(PropertyInfo(Variant::BOOL, "emit_calc_frames"), "set_emit_calc_frames",
                  "get_emit_calc_frames");

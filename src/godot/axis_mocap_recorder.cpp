@@ -338,7 +338,8 @@ void AxisMocapRecorder::_notification(int p_what) {
 
 void AxisMocapRecorder::_bind_methods() {
     // The Scene dock calls the virtual; this makes the same list readable from scripts and tests.
-    ClassDB::bind_method(D_METHOD("get_configuration_warnings"), &AxisMocapRecorder::get_configuration_warnings);
+    ClassDB::bind_method(D_METHOD("get_configuration_warnings"),
+                         &AxisMocapRecorder::get_configuration_warnings);
     ClassDB::bind_static_method("AxisMocapRecorder", D_METHOD("free_take_name", "library", "name"),
                                 &AxisMocapRecorder::free_take_name);
     ClassDB::bind_method(D_METHOD("set_modifier", "path"), &AxisMocapRecorder::set_modifier);

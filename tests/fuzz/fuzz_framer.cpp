@@ -85,7 +85,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const FramerStats& rs = reference->stats();
     if (r.kinds != a.kinds || r.frames != a.frames ||
         rs.bytes_skipped - r0.bytes_skipped != whole->stats().bytes_skipped - w0.bytes_skipped ||
-        rs.resyncs - r0.resyncs != whole->stats().resyncs - w0.resyncs || reference->buffered() != whole->buffered()) {
+        rs.resyncs - r0.resyncs != whole->stats().resyncs - w0.resyncs ||
+        reference->buffered() != whole->buffered()) {
         std::abort();
     }
     const FramerStats& w = whole->stats();

@@ -173,5 +173,6 @@ TEST_CASE("csv: avatar names a spreadsheet would run as formulas are neutralised
     for (size_t i = 1; i < lines.size(); ++i) {
         cells.push_back(split(lines[i])[2]);
     }
-    CHECK(cells == std::vector<std::string>{"'=1+1", "'+SUM(A1)", "'-2", "'@cmd", "'\tx", "'=a,b", "ok-1", ""});
+    CHECK(cells ==
+          std::vector<std::string>{"'=1+1", "'+SUM(A1)", "'-2", "'@cmd", "'\tx", "'=a,b", "ok-1", ""});
 }

@@ -6,7 +6,9 @@ extends EditorPlugin
 ## by themselves and stop when their scene closes (they leave the tree). The plugin only keeps the
 ## dock pointed at the open scene, and stops an editor recording before its scene goes away.
 
-const REQUIRED_CLASSES: Array[StringName] = [&"AxisMocapReceiver", &"MocapSkeleton", &"AxisMocapModifier3D", &"AxisMocapRecorder"]
+const REQUIRED_CLASSES: Array[StringName] = [
+	&"AxisMocapReceiver", &"MocapSkeleton", &"AxisMocapModifier3D", &"AxisMocapRecorder"
+]
 
 var _inspector_plugin: EditorInspectorPlugin
 var _dock: Control
@@ -17,7 +19,11 @@ var _scene_root_id := -1  # instance id of the scene root the dock shows; 0 for 
 func _enter_tree() -> void:
 	for c in REQUIRED_CLASSES:
 		if not ClassDB.class_exists(c):
-			push_warning("Axis Mocap: the GDExtension is not loaded (class %s is missing). Build it into addons/axis_mocap/bin/ (see docs/user_guide.md)." % c)
+			const MISSING := (
+				"Axis Mocap: the GDExtension is not loaded (class %s is missing). Build it into "
+				+ "addons/axis_mocap/bin/ (see docs/user_guide.md)."
+			)
+			push_warning(MISSING % c)
 			return
 	# Loaded here rather than preloaded so that a missing extension gives the warning above and
 	# not parse errors about unknown classes.

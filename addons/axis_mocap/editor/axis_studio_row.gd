@@ -26,16 +26,33 @@ var _commands := {}  # request id -> command name, for the requests this row sen
 func _init() -> void:
 	var buttons := HBoxContainer.new()
 	buttons.add_child(_label("Axis Studio"))
-	zero_button = _button(buttons, "Zero", "Bring the performer back to the origin (ZeroPosition).",
-			func(): _sent(_receiver.zero_position("")))
-	calibrate_button = _button(buttons, "Calibrate", "Run Axis Studio's calibration (CalibrateMotion, automatic).",
-			func(): _sent(_receiver.calibrate("", false)))
-	start_capture_button = _button(buttons, "Start capture", "Start capturing in Axis Studio.",
-			func(): _sent(_receiver.start_capture()))
-	stop_capture_button = _button(buttons, "Stop capture", "Stop capturing in Axis Studio (sensors hibernate).",
-			func(): _sent(_receiver.stop_capture()))
-	resume_button = _button(buttons, "Resume posture", "Resume the performer's original posture.",
-			func(): _sent(_receiver.resume_original_posture("")))
+	zero_button = _button(
+		buttons,
+		"Zero",
+		"Bring the performer back to the origin (ZeroPosition).",
+		func(): _sent(_receiver.zero_position(""))
+	)
+	calibrate_button = _button(
+		buttons,
+		"Calibrate",
+		"Run Axis Studio's calibration (CalibrateMotion, automatic).",
+		func(): _sent(_receiver.calibrate("", false))
+	)
+	start_capture_button = _button(
+		buttons, "Start capture", "Start capturing in Axis Studio.", func(): _sent(_receiver.start_capture())
+	)
+	stop_capture_button = _button(
+		buttons,
+		"Stop capture",
+		"Stop capturing in Axis Studio (sensors hibernate).",
+		func(): _sent(_receiver.stop_capture())
+	)
+	resume_button = _button(
+		buttons,
+		"Resume posture",
+		"Resume the performer's original posture.",
+		func(): _sent(_receiver.resume_original_posture(""))
+	)
 	add_child(buttons)
 	var state := HBoxContainer.new()
 	status_label = _label("No command sent")
@@ -50,7 +67,9 @@ func _init() -> void:
 	state.add_child(calibration_bar)
 	record_too_check = CheckBox.new()
 	record_too_check.text = "Record in Axis Studio too"
-	record_too_check.tooltip_text = "The panel's Record button also starts and stops a take of the same name in Axis Studio."
+	record_too_check.tooltip_text = (
+		"The panel's Record button also starts and stops a take of the " + "same name in Axis Studio."
+	)
 	state.add_child(record_too_check)
 	add_child(state)
 	_update_enabled()

@@ -76,9 +76,12 @@ static func header(bone_names: PackedStringArray, part_count: int, mask: int = 0
 	return cols
 
 
-static func row(frame: Dictionary, time: float, part_count: int, avatar_index: int, avatar_name: String,
-		mask: int = 0xFE) -> PackedStringArray:
-	var cells := PackedStringArray(["%.6f" % time, str(avatar_index), _text(avatar_name), str(frame.get("frame_index", 0))])
+static func row(
+	frame: Dictionary, time: float, part_count: int, avatar_index: int, avatar_name: String, mask: int = 0xFE
+) -> PackedStringArray:
+	var cells := PackedStringArray(
+		["%.6f" % time, str(avatar_index), _text(avatar_name), str(frame.get("frame_index", 0))]
+	)
 	var lost: Variant = frame.get("lost", null)
 	for part in part_count:
 		if mask & MASK_LOST:
@@ -125,6 +128,6 @@ static func _num(x: float) -> String:
 
 ## Quoted when it holds a comma, quote or line break, as the core writer does.
 static func _text(text: String) -> String:
-	if text.contains(",") or text.contains("\"") or text.contains("\n") or text.contains("\r"):
-		return "\"" + text.replace("\"", "\"\"") + "\""
+	if text.contains(",") or text.contains('"') or text.contains("\n") or text.contains("\r"):
+		return '"' + text.replace('"', '""') + '"'
 	return text

@@ -23,8 +23,15 @@ func _draw() -> void:
 	var font := get_theme_default_font()
 	var font_size := get_theme_default_font_size()
 	if buffer == null or buffer.visible_count() < 2:
-		draw_string(font, Vector2(8, size.y * 0.5), "No Calc data yet (%s)." % caption if not caption.is_empty() else "No Calc data yet.",
-				HORIZONTAL_ALIGNMENT_LEFT, -1, font_size, Color(0.7, 0.7, 0.7))
+		draw_string(
+			font,
+			Vector2(8, size.y * 0.5),
+			"No Calc data yet (%s)." % caption if not caption.is_empty() else "No Calc data yet.",
+			HORIZONTAL_ALIGNMENT_LEFT,
+			-1,
+			font_size,
+			Color(0.7, 0.7, 0.7)
+		)
 		return
 	var n := buffer.visible_count()
 	var t_end := buffer.newest_time()
@@ -63,11 +70,26 @@ func _draw() -> void:
 	draw_polyline(pz, AXIS_COLORS[2], 1.5, true)
 
 	var label_color := Color(0.8, 0.8, 0.8)
-	draw_string(font, Vector2(4, plot.position.y + font_size), "%.2f" % hi, HORIZONTAL_ALIGNMENT_LEFT, margin_left - 6, font_size, label_color)
-	draw_string(font, Vector2(4, plot.end.y), "%.2f" % lo, HORIZONTAL_ALIGNMENT_LEFT, margin_left - 6, font_size, label_color)
+	draw_string(
+		font,
+		Vector2(4, plot.position.y + font_size),
+		"%.2f" % hi,
+		HORIZONTAL_ALIGNMENT_LEFT,
+		margin_left - 6,
+		font_size,
+		label_color
+	)
+	draw_string(
+		font, Vector2(4, plot.end.y), "%.2f" % lo, HORIZONTAL_ALIGNMENT_LEFT, margin_left - 6, font_size, label_color
+	)
 	var latest := buffer.value_at(n - 1)
-	var legend := "%s   x %.3f   y %.3f   z %.3f  %s   (last %d s)" % [caption, latest.x, latest.y, latest.z, unit, int(buffer.window_seconds)]
-	draw_string(font, Vector2(margin_left, size.y - 4), legend, HORIZONTAL_ALIGNMENT_LEFT, plot.size.x, font_size, label_color)
+	var legend := (
+		"%s   x %.3f   y %.3f   z %.3f  %s   (last %d s)"
+		% [caption, latest.x, latest.y, latest.z, unit, int(buffer.window_seconds)]
+	)
+	draw_string(
+		font, Vector2(margin_left, size.y - 4), legend, HORIZONTAL_ALIGNMENT_LEFT, plot.size.x, font_size, label_color
+	)
 
 
 static func _y_of(value: float, lo: float, hi: float, plot: Rect2) -> float:

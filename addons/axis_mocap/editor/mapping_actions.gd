@@ -25,7 +25,7 @@ func _init(p_undo_redo: Object) -> void:
 func apply_auto_map(mocap: MocapSkeleton, skeleton: Skeleton3D, preset: int = 0, kind: int = -1) -> Dictionary:
 	var before: Dictionary = _detach_map(mocap)
 	if kind >= 0:
-		mocap.source_skeleton = kind # the names auto_map writes are that kind's
+		mocap.source_skeleton = kind  # the names auto_map writes are that kind's
 	var report: Dictionary = mocap.auto_map(skeleton, preset)
 	var after: Dictionary = _map_of(mocap)
 	_commit_map(mocap, "Axis Mocap: auto-map bones", before, after)
@@ -53,8 +53,9 @@ func clear_mapping(mocap: MocapSkeleton) -> void:
 ## Captures the performer's current pose as the T-pose reference, through the modifier when there
 ## is one (it knows its receiver, avatar and skeleton), otherwise through MocapSkeleton.calibrate.
 ## Returns false (and leaves no undo step) when the C++ side could not calibrate, e.g. no frame yet.
-func calibrate(mocap: MocapSkeleton, modifier: AxisMocapModifier3D, receiver: AxisMocapReceiver, avatar: int,
-		skeleton: Skeleton3D) -> bool:
+func calibrate(
+	mocap: MocapSkeleton, modifier: AxisMocapModifier3D, receiver: AxisMocapReceiver, avatar: int, skeleton: Skeleton3D
+) -> bool:
 	var before: PackedFloat32Array = _calibration_of(mocap)
 	var ok := false
 	if modifier != null:
@@ -114,7 +115,9 @@ func _commit_map(mocap: MocapSkeleton, action_name: String, before: Dictionary, 
 	_commit_property(mocap, BONE_MAP, action_name, before, after)
 
 
-func _commit_property(object: Object, property: StringName, action_name: String, before: Variant, after: Variant) -> void:
+func _commit_property(
+	object: Object, property: StringName, action_name: String, before: Variant, after: Variant
+) -> void:
 	# The C++ call already changed the object; put the old value back so that the undo system's
 	# "do" is what applies the new one, and undo has a true starting point.
 	object.set(property, before)

@@ -120,12 +120,17 @@ func _build() -> void:
 	var cal_row := HBoxContainer.new()
 	var calibrate := Button.new()
 	calibrate.text = "Calibrate (performer in T-pose)"
-	calibrate.tooltip_text = "The performer stands in a T-pose and the rig shows its reference pose; both become the reference."
+	calibrate.tooltip_text = (
+		"The performer stands in a T-pose and the rig shows its reference " + "pose; both become the reference."
+	)
 	calibrate.pressed.connect(_on_calibrate)
 	cal_row.add_child(calibrate)
 	var rig_pose := Button.new()
 	rig_pose.text = "Rig pose as reference"
-	rig_pose.tooltip_text = "The rig's current pose (e.g. an A-pose rig posed into a T-pose) becomes its reference; the performer's stays the Axis T-pose."
+	rig_pose.tooltip_text = (
+		"The rig's current pose (e.g. an A-pose rig posed into a T-pose) becomes its "
+		+ "reference; the performer's stays the Axis T-pose."
+	)
 	rig_pose.pressed.connect(_on_rig_pose_reference)
 	cal_row.add_child(rig_pose)
 	var clear_cal := Button.new()
@@ -250,7 +255,7 @@ func refresh() -> void:
 		if fold_node is Button:
 			var group: Array = fold_node.get_meta(&"group")
 			var n := 0
-			for b in (group[1] as PackedStringArray):
+			for b in group[1] as PackedStringArray:
 				if not String(map.get(b, "")).is_empty():
 					n += 1
 			fold_node.text = "%s  (%d / %d mapped)" % [group[0], n, (group[1] as PackedStringArray).size()]
@@ -303,8 +308,9 @@ func _on_auto_map() -> void:
 	if _skeleton == null:
 		_show_report("Auto-map needs a target Skeleton3D.")
 		return
-	var report := actions.apply_auto_map(get_mocap(), _skeleton, _preset_option.get_selected_id(),
-			MappingModel.stream_kind(get_mocap(), scene_root))
+	var report := actions.apply_auto_map(
+		get_mocap(), _skeleton, _preset_option.get_selected_id(), MappingModel.stream_kind(get_mocap(), scene_root)
+	)
 	var unmapped: PackedStringArray = report.get("unmapped_axis", PackedStringArray())
 	var text := "Auto-map: %d bones mapped." % int(report.get("mapped", 0))
 	if not unmapped.is_empty():
@@ -333,14 +339,25 @@ func _on_calibrate() -> void:
 		_show_report("Calibration needs a running AxisMocapReceiver (live data or the simulator).")
 		return
 	var ok := actions.calibrate(get_mocap(), modifier, receiver, avatar, _skeleton)
-	_show_report("Calibrated: the current pose is the T-pose reference." if ok
-			else "Calibration failed: no frame from the performer yet. Is the receiver connected?")
+	_show_report(
+		(
+			"Calibrated: the current pose is the T-pose reference."
+			if ok
+			else "Calibration failed: no frame from the performer yet. Is the receiver connected?"
+		)
+	)
 	refresh()
 
 
 func _on_rig_pose_reference() -> void:
 	var ok := actions.calibrate_reference_pose(get_mocap(), _skeleton)
-	_show_report("The rig's current pose is now its reference." if ok else "Could not use the rig pose (is a target skeleton chosen?).")
+	_show_report(
+		(
+			"The rig's current pose is now its reference."
+			if ok
+			else "Could not use the rig pose (is a target skeleton chosen?)."
+		)
+	)
 	refresh()
 
 

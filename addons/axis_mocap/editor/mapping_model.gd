@@ -73,7 +73,9 @@ static func missing_targets(mocap: MocapSkeleton, skeleton: Skeleton3D) -> Packe
 ## made for); empty means the mapping is usable.
 static func problems(mocap: MocapSkeleton, skeleton: Skeleton3D, kind: int = -1) -> PackedStringArray:
 	if skeleton == null:
-		return PackedStringArray(["No target Skeleton3D: add the AxisMocapModifier3D as a child of one, or pick one above."])
+		return PackedStringArray(
+			["No target Skeleton3D: add the AxisMocapModifier3D as a child of one, or pick one above."]
+		)
 	return mocap.validate(skeleton, kind)
 
 
@@ -113,12 +115,12 @@ static func find_modifier_for(mocap: MocapSkeleton, root: Node) -> AxisMocapModi
 	return null
 
 
-## All nodes of `class_name_` under and including `root`.
-static func nodes_of_class(root: Node, class_name_: String) -> Array[Node]:
+## All nodes of `wanted_class` under and including `root`.
+static func nodes_of_class(root: Node, wanted_class: String) -> Array[Node]:
 	var out: Array[Node] = []
 	if root == null:
 		return out
-	if root.is_class(class_name_):
+	if root.is_class(wanted_class):
 		out.append(root)
-	out.append_array(root.find_children("*", class_name_, true, false))
+	out.append_array(root.find_children("*", wanted_class, true, false))
 	return out

@@ -90,8 +90,12 @@ func refresh_scene() -> void:
 	_fill_nodes(_player_option, _players, "(no AnimationPlayer in the scene)")
 	_on_receiver_selected(_receiver_option.selected)
 	if _scene_root != null:
-		print_verbose("Axis Mocap panel: %d receiver(s), %d modifier(s), %d AnimationPlayer(s) in %s" % [
-			_receivers.size(), _modifiers.size(), _players.size(), _scene_root.scene_file_path])
+		print_verbose(
+			(
+				"Axis Mocap panel: %d receiver(s), %d modifier(s), %d AnimationPlayer(s) in %s"
+				% [_receivers.size(), _modifiers.size(), _players.size(), _scene_root.scene_file_path]
+			)
+		)
 
 
 func get_receiver() -> AxisMocapReceiver:
@@ -125,6 +129,7 @@ func _node_label(node: Node) -> String:
 
 
 # --- UI construction -----------------------------------------------------------------------------
+
 
 func _build() -> void:
 	var left := VBoxContainer.new()
@@ -241,7 +246,10 @@ func _build() -> void:
 	plot_row.add_child(spacer)
 	_export_button = Button.new()
 	_export_button.text = "Export CSV…"
-	_export_button.tooltip_text = "Write the Calc frames of this avatar seen since it was chosen (up to 2 minutes) as CSV, with the columns of the CLI's CSV export."
+	_export_button.tooltip_text = (
+		"Write the Calc frames of this avatar seen since it was chosen (up to 2 minutes) as "
+		+ "CSV, with the columns of the CLI's CSV export."
+	)
 	_export_button.pressed.connect(_on_export_pressed)
 	plot_row.add_child(_export_button)
 	right.add_child(plot_row)
@@ -268,6 +276,7 @@ func _label(text: String) -> Label:
 
 
 # --- live update ---------------------------------------------------------------------------------
+
 
 func _process(delta: float) -> void:
 	if not is_visible_in_tree():
@@ -362,6 +371,7 @@ func _update_recording() -> void:
 
 # --- actions -------------------------------------------------------------------------------------
 
+
 func _on_receiver_selected(_index: int) -> void:
 	var receiver := get_receiver()
 	_plot_part.clear()
@@ -393,8 +403,9 @@ func _on_simulate_toggled(on: bool) -> void:
 	var was_running := receiver.is_running()
 	if was_running:
 		receiver.stop()
-	MappingActions.new(undo_redo).set_property(receiver, &"simulate", on,
-			"Axis Mocap: simulator on" if on else "Axis Mocap: simulator off")
+	MappingActions.new(undo_redo).set_property(
+		receiver, &"simulate", on, "Axis Mocap: simulator on" if on else "Axis Mocap: simulator off"
+	)
 	if was_running or on:
 		receiver.start()
 	_update_status(receiver)
@@ -452,13 +463,19 @@ func _on_plot_selection() -> void:
 		csv.clear()
 	sampler.select(avatar, part, quantity)
 	_plot.unit = sampler.quantity_unit()
-	_plot.caption = "%s %s" % [_plot_part.get_item_text(part) if _plot_part.item_count > 0 else "", CalcSampler.QUANTITIES[quantity][0]]
+	_plot.caption = (
+		"%s %s"
+		% [_plot_part.get_item_text(part) if _plot_part.item_count > 0 else "", CalcSampler.QUANTITIES[quantity][0]]
+	)
 	_plot.queue_redraw()
 
 
 func _on_export_pressed() -> void:
 	if csv.frame_count() == 0:
-		_export_status.text = "No Calc frames yet: enable Calculation data broadcasting in Axis Studio. (Without a suit: a receiver with simulate on and simulator_packets = Binary BVH + Calc.)"
+		_export_status.text = (
+			"No Calc frames yet: enable Calculation data broadcasting in Axis Studio. (Without a suit: a "
+			+ "receiver with simulate on and simulator_packets = Binary BVH + Calc.)"
+		)
 		return
 	_file_dialog.current_file = "calc_avatar%d.csv" % sampler.avatar
 	_file_dialog.popup_file_dialog()
@@ -466,14 +483,20 @@ func _on_export_pressed() -> void:
 
 func _on_export_file_selected(path: String) -> void:
 	var receiver := get_receiver()
-	var names := AxisMocapReceiver.get_bone_names(receiver.skeleton_kind if receiver != null else AxisMocapReceiver.SKELETON_AXIS_STUDIO)
+	var names := AxisMocapReceiver.get_bone_names(
+		receiver.skeleton_kind if receiver != null else AxisMocapReceiver.SKELETON_AXIS_STUDIO
+	)
 	var avatar_name := ""
 	if receiver != null:
 		for a: Dictionary in receiver.get_avatars():
 			if int(a.get("index", -1)) == sampler.avatar:
 				avatar_name = String(a.get("name", ""))
 	var err := csv.write(path, names, sampler.avatar, avatar_name)
-	_export_status.text = ("Wrote %d frames to %s" % [csv.frame_count(), path]) if err == OK else "Could not write %s: %s" % [path, error_string(err)]
+	_export_status.text = (
+		("Wrote %d frames to %s" % [csv.frame_count(), path])
+		if err == OK
+		else "Could not write %s: %s" % [path, error_string(err)]
+	)
 
 
 func _selected(option: OptionButton, nodes: Array[Node]) -> Node:

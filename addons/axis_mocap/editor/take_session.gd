@@ -31,8 +31,14 @@ func recorded_frames() -> int:
 
 ## `host` is any node inside the same tree as modifier and player (the dock uses itself, so the
 ## temporary recorder never ends up in the user's scene file). Returns false and sets last_error.
-func start(host: Node, modifier: AxisMocapModifier3D, player: AnimationPlayer, p_take_name: String,
-		p_library_path: String, p_library_name: String = "mocap") -> bool:
+func start(
+	host: Node,
+	modifier: AxisMocapModifier3D,
+	player: AnimationPlayer,
+	p_take_name: String,
+	p_library_path: String,
+	p_library_name: String = "mocap"
+) -> bool:
 	last_error = ""
 	if is_recording():
 		last_error = "Already recording."

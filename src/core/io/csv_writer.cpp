@@ -30,7 +30,8 @@ std::string name_for(SkeletonKind kind, int bone) {
 // would run as a formula (it starts with = + - @, or a tab or CR) gets a leading apostrophe:
 // avatar names come from the peer.
 void csv_text(std::FILE* out, std::string_view text) {
-    const bool formula = !text.empty() && std::string_view("=+-@\t\r").find(text[0]) != std::string_view::npos;
+    const bool formula =
+        !text.empty() && std::string_view("=+-@\t\r").find(text[0]) != std::string_view::npos;
     bool quote = text.find_first_of(",\"\r\n") != std::string_view::npos;
     if (!quote) {
         if (formula) {

@@ -38,12 +38,12 @@ struct ReceiverStats {
     uint64_t decode_errors = 0;
     uint64_t connects = 0; // successful connects (TCP) / binds (UDP) / simulator starts
     uint64_t disconnects = 0;
-    uint64_t record_overflows = 0; // frames the record queue had to drop (never silent)
-    uint64_t event_overflows = 0;  // events dropped because nobody drained the event queue
-    uint64_t avatars_dropped = 0;  // frames of avatars beyond max_avatars (all slots busy)
+    uint64_t record_overflows = 0;    // frames the record queue had to drop (never silent)
+    uint64_t event_overflows = 0;     // events dropped because nobody drained the event queue
+    uint64_t avatars_dropped = 0;     // frames of avatars beyond max_avatars (all slots busy)
     uint64_t avatar_slots_reused = 0; // a lost or long-silent avatar's slot went to a new avatar
-    uint64_t senders_evicted = 0;  // UDP senders beyond SenderTable's capacity replaced the oldest
-    int64_t thread_cpu_ns = 0;     // CPU time used by the network thread so far
+    uint64_t senders_evicted = 0;     // UDP senders beyond SenderTable's capacity replaced the oldest
+    int64_t thread_cpu_ns = 0;        // CPU time used by the network thread so far
 };
 
 } // namespace axis

@@ -114,7 +114,8 @@ FramePipeline::Slot* FramePipeline::slot_for(uint32_t avatar_index, const Avatar
         // All slots taken: the avatar silent the longest yields its slot if it is lost or has
         // been silent for longer than any streaming avatar is, so fake or departed avatars can
         // never lock a real one out.
-        const int64_t reuse_ns = std::min<int64_t>(int64_t(options_.stale_timeout_ms), kSlotReuseMs) * 1000000;
+        const int64_t reuse_ns =
+            std::min<int64_t>(int64_t(options_.stale_timeout_ms), kSlotReuseMs) * 1000000;
         for (int i = 0; i < slot_count_; ++i) {
             Slot& c = slots_[i];
             if ((!c.info.active || now_ns - c.info.stats.last_receive_ns > reuse_ns) &&

@@ -69,7 +69,7 @@ struct Receiver::Impl {
     std::unique_ptr<SimBatch> batch;
     std::unique_ptr<uint8_t[]> buffer;
     Framer stream_framer; // TCP connection / simulator
-    SenderTable senders; // UDP: one framer per sender, bounded
+    SenderTable senders;  // UDP: one framer per sender, bounded
     CaptureWriter capture;
     int64_t last_tick_ns = 0;
     std::string last_error; // thread only: suppresses repeats of the same connect error
@@ -78,7 +78,7 @@ struct Receiver::Impl {
     RemoteChannel remote;
     std::vector<uint8_t> command_out; // TCP: bytes of commands not yet accepted by the socket
     size_t command_out_sent = 0;
-    Endpoint command_to; // UDP: Axis Studio's address (port 0: none configured)
+    Endpoint command_to;                       // UDP: Axis Studio's address (port 0: none configured)
     std::unique_ptr<SimCommands> sim_commands; // Simulated: answers like Axis Studio
     RemoteMessageReader sim_command_reader;
     std::vector<uint8_t> sim_replies;
@@ -116,8 +116,10 @@ struct Receiver::Impl {
         while (remote.take_outgoing(out)) {
             if (command_to.port == 0) {
                 remote.fail(out.index, "no Axis Studio address for UDP commands (command_host)", now);
-            } else if (udp.send_to(out.bytes.data(), out.bytes.size(), command_to) != long(out.bytes.size())) {
-                remote.fail(out.index, "UDP send to " + command_to.to_string() + " failed: " + last_socket_error(), now);
+            } else if (udp.send_to(out.bytes.data(), out.bytes.size(), command_to) !=
+                       long(out.bytes.size())) {
+                remote.fail(out.index,
+                            "UDP send to " + command_to.to_string() + " failed: " + last_socket_error(), now);
             }
         }
     }
@@ -393,8 +395,10 @@ void Receiver::Impl::run_sim() {
         if (have && now >= start + batch->due_ns) {
             // A replayed UDP capture keeps its senders apart, as the live receiver did.
             const bool udp_sender = batch->source_ipv4 != 0 || batch->source_port != 0;
-            Framer& framer = udp_sender ? senders.framer_for(batch->source_ipv4, batch->source_port) : stream_framer;
-            on_bytes(framer, batch->bytes.data(), batch->bytes.size(), now, batch->source_ipv4, batch->source_port);
+            Framer& framer =
+                udp_sender ? senders.framer_for(batch->source_ipv4, batch->source_port) : stream_framer;
+            on_bytes(framer, batch->bytes.data(), batch->bytes.size(), now, batch->source_ipv4,
+                     batch->source_port);
             sim_commands->on_stream(batch->bytes.data(), batch->bytes.size(), now);
             have = sim->next(*batch);
             tick(now);

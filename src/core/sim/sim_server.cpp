@@ -198,7 +198,8 @@ struct SimServer::Impl {
             int timeout = kMaxPollMs;
             const int64_t reply_due = commands.next_due_ns();
             if (reply_due != INT64_MAX) {
-                timeout = int(std::min<int64_t>(timeout, reply_due <= now ? 0 : (reply_due - now + kMs - 1) / kMs));
+                timeout =
+                    int(std::min<int64_t>(timeout, reply_due <= now ? 0 : (reply_due - now + kMs - 1) / kMs));
             }
             if (started) {
                 int64_t left = start + batch.due_ns - now;
@@ -291,7 +292,8 @@ bool SimServer::start(const SimServerConfig& config, std::string* error) {
     if (!d.sim.open(config.sim, error)) {
         return false;
     }
-    d.commands.configure(config.sim.commands, &d.sim, config.tcp ? CaptureTransport::Tcp : CaptureTransport::Udp);
+    d.commands.configure(config.sim.commands, &d.sim,
+                         config.tcp ? CaptureTransport::Tcp : CaptureTransport::Udp);
     if (!d.wake.socket().valid() && !d.wake.open(error)) {
         return false;
     }

@@ -4,8 +4,8 @@
 #include "core/io/capture_file.h"
 #include "core/protocol/encoder.h"
 #include "core/sim/procedural_motion.h"
-#include "core/sim/sim_prop.h"
 #include "core/sim/sensor_layout.h"
+#include "core/sim/sim_prop.h"
 #include "core/sim/skeleton_pose.h"
 
 #include <algorithm>

@@ -151,6 +151,15 @@ func _copy(from: String, to: String) -> void:
 	DirAccess.copy_absolute(from, to)
 
 
+func _copy_tree(from: String, to: String) -> void:
+	for f in DirAccess.get_files_at(from):
+		if f != "project.godot":
+			_copy(from.path_join(f), to.path_join(f))
+	for d in DirAccess.get_directories_at(from):
+		if d != "addons" and not d.begins_with("."):
+			_copy_tree(from.path_join(d), to.path_join(d))
+
+
 func test_inspector_and_panel_in_a_real_editor() -> void:
 	var demo := ProjectSettings.globalize_path("res://").path_join("../../../demo_project").simplify_path()
 	var addon := ProjectSettings.globalize_path("res://").path_join("../../../addons/axis_mocap").simplify_path()
@@ -158,10 +167,8 @@ func test_inspector_and_panel_in_a_real_editor() -> void:
 		skip("demo_project/ not found")
 		return
 	var dir := ProjectSettings.globalize_path("user://editor_probe_%d" % Time.get_ticks_usec())
-	for f in ["main.tscn", "main.gd", "main.gd.uid", "mannequin/mannequin.gd", "mannequin/mannequin.gd.uid",
-			"mannequin/mannequin_builder.gd", "mannequin/mannequin_t_pose.tscn", "mannequin/mannequin_a_pose.tscn",
-			"mannequin/t_pose_mapping.tres", "mannequin/a_pose_mapping.tres"]:
-		_copy(demo.path_join(f), dir.path_join(f))
+	# Every file of the demo but its copied addon and import cache, so new scenes come along.
+	_copy_tree(demo, dir)
 	var project := FileAccess.get_file_as_string(demo.path_join("project.godot")).replace(
 			'enabled=PackedStringArray("res://addons/axis_mocap/plugin.cfg")',
 			'enabled=PackedStringArray("res://addons/axis_mocap/plugin.cfg", "res://addons/probe/plugin.cfg")')
