@@ -18,10 +18,11 @@ skip() { echo "SKIPPED: $*"; skipped=$((skipped + 1)); }
 
 # doctest's summary line: "[doctest] test cases: 12 | 11 passed | 1 failed | 0 skipped"
 count_doctest() {
-    local line p f
+    local line p f s
     line=$(grep -a '^\[doctest\] test cases:' "$1" | tail -n 1)
     p=$(sed -n 's/.*| *\([0-9]*\) passed.*/\1/p' <<<"$line")
     f=$(sed -n 's/.*| *\([0-9]*\) failed.*/\1/p' <<<"$line")
+    s=$(sed -n 's/.*| *\([0-9]*\) skipped.*/\1/p' <<<"$line") # e.g. ../shared/data absent
     if [ -z "$p" ]; then
         echo "no doctest summary in $1 (crashed?)"
         failed=$((failed + 1))
@@ -29,6 +30,7 @@ count_doctest() {
     fi
     passed=$((passed + p))
     failed=$((failed + f))
+    skipped=$((skipped + ${s:-0}))
 }
 
 run_unit() { # $1 = variant name, $2 = scons args

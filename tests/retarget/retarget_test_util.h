@@ -4,6 +4,8 @@
 
 #include "core/retarget/retargeter.h"
 
+#include "core/shared_data.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <glm/gtc/constants.hpp>
@@ -63,23 +65,6 @@ inline SourcePose random_pose(const SourceSkeleton& s, std::mt19937& rng, float 
 inline bool file_exists(const std::string& p) {
     struct stat st;
     return ::stat(p.c_str(), &st) == 0;
-}
-
-// ../shared/data relative to the repository root, or $AXIS_SHARED_DATA; empty when absent.
-static inline std::string shared_data_dir() { // not tests/core/shared_data.h's: internal linkage
-    if (const char* env = std::getenv("AXIS_SHARED_DATA")) {
-        if (file_exists(env)) {
-            return env;
-        }
-    }
-    std::string here = __FILE__; // tests/retarget/retarget_test_util.h, relative to the repo or absolute
-    std::string root = here.substr(0, here.rfind("tests/retarget/"));
-    for (std::string cand : {root + "../shared/data", std::string("../shared/data")}) {
-        if (file_exists(cand + "/axis_hierarchy_PNS.bvh")) {
-            return cand;
-        }
-    }
-    return "";
 }
 
 } // namespace axis::test

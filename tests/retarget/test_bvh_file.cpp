@@ -150,11 +150,8 @@ TEST_CASE("bvh: malformed input fails with the line number") {
     CHECK(err.find("cannot open") != std::string::npos);
 }
 
-TEST_CASE("bvh: the protocol bone tables match the Axis hierarchies in ../shared/data") {
-    if (test::shared_data_dir().empty()) {
-        MESSAGE("SKIPPED: ../shared/data not found (set AXIS_SHARED_DATA)");
-        return;
-    }
+TEST_CASE("bvh: the protocol bone tables match the Axis hierarchies in ../shared/data" *
+          doctest::skip(test::shared_data_absent("bone tables vs the Axis hierarchies"))) {
     struct Case {
         const char* file;
         SkeletonKind kind;
@@ -201,11 +198,8 @@ TEST_CASE("bvh: the protocol bone tables match the Axis hierarchies in ../shared
     CHECK(studio.set_from_bvh(open, &err));
 }
 
-TEST_CASE("bvh: the Axis Neuron sample motion parses, poses, and round-trips") {
-    if (test::shared_data_dir().empty()) {
-        MESSAGE("SKIPPED: ../shared/data not found (set AXIS_SHARED_DATA)");
-        return;
-    }
+TEST_CASE("bvh: the Axis Neuron sample motion parses, poses, and round-trips" *
+          doctest::skip(test::shared_data_absent("Axis Neuron sample motion round trip"))) {
     BvhFile f;
     std::string err;
     REQUIRE_MESSAGE(read_bvh_file(shared("axis_neuron_sample_motion.bvh"), f, &err), err);
@@ -276,11 +270,8 @@ TEST_CASE("bvh: a row in another rotation order poses the same as YXZ") {
     }
 }
 
-TEST_CASE("bvh: the sample motion retargets onto a humanoid-named rig with finite, scaled output") {
-    if (test::shared_data_dir().empty()) {
-        MESSAGE("SKIPPED: ../shared/data not found (set AXIS_SHARED_DATA)");
-        return;
-    }
+TEST_CASE("bvh: the sample motion retargets onto a humanoid-named rig with finite, scaled output" *
+          doctest::skip(test::shared_data_absent("sample motion retarget"))) {
     BvhFile f;
     std::string err;
     REQUIRE_MESSAGE(read_bvh_file(shared("axis_neuron_sample_motion.bvh"), f, &err), err);

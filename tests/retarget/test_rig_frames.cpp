@@ -256,11 +256,8 @@ TEST_CASE(
     CHECK(rt.rig_frame().description.find("not mapped") != std::string::npos);
 }
 
-TEST_CASE("rig frames: a real Axis Neuron frame (shared data) on every rig") {
-    if (shared_data_dir().empty()) {
-        MESSAGE("SKIPPED: ../shared/data not found (set AXIS_SHARED_DATA)");
-        return;
-    }
+TEST_CASE("rig frames: a real Axis Neuron frame (shared data) on every rig" *
+          doctest::skip(test::shared_data_absent("rig frames on a real Axis Neuron frame"))) {
     BvhFile f;
     std::string err;
     REQUIRE_MESSAGE(read_bvh_file(shared_data_dir() + "/axis_neuron_sample_motion.bvh", f, &err), err);
