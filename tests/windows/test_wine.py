@@ -165,7 +165,7 @@ def test_decode_matches_linux_byte_for_byte(tmp_path):
 
 def test_windows_serve_windows_record_decode_round_trip(tmp_path):
     capture = str(tmp_path / "win.bin")
-    rec = serve_then_record(windows("serve", "--tcp", "0", "--frames", "90", "--kind", "bvh", "--avatars", "3",
+    rec = serve_then_record(windows("serve", "--tcp", "0", "--frames", "270", "--kind", "bvh", "--avatars", "3",
                                     "--rate", "240", "--wait-clients", "1"), lambda a: windows("record", a, "-o", capture))
     assert "record: 270 frames" in text(rec.stderr), text(rec.stderr)
     win = run(windows("decode", capture))
@@ -177,7 +177,7 @@ def test_windows_serve_windows_record_decode_round_trip(tmp_path):
 
 def test_windows_serve_feeds_linux_record_over_tcp(tmp_path):
     capture = str(tmp_path / "mix.bin")
-    rec = serve_then_record(windows("serve", "--tcp", "0", "--frames", "60", "--kind", "calc", "--avatars", "2",
+    rec = serve_then_record(windows("serve", "--tcp", "0", "--frames", "120", "--kind", "calc", "--avatars", "2",
                                     "--wait-clients", "1"), lambda a: linux("record", a, "-o", capture))
     assert "record: 120 frames" in text(rec.stderr), text(rec.stderr)
     dec = run(linux("decode", capture))
