@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <doctest/doctest.h>
+#include <filesystem>
 #include <unistd.h>
 
 using namespace axis;
@@ -74,10 +75,13 @@ struct Served {
 };
 
 std::string temp_dir() {
-    std::string dir = "/tmp/axis_remote_test_" + std::to_string(::getpid());
-    std::string cmd = "mkdir -p " + dir;
-    REQUIRE(std::system(cmd.c_str()) == 0);
-    return dir;
+    // std::filesystem, not a shell: the same test runs as unit_tests.exe under Wine.
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("axis_remote_test_" + std::to_string(::getpid()));
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    REQUIRE_MESSAGE(!ec, ec.message());
+    return dir.generic_string();
 }
 
 void print_rtt(const char* what, std::vector<double> ms) {

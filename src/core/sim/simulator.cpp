@@ -129,8 +129,13 @@ struct Simulator::Impl {
         }
         const BoneTable& table = bone_table(skeleton);
         int row = int(std::floor(seconds / (file.frame_time > 0 ? file.frame_time : period)));
-        row = file.frame_count > 0 ? (cfg.loop ? row % file.frame_count : std::min(row, file.frame_count - 1))
-                                   : 0;
+        // Derivatives sample slightly before t = 0, so the row may be negative: wrap or clamp it.
+        if (file.frame_count > 0) {
+            row = cfg.loop ? ((row % file.frame_count) + file.frame_count) % file.frame_count
+                           : std::clamp(row, 0, file.frame_count - 1);
+        } else {
+            row = 0;
+        }
         const float* values = file.frame_count > 0 ? file.frame(row) : nullptr;
         for (int b = 0; b < kBoneCount; ++b) {
             int j = file_joint[size_t(b)];
