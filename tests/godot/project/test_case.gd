@@ -91,3 +91,12 @@ func capture(skeleton: Skeleton3D) -> Dictionary:
 	await wait_until(func(): return not out.is_empty(), 3.0)
 	skeleton.skeleton_updated.disconnect(grab)
 	return out
+
+
+## An AxisMocapModifier3D with `mocap` under `skeleton`, following `receiver`.
+func add_modifier(skeleton: Skeleton3D, receiver: AxisMocapReceiver, mocap: MocapSkeleton) -> AxisMocapModifier3D:
+	var modifier := AxisMocapModifier3D.new()
+	modifier.mocap_skeleton = mocap
+	skeleton.add_child(modifier)
+	modifier.receiver = modifier.get_path_to(receiver)
+	return modifier

@@ -145,10 +145,7 @@ func test_imported_rigs_follow_the_performer_in_their_own_frame() -> void:
 		var mapped: Dictionary = mocap.auto_map(skeleton)
 		check(mapped["mapped"] >= 45, "%s: %d Axis bones mapped" % [rig_name, mapped["mapped"]])
 		check(mocap.validate(skeleton).is_empty(), "%s: mapping valid: %s" % [rig_name, str(mocap.validate(skeleton))])
-		var modifier := AxisMocapModifier3D.new()
-		modifier.mocap_skeleton = mocap
-		skeleton.add_child(modifier)
-		modifier.receiver = modifier.get_path_to(receiver)
+		var modifier := add_modifier(skeleton, receiver, mocap)
 		var rig := {"name": rig_name, "case": case, "model": model, "skeleton": skeleton, "mocap": mocap,
 				"modifier": modifier, "yaw": case[1], "last_row": -1, "results": {}}
 		rigs.append(rig)
@@ -213,10 +210,7 @@ func test_unmapped_and_disabled_bones_keep_the_animation() -> void:
 	check_eq(mocap.get_target_bone("LeftHandIndex1"), "LeftIndexProximal", "LeftHandIndex1 -> LeftIndexProximal")
 	for bone in ["Tail", "LeftUpperArmTwist", "LeftEye", "Root"]:
 		check(not mocap.get_bone_map().values().has(bone), "%s is not mapped" % bone)
-	var modifier := AxisMocapModifier3D.new()
-	modifier.mocap_skeleton = mocap
-	skeleton.add_child(modifier)
-	modifier.receiver = modifier.get_path_to(receiver)
+	var modifier := add_modifier(skeleton, receiver, mocap)
 
 	# An animation on an unmapped tail, an unmapped twist bone inside the arm chain, and a finger
 	# of the disabled left hand.

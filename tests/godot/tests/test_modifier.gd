@@ -12,10 +12,7 @@ func setup_scene(skeleton: Skeleton3D, mocap: MocapSkeleton) -> AxisMocapModifie
 	receiver.simulate = true
 	add_child(receiver)
 	add_child(skeleton)
-	var modifier := AxisMocapModifier3D.new()
-	modifier.mocap_skeleton = mocap
-	skeleton.add_child(modifier)
-	modifier.receiver = modifier.get_path_to(receiver)
+	var modifier := add_modifier(skeleton, receiver, mocap)
 	return modifier
 
 

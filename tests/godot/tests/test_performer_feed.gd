@@ -9,14 +9,6 @@ const NEURON := AxisMocapReceiver.SKELETON_AXIS_NEURON
 const STUDIO := AxisMocapReceiver.SKELETON_AXIS_STUDIO
 
 
-func add_modifier(skeleton: Skeleton3D, receiver: AxisMocapReceiver, mocap: MocapSkeleton) -> AxisMocapModifier3D:
-	var modifier := AxisMocapModifier3D.new()
-	modifier.mocap_skeleton = mocap
-	skeleton.add_child(modifier)
-	modifier.receiver = modifier.get_path_to(receiver)
-	return modifier
-
-
 func test_axis_neuron_stream_maps_validates_and_drives() -> void:
 	var receiver := AxisMocapReceiver.new()
 	receiver.simulate = true

@@ -25,10 +25,7 @@ func setup_scene(library_path: String) -> void:
 	var mocap := MocapSkeleton.new()
 	mocap.hips_mode = MocapSkeleton.HIPS_ON
 	mocap.auto_map(skeleton)
-	modifier = AxisMocapModifier3D.new()
-	modifier.mocap_skeleton = mocap
-	skeleton.add_child(modifier)
-	modifier.receiver = modifier.get_path_to(receiver)
+	modifier = add_modifier(skeleton, receiver, mocap)
 	recorder = AxisMocapRecorder.new()
 	add_child(recorder)
 	recorder.modifier = recorder.get_path_to(modifier)

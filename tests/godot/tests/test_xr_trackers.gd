@@ -49,13 +49,22 @@ func make_receiver(rate: int = SIM_RATE) -> AxisMocapReceiver:
 	return r
 
 
+## The simulating receiver and a profile rig it drives through AxisMocapModifier3D, once the
+## avatar's body tracker is published; returns the rig.
+func start_axis_rig() -> Skeleton3D:
+	receiver = make_receiver()
+	add_child(receiver)
+	var axis_rig := Rigs.profile_rig("AxisRig")
+	add_child(axis_rig)
+	add_axis_modifier(axis_rig)
+	check(await wait_until(func(): return receiver.get_xr_tracker_name(0) != ""), "body tracker published")
+	return axis_rig
+
+
 func add_axis_modifier(skeleton: Skeleton3D) -> MocapSkeleton:
 	var mocap := MocapSkeleton.new()
 	mocap.auto_map(skeleton)
-	var modifier := AxisMocapModifier3D.new()
-	modifier.mocap_skeleton = mocap
-	skeleton.add_child(modifier)
-	modifier.receiver = modifier.get_path_to(receiver)
+	add_modifier(skeleton, receiver, mocap)
 	return mocap
 
 
@@ -97,12 +106,7 @@ func world_rotations(skeleton: Skeleton3D) -> Array[Quaternion]:
 
 
 func test_body_modifier_matches_axis_modifier_within_one_degree() -> void:
-	receiver = make_receiver()
-	add_child(receiver)
-	var axis_rig := Rigs.profile_rig("AxisRig")
-	add_child(axis_rig)
-	add_axis_modifier(axis_rig)
-	check(await wait_until(func(): return receiver.get_xr_tracker_name(0) != ""), "body tracker published")
+	var axis_rig := await start_axis_rig()
 	var tracker_name := receiver.get_xr_tracker_name(0)
 	var node := XRNode3D.new()
 	node.tracker = tracker_name
@@ -365,12 +369,7 @@ func test_demo_xr_mannequin_follows_the_performer() -> void:
 	var script := GDScript.new()
 	script.source_code = FileAccess.get_file_as_string(path)
 	check_eq(script.reload(), OK, "demo_project/xr_mannequin.gd compiles")
-	receiver = make_receiver()
-	add_child(receiver)
-	var axis_rig := Rigs.profile_rig("AxisRig")
-	add_child(axis_rig)
-	add_axis_modifier(axis_rig)
-	check(await wait_until(func(): return receiver.get_xr_tracker_name(0) != ""), "body tracker published")
+	var axis_rig := await start_axis_rig()
 	var mannequin := Node3D.new()
 	mannequin.set_script(script)
 	mannequin.set("tracker_name", StringName(receiver.get_xr_tracker_name(0)))
