@@ -341,15 +341,6 @@ const axis::SourcePose* AxisMocapReceiver::shared_pose(int p_avatar_index, uint6
     return &frame->pose;
 }
 
-bool AxisMocapReceiver::latest_pose(int64_t p_avatar, axis::SourcePose& r_pose) const {
-    const axis::PerformerFrame* frame = shared_frame(p_avatar);
-    if (frame == nullptr) {
-        return false;
-    }
-    r_pose = frame->pose;
-    return true;
-}
-
 int AxisMocapReceiver::open_stream_tap(int64_t p_avatar) {
     ERR_FAIL_COND_V_MSG(p_avatar < 0, -1, "AxisMocapReceiver: no such avatar.");
     feed.drain(*receiver); // frames queued before the tap opened belong to nobody

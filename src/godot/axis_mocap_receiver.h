@@ -136,8 +136,6 @@ class AxisMocapReceiver : public Node {
     const axis::PerformerFrame* shared_frame(int64_t p_avatar) const;
     // The pose of shared_frame() and its sequence (changes with each new stream frame).
     const axis::SourcePose* shared_pose(int p_avatar_index, uint64_t* r_sequence = nullptr) const;
-    // Source pose of the newest BVH frame of an avatar (a copy of shared_pose); false when none.
-    bool latest_pose(int64_t p_avatar, axis::SourcePose& r_pose) const;
     // Lossless stream for recorders: every BVH frame of an avatar from now on, decoded once even
     // when several taps share the avatar. open allocates; next_stream_frame never does.
     int open_stream_tap(int64_t p_avatar);

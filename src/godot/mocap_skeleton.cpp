@@ -326,12 +326,12 @@ bool MocapSkeleton::store_calibration(const axis::SourceSkeleton& p_source,
 bool MocapSkeleton::calibrate(AxisMocapReceiver* p_receiver, int p_avatar, Skeleton3D* p_skeleton) {
     ERR_FAIL_NULL_V(p_receiver, false);
     ERR_FAIL_NULL_V(p_skeleton, false);
-    axis::SourcePose source_pose;
-    if (!p_receiver->latest_pose(p_avatar, source_pose)) {
+    const axis::SourcePose* source_pose = p_receiver->shared_pose(p_avatar);
+    if (source_pose == nullptr) {
         UtilityFunctions::push_warning("MocapSkeleton.calibrate: no frame from avatar ", p_avatar, " yet.");
         return false;
     }
-    return store_calibration(p_receiver->source_skeleton(), source_pose, p_skeleton, "calibrate");
+    return store_calibration(p_receiver->source_skeleton(), *source_pose, p_skeleton, "calibrate");
 }
 
 bool MocapSkeleton::calibrate_reference_pose(Skeleton3D* p_skeleton) {
