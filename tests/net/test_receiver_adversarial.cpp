@@ -5,7 +5,7 @@
 #include "core/net/socket.h"
 #include "core/protocol/adversarial_input.h"
 #include "core/protocol/encoder.h"
-#include "net_test_util.h"
+#include "net/net_test_util.h"
 
 #include <atomic>
 #include <doctest/doctest.h>

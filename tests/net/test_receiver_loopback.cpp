@@ -3,7 +3,7 @@
 #include "core/net/receiver.h"
 #include "core/sim/sim_server.h"
 #include "core/sim/simulator.h"
-#include "net_test_util.h"
+#include "net/net_test_util.h"
 
 #include <doctest/doctest.h>
 #include <map>

@@ -1,11 +1,11 @@
 // Steady-state frames make no heap allocation. The runner's operator new counts every
-// allocation (tests/core/alloc_counter.cpp); the counting window covers the receive path only:
+// allocation (tests/support/alloc_counter.cpp); the counting window covers the receive path only:
 // network threads running, the main thread reading mailboxes like a game loop.
 #include "core/net/receiver.h"
 #include "core/sim/sim_server.h"
-#include "net_test_util.h"
+#include "net/net_test_util.h"
 
-#include "core/alloc_counter.h"
+#include "support/alloc_counter.h"
 
 #include <doctest/doctest.h>
 

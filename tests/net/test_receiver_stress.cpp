@@ -2,7 +2,7 @@
 // queue must hand every single frame to its consumer, in order.
 #include "core/net/receiver.h"
 #include "core/sim/sim_server.h"
-#include "net_test_util.h"
+#include "net/net_test_util.h"
 
 #include <doctest/doctest.h>
 #include <vector>

@@ -7,7 +7,7 @@
 #include "core/net/socket.h"
 #include "core/protocol/bone_table.h"
 #include "core/protocol/encoder.h"
-#include "net_test_util.h"
+#include "net/net_test_util.h"
 
 #include <cstdio>
 #include <doctest/doctest.h>

@@ -4,7 +4,7 @@
 
 #include "core/retarget/retargeter.h"
 
-#include "core/shared_data.h"
+#include "support/shared_data.h"
 
 #include <cmath>
 #include <cstdlib>

@@ -1,7 +1,7 @@
 // The one Axis -> Godot conversion, proven with a known pose on real frame values.
 #include "core/retarget/axis_space.h"
 #include "core/retarget/source_pose.h"
-#include "retarget_test_util.h"
+#include "retarget/retarget_test_util.h"
 
 #include <doctest/doctest.h>
 

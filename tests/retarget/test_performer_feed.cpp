@@ -1,6 +1,6 @@
 // PerformerFeed: one decode (Euler -> quaternion + FK) per stream frame per avatar, however many
 // consumers read it, on frames from a real Receiver fed by the in-process simulator.
-#include "core/alloc_counter.h"
+#include "support/alloc_counter.h"
 #include "core/net/receiver.h"
 #include "core/retarget/performer_feed.h"
 #include "net/net_test_util.h"

@@ -1,5 +1,5 @@
 // PoseStream: what the modifier shows each render frame, from the newest received frame.
-#include "core/alloc_counter.h"
+#include "support/alloc_counter.h"
 #include "core/retarget/pose_stream.h"
 
 #include <doctest/doctest.h>

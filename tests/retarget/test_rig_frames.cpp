@@ -10,7 +10,7 @@
 #include "core/io/bvh_file.h"
 #include "core/retarget/auto_map.h"
 #include "core/retarget/bone_mask.h"
-#include "retarget_test_util.h"
+#include "retarget/retarget_test_util.h"
 
 #include <doctest/doctest.h>
 #include <fstream>

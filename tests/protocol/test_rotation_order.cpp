@@ -1,6 +1,6 @@
 // Euler channel triples to quaternions for the six orders, and back.
 #include "core/protocol/rotation_order.h"
-#include "protocol_fixtures.h"
+#include "protocol/protocol_fixtures.h"
 
 #include <cmath>
 #include <doctest/doctest.h>

@@ -6,7 +6,7 @@
 #include "core/protocol/encoder.h"
 #include "core/remote/remote_message.h"
 #include "core/sim/sim_server.h"
-#include "net_test_util.h"
+#include "net/net_test_util.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // The two 59-joint bone tables, checked against docs/protocol.md §5 and, when present, against the
 // reference BVH hierarchies in ../shared/data (parsed here with a minimal reader of our own).
 #include "core/protocol/bone_table.h"
-#include "shared_data.h"
+#include "support/shared_data.h"
 
 #include <algorithm>
 #include <doctest/doctest.h>

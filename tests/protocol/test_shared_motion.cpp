@@ -1,8 +1,8 @@
 // Real Axis Neuron motion (../shared/data/axis_neuron_sample_motion.bvh, 2 rows of 354 channels)
 // sent as string frames (the "0 Avatar00 ... ||\r\n" convention of the public emulators, with the
 // file's own %f text) and as binary frames: both decode to the file's numbers. Skips without data.
-#include "protocol_fixtures.h"
-#include "shared_data.h"
+#include "protocol/protocol_fixtures.h"
+#include "support/shared_data.h"
 
 #include <cstdlib>
 #include <doctest/doctest.h>

@@ -2,7 +2,7 @@
 // frames built byte by byte from the documented layout; damaged counts lose only the sections.
 #include "core/protocol/bone_table.h"
 #include "core/protocol/gen_c_sections.h"
-#include "protocol_fixtures.h"
+#include "protocol/protocol_fixtures.h"
 
 #include <cstring>
 #include <doctest/doctest.h>

@@ -4,7 +4,7 @@
 #include "core/protocol/decoder.h"
 #include "core/protocol/encoder.h"
 #include "core/protocol/framer.h"
-#include "core/shared_data.h"
+#include "support/shared_data.h"
 #include "core/sim/procedural_motion.h"
 #include "core/sim/simulator.h"
 

@@ -3,7 +3,7 @@
 #include "core/io/bvh_file.h"
 #include "core/retarget/auto_map.h"
 #include "core/retarget/source_pose.h"
-#include "retarget_test_util.h"
+#include "retarget/retarget_test_util.h"
 
 #include <cstring>
 #include <doctest/doctest.h>

@@ -2,7 +2,7 @@
 #include "core/remote/json.h"
 #include "core/remote/remote_command.h"
 #include "core/remote/remote_message.h"
-#include "protocol_fixtures.h"
+#include "protocol/protocol_fixtures.h"
 
 #include <doctest/doctest.h>
 

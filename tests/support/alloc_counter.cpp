@@ -1,6 +1,6 @@
 // Replaces the global operator new/delete of the unit-test runner with counting versions that
 // forward to malloc/free. One definition for the whole runner: reuse alloc_counter.h elsewhere.
-#include "alloc_counter.h"
+#include "support/alloc_counter.h"
 
 #include <atomic>
 #include <cstdlib>
