@@ -347,6 +347,9 @@
 		<constant name="SIMULATOR_PACKETS_CALC" value="2" enum="SimulatorPackets">
 			Axis Studio calculation frames (sensor and bone quaternions, gyro, acceleration, velocity, position per body part).
 		</constant>
+		<constant name="SIMULATOR_PACKETS_BVH_AND_CALC" value="3" enum="SimulatorPackets">
+			Binary BVH frames and Calc frames of the same instant: modifiers get a pose and the Calc plot gets data from one receiver.
+		</constant>
 		<constant name="XR_TRACKER_BODY" value="0" enum="XrTracker">
 			The avatar's [XRBodyTracker].
 		</constant>
@@ -355,9 +358,6 @@
 		</constant>
 		<constant name="XR_TRACKER_RIGHT_HAND" value="2" enum="XrTracker">
 			The avatar's right [XRHandTracker].
-		</constant>
-		<constant name="SIMULATOR_PACKETS_BVH_AND_CALC" value="3" enum="SimulatorPackets">
-			Binary BVH frames and Calc frames of the same instant: modifiers get a pose and the Calc plot gets data from one receiver.
 		</constant>
 	</constants>
 </class>

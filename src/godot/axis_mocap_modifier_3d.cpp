@@ -1,7 +1,10 @@
 #include "axis_mocap_modifier_3d.h"
 
+#include "assign_changed.h"
+#include "bind_macros.h"
 #include "core/net/frame_info.h"
 #include "godot_conversions.h"
+#include "node_path_target.h"
 
 #include <godot_cpp/classes/skeleton3d.hpp>
 #include <godot_cpp/core/class_db.hpp>
@@ -11,30 +14,32 @@ using namespace godot;
 using axis_godot::to_godot;
 
 void AxisMocapModifier3D::set_receiver(const NodePath& p_path) {
-    receiver_path = p_path;
+    if (!axis_godot::assign_changed(receiver_path, p_path)) {
+        return; // nothing to rebuild
+    }
     invalidate();
     update_configuration_warnings();
 }
 
 void AxisMocapModifier3D::set_mocap_skeleton(const Ref<MocapSkeleton>& p_skeleton) {
+    if (mocap_skeleton == p_skeleton) {
+        return; // nothing to rebuild
+    }
     // An edit of the mapping can make it valid or invalid: re-check the warnings on each change.
     const Callable recheck = callable_mp(static_cast<Node*>(this), &Node::update_configuration_warnings);
-    if (mocap_skeleton.is_valid() && mocap_skeleton->is_connected("changed", recheck)) {
-        mocap_skeleton->disconnect("changed", recheck);
+    if (mocap_skeleton.is_valid() && mocap_skeleton->is_connected(AXIS_NAME(changed), recheck)) {
+        mocap_skeleton->disconnect(AXIS_NAME(changed), recheck);
     }
     mocap_skeleton = p_skeleton;
     if (mocap_skeleton.is_valid()) {
-        mocap_skeleton->connect("changed", recheck);
+        mocap_skeleton->connect(AXIS_NAME(changed), recheck);
     }
     invalidate();
     update_configuration_warnings();
 }
 
 AxisMocapReceiver* AxisMocapModifier3D::find_receiver() const {
-    if (receiver_path.is_empty() || !is_inside_tree()) {
-        return nullptr;
-    }
-    return Object::cast_to<AxisMocapReceiver>(get_node_or_null(receiver_path));
+    return axis_godot::node_path_target<AxisMocapReceiver>(*this, receiver_path);
 }
 
 Transform3D AxisMocapModifier3D::skeleton_to_model(const Skeleton3D* p_skeleton) const {
@@ -224,40 +229,19 @@ void AxisMocapModifier3D::_notification(int p_what) {
 }
 
 void AxisMocapModifier3D::_bind_methods() {
-    ClassDB::bind_method(D_METHOD("set_receiver", "path"), &AxisMocapModifier3D::set_receiver);
-    ClassDB::bind_method(D_METHOD("get_receiver"), &AxisMocapModifier3D::get_receiver);
-    ClassDB::bind_method(D_METHOD("set_avatar_index", "index"), &AxisMocapModifier3D::set_avatar_index);
-    ClassDB::bind_method(D_METHOD("get_avatar_index"), &AxisMocapModifier3D::get_avatar_index);
-    ClassDB::bind_method(D_METHOD("set_avatar_name", "name"), &AxisMocapModifier3D::set_avatar_name);
-    ClassDB::bind_method(D_METHOD("get_avatar_name"), &AxisMocapModifier3D::get_avatar_name);
-    ClassDB::bind_method(D_METHOD("set_mocap_skeleton", "mocap_skeleton"),
-                         &AxisMocapModifier3D::set_mocap_skeleton);
-    ClassDB::bind_method(D_METHOD("get_mocap_skeleton"), &AxisMocapModifier3D::get_mocap_skeleton);
-    ClassDB::bind_method(D_METHOD("set_reset_undriven_bones", "reset"),
-                         &AxisMocapModifier3D::set_reset_undriven_bones);
-    ClassDB::bind_method(D_METHOD("get_reset_undriven_bones"),
-                         &AxisMocapModifier3D::get_reset_undriven_bones);
-    ClassDB::bind_method(D_METHOD("get_detected_rig_frame"), &AxisMocapModifier3D::get_detected_rig_frame);
-    ClassDB::bind_method(D_METHOD("calibrate"), &AxisMocapModifier3D::calibrate);
-    ClassDB::bind_method(D_METHOD("has_pose"), &AxisMocapModifier3D::has_pose);
-    // The Scene dock calls the virtual; this makes the same list readable from scripts and tests.
-    ClassDB::bind_method(D_METHOD("get_configuration_warnings"),
-                         &AxisMocapModifier3D::get_configuration_warnings);
+    // get_configuration_warnings: the Scene dock calls the virtual; this makes the same list
+    // readable from scripts and tests.
+    AXIS_BIND_METHODS(get_detected_rig_frame, calibrate, has_pose, get_configuration_warnings);
 
-    ADD_PROPERTY(PropertyInfo(Variant::NODE_PATH, "receiver", PROPERTY_HINT_NODE_PATH_VALID_TYPES,
-                              "AxisMocapReceiver"),
-                 "set_receiver", "get_receiver");
-    ADD_PROPERTY(PropertyInfo(Variant::INT, "avatar_index", PROPERTY_HINT_RANGE, "0,31"), "set_avatar_index",
-                 "get_avatar_index");
-    ADD_PROPERTY(PropertyInfo(Variant::STRING, "avatar_name"), "set_avatar_name", "get_avatar_name");
-    ADD_PROPERTY(
-        PropertyInfo(Variant::OBJECT, "mocap_skeleton", PROPERTY_HINT_RESOURCE_TYPE, "MocapSkeleton"),
-        "set_mocap_skeleton", "get_mocap_skeleton");
-    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "reset_undriven_bones"), "set_reset_undriven_bones",
-                 "get_reset_undriven_bones");
+    AXIS_BIND_PROPERTY_NODE_PATH(receiver, "path", "AxisMocapReceiver");
+    AXIS_BIND_PROPERTY_RANGE(INT, avatar_index, "index", "0,31");
+    AXIS_BIND_PROPERTY(STRING, avatar_name, "name");
+    AXIS_BIND_PROPERTY(OBJECT, mocap_skeleton, "mocap_skeleton", PROPERTY_HINT_RESOURCE_TYPE,
+                       "MocapSkeleton");
+    AXIS_BIND_PROPERTY(BOOL, reset_undriven_bones, "reset");
     ADD_PROPERTY(PropertyInfo(Variant::STRING, "detected_rig_frame", PROPERTY_HINT_NONE, "",
                               PROPERTY_USAGE_EDITOR | PROPERTY_USAGE_READ_ONLY),
                  "", "get_detected_rig_frame");
 
-    ADD_SIGNAL(MethodInfo("pose_applied"));
+    AXIS_ADD_SIGNAL(pose_applied);
 }

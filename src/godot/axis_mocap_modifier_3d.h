@@ -9,6 +9,7 @@
 #include "core/retarget/pose_stream.h"
 #include "core/retarget/retargeter.h"
 #include "mocap_skeleton.h"
+#include "string_names.h"
 
 #include <godot_cpp/classes/skeleton_modifier3d.hpp>
 #include <godot_cpp/variant/node_path.hpp>
@@ -90,7 +91,7 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     axis::TargetSkeleton target;
     axis::SourceSkeleton source;
     axis::Retargeter rt;
-    const StringName pose_applied_name = StringName("pose_applied"); // not rebuilt every pass
+    const StringName pose_applied_name = AXIS_NAME(pose_applied); // not rebuilt every pass
     axis::PoseStream stream; // per-rig filtering and render-time resampling of the shared pose
     axis::TargetPose output;
 

@@ -1,21 +1,22 @@
 #include "axis_mocap_prop_3d.h"
 
+#include "assign_changed.h"
 #include "axis_mocap_receiver.h"
+#include "bind_macros.h"
+#include "node_path_target.h"
 
 #include <godot_cpp/core/class_db.hpp>
 
 using namespace godot;
 
 void AxisMocapProp3D::set_receiver(const NodePath& p_path) {
-    receiver_path = p_path;
-    update_configuration_warnings();
+    if (axis_godot::assign_changed(receiver_path, p_path)) {
+        update_configuration_warnings();
+    }
 }
 
 AxisMocapReceiver* AxisMocapProp3D::find_receiver() const {
-    if (receiver_path.is_empty() || !is_inside_tree()) {
-        return nullptr;
-    }
-    return Object::cast_to<AxisMocapReceiver>(get_node_or_null(receiver_path));
+    return axis_godot::node_path_target<AxisMocapReceiver>(*this, receiver_path);
 }
 
 void AxisMocapProp3D::follow() {
@@ -56,17 +57,8 @@ PackedStringArray AxisMocapProp3D::_get_configuration_warnings() const {
 }
 
 void AxisMocapProp3D::_bind_methods() {
-    ClassDB::bind_method(D_METHOD("set_receiver", "path"), &AxisMocapProp3D::set_receiver);
-    ClassDB::bind_method(D_METHOD("get_receiver"), &AxisMocapProp3D::get_receiver);
-    ClassDB::bind_method(D_METHOD("set_avatar", "avatar"), &AxisMocapProp3D::set_avatar);
-    ClassDB::bind_method(D_METHOD("get_avatar"), &AxisMocapProp3D::get_avatar);
-    ClassDB::bind_method(D_METHOD("set_rigid_body_id", "id"), &AxisMocapProp3D::set_rigid_body_id);
-    ClassDB::bind_method(D_METHOD("get_rigid_body_id"), &AxisMocapProp3D::get_rigid_body_id);
-    ClassDB::bind_method(D_METHOD("is_tracking"), &AxisMocapProp3D::is_tracking);
-    ADD_PROPERTY(PropertyInfo(Variant::NODE_PATH, "receiver", PROPERTY_HINT_NODE_PATH_VALID_TYPES,
-                              "AxisMocapReceiver"),
-                 "set_receiver", "get_receiver");
-    ADD_PROPERTY(PropertyInfo(Variant::INT, "avatar", PROPERTY_HINT_RANGE, "0,63"), "set_avatar",
-                 "get_avatar");
-    ADD_PROPERTY(PropertyInfo(Variant::INT, "rigid_body_id"), "set_rigid_body_id", "get_rigid_body_id");
+    AXIS_BIND_METHOD(is_tracking);
+    AXIS_BIND_PROPERTY_NODE_PATH(receiver, "path", "AxisMocapReceiver");
+    AXIS_BIND_PROPERTY_RANGE(INT, avatar, "avatar", "0,63");
+    AXIS_BIND_PROPERTY(INT, rigid_body_id, "id");
 }

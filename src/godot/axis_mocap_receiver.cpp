@@ -1,5 +1,7 @@
 #include "axis_mocap_receiver.h"
 
+#include "assign_changed.h"
+#include "bind_macros.h"
 #include "core/net/frame_info.h"
 #include "core/protocol/bone_table.h"
 #include "godot_conversions.h"
@@ -46,36 +48,31 @@ void AxisMocapReceiver::restart_if_running() {
     }
 }
 
-void AxisMocapReceiver::set_host(const String& p_host) {
-    if (host == p_host) {
-        return;
-    }
-    host = p_host;
+void AxisMocapReceiver::connection_setting_changed() {
     restart_if_running();
     update_configuration_warnings();
+}
+
+void AxisMocapReceiver::set_host(const String& p_host) {
+    if (axis_godot::assign_changed(host, p_host)) {
+        connection_setting_changed();
+    }
 }
 
 void AxisMocapReceiver::set_port(int p_port) {
-    p_port = std::clamp(p_port, 0, 65535);
-    if (port == p_port) {
-        return;
+    if (axis_godot::assign_changed(port, std::clamp(p_port, 0, 65535))) {
+        connection_setting_changed();
     }
-    port = p_port;
-    restart_if_running();
-    update_configuration_warnings();
 }
 
 void AxisMocapReceiver::set_transport(Transport p_transport) {
-    if (transport == p_transport) {
-        return;
+    if (axis_godot::assign_changed(transport, p_transport)) {
+        connection_setting_changed();
     }
-    transport = p_transport;
-    restart_if_running();
-    update_configuration_warnings();
 }
 
 void AxisMocapReceiver::set_reconnect_interval(double p_seconds) {
-    reconnect_interval = std::max(0.02, p_seconds);
+    reconnect_interval = std::max(0.02, p_seconds); // read by the next start()
 }
 
 void AxisMocapReceiver::set_stale_timeout(double p_seconds) {
@@ -83,36 +80,28 @@ void AxisMocapReceiver::set_stale_timeout(double p_seconds) {
 }
 
 void AxisMocapReceiver::set_rotation_order(RotationOrder p_order) {
-    if (rotation_order == p_order) {
-        return;
+    if (axis_godot::assign_changed(rotation_order, p_order)) {
+        refresh_source_skeleton();
+        restart_if_running(); // the simulator encodes in this order too
     }
-    rotation_order = p_order;
-    refresh_source_skeleton();
-    restart_if_running(); // the simulator encodes in this order too
 }
 
 void AxisMocapReceiver::set_skeleton_kind(SkeletonKind p_kind) {
-    if (skeleton_kind == p_kind) {
-        return;
+    if (axis_godot::assign_changed(skeleton_kind, p_kind)) {
+        refresh_source_skeleton();
     }
-    skeleton_kind = p_kind;
-    refresh_source_skeleton();
 }
 
 void AxisMocapReceiver::set_publish_xr_trackers(bool p_publish) {
-    if (publish_xr_trackers == p_publish) {
-        return;
+    if (axis_godot::assign_changed(publish_xr_trackers, p_publish)) {
+        republish_xr_trackers();
     }
-    publish_xr_trackers = p_publish;
-    republish_xr_trackers();
 }
 
 void AxisMocapReceiver::set_xr_tracker_prefix(const String& p_prefix) {
-    if (xr_tracker_prefix == p_prefix) {
-        return;
+    if (axis_godot::assign_changed(xr_tracker_prefix, p_prefix)) {
+        republish_xr_trackers();
     }
-    xr_tracker_prefix = p_prefix;
-    republish_xr_trackers();
 }
 
 void AxisMocapReceiver::republish_xr_trackers() {
@@ -137,44 +126,27 @@ String AxisMocapReceiver::get_xr_tracker_name(int p_avatar, XrTracker p_tracker)
 }
 
 void AxisMocapReceiver::set_simulate(bool p_simulate) {
-    if (simulate == p_simulate) {
-        return;
+    if (axis_godot::assign_changed(simulate, p_simulate)) {
+        connection_setting_changed();
     }
-    simulate = p_simulate;
-    restart_if_running();
-    update_configuration_warnings();
+}
+
+void AxisMocapReceiver::simulator_setting_changed(bool p_changed) {
+    if (p_changed && simulate) {
+        restart_if_running();
+    }
 }
 
 void AxisMocapReceiver::set_simulator_avatars(int p_count) {
-    p_count = std::clamp(p_count, 1, 32);
-    if (simulator_avatars == p_count) {
-        return;
-    }
-    simulator_avatars = p_count;
-    if (simulate) {
-        restart_if_running();
-    }
+    simulator_setting_changed(axis_godot::assign_changed(simulator_avatars, std::clamp(p_count, 1, 32)));
 }
 
 void AxisMocapReceiver::set_simulator_rate(int p_rate) {
-    p_rate = std::clamp(p_rate, 1, 1000);
-    if (simulator_rate == p_rate) {
-        return;
-    }
-    simulator_rate = p_rate;
-    if (simulate) {
-        restart_if_running();
-    }
+    simulator_setting_changed(axis_godot::assign_changed(simulator_rate, std::clamp(p_rate, 1, 1000)));
 }
 
 void AxisMocapReceiver::set_simulator_packets(SimulatorPackets p_packets) {
-    if (simulator_packets == p_packets) {
-        return;
-    }
-    simulator_packets = p_packets;
-    if (simulate) {
-        restart_if_running();
-    }
+    simulator_setting_changed(axis_godot::assign_changed(simulator_packets, p_packets));
 }
 
 bool AxisMocapReceiver::start() {
@@ -210,7 +182,7 @@ bool AxisMocapReceiver::start() {
     if (!receiver->start(config, &error)) {
         const String message = "AxisMocapReceiver: " + to_godot(error);
         UtilityFunctions::push_warning(message);
-        emit_signal("error_occurred", message);
+        emit_signal(AXIS_NAME(error_occurred), message);
         return false;
     }
     set_process(true);
@@ -228,7 +200,7 @@ void AxisMocapReceiver::stop() {
     }
     if (was_connected) {
         was_connected = false;
-        emit_signal("disconnected", String("stopped"));
+        emit_signal(AXIS_NAME(disconnected), String("stopped"));
     }
     xr_publisher.remove_all();
 }
@@ -279,24 +251,26 @@ void AxisMocapReceiver::drain_events() {
         switch (event.type) {
         case axis::ReceiverEventType::Connected:
             was_connected = true;
-            emit_signal("connected");
+            emit_signal(AXIS_NAME(connected));
             break;
         case axis::ReceiverEventType::Disconnected:
             was_connected = false;
-            emit_signal("disconnected", to_godot(event.message_view()));
+            emit_signal(AXIS_NAME(disconnected), to_godot(event.message_view()));
             break;
         case axis::ReceiverEventType::AvatarAdded:
             if (publish_xr_trackers) {
                 xr_publisher.add_avatar(event.avatar_index, to_godot(event.avatar_name.view()));
             }
-            emit_signal("avatar_added", int64_t(event.avatar_index), to_godot(event.avatar_name.view()));
+            emit_signal(AXIS_NAME(avatar_added), int64_t(event.avatar_index),
+                        to_godot(event.avatar_name.view()));
             break;
         case axis::ReceiverEventType::AvatarLost:
             xr_publisher.remove_avatar(event.avatar_index);
-            emit_signal("avatar_lost", int64_t(event.avatar_index), to_godot(event.avatar_name.view()));
+            emit_signal(AXIS_NAME(avatar_lost), int64_t(event.avatar_index),
+                        to_godot(event.avatar_name.view()));
             break;
         case axis::ReceiverEventType::Error:
-            emit_signal("error_occurred", to_godot(event.message_view()));
+            emit_signal(AXIS_NAME(error_occurred), to_godot(event.message_view()));
             break;
         }
     }
@@ -314,7 +288,7 @@ void AxisMocapReceiver::poll_calc_frames() {
         }
         if (calc_sequence[avatar.avatar_index] != info.sequence) {
             calc_sequence[avatar.avatar_index] = info.sequence;
-            emit_signal("calc_frame_received", int64_t(avatar.avatar_index));
+            emit_signal(AXIS_NAME(calc_frame_received), int64_t(avatar.avatar_index));
         }
     }
 }
@@ -511,127 +485,50 @@ PackedVector3Array AxisMocapReceiver::get_bone_rest_offsets(SkeletonKind p_kind)
 
 void AxisMocapReceiver::_bind_methods() {
     // The Scene dock calls the virtual; this makes the same list readable from scripts and tests.
-    ClassDB::bind_method(D_METHOD("get_configuration_warnings"),
-                         &AxisMocapReceiver::get_configuration_warnings);
-    ClassDB::bind_method(D_METHOD("set_host", "host"), &AxisMocapReceiver::set_host);
-    ClassDB::bind_method(D_METHOD("get_host"), &AxisMocapReceiver::get_host);
-    ClassDB::bind_method(D_METHOD("set_port", "port"), &AxisMocapReceiver::set_port);
-    ClassDB::bind_method(D_METHOD("get_port"), &AxisMocapReceiver::get_port);
-    ClassDB::bind_method(D_METHOD("set_transport", "transport"), &AxisMocapReceiver::set_transport);
-    ClassDB::bind_method(D_METHOD("get_transport"), &AxisMocapReceiver::get_transport);
-    ClassDB::bind_method(D_METHOD("set_autostart", "enabled"), &AxisMocapReceiver::set_autostart);
-    ClassDB::bind_method(D_METHOD("get_autostart"), &AxisMocapReceiver::get_autostart);
-    ClassDB::bind_method(D_METHOD("set_reconnect_interval", "seconds"),
-                         &AxisMocapReceiver::set_reconnect_interval);
-    ClassDB::bind_method(D_METHOD("get_reconnect_interval"), &AxisMocapReceiver::get_reconnect_interval);
-    ClassDB::bind_method(D_METHOD("set_stale_timeout", "seconds"), &AxisMocapReceiver::set_stale_timeout);
-    ClassDB::bind_method(D_METHOD("get_stale_timeout"), &AxisMocapReceiver::get_stale_timeout);
-    ClassDB::bind_method(D_METHOD("set_rotation_order", "order"), &AxisMocapReceiver::set_rotation_order);
-    ClassDB::bind_method(D_METHOD("get_rotation_order"), &AxisMocapReceiver::get_rotation_order);
-    ClassDB::bind_method(D_METHOD("set_skeleton_kind", "kind"), &AxisMocapReceiver::set_skeleton_kind);
-    ClassDB::bind_method(D_METHOD("get_skeleton_kind"), &AxisMocapReceiver::get_skeleton_kind);
-    ClassDB::bind_method(D_METHOD("set_simulate", "enabled"), &AxisMocapReceiver::set_simulate);
-    ClassDB::bind_method(D_METHOD("get_simulate"), &AxisMocapReceiver::get_simulate);
-    ClassDB::bind_method(D_METHOD("set_simulator_avatars", "count"),
-                         &AxisMocapReceiver::set_simulator_avatars);
-    ClassDB::bind_method(D_METHOD("get_simulator_avatars"), &AxisMocapReceiver::get_simulator_avatars);
-    ClassDB::bind_method(D_METHOD("set_simulator_rate", "rate"), &AxisMocapReceiver::set_simulator_rate);
-    ClassDB::bind_method(D_METHOD("get_simulator_rate"), &AxisMocapReceiver::get_simulator_rate);
-    ClassDB::bind_method(D_METHOD("set_simulator_packets", "packets"),
-                         &AxisMocapReceiver::set_simulator_packets);
-    ClassDB::bind_method(D_METHOD("get_simulator_packets"), &AxisMocapReceiver::get_simulator_packets);
-    ClassDB::bind_method(D_METHOD("set_emit_calc_frames", "enabled"),
-                         &AxisMocapReceiver::set_emit_calc_frames);
-    ClassDB::bind_method(D_METHOD("get_emit_calc_frames"), &AxisMocapReceiver::get_emit_calc_frames);
+    AXIS_BIND_METHOD(get_configuration_warnings);
+    AXIS_BIND_METHODS(start, stop, is_running, is_source_connected, get_avatars, get_stats);
+    AXIS_BIND_METHOD_DEFVAL(get_xr_tracker_name, ("avatar", "tracker"), DEFVAL(XR_TRACKER_BODY));
+    AXIS_BIND_METHOD(get_bone_transform, "avatar", "bone");
+    AXIS_BIND_METHOD(get_bone_global_transform, "avatar", "bone");
+    AXIS_BIND_METHOD(get_calc_frame, "avatar");
+    AXIS_BIND_METHOD(get_timecode, "avatar");
+    AXIS_BIND_STATIC_METHOD(get_bone_names, "skeleton_kind");
+    AXIS_BIND_STATIC_METHOD(get_bone_parents, "skeleton_kind");
+    AXIS_BIND_STATIC_METHOD(get_bone_rest_offsets, "skeleton_kind");
 
-    ClassDB::bind_method(D_METHOD("set_publish_xr_trackers", "enabled"),
-                         &AxisMocapReceiver::set_publish_xr_trackers);
-    ClassDB::bind_method(D_METHOD("get_publish_xr_trackers"), &AxisMocapReceiver::get_publish_xr_trackers);
-    ClassDB::bind_method(D_METHOD("set_xr_tracker_prefix", "prefix"),
-                         &AxisMocapReceiver::set_xr_tracker_prefix);
-    ClassDB::bind_method(D_METHOD("get_xr_tracker_prefix"), &AxisMocapReceiver::get_xr_tracker_prefix);
-    ClassDB::bind_method(D_METHOD("get_xr_tracker_name", "avatar", "tracker"),
-                         &AxisMocapReceiver::get_xr_tracker_name, DEFVAL(XR_TRACKER_BODY));
-
-    ClassDB::bind_method(D_METHOD("start"), &AxisMocapReceiver::start);
-    ClassDB::bind_method(D_METHOD("stop"), &AxisMocapReceiver::stop);
-    ClassDB::bind_method(D_METHOD("is_running"), &AxisMocapReceiver::is_running);
-    ClassDB::bind_method(D_METHOD("is_source_connected"), &AxisMocapReceiver::is_source_connected);
-    ClassDB::bind_method(D_METHOD("get_avatars"), &AxisMocapReceiver::get_avatars);
-    ClassDB::bind_method(D_METHOD("get_bone_transform", "avatar", "bone"),
-                         &AxisMocapReceiver::get_bone_transform);
-    ClassDB::bind_method(D_METHOD("get_bone_global_transform", "avatar", "bone"),
-                         &AxisMocapReceiver::get_bone_global_transform);
-    ClassDB::bind_method(D_METHOD("get_calc_frame", "avatar"), &AxisMocapReceiver::get_calc_frame);
-    ClassDB::bind_method(D_METHOD("get_timecode", "avatar"), &AxisMocapReceiver::get_timecode);
-    ClassDB::bind_method(D_METHOD("get_stats"), &AxisMocapReceiver::get_stats);
-    ClassDB::bind_static_method("AxisMocapReceiver", D_METHOD("get_bone_names", "skeleton_kind"),
-                                &AxisMocapReceiver::get_bone_names);
-    ClassDB::bind_static_method("AxisMocapReceiver", D_METHOD("get_bone_parents", "skeleton_kind"),
-                                &AxisMocapReceiver::get_bone_parents);
-    ClassDB::bind_static_method("AxisMocapReceiver", D_METHOD("get_bone_rest_offsets", "skeleton_kind"),
-                                &AxisMocapReceiver::get_bone_rest_offsets);
-
-    ADD_PROPERTY(PropertyInfo(Variant::STRING, "host"), "set_host", "get_host");
-    ADD_PROPERTY(PropertyInfo(Variant::INT, "port", PROPERTY_HINT_RANGE, "0,65535"), "set_port", "get_port");
-    ADD_PROPERTY(PropertyInfo(Variant::INT, "transport", PROPERTY_HINT_ENUM, "TCP,UDP"), "set_transport",
-                 "get_transport");
-    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "autostart"), "set_autostart", "get_autostart");
-    ADD_PROPERTY(
-        PropertyInfo(Variant::FLOAT, "reconnect_interval", PROPERTY_HINT_RANGE, "0.02,10,0.01,suffix:s"),
-        "set_reconnect_interval", "get_reconnect_interval");
-    ADD_PROPERTY(PropertyInfo(Variant::FLOAT, "stale_timeout", PROPERTY_HINT_RANGE, "0.05,30,0.01,suffix:s"),
-                 "set_stale_timeout", "get_stale_timeout");
-    ADD_PROPERTY(PropertyInfo(Variant::INT, "rotation_order", PROPERTY_HINT_ENUM, "XYZ,XZY,YXZ,YZX,ZXY,ZYX"),
-                 "set_rotation_order", "get_rotation_order");
-    ADD_PROPERTY(
-        PropertyInfo(Variant::INT, "skeleton_kind", PROPERTY_HINT_ENUM, "Axis Studio,Axis Neuron (legacy)"),
-        "set_skeleton_kind", "get_skeleton_kind");
+    AXIS_BIND_PROPERTY(STRING, host, "host");
+    AXIS_BIND_PROPERTY_RANGE(INT, port, "port", "0,65535");
+    AXIS_BIND_PROPERTY_ENUM(transport, "transport", "TCP,UDP");
+    AXIS_BIND_PROPERTY(BOOL, autostart, "enabled");
+    AXIS_BIND_PROPERTY_RANGE(FLOAT, reconnect_interval, "seconds", "0.02,10,0.01,suffix:s");
+    AXIS_BIND_PROPERTY_RANGE(FLOAT, stale_timeout, "seconds", "0.05,30,0.01,suffix:s");
+    AXIS_BIND_PROPERTY_ENUM(rotation_order, "order", "XYZ,XZY,YXZ,YZX,ZXY,ZYX");
+    AXIS_BIND_PROPERTY_ENUM(skeleton_kind, "kind", "Axis Studio,Axis Neuron (legacy)");
     ADD_GROUP("Simulator", "");
-    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "simulate"), "set_simulate", "get_simulate");
-    ADD_PROPERTY(PropertyInfo(Variant::INT, "simulator_avatars", PROPERTY_HINT_RANGE, "1,32"),
-                 "set_simulator_avatars", "get_simulator_avatars");
-    ADD_PROPERTY(PropertyInfo(Variant::INT, "simulator_rate", PROPERTY_HINT_RANGE, "1,240,1,suffix:Hz"),
-                 "set_simulator_rate", "get_simulator_rate");
-    ADD_PROPERTY(PropertyInfo(Variant::INT, "simulator_packets", PROPERTY_HINT_ENUM,
-                              "Binary BVH,BVH string,Calc,Binary BVH + Calc"),
-                 "set_simulator_packets", "get_simulator_packets");
+    AXIS_BIND_PROPERTY(BOOL, simulate, "enabled");
+    AXIS_BIND_PROPERTY_RANGE(INT, simulator_avatars, "count", "1,32");
+    AXIS_BIND_PROPERTY_RANGE(INT, simulator_rate, "rate", "1,240,1,suffix:Hz");
+    AXIS_BIND_PROPERTY_ENUM(simulator_packets, "packets", "Binary BVH,BVH string,Calc,Binary BVH + Calc");
     ADD_GROUP("", "");
-    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "emit_calc_frames"), "set_emit_calc_frames",
-                 "get_emit_calc_frames");
-
+    AXIS_BIND_PROPERTY(BOOL, emit_calc_frames, "enabled");
     ADD_GROUP("XR Trackers", "");
-    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "publish_xr_trackers"), "set_publish_xr_trackers",
-                 "get_publish_xr_trackers");
-    ADD_PROPERTY(PropertyInfo(Variant::STRING, "xr_tracker_prefix"), "set_xr_tracker_prefix",
-                 "get_xr_tracker_prefix");
+    AXIS_BIND_PROPERTY(BOOL, publish_xr_trackers, "enabled");
+    AXIS_BIND_PROPERTY(STRING, xr_tracker_prefix, "prefix");
     ADD_GROUP("", "");
 
     bind_remote_methods();
-    ADD_SIGNAL(MethodInfo("connected"));
-    ADD_SIGNAL(MethodInfo("disconnected", PropertyInfo(Variant::STRING, "reason")));
-    ADD_SIGNAL(MethodInfo("avatar_added", PropertyInfo(Variant::INT, "index"),
-                          PropertyInfo(Variant::STRING, "name")));
-    ADD_SIGNAL(MethodInfo("avatar_lost", PropertyInfo(Variant::INT, "index"),
-                          PropertyInfo(Variant::STRING, "name")));
-    ADD_SIGNAL(MethodInfo("calc_frame_received", PropertyInfo(Variant::INT, "index")));
-    ADD_SIGNAL(MethodInfo("error_occurred", PropertyInfo(Variant::STRING, "message")));
+    AXIS_ADD_SIGNAL(connected);
+    AXIS_ADD_SIGNAL(disconnected, AXIS_ARG(STRING, "reason"));
+    AXIS_ADD_SIGNAL(avatar_added, AXIS_ARG(INT, "index"), AXIS_ARG(STRING, "name"));
+    AXIS_ADD_SIGNAL(avatar_lost, AXIS_ARG(INT, "index"), AXIS_ARG(STRING, "name"));
+    AXIS_ADD_SIGNAL(calc_frame_received, AXIS_ARG(INT, "index"));
+    AXIS_ADD_SIGNAL(error_occurred, AXIS_ARG(STRING, "message"));
 
-    BIND_ENUM_CONSTANT(TRANSPORT_TCP);
-    BIND_ENUM_CONSTANT(TRANSPORT_UDP);
-    BIND_ENUM_CONSTANT(ROTATION_ORDER_XYZ);
-    BIND_ENUM_CONSTANT(ROTATION_ORDER_XZY);
-    BIND_ENUM_CONSTANT(ROTATION_ORDER_YXZ);
-    BIND_ENUM_CONSTANT(ROTATION_ORDER_YZX);
-    BIND_ENUM_CONSTANT(ROTATION_ORDER_ZXY);
-    BIND_ENUM_CONSTANT(ROTATION_ORDER_ZYX);
-    BIND_ENUM_CONSTANT(SKELETON_AXIS_STUDIO);
-    BIND_ENUM_CONSTANT(SKELETON_AXIS_NEURON);
-    BIND_ENUM_CONSTANT(SIMULATOR_PACKETS_BVH);
-    BIND_ENUM_CONSTANT(SIMULATOR_PACKETS_BVH_STRING);
-    BIND_ENUM_CONSTANT(SIMULATOR_PACKETS_CALC);
-    BIND_ENUM_CONSTANT(XR_TRACKER_BODY);
-    BIND_ENUM_CONSTANT(XR_TRACKER_LEFT_HAND);
-    BIND_ENUM_CONSTANT(XR_TRACKER_RIGHT_HAND);
-    BIND_ENUM_CONSTANT(SIMULATOR_PACKETS_BVH_AND_CALC);
+    AXIS_BIND_ENUM_CONSTANTS(TRANSPORT_TCP, TRANSPORT_UDP);
+    AXIS_BIND_ENUM_CONSTANTS(ROTATION_ORDER_XYZ, ROTATION_ORDER_XZY, ROTATION_ORDER_YXZ, ROTATION_ORDER_YZX,
+                             ROTATION_ORDER_ZXY, ROTATION_ORDER_ZYX);
+    AXIS_BIND_ENUM_CONSTANTS(SKELETON_AXIS_STUDIO, SKELETON_AXIS_NEURON);
+    AXIS_BIND_ENUM_CONSTANTS(SIMULATOR_PACKETS_BVH, SIMULATOR_PACKETS_BVH_STRING, SIMULATOR_PACKETS_CALC,
+                             SIMULATOR_PACKETS_BVH_AND_CALC);
+    AXIS_BIND_ENUM_CONSTANTS(XR_TRACKER_BODY, XR_TRACKER_LEFT_HAND, XR_TRACKER_RIGHT_HAND);
 }

@@ -159,6 +159,10 @@ class AxisMocapReceiver : public Node {
     std::string remote_avatar_name(const Variant& p_avatar) const;
     void poll_calc_frames();
     void restart_if_running();
+    // After a change of a setting the connection is made with (host, port, transport, simulate).
+    void connection_setting_changed();
+    // After a setter of a simulator setting: a running simulator restarts to apply a change.
+    void simulator_setting_changed(bool p_changed);
     void refresh_source_skeleton();
     void republish_xr_trackers();
 

@@ -2,6 +2,8 @@
 // (protocol.md §2.4.1), in the same space as the bone transforms.
 #include "axis_mocap_receiver.h"
 
+#include "assign_changed.h"
+#include "bind_macros.h"
 #include "core/protocol/gen_c_sections.h"
 #include "core/retarget/axis_space.h"
 #include "godot_conversions.h"
@@ -23,13 +25,7 @@ Transform3D body_transform(const axis::RigidBody& b) {
 } // namespace
 
 void AxisMocapReceiver::set_simulator_prop(bool p_prop) {
-    if (simulator_prop == p_prop) {
-        return;
-    }
-    simulator_prop = p_prop;
-    if (simulate) {
-        restart_if_running();
-    }
+    simulator_setting_changed(axis_godot::assign_changed(simulator_prop, p_prop));
 }
 
 TypedArray<Dictionary> AxisMocapReceiver::get_rigid_bodies(int p_avatar) const {
@@ -88,9 +84,7 @@ bool AxisMocapReceiver::rigid_body_transform(int64_t p_avatar, int32_t p_id, Tra
 }
 
 void AxisMocapReceiver::bind_prop_methods() {
-    ClassDB::bind_method(D_METHOD("set_simulator_prop", "enabled"), &AxisMocapReceiver::set_simulator_prop);
-    ClassDB::bind_method(D_METHOD("get_simulator_prop"), &AxisMocapReceiver::get_simulator_prop);
-    ClassDB::bind_method(D_METHOD("get_rigid_bodies", "avatar"), &AxisMocapReceiver::get_rigid_bodies);
-    ClassDB::bind_method(D_METHOD("get_grounded_bones", "avatar"), &AxisMocapReceiver::get_grounded_bones);
-    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "simulator_prop"), "set_simulator_prop", "get_simulator_prop");
+    AXIS_BIND_METHOD(get_rigid_bodies, "avatar");
+    AXIS_BIND_METHOD(get_grounded_bones, "avatar");
+    AXIS_BIND_PROPERTY(BOOL, simulator_prop, "enabled");
 }

@@ -2,6 +2,7 @@
 // replies back as signals on the main thread (protocol.md §14, docs/remote_control.md).
 #include "axis_mocap_receiver.h"
 
+#include "bind_macros.h"
 #include "godot_conversions.h"
 
 #include <algorithm>
@@ -108,7 +109,7 @@ void AxisMocapReceiver::drain_command_events() {
                 if (!ev.suffix.empty()) {
                     path += "." + to_godot(ev.suffix);
                 }
-                emit_signal("axis_recording_changed", axis_recording, to_godot(ev.take_name), path);
+                emit_signal(AXIS_NAME(axis_recording_changed), axis_recording, to_godot(ev.take_name), path);
             }
             continue;
         }
@@ -118,50 +119,32 @@ void AxisMocapReceiver::drain_command_events() {
             for (const std::string& p : ev.poses) {
                 poses.push_back(to_godot(p));
             }
-            emit_signal("calibration_progress", id, poses, to_godot(ev.pose), to_godot(ev.extra_type),
-                        int64_t(ev.value));
+            emit_signal(AXIS_NAME(calibration_progress), id, poses, to_godot(ev.pose),
+                        to_godot(ev.extra_type), int64_t(ev.value));
         }
-        emit_signal("command_replied", id, to_godot(ev.command), to_godot(axis::to_string(ev.stage)),
+        emit_signal(AXIS_NAME(command_replied), id, to_godot(ev.command), to_godot(axis::to_string(ev.stage)),
                     int64_t(ev.code), to_godot(ev.message));
     }
 }
 
 void AxisMocapReceiver::bind_remote_methods() {
     bind_prop_methods();
-    ClassDB::bind_method(D_METHOD("set_command_host", "host"), &AxisMocapReceiver::set_command_host);
-    ClassDB::bind_method(D_METHOD("get_command_host"), &AxisMocapReceiver::get_command_host);
-    ClassDB::bind_method(D_METHOD("set_command_port", "port"), &AxisMocapReceiver::set_command_port);
-    ClassDB::bind_method(D_METHOD("get_command_port"), &AxisMocapReceiver::get_command_port);
-    ClassDB::bind_method(D_METHOD("set_command_timeout", "seconds"), &AxisMocapReceiver::set_command_timeout);
-    ClassDB::bind_method(D_METHOD("get_command_timeout"), &AxisMocapReceiver::get_command_timeout);
-    ClassDB::bind_method(D_METHOD("zero_position", "avatar"), &AxisMocapReceiver::zero_position, DEFVAL(""));
-    ClassDB::bind_method(D_METHOD("calibrate", "avatar", "manual"), &AxisMocapReceiver::calibrate, DEFVAL(""),
-                         DEFVAL(false));
-    ClassDB::bind_method(D_METHOD("start_capture"), &AxisMocapReceiver::start_capture);
-    ClassDB::bind_method(D_METHOD("stop_capture"), &AxisMocapReceiver::stop_capture);
-    ClassDB::bind_method(D_METHOD("start_recording", "take_name"), &AxisMocapReceiver::start_recording,
-                         DEFVAL(""));
-    ClassDB::bind_method(D_METHOD("stop_recording"), &AxisMocapReceiver::stop_recording);
-    ClassDB::bind_method(D_METHOD("resume_original_posture", "avatar"),
-                         &AxisMocapReceiver::resume_original_posture, DEFVAL(""));
-    ClassDB::bind_method(D_METHOD("is_axis_recording"), &AxisMocapReceiver::is_axis_recording);
+    AXIS_BIND_METHOD_DEFVAL(zero_position, ("avatar"), DEFVAL(""));
+    AXIS_BIND_METHOD_DEFVAL(calibrate, ("avatar", "manual"), DEFVAL(""), DEFVAL(false));
+    AXIS_BIND_METHODS(start_capture, stop_capture, stop_recording, is_axis_recording);
+    AXIS_BIND_METHOD_DEFVAL(start_recording, ("take_name"), DEFVAL(""));
+    AXIS_BIND_METHOD_DEFVAL(resume_original_posture, ("avatar"), DEFVAL(""));
 
     ADD_GROUP("Remote Control", "command_");
-    ADD_PROPERTY(PropertyInfo(Variant::STRING, "command_host"), "set_command_host", "get_command_host");
-    ADD_PROPERTY(PropertyInfo(Variant::INT, "command_port", PROPERTY_HINT_RANGE, "0,65535"),
-                 "set_command_port", "get_command_port");
-    ADD_PROPERTY(
-        PropertyInfo(Variant::FLOAT, "command_timeout", PROPERTY_HINT_RANGE, "0.05,600,0.01,suffix:s"),
-        "set_command_timeout", "get_command_timeout");
+    AXIS_BIND_PROPERTY(STRING, command_host, "host");
+    AXIS_BIND_PROPERTY_RANGE(INT, command_port, "port", "0,65535");
+    AXIS_BIND_PROPERTY_RANGE(FLOAT, command_timeout, "seconds", "0.05,600,0.01,suffix:s");
     ADD_GROUP("", "");
 
-    ADD_SIGNAL(MethodInfo("command_replied", PropertyInfo(Variant::INT, "id"),
-                          PropertyInfo(Variant::STRING, "command"), PropertyInfo(Variant::STRING, "stage"),
-                          PropertyInfo(Variant::INT, "code"), PropertyInfo(Variant::STRING, "message")));
-    ADD_SIGNAL(MethodInfo("calibration_progress", PropertyInfo(Variant::INT, "id"),
-                          PropertyInfo(Variant::PACKED_STRING_ARRAY, "poses"),
-                          PropertyInfo(Variant::STRING, "pose"), PropertyInfo(Variant::STRING, "step"),
-                          PropertyInfo(Variant::INT, "value")));
-    ADD_SIGNAL(MethodInfo("axis_recording_changed", PropertyInfo(Variant::BOOL, "recording"),
-                          PropertyInfo(Variant::STRING, "take_name"), PropertyInfo(Variant::STRING, "path")));
+    AXIS_ADD_SIGNAL(command_replied, AXIS_ARG(INT, "id"), AXIS_ARG(STRING, "command"),
+                    AXIS_ARG(STRING, "stage"), AXIS_ARG(INT, "code"), AXIS_ARG(STRING, "message"));
+    AXIS_ADD_SIGNAL(calibration_progress, AXIS_ARG(INT, "id"), AXIS_ARG(PACKED_STRING_ARRAY, "poses"),
+                    AXIS_ARG(STRING, "pose"), AXIS_ARG(STRING, "step"), AXIS_ARG(INT, "value"));
+    AXIS_ADD_SIGNAL(axis_recording_changed, AXIS_ARG(BOOL, "recording"), AXIS_ARG(STRING, "take_name"),
+                    AXIS_ARG(STRING, "path"));
 }

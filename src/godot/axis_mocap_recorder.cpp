@@ -1,7 +1,10 @@
 #include "axis_mocap_recorder.h"
 
+#include "assign_changed.h"
+#include "bind_macros.h"
 #include "core/io/bvh_file.h"
 #include "godot_conversions.h"
+#include "node_path_target.h"
 
 #include <godot_cpp/classes/dir_access.hpp>
 #include <godot_cpp/classes/editor_file_system.hpp>
@@ -19,18 +22,24 @@
 using namespace godot;
 using axis_godot::to_godot;
 
-AxisMocapModifier3D* AxisMocapRecorder::find_modifier() const {
-    if (modifier_path.is_empty() || !is_inside_tree()) {
-        return nullptr;
+void AxisMocapRecorder::set_modifier(const NodePath& p_path) {
+    if (axis_godot::assign_changed(modifier_path, p_path)) {
+        update_configuration_warnings();
     }
-    return Object::cast_to<AxisMocapModifier3D>(get_node_or_null(modifier_path));
+}
+
+void AxisMocapRecorder::set_animation_player(const NodePath& p_path) {
+    if (axis_godot::assign_changed(animation_player_path, p_path)) {
+        update_configuration_warnings();
+    }
+}
+
+AxisMocapModifier3D* AxisMocapRecorder::find_modifier() const {
+    return axis_godot::node_path_target<AxisMocapModifier3D>(*this, modifier_path);
 }
 
 AnimationPlayer* AxisMocapRecorder::find_player() const {
-    if (animation_player_path.is_empty() || !is_inside_tree()) {
-        return nullptr;
-    }
-    return Object::cast_to<AnimationPlayer>(get_node_or_null(animation_player_path));
+    return axis_godot::node_path_target<AnimationPlayer>(*this, animation_player_path);
 }
 
 bool AxisMocapRecorder::start(const String& p_take_name) {
@@ -80,7 +89,7 @@ bool AxisMocapRecorder::start(const String& p_take_name) {
     source_recorder.begin_source(receiver->source_skeleton());
     recording = true;
     set_process_internal(true);
-    emit_signal("recording_started", current_take);
+    emit_signal(AXIS_NAME(recording_started), current_take);
     return true;
 }
 
@@ -264,7 +273,7 @@ Ref<Animation> AxisMocapRecorder::stop() {
                                      " exists but is not an AnimationLibrary; the take was not saved.");
         recorder = axis::TakeRecorder();
         source_recorder = axis::TakeRecorder();
-        emit_signal("recording_stopped", current_take, animation);
+        emit_signal(AXIS_NAME(recording_stopped), current_take, animation);
         return animation;
     }
     if (library.is_null()) {
@@ -283,9 +292,9 @@ Ref<Animation> AxisMocapRecorder::stop() {
     }
     recorder = axis::TakeRecorder();
     source_recorder = axis::TakeRecorder();
-    emit_signal("recording_stopped", name, animation);
+    emit_signal(AXIS_NAME(recording_stopped), name, animation);
     if (!library_path.is_empty() && save_library(library)) {
-        emit_signal("take_saved", library_path);
+        emit_signal(AXIS_NAME(take_saved), library_path);
     }
     return animation;
 }
@@ -318,7 +327,7 @@ bool AxisMocapRecorder::write_take_bvh(const String& p_name) {
         return false;
     }
     last_bvh_path = path;
-    emit_signal("take_saved", path);
+    emit_signal(AXIS_NAME(take_saved), path);
     return true;
 }
 
@@ -338,62 +347,24 @@ void AxisMocapRecorder::_notification(int p_what) {
 
 void AxisMocapRecorder::_bind_methods() {
     // The Scene dock calls the virtual; this makes the same list readable from scripts and tests.
-    ClassDB::bind_method(D_METHOD("get_configuration_warnings"),
-                         &AxisMocapRecorder::get_configuration_warnings);
-    ClassDB::bind_static_method("AxisMocapRecorder", D_METHOD("free_take_name", "library", "name"),
-                                &AxisMocapRecorder::free_take_name);
-    ClassDB::bind_method(D_METHOD("set_modifier", "path"), &AxisMocapRecorder::set_modifier);
-    ClassDB::bind_method(D_METHOD("get_modifier"), &AxisMocapRecorder::get_modifier);
-    ClassDB::bind_method(D_METHOD("set_animation_player", "path"), &AxisMocapRecorder::set_animation_player);
-    ClassDB::bind_method(D_METHOD("get_animation_player"), &AxisMocapRecorder::get_animation_player);
-    ClassDB::bind_method(D_METHOD("set_library_path", "path"), &AxisMocapRecorder::set_library_path);
-    ClassDB::bind_method(D_METHOD("get_library_path"), &AxisMocapRecorder::get_library_path);
-    ClassDB::bind_method(D_METHOD("set_library_name", "name"), &AxisMocapRecorder::set_library_name);
-    ClassDB::bind_method(D_METHOD("get_library_name"), &AxisMocapRecorder::get_library_name);
-    ClassDB::bind_method(D_METHOD("set_take_name", "name"), &AxisMocapRecorder::set_take_name);
-    ClassDB::bind_method(D_METHOD("get_take_name"), &AxisMocapRecorder::get_take_name);
-    ClassDB::bind_method(D_METHOD("set_rotation_tolerance_deg", "degrees"),
-                         &AxisMocapRecorder::set_rotation_tolerance_deg);
-    ClassDB::bind_method(D_METHOD("get_rotation_tolerance_deg"),
-                         &AxisMocapRecorder::get_rotation_tolerance_deg);
-    ClassDB::bind_method(D_METHOD("set_position_tolerance_m", "metres"),
-                         &AxisMocapRecorder::set_position_tolerance_m);
-    ClassDB::bind_method(D_METHOD("get_position_tolerance_m"), &AxisMocapRecorder::get_position_tolerance_m);
-    ClassDB::bind_method(D_METHOD("start", "take_name"), &AxisMocapRecorder::start, DEFVAL(String()));
-    ClassDB::bind_method(D_METHOD("stop"), &AxisMocapRecorder::stop);
-    ClassDB::bind_method(D_METHOD("is_recording"), &AxisMocapRecorder::is_recording);
-    ClassDB::bind_method(D_METHOD("get_recorded_frames"), &AxisMocapRecorder::get_recorded_frames);
-    ClassDB::bind_method(D_METHOD("get_recorded_length"), &AxisMocapRecorder::get_recorded_length);
-    ClassDB::bind_method(D_METHOD("get_dropped_frames"), &AxisMocapRecorder::get_dropped_frames);
-    ClassDB::bind_method(D_METHOD("get_last_bvh_path"), &AxisMocapRecorder::get_last_bvh_path);
-    ClassDB::bind_method(D_METHOD("set_export_bvh", "enabled"), &AxisMocapRecorder::set_export_bvh);
-    ClassDB::bind_method(D_METHOD("get_export_bvh"), &AxisMocapRecorder::get_export_bvh);
-    ClassDB::bind_method(D_METHOD("set_bvh_on_rig", "enabled"), &AxisMocapRecorder::set_bvh_on_rig);
-    ClassDB::bind_method(D_METHOD("get_bvh_on_rig"), &AxisMocapRecorder::get_bvh_on_rig);
+    AXIS_BIND_METHOD(get_configuration_warnings);
+    AXIS_BIND_STATIC_METHOD(free_take_name, "library", "name");
+    AXIS_BIND_METHOD_DEFVAL(start, ("take_name"), DEFVAL(String()));
+    AXIS_BIND_METHODS(stop, is_recording, get_recorded_frames, get_recorded_length, get_dropped_frames,
+                      get_last_bvh_path);
 
-    ADD_PROPERTY(PropertyInfo(Variant::NODE_PATH, "modifier", PROPERTY_HINT_NODE_PATH_VALID_TYPES,
-                              "AxisMocapModifier3D"),
-                 "set_modifier", "get_modifier");
-    ADD_PROPERTY(PropertyInfo(Variant::NODE_PATH, "animation_player", PROPERTY_HINT_NODE_PATH_VALID_TYPES,
-                              "AnimationPlayer"),
-                 "set_animation_player", "get_animation_player");
-    ADD_PROPERTY(PropertyInfo(Variant::STRING, "library_path", PROPERTY_HINT_SAVE_FILE, "*.res,*.tres"),
-                 "set_library_path", "get_library_path");
-    ADD_PROPERTY(PropertyInfo(Variant::STRING, "library_name"), "set_library_name", "get_library_name");
-    ADD_PROPERTY(PropertyInfo(Variant::STRING, "take_name"), "set_take_name", "get_take_name");
-    ADD_PROPERTY(
-        PropertyInfo(Variant::FLOAT, "rotation_tolerance_deg", PROPERTY_HINT_RANGE, "0,5,0.001,degrees"),
-        "set_rotation_tolerance_deg", "get_rotation_tolerance_deg");
-    ADD_PROPERTY(
-        PropertyInfo(Variant::FLOAT, "position_tolerance_m", PROPERTY_HINT_RANGE, "0,0.05,0.0001,suffix:m"),
-        "set_position_tolerance_m", "get_position_tolerance_m");
+    AXIS_BIND_PROPERTY_NODE_PATH(modifier, "path", "AxisMocapModifier3D");
+    AXIS_BIND_PROPERTY_NODE_PATH(animation_player, "path", "AnimationPlayer");
+    AXIS_BIND_PROPERTY(STRING, library_path, "path", PROPERTY_HINT_SAVE_FILE, "*.res,*.tres");
+    AXIS_BIND_PROPERTY(STRING, library_name, "name");
+    AXIS_BIND_PROPERTY(STRING, take_name, "name");
+    AXIS_BIND_PROPERTY_RANGE(FLOAT, rotation_tolerance_deg, "degrees", "0,5,0.001,degrees");
+    AXIS_BIND_PROPERTY_RANGE(FLOAT, position_tolerance_m, "metres", "0,0.05,0.0001,suffix:m");
+    AXIS_BIND_PROPERTY(BOOL, export_bvh, "enabled");
+    AXIS_BIND_PROPERTY(BOOL, bvh_on_rig, "enabled");
 
-    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "export_bvh"), "set_export_bvh", "get_export_bvh");
-    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "bvh_on_rig"), "set_bvh_on_rig", "get_bvh_on_rig");
-
-    ADD_SIGNAL(MethodInfo("recording_started", PropertyInfo(Variant::STRING, "take_name")));
-    ADD_SIGNAL(
-        MethodInfo("recording_stopped", PropertyInfo(Variant::STRING, "take_name"),
-                   PropertyInfo(Variant::OBJECT, "animation", PROPERTY_HINT_RESOURCE_TYPE, "Animation")));
-    ADD_SIGNAL(MethodInfo("take_saved", PropertyInfo(Variant::STRING, "path")));
+    AXIS_ADD_SIGNAL(recording_started, AXIS_ARG(STRING, "take_name"));
+    AXIS_ADD_SIGNAL(recording_stopped, AXIS_ARG(STRING, "take_name"),
+                    PropertyInfo(Variant::OBJECT, "animation", PROPERTY_HINT_RESOURCE_TYPE, "Animation"));
+    AXIS_ADD_SIGNAL(take_saved, AXIS_ARG(STRING, "path"));
 }

@@ -18,15 +18,9 @@ class AxisMocapRecorder : public Node {
     GDCLASS(AxisMocapRecorder, Node)
 
   public:
-    void set_modifier(const NodePath& p_path) {
-        modifier_path = p_path;
-        update_configuration_warnings();
-    }
+    void set_modifier(const NodePath& p_path);
     NodePath get_modifier() const { return modifier_path; }
-    void set_animation_player(const NodePath& p_path) {
-        animation_player_path = p_path;
-        update_configuration_warnings();
-    }
+    void set_animation_player(const NodePath& p_path);
     NodePath get_animation_player() const { return animation_player_path; }
     void set_library_path(const String& p_path) { library_path = p_path; }
     String get_library_path() const { return library_path; }

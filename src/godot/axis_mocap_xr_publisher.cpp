@@ -3,6 +3,7 @@
 #include "axis_mocap_receiver.h"
 #include "core/net/frame_info.h"
 #include "godot_conversions.h"
+#include "string_names.h"
 
 #include <godot_cpp/classes/skeleton_profile_humanoid.hpp>
 #include <godot_cpp/classes/xr_pose.hpp>
@@ -213,9 +214,9 @@ void AxisMocapXrPublisher::set_tracking(Avatar& p_avatar, bool p_tracking) {
                                                   : XRHandTracker::HAND_TRACKING_SOURCE_NOT_TRACKED);
     }
     if (!p_tracking) {
-        p_avatar.body->invalidate_pose(default_pose);
-        p_avatar.hands[0]->invalidate_pose(default_pose);
-        p_avatar.hands[1]->invalidate_pose(default_pose);
+        p_avatar.body->invalidate_pose(AXIS_NAME(default_pose));
+        p_avatar.hands[0]->invalidate_pose(AXIS_NAME(default_pose));
+        p_avatar.hands[1]->invalidate_pose(AXIS_NAME(default_pose));
     }
 }
 
@@ -243,11 +244,11 @@ void AxisMocapXrPublisher::publish(Avatar& p_avatar, const axis::SourcePose& p_p
     set_tracking(p_avatar, true);
     // XRNode3D follows the "default" pose: the root for the body (the hips on the floor), the palm
     // for a hand, as OpenXR hand tracking does.
-    body->set_pose(default_pose, transform(axis::xr_joint::Root), Vector3(), Vector3(),
+    body->set_pose(AXIS_NAME(default_pose), transform(axis::xr_joint::Root), Vector3(), Vector3(),
                    XRPose::XR_TRACKING_CONFIDENCE_HIGH);
     for (int h = 0; h < 2; ++h) {
         const axis::XrSide side = h == 0 ? axis::XrSide::Left : axis::XrSide::Right;
-        p_avatar.hands[h]->set_pose(default_pose,
+        p_avatar.hands[h]->set_pose(AXIS_NAME(default_pose),
                                     transform(axis::xr_body_joint_of_hand(side, axis::xr_hand_joint::Palm)),
                                     Vector3(), Vector3(), XRPose::XR_TRACKING_CONFIDENCE_HIGH);
     }

@@ -63,7 +63,6 @@ class AxisMocapXrPublisher {
     axis::XrBodyMap map;
     uint64_t map_revision = 0; // receiver source revision the map was built for; 0 = none
     axis::XrBodyPose joints;
-    const StringName default_pose = "default";
 };
 
 } // namespace godot

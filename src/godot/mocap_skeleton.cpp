@@ -1,5 +1,6 @@
 #include "mocap_skeleton.h"
 
+#include "bind_macros.h"
 #include "core/protocol/bone_table.h"
 #include "core/retarget/auto_map.h"
 #include "core/retarget/bone_mask.h"
@@ -43,43 +44,11 @@ axis::SkeletonKind MocapSkeleton::core_kind() const {
     return kind_of(source_skeleton);
 }
 
-void MocapSkeleton::set_source_skeleton(AxisMocapReceiver::SkeletonKind p_kind) {
-    source_skeleton = p_kind;
-    changed();
-}
-
 void MocapSkeleton::set_bone_map(const Dictionary& p_map) {
+    if (bone_map == p_map) { // by content, whatever the key order
+        return;
+    }
     bone_map = p_map.duplicate();
-    changed();
-}
-
-void MocapSkeleton::set_hips_mode(HipsMode p_mode) {
-    hips_mode = p_mode;
-    changed();
-}
-
-void MocapSkeleton::set_hips_scale(double p_scale) {
-    hips_scale = p_scale;
-    changed();
-}
-
-void MocapSkeleton::set_lock_horizontal(bool p_lock) {
-    lock_horizontal = p_lock;
-    changed();
-}
-
-void MocapSkeleton::set_lock_vertical(bool p_lock) {
-    lock_vertical = p_lock;
-    changed();
-}
-
-void MocapSkeleton::set_floor_offset(double p_offset) {
-    floor_offset = p_offset;
-    changed();
-}
-
-void MocapSkeleton::set_facing_yaw(double p_degrees) {
-    facing_yaw = p_degrees;
     changed();
 }
 
@@ -88,61 +57,6 @@ static_assert(int(axis::RigFrameMode::Auto) == MocapSkeleton::RIG_FRAME_AUTO &&
                   int(axis::RigFrameMode::ModelRoot) == MocapSkeleton::RIG_FRAME_MODEL_ROOT &&
                   int(axis::RigFrameMode::Skeleton) == MocapSkeleton::RIG_FRAME_SKELETON,
               "MocapSkeleton::RigFrame follows axis::RigFrameMode");
-
-void MocapSkeleton::set_rig_frame(RigFrame p_frame) {
-    rig_frame = p_frame;
-    changed();
-}
-
-void MocapSkeleton::set_root_motion(bool p_enabled) {
-    root_motion = p_enabled;
-    changed();
-}
-
-void MocapSkeleton::set_mirror(bool p_enabled) {
-    mirror = p_enabled;
-    changed();
-}
-
-void MocapSkeleton::set_enable_body(bool p_enabled) {
-    enable_body = p_enabled;
-    changed();
-}
-
-void MocapSkeleton::set_enable_left_hand(bool p_enabled) {
-    enable_left_hand = p_enabled;
-    changed();
-}
-
-void MocapSkeleton::set_enable_right_hand(bool p_enabled) {
-    enable_right_hand = p_enabled;
-    changed();
-}
-
-void MocapSkeleton::set_filter_enabled(bool p_enabled) {
-    filter_enabled = p_enabled;
-    changed();
-}
-
-void MocapSkeleton::set_filter_min_cutoff(double p_hz) {
-    filter_min_cutoff = std::max(0.001, p_hz);
-    changed();
-}
-
-void MocapSkeleton::set_filter_beta(double p_beta) {
-    filter_beta = std::max(0.0, p_beta);
-    changed();
-}
-
-void MocapSkeleton::set_interpolation_delay(double p_seconds) {
-    interpolation_delay = std::max(0.0, p_seconds);
-    changed();
-}
-
-void MocapSkeleton::set_calibration(const PackedFloat32Array& p_data) {
-    calibration = p_data;
-    changed();
-}
 
 axis::BoneMapping MocapSkeleton::build_mapping(const axis::TargetSkeleton& p_target,
                                                axis::SkeletonKind p_kind) const {
@@ -232,8 +146,10 @@ Dictionary MocapSkeleton::auto_map(Skeleton3D* p_skeleton, int p_preset) {
     for (int t : mapped.unmapped_target) {
         unmapped_target.push_back(to_godot(target.names[size_t(t)]));
     }
-    bone_map = map;
-    changed();
+    if (bone_map != map) {
+        bone_map = map;
+        changed();
+    }
 
     result["mapped"] = int64_t(mapped.mapping.mapped_count());
     result["unmapped_axis"] = unmapped_axis;
@@ -243,6 +159,9 @@ Dictionary MocapSkeleton::auto_map(Skeleton3D* p_skeleton, int p_preset) {
 }
 
 void MocapSkeleton::clear_mapping() {
+    if (bone_map.is_empty()) {
+        return;
+    }
     // A new Dictionary rather than clear(): a copy someone took with get_bone_map() (an undo
     // snapshot, say) shares storage with ours and must keep its contents.
     bone_map = Dictionary();
@@ -252,6 +171,9 @@ void MocapSkeleton::clear_mapping() {
 void MocapSkeleton::set_target_bone(const String& p_axis_bone, const String& p_target_bone) {
     ERR_FAIL_COND_MSG(axis::find_bone(core_kind(), to_std(p_axis_bone)) < 0,
                       "Not a bone of the source skeleton: " + p_axis_bone);
+    if (get_target_bone(p_axis_bone) == p_target_bone) {
+        return; // also "" for a bone the map does not have
+    }
     bone_map = bone_map.duplicate(); // copy on write, as in clear_mapping()
     if (p_target_bone.is_empty()) {
         bone_map.erase(p_axis_bone);
@@ -341,6 +263,9 @@ bool MocapSkeleton::calibrate_reference_pose(Skeleton3D* p_skeleton) {
 }
 
 void MocapSkeleton::clear_calibration() {
+    if (calibration.is_empty()) {
+        return;
+    }
     calibration.clear();
     changed();
 }
@@ -366,108 +291,48 @@ PackedStringArray MocapSkeleton::get_preset_names() {
 }
 
 void MocapSkeleton::_bind_methods() {
-#define AXIS_BIND_PROPERTY(m_name, m_setter, m_getter, m_arg)                                                \
-    ClassDB::bind_method(D_METHOD(#m_setter, m_arg), &MocapSkeleton::m_setter);                              \
-    ClassDB::bind_method(D_METHOD(#m_getter), &MocapSkeleton::m_getter);
-    AXIS_BIND_PROPERTY(source_skeleton, set_source_skeleton, get_source_skeleton, "kind")
-    AXIS_BIND_PROPERTY(bone_map, set_bone_map, get_bone_map, "map")
-    AXIS_BIND_PROPERTY(hips_mode, set_hips_mode, get_hips_mode, "mode")
-    AXIS_BIND_PROPERTY(hips_scale, set_hips_scale, get_hips_scale, "scale")
-    AXIS_BIND_PROPERTY(lock_horizontal, set_lock_horizontal, get_lock_horizontal, "enabled")
-    AXIS_BIND_PROPERTY(lock_vertical, set_lock_vertical, get_lock_vertical, "enabled")
-    AXIS_BIND_PROPERTY(floor_offset, set_floor_offset, get_floor_offset, "metres")
-    AXIS_BIND_PROPERTY(facing_yaw, set_facing_yaw, get_facing_yaw, "degrees")
-    AXIS_BIND_PROPERTY(rig_frame, set_rig_frame, get_rig_frame, "frame")
-    AXIS_BIND_PROPERTY(root_motion, set_root_motion, get_root_motion, "enabled")
-    AXIS_BIND_PROPERTY(mirror, set_mirror, get_mirror, "enabled")
-    AXIS_BIND_PROPERTY(enable_body, set_enable_body, get_enable_body, "enabled")
-    AXIS_BIND_PROPERTY(enable_left_hand, set_enable_left_hand, get_enable_left_hand, "enabled")
-    AXIS_BIND_PROPERTY(enable_right_hand, set_enable_right_hand, get_enable_right_hand, "enabled")
-    AXIS_BIND_PROPERTY(filter_enabled, set_filter_enabled, get_filter_enabled, "enabled")
-    AXIS_BIND_PROPERTY(filter_min_cutoff, set_filter_min_cutoff, get_filter_min_cutoff, "hz")
-    AXIS_BIND_PROPERTY(filter_beta, set_filter_beta, get_filter_beta, "beta")
-    AXIS_BIND_PROPERTY(interpolation_delay, set_interpolation_delay, get_interpolation_delay, "seconds")
-    AXIS_BIND_PROPERTY(calibration, set_calibration, get_calibration, "data")
-#undef AXIS_BIND_PROPERTY
-
-    ClassDB::bind_method(D_METHOD("auto_map", "skeleton", "preset"), &MocapSkeleton::auto_map, DEFVAL(0));
-    ClassDB::bind_method(D_METHOD("clear_mapping"), &MocapSkeleton::clear_mapping);
-    ClassDB::bind_method(D_METHOD("set_target_bone", "axis_bone", "target_bone"),
-                         &MocapSkeleton::set_target_bone);
-    ClassDB::bind_method(D_METHOD("get_target_bone", "axis_bone"), &MocapSkeleton::get_target_bone);
-    ClassDB::bind_method(D_METHOD("validate", "skeleton", "skeleton_kind"), &MocapSkeleton::validate,
-                         DEFVAL(-1));
-    ClassDB::bind_method(D_METHOD("calibrate", "receiver", "avatar", "skeleton"), &MocapSkeleton::calibrate);
-    ClassDB::bind_method(D_METHOD("calibrate_reference_pose", "skeleton"),
-                         &MocapSkeleton::calibrate_reference_pose);
-    ClassDB::bind_method(D_METHOD("clear_calibration"), &MocapSkeleton::clear_calibration);
-    ClassDB::bind_method(D_METHOD("is_calibrated"), &MocapSkeleton::is_calibrated);
-    ClassDB::bind_static_method("MocapSkeleton", D_METHOD("get_axis_bone_names", "skeleton_kind"),
-                                &MocapSkeleton::get_axis_bone_names,
-                                DEFVAL(AxisMocapReceiver::SKELETON_AXIS_STUDIO));
-    ClassDB::bind_static_method("MocapSkeleton", D_METHOD("get_body_bone_names", "skeleton_kind"),
-                                &MocapSkeleton::get_body_bone_names,
-                                DEFVAL(AxisMocapReceiver::SKELETON_AXIS_STUDIO));
-    ClassDB::bind_static_method("MocapSkeleton", D_METHOD("get_hand_bone_names", "left", "skeleton_kind"),
-                                &MocapSkeleton::get_hand_bone_names,
-                                DEFVAL(AxisMocapReceiver::SKELETON_AXIS_STUDIO));
-    ClassDB::bind_static_method("MocapSkeleton", D_METHOD("get_preset_names"),
-                                &MocapSkeleton::get_preset_names);
+    AXIS_BIND_METHOD_DEFVAL(auto_map, ("skeleton", "preset"), DEFVAL(0));
+    AXIS_BIND_METHODS(clear_mapping, clear_calibration, is_calibrated);
+    AXIS_BIND_METHOD(set_target_bone, "axis_bone", "target_bone");
+    AXIS_BIND_METHOD(get_target_bone, "axis_bone");
+    AXIS_BIND_METHOD_DEFVAL(validate, ("skeleton", "skeleton_kind"), DEFVAL(-1));
+    AXIS_BIND_METHOD(calibrate, "receiver", "avatar", "skeleton");
+    AXIS_BIND_METHOD(calibrate_reference_pose, "skeleton");
+    const Variant studio = AxisMocapReceiver::SKELETON_AXIS_STUDIO;
+    AXIS_BIND_STATIC_METHOD_DEFVAL(get_axis_bone_names, ("skeleton_kind"), studio);
+    AXIS_BIND_STATIC_METHOD_DEFVAL(get_body_bone_names, ("skeleton_kind"), studio);
+    AXIS_BIND_STATIC_METHOD_DEFVAL(get_hand_bone_names, ("left", "skeleton_kind"), studio);
+    AXIS_BIND_STATIC_METHOD(get_preset_names);
 
     // Deprecated: the receiver's skeleton_kind is the one source of truth. Kept (stored, not shown)
     // as the kind the map was made for, so old files load and a mismatch can be reported.
-    ADD_PROPERTY(PropertyInfo(Variant::INT, "source_skeleton", PROPERTY_HINT_ENUM,
-                              "Axis Studio,Axis Neuron (legacy)", PROPERTY_USAGE_STORAGE),
-                 "set_source_skeleton", "get_source_skeleton");
+    AXIS_BIND_PROPERTY_ENUM(source_skeleton, "kind", "Axis Studio,Axis Neuron (legacy)",
+                            PROPERTY_USAGE_STORAGE);
     // Stored, not shown: the mapping table (addons/axis_mocap/editor) is its editor.
-    ADD_PROPERTY(
-        PropertyInfo(Variant::DICTIONARY, "bone_map", PROPERTY_HINT_NONE, "", PROPERTY_USAGE_STORAGE),
-        "set_bone_map", "get_bone_map");
+    AXIS_BIND_STORED_PROPERTY(DICTIONARY, bone_map, "map");
     ADD_GROUP("Hips", "");
-    ADD_PROPERTY(PropertyInfo(Variant::INT, "hips_mode", PROPERTY_HINT_ENUM, "Off,On,Scaled"),
-                 "set_hips_mode", "get_hips_mode");
-    ADD_PROPERTY(PropertyInfo(Variant::FLOAT, "hips_scale", PROPERTY_HINT_RANGE, "0,10,0.001,or_greater"),
-                 "set_hips_scale", "get_hips_scale");
-    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "lock_horizontal"), "set_lock_horizontal",
-                 "get_lock_horizontal");
-    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "lock_vertical"), "set_lock_vertical", "get_lock_vertical");
-    ADD_PROPERTY(PropertyInfo(Variant::FLOAT, "floor_offset", PROPERTY_HINT_RANGE,
-                              "-2,2,0.001,or_less,or_greater,suffix:m"),
-                 "set_floor_offset", "get_floor_offset");
-    ADD_PROPERTY(PropertyInfo(Variant::FLOAT, "facing_yaw", PROPERTY_HINT_RANGE, "-180,180,0.1,degrees"),
-                 "set_facing_yaw", "get_facing_yaw");
-    ADD_PROPERTY(PropertyInfo(Variant::INT, "rig_frame", PROPERTY_HINT_ENUM,
-                              "Auto,Rest Pose,Model Root,Skeleton Space"),
-                 "set_rig_frame", "get_rig_frame");
-    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "root_motion"), "set_root_motion", "get_root_motion");
+    AXIS_BIND_PROPERTY_ENUM(hips_mode, "mode", "Off,On,Scaled");
+    AXIS_BIND_PROPERTY_RANGE(FLOAT, hips_scale, "scale", "0,10,0.001,or_greater");
+    AXIS_BIND_PROPERTY(BOOL, lock_horizontal, "enabled");
+    AXIS_BIND_PROPERTY(BOOL, lock_vertical, "enabled");
+    AXIS_BIND_PROPERTY_RANGE(FLOAT, floor_offset, "metres", "-2,2,0.001,or_less,or_greater,suffix:m");
+    AXIS_BIND_PROPERTY_RANGE(FLOAT, facing_yaw, "degrees", "-180,180,0.1,degrees");
+    AXIS_BIND_PROPERTY_ENUM(rig_frame, "frame", "Auto,Rest Pose,Model Root,Skeleton Space");
+    AXIS_BIND_PROPERTY(BOOL, root_motion, "enabled");
     ADD_GROUP("Bones", "");
-    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "mirror"), "set_mirror", "get_mirror");
-    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "enable_body"), "set_enable_body", "get_enable_body");
-    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "enable_left_hand"), "set_enable_left_hand",
-                 "get_enable_left_hand");
-    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "enable_right_hand"), "set_enable_right_hand",
-                 "get_enable_right_hand");
+    AXIS_BIND_PROPERTY(BOOL, mirror, "enabled");
+    AXIS_BIND_PROPERTY(BOOL, enable_body, "enabled");
+    AXIS_BIND_PROPERTY(BOOL, enable_left_hand, "enabled");
+    AXIS_BIND_PROPERTY(BOOL, enable_right_hand, "enabled");
     ADD_GROUP("Smoothing", "");
-    ADD_PROPERTY(PropertyInfo(Variant::BOOL, "filter_enabled"), "set_filter_enabled", "get_filter_enabled");
-    ADD_PROPERTY(
-        PropertyInfo(Variant::FLOAT, "filter_min_cutoff", PROPERTY_HINT_RANGE, "0.001,30,0.001,suffix:Hz"),
-        "set_filter_min_cutoff", "get_filter_min_cutoff");
-    ADD_PROPERTY(PropertyInfo(Variant::FLOAT, "filter_beta", PROPERTY_HINT_RANGE, "0,10,0.001,or_greater"),
-                 "set_filter_beta", "get_filter_beta");
-    ADD_PROPERTY(
-        PropertyInfo(Variant::FLOAT, "interpolation_delay", PROPERTY_HINT_RANGE, "0,0.5,0.001,suffix:s"),
-        "set_interpolation_delay", "get_interpolation_delay");
+    AXIS_BIND_PROPERTY(BOOL, filter_enabled, "enabled");
+    AXIS_BIND_PROPERTY_RANGE(FLOAT, filter_min_cutoff, "hz", "0.001,30,0.001,suffix:Hz");
+    AXIS_BIND_PROPERTY_RANGE(FLOAT, filter_beta, "beta", "0,10,0.001,or_greater");
+    AXIS_BIND_PROPERTY_RANGE(FLOAT, interpolation_delay, "seconds", "0,0.5,0.001,suffix:s");
     ADD_GROUP("", "");
     // Stored, not shown: an opaque float layout (core/retarget/calibration.h), edited by Calibrate.
-    ADD_PROPERTY(PropertyInfo(Variant::PACKED_FLOAT32_ARRAY, "calibration", PROPERTY_HINT_NONE, "",
-                              PROPERTY_USAGE_STORAGE),
-                 "set_calibration", "get_calibration");
+    AXIS_BIND_STORED_PROPERTY(PACKED_FLOAT32_ARRAY, calibration, "data");
 
-    BIND_ENUM_CONSTANT(HIPS_OFF);
-    BIND_ENUM_CONSTANT(HIPS_ON);
-    BIND_ENUM_CONSTANT(HIPS_SCALED);
-    BIND_ENUM_CONSTANT(RIG_FRAME_AUTO);
-    BIND_ENUM_CONSTANT(RIG_FRAME_REST_POSE);
-    BIND_ENUM_CONSTANT(RIG_FRAME_MODEL_ROOT);
-    BIND_ENUM_CONSTANT(RIG_FRAME_SKELETON);
+    AXIS_BIND_ENUM_CONSTANTS(HIPS_OFF, HIPS_ON, HIPS_SCALED);
+    AXIS_BIND_ENUM_CONSTANTS(RIG_FRAME_AUTO, RIG_FRAME_REST_POSE, RIG_FRAME_MODEL_ROOT, RIG_FRAME_SKELETON);
 }

@@ -2,11 +2,13 @@
 // (Axis bone name -> target bone name), the retarget options and the calibration.
 #pragma once
 
+#include "assign_changed.h"
 #include "axis_mocap_receiver.h"
 #include "core/retarget/bone_mapping.h"
 #include "core/retarget/mapping_validation.h"
 #include "core/retarget/retargeter.h"
 
+#include <algorithm>
 #include <godot_cpp/classes/resource.hpp>
 #include <godot_cpp/classes/skeleton3d.hpp>
 #include <godot_cpp/variant/dictionary.hpp>
@@ -23,43 +25,45 @@ class MocapSkeleton : public Resource {
     // Order as axis::RigFrameMode.
     enum RigFrame { RIG_FRAME_AUTO, RIG_FRAME_REST_POSE, RIG_FRAME_MODEL_ROOT, RIG_FRAME_SKELETON };
 
-    void set_source_skeleton(AxisMocapReceiver::SkeletonKind p_kind);
+    void set_source_skeleton(AxisMocapReceiver::SkeletonKind p_kind) { set_setting(source_skeleton, p_kind); }
     AxisMocapReceiver::SkeletonKind get_source_skeleton() const { return source_skeleton; }
     void set_bone_map(const Dictionary& p_map);
     Dictionary get_bone_map() const { return bone_map; }
-    void set_hips_mode(HipsMode p_mode);
+    void set_hips_mode(HipsMode p_mode) { set_setting(hips_mode, p_mode); }
     HipsMode get_hips_mode() const { return hips_mode; }
-    void set_hips_scale(double p_scale);
+    void set_hips_scale(double p_scale) { set_setting(hips_scale, p_scale); }
     double get_hips_scale() const { return hips_scale; }
-    void set_lock_horizontal(bool p_lock);
+    void set_lock_horizontal(bool p_lock) { set_setting(lock_horizontal, p_lock); }
     bool get_lock_horizontal() const { return lock_horizontal; }
-    void set_lock_vertical(bool p_lock);
+    void set_lock_vertical(bool p_lock) { set_setting(lock_vertical, p_lock); }
     bool get_lock_vertical() const { return lock_vertical; }
-    void set_floor_offset(double p_offset);
+    void set_floor_offset(double p_offset) { set_setting(floor_offset, p_offset); }
     double get_floor_offset() const { return floor_offset; }
-    void set_facing_yaw(double p_degrees);
+    void set_facing_yaw(double p_degrees) { set_setting(facing_yaw, p_degrees); }
     double get_facing_yaw() const { return facing_yaw; }
-    void set_rig_frame(RigFrame p_frame);
+    void set_rig_frame(RigFrame p_frame) { set_setting(rig_frame, p_frame); }
     RigFrame get_rig_frame() const { return rig_frame; }
-    void set_root_motion(bool p_enabled);
+    void set_root_motion(bool p_enabled) { set_setting(root_motion, p_enabled); }
     bool get_root_motion() const { return root_motion; }
-    void set_mirror(bool p_enabled);
+    void set_mirror(bool p_enabled) { set_setting(mirror, p_enabled); }
     bool get_mirror() const { return mirror; }
-    void set_enable_body(bool p_enabled);
+    void set_enable_body(bool p_enabled) { set_setting(enable_body, p_enabled); }
     bool get_enable_body() const { return enable_body; }
-    void set_enable_left_hand(bool p_enabled);
+    void set_enable_left_hand(bool p_enabled) { set_setting(enable_left_hand, p_enabled); }
     bool get_enable_left_hand() const { return enable_left_hand; }
-    void set_enable_right_hand(bool p_enabled);
+    void set_enable_right_hand(bool p_enabled) { set_setting(enable_right_hand, p_enabled); }
     bool get_enable_right_hand() const { return enable_right_hand; }
-    void set_filter_enabled(bool p_enabled);
+    void set_filter_enabled(bool p_enabled) { set_setting(filter_enabled, p_enabled); }
     bool get_filter_enabled() const { return filter_enabled; }
-    void set_filter_min_cutoff(double p_hz);
+    void set_filter_min_cutoff(double p_hz) { set_setting(filter_min_cutoff, std::max(0.001, p_hz)); }
     double get_filter_min_cutoff() const { return filter_min_cutoff; }
-    void set_filter_beta(double p_beta);
+    void set_filter_beta(double p_beta) { set_setting(filter_beta, std::max(0.0, p_beta)); }
     double get_filter_beta() const { return filter_beta; }
-    void set_interpolation_delay(double p_seconds);
+    void set_interpolation_delay(double p_seconds) {
+        set_setting(interpolation_delay, std::max(0.0, p_seconds));
+    }
     double get_interpolation_delay() const { return interpolation_delay; }
-    void set_calibration(const PackedFloat32Array& p_data);
+    void set_calibration(const PackedFloat32Array& p_data) { set_setting(calibration, p_data); }
     PackedFloat32Array get_calibration() const { return calibration; }
 
     Dictionary auto_map(Skeleton3D* p_skeleton, int p_preset = 0);
@@ -93,6 +97,12 @@ class MocapSkeleton : public Resource {
 
   private:
     void changed();
+    // The setters of the settings: the revision bumps and `changed` is emitted only on a change.
+    template <typename V> void set_setting(V& r_setting, const V& p_value) {
+        if (axis_godot::assign_changed(r_setting, p_value)) {
+            changed();
+        }
+    }
     std::vector<axis::MappingEntry> mapping_entries() const;
     bool store_calibration(const axis::SourceSkeleton& p_source, const axis::SourcePose& p_source_pose,
                            Skeleton3D* p_skeleton, const char* p_caller);

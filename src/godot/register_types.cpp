@@ -5,6 +5,7 @@
 #include "axis_mocap_receiver.h"
 #include "axis_mocap_recorder.h"
 #include "mocap_skeleton.h"
+#include "string_names.h"
 
 #include <gdextension_interface.h>
 #include <godot_cpp/core/class_db.hpp>
@@ -17,6 +18,7 @@ void initialize_axis_mocap(ModuleInitializationLevel p_level) {
     if (p_level != MODULE_INITIALIZATION_LEVEL_SCENE) {
         return;
     }
+    AxisStringNames::create(); // _bind_methods names the signals with them
     // Registered as normal (not runtime) classes: they run in the editor too, for live preview and
     // recording without playing the scene.
     GDREGISTER_CLASS(AxisMocapReceiver);
@@ -26,7 +28,11 @@ void initialize_axis_mocap(ModuleInitializationLevel p_level) {
     GDREGISTER_CLASS(AxisMocapProp3D);
 }
 
-void uninitialize_axis_mocap(ModuleInitializationLevel p_level) {}
+void uninitialize_axis_mocap(ModuleInitializationLevel p_level) {
+    if (p_level == MODULE_INITIALIZATION_LEVEL_SCENE) {
+        AxisStringNames::destroy();
+    }
+}
 
 extern "C" {
 GDExtensionBool GDE_EXPORT axis_mocap_library_init(GDExtensionInterfaceGetProcAddress p_get_proc_address,
