@@ -29,7 +29,7 @@ func _enter_tree() -> void:
 	# not parse errors about unknown classes.
 	_inspector_plugin = load("res://addons/axis_mocap/editor/mapping_inspector_plugin.gd").new(get_undo_redo())
 	add_inspector_plugin(_inspector_plugin)
-	_dock = load("res://addons/axis_mocap/editor/mocap_dock.gd").new()
+	_dock = (load("res://addons/axis_mocap/editor/mocap_dock.tscn") as PackedScene).instantiate()
 	_dock.undo_redo = get_undo_redo()
 	_dock_button = add_control_to_bottom_panel(_dock, "Axis Mocap")
 	_follow_edited_scene()

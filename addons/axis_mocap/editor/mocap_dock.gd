@@ -12,7 +12,6 @@ const CalcCsv := preload("res://addons/axis_mocap/editor/calc_csv.gd")
 const CalcPlot := preload("res://addons/axis_mocap/editor/calc_plot.gd")
 const AxisStudioRow := preload("res://addons/axis_mocap/editor/axis_studio_row.gd")
 
-const DEFAULT_LIBRARY_PATH := "res://mocap_takes.res"
 const STATS_INTERVAL := 0.25
 const COLOR_OK := Color(0.45, 0.85, 0.45)
 const COLOR_WAIT := Color(1.0, 0.8, 0.35)
@@ -32,37 +31,52 @@ var _stats_timer := 0.0
 var _clock := 0.0
 var _avatar_ids := PackedInt32Array()
 
-var _receiver_option: OptionButton
-var _status: Label
-var _connect_button: Button
-var _simulate_check: CheckButton
-var _avatar_tree: Tree
-var _modifier_option: OptionButton
-var _player_option: OptionButton
-var _take_edit: LineEdit
-var _library_edit: LineEdit
-var _bvh_check: CheckBox
-var _record_button: Button
-var _play_button: Button
-var _record_status: Label
-var _plot_avatar: OptionButton
-var _plot_part: OptionButton
-var _plot_quantity: OptionButton
-var _plot: CalcPlot
-var _export_button: Button
-var _export_status: Label
-var _file_dialog: EditorFileDialog
-var _axis_studio_row: AxisStudioRow
+@onready var _receiver_option: OptionButton = %ReceiverOption
+@onready var _status: Label = %Status
+@onready var _connect_button: Button = %ConnectButton
+@onready var _simulate_check: CheckButton = %SimulateCheck
+@onready var _avatar_tree: Tree = %AvatarTree
+@onready var _modifier_option: OptionButton = %ModifierOption
+@onready var _player_option: OptionButton = %PlayerOption
+@onready var _take_edit: LineEdit = %TakeEdit
+@onready var _library_edit: LineEdit = %LibraryEdit
+@onready var _bvh_check: CheckBox = %BvhCheck
+@onready var _record_button: Button = %RecordButton
+@onready var _play_button: Button = %PlayButton
+@onready var _record_status: Label = %RecordStatus
+@onready var _plot_avatar: OptionButton = %PlotAvatar
+@onready var _plot_part: OptionButton = %PlotPart
+@onready var _plot_quantity: OptionButton = %PlotQuantity
+@onready var _plot: CalcPlot = %Plot
+@onready var _export_button: Button = %ExportButton
+@onready var _export_status: Label = %ExportStatus
+@onready var _file_dialog: EditorFileDialog = %FileDialog
+@onready var _axis_studio_row: AxisStudioRow = %AxisStudioRow
 
 
-func _init() -> void:
-	name = "AxisMocap"
-	custom_minimum_size = Vector2(0, 240)
-	_build()
-
-
+# The layout is mocap_dock.tscn (the plugin instances it); what is wired or filled here depends on
+# code: the handlers, the Calc quantities, the plot's buffer.
 func _ready() -> void:
 	session.take_finished.connect(_on_take_finished)
+	_receiver_option.item_selected.connect(_on_receiver_selected)
+	(%RescanButton as Button).pressed.connect(refresh_scene)
+	_simulate_check.toggled.connect(_on_simulate_toggled)
+	_connect_button.pressed.connect(_on_connect_pressed)
+	for c in 5:
+		_avatar_tree.set_column_title(c, ["#", "Avatar", "fps", "latency ms", "missing"][c])
+		_avatar_tree.set_column_expand(c, c == 1)
+	_bvh_check.toggled.connect(func(on: bool) -> void: session.export_bvh = on)
+	_record_button.pressed.connect(_on_record_pressed)
+	_play_button.pressed.connect(_on_play_pressed)
+	_plot_avatar.item_selected.connect(func(_i: int) -> void: _on_plot_selection())
+	_plot_part.item_selected.connect(func(_i: int) -> void: _on_plot_selection())
+	for i in CalcSampler.QUANTITIES.size():
+		_plot_quantity.add_item(CalcSampler.QUANTITIES[i][0], i)
+	_plot_quantity.item_selected.connect(func(_i: int) -> void: _on_plot_selection())
+	_export_button.pressed.connect(_on_export_pressed)
+	_plot.buffer = sampler.buffer
+	_file_dialog.file_selected.connect(_on_export_file_selected)
+	refresh_scene()  # the plugin may have handed over the scene before the panel entered the tree
 
 
 func _exit_tree() -> void:
@@ -78,7 +92,8 @@ func set_scene_root(root: Node) -> void:
 		session.stop()
 	session.stop_playback()
 	_scene_root = root
-	refresh_scene()
+	if is_node_ready():
+		refresh_scene()
 
 
 func refresh_scene() -> void:
@@ -126,153 +141,6 @@ func _node_label(node: Node) -> String:
 	if _scene_root != null and (_scene_root == node or _scene_root.is_ancestor_of(node)):
 		return String(_scene_root.get_path_to(node)) if node != _scene_root else String(node.name)
 	return String(node.name)
-
-
-# --- UI construction -----------------------------------------------------------------------------
-
-
-func _build() -> void:
-	var left := VBoxContainer.new()
-	left.custom_minimum_size.x = 380
-	add_child(left)
-
-	var recv_row := HBoxContainer.new()
-	recv_row.add_child(_label("Receiver"))
-	_receiver_option = OptionButton.new()
-	_receiver_option.size_flags_horizontal = Control.SIZE_EXPAND_FILL
-	_receiver_option.item_selected.connect(_on_receiver_selected)
-	recv_row.add_child(_receiver_option)
-	var rescan := Button.new()
-	rescan.text = "Rescan"
-	rescan.tooltip_text = "Look for receivers, modifiers and AnimationPlayers in the open scene again."
-	rescan.pressed.connect(refresh_scene)
-	recv_row.add_child(rescan)
-	left.add_child(recv_row)
-
-	var conn_row := HBoxContainer.new()
-	_status = _label("No receiver")
-	_status.size_flags_horizontal = Control.SIZE_EXPAND_FILL
-	_status.clip_text = true
-	conn_row.add_child(_status)
-	_simulate_check = CheckButton.new()
-	_simulate_check.text = "Simulator"
-	_simulate_check.tooltip_text = "Run the built-in simulator in-process instead of connecting to Axis Studio."
-	_simulate_check.toggled.connect(_on_simulate_toggled)
-	conn_row.add_child(_simulate_check)
-	_connect_button = Button.new()
-	_connect_button.text = "Connect"
-	_connect_button.pressed.connect(_on_connect_pressed)
-	conn_row.add_child(_connect_button)
-	left.add_child(conn_row)
-
-	_avatar_tree = Tree.new()
-	_avatar_tree.columns = 5
-	_avatar_tree.column_titles_visible = true
-	_avatar_tree.hide_root = true
-	for c in 5:
-		_avatar_tree.set_column_title(c, ["#", "Avatar", "fps", "latency ms", "missing"][c])
-		_avatar_tree.set_column_expand(c, c == 1)
-	_avatar_tree.custom_minimum_size.y = 70
-	_avatar_tree.size_flags_vertical = Control.SIZE_EXPAND_FILL
-	left.add_child(_avatar_tree)
-	_axis_studio_row = AxisStudioRow.new()
-	left.add_child(_axis_studio_row)
-
-	left.add_child(HSeparator.new())
-	var rec_grid := GridContainer.new()
-	rec_grid.columns = 2
-	rec_grid.add_child(_label("Record"))
-	_modifier_option = OptionButton.new()
-	_modifier_option.size_flags_horizontal = Control.SIZE_EXPAND_FILL
-	_modifier_option.tooltip_text = "The AxisMocapModifier3D whose output is recorded."
-	rec_grid.add_child(_modifier_option)
-	rec_grid.add_child(_label("Into player"))
-	_player_option = OptionButton.new()
-	_player_option.size_flags_horizontal = Control.SIZE_EXPAND_FILL
-	_player_option.tooltip_text = "Track paths are relative to this AnimationPlayer's root node."
-	rec_grid.add_child(_player_option)
-	rec_grid.add_child(_label("Take name"))
-	_take_edit = LineEdit.new()
-	_take_edit.placeholder_text = "take_001 (automatic when empty)"
-	rec_grid.add_child(_take_edit)
-	rec_grid.add_child(_label("Library file"))
-	_library_edit = LineEdit.new()
-	_library_edit.text = DEFAULT_LIBRARY_PATH
-	_library_edit.tooltip_text = ".res (binary, default) or .tres (text)"
-	rec_grid.add_child(_library_edit)
-	rec_grid.add_child(_label("BVH"))
-	_bvh_check = CheckBox.new()
-	_bvh_check.text = "Also write <take>.bvh next to the library"
-	_bvh_check.tooltip_text = "The performer's motion on the Axis skeleton the stream uses, for other tools."
-	_bvh_check.toggled.connect(func(on: bool) -> void: session.export_bvh = on)
-	rec_grid.add_child(_bvh_check)
-	left.add_child(rec_grid)
-
-	var rec_row := HBoxContainer.new()
-	_record_button = Button.new()
-	_record_button.text = "● Record"
-	_record_button.pressed.connect(_on_record_pressed)
-	rec_row.add_child(_record_button)
-	_play_button = Button.new()
-	_play_button.text = "▶ Play take"
-	_play_button.tooltip_text = "Play the last take with the modifiers switched off."
-	_play_button.disabled = true
-	_play_button.pressed.connect(_on_play_pressed)
-	rec_row.add_child(_play_button)
-	_record_status = _label("")
-	_record_status.size_flags_horizontal = Control.SIZE_EXPAND_FILL
-	_record_status.clip_text = true
-	rec_row.add_child(_record_status)
-	left.add_child(rec_row)
-
-	var right := VBoxContainer.new()
-	right.size_flags_horizontal = Control.SIZE_EXPAND_FILL
-	add_child(right)
-	var plot_row := HBoxContainer.new()
-	plot_row.add_child(_label("Calc plot"))
-	_plot_avatar = OptionButton.new()
-	_plot_avatar.item_selected.connect(func(_i: int) -> void: _on_plot_selection())
-	plot_row.add_child(_plot_avatar)
-	_plot_part = OptionButton.new()
-	_plot_part.item_selected.connect(func(_i: int) -> void: _on_plot_selection())
-	plot_row.add_child(_plot_part)
-	_plot_quantity = OptionButton.new()
-	for i in CalcSampler.QUANTITIES.size():
-		_plot_quantity.add_item(CalcSampler.QUANTITIES[i][0], i)
-	_plot_quantity.item_selected.connect(func(_i: int) -> void: _on_plot_selection())
-	plot_row.add_child(_plot_quantity)
-	var spacer := Control.new()
-	spacer.size_flags_horizontal = Control.SIZE_EXPAND_FILL
-	plot_row.add_child(spacer)
-	_export_button = Button.new()
-	_export_button.text = "Export CSV…"
-	_export_button.tooltip_text = (
-		"Write the Calc frames of this avatar seen since it was chosen (up to 2 minutes) as "
-		+ "CSV, with the columns of the CLI's CSV export."
-	)
-	_export_button.pressed.connect(_on_export_pressed)
-	plot_row.add_child(_export_button)
-	right.add_child(plot_row)
-	_plot = CalcPlot.new()
-	_plot.buffer = sampler.buffer
-	_plot.size_flags_vertical = Control.SIZE_EXPAND_FILL
-	_plot.size_flags_horizontal = Control.SIZE_EXPAND_FILL
-	right.add_child(_plot)
-	_export_status = _label("")
-	right.add_child(_export_status)
-
-	_file_dialog = EditorFileDialog.new()
-	_file_dialog.file_mode = EditorFileDialog.FILE_MODE_SAVE_FILE
-	_file_dialog.access = EditorFileDialog.ACCESS_FILESYSTEM
-	_file_dialog.add_filter("*.csv", "CSV")
-	_file_dialog.file_selected.connect(_on_export_file_selected)
-	add_child(_file_dialog)
-
-
-func _label(text: String) -> Label:
-	var l := Label.new()
-	l.text = text
-	return l
 
 
 # --- live update ---------------------------------------------------------------------------------

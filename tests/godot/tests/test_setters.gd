@@ -1,0 +1,104 @@
+# Setting a property to the value it has changes nothing: a MocapSkeleton emits no `changed` (so no
+# modifier rebuilds its retargeter), a modifier does not rebuild, a receiver does not restart.
+# Each test also changes one value for real, to show that what it watches does react.
+extends "res://test_case.gd"
+
+const Rigs := preload("res://rigs.gd")
+
+
+## The settable properties a class binds itself (not its bases'), without groups.
+func own_properties(cls: String) -> PackedStringArray:
+	var names := PackedStringArray()
+	for p in ClassDB.class_get_property_list(cls, true):
+		var layout := PROPERTY_USAGE_GROUP | PROPERTY_USAGE_SUBGROUP | PROPERTY_USAGE_CATEGORY
+		if p["usage"] & layout == 0 and ClassDB.class_get_property_setter(cls, p["name"]) != "":
+			names.append(p["name"])
+	return names
+
+
+## Sets every property of `object` (its class's own) to its current value.
+func set_all_to_themselves(object: Object, cls: String) -> void:
+	for name in own_properties(cls):
+		object.set(name, object.get(name))
+
+
+func mapped_skeleton(skeleton: Skeleton3D) -> MocapSkeleton:
+	var mocap := MocapSkeleton.new()
+	mocap.auto_map(skeleton)
+	check(mocap.calibrate_reference_pose(skeleton), "calibrate_reference_pose (a non-empty calibration)")
+	return mocap
+
+
+func test_mocap_skeleton_set_to_itself_emits_no_changed() -> void:
+	var skeleton := Rigs.rotated_humanoid_rig()
+	add_child(skeleton)
+	var mocap := mapped_skeleton(skeleton)
+	check(own_properties("MocapSkeleton").size() >= 19, "MocapSkeleton's properties are listed")
+	var changes := record_signal(mocap.changed)
+	set_all_to_themselves(mocap, "MocapSkeleton")
+	check_eq(changes.size(), 0, "changed emissions after setting every property to its own value")
+	# Equal by content is no change either: a copy of the map, the same bone again, a second map.
+	mocap.bone_map = mocap.bone_map.duplicate()
+	mocap.set_target_bone("Hips", mocap.get_target_bone("Hips"))
+	mocap.auto_map(skeleton)
+	check_eq(changes.size(), 0, "changed emissions after an equal bone map, target bone and auto map")
+	mocap.clear_calibration()
+	mocap.clear_calibration()
+	check_eq(changes.size(), 1, "clear_calibration() emits changed once, the second call nothing")
+	mocap.hips_scale += 0.5
+	check_eq(changes.size(), 2, "a real change of hips_scale emits changed")
+	mocap.filter_min_cutoff = -1.0 # clamped to its minimum
+	mocap.filter_min_cutoff = -2.0 # the same after clamping
+	check_eq(changes.size(), 3, "a setter compares the clamped value")
+
+
+## A take ends when the modifier rebuilds under it ("the modifier was reconfigured"): the recorder
+## is the witness of a rebuild.
+func test_modifier_and_skeleton_set_to_themselves_do_not_rebuild() -> void:
+	var receiver := AxisMocapReceiver.new()
+	receiver.simulate = true
+	add_child(receiver)
+	var skeleton := Rigs.rotated_humanoid_rig()
+	add_child(skeleton)
+	var modifier := add_modifier(skeleton, receiver, mapped_skeleton(skeleton))
+	var recorder := AxisMocapRecorder.new()
+	recorder.library_path = "" # nothing saved
+	add_child(recorder)
+	recorder.modifier = recorder.get_path_to(modifier)
+	check(await wait_until(func(): return modifier.has_pose()), "the modifier drives the rig")
+	check(recorder.start("setters"), "recording")
+	check(await wait_until(func(): return recorder.get_recorded_frames() >= 3), "frames recorded")
+
+	set_all_to_themselves(modifier, "AxisMocapModifier3D")
+	set_all_to_themselves(modifier.mocap_skeleton, "MocapSkeleton")
+	set_all_to_themselves(recorder, "AxisMocapRecorder")
+	var frames := recorder.get_recorded_frames()
+	check(await wait_until(func(): return recorder.get_recorded_frames() >= frames + 5 or not recorder.is_recording()),
+			"frames after the setters")
+	check(recorder.is_recording(), "the take goes on: nothing was rebuilt")
+
+	modifier.mocap_skeleton.hips_scale += 0.5
+	check(await wait_until(func(): return not recorder.is_recording()), "a real change rebuilds and ends the take")
+	recorder.stop()
+
+
+func test_receiver_set_to_itself_does_not_restart() -> void:
+	var receiver := AxisMocapReceiver.new()
+	receiver.simulate = true
+	var connected := record_signal(receiver.connected)
+	var disconnected := record_signal(receiver.disconnected)
+	add_child(receiver)
+	check(await wait_until(func(): return receiver.get_avatars().size() > 0), "an avatar streams")
+	var tracker := XRServer.get_tracker(receiver.get_xr_tracker_name(0))
+	check(tracker != null, "the avatar has an XR body tracker")
+	check(own_properties("AxisMocapReceiver").size() >= 20, "AxisMocapReceiver's properties are listed")
+
+	set_all_to_themselves(receiver, "AxisMocapReceiver")
+	await wait_frames(5)
+	check_eq(disconnected.size(), 0, "disconnected emissions after setting every property to its own value")
+	check_eq(connected.size(), 1, "connected emissions (the first connection only)")
+	check(XRServer.get_tracker(receiver.get_xr_tracker_name(0)) == tracker, "the XR trackers were not republished")
+
+	receiver.simulator_rate += 1
+	check(await wait_until(func(): return connected.size() == 2), "a real change restarts the simulator")
+	check_eq(disconnected.size(), 1, "the restart disconnected once")
