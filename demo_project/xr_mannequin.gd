@@ -5,99 +5,44 @@ extends Node3D
 ## bones and reference rests, and an XRBodyModifier3D. No Axis-specific node touches it, so it shows
 ## that the published XRBodyTracker agrees with the AxisMocapModifier3D mannequins next to it.
 ##
-## Everything below this node is generated in _ready and not saved with the scene.
+## The nodes are saved in xr_mannequin.tscn (made by res://tools/build_xr_mannequin.gd); this
+## script follows `tracker_name` and keeps each capsule between its two joints.
 
-const GENERATED := &"xr_mannequin_generated"
+## Metadata of each capsule: the bone whose joint it ends at, and the bone whose joint it starts
+## at ("" for the head's sphere, which sits on its bone).
+const SEGMENT_BONE := &"segment_bone"
+const SEGMENT_PARENT := &"segment_parent"
 
 ## The XRBodyTracker to follow: AxisMocapReceiver names it <xr_tracker_prefix>/<avatar name>.
 @export var tracker_name := &"/axis/chr00":
 	set(value):
 		tracker_name = value
-		if _node != null:
-			_node.tracker = value
-			_modifier.body_tracker = value
-@export var color := Color(0.95, 0.85, 0.3)
+		if is_node_ready():
+			_follow_tracker()
 
-var skeleton: Skeleton3D
-var _node: XRNode3D
-var _modifier: XRBodyModifier3D
-## [bone, parent, MeshInstance3D]: one capsule from each parent joint to its child joint.
+## [bone, parent bone or -1, MeshInstance3D]
 var _segments: Array = []
+
+@onready var skeleton: Skeleton3D = %Skeleton3D
+@onready var _node: XRNode3D = %XRNode3D
+@onready var _modifier: XRBodyModifier3D = %XRBodyModifier3D
 
 
 func _ready() -> void:
-	build()
-
-
-func build() -> void:
-	for child in get_children():
-		if child.has_meta(GENERATED):
-			remove_child(child)
-			child.queue_free()
-	_segments.clear()
-	_node = XRNode3D.new()
-	_node.name = "XRNode3D"
-	_node.tracker = tracker_name
-	_node.set_meta(GENERATED, true)
-	add_child(_node)
-
-	var profile := SkeletonProfileHumanoid.new()
-	skeleton = Skeleton3D.new()
-	skeleton.name = "Skeleton3D"
-	for i in profile.bone_size:
-		skeleton.add_bone(profile.get_bone_name(i))
-	for i in profile.bone_size:
-		var parent := profile.get_bone_parent(i)
-		if parent != &"":
-			skeleton.set_bone_parent(i, skeleton.find_bone(parent))
-		skeleton.set_bone_rest(i, profile.get_reference_pose(i))
-	skeleton.reset_bone_poses()
-	_node.add_child(skeleton)
-	# Added after the bones exist: XRBodyModifier3D looks its bones up when it enters the tree.
-	_modifier = XRBodyModifier3D.new()
-	_modifier.name = "XRBodyModifier3D"
-	_modifier.body_tracker = tracker_name
-	skeleton.add_child(_modifier)
-
-	var material := StandardMaterial3D.new()
-	material.albedo_color = color
-	material.roughness = 0.6
-	var root := skeleton.find_bone("Root")
-	for b in skeleton.get_bone_count():
-		var p := skeleton.get_bone_parent(b)
-		var bone_name := skeleton.get_bone_name(b)
-		if p < 0 or p == root or bone_name.ends_with("Eye") or bone_name == "Jaw":
-			continue
-		var mesh := CapsuleMesh.new()
-		mesh.radius = _radius(skeleton.get_bone_name(p))
-		mesh.height = maxf(1.0, 2.0 * mesh.radius + 0.001)
-		var instance := MeshInstance3D.new()
-		instance.mesh = mesh
-		instance.material_override = material
-		skeleton.add_child(instance)
-		_segments.append([b, p, instance])
-	var head := MeshInstance3D.new()
-	var sphere := SphereMesh.new()
-	sphere.radius = 0.1
-	sphere.height = 0.22
-	head.mesh = sphere
-	head.material_override = material
-	skeleton.add_child(head)
-	_segments.append([skeleton.find_bone("Head"), -1, head])
+	_follow_tracker()
+	for child in skeleton.get_children():
+		if child is MeshInstance3D and child.has_meta(SEGMENT_BONE):
+			var bone := skeleton.find_bone(child.get_meta(SEGMENT_BONE))
+			var parent := skeleton.find_bone(child.get_meta(SEGMENT_PARENT, ""))
+			_segments.append([bone, parent, child])
 	# Bone poses are only final inside skeleton_updated (the skeleton restores them afterwards).
 	skeleton.skeleton_updated.connect(_place_segments)
 	_place_segments()
 
 
-static func _radius(bone_name: String) -> float:
-	for finger in ["Thumb", "Index", "Middle", "Ring", "Little"]:
-		if bone_name.contains(finger):
-			return 0.009
-	if bone_name.ends_with("Hand"):
-		return 0.012
-	if bone_name in ["Hips", "Spine", "Chest", "UpperChest"]:
-		return 0.1
-	return 0.045
+func _follow_tracker() -> void:
+	_node.tracker = tracker_name
+	_modifier.body_tracker = tracker_name
 
 
 ## Each capsule spans its two joints wherever the tracker puts them (XRBodyModifier3D moves the

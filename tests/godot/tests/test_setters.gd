@@ -33,7 +33,8 @@ func test_mocap_skeleton_set_to_itself_emits_no_changed() -> void:
 	var skeleton := Rigs.rotated_humanoid_rig()
 	add_child(skeleton)
 	var mocap := mapped_skeleton(skeleton)
-	check(own_properties("MocapSkeleton").size() >= 19, "MocapSkeleton's properties are listed")
+	for stored_only in ["bone_map", "calibration"]:
+		check(stored_only in own_properties("MocapSkeleton"), "%s is among the properties set" % stored_only)
 	var changes := record_signal(mocap.changed)
 	set_all_to_themselves(mocap, "MocapSkeleton")
 	check_eq(changes.size(), 0, "changed emissions after setting every property to its own value")
@@ -88,10 +89,11 @@ func test_receiver_set_to_itself_does_not_restart() -> void:
 	var connected := record_signal(receiver.connected)
 	var disconnected := record_signal(receiver.disconnected)
 	add_child(receiver)
-	check(await wait_until(func(): return receiver.get_avatars().size() > 0), "an avatar streams")
+	check(await wait_until(func(): return receiver.get_xr_tracker_name(0) != ""), "an avatar streams")
 	var tracker := XRServer.get_tracker(receiver.get_xr_tracker_name(0))
 	check(tracker != null, "the avatar has an XR body tracker")
-	check(own_properties("AxisMocapReceiver").size() >= 20, "AxisMocapReceiver's properties are listed")
+	for other_file in ["simulator_prop", "command_port"]: # bound outside axis_mocap_receiver.cpp
+		check(other_file in own_properties("AxisMocapReceiver"), "%s is among the properties set" % other_file)
 
 	set_all_to_themselves(receiver, "AxisMocapReceiver")
 	await wait_frames(5)

@@ -356,26 +356,33 @@ func test_stop_removes_the_trackers() -> void:
 	check(await wait_until(func(): return XRServer.get_tracker(name) != null), "start() publishes again")
 
 
-func demo_script_path() -> String:
-	return ProjectSettings.globalize_path("res://").path_join("../../../demo_project/xr_mannequin.gd").simplify_path()
+func demo_path(file: String) -> String:
+	return ProjectSettings.globalize_path("res://").path_join("../../../demo_project").path_join(file).simplify_path()
 
 
 func test_demo_xr_mannequin_follows_the_performer() -> void:
-	var path := demo_script_path()
-	if not FileAccess.file_exists(path):
-		skip("demo_project/xr_mannequin.gd not found at %s" % path)
+	var scene_path := demo_path("xr_mannequin.tscn")
+	if not FileAccess.file_exists(scene_path):
+		skip("demo_project/xr_mannequin.tscn not found at %s" % scene_path)
 		return
-	# The demo script is outside this project: compile it from its source.
-	var script := GDScript.new()
-	script.source_code = FileAccess.get_file_as_string(path)
-	check_eq(script.reload(), OK, "demo_project/xr_mannequin.gd compiles")
+	# The demo scene is outside this project: load a copy whose res:// paths point into demo_project/
+	# (by path: the demo's UIDs mean nothing here).
+	var text := FileAccess.get_file_as_string(scene_path)
+	text = RegEx.create_from_string(' uid="uid://[a-z0-9]+"').sub(text, "", true)
+	text = text.replace('path="res://', 'path="%s/' % demo_path(""))
+	var copy := FileAccess.open("user://demo_xr_mannequin.tscn", FileAccess.WRITE)
+	copy.store_string(text)
+	copy.close()
+	var scene := ResourceLoader.load("user://demo_xr_mannequin.tscn", "", ResourceLoader.CACHE_MODE_IGNORE) as PackedScene
+	check(scene != null, "demo_project/xr_mannequin.tscn loads")
+	if scene == null:
+		return
 	var axis_rig := await start_axis_rig()
-	var mannequin := Node3D.new()
-	mannequin.set_script(script)
+	var mannequin := scene.instantiate()
 	mannequin.set("tracker_name", StringName(receiver.get_xr_tracker_name(0)))
 	add_child(mannequin)
 	var xr_skeleton: Skeleton3D = mannequin.get("skeleton")
-	check(xr_skeleton != null, "the mannequin built its skeleton")
+	check(xr_skeleton != null, "the mannequin has its skeleton")
 	if xr_skeleton == null:
 		return
 	var grab := func(s: Skeleton3D): return world_rotations(s)
