@@ -20,16 +20,17 @@
 // A method with default values: m_args is the parenthesised list of parameter names, then one
 // DEFVAL(...) per trailing parameter that has a default.
 #define AXIS_BIND_METHOD_DEFVAL(m_name, m_args, ...)                                                         \
-    ::godot::ClassDB::bind_method(::godot::D_METHOD(#m_name, AXIS_UNPAREN m_args), &self_type::m_name,     \
+    ::godot::ClassDB::bind_method(::godot::D_METHOD(#m_name, AXIS_UNPAREN m_args), &self_type::m_name,       \
                                   __VA_ARGS__)
 
 // A static method (callable as ClassName.method()).
 #define AXIS_BIND_STATIC_METHOD(m_name, ...)                                                                 \
-    ::godot::ClassDB::bind_static_method(get_class_static(), ::godot::D_METHOD(#m_name, ##__VA_ARGS__),     \
+    ::godot::ClassDB::bind_static_method(get_class_static(), ::godot::D_METHOD(#m_name, ##__VA_ARGS__),      \
                                          &self_type::m_name)
 
 #define AXIS_BIND_STATIC_METHOD_DEFVAL(m_name, m_args, ...)                                                  \
-    ::godot::ClassDB::bind_static_method(get_class_static(), ::godot::D_METHOD(#m_name, AXIS_UNPAREN m_args), \
+    ::godot::ClassDB::bind_static_method(get_class_static(),                                                 \
+                                         ::godot::D_METHOD(#m_name, AXIS_UNPAREN m_args),                    \
                                          &self_type::m_name, __VA_ARGS__)
 
 // The property m_name of Variant type m_type (INT, STRING, ...) with its accessors
@@ -39,7 +40,7 @@
     AXIS_BIND_METHOD(set_##m_name, m_arg);                                                                   \
     AXIS_BIND_METHOD(get_##m_name);                                                                          \
     ::godot::ClassDB::add_property(get_class_static(),                                                       \
-                                   ::godot::PropertyInfo(::godot::Variant::m_type, #m_name, ##__VA_ARGS__), \
+                                   ::godot::PropertyInfo(::godot::Variant::m_type, #m_name, ##__VA_ARGS__),  \
                                    "set_" #m_name, "get_" #m_name)
 
 // A property with a range hint ("min,max[,step][,or_greater][,suffix:...]").
@@ -56,7 +57,8 @@
 
 // A property saved with the resource or scene but not shown in the inspector.
 #define AXIS_BIND_STORED_PROPERTY(m_type, m_name, m_arg)                                                     \
-    AXIS_BIND_PROPERTY(m_type, m_name, m_arg, ::godot::PROPERTY_HINT_NONE, "", ::godot::PROPERTY_USAGE_STORAGE)
+    AXIS_BIND_PROPERTY(m_type, m_name, m_arg, ::godot::PROPERTY_HINT_NONE, "",                               \
+                       ::godot::PROPERTY_USAGE_STORAGE)
 
 // A signal named AXIS_NAME(m_name) (string_names.h holds every signal name, so that emitting one
 // builds no StringName). The optional arguments are AXIS_ARG(...)s.
@@ -74,16 +76,35 @@
 // m_macro(x); for each x of up to ten arguments (add a case below for more). The AXIS_UNPAREN
 // around each step makes MSVC's traditional preprocessor split __VA_ARGS__ as the others do.
 #define AXIS_FOR_EACH(m_macro, ...)                                                                          \
-    AXIS_UNPAREN(AXIS_PICK_11TH(__VA_ARGS__, AXIS_EACH_10, AXIS_EACH_9, AXIS_EACH_8, AXIS_EACH_7, AXIS_EACH_6, \
-                                AXIS_EACH_5, AXIS_EACH_4, AXIS_EACH_3, AXIS_EACH_2, AXIS_EACH_1, )(m_macro, __VA_ARGS__))
+    AXIS_UNPAREN(AXIS_PICK_11TH(__VA_ARGS__, AXIS_EACH_10, AXIS_EACH_9, AXIS_EACH_8, AXIS_EACH_7,            \
+                                AXIS_EACH_6, AXIS_EACH_5, AXIS_EACH_4, AXIS_EACH_3, AXIS_EACH_2,             \
+                                AXIS_EACH_1, )(m_macro, __VA_ARGS__))
 #define AXIS_PICK_11TH(m_1, m_2, m_3, m_4, m_5, m_6, m_7, m_8, m_9, m_10, m_pick, ...) m_pick
 #define AXIS_EACH_1(m, m_x) m(m_x);
-#define AXIS_EACH_2(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_1(m, __VA_ARGS__))
-#define AXIS_EACH_3(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_2(m, __VA_ARGS__))
-#define AXIS_EACH_4(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_3(m, __VA_ARGS__))
-#define AXIS_EACH_5(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_4(m, __VA_ARGS__))
-#define AXIS_EACH_6(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_5(m, __VA_ARGS__))
-#define AXIS_EACH_7(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_6(m, __VA_ARGS__))
-#define AXIS_EACH_8(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_7(m, __VA_ARGS__))
-#define AXIS_EACH_9(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_8(m, __VA_ARGS__))
-#define AXIS_EACH_10(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_9(m, __VA_ARGS__))
+#define AXIS_EACH_2(m, m_x, ...)                                                                             \
+    m(m_x);                                                                                                  \
+    AXIS_UNPAREN(AXIS_EACH_1(m, __VA_ARGS__))
+#define AXIS_EACH_3(m, m_x, ...)                                                                             \
+    m(m_x);                                                                                                  \
+    AXIS_UNPAREN(AXIS_EACH_2(m, __VA_ARGS__))
+#define AXIS_EACH_4(m, m_x, ...)                                                                             \
+    m(m_x);                                                                                                  \
+    AXIS_UNPAREN(AXIS_EACH_3(m, __VA_ARGS__))
+#define AXIS_EACH_5(m, m_x, ...)                                                                             \
+    m(m_x);                                                                                                  \
+    AXIS_UNPAREN(AXIS_EACH_4(m, __VA_ARGS__))
+#define AXIS_EACH_6(m, m_x, ...)                                                                             \
+    m(m_x);                                                                                                  \
+    AXIS_UNPAREN(AXIS_EACH_5(m, __VA_ARGS__))
+#define AXIS_EACH_7(m, m_x, ...)                                                                             \
+    m(m_x);                                                                                                  \
+    AXIS_UNPAREN(AXIS_EACH_6(m, __VA_ARGS__))
+#define AXIS_EACH_8(m, m_x, ...)                                                                             \
+    m(m_x);                                                                                                  \
+    AXIS_UNPAREN(AXIS_EACH_7(m, __VA_ARGS__))
+#define AXIS_EACH_9(m, m_x, ...)                                                                             \
+    m(m_x);                                                                                                  \
+    AXIS_UNPAREN(AXIS_EACH_8(m, __VA_ARGS__))
+#define AXIS_EACH_10(m, m_x, ...)                                                                            \
+    m(m_x);                                                                                                  \
+    AXIS_UNPAREN(AXIS_EACH_9(m, __VA_ARGS__))

@@ -45,7 +45,9 @@ axis::SkeletonKind MocapSkeleton::core_kind() const {
 }
 
 void MocapSkeleton::set_bone_map(const Dictionary& p_map) {
-    if (bone_map == p_map) { // by content, whatever the key order
+    // An equal copy (by content, whatever the key order) is no change; our own Dictionary handed
+    // back (get_bone_map() shares it) may have been edited in place, so it counts as one.
+    if (bone_map == p_map && !UtilityFunctions::is_same(bone_map, p_map)) {
         return;
     }
     bone_map = p_map.duplicate();

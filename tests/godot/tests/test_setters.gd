@@ -16,10 +16,12 @@ func own_properties(cls: String) -> PackedStringArray:
 	return names
 
 
-## Sets every property of `object` (its class's own) to its current value.
+## Sets every property of `object` (its class's own) to its current value; a Dictionary to an equal
+## copy (the same one handed back may have been edited in place, which counts as a change).
 func set_all_to_themselves(object: Object, cls: String) -> void:
 	for name in own_properties(cls):
-		object.set(name, object.get(name))
+		var value = object.get(name)
+		object.set(name, value.duplicate() if value is Dictionary else value)
 
 
 func mapped_skeleton(skeleton: Skeleton3D) -> MocapSkeleton:
@@ -38,11 +40,10 @@ func test_mocap_skeleton_set_to_itself_emits_no_changed() -> void:
 	var changes := record_signal(mocap.changed)
 	set_all_to_themselves(mocap, "MocapSkeleton")
 	check_eq(changes.size(), 0, "changed emissions after setting every property to its own value")
-	# Equal by content is no change either: a copy of the map, the same bone again, a second map.
-	mocap.bone_map = mocap.bone_map.duplicate()
+	# Equal by content is no change either: the same bone again, a second identical auto map.
 	mocap.set_target_bone("Hips", mocap.get_target_bone("Hips"))
 	mocap.auto_map(skeleton)
-	check_eq(changes.size(), 0, "changed emissions after an equal bone map, target bone and auto map")
+	check_eq(changes.size(), 0, "changed emissions after the same target bone and auto map")
 	mocap.clear_calibration()
 	mocap.clear_calibration()
 	check_eq(changes.size(), 1, "clear_calibration() emits changed once, the second call nothing")
@@ -51,6 +52,10 @@ func test_mocap_skeleton_set_to_itself_emits_no_changed() -> void:
 	mocap.filter_min_cutoff = -1.0 # clamped to its minimum
 	mocap.filter_min_cutoff = -2.0 # the same after clamping
 	check_eq(changes.size(), 3, "a setter compares the clamped value")
+	var shared: Dictionary = mocap.bone_map # the resource's own map, not a copy
+	shared["Hips"] = "Spine"
+	mocap.bone_map = shared
+	check_eq(changes.size(), 4, "the map handed back after an in-place edit counts as a change")
 
 
 ## A take ends when the modifier rebuilds under it ("the modifier was reconfigured"): the recorder
