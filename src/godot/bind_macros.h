@@ -80,31 +80,16 @@
                                 AXIS_EACH_6, AXIS_EACH_5, AXIS_EACH_4, AXIS_EACH_3, AXIS_EACH_2,             \
                                 AXIS_EACH_1, )(m_macro, __VA_ARGS__))
 #define AXIS_PICK_11TH(m_1, m_2, m_3, m_4, m_5, m_6, m_7, m_8, m_9, m_10, m_pick, ...) m_pick
+// One line per step, read as the table it is (clang-format would break each in three).
+// clang-format off
 #define AXIS_EACH_1(m, m_x) m(m_x);
-#define AXIS_EACH_2(m, m_x, ...)                                                                             \
-    m(m_x);                                                                                                  \
-    AXIS_UNPAREN(AXIS_EACH_1(m, __VA_ARGS__))
-#define AXIS_EACH_3(m, m_x, ...)                                                                             \
-    m(m_x);                                                                                                  \
-    AXIS_UNPAREN(AXIS_EACH_2(m, __VA_ARGS__))
-#define AXIS_EACH_4(m, m_x, ...)                                                                             \
-    m(m_x);                                                                                                  \
-    AXIS_UNPAREN(AXIS_EACH_3(m, __VA_ARGS__))
-#define AXIS_EACH_5(m, m_x, ...)                                                                             \
-    m(m_x);                                                                                                  \
-    AXIS_UNPAREN(AXIS_EACH_4(m, __VA_ARGS__))
-#define AXIS_EACH_6(m, m_x, ...)                                                                             \
-    m(m_x);                                                                                                  \
-    AXIS_UNPAREN(AXIS_EACH_5(m, __VA_ARGS__))
-#define AXIS_EACH_7(m, m_x, ...)                                                                             \
-    m(m_x);                                                                                                  \
-    AXIS_UNPAREN(AXIS_EACH_6(m, __VA_ARGS__))
-#define AXIS_EACH_8(m, m_x, ...)                                                                             \
-    m(m_x);                                                                                                  \
-    AXIS_UNPAREN(AXIS_EACH_7(m, __VA_ARGS__))
-#define AXIS_EACH_9(m, m_x, ...)                                                                             \
-    m(m_x);                                                                                                  \
-    AXIS_UNPAREN(AXIS_EACH_8(m, __VA_ARGS__))
-#define AXIS_EACH_10(m, m_x, ...)                                                                            \
-    m(m_x);                                                                                                  \
-    AXIS_UNPAREN(AXIS_EACH_9(m, __VA_ARGS__))
+#define AXIS_EACH_2(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_1(m, __VA_ARGS__))
+#define AXIS_EACH_3(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_2(m, __VA_ARGS__))
+#define AXIS_EACH_4(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_3(m, __VA_ARGS__))
+#define AXIS_EACH_5(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_4(m, __VA_ARGS__))
+#define AXIS_EACH_6(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_5(m, __VA_ARGS__))
+#define AXIS_EACH_7(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_6(m, __VA_ARGS__))
+#define AXIS_EACH_8(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_7(m, __VA_ARGS__))
+#define AXIS_EACH_9(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_8(m, __VA_ARGS__))
+#define AXIS_EACH_10(m, m_x, ...) m(m_x); AXIS_UNPAREN(AXIS_EACH_9(m, __VA_ARGS__))
+// clang-format on
