@@ -25,6 +25,12 @@
 				Calls [method MocapSkeleton.calibrate] with this modifier's receiver, avatar and skeleton: the performer's current pose and the rig's current pose become the reference pair. Returns [code]false[/code] when something is missing or no frame has arrived.
 			</description>
 		</method>
+		<method name="get_process_time_usec" qualifiers="const">
+			<return type="float" />
+			<description>
+				This modifier's own main-thread time per skeleton update, in microseconds, averaged over about the last 60 updates: reading the shared pose, retargeting and setting the driven bones. The engine's own update of the skeleton's bones comes on top. Use it to see what driving a rig costs.
+			</description>
+		</method>
 		<method name="has_pose" qualifiers="const">
 			<return type="bool" />
 			<description>

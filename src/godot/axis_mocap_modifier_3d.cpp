@@ -12,6 +12,7 @@ using axis_godot::to_godot;
 
 void AxisMocapModifier3D::set_receiver(const NodePath& p_path) {
     receiver_path = p_path;
+    receiver_cache = ObjectID();
     invalidate();
     update_configuration_warnings();
 }
@@ -34,7 +35,15 @@ AxisMocapReceiver* AxisMocapModifier3D::find_receiver() const {
     if (receiver_path.is_empty() || !is_inside_tree()) {
         return nullptr;
     }
-    return Object::cast_to<AxisMocapReceiver>(get_node_or_null(receiver_path));
+    // Resolving the path walks the tree by name; once per tree entry (or path change) is enough.
+    // The ObjectID check catches a freed receiver; a receiver moved elsewhere in the tree keeps
+    // being used, as Godot's own NodePath properties (RemoteTransform3D) do.
+    if (receiver_cache.is_valid() && ObjectDB::get_instance(receiver_cache) != nullptr) {
+        return receiver_cached;
+    }
+    receiver_cached = Object::cast_to<AxisMocapReceiver>(get_node_or_null(receiver_path));
+    receiver_cache = receiver_cached ? ObjectID(receiver_cached->get_instance_id()) : ObjectID();
+    return receiver_cached;
 }
 
 Transform3D AxisMocapModifier3D::skeleton_to_model(const Skeleton3D* p_skeleton) const {
@@ -63,11 +72,12 @@ bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver
         // Only the node chain moved (e.g. the armature was rotated): a new frame, same setup.
         set_model_transform(model);
     }
+    // Skeleton3D bumps its version when bones are added, renamed or cleared: with the same
+    // version, the bone count is the one set up (each engine call here costs, every frame).
     const bool fresh = configured && configured_skeleton == ObjectID(p_skeleton->get_instance_id()) &&
                        configured_skeleton_version == p_skeleton->get_version() &&
                        configured_mapping_revision == mocap_skeleton->get_revision() &&
-                       configured_source_revision == p_receiver->get_source_revision() &&
-                       target.size() == p_skeleton->get_bone_count();
+                       configured_source_revision == p_receiver->get_source_revision();
     if (fresh) {
         return true;
     }
@@ -101,7 +111,20 @@ bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver
 }
 
 void AxisMocapModifier3D::_process_modification() {
-    Skeleton3D* skeleton = get_skeleton();
+    const int64_t start = axis::monotonic_ns();
+    process_pose();
+    const double usec = double(axis::monotonic_ns() - start) * 1e-3;
+    // An exponential average (1/60 weight: about a second at 60 fps) keeps no history.
+    process_time_usec =
+        process_time_usec == 0.0 ? usec : process_time_usec + (usec - process_time_usec) / 60.0;
+}
+
+void AxisMocapModifier3D::process_pose() {
+    // The skeleton running this pass is our parent: alive, and the same until we are re-parented.
+    if (skeleton_cached == nullptr) {
+        skeleton_cached = get_skeleton();
+    }
+    Skeleton3D* skeleton = skeleton_cached;
     AxisMocapReceiver* receiver = find_receiver();
     if (skeleton == nullptr || receiver == nullptr || mocap_skeleton.is_null()) {
         pose_valid = false;
@@ -124,16 +147,21 @@ void AxisMocapModifier3D::_process_modification() {
         return;
     }
     const bool fresh = stream.offer(source, frame->sequence, frame->receive_s(), frame->pose);
-    // Without a delay the shown pose only changes with a new frame. When undriven bones are reset to
-    // the reference, the output depends on nothing else, so the retarget can be skipped; otherwise
-    // the driven bones are computed against the current (animated) pose of the undriven ones.
-    const bool reuse = !fresh && stream.delay() <= 0 && output_valid && output_setup == setup_revision &&
-                       reset_undriven_bones;
+    // Undriven bones keep the rig's current pose (animations, earlier modifiers), and the driven
+    // bones below them are computed against it: read the parts that matter (few on a humanoid).
+    const bool rig_moved =
+        !reset_undriven_bones && axis_godot::pose_from_skeleton(*skeleton, rt.given_reads(), output);
+    // Without a delay the shown pose only changes with a new frame, so when neither it nor the
+    // parts of the rig read above changed, last frame's result stands (Skeleton3D restores the
+    // unmodified pose after every update, so it is written again below either way).
+    const bool reuse =
+        !fresh && !rig_moved && stream.delay() <= 0 && output_valid && output_setup == setup_revision;
     if (!reuse) {
         double shown_time = 0.0;
         const axis::SourcePose& shown =
             stream.sample(source, double(axis::monotonic_ns()) * 1e-9, shown_time);
-        retarget_output(skeleton, shown);
+        rt.retarget(shown, output,
+                    reset_undriven_bones ? axis::UndrivenBones::Reference : axis::UndrivenBones::Given);
         output_valid = true;
         output_setup = setup_revision;
     }
@@ -172,17 +200,6 @@ bool AxisMocapModifier3D::applied_pose(const axis::PerformerFrame& p_frame, axis
     return true;
 }
 
-void AxisMocapModifier3D::retarget_output(Skeleton3D* p_skeleton, const axis::SourcePose& p_pose) {
-    if (reset_undriven_bones) {
-        rt.retarget(p_pose, output, axis::UndrivenBones::Reference);
-    } else {
-        // The current pose (animations, earlier modifiers) is what undriven bones keep, and what
-        // the driven bones below them are computed against.
-        axis_godot::pose_from_skeleton(*p_skeleton, output);
-        rt.retarget(p_pose, output, axis::UndrivenBones::Given);
-    }
-}
-
 void AxisMocapModifier3D::write_output(Skeleton3D* p_skeleton) {
     const int count = target.size();
     for (int b = 0; b < count; ++b) {
@@ -214,6 +231,13 @@ bool AxisMocapModifier3D::calibrate() {
 }
 
 void AxisMocapModifier3D::_notification(int p_what) {
+    if (p_what == NOTIFICATION_EXIT_TREE || p_what == NOTIFICATION_ENTER_TREE) {
+        receiver_cache = ObjectID(); // a relative path may name another node from the new place
+    }
+    if (p_what == NOTIFICATION_ENTER_TREE || p_what == NOTIFICATION_EXIT_TREE ||
+        p_what == NOTIFICATION_PARENTED || p_what == NOTIFICATION_UNPARENTED) {
+        skeleton_cached = nullptr;
+    }
     if (p_what == NOTIFICATION_EXIT_TREE) {
         pose_valid = false;
         output_valid = false;
@@ -240,6 +264,7 @@ void AxisMocapModifier3D::_bind_methods() {
     ClassDB::bind_method(D_METHOD("get_detected_rig_frame"), &AxisMocapModifier3D::get_detected_rig_frame);
     ClassDB::bind_method(D_METHOD("calibrate"), &AxisMocapModifier3D::calibrate);
     ClassDB::bind_method(D_METHOD("has_pose"), &AxisMocapModifier3D::has_pose);
+    ClassDB::bind_method(D_METHOD("get_process_time_usec"), &AxisMocapModifier3D::get_process_time_usec);
     // The Scene dock calls the virtual; this makes the same list readable from scripts and tests.
     ClassDB::bind_method(D_METHOD("get_configuration_warnings"),
                          &AxisMocapModifier3D::get_configuration_warnings);

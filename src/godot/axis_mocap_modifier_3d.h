@@ -41,9 +41,14 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
 
     bool calibrate();
     bool has_pose() const { return pose_valid; }
+    // Main thread: this modifier's own time per skeleton update, µs, averaged over about the
+    // last 60 updates (what driving this rig costs, without the engine's bone update).
+    double get_process_time_usec() const { return process_time_usec; }
     AxisMocapReceiver* find_receiver() const;
 
     void _process_modification() override;
+    // The pass itself; _process_modification times it.
+    void process_pose();
     AXIS_CONFIGURATION_WARNINGS(modifier_warnings)
 
     // For AxisMocapRecorder (not bound): one stream frame as this rig shows it (retargeted with
@@ -65,13 +70,14 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     Transform3D skeleton_to_model(const Skeleton3D* p_skeleton) const;
     // Hands the chain to the retargeter and refreshes detected_rig_frame.
     void set_model_transform(const Transform3D& p_model);
-    // The retarget of a source pose into `output` (undriven bones per reset_undriven_bones).
-    void retarget_output(Skeleton3D* p_skeleton, const axis::SourcePose& p_pose);
     // `output` onto the skeleton: the bones the mapping drives, and the others only when
     // reset_undriven_bones is on (else they keep what animations and earlier modifiers set).
     void write_output(Skeleton3D* p_skeleton);
 
     NodePath receiver_path;
+    mutable ObjectID receiver_cache; // find_receiver()'s last answer, while that node lives
+    mutable AxisMocapReceiver* receiver_cached = nullptr;
+    Skeleton3D* skeleton_cached = nullptr; // process_pose()'s get_skeleton(), until re-parented
     int avatar_index = 0;
     String avatar_name;
     Ref<MocapSkeleton> mocap_skeleton;
@@ -95,6 +101,7 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     axis::TargetPose output;
 
     int64_t last_avatar = -1;
+    double process_time_usec = 0.0;
     bool pose_valid = false;
     bool output_valid = false; // `output` is the retarget of the stream's current frame
     uint64_t output_setup = 0;

@@ -482,6 +482,7 @@ Dictionary AxisMocapReceiver::get_stats() const {
     result["thread_cpu_ms"] = double(stats.thread_cpu_ns) / 1e6;
     result["bound_port"] = int64_t(receiver->bound_port());
     result["pose_decodes"] = int64_t(feed.decode_count());
+    result["main_thread_pose_decodes"] = int64_t(feed.local_decode_count());
     return result;
 }
 

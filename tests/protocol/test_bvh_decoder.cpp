@@ -1,7 +1,7 @@
 // BVH binary and string decoding: the seed's real header and numbers, all four value layouts,
 // header generations A/B/C, names, timecode, and encoder round trips.
-#include "support/alloc_counter.h"
 #include "protocol/protocol_fixtures.h"
+#include "support/alloc_counter.h"
 
 #include <doctest/doctest.h>
 #include <glm/gtc/quaternion.hpp>

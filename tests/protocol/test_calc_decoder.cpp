@@ -1,6 +1,6 @@
 // Axis Studio Calc (0xDCCF) with any mask subset, the seed's numbers, and legacy Calc (0x88FF).
-#include "support/alloc_counter.h"
 #include "protocol/protocol_fixtures.h"
+#include "support/alloc_counter.h"
 
 #include <doctest/doctest.h>
 

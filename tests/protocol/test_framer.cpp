@@ -1,7 +1,7 @@
 // The incremental framer on real byte streams: chunking invariance, resynchronisation, command
 // packets, generation-C trailers, string frames, bounded buffering and stats.
-#include "support/alloc_counter.h"
 #include "protocol/protocol_fixtures.h"
+#include "support/alloc_counter.h"
 
 #include <doctest/doctest.h>
 

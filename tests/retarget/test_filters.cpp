@@ -1,9 +1,9 @@
 // One-Euro filter (lag and jitter on synthetic noisy signals, quaternion sign safety) and the
 // interpolation buffer.
-#include "support/alloc_counter.h"
 #include "core/retarget/interpolation_buffer.h"
 #include "core/retarget/one_euro_filter.h"
 #include "retarget/retarget_test_util.h"
+#include "support/alloc_counter.h"
 
 #include <doctest/doctest.h>
 #include <memory>

@@ -1,9 +1,9 @@
 // PerformerFeed: one decode (Euler -> quaternion + FK) per stream frame per avatar, however many
 // consumers read it, on frames from a real Receiver fed by the in-process simulator.
-#include "support/alloc_counter.h"
 #include "core/net/receiver.h"
 #include "core/retarget/performer_feed.h"
 #include "net/net_test_util.h"
+#include "support/alloc_counter.h"
 
 #include <doctest/doctest.h>
 #include <set>
@@ -26,6 +26,7 @@ ReceiverConfig simulated(int rate_hz, int avatars, bool record) {
 struct Run {
     uint64_t new_frames = 0; // distinct sequences the consumers saw
     uint64_t decodes = 0;
+    uint64_t local_decodes = 0; // of those, decoded by the feed on the consumers' thread
 };
 
 // A game loop at ~250 Hz against a 120 Hz stream: `consumers` readers of avatar 0 per tick.
@@ -36,6 +37,7 @@ Run run_consumers(int consumers, int ms) {
     PerformerFeed feed;
     REQUIRE(wait_until([&] { return feed.latest(rx, 0) != nullptr; }, 5000));
     const uint64_t decodes_before = feed.decode_count();
+    const uint64_t local_before = feed.local_decode_count();
     std::set<uint64_t> sequences;
     auto check = std::make_unique<PerformerFrame>();
     auto raw = std::make_unique<BvhFrame>();
@@ -62,6 +64,7 @@ Run run_consumers(int consumers, int ms) {
     Run run;
     run.new_frames = sequences.size() - 1; // minus the frame decoded before the window
     run.decodes = feed.decode_count() - decodes_before;
+    run.local_decodes = feed.local_decode_count() - local_before;
     return run;
 }
 
@@ -80,6 +83,11 @@ TEST_CASE("performer feed: FK runs once per stream frame with 1 and with 4 consu
     CHECK(one.decodes <= one.new_frames + 1);
     CHECK(four.decodes >= four.new_frames);
     CHECK(four.decodes <= four.new_frames + 1);
+    // The receive thread decodes: the consumers' thread only copies poses, except for the frames
+    // already in flight when the first latest() handed the skeleton over.
+    MESSAGE("decoded on the consumers' thread: " << one.local_decodes << " and " << four.local_decodes);
+    CHECK(one.local_decodes <= 2);
+    CHECK(four.local_decodes <= 2);
 }
 
 TEST_CASE("performer feed: a new skeleton re-decodes with its rotation order; clear() forgets") {

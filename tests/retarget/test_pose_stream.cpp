@@ -1,6 +1,6 @@
 // PoseStream: what the modifier shows each render frame, from the newest received frame.
-#include "support/alloc_counter.h"
 #include "core/retarget/pose_stream.h"
+#include "support/alloc_counter.h"
 
 #include <doctest/doctest.h>
 

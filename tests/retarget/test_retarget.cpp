@@ -1,9 +1,9 @@
 // Retargeting maths, checked numerically: identity, rest independence, calibration, folding, hips
 // and root motion, mirror, masks, facing, and no allocation per frame.
-#include "support/alloc_counter.h"
 #include "core/retarget/auto_map.h"
 #include "core/retarget/bone_mask.h"
 #include "retarget/retarget_test_util.h"
+#include "support/alloc_counter.h"
 
 #include <doctest/doctest.h>
 

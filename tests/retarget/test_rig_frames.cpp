@@ -328,6 +328,87 @@ TEST_CASE("rig frames: undriven bones keep a given pose (an animation); driven b
     CHECK(angle_deg(out.local[size_t(tail)].rotation, rig.target.rests[size_t(tail)].rotation) < 1e-4f);
 }
 
+TEST_CASE("rig frames: retarget(Given) reads only what given_reads() names") {
+    // The modifier reads a live rig's pose back from Godot every frame; it reads only the parts
+    // given_reads() names. Garbage in every other part must not change what retarget() drives.
+    RigFile rig;
+    REQUIRE(load_rig("extras_scaled", rig));
+    const SourceSkeleton source = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    const AutoMapResult am = auto_map(source.kind, rig.target);
+    const int n = rig.target.size();
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<float> u(-1, 1);
+    auto random_local = [&](const BoneTransform& rest) {
+        BoneTransform t = rest;
+        t.rotation = random_rotation(rng, 40) * rest.rotation;
+        t.position = rest.position + glm::vec3(u(rng), u(rng), u(rng)) * 0.05f;
+        t.scale = glm::vec3(1.0f + 0.2f * u(rng));
+        return t;
+    };
+    for (int variant = 0; variant < 3; ++variant) {
+        CAPTURE(variant);
+        Retargeter rt;
+        rt.set_model_transform(rig.armature);
+        REQUIRE(rt.setup(source, rig.target, am.mapping));
+        RetargetSettings st;
+        st.root_motion = variant == 1;
+        st.hips_translation = HipsTranslation::On;
+        if (variant == 2) {
+            st.enabled_groups = kGroupLeftHand | kGroupRightHand; // fingers only
+        }
+        rt.set_settings(st);
+        const std::vector<uint8_t>& reads = rt.given_reads();
+        REQUIRE(int(reads.size()) == n);
+        int nothing = 0;
+        for (uint8_t r : reads) {
+            nothing += r == Retargeter::kGivenNothing;
+        }
+        MESSAGE("variant " << variant << ": " << nothing << " of " << n << " bones need not be read");
+        CHECK(nothing > (variant == 2 ? n / 3 : n / 2));
+        const int root = rig.target.find("Root");
+        // The Root bone is above Hips: with the Hips position driven, its whole transform counts,
+        // unless root motion computes its rotation.
+        CHECK(reads[size_t(root)] == (variant == 1   ? Retargeter::kGivenPositionScale
+                                      : variant == 0 ? Retargeter::kGivenTransform
+                                                     : Retargeter::kGivenRotation));
+        // Bones left to the animation with driven bones below them count by their rotation; the
+        // tail has nothing driven below it.
+        CHECK(reads[size_t(rig.target.find("Spine"))] ==
+              (variant == 2 ? Retargeter::kGivenRotation : Retargeter::kGivenNothing));
+        CHECK(reads[size_t(rig.target.find("Tail"))] == Retargeter::kGivenNothing);
+        for (int trial = 0; trial < 4; ++trial) {
+            const SourcePose pose = random_pose(source, rng);
+            TargetPose full, sparse;
+            full.resize(n);
+            sparse.resize(n);
+            for (int b = 0; b < n; ++b) {
+                full.local[size_t(b)] = random_local(rig.target.rests[size_t(b)]);
+                sparse.local[size_t(b)] = random_local(rig.target.rests[size_t(b)]); // garbage
+                if (reads[size_t(b)] & Retargeter::kGivenRotation) {
+                    sparse.local[size_t(b)].rotation = full.local[size_t(b)].rotation;
+                }
+                if (reads[size_t(b)] & Retargeter::kGivenPositionScale) {
+                    sparse.local[size_t(b)].position = full.local[size_t(b)].position;
+                    sparse.local[size_t(b)].scale = full.local[size_t(b)].scale;
+                }
+            }
+            rt.retarget(pose, full, UndrivenBones::Given);
+            rt.retarget(pose, sparse, UndrivenBones::Given);
+            for (int b = 0; b < n; ++b) {
+                CAPTURE(rig.target.names[size_t(b)]);
+                if (rt.drives_rotation(b)) {
+                    CHECK(angle_deg(full.local[size_t(b)].rotation, sparse.local[size_t(b)].rotation) <
+                          1e-3f);
+                }
+                if (rt.drives_rotation(b) && rt.drives_position(b)) {
+                    CHECK(glm::length(full.local[size_t(b)].position - sparse.local[size_t(b)].position) <
+                          1e-4f);
+                }
+            }
+        }
+    }
+}
+
 TEST_CASE("rig frames: a rest pose that is not upright falls back to the model root's axes") {
     RigFile rig;
     REQUIRE(load_rig("facing_neg_z", rig));

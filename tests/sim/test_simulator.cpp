@@ -4,9 +4,9 @@
 #include "core/protocol/decoder.h"
 #include "core/protocol/encoder.h"
 #include "core/protocol/framer.h"
-#include "support/shared_data.h"
 #include "core/sim/procedural_motion.h"
 #include "core/sim/simulator.h"
+#include "support/shared_data.h"
 
 #include <cmath>
 #include <cstdio>

@@ -1,9 +1,9 @@
 // The XR body-tracker joints built from the Axis source pose (src/core/xr, docs/xr_trackers.md).
-#include "support/alloc_counter.h"
 #include "core/retarget/auto_map.h"
 #include "core/retarget/retargeter.h"
 #include "core/xr/xr_body_map.h"
 #include "retarget/retarget_test_util.h"
+#include "support/alloc_counter.h"
 
 #include <doctest/doctest.h>
 #include <set>

@@ -19,10 +19,32 @@ constexpr int64_t kNever = -(int64_t(1) << 62); // "long ago", so the first repo
 // Streaming avatars send every 4-17 ms.
 constexpr int64_t kSlotReuseMs = 100;
 
+// A BVH frame, with its source pose when the writer thread decoded one.
+template <> struct Entry<BvhFrame> {
+    BvhFrame frame;
+    FrameInfo info;
+    uint64_t pose_revision = 0;
+    SourcePose pose;
+};
+
 template <class F> void publish_frame(FrameMailbox<Entry<F>>& box, const F& frame, const FrameInfo& info) {
     Entry<F>& e = box.write_buffer();
     e.frame = frame;
     e.info = info;
+    box.publish();
+}
+
+// Decoding here moves Euler -> quaternion and FK (a few µs per frame) off the consumers' thread,
+// usually Godot's main thread, to the receive thread, which has the time.
+void publish_posed(FrameMailbox<Entry<BvhFrame>>& box, const BvhFrame& frame, const FrameInfo& info,
+                   const PoseSkeleton& skeleton) {
+    Entry<BvhFrame>& e = box.write_buffer();
+    e.frame = frame;
+    e.info = info;
+    e.pose_revision = skeleton.revision;
+    if (skeleton.revision != 0) {
+        pose_from_frame(skeleton.skeleton, frame, e.pose);
+    }
     box.publish();
 }
 } // namespace
@@ -267,7 +289,10 @@ void FramePipeline::handle(const RawFrame& raw, int64_t now_ns) {
     switch (f.kind) {
     case FrameKind::Bvh:
     case FrameKind::BvhString:
-        publish_frame(slot->bvh, f.bvh, info);
+        if (const PoseSkeleton* fresh = pose_skeleton_box_.read()) {
+            pose_skeleton_ = *fresh; // copied only when the reader side published a new one
+        }
+        publish_posed(slot->bvh, f.bvh, info, pose_skeleton_);
         break;
     case FrameKind::Calc:
         publish_frame(slot->calc, f.calc, info);
@@ -412,6 +437,33 @@ bool FramePipeline::latest_bvh(uint32_t avatar_index, BvhFrame& out, FrameInfo* 
     std::lock_guard<std::mutex> lock(reader_mutex_);
     Slot* s = find_slot(avatar_index);
     return s && read_latest(s->bvh, avatar_index, out, info);
+}
+
+LatestPosed FramePipeline::latest_posed(uint32_t avatar_index, uint64_t known_sequence, uint64_t revision,
+                                        PosedFrame& out, SourcePose& pose, BvhFrame& raw) const {
+    std::lock_guard<std::mutex> lock(reader_mutex_);
+    Slot* s = find_slot(avatar_index);
+    const Entry<BvhFrame>* e = s ? s->bvh.read() : nullptr;
+    if (!e || e->info.avatar_index != avatar_index) {
+        return LatestPosed::None;
+    }
+    if (e->info.sequence == known_sequence) {
+        return LatestPosed::Unchanged;
+    }
+    out.info = e->info;
+    out.frame_index = e->frame.frame_index;
+    out.timecode = e->frame.timecode;
+    if (revision != 0 && e->pose_revision == revision) {
+        pose = e->pose;
+        return LatestPosed::Posed;
+    }
+    raw = e->frame;
+    return LatestPosed::Raw;
+}
+
+void FramePipeline::set_pose_skeleton(const PoseSkeleton& skeleton) {
+    pose_skeleton_box_.write_buffer() = skeleton;
+    pose_skeleton_box_.publish();
 }
 
 bool FramePipeline::latest_calc(uint32_t avatar_index, CalcFrame& out, FrameInfo* info) const {

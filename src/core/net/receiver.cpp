@@ -578,6 +578,13 @@ int64_t Receiver::find_avatar(std::string_view name) const {
 bool Receiver::latest_bvh(uint32_t avatar_index, BvhFrame& out, FrameInfo* info) const {
     return impl_->pipeline.latest_bvh(avatar_index, out, info);
 }
+LatestPosed Receiver::latest_posed(uint32_t avatar_index, uint64_t known_sequence, uint64_t revision,
+                                   PosedFrame& out, SourcePose& pose, BvhFrame& raw) const {
+    return impl_->pipeline.latest_posed(avatar_index, known_sequence, revision, out, pose, raw);
+}
+void Receiver::set_pose_skeleton(const PoseSkeleton& skeleton) {
+    impl_->pipeline.set_pose_skeleton(skeleton);
+}
 bool Receiver::latest_calc(uint32_t avatar_index, CalcFrame& out, FrameInfo* info) const {
     return impl_->pipeline.latest_calc(avatar_index, out, info);
 }

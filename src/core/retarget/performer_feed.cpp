@@ -29,7 +29,7 @@ struct PerformerFeed::Tap {
 
 PerformerFeed::PerformerFeed()
     : skeleton_(SourceSkeleton::standard(SkeletonKind::AxisStudio)), scratch_(std::make_unique<BvhFrame>()),
-      recorded_(std::make_unique<AnyFrame>()) {
+      recorded_(std::make_unique<AnyFrame>()), posed_(std::make_unique<PosedFrame>()) {
     record_bytes_.reserve(16 * 1024); // above any BVH frame: pops never grow it
 }
 
@@ -42,6 +42,7 @@ void PerformerFeed::set_skeleton(const SourceSkeleton& skeleton) {
 }
 
 void PerformerFeed::clear() {
+    handed_ = nullptr; // a new session may have a new receiver at the old one's address
     for (auto& live : live_) {
         live->valid = false;
     }
@@ -52,14 +53,21 @@ void PerformerFeed::clear() {
     }
 }
 
-void PerformerFeed::decode(const BvhFrame& frame, const FrameInfo& info, PerformerFrame& out) {
+void PerformerFeed::set_identity(FrameKind kind, uint32_t frame_index,
+                                 const std::optional<Timecode>& timecode, const FrameInfo& info,
+                                 PerformerFrame& out) {
     out.sequence = info.sequence;
     out.receive_ns = info.receive_ns;
     // String frames carry no frame index: their per-avatar sequence counts the same way.
-    out.frame_index = frame.kind == FrameKind::BvhString ? uint32_t(info.sequence) : frame.frame_index;
-    out.timecode = frame.timecode;
+    out.frame_index = kind == FrameKind::BvhString ? uint32_t(info.sequence) : frame_index;
+    out.timecode = timecode;
+}
+
+void PerformerFeed::decode(const BvhFrame& frame, const FrameInfo& info, PerformerFrame& out) {
+    set_identity(frame.kind, frame.frame_index, frame.timecode, info, out);
     pose_from_frame(skeleton_, frame, out.pose);
     ++decodes_;
+    ++local_decodes_;
 }
 
 PerformerFeed::Live& PerformerFeed::live_slot(uint32_t avatar) {
@@ -83,17 +91,35 @@ const PerformerFrame* PerformerFeed::offer_latest(const BvhFrame& frame, const F
     return &live.frame;
 }
 
-const PerformerFrame* PerformerFeed::latest(const Receiver& receiver, int64_t avatar) {
+const PerformerFrame* PerformerFeed::latest(Receiver& receiver, int64_t avatar) {
     if (avatar < 0 || avatar > int64_t(UINT32_MAX)) {
         return nullptr;
     }
-    FrameInfo info;
-    // Copying the mailbox value is a memcpy; the decode it may save is the expensive part.
-    if (!receiver.latest_bvh(uint32_t(avatar), *scratch_, &info)) {
-        return nullptr;
+    if (handed_ != &receiver || handed_revision_ != revision_) {
+        receiver.set_pose_skeleton(PoseSkeleton{revision_, skeleton_});
+        handed_ = &receiver;
+        handed_revision_ = revision_;
     }
-    info.avatar_index = uint32_t(avatar);
-    return offer_latest(*scratch_, info);
+    Live& live = live_slot(uint32_t(avatar));
+    const uint64_t known = live.valid ? live.frame.sequence : 0; // sequences start at 1
+    switch (receiver.latest_posed(uint32_t(avatar), known, revision_, *posed_, live.frame.pose, *scratch_)) {
+    case LatestPosed::None:
+        return nullptr;
+    case LatestPosed::Unchanged:
+        return &live.frame;
+    case LatestPosed::Posed:
+        posed_->info.avatar_index = uint32_t(avatar);
+        set_identity(posed_->info.kind, posed_->frame_index, posed_->timecode, posed_->info, live.frame);
+        ++decodes_;
+        break;
+    case LatestPosed::Raw:
+        // Decoded with another skeleton (or before the receiver had this one): decode it here.
+        posed_->info.avatar_index = uint32_t(avatar);
+        decode(*scratch_, posed_->info, live.frame);
+        break;
+    }
+    live.valid = true;
+    return &live.frame;
 }
 
 int PerformerFeed::open_tap(uint32_t avatar) {

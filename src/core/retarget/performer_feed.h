@@ -17,6 +17,7 @@
 #pragma once
 
 #include "core/net/frame_info.h"
+#include "core/net/posed_frame.h"
 #include "core/protocol/decoder.h"
 #include "core/protocol/timecode.h"
 #include "source_pose.h"
@@ -55,12 +56,15 @@ class PerformerFeed {
     const SourceSkeleton& skeleton() const { return skeleton_; }
     // Bumps whenever the skeleton changes.
     uint64_t revision() const { return revision_; }
-    // Forgets cached frames and pending tap frames (a new receiver session); taps stay open.
+    // Forgets cached frames and pending tap frames (a new receiver session); taps stay open. The
+    // skeleton is handed to the receiver again by the next latest().
     void clear();
 
     // The newest BVH frame of `avatar`, decoded; nullptr when none has arrived. The pointer stays
-    // valid until the next call for the same avatar, set_skeleton() or clear().
-    const PerformerFrame* latest(const Receiver& receiver, int64_t avatar);
+    // valid until the next call for the same avatar, set_skeleton() or clear(). Hands the skeleton
+    // to the receiver, whose thread then decodes every frame (Receiver::set_pose_skeleton): here,
+    // a new frame costs a copy, and a frame with no news costs nothing. Use one feed per receiver.
+    const PerformerFrame* latest(Receiver& receiver, int64_t avatar);
     // Same, from a mailbox value the caller read (for callers without a Receiver, e.g. tests).
     const PerformerFrame* offer_latest(const BvhFrame& frame, const FrameInfo& info);
 
@@ -77,19 +81,29 @@ class PerformerFeed {
     // Frames a tap lost because nobody called next() before its ring filled.
     uint64_t tap_overflows(int tap) const;
 
-    // Source-pose decodes (Euler -> quaternion + FK) done so far, live and lossless paths.
+    // Stream frames turned into source poses so far (Euler -> quaternion + FK, each once), live and
+    // lossless paths, whether the receive thread or this feed did the decoding.
     uint64_t decode_count() const { return decodes_; }
+    // The part of decode_count() decoded by the feed itself, on its caller's thread: the lossless
+    // path, and live frames decoded before the receive thread had the current skeleton.
+    uint64_t local_decode_count() const { return local_decodes_; }
 
   private:
     struct Live;
     struct Tap;
     void decode(const BvhFrame& frame, const FrameInfo& info, PerformerFrame& out);
+    static void set_identity(FrameKind kind, uint32_t frame_index, const std::optional<Timecode>& timecode,
+                             const FrameInfo& info, PerformerFrame& out);
     Live& live_slot(uint32_t avatar);
     bool tapped(uint32_t avatar) const;
 
     SourceSkeleton skeleton_;
     uint64_t revision_ = 1;
     uint64_t decodes_ = 0;
+    uint64_t local_decodes_ = 0;
+    const Receiver* handed_ = nullptr; // the receiver that has skeleton revision handed_revision_
+    uint64_t handed_revision_ = 0;
+    std::unique_ptr<PosedFrame> posed_;
     std::vector<std::unique_ptr<Live>> live_;
     std::vector<std::unique_ptr<Tap>> taps_; // index = tap id; nullptr when closed
     std::unique_ptr<BvhFrame> scratch_;

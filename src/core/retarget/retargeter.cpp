@@ -76,6 +76,7 @@ bool Retargeter::setup(const SourceSkeleton& source, const TargetSkeleton& targe
     forward_kinematics(target_, order_, rest_);
     rig_frame_ =
         detect_rig_frame(target_, rest_, mapping_, source_.kind, model_transform_, settings_.rig_frame);
+    refresh_given_reads();
     reset_calibration();
     return true;
 }
@@ -83,6 +84,25 @@ bool Retargeter::setup(const SourceSkeleton& source, const TargetSkeleton& targe
 void Retargeter::set_settings(const RetargetSettings& settings) {
     settings_ = settings;
     refresh_frame();
+}
+
+void Retargeter::refresh_given_reads() {
+    given_reads_.assign(size_t(target_.size()), kGivenNothing);
+    for (int j = 0; j < target_.size(); ++j) {
+        if (!drives_rotation(j)) {
+            continue; // an undriven bone keeps its given local transform, whatever its parents
+        }
+        // Its global rotation (and, for Hips and root, position) is computed, not composed: its
+        // local result is relative to its ancestors, which is what must be read of them.
+        const bool position = drives_position(j);
+        for (int a = target_.parents[size_t(j)]; a >= 0; a = target_.parents[size_t(a)]) {
+            uint8_t need = position ? kGivenTransform : kGivenRotation;
+            if (drives_rotation(a)) {
+                need &= kGivenPositionScale; // its rotation is computed, not read
+            }
+            given_reads_[size_t(a)] |= need;
+        }
+    }
 }
 
 void Retargeter::set_model_transform(const BoneTransform& skeleton_to_model) {
@@ -93,6 +113,7 @@ void Retargeter::set_model_transform(const BoneTransform& skeleton_to_model) {
 void Retargeter::refresh_frame() {
     rig_frame_ =
         detect_rig_frame(target_, rest_, mapping_, source_.kind, model_transform_, settings_.rig_frame);
+    refresh_given_reads();
     refresh_reference();
 }
 
@@ -139,6 +160,16 @@ void Retargeter::refresh_reference() {
         source_reference_inverse_[size_t(i)] =
             glm::inverse(glm::normalize(calibration_.source_global[size_t(i)]));
     }
+    facing_ = rig_frame_.rotation *
+              glm::angleAxis(glm::radians(settings_.target_facing_yaw_degrees), glm::vec3(0, 1, 0));
+    driven_reference_.assign(size_t(target_.size()), glm::quat(1, 0, 0, 0));
+    for (int j = 0; j < target_.size(); ++j) {
+        const int s = driver_[size_t(j)];
+        if (s >= 0) {
+            driven_reference_[size_t(j)] = source_reference_inverse_[size_t(s)] * glm::conjugate(facing_) *
+                                           reference_.global[size_t(j)].rotation;
+        }
+    }
     // Units per metre: the rig's Hips height (along its up, in skeleton units) over the performer's.
     hips_scale_ = 1 / rig_frame_.metres_per_unit;
     if (hips_target_ >= 0 && calibration_.source_hips.y > 1e-6f) {
@@ -165,8 +196,7 @@ bool Retargeter::drives_position(int b) const {
 void Retargeter::retarget(const SourcePose& source, TargetPose& out, UndrivenBones undriven) const {
     const RetargetSettings& st = settings_;
     // Character frame -> skeleton space, with the user's yaw about the character's up on top.
-    const glm::quat facing =
-        rig_frame_.rotation * glm::angleAxis(glm::radians(st.target_facing_yaw_degrees), glm::vec3(0, 1, 0));
+    const glm::quat& facing = facing_;
     const glm::quat facing_inv = glm::conjugate(facing);
     const float units_per_metre = 1 / rig_frame_.metres_per_unit;
 
@@ -240,16 +270,22 @@ void Retargeter::retarget(const SourcePose& source, TargetPose& out, UndrivenBon
                 glm::angleAxis(yaw, facing * glm::vec3(0, 1, 0)) * reference_.global[size_t(j)].rotation;
             global.position = reference_.global[size_t(j)].position + horizontal;
         } else {
-            global.rotation = delta(s) * reference_.global[size_t(j)].rotation;
+            global.rotation = st.mirror
+                                  ? delta(s) * reference_.global[size_t(j)].rotation
+                                  : facing * source.global_rotation[size_t(s)] * driven_reference_[size_t(j)];
             if (j == hips_target_) {
                 global.position = reference_.global[size_t(j)].position + hips_motion + floor;
             } else {
+                // Only the rotation is driven: the local position stays, the global one follows.
                 global.position = parent.position + parent.rotation * (parent.scale * ref_local.position);
+                local.position = ref_local.position;
             }
         }
         const glm::quat parent_inv = glm::conjugate(parent.rotation);
         local.rotation = glm::normalize(parent_inv * global.rotation);
-        local.position = (parent_inv * (global.position - parent.position)) / parent.scale;
+        if (is_root || j == hips_target_) {
+            local.position = (parent_inv * (global.position - parent.position)) / parent.scale;
+        }
         local.scale = ref_local.scale;
         global.scale = parent.scale * local.scale;
     }

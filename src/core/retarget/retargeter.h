@@ -130,9 +130,23 @@ class Retargeter {
     bool drives_position(int target_bone) const;
     int target_hips() const { return hips_target_; }
 
+    // What retarget(..., UndrivenBones::Given) reads of out.local, per target bone (refreshed by
+    // setup and set_settings). A caller that fills out.local from a live rig each frame reads only
+    // these parts: a driven rotation depends on its ancestors' rotations, and a driven position
+    // (Hips, root) on its ancestors' whole transforms; nothing else reaches what retarget() drives.
+    // Bones marked kGivenNothing may hold anything (their out.global is then meaningless).
+    enum GivenRead : uint8_t {
+        kGivenNothing = 0,
+        kGivenRotation = 1,
+        kGivenPositionScale = 2,
+        kGivenTransform = kGivenRotation | kGivenPositionScale,
+    };
+    const std::vector<uint8_t>& given_reads() const { return given_reads_; }
+
   private:
     void refresh_reference();
     void refresh_frame();
+    void refresh_given_reads();
 
     SourceSkeleton source_;
     TargetSkeleton target_;
@@ -140,12 +154,17 @@ class Retargeter {
     RetargetSettings settings_;
     Calibration calibration_;
     std::vector<int> order_;
-    std::vector<int> driver_; // source bone per target bone, -1
-    TargetPose reference_;    // FK of calibration_.target_local
-    TargetPose rest_;         // FK of the target's rests: the rig frame's landmarks
+    std::vector<int> driver_;          // source bone per target bone, -1
+    std::vector<uint8_t> given_reads_; // GivenRead per target bone
+    TargetPose reference_;             // FK of calibration_.target_local
+    TargetPose rest_;                  // FK of the target's rests: the rig frame's landmarks
     BoneTransform model_transform_;
     RigFrame rig_frame_;
     std::array<glm::quat, kBoneCount> source_reference_inverse_;
+    // Per target bone j driven by source bone s: S0_s^-1 * F^-1 * T0_j, so that without mirroring
+    // world_j = F * S_s * driven_reference_[j] (two products a bone a frame instead of four).
+    std::vector<glm::quat> driven_reference_;
+    glm::quat facing_{1, 0, 0, 0}; // F: the rig frame with the user's yaw on top
     int root_bone_ = -1;
     int hips_target_ = -1;
     float hips_scale_ = 1; // skeleton units of hips motion per metre of performer hips motion
