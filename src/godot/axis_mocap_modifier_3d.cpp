@@ -167,7 +167,10 @@ void AxisMocapModifier3D::process_pose() {
     }
     write_output(skeleton);
     pose_valid = true;
-    emit_signal(pose_applied_name);
+    // A ptrcall asking first is cheaper than a vararg emit that finds nobody (the usual case).
+    if (has_connections(pose_applied_name)) {
+        emit_signal(pose_applied_name);
+    }
 }
 
 AxisMocapReceiver* AxisMocapModifier3D::followed_avatar(int64_t& r_avatar) const {

@@ -24,12 +24,13 @@ func _exit_tree() -> void:
 ## a shared machine preempts some frames.
 func median_update_us(skeletons: Array[Skeleton3D], frames: int) -> float:
 	var samples := PackedFloat64Array()
+	samples.resize(frames) # before the window: the static memory delta is the frames' own
 	for i in frames:
 		await get_tree().process_frame
 		var start := Time.get_ticks_usec()
 		for s in skeletons:
 			s.notification(Skeleton3D.NOTIFICATION_UPDATE_SKELETON)
-		samples.append(float(Time.get_ticks_usec() - start))
+		samples[i] = float(Time.get_ticks_usec() - start)
 	samples.sort()
 	return samples[frames / 2]
 
