@@ -1,6 +1,7 @@
 #include "frame_json.h"
 #include "gen_c_json.h"
 
+#include "core/protocol/calc_fields.h"
 #include "core/protocol/utf8.h"
 
 #include <cmath>
@@ -33,14 +34,39 @@ void floats(const float* v, int n, std::string& out) {
     out += ']';
 }
 
-void vec3(const glm::vec3& v, std::string& out) {
-    const float f[3] = {v.x, v.y, v.z};
-    floats(f, 3, out);
+// A u32 field as a number, a vector or quaternion as an array in wire order.
+void value(uint32_t v, std::string& out) {
+    append_uint(v, out);
 }
 
-void vec4(const glm::vec4& v, std::string& out) {
-    const float f[4] = {v.x, v.y, v.z, v.w};
-    floats(f, 4, out);
+template <glm::length_t N> void value(const glm::vec<N, float>& v, std::string& out) {
+    float f[N];
+    for (glm::length_t i = 0; i < N; ++i) {
+        f[i] = v[i];
+    }
+    floats(f, N, out);
+}
+
+// "bones": one object per body part with the fields of `mask`, keyed as in calc_fields.h.
+template <typename Part> void parts(const Part* p, int count, uint32_t mask, std::string& out) {
+    key("bones", out);
+    out += '[';
+    for (int i = 0; i < count; ++i) {
+        out += i ? ",{" : "{";
+        // A leading comma is written by key(); drop it for the first member.
+        const size_t first = out.size();
+        for_each_calc_field(p[i], [&](const CalcFieldInfo& f, const auto& v) {
+            if (mask & f.bit) {
+                key(f.key, out);
+                value(v, out);
+            }
+        });
+        if (out.size() > first) {
+            out.erase(first, 1);
+        }
+        out += '}';
+    }
+    out += ']';
 }
 
 } // namespace
@@ -136,72 +162,12 @@ void append_frame_json(const AnyFrame& frame, std::string& out) {
         append_uint(c.category, out);
         key("mask", out);
         append_uint(c.mask, out);
-        key("bones", out);
-        out += '[';
-        for (int i = 0; i < c.body_count; ++i) {
-            const CalcBodyPart& p = c.parts[size_t(i)];
-            out += i ? ",{" : "{";
-            // A leading comma is written by key(); drop it for the first member.
-            size_t first = out.size();
-            if (c.mask & kCalcUnknown01) {
-                key("unknown01", out);
-                append_uint(p.unknown01, out);
-            }
-            if (c.mask & kCalcSensorQuat) {
-                key("sensor_quat", out);
-                vec4(p.sensor_quat, out);
-            }
-            if (c.mask & kCalcGyro) {
-                key("gyro", out);
-                vec3(p.gyro, out);
-            }
-            if (c.mask & kCalcAccel) {
-                key("accel", out);
-                vec3(p.accel, out);
-            }
-            if (c.mask & kCalcVelocity) {
-                key("velocity", out);
-                vec3(p.velocity, out);
-            }
-            if (c.mask & kCalcPosition) {
-                key("position", out);
-                vec3(p.position, out);
-            }
-            if (c.mask & kCalcBoneQuat) {
-                key("bone_quat", out);
-                vec4(p.bone_quat, out);
-            }
-            if (c.mask & kCalcLost) {
-                key("lost", out);
-                append_uint(p.lost, out);
-            }
-            if (out.size() > first) {
-                out.erase(first, 1);
-            }
-            out += '}';
-        }
-        out += ']';
+        parts(c.parts.data(), c.body_count, c.mask, out);
         break;
     }
     case FrameKind::CalcLegacy: {
         const LegacyCalcFrame& l = frame.legacy;
-        key("bones", out);
-        out += '[';
-        for (int i = 0; i < l.bone_count; ++i) {
-            const LegacyCalcBone& b = l.bones[size_t(i)];
-            out += i ? ",{\"position\":" : "{\"position\":";
-            vec3(b.position, out);
-            key("velocity", out);
-            vec3(b.velocity, out);
-            key("quat", out);
-            vec4(b.quat_wxyz, out); // members x..w hold w, x, y, z
-            key("accel", out);
-            vec3(b.accel, out);
-            key("gyro", out);
-            vec3(b.gyro, out);
-            out += '}';
-        }
-        out += ']';
+        parts(l.bones.data(), l.bone_count, kLegacyCalcAllFields, out);
         if (l.extra_count > 0) {
             key("extra", out);
             floats(l.extra.data(), l.extra_count, out);

@@ -1,24 +1,33 @@
 #include "csv_writer.h"
 
+#include "core/protocol/calc_fields.h"
+
 #include <cmath>
+#include <type_traits>
 
 namespace axis {
 
 namespace {
 
-const char* const kXyz[] = {"x", "y", "z"};
-const char* const kXyzw[] = {"x", "y", "z", "w"};
-const char* const kWxyz[] = {"w", "x", "y", "z"};
-
-void columns(std::string& h, std::string_view bone, const char* field, const char* const* axes, int n) {
-    for (int i = 0; i < n; ++i) {
+// "<bone>-<stem>-<axis>" per component, or "<bone>-<stem>" for a u32 field.
+void columns(std::string& h, std::string_view bone, const CalcFieldInfo& f) {
+    const std::string_view axes = f.axes;
+    for (size_t i = 0; i < (axes.empty() ? 1 : axes.size()); ++i) {
         h += ',';
         h += bone;
         h += '-';
-        h += field;
-        h += '-';
-        h += axes[i];
+        h += f.csv_stem;
+        if (!axes.empty()) {
+            h += '-';
+            h += axes[i];
+        }
     }
+}
+
+// The Calc columns of one body part, in Axis Studio's order.
+template <typename Part> void part_columns(std::string& h, std::string_view bone, uint32_t mask) {
+    const Part names_only{};
+    for_each_csv_field(names_only, mask, [&](const CalcFieldInfo& f, const auto&) { columns(h, bone, f); });
 }
 
 std::string name_for(SkeletonKind kind, int bone) {
@@ -62,30 +71,8 @@ CsvWriter::CsvWriter(std::FILE* out, SkeletonKind skeleton, RotationOrder order)
 
 std::string CsvWriter::header(const CalcFrame& f) const {
     std::string h = kPrefix;
-    const uint32_t m = f.mask & 0xff;
     for (int b = 0; b < f.body_count; ++b) {
-        const std::string bone = name_for(skeleton_, b);
-        if (m & kCalcLost) {
-            h += "," + bone + "-Sensor-Lost";
-        }
-        if (m & kCalcSensorQuat) {
-            columns(h, bone, "Sensor-Quat", kXyzw, 4);
-        }
-        if (m & kCalcGyro) {
-            columns(h, bone, "Sensor-Gyro", kXyz, 3);
-        }
-        if (m & kCalcAccel) {
-            columns(h, bone, "Sensor-Acce", kXyz, 3);
-        }
-        if (m & kCalcVelocity) {
-            columns(h, bone, "Joint-Velo", kXyz, 3);
-        }
-        if (m & kCalcPosition) {
-            columns(h, bone, "Joint-Posi", kXyz, 3);
-        }
-        if (m & kCalcBoneQuat) {
-            columns(h, bone, "Bone-Quat", kXyzw, 4);
-        }
+        part_columns<CalcBodyPart>(h, name_for(skeleton_, b), f.mask);
     }
     return h;
 }
@@ -93,12 +80,8 @@ std::string CsvWriter::header(const CalcFrame& f) const {
 std::string CsvWriter::header(const LegacyCalcFrame& f) const {
     std::string h = kPrefix;
     for (int i = 0; i < f.bone_count; ++i) {
-        const std::string bone = name_for(SkeletonKind::AxisNeuron, legacy_calc_to_bvh_index(i));
-        columns(h, bone, "Joint-Posi", kXyz, 3);
-        columns(h, bone, "Joint-Velo", kXyz, 3);
-        columns(h, bone, "Bone-Quat", kWxyz, 4);
-        columns(h, bone, "Sensor-Acce", kXyz, 3);
-        columns(h, bone, "Sensor-Gyro", kXyz, 3);
+        part_columns<LegacyCalcBone>(h, name_for(SkeletonKind::AxisNeuron, legacy_calc_to_bvh_index(i)),
+                                     kLegacyCalcAllFields);
     }
     for (int i = 0; i < f.extra_count; ++i) {
         h += ",Extra-" + std::to_string(i);
@@ -166,37 +149,26 @@ void CsvWriter::value(float v) {
     }
 }
 
+template <typename Part> void CsvWriter::part_values(const Part& part, uint32_t mask) {
+    for_each_csv_field(part, mask, [this](const CalcFieldInfo&, const auto& v) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(v)>, uint32_t>) {
+            std::fprintf(out_, ",%u", v);
+        } else {
+            for (int i = 0; i < v.length(); ++i) {
+                value(v[i]);
+            }
+        }
+    });
+}
+
 bool CsvWriter::write(double t, const CalcFrame& f) {
     const uint64_t layout = uint64_t(f.mask & 0xff) << 32 | uint32_t(f.body_count);
     if (kind_ >= 0 ? !accept(2, layout, std::string()) : !accept(2, layout, header(f))) {
         return false;
     }
     prefix(t, f.avatar_index, f.avatar_name.view(), f.frame_index);
-    const uint32_t m = f.mask & 0xff;
     for (int b = 0; b < f.body_count; ++b) {
-        const CalcBodyPart& p = f.parts[size_t(b)];
-        if (m & kCalcLost) {
-            std::fprintf(out_, ",%u", p.lost);
-        }
-        if (m & kCalcSensorQuat) {
-            for (int i = 0; i < 4; ++i) {
-                value(p.sensor_quat[i]);
-            }
-        }
-        const glm::vec3* vecs[] = {&p.gyro, &p.accel, &p.velocity, &p.position};
-        const uint8_t bits[] = {kCalcGyro, kCalcAccel, kCalcVelocity, kCalcPosition};
-        for (int k = 0; k < 4; ++k) {
-            if (m & bits[k]) {
-                for (int i = 0; i < 3; ++i) {
-                    value((*vecs[k])[i]);
-                }
-            }
-        }
-        if (m & kCalcBoneQuat) {
-            for (int i = 0; i < 4; ++i) {
-                value(p.bone_quat[i]);
-            }
-        }
+        part_values(f.parts[size_t(b)], f.mask);
     }
     std::fputc('\n', out_);
     ++rows_;
@@ -210,20 +182,7 @@ bool CsvWriter::write(double t, const LegacyCalcFrame& f) {
     }
     prefix(t, f.avatar_index, f.avatar_name.view(), f.frame_index);
     for (int b = 0; b < f.bone_count; ++b) {
-        const LegacyCalcBone& bone = f.bones[size_t(b)];
-        for (const glm::vec3* v : {&bone.position, &bone.velocity}) {
-            for (int i = 0; i < 3; ++i) {
-                value((*v)[i]);
-            }
-        }
-        for (int i = 0; i < 4; ++i) {
-            value(bone.quat_wxyz[i]);
-        }
-        for (const glm::vec3* v : {&bone.accel, &bone.gyro}) {
-            for (int i = 0; i < 3; ++i) {
-                value((*v)[i]);
-            }
-        }
+        part_values(f.bones[size_t(b)], kLegacyCalcAllFields);
     }
     for (int i = 0; i < f.extra_count; ++i) {
         value(f.extra[size_t(i)]);

@@ -46,6 +46,7 @@ class CsvWriter {
     bool accept(int kind, uint64_t layout, const std::string& header_line);
     void prefix(double timestamp_s, uint32_t avatar_index, std::string_view name, uint32_t frame_index);
     void value(float v);
+    template <typename Part> void part_values(const Part& part, uint32_t mask);
 
     std::FILE* out_;
     SkeletonKind skeleton_;

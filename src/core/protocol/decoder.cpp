@@ -1,6 +1,7 @@
 #include "decoder.h"
 
 #include "byte_io.h"
+#include "calc_fields.h"
 
 #include <cstring>
 
@@ -19,33 +20,31 @@ void decode_name(const uint8_t* field, AvatarName& name) {
     name.from_wire(field);
 }
 
-// True when CalcBodyPart's members sit exactly like a 0xFF-mask block on the wire (little-endian,
-// no padding), so whole blocks can be copied at once.
-bool wire_layout_matches() {
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-    static const bool matches = [] {
-        CalcBodyPart part;
-        auto at = [&part](const void* member) {
-            return static_cast<const uint8_t*>(member) - reinterpret_cast<const uint8_t*>(&part);
-        };
-        return sizeof(CalcBodyPart) == 88 && at(&part.unknown01) == 0 && at(&part.sensor_quat) == 4 &&
-               at(&part.gyro) == 20 && at(&part.accel) == 32 && at(&part.velocity) == 44 &&
-               at(&part.position) == 56 && at(&part.bone_quat) == 68 && at(&part.lost) == 84;
-    }();
-    return matches;
-#else
-    return false;
-#endif
+// Null when `p` starts with a whole 64-byte header between these tokens, else the message that
+// applies.
+const char* header_error(const uint8_t* p, size_t size, uint16_t token1, uint16_t token2,
+                         const char* too_short, const char* wrong_tokens) {
+    if (size < kHeaderSize) {
+        return too_short;
+    }
+    return wire::u16(p) != token1 || wire::u16(p + 62) != token2 ? wrong_tokens : nullptr;
+}
+
+// The header fields both Calc kinds have at the same offsets (docs/protocol.md §4.1, §4.2).
+template <typename Frame> void decode_calc_header(const uint8_t* p, Frame& out) {
+    out.version = Version::from_wire(p + 2);
+    out.avatar_index = wire::u32(p + 10);
+    decode_name(p + 14, out.avatar_name);
+    out.frame_index = wire::u32(p + 46);
 }
 
 } // namespace
 
 bool decode_bvh(const uint8_t* p, size_t size, BvhFrame& out, std::string* error) {
-    if (size < kHeaderSize) {
-        return fail(error, "BVH frame shorter than its 64-byte header");
-    }
-    if (wire::u16(p) != kBvhToken1 || wire::u16(p + 62) != kBvhToken2) {
-        return fail(error, "not a BVH frame (tokens 0xDDFF/0xEEFF missing)");
+    if (const char* e =
+            header_error(p, size, kBvhToken1, kBvhToken2, "BVH frame shorter than its 64-byte header",
+                         "not a BVH frame (tokens 0xDDFF/0xEEFF missing)")) {
+        return fail(error, e);
     }
     const Version version = Version::from_wire(p + 2);
     if (version.major > 2) {
@@ -103,11 +102,10 @@ bool decode_bvh(const uint8_t* p, size_t size, BvhFrame& out, std::string* error
 }
 
 bool decode_calc(const uint8_t* p, size_t size, CalcFrame& out, std::string* error) {
-    if (size < kHeaderSize) {
-        return fail(error, "Calc frame shorter than its 64-byte header");
-    }
-    if (wire::u16(p) != kCalcToken1 || wire::u16(p + 62) != kCalcToken2) {
-        return fail(error, "not a Calc frame (tokens 0xDCCF/0xECCF missing)");
+    if (const char* e =
+            header_error(p, size, kCalcToken1, kCalcToken2, "Calc frame shorter than its 64-byte header",
+                         "not a Calc frame (tokens 0xDCCF/0xECCF missing)")) {
+        return fail(error, e);
     }
     const uint32_t data_size = wire::u32(p + 6);
     if (size < kHeaderSize + size_t(data_size)) {
@@ -126,81 +124,48 @@ bool decode_calc(const uint8_t* p, size_t size, CalcFrame& out, std::string* err
             return fail(error, "Calc frame with more than 60 body parts");
         }
     }
-    out.version = Version::from_wire(p + 2);
+    decode_calc_header(p, out);
     out.data_size = data_size;
-    out.avatar_index = wire::u32(p + 10);
-    decode_name(p + 14, out.avatar_name);
-    out.frame_index = wire::u32(p + 46);
     out.category = category;
     out.mask = mask;
     out.reserved = wire::u32(p + 58);
     out.body_count = body_count;
     const uint8_t* q = p + kHeaderSize;
     const uint32_t fields = mask & 0xFF;
-    if (wire_layout_matches() && (fields == 0xFE || fields == 0xFF)) {
-        // The usual masks: every field present, so each block is one fixed-size copy.
+    if (calc_body_part_is_wire_layout() && (fields == 0xFE || fields == 0xFF)) {
+        // The usual masks: every field present (but maybe the first), so each block is one copy.
+        constexpr size_t kAll = size_t(calc_fields_bytes(kCalcFields, 0xFF));
+        constexpr size_t kFirst = size_t(calc_field_bytes(kCalcFields[0]));
         for (int i = 0; i < body_count; ++i) {
-            CalcBodyPart& part = out.parts[size_t(i)];
+            uint8_t* part = reinterpret_cast<uint8_t*>(&out.parts[size_t(i)]);
             if (fields == 0xFF) {
-                std::memcpy(&part, q, 88);
-                q += 88;
+                std::memcpy(part, q, kAll);
+                q += kAll;
             } else {
-                part.unknown01 = 0;
-                std::memcpy(&part.sensor_quat, q, 84);
-                q += 84;
+                out.parts[size_t(i)].unknown01 = 0;
+                std::memcpy(part + kFirst, q, kAll - kFirst);
+                q += kAll - kFirst;
             }
         }
         return true;
     }
-    auto vec3 = [&q]() {
-        glm::vec3 v(wire::f32(q), wire::f32(q + 4), wire::f32(q + 8));
-        q += 12;
-        return v;
-    };
-    auto vec4 = [&q]() {
-        glm::vec4 v(wire::f32(q), wire::f32(q + 4), wire::f32(q + 8), wire::f32(q + 12));
-        q += 16;
-        return v;
-    };
     for (int i = 0; i < body_count; ++i) {
         CalcBodyPart& part = out.parts[size_t(i)];
         part = CalcBodyPart{};
-        if (mask & kCalcUnknown01) {
-            part.unknown01 = wire::u32(q);
-            q += 4;
-        }
-        if (mask & kCalcSensorQuat) {
-            part.sensor_quat = vec4();
-        }
-        if (mask & kCalcGyro) {
-            part.gyro = vec3();
-        }
-        if (mask & kCalcAccel) {
-            part.accel = vec3();
-        }
-        if (mask & kCalcVelocity) {
-            part.velocity = vec3();
-        }
-        if (mask & kCalcPosition) {
-            part.position = vec3();
-        }
-        if (mask & kCalcBoneQuat) {
-            part.bone_quat = vec4();
-        }
-        if (mask & kCalcLost) {
-            part.lost = wire::u32(q);
-            q += 4;
-        }
+        for_each_calc_field(part, [&](const CalcFieldInfo& f, auto& value) {
+            if (mask & f.bit) {
+                q = load_calc_value(q, value);
+            }
+        });
     }
     return true;
 }
 
 bool decode_calc_legacy(const uint8_t* p, size_t size, LegacyCalcFrame& out, std::string* error) {
-    if (size < kHeaderSize) {
-        return fail(error, "legacy Calc frame shorter than its 64-byte header");
-    }
-    if (wire::u16(p) != kLegacyCalcToken1 || wire::u16(p + 62) != kLegacyCalcToken2) {
-        return fail(error, "not a legacy Calc frame (tokens 0x88FF/0x99FF missing)");
+    if (const char* e = header_error(p, size, kLegacyCalcToken1, kLegacyCalcToken2,
+                                     "legacy Calc frame shorter than its 64-byte header",
+                                     "not a legacy Calc frame (tokens 0x88FF/0x99FF missing)")) {
+        return fail(error, e);
     }
     const uint32_t count = wire::u32(p + 6);
     if (count > uint32_t(kMaxCalcBodyParts * 16 + 15)) {
@@ -209,64 +174,47 @@ bool decode_calc_legacy(const uint8_t* p, size_t size, LegacyCalcFrame& out, std
     if (size < kHeaderSize + 4 * size_t(count)) {
         return fail(error, "legacy Calc frame shorter than 64 + 4 * DataCount");
     }
-    out.version = Version::from_wire(p + 2);
+    decode_calc_header(p, out);
     out.data_count = count;
-    out.avatar_index = wire::u32(p + 10);
-    decode_name(p + 14, out.avatar_name);
-    out.frame_index = wire::u32(p + 46);
     out.bone_count = int(count / 16);
     out.extra_count = int(count % 16);
     const uint8_t* q = p + kHeaderSize;
-    auto f = [&q]() {
-        float v = wire::f32(q);
-        q += 4;
-        return v;
-    };
     for (int i = 0; i < out.bone_count; ++i) {
-        LegacyCalcBone& b = out.bones[size_t(i)];
-        b.position = {f(), f(), f()};
-        b.velocity = {f(), f(), f()};
-        b.quat_wxyz = {f(), f(), f(), f()};
-        b.accel = {f(), f(), f()};
-        b.gyro = {f(), f(), f()};
+        for_each_calc_field(out.bones[size_t(i)],
+                            [&q](const CalcFieldInfo&, auto& value) { q = load_calc_value(q, value); });
     }
-    for (int i = 0; i < out.extra_count; ++i) {
-        out.extra[size_t(i)] = f();
+    for (int i = 0; i < out.extra_count; ++i, q += 4) {
+        out.extra[size_t(i)] = wire::f32(q);
     }
     return true;
 }
 
-uint32_t AnyFrame::avatar_index() const {
-    switch (kind) {
+namespace {
+
+// `get` applied to the member that holds the frame; every kind has the header fields.
+template <typename Get> auto from_header(const AnyFrame& frame, Get get) {
+    switch (frame.kind) {
     case FrameKind::Calc:
-        return calc.avatar_index;
+        return get(frame.calc);
     case FrameKind::CalcLegacy:
-        return legacy.avatar_index;
+        return get(frame.legacy);
     default:
-        return bvh.avatar_index;
+        return get(frame.bvh);
     }
+}
+
+} // namespace
+
+uint32_t AnyFrame::avatar_index() const {
+    return from_header(*this, [](const auto& f) { return f.avatar_index; });
 }
 
 std::string_view AnyFrame::avatar_name() const {
-    switch (kind) {
-    case FrameKind::Calc:
-        return calc.avatar_name.view();
-    case FrameKind::CalcLegacy:
-        return legacy.avatar_name.view();
-    default:
-        return bvh.avatar_name.view();
-    }
+    return from_header(*this, [](const auto& f) { return f.avatar_name.view(); });
 }
 
 uint32_t AnyFrame::frame_index() const {
-    switch (kind) {
-    case FrameKind::Calc:
-        return calc.frame_index;
-    case FrameKind::CalcLegacy:
-        return legacy.frame_index;
-    default:
-        return bvh.frame_index;
-    }
+    return from_header(*this, [](const auto& f) { return f.frame_index; });
 }
 
 bool decode(const RawFrame& raw, AnyFrame& out, std::string* error) {

@@ -1,6 +1,7 @@
 #include "encoder.h"
 
 #include "byte_io.h"
+#include "calc_fields.h"
 
 #include <cstdio>
 
@@ -8,27 +9,27 @@ namespace axis {
 
 namespace {
 
-// Appends the little-endian fields of Calc body-part blocks, in wire order.
-struct BodyWriter {
-    uint8_t* q;
-    void f32(float v) {
-        wire::put_f32(q, v);
-        q += 4;
-    }
-    void u32(uint32_t v) {
-        wire::put_u32(q, v);
-        q += 4;
-    }
-    void vec3(const glm::vec3& v) {
-        f32(v.x);
-        f32(v.y);
-        f32(v.z);
-    }
-    void vec4(const glm::vec4& v) {
-        vec3(glm::vec3(v));
-        f32(v.w);
-    }
-};
+// The header fields both Calc kinds have at the same offsets (docs/protocol.md §4.1, §4.2).
+template <typename Frame>
+void encode_calc_header(const Frame& frame, uint16_t token1, uint16_t token2, uint32_t count, uint8_t* h) {
+    wire::put_u16(h, token1);
+    frame.version.to_wire(h + 2);
+    wire::put_u32(h + 6, count);
+    wire::put_u32(h + 10, frame.avatar_index);
+    frame.avatar_name.to_wire(h + 14);
+    wire::put_u32(h + 46, frame.frame_index);
+    wire::put_u16(h + 62, token2);
+}
+
+// One body part's fields selected by `mask`, in wire order; returns the position after them.
+template <typename Part> uint8_t* encode_part(const Part& part, uint32_t mask, uint8_t* q) {
+    for_each_calc_field(part, [&](const CalcFieldInfo& f, const auto& value) {
+        if (mask & f.bit) {
+            q = store_calc_value(q, value);
+        }
+    });
+    return q;
+}
 
 } // namespace
 
@@ -94,46 +95,16 @@ void encode_calc(const CalcFrame& frame, std::vector<uint8_t>& out) {
     // Category 1 is laid out from the parts; other categories keep data_size and zero bytes.
     const uint32_t data_size = frame.category == 1 ? uint32_t(block * parts) : frame.data_size;
     uint8_t* h = wire::grow(out, kHeaderSize + data_size);
-    wire::put_u16(h, kCalcToken1);
-    frame.version.to_wire(h + 2);
-    wire::put_u32(h + 6, data_size);
-    wire::put_u32(h + 10, frame.avatar_index);
-    frame.avatar_name.to_wire(h + 14);
-    wire::put_u32(h + 46, frame.frame_index);
+    encode_calc_header(frame, kCalcToken1, kCalcToken2, data_size, h);
     wire::put_u32(h + 50, frame.category);
     wire::put_u32(h + 54, frame.mask);
     wire::put_u32(h + 58, frame.reserved);
-    wire::put_u16(h + 62, kCalcToken2);
     if (frame.category != 1) {
         return;
     }
-    BodyWriter w{h + kHeaderSize};
+    uint8_t* q = h + kHeaderSize;
     for (int i = 0; i < parts; ++i) {
-        const CalcBodyPart& part = frame.parts[size_t(i)];
-        if (frame.mask & kCalcUnknown01) {
-            w.u32(part.unknown01);
-        }
-        if (frame.mask & kCalcSensorQuat) {
-            w.vec4(part.sensor_quat);
-        }
-        if (frame.mask & kCalcGyro) {
-            w.vec3(part.gyro);
-        }
-        if (frame.mask & kCalcAccel) {
-            w.vec3(part.accel);
-        }
-        if (frame.mask & kCalcVelocity) {
-            w.vec3(part.velocity);
-        }
-        if (frame.mask & kCalcPosition) {
-            w.vec3(part.position);
-        }
-        if (frame.mask & kCalcBoneQuat) {
-            w.vec4(part.bone_quat);
-        }
-        if (frame.mask & kCalcLost) {
-            w.u32(part.lost);
-        }
+        q = encode_part(frame.parts[size_t(i)], frame.mask, q);
     }
 }
 
@@ -142,24 +113,13 @@ void encode_calc_legacy(const LegacyCalcFrame& frame, std::vector<uint8_t>& out)
     const int extra = frame.extra_count > 15 ? 15 : (frame.extra_count < 0 ? 0 : frame.extra_count);
     const uint32_t count = uint32_t(16 * (bones < 0 ? 0 : bones) + extra);
     uint8_t* h = wire::grow(out, kHeaderSize + 4 * size_t(count));
-    wire::put_u16(h, kLegacyCalcToken1);
-    frame.version.to_wire(h + 2);
-    wire::put_u32(h + 6, count);
-    wire::put_u32(h + 10, frame.avatar_index);
-    frame.avatar_name.to_wire(h + 14);
-    wire::put_u32(h + 46, frame.frame_index);
-    wire::put_u16(h + 62, kLegacyCalcToken2);
-    BodyWriter w{h + kHeaderSize};
+    encode_calc_header(frame, kLegacyCalcToken1, kLegacyCalcToken2, count, h);
+    uint8_t* q = h + kHeaderSize;
     for (int i = 0; i < bones; ++i) {
-        const LegacyCalcBone& b = frame.bones[size_t(i)];
-        w.vec3(b.position);
-        w.vec3(b.velocity);
-        w.vec4(b.quat_wxyz); // members x..w hold w, x, y, z
-        w.vec3(b.accel);
-        w.vec3(b.gyro);
+        q = encode_part(frame.bones[size_t(i)], kLegacyCalcAllFields, q);
     }
-    for (int i = 0; i < extra; ++i) {
-        w.f32(frame.extra[size_t(i)]);
+    for (int i = 0; i < extra; ++i, q += 4) {
+        wire::put_f32(q, frame.extra[size_t(i)]);
     }
 }
 
