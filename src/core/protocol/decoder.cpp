@@ -3,6 +3,7 @@
 #include "byte_io.h"
 #include "calc_fields.h"
 
+#include <cstdio>
 #include <cstring>
 
 namespace axis {
@@ -20,14 +21,24 @@ void decode_name(const uint8_t* field, AvatarName& name) {
     name.from_wire(field);
 }
 
-// Null when `p` starts with a whole 64-byte header between these tokens, else the message that
-// applies.
-const char* header_error(const uint8_t* p, size_t size, uint16_t token1, uint16_t token2,
-                         const char* too_short, const char* wrong_tokens) {
-    if (size < kHeaderSize) {
-        return too_short;
+// True when `p` starts with a whole 64-byte header between these tokens; else says which of the
+// two it lacks, naming the frame `kind`.
+bool check_header(const uint8_t* p, size_t size, uint16_t token1, uint16_t token2, const char* kind,
+                  std::string* error) {
+    if (size >= kHeaderSize && wire::u16(p) == token1 && wire::u16(p + 62) == token2) {
+        return true;
     }
-    return wire::u16(p) != token1 || wire::u16(p + 62) != token2 ? wrong_tokens : nullptr;
+    if (error) {
+        char text[96];
+        if (size < kHeaderSize) {
+            std::snprintf(text, sizeof text, "%s frame shorter than its 64-byte header", kind);
+        } else {
+            std::snprintf(text, sizeof text, "not a %s frame (tokens 0x%04X/0x%04X missing)", kind,
+                          unsigned(token1), unsigned(token2));
+        }
+        *error = text;
+    }
+    return false;
 }
 
 // The header fields both Calc kinds have at the same offsets (docs/protocol.md §4.1, §4.2).
@@ -41,10 +52,8 @@ template <typename Frame> void decode_calc_header(const uint8_t* p, Frame& out) 
 } // namespace
 
 bool decode_bvh(const uint8_t* p, size_t size, BvhFrame& out, std::string* error) {
-    if (const char* e =
-            header_error(p, size, kBvhToken1, kBvhToken2, "BVH frame shorter than its 64-byte header",
-                         "not a BVH frame (tokens 0xDDFF/0xEEFF missing)")) {
-        return fail(error, e);
+    if (!check_header(p, size, kBvhToken1, kBvhToken2, "BVH", error)) {
+        return false;
     }
     const Version version = Version::from_wire(p + 2);
     if (version.major > 2) {
@@ -102,10 +111,8 @@ bool decode_bvh(const uint8_t* p, size_t size, BvhFrame& out, std::string* error
 }
 
 bool decode_calc(const uint8_t* p, size_t size, CalcFrame& out, std::string* error) {
-    if (const char* e =
-            header_error(p, size, kCalcToken1, kCalcToken2, "Calc frame shorter than its 64-byte header",
-                         "not a Calc frame (tokens 0xDCCF/0xECCF missing)")) {
-        return fail(error, e);
+    if (!check_header(p, size, kCalcToken1, kCalcToken2, "Calc", error)) {
+        return false;
     }
     const uint32_t data_size = wire::u32(p + 6);
     if (size < kHeaderSize + size_t(data_size)) {
@@ -162,10 +169,8 @@ bool decode_calc(const uint8_t* p, size_t size, CalcFrame& out, std::string* err
 }
 
 bool decode_calc_legacy(const uint8_t* p, size_t size, LegacyCalcFrame& out, std::string* error) {
-    if (const char* e = header_error(p, size, kLegacyCalcToken1, kLegacyCalcToken2,
-                                     "legacy Calc frame shorter than its 64-byte header",
-                                     "not a legacy Calc frame (tokens 0x88FF/0x99FF missing)")) {
-        return fail(error, e);
+    if (!check_header(p, size, kLegacyCalcToken1, kLegacyCalcToken2, "legacy Calc", error)) {
+        return false;
     }
     const uint32_t count = wire::u32(p + 6);
     if (count > uint32_t(kMaxCalcBodyParts * 16 + 15)) {
