@@ -1,5 +1,6 @@
 #include "register_types.h"
 
+#include "axis_mocap_calc_csv.h"
 #include "axis_mocap_modifier_3d.h"
 #include "axis_mocap_prop_3d.h"
 #include "axis_mocap_receiver.h"
@@ -24,6 +25,7 @@ void initialize_axis_mocap(ModuleInitializationLevel p_level) {
     GDREGISTER_CLASS(AxisMocapModifier3D);
     GDREGISTER_CLASS(AxisMocapRecorder);
     GDREGISTER_CLASS(AxisMocapProp3D);
+    GDREGISTER_CLASS(AxisMocapCalcCsv);
 }
 
 void uninitialize_axis_mocap(ModuleInitializationLevel p_level) {}

@@ -8,7 +8,6 @@ const MappingActions := preload("res://addons/axis_mocap/editor/mapping_actions.
 const MappingModel := preload("res://addons/axis_mocap/editor/mapping_model.gd")
 const TakeSession := preload("res://addons/axis_mocap/editor/take_session.gd")
 const CalcSampler := preload("res://addons/axis_mocap/editor/calc_sampler.gd")
-const CalcCsv := preload("res://addons/axis_mocap/editor/calc_csv.gd")
 const CalcPlot := preload("res://addons/axis_mocap/editor/calc_plot.gd")
 const AxisStudioRow := preload("res://addons/axis_mocap/editor/axis_studio_row.gd")
 
@@ -22,7 +21,8 @@ const COLOR_REC := Color(1.0, 0.35, 0.3)
 var undo_redo: EditorUndoRedoManager
 var session := TakeSession.new()
 var sampler := CalcSampler.new()
-var csv := CalcCsv.new()
+## The avatar's Calc frames for Export CSV, written by the C++ writer of `axis-mocap csv`.
+var csv := AxisMocapCalcCsv.new()
 
 var _scene_root: Node
 var _receivers: Array[Node] = []
@@ -471,7 +471,7 @@ func _on_plot_selection() -> void:
 
 
 func _on_export_pressed() -> void:
-	if csv.frame_count() == 0:
+	if csv.get_frame_count() == 0:
 		_export_status.text = (
 			"No Calc frames yet: enable Calculation data broadcasting in Axis Studio. (Without a suit: a "
 			+ "receiver with simulate on and simulator_packets = Binary BVH + Calc.)"
@@ -483,17 +483,15 @@ func _on_export_pressed() -> void:
 
 func _on_export_file_selected(path: String) -> void:
 	var receiver := get_receiver()
-	var names := AxisMocapReceiver.get_bone_names(
-		receiver.skeleton_kind if receiver != null else AxisMocapReceiver.SKELETON_AXIS_STUDIO
-	)
+	var skeleton := receiver.skeleton_kind if receiver != null else AxisMocapReceiver.SKELETON_AXIS_STUDIO
 	var avatar_name := ""
 	if receiver != null:
 		for a: Dictionary in receiver.get_avatars():
 			if int(a.get("index", -1)) == sampler.avatar:
 				avatar_name = String(a.get("name", ""))
-	var err := csv.write(path, names, sampler.avatar, avatar_name)
+	var err := csv.write(path, skeleton, sampler.avatar, avatar_name)
 	_export_status.text = (
-		("Wrote %d frames to %s" % [csv.frame_count(), path])
+		("Wrote %d frames to %s" % [csv.get_frame_count(), path])
 		if err == OK
 		else "Could not write %s: %s" % [path, error_string(err)]
 	)

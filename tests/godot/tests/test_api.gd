@@ -2,7 +2,9 @@
 # method, signal and constant exists in ClassDB, and every bound one is documented.
 extends "res://test_case.gd"
 
-const CLASSES := ["AxisMocapReceiver", "MocapSkeleton", "AxisMocapModifier3D", "AxisMocapRecorder", "AxisMocapProp3D"]
+const CLASSES := [
+	"AxisMocapReceiver", "MocapSkeleton", "AxisMocapModifier3D", "AxisMocapRecorder", "AxisMocapProp3D", "AxisMocapCalcCsv"
+]
 
 
 func doc_dir() -> String:
@@ -49,6 +51,7 @@ func test_every_class_is_registered_and_documented() -> void:
 	check(ClassDB.is_parent_class("MocapSkeleton", "Resource"), "MocapSkeleton is a Resource")
 	check(ClassDB.is_parent_class("AxisMocapReceiver", "Node"), "the receiver is a Node")
 	check(ClassDB.is_parent_class("AxisMocapRecorder", "Node"), "the recorder is a Node")
+	check(ClassDB.is_parent_class("AxisMocapCalcCsv", "RefCounted"), "the CSV writer is a RefCounted")
 
 
 func test_docs_and_bindings_agree() -> void:

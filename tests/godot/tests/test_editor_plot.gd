@@ -1,10 +1,10 @@
 # The Calc plot's data model (a 10 s ring buffer), the sampler that feeds it from
-# AxisMocapReceiver.get_calc_frame(), and the dock's CSV export.
+# AxisMocapReceiver.get_calc_frame(), and the dock's CSV export (AxisMocapCalcCsv, the C++ writer
+# of `axis-mocap csv`).
 extends "res://test_case.gd"
 
 const PlotBuffer := preload("res://addons/axis_mocap/editor/plot_buffer.gd")
 const CalcSampler := preload("res://addons/axis_mocap/editor/calc_sampler.gd")
-const CalcCsv := preload("res://addons/axis_mocap/editor/calc_csv.gd")
 
 
 func test_buffer_keeps_the_last_ten_seconds() -> void:
@@ -129,42 +129,126 @@ func test_sampler_reads_the_receiver() -> void:
 
 
 func test_csv_export_matches_axis_studio_layout() -> void:
-	var csv := CalcCsv.new(2)
+	var csv := AxisMocapCalcCsv.new()
+	csv.max_frames = 2
 	check(csv.capture(_frame(5, 3, 0.0), 10.0), "frame 5 kept")
 	check(not csv.capture(_frame(5, 3, 0.0), 10.1), "a repeated frame is not kept twice")
 	check(csv.capture(_frame(6, 3, 0.25), 10.5), "frame 6 kept")
 	check(csv.capture(_frame(7, 3, 0.5), 11.0), "frame 7 kept")
-	check_eq(csv.frame_count(), 2, "bounded: the oldest frame was dropped")
+	check_eq(csv.get_frame_count(), 2, "bounded: the oldest frame was dropped")
+	check(not csv.capture({}, 12.0), "an empty frame (no Calc data) is not kept")
 	var path := "user://test_calc_export.csv"
-	var names := AxisMocapReceiver.get_bone_names(AxisMocapReceiver.SKELETON_AXIS_STUDIO)
-	check_eq(csv.write(path, names, 2, "chr, 02"), OK, "written")
+	check_eq(csv.write(path, AxisMocapReceiver.SKELETON_AXIS_STUDIO, 2, "chr, 02"), OK, "written")
 	var lines := FileAccess.get_file_as_string(path).strip_edges().split("\n")
 	check_eq(lines.size(), 3, "header + two frames")
 	var header := lines[0].split(",")
 	check_eq(header.size(), 4 + 3 * 21, "4 prefix columns, then 21 per body part (mask 0xFE)")
-	check_eq(Array(header.slice(0, 9)), ["Timestamp", "Avatar-Index", "Avatar-Name", "Frame-Index", "Hips-Sensor-Lost",
-			"Hips-Sensor-Quat-x", "Hips-Sensor-Quat-y", "Hips-Sensor-Quat-z", "Hips-Sensor-Quat-w"], "first columns, as the core CsvWriter names them")
+	check_eq(
+		Array(header.slice(0, 9)),
+		["Timestamp", "Avatar-Index", "Avatar-Name", "Frame-Index", "Hips-Sensor-Lost",
+				"Hips-Sensor-Quat-x", "Hips-Sensor-Quat-y", "Hips-Sensor-Quat-z", "Hips-Sensor-Quat-w"],
+		"first columns, as the core CsvWriter names them"
+	)
 	check(header.has("RightUpLeg-Joint-Posi-y"), "columns are named after the Axis bones")
 	check_eq(header[header.size() - 1], "RightLeg-Bone-Quat-w", "last field of the third part")
 	# The avatar name holds a comma, so it is quoted; split the row on the quoted field by hand.
 	check(lines[2].contains(",\"chr, 02\","), "a name with a comma is quoted: " + lines[2])
 	var row := lines[2].replace("\"chr, 02\"", "chr 02").split(",")
 	check_eq(row.size(), header.size(), "one cell per column")
-	check_near(float(row[0]), 0.5, 1e-6, "timestamp from the first exported frame")
+	check_eq(row[0], "0.500000", "timestamp from the first exported frame, %.6f as the CLI writes it")
 	check_eq(row[1], "2", "avatar index")
 	check_eq(row[3], "7", "frame index")
-	check_near(float(row[header.find("RightUpLeg-Joint-Posi-y")]), 1.5, 1e-6, "a position value lands in its column")
+	check_eq(row[header.find("RightUpLeg-Joint-Posi-y")], "1.5", "a position value lands in its column")
 	check_eq(row[header.find("RightLeg-Sensor-Lost")], "1", "lost flag of part 2")
-	check_near(float(row[header.find("RightUpLeg-Sensor-Acce-x")]), 1.0, 1e-6, "acceleration")
-	check_near(float(row[header.find("Hips-Bone-Quat-w")]), 0.5, 1e-6, "bone quaternion w")
+	check_eq(row[header.find("RightUpLeg-Sensor-Acce-x")], "1", "acceleration")
+	check_eq(row[header.find("Hips-Bone-Quat-w")], "0.5", "bone quaternion w")
+	check_eq(row[header.find("Hips-Sensor-Gyro-x")], "0.100000001", "%.9g: the float32 read back bit for bit")
 
-	# A frame with fewer fields (mask without gyro) is written with fewer columns.
+	# A frame with fewer fields (mask without gyro) is written with fewer columns; a frame with
+	# another layout after it is left out, as the CLI does.
 	var narrow := _frame(1, 1, 0.0)
 	narrow["mask"] = 0xFE & ~0x04
-	var csv2 := CalcCsv.new()
+	var csv2 := AxisMocapCalcCsv.new()
 	csv2.capture(narrow, 0.0)
-	check_eq(csv2.write(path, names), OK, "written")
-	var header2 := FileAccess.get_file_as_string(path).split("\n")[0].split(",")
+	csv2.capture(_frame(2, 1, 0.0), 0.1)
+	check_eq(csv2.get_frame_count(), 2, "both kept")
+	check_eq(csv2.write(path), OK, "written with the default skeleton and avatar")
+	var lines2 := FileAccess.get_file_as_string(path).strip_edges().split("\n")
+	var header2 := lines2[0].split(",")
 	check_eq(header2.size(), 4 + 18, "no Sensor-Gyro columns")
 	check(not header2.has("Hips-Sensor-Gyro-x"), "gyro left out")
+	check_eq(lines2.size(), 2, "the frame with the wider mask is skipped")
+	csv2.clear()
+	check_eq(csv2.get_frame_count(), 0, "clear")
+	check(csv2.capture(narrow, 1.0), "after clear the same frame index is kept again")
+	check_eq(csv2.write("user://no_such_dir/x.csv"), ERR_FILE_CANT_OPEN, "an unwritable path is reported")
 	DirAccess.remove_absolute(ProjectSettings.globalize_path(path))
+
+
+## The same Calc frames through the receiver and the dock's writer, and through `axis-mocap csv`:
+## a capture recorded by the CLI is replayed over loopback TCP into an AxisMocapReceiver; every
+## frame the writer kept must be the CLI's row for that frame index, cell for cell (but the
+## timestamp, which is the test's clock here and the capture's there).
+func test_csv_export_equals_the_cli_csv() -> void:
+	var cli := ProjectSettings.globalize_path("res://").path_join("../../../bin/axis-mocap").simplify_path()
+	if not FileAccess.file_exists(cli):
+		skip("%s is not built" % cli)
+		return
+	var dir := ProjectSettings.globalize_path("user://")
+	var capture := dir.path_join("test_calc_export.cap")
+	var cli_csv := dir.path_join("test_calc_export_cli.csv")
+	var output := []
+	var rc := OS.execute(
+		cli,
+		PackedStringArray(["record", "--sim", "--kind", "calc", "--frames", "90", "--force", "-o", capture]),
+		output,
+		true
+	)
+	if not check_eq(rc, 0, "axis-mocap record: %s" % str(output)):
+		return
+	rc = OS.execute(cli, PackedStringArray(["csv", capture, "-o", cli_csv]), output, true)
+	if not check_eq(rc, 0, "axis-mocap csv: %s" % str(output)):
+		return
+	var port := 47700 + randi() % 500
+	var server_pid := OS.create_process(cli, PackedStringArray(["replay", capture, "--tcp", str(port)]))
+	check(server_pid > 0, "axis-mocap replay started")
+	var receiver := AxisMocapReceiver.new()
+	receiver.autostart = false
+	receiver.host = "127.0.0.1"
+	receiver.port = port
+	add_child(receiver)
+	receiver.start()
+	var csv := AxisMocapCalcCsv.new()
+	var t := 0.0
+	var deadline := Time.get_ticks_msec() + 10000
+	while csv.get_frame_count() < 30 and Time.get_ticks_msec() < deadline:
+		csv.capture(receiver.get_calc_frame(0), t)
+		t += 1.0 / 60.0
+		await get_tree().process_frame
+	var avatar_name := ""
+	for a: Dictionary in receiver.get_avatars():
+		if int(a.get("index", -1)) == 0:
+			avatar_name = String(a.get("name", ""))
+	receiver.stop()
+	OS.kill(server_pid)
+	if not check(csv.get_frame_count() >= 30, "30 replayed frames kept, got %d" % csv.get_frame_count()):
+		return
+	var path := dir.path_join("test_calc_export_godot.csv")
+	check_eq(csv.write(path, AxisMocapReceiver.SKELETON_AXIS_STUDIO, 0, avatar_name), OK, "written")
+	var ours := FileAccess.get_file_as_string(path).strip_edges().split("\n")
+	var theirs := FileAccess.get_file_as_string(cli_csv).strip_edges().split("\n")
+	check_eq(ours[0], theirs[0], "the same header")
+	check_eq(ours[0].split(",").size(), 4 + 59 * 21, "59 body parts, mask 0xFE")
+	var cli_rows := {}
+	for line in theirs.slice(1):
+		var cells := line.split(",")
+		cli_rows[cells[3]] = cells.slice(1)
+	var same := 0
+	for line in ours.slice(1):
+		var cells := line.split(",")
+		var want: Variant = cli_rows.get(cells[3], null)
+		if check(want != null, "frame %s is in the CLI's CSV" % cells[3]) and cells.slice(1) == want:
+			same += 1
+	check_eq(same, ours.size() - 1, "every row equals the CLI's row for its frame index")
+	for f in [capture, cli_csv, path]:
+		DirAccess.remove_absolute(f)
