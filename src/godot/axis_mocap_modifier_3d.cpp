@@ -4,7 +4,6 @@
 #include "bind_macros.h"
 #include "core/net/frame_info.h"
 #include "godot_conversions.h"
-#include "node_path_target.h"
 
 #include <godot_cpp/classes/skeleton3d.hpp>
 #include <godot_cpp/core/class_db.hpp>
@@ -17,6 +16,7 @@ void AxisMocapModifier3D::set_receiver(const NodePath& p_path) {
     if (!axis_godot::assign_changed(receiver_path, p_path)) {
         return; // nothing to rebuild
     }
+    receiver_cache = ObjectID();
     invalidate();
     update_configuration_warnings();
 }
@@ -39,7 +39,18 @@ void AxisMocapModifier3D::set_mocap_skeleton(const Ref<MocapSkeleton>& p_skeleto
 }
 
 AxisMocapReceiver* AxisMocapModifier3D::find_receiver() const {
-    return axis_godot::node_path_target<AxisMocapReceiver>(*this, receiver_path);
+    if (receiver_path.is_empty() || !is_inside_tree()) {
+        return nullptr;
+    }
+    // Resolving the path walks the tree by name; once per tree entry (or path change) is enough.
+    // The ObjectID check catches a freed receiver; a receiver moved elsewhere in the tree keeps
+    // being used, as Godot's own NodePath properties (RemoteTransform3D) do.
+    if (receiver_cache.is_valid() && ObjectDB::get_instance(receiver_cache) != nullptr) {
+        return receiver_cached;
+    }
+    receiver_cached = Object::cast_to<AxisMocapReceiver>(get_node_or_null(receiver_path));
+    receiver_cache = receiver_cached ? ObjectID(receiver_cached->get_instance_id()) : ObjectID();
+    return receiver_cached;
 }
 
 Transform3D AxisMocapModifier3D::skeleton_to_model(const Skeleton3D* p_skeleton) const {
@@ -68,11 +79,12 @@ bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver
         // Only the node chain moved (e.g. the armature was rotated): a new frame, same setup.
         set_model_transform(model);
     }
+    // Skeleton3D bumps its version when bones are added, renamed or cleared: with the same
+    // version, the bone count is the one set up (each engine call here costs, every frame).
     const bool fresh = configured && configured_skeleton == ObjectID(p_skeleton->get_instance_id()) &&
                        configured_skeleton_version == p_skeleton->get_version() &&
                        configured_mapping_revision == mocap_skeleton->get_revision() &&
-                       configured_source_revision == p_receiver->get_source_revision() &&
-                       target.size() == p_skeleton->get_bone_count();
+                       configured_source_revision == p_receiver->get_source_revision();
     if (fresh) {
         return true;
     }
@@ -106,7 +118,20 @@ bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver
 }
 
 void AxisMocapModifier3D::_process_modification() {
-    Skeleton3D* skeleton = get_skeleton();
+    const int64_t start = axis::monotonic_ns();
+    process_pose();
+    const double usec = double(axis::monotonic_ns() - start) * 1e-3;
+    // An exponential average (1/60 weight: about a second at 60 fps) keeps no history.
+    process_time_usec =
+        process_time_usec == 0.0 ? usec : process_time_usec + (usec - process_time_usec) / 60.0;
+}
+
+void AxisMocapModifier3D::process_pose() {
+    // The skeleton running this pass is our parent: alive, and the same until we are re-parented.
+    if (skeleton_cached == nullptr) {
+        skeleton_cached = get_skeleton();
+    }
+    Skeleton3D* skeleton = skeleton_cached;
     AxisMocapReceiver* receiver = find_receiver();
     if (skeleton == nullptr || receiver == nullptr || mocap_skeleton.is_null()) {
         pose_valid = false;
@@ -129,22 +154,30 @@ void AxisMocapModifier3D::_process_modification() {
         return;
     }
     const bool fresh = stream.offer(source, frame->sequence, frame->receive_s(), frame->pose);
-    // Without a delay the shown pose only changes with a new frame. When undriven bones are reset to
-    // the reference, the output depends on nothing else, so the retarget can be skipped; otherwise
-    // the driven bones are computed against the current (animated) pose of the undriven ones.
-    const bool reuse = !fresh && stream.delay() <= 0 && output_valid && output_setup == setup_revision &&
-                       reset_undriven_bones;
+    // Undriven bones keep the rig's current pose (animations, earlier modifiers), and the driven
+    // bones below them are computed against it: read the parts that matter (few on a humanoid).
+    const bool rig_moved =
+        !reset_undriven_bones && axis_godot::pose_from_skeleton(*skeleton, rt.given_reads(), output);
+    // Without a delay the shown pose only changes with a new frame, so when neither it nor the
+    // parts of the rig read above changed, last frame's result stands (Skeleton3D restores the
+    // unmodified pose after every update, so it is written again below either way).
+    const bool reuse =
+        !fresh && !rig_moved && stream.delay() <= 0 && output_valid && output_setup == setup_revision;
     if (!reuse) {
         double shown_time = 0.0;
         const axis::SourcePose& shown =
             stream.sample(source, double(axis::monotonic_ns()) * 1e-9, shown_time);
-        retarget_output(skeleton, shown);
+        rt.retarget(shown, output,
+                    reset_undriven_bones ? axis::UndrivenBones::Reference : axis::UndrivenBones::Given);
         output_valid = true;
         output_setup = setup_revision;
     }
     write_output(skeleton);
     pose_valid = true;
-    emit_signal(pose_applied_name);
+    // A ptrcall asking first is cheaper than a vararg emit that finds nobody (the usual case).
+    if (has_connections(pose_applied_name)) {
+        emit_signal(pose_applied_name);
+    }
 }
 
 AxisMocapReceiver* AxisMocapModifier3D::followed_avatar(int64_t& r_avatar) const {
@@ -175,17 +208,6 @@ bool AxisMocapModifier3D::applied_pose(const axis::PerformerFrame& p_frame, axis
         r_applied.carries_position[b] = rt.drives_position(int(b)) ? 1 : 0;
     }
     return true;
-}
-
-void AxisMocapModifier3D::retarget_output(Skeleton3D* p_skeleton, const axis::SourcePose& p_pose) {
-    if (reset_undriven_bones) {
-        rt.retarget(p_pose, output, axis::UndrivenBones::Reference);
-    } else {
-        // The current pose (animations, earlier modifiers) is what undriven bones keep, and what
-        // the driven bones below them are computed against.
-        axis_godot::pose_from_skeleton(*p_skeleton, output);
-        rt.retarget(p_pose, output, axis::UndrivenBones::Given);
-    }
 }
 
 void AxisMocapModifier3D::write_output(Skeleton3D* p_skeleton) {
@@ -219,6 +241,13 @@ bool AxisMocapModifier3D::calibrate() {
 }
 
 void AxisMocapModifier3D::_notification(int p_what) {
+    if (p_what == NOTIFICATION_EXIT_TREE || p_what == NOTIFICATION_ENTER_TREE) {
+        receiver_cache = ObjectID(); // a relative path may name another node from the new place
+    }
+    if (p_what == NOTIFICATION_ENTER_TREE || p_what == NOTIFICATION_EXIT_TREE ||
+        p_what == NOTIFICATION_PARENTED || p_what == NOTIFICATION_UNPARENTED) {
+        skeleton_cached = nullptr;
+    }
     if (p_what == NOTIFICATION_EXIT_TREE) {
         pose_valid = false;
         output_valid = false;
@@ -231,7 +260,8 @@ void AxisMocapModifier3D::_notification(int p_what) {
 void AxisMocapModifier3D::_bind_methods() {
     // get_configuration_warnings: the Scene dock calls the virtual; this makes the same list
     // readable from scripts and tests.
-    AXIS_BIND_METHODS(get_detected_rig_frame, calibrate, has_pose, get_configuration_warnings);
+    AXIS_BIND_METHODS(get_detected_rig_frame, calibrate, has_pose, get_process_time_usec,
+                      get_configuration_warnings);
 
     AXIS_BIND_PROPERTY_NODE_PATH(receiver, "path", "AxisMocapReceiver");
     AXIS_BIND_PROPERTY_RANGE(INT, avatar_index, "index", "0,31");
