@@ -175,8 +175,8 @@ void AxisMocapModifier3D::process_pose() {
     write_output(skeleton);
     pose_valid = true;
     // A ptrcall asking first is cheaper than a vararg emit that finds nobody (the usual case).
-    if (has_connections(pose_applied_name)) {
-        emit_signal(pose_applied_name);
+    if (has_connections(AXIS_NAME(pose_applied))) {
+        emit_signal(AXIS_NAME(pose_applied));
     }
 }
 

@@ -97,7 +97,6 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     axis::TargetSkeleton target;
     axis::SourceSkeleton source;
     axis::Retargeter rt;
-    const StringName pose_applied_name = AXIS_NAME(pose_applied); // not rebuilt every pass
     axis::PoseStream stream; // per-rig filtering and render-time resampling of the shared pose
     axis::TargetPose output;
 
