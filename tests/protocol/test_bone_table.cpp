@@ -128,6 +128,59 @@ TEST_CASE("Axis Neuron (legacy) bone table: Spine3, no Neck1, shoulders under Sp
     }
 }
 
+TEST_CASE("Axis Neuron table = Axis Studio table + the docs/protocol.md §5.2 delta, nothing else") {
+    // Written out here from PN Pro.bvh and §5.2, not read from bone_table.cpp's delta: which rows
+    // differ, and how.
+    const BoneTable& s = bone_table(SkeletonKind::AxisStudio);
+    const BoneTable& n = bone_table(SkeletonKind::AxisNeuron);
+    const std::vector<int> renamed = {10, 11};                    // Neck -> Spine3, Neck1 -> Neck
+    const std::vector<int> reparented = {13, 36};                 // the shoulders: Spine2 -> Spine3
+    const std::vector<int> moved = {7, 8, 9, 10, 11, 12, 13, 36}; // PN Pro's spine, neck, shoulders
+    auto in = [](const std::vector<int>& rows, int i) {
+        return std::find(rows.begin(), rows.end(), i) != rows.end();
+    };
+    for (int i = 0; i < kBoneCount; ++i) {
+        CAPTURE(i);
+        const size_t k = size_t(i);
+        CHECK((n.names[k] != s.names[k]) == in(renamed, i));
+        CHECK((n.parents[k] != s.parents[k]) == in(reparented, i));
+        CHECK((n.rest_offsets[k] != s.rest_offsets[k]) == in(moved, i));
+    }
+    // The differing rows, by hand from PN Pro.bvh.
+    struct Row {
+        int bone;
+        const char* name;
+        int parent;
+        glm::vec3 offset;
+    };
+    const Row neuron[] = {
+        {7, "Spine", 0, {0, 14.782f, 0}},
+        {8, "Spine1", 7, {0, 10.003f, 0}},
+        {9, "Spine2", 8, {0, 10.416f, 0}},
+        {10, "Spine3", 9, {0, 10.003f, 0}},
+        {11, "Neck", 10, {0, 10.692f, 0}},
+        {12, "Head", 11, {0, 9.47f, 0}},
+        {13, "RightShoulder", 10, {-2.792f, 5.108f, 0}},
+        {36, "LeftShoulder", 10, {2.792f, 5.108f, 0}},
+    };
+    for (const Row& r : neuron) {
+        CAPTURE(r.bone);
+        const size_t k = size_t(r.bone);
+        CHECK(n.names[k] == r.name);
+        CHECK(n.parents[k] == r.parent);
+        CHECK(n.rest_offsets[k] == r.offset);
+    }
+    // And the Axis Studio rows they replace (PNS.bvh): the same names moved by one at 10 and 11.
+    CHECK(s.names[10] == "Neck");
+    CHECK(s.names[11] == "Neck1");
+    CHECK(s.rest_offsets[7] == glm::vec3(0, 7.818f, 0));
+    CHECK(s.rest_offsets[13] == glm::vec3(-2.792f, 12.843f, 0));
+    // Shared rows are the same values, e.g. a leg and a finger.
+    CHECK(n.rest_offsets[1] == glm::vec3(-9.25f, 0, 0));
+    CHECK(n.rest_offsets[58] == glm::vec3(1.742f, 0, 0));
+    CHECK(n.parents[40] == 39);
+}
+
 TEST_CASE("legacy calc body-part order maps onto BVH indices (docs/protocol.md §5.3)") {
     CHECK(legacy_calc_to_bvh_index(0) == 0);
     CHECK(legacy_calc_to_bvh_index(7) == find_bone(SkeletonKind::AxisStudio, "RightShoulder"));

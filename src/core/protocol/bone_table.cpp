@@ -4,185 +4,129 @@ namespace axis {
 
 namespace {
 
+// One row of a skeleton: a joint's name, its parent's index and its rest offset from the parent.
+struct BoneRow {
+    std::string_view name;
+    int parent;
+    glm::vec3 rest_offset;
+};
+
 // Rest offsets: the Axis Studio PNS template and the Axis Neuron "PN Pro" template
 // (neuron_mocap_live-blender ops/armature/PNS.bvh and PN Pro.bvh), in cm. They are constants here
-// so that the core does not depend on any data file at run time.
-// Function-local statics: safe to use from other translation units' static initialisers.
+// so that the core does not depend on any data file at run time. constexpr: constant-initialised,
+// so other translation units' static initialisers may read them.
+constexpr BoneRow kAxisStudio[kBoneCount] = {
+    {"Hips", -1, {0.0f, 91.43f, 0.0f}},
+    {"RightUpLeg", 0, {-9.25f, 0.0f, 0.0f}},
+    {"RightLeg", 1, {0.0f, -41.87f, 0.0f}},
+    {"RightFoot", 2, {0.0f, -41.87f, 0.0f}},
+    {"LeftUpLeg", 0, {9.25f, 0.0f, 0.0f}},
+    {"LeftLeg", 4, {0.0f, -41.87f, 0.0f}},
+    {"LeftFoot", 5, {0.0f, -41.87f, 0.0f}},
+    {"Spine", 0, {0.0f, 7.818f, 0.0f}},
+    {"Spine1", 7, {0.0f, 17.31f, 0.0f}},
+    {"Spine2", 8, {0.0f, 12.285f, 0.0f}},
+    {"Neck", 9, {0.0f, 18.427f, 0.0f}},
+    {"Neck1", 10, {0.0f, 4.735f, 0.0f}},
+    {"Head", 11, {0.0f, 4.735f, 0.0f}},
+    {"RightShoulder", 9, {-2.792f, 12.843f, 0.0f}},
+    {"RightArm", 13, {-13.208f, 0.0f, 0.0f}},
+    {"RightForeArm", 14, {-26.5f, 0.0f, 0.0f}},
+    {"RightHand", 15, {-26.0f, 0.0f, 0.0f}},
+    {"RightHandThumb1", 16, {-2.489f, 0.19f, 3.121f}},
+    {"RightHandThumb2", 17, {-3.683f, 0.0f, 0.0f}},
+    {"RightHandThumb3", 18, {-2.558f, 0.0f, 0.0f}},
+    {"RightInHandIndex", 16, {-3.224f, 0.508f, 1.978f}},
+    {"RightHandIndex1", 20, {-5.217f, -0.091f, 0.999f}},
+    {"RightHandIndex2", 21, {-3.619f, 0.0f, 0.0f}},
+    {"RightHandIndex3", 22, {-2.052f, 0.0f, 0.0f}},
+    {"RightInHandMiddle", 16, {-3.382f, 0.517f, 0.757f}},
+    {"RightHandMiddle1", 24, {-5.174f, -0.084f, 0.314f}},
+    {"RightHandMiddle2", 25, {-3.949f, 0.0f, 0.0f}},
+    {"RightHandMiddle3", 26, {-2.476f, 0.0f, 0.0f}},
+    {"RightInHandRing", 16, {-3.365f, 0.538f, -0.129f}},
+    {"RightHandRing1", 28, {-4.635f, -0.022f, -0.479f}},
+    {"RightHandRing2", 29, {-3.442f, 0.0f, 0.0f}},
+    {"RightHandRing3", 30, {-2.388f, 0.0f, 0.0f}},
+    {"RightInHandPinky", 16, {-3.161f, 0.469f, -1.202f}},
+    {"RightHandPinky1", 32, {-4.141f, -0.022f, -1.091f}},
+    {"RightHandPinky2", 33, {-2.757f, 0.0f, 0.0f}},
+    {"RightHandPinky3", 34, {-1.742f, 0.0f, 0.0f}},
+    {"LeftShoulder", 9, {2.792f, 12.843f, 0.0f}},
+    {"LeftArm", 36, {13.208f, 0.0f, 0.0f}},
+    {"LeftForeArm", 37, {26.5f, 0.0f, 0.0f}},
+    {"LeftHand", 38, {26.0f, 0.0f, 0.0f}},
+    {"LeftHandThumb1", 39, {2.489f, 0.19f, 3.121f}},
+    {"LeftHandThumb2", 40, {3.683f, 0.0f, 0.0f}},
+    {"LeftHandThumb3", 41, {2.558f, 0.0f, 0.0f}},
+    {"LeftInHandIndex", 39, {3.224f, 0.508f, 1.978f}},
+    {"LeftHandIndex1", 43, {5.217f, -0.091f, 0.999f}},
+    {"LeftHandIndex2", 44, {3.619f, 0.0f, 0.0f}},
+    {"LeftHandIndex3", 45, {2.052f, 0.0f, 0.0f}},
+    {"LeftInHandMiddle", 39, {3.382f, 0.517f, 0.757f}},
+    {"LeftHandMiddle1", 47, {5.174f, -0.084f, 0.314f}},
+    {"LeftHandMiddle2", 48, {3.949f, 0.0f, 0.0f}},
+    {"LeftHandMiddle3", 49, {2.476f, 0.0f, 0.0f}},
+    {"LeftInHandRing", 39, {3.365f, 0.538f, -0.129f}},
+    {"LeftHandRing1", 51, {4.635f, -0.022f, -0.479f}},
+    {"LeftHandRing2", 52, {3.442f, 0.0f, 0.0f}},
+    {"LeftHandRing3", 53, {2.388f, 0.0f, 0.0f}},
+    {"LeftInHandPinky", 39, {3.161f, 0.469f, -1.202f}},
+    {"LeftHandPinky1", 55, {4.141f, -0.022f, -1.091f}},
+    {"LeftHandPinky2", 56, {2.757f, 0.0f, 0.0f}},
+    {"LeftHandPinky3", 57, {1.742f, 0.0f, 0.0f}},
+};
+
+// Axis Neuron differs from Axis Studio only in the chain from Spine to the shoulders
+// (docs/protocol.md §5.2): index 10 is Spine3 (Axis Studio's Neck) and 11 is Neck (Axis Studio's
+// Neck1), both shoulders hang from Spine3, and PN Pro's spine and neck are shorter. These rows
+// replace Axis Studio's; every other row (legs, arms, fingers) is the same in both.
+struct NeuronRow {
+    int bone;
+    BoneRow row;
+};
+constexpr NeuronRow kAxisNeuronDelta[] = {
+    {7, {"Spine", 0, {0.0f, 14.782f, 0.0f}}},
+    {8, {"Spine1", 7, {0.0f, 10.003f, 0.0f}}},
+    {9, {"Spine2", 8, {0.0f, 10.416f, 0.0f}}},
+    {10, {"Spine3", 9, {0.0f, 10.003f, 0.0f}}},
+    {11, {"Neck", 10, {0.0f, 10.692f, 0.0f}}},
+    {12, {"Head", 11, {0.0f, 9.47f, 0.0f}}},
+    {13, {"RightShoulder", 10, {-2.792f, 5.108f, 0.0f}}},
+    {36, {"LeftShoulder", 10, {2.792f, 5.108f, 0.0f}}},
+};
+
+void set_row(BoneTable& table, int bone, const BoneRow& row) {
+    table.names[size_t(bone)] = row.name;
+    table.parents[size_t(bone)] = row.parent;
+    table.rest_offsets[size_t(bone)] = row.rest_offset;
+}
+
+BoneTable make_axis_studio() {
+    BoneTable table{SkeletonKind::AxisStudio, {}, {}, {}};
+    for (int b = 0; b < kBoneCount; ++b) {
+        set_row(table, b, kAxisStudio[b]);
+    }
+    return table;
+}
+
+BoneTable make_axis_neuron() {
+    BoneTable table = make_axis_studio();
+    table.kind = SkeletonKind::AxisNeuron;
+    for (const NeuronRow& d : kAxisNeuronDelta) {
+        set_row(table, d.bone, d.row);
+    }
+    return table;
+}
+
+// Function-local statics: built on first use, so safe from other translation units' initialisers.
 const BoneTable& axis_studio() {
-    static const BoneTable table{
-        SkeletonKind::AxisStudio,
-        {{"Hips",
-          "RightUpLeg",
-          "RightLeg",
-          "RightFoot",
-          "LeftUpLeg",
-          "LeftLeg",
-          "LeftFoot",
-          "Spine",
-          "Spine1",
-          "Spine2",
-          "Neck",
-          "Neck1",
-          "Head",
-          "RightShoulder",
-          "RightArm",
-          "RightForeArm",
-          "RightHand",
-          "RightHandThumb1",
-          "RightHandThumb2",
-          "RightHandThumb3",
-          "RightInHandIndex",
-          "RightHandIndex1",
-          "RightHandIndex2",
-          "RightHandIndex3",
-          "RightInHandMiddle",
-          "RightHandMiddle1",
-          "RightHandMiddle2",
-          "RightHandMiddle3",
-          "RightInHandRing",
-          "RightHandRing1",
-          "RightHandRing2",
-          "RightHandRing3",
-          "RightInHandPinky",
-          "RightHandPinky1",
-          "RightHandPinky2",
-          "RightHandPinky3",
-          "LeftShoulder",
-          "LeftArm",
-          "LeftForeArm",
-          "LeftHand",
-          "LeftHandThumb1",
-          "LeftHandThumb2",
-          "LeftHandThumb3",
-          "LeftInHandIndex",
-          "LeftHandIndex1",
-          "LeftHandIndex2",
-          "LeftHandIndex3",
-          "LeftInHandMiddle",
-          "LeftHandMiddle1",
-          "LeftHandMiddle2",
-          "LeftHandMiddle3",
-          "LeftInHandRing",
-          "LeftHandRing1",
-          "LeftHandRing2",
-          "LeftHandRing3",
-          "LeftInHandPinky",
-          "LeftHandPinky1",
-          "LeftHandPinky2",
-          "LeftHandPinky3"}},
-        {{-1, 0,  1,  2,  0,  4,  5,  0,  7,  8,  9,  10, 11, 9,  13, 14, 15, 16, 17, 18,
-          16, 20, 21, 22, 16, 24, 25, 26, 16, 28, 29, 30, 16, 32, 33, 34, 9,  36, 37, 38,
-          39, 40, 41, 39, 43, 44, 45, 39, 47, 48, 49, 39, 51, 52, 53, 39, 55, 56, 57}},
-        {{{0.0f, 91.43f, 0.0f},        {-9.25f, 0.0f, 0.0f},       {0.0f, -41.87f, 0.0f},
-          {0.0f, -41.87f, 0.0f},       {9.25f, 0.0f, 0.0f},        {0.0f, -41.87f, 0.0f},
-          {0.0f, -41.87f, 0.0f},       {0.0f, 7.818f, 0.0f},       {0.0f, 17.31f, 0.0f},
-          {0.0f, 12.285f, 0.0f},       {0.0f, 18.427f, 0.0f},      {0.0f, 4.735f, 0.0f},
-          {0.0f, 4.735f, 0.0f},        {-2.792f, 12.843f, 0.0f},   {-13.208f, 0.0f, 0.0f},
-          {-26.5f, 0.0f, 0.0f},        {-26.0f, 0.0f, 0.0f},       {-2.489f, 0.19f, 3.121f},
-          {-3.683f, 0.0f, 0.0f},       {-2.558f, 0.0f, 0.0f},      {-3.224f, 0.508f, 1.978f},
-          {-5.217f, -0.091f, 0.999f},  {-3.619f, 0.0f, 0.0f},      {-2.052f, 0.0f, 0.0f},
-          {-3.382f, 0.517f, 0.757f},   {-5.174f, -0.084f, 0.314f}, {-3.949f, 0.0f, 0.0f},
-          {-2.476f, 0.0f, 0.0f},       {-3.365f, 0.538f, -0.129f}, {-4.635f, -0.022f, -0.479f},
-          {-3.442f, 0.0f, 0.0f},       {-2.388f, 0.0f, 0.0f},      {-3.161f, 0.469f, -1.202f},
-          {-4.141f, -0.022f, -1.091f}, {-2.757f, 0.0f, 0.0f},      {-1.742f, 0.0f, 0.0f},
-          {2.792f, 12.843f, 0.0f},     {13.208f, 0.0f, 0.0f},      {26.5f, 0.0f, 0.0f},
-          {26.0f, 0.0f, 0.0f},         {2.489f, 0.19f, 3.121f},    {3.683f, 0.0f, 0.0f},
-          {2.558f, 0.0f, 0.0f},        {3.224f, 0.508f, 1.978f},   {5.217f, -0.091f, 0.999f},
-          {3.619f, 0.0f, 0.0f},        {2.052f, 0.0f, 0.0f},       {3.382f, 0.517f, 0.757f},
-          {5.174f, -0.084f, 0.314f},   {3.949f, 0.0f, 0.0f},       {2.476f, 0.0f, 0.0f},
-          {3.365f, 0.538f, -0.129f},   {4.635f, -0.022f, -0.479f}, {3.442f, 0.0f, 0.0f},
-          {2.388f, 0.0f, 0.0f},        {3.161f, 0.469f, -1.202f},  {4.141f, -0.022f, -1.091f},
-          {2.757f, 0.0f, 0.0f},        {1.742f, 0.0f, 0.0f}}},
-    };
+    static const BoneTable table = make_axis_studio();
     return table;
 }
 
 const BoneTable& axis_neuron() {
-    static const BoneTable table{
-        SkeletonKind::AxisNeuron,
-        {{"Hips",
-          "RightUpLeg",
-          "RightLeg",
-          "RightFoot",
-          "LeftUpLeg",
-          "LeftLeg",
-          "LeftFoot",
-          "Spine",
-          "Spine1",
-          "Spine2",
-          "Spine3",
-          "Neck",
-          "Head",
-          "RightShoulder",
-          "RightArm",
-          "RightForeArm",
-          "RightHand",
-          "RightHandThumb1",
-          "RightHandThumb2",
-          "RightHandThumb3",
-          "RightInHandIndex",
-          "RightHandIndex1",
-          "RightHandIndex2",
-          "RightHandIndex3",
-          "RightInHandMiddle",
-          "RightHandMiddle1",
-          "RightHandMiddle2",
-          "RightHandMiddle3",
-          "RightInHandRing",
-          "RightHandRing1",
-          "RightHandRing2",
-          "RightHandRing3",
-          "RightInHandPinky",
-          "RightHandPinky1",
-          "RightHandPinky2",
-          "RightHandPinky3",
-          "LeftShoulder",
-          "LeftArm",
-          "LeftForeArm",
-          "LeftHand",
-          "LeftHandThumb1",
-          "LeftHandThumb2",
-          "LeftHandThumb3",
-          "LeftInHandIndex",
-          "LeftHandIndex1",
-          "LeftHandIndex2",
-          "LeftHandIndex3",
-          "LeftInHandMiddle",
-          "LeftHandMiddle1",
-          "LeftHandMiddle2",
-          "LeftHandMiddle3",
-          "LeftInHandRing",
-          "LeftHandRing1",
-          "LeftHandRing2",
-          "LeftHandRing3",
-          "LeftInHandPinky",
-          "LeftHandPinky1",
-          "LeftHandPinky2",
-          "LeftHandPinky3"}},
-        {{-1, 0,  1,  2,  0,  4,  5,  0,  7,  8,  9,  10, 11, 10, 13, 14, 15, 16, 17, 18,
-          16, 20, 21, 22, 16, 24, 25, 26, 16, 28, 29, 30, 16, 32, 33, 34, 10, 36, 37, 38,
-          39, 40, 41, 39, 43, 44, 45, 39, 47, 48, 49, 39, 51, 52, 53, 39, 55, 56, 57}},
-        {{{0.0f, 91.43f, 0.0f},        {-9.25f, 0.0f, 0.0f},       {0.0f, -41.87f, 0.0f},
-          {0.0f, -41.87f, 0.0f},       {9.25f, 0.0f, 0.0f},        {0.0f, -41.87f, 0.0f},
-          {0.0f, -41.87f, 0.0f},       {0.0f, 14.782f, 0.0f},      {0.0f, 10.003f, 0.0f},
-          {0.0f, 10.416f, 0.0f},       {0.0f, 10.003f, 0.0f},      {0.0f, 10.692f, 0.0f},
-          {0.0f, 9.47f, 0.0f},         {-2.792f, 5.108f, 0.0f},    {-13.208f, 0.0f, 0.0f},
-          {-26.5f, 0.0f, 0.0f},        {-26.0f, 0.0f, 0.0f},       {-2.489f, 0.19f, 3.121f},
-          {-3.683f, 0.0f, 0.0f},       {-2.558f, 0.0f, 0.0f},      {-3.224f, 0.508f, 1.978f},
-          {-5.217f, -0.091f, 0.999f},  {-3.619f, 0.0f, 0.0f},      {-2.052f, 0.0f, 0.0f},
-          {-3.382f, 0.517f, 0.757f},   {-5.174f, -0.084f, 0.314f}, {-3.949f, 0.0f, 0.0f},
-          {-2.476f, 0.0f, 0.0f},       {-3.365f, 0.538f, -0.129f}, {-4.635f, -0.022f, -0.479f},
-          {-3.442f, 0.0f, 0.0f},       {-2.388f, 0.0f, 0.0f},      {-3.161f, 0.469f, -1.202f},
-          {-4.141f, -0.022f, -1.091f}, {-2.757f, 0.0f, 0.0f},      {-1.742f, 0.0f, 0.0f},
-          {2.792f, 5.108f, 0.0f},      {13.208f, 0.0f, 0.0f},      {26.5f, 0.0f, 0.0f},
-          {26.0f, 0.0f, 0.0f},         {2.489f, 0.19f, 3.121f},    {3.683f, 0.0f, 0.0f},
-          {2.558f, 0.0f, 0.0f},        {3.224f, 0.508f, 1.978f},   {5.217f, -0.091f, 0.999f},
-          {3.619f, 0.0f, 0.0f},        {2.052f, 0.0f, 0.0f},       {3.382f, 0.517f, 0.757f},
-          {5.174f, -0.084f, 0.314f},   {3.949f, 0.0f, 0.0f},       {2.476f, 0.0f, 0.0f},
-          {3.365f, 0.538f, -0.129f},   {4.635f, -0.022f, -0.479f}, {3.442f, 0.0f, 0.0f},
-          {2.388f, 0.0f, 0.0f},        {3.161f, 0.469f, -1.202f},  {4.141f, -0.022f, -1.091f},
-          {2.757f, 0.0f, 0.0f},        {1.742f, 0.0f, 0.0f}}},
-    };
+    static const BoneTable table = make_axis_neuron();
     return table;
 }
 
