@@ -1,6 +1,7 @@
 #include "source_pose.h"
 
 #include "axis_space.h"
+#include "forward_kinematics.h"
 
 namespace axis {
 
@@ -19,18 +20,11 @@ SourcePose SourcePose::rest(const SourceSkeleton& skeleton) {
 }
 
 void forward_kinematics(const SourceSkeleton& skeleton, SourcePose& pose) {
-    for (int i = 0; i < kBoneCount; ++i) {
-        int p = skeleton.parents[size_t(i)];
-        if (p < 0) {
-            pose.global_rotation[size_t(i)] = pose.local_rotation[size_t(i)];
-            pose.global_position[size_t(i)] = pose.local_position[size_t(i)];
-        } else {
-            const glm::quat& pr = pose.global_rotation[size_t(p)];
-            pose.global_rotation[size_t(i)] = pr * pose.local_rotation[size_t(i)];
-            pose.global_position[size_t(i)] =
-                pose.global_position[size_t(p)] + pr * pose.local_position[size_t(i)];
-        }
-    }
+    compose_chain(
+        IndexOrder{kBoneCount}, skeleton.parents,
+        SplitTransforms<const glm::quat, const glm::vec3>{pose.local_rotation.data(),
+                                                          pose.local_position.data()},
+        SplitTransforms<glm::quat, glm::vec3>{pose.global_rotation.data(), pose.global_position.data()});
 }
 
 void pose_from_frame(const SourceSkeleton& skeleton, const BvhFrame& frame, SourcePose& out,

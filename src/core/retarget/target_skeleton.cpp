@@ -1,5 +1,7 @@
 #include "target_skeleton.h"
 
+#include "forward_kinematics.h"
+
 namespace axis {
 
 int TargetSkeleton::add_bone(std::string name, int parent, const BoneTransform& rest) {
@@ -67,11 +69,8 @@ void TargetPose::resize(int bone_count) {
 }
 
 void forward_kinematics(const TargetSkeleton& skeleton, const std::vector<int>& order, TargetPose& pose) {
-    for (int j : order) {
-        int p = skeleton.parents[size_t(j)];
-        pose.global[size_t(j)] =
-            p < 0 ? pose.local[size_t(j)] : compose(pose.global[size_t(p)], pose.local[size_t(j)]);
-    }
+    compose_chain(order, skeleton.parents, PackedTransforms<const BoneTransform>{pose.local.data()},
+                  PackedTransforms<BoneTransform>{pose.global.data()});
 }
 
 } // namespace axis
