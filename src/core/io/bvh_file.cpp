@@ -67,7 +67,8 @@ int split(std::string_view line, std::string_view* tokens, int max_tokens) {
     return n;
 }
 
-bool parse_float(std::string_view token, float& out) {
+// The whole token as a number, through strtof or strtod (which need a terminated copy).
+template <class T, class Convert> bool parse_number(std::string_view token, T& out, Convert convert) {
     char buf[64];
     if (token.empty() || token.size() >= sizeof(buf)) {
         return false;
@@ -75,21 +76,16 @@ bool parse_float(std::string_view token, float& out) {
     std::memcpy(buf, token.data(), token.size());
     buf[token.size()] = 0;
     char* end = nullptr;
-    errno = 0;
-    out = std::strtof(buf, &end);
+    out = convert(buf, &end);
     return end == buf + token.size();
 }
 
+bool parse_float(std::string_view token, float& out) {
+    return parse_number(token, out, [](const char* s, char** end) { return std::strtof(s, end); });
+}
+
 bool parse_double(std::string_view token, double& out) {
-    char buf[64];
-    if (token.empty() || token.size() >= sizeof(buf)) {
-        return false;
-    }
-    std::memcpy(buf, token.data(), token.size());
-    buf[token.size()] = 0;
-    char* end = nullptr;
-    out = std::strtod(buf, &end);
-    return end == buf + token.size();
+    return parse_number(token, out, [](const char* s, char** end) { return std::strtod(s, end); });
 }
 
 char lower(char c) {
@@ -107,24 +103,6 @@ bool ieq(std::string_view a, const char* b) {
         }
     }
     return true;
-}
-
-bool parse_channel(std::string_view t, BvhChannel& c) {
-    static const char* names[] = {"Xposition", "Yposition", "Zposition",
-                                  "Xrotation", "Yrotation", "Zrotation"};
-    for (int i = 0; i < 6; ++i) {
-        if (ieq(t, names[i])) {
-            c = BvhChannel(i);
-            return true;
-        }
-    }
-    return false;
-}
-
-const char* channel_name(BvhChannel c) {
-    static const char* names[] = {"Xposition", "Yposition", "Zposition",
-                                  "Xrotation", "Yrotation", "Zrotation"};
-    return names[int(c)];
 }
 
 struct LineReader {
@@ -258,7 +236,7 @@ bool parse_bvh(std::string_view text, BvhFile& out, std::string* error) {
             }
             for (int i = 0; i < count; ++i) {
                 BvhChannel c;
-                if (!parse_channel(tok[2 + i], c)) {
+                if (!parse_channel_name(tok[2 + i], c)) {
                     return fail(error, lr.line, "unknown channel " + std::string(tok[2 + i]));
                 }
                 ch.push_back(c);
@@ -386,27 +364,25 @@ bool read_bvh_file(const std::string& path, BvhFile& out, std::string* error) {
 
 namespace {
 
-// Shortest decimal that reads back as the same float / double.
-void append_float(std::string& s, float v) {
+// Shortest decimal (from 6 digits up to max_digits, which always round-trips) that reads back as
+// the same float / double.
+template <class T, class Convert> void append_shortest(std::string& s, T v, int max_digits, Convert convert) {
     char buf[48];
-    for (int prec = 6; prec <= 9; ++prec) {
+    for (int prec = 6; prec <= max_digits; ++prec) {
         std::snprintf(buf, sizeof(buf), "%.*g", prec, double(v));
-        if (std::strtof(buf, nullptr) == v) {
+        if (convert(buf, nullptr) == v) {
             break;
         }
     }
     s += buf;
 }
 
+void append_float(std::string& s, float v) {
+    append_shortest(s, v, 9, [](const char* text, char** end) { return std::strtof(text, end); });
+}
+
 void append_double(std::string& s, double v) {
-    char buf[48];
-    for (int prec = 6; prec <= 17; ++prec) {
-        std::snprintf(buf, sizeof(buf), "%.*g", prec, v);
-        if (std::strtod(buf, nullptr) == v) {
-            break;
-        }
-    }
-    s += buf;
+    append_shortest(s, v, 17, [](const char* text, char** end) { return std::strtod(text, end); });
 }
 
 void append_vec(std::string& s, const glm::vec3& v) {

@@ -1,15 +1,14 @@
 // BVH motion files (Axis Studio / Axis Neuron exports and generic ones): read, write, round-trip.
 #pragma once
 
-#include <cstdint>
+#include "bvh_channels.h"
+
 #include <glm/vec3.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace axis {
-
-enum class BvhChannel : uint8_t { Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation };
 
 struct BvhJoint {
     std::string name;

@@ -109,8 +109,7 @@ std::string CsvWriter::header(const LegacyCalcFrame& f) const {
 std::string CsvWriter::header(const BvhFrame& f) const {
     std::string h = kPrefix;
     const int joints = f.joint_count();
-    if (joints <= 0 ||
-        (f.with_ref ? 6 : 0) + (f.with_disp ? 6 * joints : 6 + 3 * (joints - 1)) != f.data_count) {
+    if (joints <= 0 || f.layout().value_count(joints) != f.data_count) {
         // Not one of the known layouts: number the values instead of guessing bones.
         for (int i = 0; i < f.data_count; ++i) {
             h += ",Value-" + std::to_string(i);

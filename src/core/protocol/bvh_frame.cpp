@@ -2,31 +2,16 @@
 
 namespace axis {
 
-namespace {
-int reference_values(const BvhFrame& f) {
-    return f.with_ref ? 6 : 0;
-}
-} // namespace
-
 int BvhFrame::joint_count() const {
-    int body = int(data_count) - reference_values(*this);
-    if (body <= 0) {
-        return 0;
-    }
-    // Without displacement only Hips carries a position: 6 + 3 * (joints - 1) values.
-    return with_disp ? body / 6 : (body >= 6 ? (body - 3) / 3 : 0);
+    return layout().joint_count(data_count);
 }
 
 int BvhFrame::value_offset(int bone) const {
-    int ref = reference_values(*this);
-    if (with_disp) {
-        return ref + 6 * bone;
-    }
-    return bone == 0 ? ref : ref + 3 + 3 * bone;
+    return layout().offset(bone);
 }
 
 bool BvhFrame::has_position(int bone) const {
-    return bone >= 0 && bone < joint_count() && (bone == 0 || with_disp);
+    return bone >= 0 && bone < joint_count() && layout().has_position(bone);
 }
 
 glm::vec3 BvhFrame::position(int bone) const {
@@ -41,8 +26,7 @@ glm::vec3 BvhFrame::euler(int bone) const {
     if (bone < 0 || bone >= joint_count()) {
         return glm::vec3(0);
     }
-    int at = value_offset(bone) + (has_position(bone) ? 3 : 0);
-    const float* v = values.data() + at;
+    const float* v = values.data() + layout().rotation_offset(bone);
     return {v[0], v[1], v[2]};
 }
 
@@ -54,12 +38,11 @@ glm::quat BvhFrame::rotation(int bone, RotationOrder order) const {
 }
 
 void BvhFrame::rotations(glm::quat* out, int count, RotationOrder order) const {
-    const int joints = joint_count();
+    const BvhLayout l = layout();
+    const int joints = l.joint_count(data_count);
     const int n = count < joints ? count : joints;
-    const float* v = values.data() + (with_ref ? 6 : 0);
     for (int bone = 0; bone < n; ++bone) {
-        // Hips always carries a position; the others only with displacement.
-        const float* e = v + (with_disp ? 6 * bone + 3 : (bone == 0 ? 3 : 3 + 3 * bone));
+        const float* e = values.data() + l.rotation_offset(bone);
         out[bone] = euler_to_quat(glm::vec3(e[0], e[1], e[2]), order);
     }
     for (int bone = n < 0 ? 0 : n; bone < count; ++bone) {

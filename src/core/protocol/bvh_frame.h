@@ -3,6 +3,7 @@
 #pragma once
 
 #include "avatar_name.h"
+#include "bvh_layout.h"
 #include "frame_kind.h"
 #include "gen_c_sections.h"
 #include "rotation_order.h"
@@ -36,8 +37,9 @@ struct BvhFrame {
     std::array<float, kMaxBvhValues> values{};
     GenCSections gen_c; // generation C only: rigid bodies (props) and grounding; empty otherwise
 
-    // Per-bone accessors over the value layout (180/186/354/360, docs/protocol.md §2.5).
-    // Bones are 0..joint_count()-1 in the order of bone_table().
+    // The value layout these flags select (180/186/354/360 values, docs/protocol.md §2.5).
+    BvhLayout layout() const { return {with_disp, with_ref}; }
+    // Per-bone accessors over that layout. Bones are 0..joint_count()-1 in the order of bone_table().
     int joint_count() const;
     bool has_position(int bone) const;  // Hips always; others only with_disp
     glm::vec3 position(int bone) const; // cm, Axis space; zero when absent

@@ -17,12 +17,6 @@ bool fail(std::string* error, const char* message) {
     return false;
 }
 
-// The four layouts of docs/protocol.md §2.5; any other count is taken as rotations only.
-void infer_layout(int count, bool& with_disp, bool& with_ref) {
-    with_disp = count == 354 || count == 360;
-    with_ref = count == 186 || count == 360;
-}
-
 } // namespace
 
 bool decode_bvh_string(const uint8_t* data, size_t size, BvhFrame& out, std::string* error) {
@@ -91,7 +85,9 @@ bool decode_bvh_string(const uint8_t* data, size_t size, BvhFrame& out, std::str
     out.generation = HeaderGeneration::None;
     out.version = Version{};
     out.data_count = uint16_t(count);
-    infer_layout(count, out.with_disp, out.with_ref);
+    const BvhLayout layout = BvhLayout::from_value_count(count); // string frames carry no flags
+    out.with_disp = layout.with_disp;
+    out.with_ref = layout.with_ref;
     out.avatar_index = index;
     out.avatar_name.assign(name_text);
     out.frame_index = 0;

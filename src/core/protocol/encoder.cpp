@@ -33,10 +33,7 @@ struct BodyWriter {
 } // namespace
 
 int bvh_value_count(int joints, bool with_disp, bool with_ref) {
-    if (joints <= 0) {
-        return with_ref ? 6 : 0;
-    }
-    return (with_ref ? 6 : 0) + (with_disp ? 6 * joints : 6 + 3 * (joints - 1));
+    return BvhLayout{with_disp, with_ref}.value_count(joints);
 }
 
 void encode_bvh(const BvhFrame& frame, std::vector<uint8_t>& out) {

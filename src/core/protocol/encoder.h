@@ -16,7 +16,7 @@ void encode_bvh_string(const BvhFrame& frame, std::vector<uint8_t>& out, bool cr
 void encode_calc(const CalcFrame& frame, std::vector<uint8_t>& out);
 void encode_calc_legacy(const LegacyCalcFrame& frame, std::vector<uint8_t>& out);
 
-// Fills data_count/with_disp/with_ref-consistent value slots. Helpers for building frames.
+// The DataCount of `joints` joints in that layout (BvhLayout::value_count). For building frames.
 int bvh_value_count(int joints, bool with_disp, bool with_ref);
 
 } // namespace axis

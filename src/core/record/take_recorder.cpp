@@ -260,7 +260,6 @@ bool TakeRecorder::target_to_bvh(BvhFile& out, double frame_time_s, std::string*
         return fail("BVH needs a rig with exactly one root bone (this one has " + std::to_string(roots) +
                     ")");
     }
-    const std::string_view order = to_string(kDefaultRotationOrder);
     const auto default_order = kDefaultRotationOrder;
     out = BvhFile{};
     std::vector<bool> six(static_cast<size_t>(bones));
@@ -270,12 +269,7 @@ bool TakeRecorder::target_to_bvh(BvhFile& out, double frame_time_s, std::string*
         j.parent = target_.parents[size_t(b)];
         j.offset = godot_to_axis_position(target_.rests[size_t(b)].position);
         six[size_t(b)] = j.parent < 0 || !raw_.tracks[size_t(b)].position.empty();
-        if (six[size_t(b)]) {
-            j.channels = {BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition};
-        }
-        for (char c : order) {
-            j.channels.push_back(BvhChannel(int(BvhChannel::Xrotation) + (c - 'X')));
-        }
+        j.channels = axis_joint_channels(six[size_t(b)], default_order);
         out.joints.push_back(std::move(j));
     }
     out.frame_count = frames_;
@@ -308,11 +302,7 @@ bool TakeRecorder::to_bvh(BvhFile& out, double frame_time_s, std::string* error)
     }
     const BoneTable& table = bone_table(source_.kind);
     out = BvhFile{};
-    std::string_view order = to_string(source_.order);
-    std::vector<BvhChannel> channels = {BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition};
-    for (char c : order) {
-        channels.push_back(BvhChannel(int(BvhChannel::Xrotation) + (c - 'X')));
-    }
+    const std::vector<BvhChannel> channels = axis_joint_channels(true, source_.order);
     // The bone table is in depth-first order, which is what BVH files need.
     for (int b = 0; b < kBoneCount; ++b) {
         BvhJoint j;

@@ -54,42 +54,6 @@ void pose_from_frame(const SourceSkeleton& skeleton, const BvhFrame& frame, Sour
     forward_kinematics(skeleton, out);
 }
 
-namespace {
-
-// Column of the first channel, whether the joint has X/Y/Z position channels first, and the rotation
-// order its rotation channels spell. False for any other layout.
-bool joint_layout(const BvhJoint& j, bool& has_position, RotationOrder& order) {
-    size_t r = 0;
-    if (j.channels.size() == 6) {
-        if (j.channels[0] != BvhChannel::Xposition || j.channels[1] != BvhChannel::Yposition ||
-            j.channels[2] != BvhChannel::Zposition) {
-            return false;
-        }
-        has_position = true;
-        r = 3;
-    } else if (j.channels.size() == 3) {
-        has_position = false;
-    } else {
-        return false;
-    }
-    char letters[3];
-    for (int k = 0; k < 3; ++k) {
-        BvhChannel c = j.channels[r + size_t(k)];
-        if (c < BvhChannel::Xrotation) {
-            return false;
-        }
-        letters[k] = char('X' + (int(c) - int(BvhChannel::Xrotation)));
-    }
-    auto o = parse_rotation_order(std::string_view(letters, 3));
-    if (!o) {
-        return false;
-    }
-    order = *o;
-    return true;
-}
-
-} // namespace
-
 bool pose_from_bvh_row(const SourceSkeleton& skeleton, const BvhFile& file, int frame, SourcePose& out,
                        OffsetSource offsets) {
     if (frame < 0 || frame >= file.frame_count) {
@@ -103,7 +67,7 @@ bool pose_from_bvh_row(const SourceSkeleton& skeleton, const BvhFile& file, int 
         bool has_pos = false;
         RotationOrder order = skeleton.order;
         if (b >= 0) {
-            if (!joint_layout(j, has_pos, order) || (b == 0 && !has_pos)) {
+            if (!parse_axis_joint_channels(j.channels, has_pos, order) || (b == 0 && !has_pos)) {
                 return false;
             }
             seen[size_t(b)] = true;

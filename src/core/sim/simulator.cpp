@@ -67,29 +67,6 @@ Timecode timecode_at(double seconds) {
     return t;
 }
 
-// Which rotation order a BVH joint's rotation channels spell.
-bool channel_order(const std::vector<BvhChannel>& channels, RotationOrder& out) {
-    char axes[4] = {};
-    int n = 0;
-    for (BvhChannel c : channels) {
-        if (c == BvhChannel::Xrotation || c == BvhChannel::Yrotation || c == BvhChannel::Zrotation) {
-            if (n < 3) {
-                axes[n] = c == BvhChannel::Xrotation ? 'X' : c == BvhChannel::Yrotation ? 'Y' : 'Z';
-            }
-            ++n;
-        }
-    }
-    if (n != 3) {
-        return false;
-    }
-    auto order = parse_rotation_order(axes);
-    if (!order) {
-        return false;
-    }
-    out = *order;
-    return true;
-}
-
 } // namespace
 
 struct Simulator::Impl {
@@ -209,27 +186,25 @@ struct Simulator::Impl {
         }
         out.with_disp = cfg.with_disp;
         out.with_ref = cfg.with_ref;
-        out.data_count = uint16_t(bvh_value_count(kBoneCount, cfg.with_disp, cfg.with_ref));
+        out.data_count = uint16_t(out.layout().value_count(kBoneCount));
         out.avatar_index = uint32_t(avatar);
         out.avatar_name.assign(names[size_t(avatar)]);
         out.frame_index = out.kind == FrameKind::BvhString ? 0 : cfg.first_frame_index + uint32_t(t);
-        int k = 0;
-        if (cfg.with_ref) {
-            for (int i = 0; i < 6; ++i) {
-                out.values[size_t(k++)] = 0;
-            }
-        }
+        // The reference node stays at zero (values are zeroed above).
+        const BvhLayout layout = out.layout();
         for (int b = 0; b < kBoneCount; ++b) {
-            if (b == 0 || cfg.with_disp) {
+            if (layout.has_position(b)) {
                 const glm::vec3& o = p.offset[size_t(b)];
-                out.values[size_t(k++)] = o.x;
-                out.values[size_t(k++)] = o.y;
-                out.values[size_t(k++)] = o.z;
+                float* v = out.values.data() + layout.offset(b);
+                v[0] = o.x;
+                v[1] = o.y;
+                v[2] = o.z;
             }
-            glm::vec3 e = quat_to_euler(p.rotation[size_t(b)], cfg.rotation_order);
-            out.values[size_t(k++)] = e.x;
-            out.values[size_t(k++)] = e.y;
-            out.values[size_t(k++)] = e.z;
+            const glm::vec3 e = quat_to_euler(p.rotation[size_t(b)], cfg.rotation_order);
+            float* v = out.values.data() + layout.rotation_offset(b);
+            v[0] = e.x;
+            v[1] = e.y;
+            v[2] = e.z;
         }
     }
 
@@ -394,7 +369,7 @@ bool Simulator::open(const SimulatorConfig& config, std::string* error) {
             d.file_first_channel[size_t(b)] = j >= 0 ? first_channel[size_t(j)] : 0;
             if (j >= 0) {
                 ++found;
-                channel_order(d.file.joints[size_t(j)].channels, d.file_order[size_t(b)]);
+                rotation_channel_order(d.file.joints[size_t(j)].channels, d.file_order[size_t(b)]);
             }
         }
         if (found == 0 || d.file_joint[0] < 0) {
