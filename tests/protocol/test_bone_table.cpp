@@ -103,6 +103,13 @@ TEST_CASE("Axis Studio bone table matches docs/protocol.md §5.1") {
     }
     CHECK(t.rest_offsets[0].y == doctest::Approx(91.43f));
     CHECK(t.rest_offsets[1].x == doctest::Approx(-9.25f));
+    // The left arm, which bone_table.cpp mirrors from the right: by hand from PNS.bvh.
+    CHECK(t.names[36] == "LeftShoulder");
+    CHECK(t.names[51] == "LeftInHandRing");
+    CHECK(t.parents[37] == 36);
+    CHECK(t.parents[51] == 39);
+    CHECK(t.rest_offsets[40] == glm::vec3(2.489f, 0.19f, 3.121f));
+    CHECK(t.rest_offsets[51] == glm::vec3(3.365f, 0.538f, -0.129f));
     CHECK(find_bone(SkeletonKind::AxisStudio, "Neck1") == 11);
     CHECK(find_bone(SkeletonKind::AxisStudio, "Spine3") == -1);
     CHECK(find_bone(SkeletonKind::AxisStudio, "LeftHand") == 39);

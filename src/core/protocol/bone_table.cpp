@@ -1,5 +1,7 @@
 #include "bone_table.h"
 
+#include <string>
+
 namespace axis {
 
 namespace {
@@ -11,11 +13,11 @@ struct BoneRow {
     glm::vec3 rest_offset;
 };
 
-// Rest offsets: the Axis Studio PNS template and the Axis Neuron "PN Pro" template
-// (neuron_mocap_live-blender ops/armature/PNS.bvh and PN Pro.bvh), in cm. They are constants here
-// so that the core does not depend on any data file at run time. constexpr: constant-initialised,
-// so other translation units' static initialisers may read them.
-constexpr BoneRow kAxisStudio[kBoneCount] = {
+// Axis Studio, joints 0-35 (Hips to the right little finger; the left arm is mirrored from the
+// right below). Rest offsets in cm from the Axis Studio PNS template (neuron_mocap_live-blender
+// ops/armature/PNS.bvh); Axis Neuron's "PN Pro" template (PN Pro.bvh) is the delta further down.
+// Constants here so that the core does not depend on any data file at run time.
+constexpr BoneRow kAxisStudio[] = {
     {"Hips", -1, {0.0f, 91.43f, 0.0f}},
     {"RightUpLeg", 0, {-9.25f, 0.0f, 0.0f}},
     {"RightLeg", 1, {0.0f, -41.87f, 0.0f}},
@@ -52,29 +54,6 @@ constexpr BoneRow kAxisStudio[kBoneCount] = {
     {"RightHandPinky1", 32, {-4.141f, -0.022f, -1.091f}},
     {"RightHandPinky2", 33, {-2.757f, 0.0f, 0.0f}},
     {"RightHandPinky3", 34, {-1.742f, 0.0f, 0.0f}},
-    {"LeftShoulder", 9, {2.792f, 12.843f, 0.0f}},
-    {"LeftArm", 36, {13.208f, 0.0f, 0.0f}},
-    {"LeftForeArm", 37, {26.5f, 0.0f, 0.0f}},
-    {"LeftHand", 38, {26.0f, 0.0f, 0.0f}},
-    {"LeftHandThumb1", 39, {2.489f, 0.19f, 3.121f}},
-    {"LeftHandThumb2", 40, {3.683f, 0.0f, 0.0f}},
-    {"LeftHandThumb3", 41, {2.558f, 0.0f, 0.0f}},
-    {"LeftInHandIndex", 39, {3.224f, 0.508f, 1.978f}},
-    {"LeftHandIndex1", 43, {5.217f, -0.091f, 0.999f}},
-    {"LeftHandIndex2", 44, {3.619f, 0.0f, 0.0f}},
-    {"LeftHandIndex3", 45, {2.052f, 0.0f, 0.0f}},
-    {"LeftInHandMiddle", 39, {3.382f, 0.517f, 0.757f}},
-    {"LeftHandMiddle1", 47, {5.174f, -0.084f, 0.314f}},
-    {"LeftHandMiddle2", 48, {3.949f, 0.0f, 0.0f}},
-    {"LeftHandMiddle3", 49, {2.476f, 0.0f, 0.0f}},
-    {"LeftInHandRing", 39, {3.365f, 0.538f, -0.129f}},
-    {"LeftHandRing1", 51, {4.635f, -0.022f, -0.479f}},
-    {"LeftHandRing2", 52, {3.442f, 0.0f, 0.0f}},
-    {"LeftHandRing3", 53, {2.388f, 0.0f, 0.0f}},
-    {"LeftInHandPinky", 39, {3.161f, 0.469f, -1.202f}},
-    {"LeftHandPinky1", 55, {4.141f, -0.022f, -1.091f}},
-    {"LeftHandPinky2", 56, {2.757f, 0.0f, 0.0f}},
-    {"LeftHandPinky3", 57, {1.742f, 0.0f, 0.0f}},
 };
 
 // Axis Neuron differs from Axis Studio only in the chain from Spine to the shoulders
@@ -102,10 +81,35 @@ void set_row(BoneTable& table, int bone, const BoneRow& row) {
     table.rest_offsets[size_t(bone)] = row.rest_offset;
 }
 
+// The left arm (36-58, shoulder to little finger) is the mirror image of the right arm (13-35),
+// as in both templates: the same joints in the same order, "Left" for "Right", x negated, and
+// parents 23 further on except the shoulder's, which both share.
+constexpr int kRightArm = 13, kLeftArm = 36, kArmJoints = kLeftArm - kRightArm;
+static_assert(sizeof kAxisStudio / sizeof kAxisStudio[0] == size_t(kLeftArm), "rows up to the left arm");
+static_assert(kLeftArm + kArmJoints == kBoneCount, "the left arm ends the table");
+
+BoneRow mirrored_left(int right_bone) {
+    static const std::array<std::string, kArmJoints> names = [] {
+        std::array<std::string, kArmJoints> out;
+        for (int k = 0; k < kArmJoints; ++k) {
+            out[size_t(k)] = "Left" + std::string(kAxisStudio[kRightArm + k].name.substr(5)); // after "Right"
+        }
+        return out;
+    }();
+    const BoneRow& right = kAxisStudio[right_bone];
+    const glm::vec3& o = right.rest_offset;
+    return {names[size_t(right_bone - kRightArm)],
+            right.parent < kRightArm ? right.parent : right.parent + kArmJoints,
+            {-o.x, o.y, o.z}};
+}
+
 BoneTable make_axis_studio() {
     BoneTable table{SkeletonKind::AxisStudio, {}, {}, {}};
-    for (int b = 0; b < kBoneCount; ++b) {
+    for (int b = 0; b < kLeftArm; ++b) {
         set_row(table, b, kAxisStudio[b]);
+    }
+    for (int k = 0; k < kArmJoints; ++k) {
+        set_row(table, kLeftArm + k, mirrored_left(kRightArm + k));
     }
     return table;
 }
