@@ -1,5 +1,6 @@
 // Protocol benchmarks (group "protocol"): framing + decoding against a memcpy of the same bytes.
 #include "bench.h"
+#include "bench_sample_frame.h"
 
 #include "core/protocol/adversarial_input.h"
 #include "core/protocol/bone_table.h"
@@ -13,22 +14,6 @@
 namespace axis::cli {
 
 namespace {
-
-BvhFrame sample_bvh() {
-    BvhFrame f;
-    f.version = kVersionAxisStudio;
-    f.with_disp = true;
-    f.avatar_name.assign("chr00");
-    f.data_count = uint16_t(bvh_value_count(kBoneCount, true, false));
-    const BoneTable& t = bone_table(SkeletonKind::AxisStudio);
-    for (int j = 0; j < kBoneCount; ++j) {
-        for (int k = 0; k < 3; ++k) {
-            f.values[size_t(6 * j + k)] = t.rest_offsets[size_t(j)][k];
-            f.values[size_t(6 * j + 3 + k)] = float((j * 7 + k * 13) % 90) - 45.0f;
-        }
-    }
-    return f;
-}
 
 double memcpy_ns(size_t bytes, double seconds) {
     std::vector<uint8_t> src(bytes, 0x5A), dst(bytes);
@@ -47,7 +32,7 @@ void run(std::vector<BenchResult>& out, bool quick) {
     RawFrame raw;
 
     std::vector<uint8_t> bvh;
-    encode_bvh(sample_bvh(), bvh);
+    encode_bvh(sample_bvh_frame(), bvh);
     const double memcpy_bvh = memcpy_ns(bvh.size(), seconds);
     {
         double ns = measure_ns(
@@ -79,7 +64,7 @@ void run(std::vector<BenchResult>& out, bool quick) {
     }
     {
         std::vector<uint8_t> text;
-        encode_bvh_string(sample_bvh(), text);
+        encode_bvh_string(sample_bvh_frame(), text);
         double ns = measure_ns(
             [&] {
                 framer->feed(text.data(), text.size());

@@ -2,6 +2,7 @@
 // humanoid, the One-Euro pose filter, the interpolation buffer and key reduction, each against a
 // same-process baseline.
 #include "bench.h"
+#include "bench_sample_frame.h"
 
 #include "core/record/key_reduction.h"
 #include "core/retarget/auto_map.h"
@@ -17,20 +18,6 @@
 namespace axis::cli {
 
 namespace {
-
-BvhFrame sample_frame() {
-    BvhFrame f;
-    f.with_disp = true;
-    f.data_count = 354;
-    const BoneTable& t = bone_table(SkeletonKind::AxisStudio);
-    for (int j = 0; j < kBoneCount; ++j) {
-        for (int k = 0; k < 3; ++k) {
-            f.values[size_t(6 * j + k)] = t.rest_offsets[size_t(j)][k];
-            f.values[size_t(6 * j + 3 + k)] = float((j * 7 + k * 13) % 90) - 45.0f;
-        }
-    }
-    return f;
-}
 
 // SkeletonProfileHumanoid's 56 bones plus 9 extras (twists, toe ends) = 65, with non-trivial rests.
 TargetSkeleton humanoid65() {
@@ -79,7 +66,7 @@ TargetSkeleton humanoid65() {
 void bench_retarget(std::vector<BenchResult>& out, bool quick) {
     const double secs = quick ? 0.02 : 0.1;
     const SourceSkeleton source = SourceSkeleton::standard(SkeletonKind::AxisStudio);
-    const BvhFrame frame = sample_frame();
+    const BvhFrame frame = sample_bvh_frame();
     auto pose = std::make_unique<SourcePose>();
     pose_from_frame(source, frame, *pose);
 
