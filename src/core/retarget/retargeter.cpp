@@ -244,8 +244,7 @@ void Retargeter::retarget(const SourcePose& source, TargetPose& out, UndrivenBon
             if (j == hips_target_) {
                 global.position = reference_.global[size_t(j)].position + hips_motion + floor;
             } else {
-                global.position =
-                    compose_position(parent.rotation, parent.position, parent.scale, ref_local.position);
+                global.position = parent.position + parent.rotation * (parent.scale * ref_local.position);
             }
         }
         const glm::quat parent_inv = glm::conjugate(parent.rotation);
