@@ -277,7 +277,8 @@ void Retargeter::retarget(const SourcePose& source, TargetPose& out, UndrivenBon
                 global.position = reference_.global[size_t(j)].position + hips_motion + floor;
             } else {
                 // Only the rotation is driven: the local position stays, the global one follows.
-                global.position = parent.position + parent.rotation * (parent.scale * ref_local.position);
+                global.position =
+                    compose_position(parent.rotation, parent.position, parent.scale, ref_local.position);
                 local.position = ref_local.position;
             }
         }
