@@ -62,9 +62,21 @@ func _ready() -> void:
 	(%RescanButton as Button).pressed.connect(refresh_scene)
 	_simulate_check.toggled.connect(_on_simulate_toggled)
 	_connect_button.pressed.connect(_on_connect_pressed)
+	# Fixed columns as wide as their title or their widest value (a 120 Hz avatar's "120.0" was
+	# clipped to "1" at the title's width), whatever the editor's font and scale.
+	var font := _avatar_tree.get_theme_font(&"font")
+	var font_size := _avatar_tree.get_theme_font_size(&"font_size")
+	var titles: Array[String] = ["#", "Avatar", "fps", "latency ms", "missing"]
+	var widest: Array[String] = ["00", "", "000.0", "000.0", "00000"]
 	for c in 5:
-		_avatar_tree.set_column_title(c, ["#", "Avatar", "fps", "latency ms", "missing"][c])
+		_avatar_tree.set_column_title(c, titles[c])
 		_avatar_tree.set_column_expand(c, c == 1)
+		if c != 1:
+			var width := maxf(
+				font.get_string_size(titles[c], HORIZONTAL_ALIGNMENT_LEFT, -1, font_size).x,
+				font.get_string_size(widest[c], HORIZONTAL_ALIGNMENT_LEFT, -1, font_size).x
+			)
+			_avatar_tree.set_column_custom_minimum_width(c, ceili(width) + 16)
 	_bvh_check.toggled.connect(func(on: bool) -> void: session.export_bvh = on)
 	_record_button.pressed.connect(_on_record_pressed)
 	_play_button.pressed.connect(_on_play_pressed)
