@@ -4,6 +4,7 @@
 #include "bind_macros.h"
 #include "core/net/frame_info.h"
 #include "godot_conversions.h"
+#include "node_path_target.h"
 
 #include <godot_cpp/classes/skeleton3d.hpp>
 #include <godot_cpp/core/class_db.hpp>
@@ -39,16 +40,13 @@ void AxisMocapModifier3D::set_mocap_skeleton(const Ref<MocapSkeleton>& p_skeleto
 }
 
 AxisMocapReceiver* AxisMocapModifier3D::find_receiver() const {
-    if (receiver_path.is_empty() || !is_inside_tree()) {
-        return nullptr;
-    }
     // Resolving the path walks the tree by name; once per tree entry (or path change) is enough.
-    // The ObjectID check catches a freed receiver; a receiver moved elsewhere in the tree keeps
-    // being used, as Godot's own NodePath properties (RemoteTransform3D) do.
-    if (receiver_cache.is_valid() && ObjectDB::get_instance(receiver_cache) != nullptr) {
+    // A path change clears the cache. The ObjectID check catches a freed receiver; a receiver moved
+    // elsewhere in the tree keeps being used, as Godot's own NodePath properties (RemoteTransform3D) do.
+    if (receiver_cache.is_valid() && is_inside_tree() && ObjectDB::get_instance(receiver_cache) != nullptr) {
         return receiver_cached;
     }
-    receiver_cached = Object::cast_to<AxisMocapReceiver>(get_node_or_null(receiver_path));
+    receiver_cached = axis_godot::node_path_target<AxisMocapReceiver>(*this, receiver_path);
     receiver_cache = receiver_cached ? ObjectID(receiver_cached->get_instance_id()) : ObjectID();
     return receiver_cached;
 }

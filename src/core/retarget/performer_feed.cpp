@@ -108,18 +108,15 @@ const PerformerFrame* PerformerFeed::latest(Receiver& receiver, int64_t avatar) 
     case LatestPosed::Unchanged:
         return &live.frame;
     case LatestPosed::Posed:
-        posed_->info.avatar_index = uint32_t(avatar);
         set_identity(posed_->info.kind, posed_->frame_index, posed_->timecode, posed_->info, live.frame);
         ++decodes_;
-        break;
+        live.valid = true;
+        return &live.frame;
     case LatestPosed::Raw:
         // Decoded with another skeleton (or before the receiver had this one): decode it here.
-        posed_->info.avatar_index = uint32_t(avatar);
-        decode(*scratch_, posed_->info, live.frame);
-        break;
+        return offer_latest(*scratch_, posed_->info);
     }
-    live.valid = true;
-    return &live.frame;
+    return nullptr;
 }
 
 int PerformerFeed::open_tap(uint32_t avatar) {

@@ -83,6 +83,7 @@ bool Retargeter::setup(const SourceSkeleton& source, const TargetSkeleton& targe
 
 void Retargeter::set_settings(const RetargetSettings& settings) {
     settings_ = settings;
+    refresh_given_reads(); // masks and root motion decide what is driven
     refresh_frame();
 }
 
@@ -113,7 +114,6 @@ void Retargeter::set_model_transform(const BoneTransform& skeleton_to_model) {
 void Retargeter::refresh_frame() {
     rig_frame_ =
         detect_rig_frame(target_, rest_, mapping_, source_.kind, model_transform_, settings_.rig_frame);
-    refresh_given_reads();
     refresh_reference();
 }
 
