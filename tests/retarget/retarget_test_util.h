@@ -6,6 +6,8 @@
 
 #include "support/shared_data.h"
 
+#include <doctest/doctest.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <glm/gtc/constants.hpp>
@@ -60,6 +62,17 @@ inline SourcePose random_pose(const SourceSkeleton& s, std::mt19937& rng, float 
     p.local_position[0] += glm::vec3(u(rng), u(rng) * 0.3f, u(rng));
     forward_kinematics(s, p);
     return p;
+}
+
+// The rig's rest pose in skeleton space: forward_kinematics() of its rests.
+inline TargetPose rest_pose(const TargetSkeleton& t) {
+    std::vector<int> order;
+    REQUIRE(t.processing_order(order));
+    TargetPose pose;
+    pose.resize(t.size());
+    pose.local = t.rests;
+    forward_kinematics(t, order, pose);
+    return pose;
 }
 
 inline bool file_exists(const std::string& p) {

@@ -29,17 +29,6 @@ glm::mat4 global_matrix(const std::vector<int>& parents, const std::vector<BoneT
                : global_matrix(parents, local, parents[size_t(j)]) * matrix(local[size_t(j)]);
 }
 
-// The rig's rests through forward_kinematics() (and so compose_chain()).
-TargetPose rest_pose(const TargetSkeleton& t) {
-    std::vector<int> order;
-    REQUIRE(t.processing_order(order));
-    TargetPose pose;
-    pose.resize(t.size());
-    pose.local = t.rests;
-    forward_kinematics(t, order, pose);
-    return pose;
-}
-
 } // namespace
 
 TEST_CASE("compose_chain: a rig whose parents come after their children, with uniform scales") {
@@ -55,7 +44,7 @@ TEST_CASE("compose_chain: a rig whose parents come after their children, with un
         rest.scale = glm::vec3(1.5f + 0.25f * float(i));
         t.add_bone("b" + std::to_string(i), parents[i], rest);
     }
-    const TargetPose pose = rest_pose(t);
+    const TargetPose pose = test::rest_pose(t);
     for (int j = 0; j < t.size(); ++j) {
         CAPTURE(j);
         const glm::mat4 m = global_matrix(t.parents, t.rests, j);
@@ -92,7 +81,7 @@ TEST_CASE("the source pose, the simulator's pose and the target rig share one FK
         std::array<glm::quat, kBoneCount> rot;
         std::array<glm::vec3, kBoneCount> pos;
         sim.global(table, rot, pos);
-        const TargetPose target = rest_pose(rig);
+        const TargetPose target = test::rest_pose(rig);
         for (int b = 0; b < kBoneCount; ++b) {
             CAPTURE(b);
             const glm::mat4 m = global_matrix(rig.parents, rig.rests, b);

@@ -75,12 +75,9 @@ TEST_CASE("retarget: any rest orientation (random rest rotation on every bone) g
     TargetSkeleton t = copy_of_source(s, &rests);
     Retargeter rt;
     REQUIRE(rt.setup(s, t, identity_mapping(t, s.kind)));
-    TargetPose rest_pose;
-    rest_pose.resize(t.size());
-    rest_pose.local = t.rests;
+    const TargetPose rest = rest_pose(t);
     std::vector<int> order;
     REQUIRE(t.processing_order(order));
-    forward_kinematics(t, order, rest_pose);
     TargetPose out;
     out.resize(t.size());
     float max_pos = 0, max_dir = 0, max_rot = 0;
@@ -102,8 +99,7 @@ TEST_CASE("retarget: any rest orientation (random rest rotation on every bone) g
                     max_dir, glm::degrees(std::atan2(glm::length(glm::cross(dt, ds)), glm::dot(dt, ds))));
             }
             // World rotation relative to the bone's rest equals the source's world rotation.
-            glm::quat delta =
-                fk.global[size_t(b)].rotation * glm::inverse(rest_pose.global[size_t(b)].rotation);
+            glm::quat delta = fk.global[size_t(b)].rotation * glm::inverse(rest.global[size_t(b)].rotation);
             max_rot = std::max(max_rot, angle_deg(delta, p.global_rotation[size_t(b)]));
         }
     }

@@ -68,13 +68,7 @@ bool load_rig(const std::string& name, RigFile& rig) {
 
 // The rig's rest pose in skeleton space (FK of the rests).
 TargetPose rest_pose(const RigFile& rig) {
-    std::vector<int> order;
-    REQUIRE(rig.target.processing_order(order));
-    TargetPose rest;
-    rest.resize(rig.target.size());
-    rest.local = rig.target.rests;
-    forward_kinematics(rig.target, order, rest);
-    return rest;
+    return test::rest_pose(rig.target);
 }
 
 struct PoseResult {

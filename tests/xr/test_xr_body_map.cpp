@@ -57,14 +57,8 @@ TargetSkeleton profile_rig(std::mt19937& rng) {
 
 // Global rest rotations of a rig.
 std::vector<glm::quat> global_rests(const TargetSkeleton& t) {
-    TargetPose pose;
-    pose.resize(t.size());
-    pose.local = t.rests;
-    std::vector<int> order;
-    REQUIRE(t.processing_order(order));
-    forward_kinematics(t, order, pose);
     std::vector<glm::quat> out;
-    for (const BoneTransform& g : pose.global) {
+    for (const BoneTransform& g : test::rest_pose(t).global) {
         out.push_back(g.rotation);
     }
     return out;
