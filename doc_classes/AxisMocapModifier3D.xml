@@ -28,7 +28,7 @@
 		<method name="get_process_time_usec" qualifiers="const">
 			<return type="float" />
 			<description>
-				This modifier's own main-thread time per skeleton update, in microseconds, averaged over about the last 60 updates: reading the shared pose, retargeting and setting the driven bones. The engine's own update of the skeleton's bones comes on top. Use it to see what driving a rig costs.
+				This modifier's own main-thread time per skeleton update, in microseconds, averaged over the last 64 updates: reading the shared pose, retargeting (unless the receiver's thread did it, see [member retarget_on_receive_thread]) and setting the driven bones. The engine's own update of the skeleton's bones comes on top. Use it to see what driving a rig costs.
 			</description>
 		</method>
 		<method name="has_pose" qualifiers="const">
@@ -51,11 +51,14 @@
 		<member name="mocap_skeleton" type="MocapSkeleton" setter="set_mocap_skeleton" getter="get_mocap_skeleton">
 			The bone map, retarget options and calibration for this rig.
 		</member>
+		<member name="receiver" type="NodePath" setter="set_receiver" getter="get_receiver" default="NodePath(&quot;&quot;)">
+			Path (relative to this node) of the [AxisMocapReceiver] to read frames from.
+		</member>
 		<member name="reset_undriven_bones" type="bool" setter="set_reset_undriven_bones" getter="get_reset_undriven_bones" default="false">
 			When on, bones the mapping does not drive (unmapped, or switched off by the [MocapSkeleton]'s [code]enable_*[/code] options) are set to the reference pose (the calibration's, else the rest) in every pass. When off (the default) they are not touched, so animations and other modifiers keep control of them.
 		</member>
-		<member name="receiver" type="NodePath" setter="set_receiver" getter="get_receiver" default="NodePath(&quot;&quot;)">
-			Path (relative to this node) of the [AxisMocapReceiver] to read frames from.
+		<member name="retarget_on_receive_thread" type="bool" setter="set_retarget_on_receive_thread" getter="get_retarget_on_receive_thread" default="true">
+			Retarget each stream frame on the [AxisMocapReceiver]'s own thread, right after it decodes the frame, so that the main thread only sets the bones (see [method get_process_time_usec]). It applies when the pose shown is the newest frame as it is ([member MocapSkeleton.interpolation_delay] is 0; [member MocapSkeleton.filter_enabled] then filters every stream frame on that thread) and the parts of the rig the retarget reads (the bones above the Hips, with [member reset_undriven_bones] off) have held still for a few passes; otherwise, and for a rig whose root an animation moves, the main thread retargets as before. The pose applied is the same either way. Turn it off to keep all the work on the main thread.
 		</member>
 	</members>
 	<signals>

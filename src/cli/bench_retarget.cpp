@@ -4,6 +4,7 @@
 #include "bench.h"
 #include "bench_sample_frame.h"
 
+#include "core/net/rig_table.h"
 #include "core/record/key_reduction.h"
 #include "core/retarget/auto_map.h"
 #include "core/retarget/interpolation_buffer.h"
@@ -108,6 +109,36 @@ void bench_retarget(std::vector<BenchResult>& out, bool quick) {
     out.push_back({"retarget_59_onto_65", rt_ns, "copy_59_transforms", copy_ns,
                    "\"target_us\":10,\"us\":" + std::to_string(rt_ns / 1000) +
                        ",\"mapped\":" + std::to_string(map.mapping.mapped_count())});
+
+    // The receive thread's work for rigs retargeted there (net/rig_table.h): four rigs on the
+    // frame's avatar, against four plain retargets.
+    {
+        RigTable table;
+        for (int i = 0; i < 4; ++i) {
+            auto job = std::make_shared<RigJob>();
+            job->pose_revision = 1;
+            job->retargeter = rt;
+            table.set_job(table.open(), std::move(job));
+        }
+        FrameInfo info;
+        double four_ns = measure_ns(
+            [&] {
+                for (int i = 0; i < 4; ++i) {
+                    rt.retarget(*pose, tp);
+                    do_not_optimize(tp.local[64].rotation);
+                }
+            },
+            0, secs);
+        double table_ns = measure_ns(
+            [&] {
+                ++info.sequence;
+                table.run(info, 0, 1, source, *pose);
+                do_not_optimize(info.sequence);
+            },
+            0, secs);
+        out.push_back({"rig_table_run_4_rigs", table_ns, "retarget_59_onto_65_x4", four_ns,
+                       "\"overhead_us\":" + std::to_string((table_ns - four_ns) / 1000)});
+    }
 
     RetargetSettings all;
     all.mirror = true;

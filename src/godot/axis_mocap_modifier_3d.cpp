@@ -66,6 +66,7 @@ Transform3D AxisMocapModifier3D::skeleton_to_model(const Skeleton3D* p_skeleton)
 }
 
 void AxisMocapModifier3D::set_model_transform(const Transform3D& p_model) {
+    drop_rig_job(); // the job holds a copy of the retargeter
     configured_model_transform = p_model;
     rt.set_model_transform(axis_godot::to_core(p_model));
     detected_rig_frame = axis_godot::to_godot(rt.rig_frame().description);
@@ -92,6 +93,7 @@ bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver
     configured_mapping_revision = mocap_skeleton->get_revision();
     configured_source_revision = p_receiver->get_source_revision();
     ++setup_revision;
+    drop_rig_job();
 
     target = axis_godot::target_from_skeleton(*p_skeleton);
     source = p_receiver->source_skeleton();
@@ -107,21 +109,30 @@ bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver
         UtilityFunctions::push_warning("AxisMocapModifier3D: ", error);
     }
     set_model_transform(model);
-    axis::OneEuroParams filter_params;
+    filter_params = axis::OneEuroParams();
     filter_params.min_cutoff = float(mocap_skeleton->get_filter_min_cutoff());
     filter_params.beta = float(mocap_skeleton->get_filter_beta());
     stream.configure(filter_params, mocap_skeleton->get_filter_enabled(),
                      mocap_skeleton->get_interpolation_delay());
+    rig_given.resize(target.size());
     return true;
 }
 
 void AxisMocapModifier3D::_process_modification() {
     const int64_t start = axis::monotonic_ns();
     process_pose();
-    const double usec = double(axis::monotonic_ns() - start) * 1e-3;
-    // An exponential average (1/60 weight: about a second at 60 fps) keeps no history.
-    process_time_usec =
-        process_time_usec == 0.0 ? usec : process_time_usec + (usec - process_time_usec) / 60.0;
+    const int64_t ns = axis::monotonic_ns() - start;
+    // A window, not an exponential average: a setup pass (hundreds of µs) leaves it after
+    // kProcessWindow updates instead of lingering in the figure.
+    int64_t& slot = process_ns[size_t(process_updates % kProcessWindow)];
+    process_ns_sum += ns - slot;
+    slot = ns;
+    ++process_updates;
+}
+
+double AxisMocapModifier3D::get_process_time_usec() const {
+    const uint64_t count = std::min<uint64_t>(process_updates, kProcessWindow);
+    return count == 0 ? 0.0 : double(process_ns_sum) * 1e-3 / double(count);
 }
 
 void AxisMocapModifier3D::process_pose() {
@@ -144,6 +155,11 @@ void AxisMocapModifier3D::process_pose() {
         last_avatar = avatar;
         stream.reset();
         output_valid = false;
+        drop_rig_job();
+    }
+    if (drive_from_receive_thread(skeleton, receiver, avatar)) {
+        pose_applied_now();
+        return;
     }
     // Decoded once per stream frame by the receiver, for every consumer of this avatar.
     const axis::PerformerFrame* frame = receiver->shared_frame(avatar);
@@ -165,17 +181,102 @@ void AxisMocapModifier3D::process_pose() {
         double shown_time = 0.0;
         const axis::SourcePose& shown =
             stream.sample(source, double(axis::monotonic_ns()) * 1e-9, shown_time);
-        rt.retarget(shown, output,
-                    reset_undriven_bones ? axis::UndrivenBones::Reference : axis::UndrivenBones::Given);
+        rt.retarget(shown, output, undriven_bones());
         output_valid = true;
         output_setup = setup_revision;
     }
-    write_output(skeleton);
+    write_output(skeleton, output);
+    pose_applied_now();
+}
+
+void AxisMocapModifier3D::pose_applied_now() {
     pose_valid = true;
     // A ptrcall asking first is cheaper than a vararg emit that finds nobody (the usual case).
     if (has_connections(AXIS_NAME(pose_applied))) {
         emit_signal(AXIS_NAME(pose_applied));
     }
+}
+
+bool AxisMocapModifier3D::drive_from_receive_thread(Skeleton3D* p_skeleton, AxisMocapReceiver* p_receiver,
+                                                    int64_t p_avatar) {
+    if (!retarget_on_receive_thread || stream.delay() > 0 || p_avatar < 0 || p_avatar > int64_t(UINT32_MAX)) {
+        drop_rig_job(); // resampling at render time is the main thread's work
+        return false;
+    }
+    const axis::UndrivenBones undriven = undriven_bones();
+    if (rt.reads_given(undriven) &&
+        axis_godot::pose_from_skeleton(*p_skeleton, rt.given_reads(), rig_given)) {
+        drop_rig_job(); // the parts of the rig the job was made with moved (an animation, a script)
+        return false;
+    }
+    // A job is a copy of the retargeter (it allocates): only for a setup that held still a while,
+    // so that a rig whose root an animation moves every frame stays on the main thread's path.
+    if (rig_stable_frames < kRigStableFrames) {
+        ++rig_stable_frames;
+        return false;
+    }
+    if (rig_job_id == 0 && !hand_rig_job(p_receiver, p_avatar, undriven)) {
+        return false;
+    }
+    const axis::RigPose* pose = p_receiver->latest_rig_pose(rig_slot);
+    if (pose == nullptr) {
+        return false; // no frame retargeted by this job yet
+    }
+    write_output(p_skeleton, pose->pose);
+    return true;
+}
+
+bool AxisMocapModifier3D::hand_rig_job(AxisMocapReceiver* p_receiver, int64_t p_avatar,
+                                       axis::UndrivenBones p_undriven) {
+    if (rig_slot >= 0 && rig_receiver != ObjectID(p_receiver->get_instance_id())) {
+        release_rig();
+    }
+    if (rig_slot < 0) {
+        rig_slot = p_receiver->open_rig();
+        if (rig_slot < 0) {
+            return false; // every rig of the table is taken: the main thread does the work
+        }
+        rig_receiver = ObjectID(p_receiver->get_instance_id());
+    }
+    auto job = std::make_shared<axis::RigJob>();
+    job->avatar = uint32_t(p_avatar);
+    job->pose_revision = p_receiver->get_source_revision();
+    job->retargeter = rt;
+    job->undriven = p_undriven;
+    job->filter_enabled = stream.filter_enabled();
+    job->filter = filter_params;
+    if (rt.reads_given(p_undriven)) {
+        job->given = rig_given;
+    }
+    rig_job_id = p_receiver->set_rig_job(rig_slot, std::move(job));
+    rig_job_running = true;
+    return rig_job_id != 0;
+}
+
+void AxisMocapModifier3D::drop_rig_job() {
+    rig_job_id = 0;
+    rig_stable_frames = 0;
+    if (!rig_job_running) {
+        return;
+    }
+    rig_job_running = false;
+    // Stop the receive thread's work for it (once, not every frame the job stays dropped).
+    if (AxisMocapReceiver* receiver =
+            Object::cast_to<AxisMocapReceiver>(ObjectDB::get_instance(rig_receiver))) {
+        receiver->set_rig_job(rig_slot, nullptr);
+    }
+}
+
+void AxisMocapModifier3D::release_rig() {
+    drop_rig_job();
+    if (rig_slot >= 0) {
+        if (AxisMocapReceiver* receiver =
+                Object::cast_to<AxisMocapReceiver>(ObjectDB::get_instance(rig_receiver))) {
+            receiver->close_rig(rig_slot);
+        }
+    }
+    rig_slot = -1;
+    rig_receiver = ObjectID();
 }
 
 AxisMocapReceiver* AxisMocapModifier3D::followed_avatar(int64_t& r_avatar) const {
@@ -208,10 +309,10 @@ bool AxisMocapModifier3D::applied_pose(const axis::PerformerFrame& p_frame, axis
     return true;
 }
 
-void AxisMocapModifier3D::write_output(Skeleton3D* p_skeleton) {
-    const int count = target.size();
+void AxisMocapModifier3D::write_output(Skeleton3D* p_skeleton, const axis::TargetPose& p_pose) {
+    const int count = std::min(target.size(), int(p_pose.local.size()));
     for (int b = 0; b < count; ++b) {
-        const axis::BoneTransform& local = output.local[size_t(b)];
+        const axis::BoneTransform& local = p_pose.local[size_t(b)];
         if (rt.drives_rotation(b)) {
             p_skeleton->set_bone_pose_rotation(b, to_godot(local.rotation));
             if (rt.drives_position(b)) {
@@ -250,6 +351,7 @@ void AxisMocapModifier3D::_notification(int p_what) {
         pose_valid = false;
         output_valid = false;
         invalidate();
+        release_rig(); // the receive thread stops working for a rig out of the tree
     } else if (p_what == NOTIFICATION_ENTER_TREE) {
         update_configuration_warnings(); // the receiver path resolves only inside the tree
     }
@@ -267,6 +369,7 @@ void AxisMocapModifier3D::_bind_methods() {
     AXIS_BIND_PROPERTY(OBJECT, mocap_skeleton, "mocap_skeleton", PROPERTY_HINT_RESOURCE_TYPE,
                        "MocapSkeleton");
     AXIS_BIND_PROPERTY(BOOL, reset_undriven_bones, "reset");
+    AXIS_BIND_PROPERTY(BOOL, retarget_on_receive_thread, "enabled");
     ADD_PROPERTY(PropertyInfo(Variant::STRING, "detected_rig_frame", PROPERTY_HINT_NONE, "",
                               PROPERTY_USAGE_EDITOR | PROPERTY_USAGE_READ_ONLY),
                  "", "get_detected_rig_frame");

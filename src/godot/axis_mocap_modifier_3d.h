@@ -14,6 +14,8 @@
 #include <godot_cpp/classes/skeleton_modifier3d.hpp>
 #include <godot_cpp/variant/node_path.hpp>
 
+#include <array>
+
 namespace godot {
 
 class AxisMocapModifier3D : public SkeletonModifier3D {
@@ -35,16 +37,25 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
         }
         reset_undriven_bones = p_reset;
         output_valid = false; // the cached output was computed under the other policy
+        drop_rig_job();
     }
     bool get_reset_undriven_bones() const { return reset_undriven_bones; }
+    void set_retarget_on_receive_thread(bool p_enabled) {
+        if (retarget_on_receive_thread == p_enabled) {
+            return;
+        }
+        retarget_on_receive_thread = p_enabled;
+        drop_rig_job();
+    }
+    bool get_retarget_on_receive_thread() const { return retarget_on_receive_thread; }
     // The rig frame the retargeter uses, in words (read-only in the inspector).
     String get_detected_rig_frame() const { return detected_rig_frame; }
 
     bool calibrate();
     bool has_pose() const { return pose_valid; }
-    // Main thread: this modifier's own time per skeleton update, µs, averaged over about the
-    // last 60 updates (what driving this rig costs, without the engine's bone update).
-    double get_process_time_usec() const { return process_time_usec; }
+    // Main thread: this modifier's own time per skeleton update, µs, averaged over the last
+    // kProcessWindow updates (what driving this rig costs, without the engine's bone update).
+    double get_process_time_usec() const;
     AxisMocapReceiver* find_receiver() const;
 
     void _process_modification() override;
@@ -58,6 +69,8 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     bool applied_pose(const axis::PerformerFrame& p_frame, axis::AppliedPose& r_applied);
     // The receiver and avatar this modifier follows (resolved now), or nullptr / -1.
     AxisMocapReceiver* followed_avatar(int64_t& r_avatar) const;
+
+    ~AxisMocapModifier3D() override { release_rig(); }
 
   protected:
     static void _bind_methods();
@@ -73,7 +86,23 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     void set_model_transform(const Transform3D& p_model);
     // `output` onto the skeleton: the bones the mapping drives, and the others only when
     // reset_undriven_bones is on (else they keep what animations and earlier modifiers set).
-    void write_output(Skeleton3D* p_skeleton);
+    void write_output(Skeleton3D* p_skeleton, const axis::TargetPose& p_pose);
+    void pose_applied_now();
+    axis::UndrivenBones undriven_bones() const {
+        return reset_undriven_bones ? axis::UndrivenBones::Reference : axis::UndrivenBones::Given;
+    }
+
+    // Retargeting on the receive thread (core/net/rig_table.h): when the shown pose is each newest
+    // frame as it is (no interpolation delay) and the parts of the rig the retarget reads hold
+    // still, the receiver's thread retargets every frame and this pass only writes the bones.
+    // True when it did; false leaves the pass to the main thread's path.
+    bool drive_from_receive_thread(Skeleton3D* p_skeleton, AxisMocapReceiver* p_receiver, int64_t p_avatar);
+    // Hands a copy of the retargeter to the receiver (allocates); opens a rig there first.
+    bool hand_rig_job(AxisMocapReceiver* p_receiver, int64_t p_avatar, axis::UndrivenBones p_undriven);
+    // The job no longer matches the setup: the receive thread stops it, and a new one is handed
+    // once the setup has held still for kRigStableFrames passes.
+    void drop_rig_job();
+    void release_rig(); // and gives the rig back to its receiver's table
 
     NodePath receiver_path;
     mutable ObjectID receiver_cache; // find_receiver()'s last answer, while that node lives
@@ -83,6 +112,7 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     String avatar_name;
     Ref<MocapSkeleton> mocap_skeleton;
     bool reset_undriven_bones = false;
+    bool retarget_on_receive_thread = true;
     String detected_rig_frame;
     Transform3D configured_model_transform;
 
@@ -100,8 +130,21 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     axis::PoseStream stream; // per-rig filtering and render-time resampling of the shared pose
     axis::TargetPose output;
 
+    axis::OneEuroParams filter_params;
+
+    static constexpr int kRigStableFrames = 8;
+    ObjectID rig_receiver; // the receiver whose rig table holds rig_slot
+    int rig_slot = -1;
+    uint64_t rig_job_id = 0;      // the job handed for the current setup, 0 when none
+    bool rig_job_running = false; // a job was handed and not stopped since
+    int rig_stable_frames = 0;    // passes since the setup (or the parts below) last changed
+    axis::TargetPose rig_given;   // the rig's parts that retarget(Given) reads, as last seen
+
     int64_t last_avatar = -1;
-    double process_time_usec = 0.0;
+    static constexpr uint64_t kProcessWindow = 64;
+    std::array<int64_t, kProcessWindow> process_ns{};
+    int64_t process_ns_sum = 0;
+    uint64_t process_updates = 0;
     bool pose_valid = false;
     bool output_valid = false; // `output` is the retarget of the stream's current frame
     uint64_t output_setup = 0;

@@ -167,6 +167,7 @@ bool AxisMocapReceiver::start() {
     config.sim.rotation_order = axis::RotationOrder(int(rotation_order));
     // Recorders read every frame from here (through the feed's taps); drained every process.
     config.enable_record_queue = true;
+    config.rigs = rigs;
     config.sim.kind = simulator_packets == SIMULATOR_PACKETS_CALC         ? axis::SimPacketKind::Calc
                       : simulator_packets == SIMULATOR_PACKETS_BVH_STRING ? axis::SimPacketKind::String
                                                                           : axis::SimPacketKind::BvhB;
@@ -175,7 +176,8 @@ bool AxisMocapReceiver::start() {
 
     // A fresh core receiver per start: avatars, mailboxes and stats describe this session only.
     receiver = std::make_unique<axis::Receiver>();
-    feed.clear(); // sequences restart with the new session
+    feed.clear();                  // sequences restart with the new session
+    feed.hand_skeleton(*receiver); // rigs on the receive thread need poses before anyone asks
     calc_sequence.clear();
     was_connected = false;
     std::string error;
@@ -187,6 +189,11 @@ bool AxisMocapReceiver::start() {
     }
     set_process(true);
     return true;
+}
+
+uint64_t AxisMocapReceiver::set_rig_job(int p_rig, std::shared_ptr<const axis::RigJob> p_job) {
+    feed.hand_skeleton(*receiver);
+    return rigs->set_job(p_rig, std::move(p_job));
 }
 
 void AxisMocapReceiver::stop() {
@@ -457,6 +464,7 @@ Dictionary AxisMocapReceiver::get_stats() const {
     result["bound_port"] = int64_t(receiver->bound_port());
     result["pose_decodes"] = int64_t(feed.decode_count());
     result["main_thread_pose_decodes"] = int64_t(feed.local_decode_count());
+    result["receive_thread_retargets"] = int64_t(rigs->runs());
     return result;
 }
 

@@ -5,6 +5,7 @@
 #include "axis_mocap_xr_publisher.h"
 #include "configuration_warnings.h"
 #include "core/net/receiver.h"
+#include "core/net/rig_table.h"
 #include "core/retarget/performer_feed.h"
 #include "core/retarget/source_pose.h"
 #include "core/retarget/source_skeleton.h"
@@ -143,6 +144,14 @@ class AxisMocapReceiver : public Node {
     // The oldest frame of the tap not yet returned (pulls the record queue first), or nullptr.
     const axis::PerformerFrame* next_stream_frame(int p_tap);
 
+    // Retargeting on the receive thread (core/net/rig_table.h), for modifiers whose retarget needs
+    // only the stream. The table lives as long as this node, across start()/stop(). Main thread.
+    int open_rig() { return rigs->open(); }
+    void close_rig(int p_rig) { rigs->close(p_rig); }
+    // Also hands the source skeleton to a running receiver: the job's pose revision is the feed's.
+    uint64_t set_rig_job(int p_rig, std::shared_ptr<const axis::RigJob> p_job);
+    const axis::RigPose* latest_rig_pose(int p_rig) { return rigs->latest(p_rig); }
+
     AXIS_CONFIGURATION_WARNINGS(receiver_warnings)
 
   protected:
@@ -189,6 +198,7 @@ class AxisMocapReceiver : public Node {
 
     std::unique_ptr<axis::Receiver> receiver;
     mutable axis::PerformerFeed feed;
+    std::shared_ptr<axis::RigTable> rigs = std::make_shared<axis::RigTable>();
     AxisMocapXrPublisher xr_publisher;
     bool was_connected = false;
 

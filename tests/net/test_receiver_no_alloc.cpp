@@ -2,6 +2,9 @@
 // allocation (tests/support/alloc_counter.cpp); the counting window covers the receive path only:
 // network threads running, the main thread reading mailboxes like a game loop.
 #include "core/net/receiver.h"
+#include "core/net/rig_table.h"
+#include "core/protocol/bone_table.h"
+#include "core/retarget/auto_map.h"
 #include "core/sim/sim_server.h"
 #include "net/net_test_util.h"
 
@@ -122,4 +125,53 @@ TEST_CASE("no heap allocation per frame in steady state") {
             CHECK(n == 0);
         }
     }
+}
+
+TEST_CASE("no heap allocation per frame with rigs retargeted on the receive thread") {
+    const SourceSkeleton skeleton = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    ReceiverConfig rc;
+    rc.transport = Transport::Simulated;
+    rc.sim = sim(SimPacketKind::BvhB);
+    rc.rigs = std::make_shared<RigTable>();
+    Receiver rx;
+    rx.set_pose_skeleton(PoseSkeleton{1, skeleton});
+    // Two rigs per avatar, one with the filter on, both in Given mode with a given pose.
+    TargetSkeleton target;
+    for (int i = 0; i < kBoneCount; ++i) {
+        BoneTransform rest;
+        rest.position = skeleton.rest_offsets[size_t(i)];
+        target.add_bone(std::string(bone_table(skeleton.kind).names[size_t(i)]), skeleton.parents[size_t(i)],
+                        rest);
+    }
+    std::vector<int> rigs;
+    for (uint32_t a = 0; a < 4; ++a) {
+        for (int filtered = 0; filtered < 2; ++filtered) {
+            auto job = std::make_shared<RigJob>();
+            job->avatar = a;
+            job->pose_revision = 1;
+            REQUIRE(job->retargeter.setup(skeleton, target, auto_map(skeleton.kind, target).mapping));
+            job->undriven = UndrivenBones::Given;
+            job->given.resize(target.size());
+            job->filter_enabled = filtered == 1;
+            rigs.push_back(rc.rigs->open());
+            rc.rigs->set_job(rigs.back(), job);
+        }
+    }
+    REQUIRE(rx.start(rc));
+    warm_up(rx, 4);
+    const uint64_t runs_before = rc.rigs->runs();
+    uint64_t frames = 0;
+    uint64_t n = allocations_during(rx, 4, 300, frames);
+    size_t posed = 0;
+    {
+        test::AllocationScope scope; // the consumer's side: taking each rig's newest pose
+        for (int rig : rigs) {
+            posed += rc.rigs->latest(rig) != nullptr ? 1 : 0;
+        }
+        n += scope.count();
+    }
+    CHECK(posed == rigs.size());
+    CHECK(frames > 100);
+    CHECK(rc.rigs->runs() - runs_before >= 2 * frames - 16); // every frame, both rigs of its avatar
+    CHECK(n == 0);
 }

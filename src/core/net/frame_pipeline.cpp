@@ -36,14 +36,18 @@ template <class F> void publish_frame(FrameMailbox<Entry<F>>& box, const F& fram
 
 // Decoding here moves Euler -> quaternion and FK (a few µs per frame) off the consumers' thread,
 // usually Godot's main thread, to the receive thread, which has the time.
+// The rigs that follow the avatar are retargeted from that pose here too (rig_table.h).
 void publish_posed(FrameMailbox<Entry<BvhFrame>>& box, const BvhFrame& frame, const FrameInfo& info,
-                   const PoseSkeleton& skeleton) {
+                   const PoseSkeleton& skeleton, RigTable* rigs) {
     Entry<BvhFrame>& e = box.write_buffer();
     e.frame = frame;
     e.info = info;
     e.pose_revision = skeleton.revision;
     if (skeleton.revision != 0) {
         pose_from_frame(skeleton.skeleton, frame, e.pose);
+        if (rigs != nullptr) {
+            rigs->run(info, frame.frame_index, skeleton.revision, skeleton.skeleton, e.pose);
+        }
     }
     box.publish();
 }
@@ -292,7 +296,7 @@ void FramePipeline::handle(const RawFrame& raw, int64_t now_ns) {
         if (const PoseSkeleton* fresh = pose_skeleton_box_.read()) {
             pose_skeleton_ = *fresh; // copied only when the reader side published a new one
         }
-        publish_posed(slot->bvh, f.bvh, info, pose_skeleton_);
+        publish_posed(slot->bvh, f.bvh, info, pose_skeleton_, options_.rigs.get());
         break;
     case FrameKind::Calc:
         publish_frame(slot->calc, f.calc, info);

@@ -10,6 +10,7 @@
 #include "core/net/posed_frame.h"
 #include "core/net/receiver_event.h"
 #include "core/net/record_queue.h"
+#include "core/net/rig_table.h"
 #include "core/net/spsc_ring.h"
 #include "core/protocol/decoder.h"
 #include "core/protocol/framer.h"
@@ -27,6 +28,8 @@ struct PipelineOptions {
     int stale_timeout_ms = 1000;
     size_t record_frames = 0; // 0: no record queue
     size_t event_capacity = 256;
+    // Rigs retargeted on the writer thread from each BVH frame's pose (nullptr: none).
+    std::shared_ptr<RigTable> rigs;
 };
 
 class FramePipeline {

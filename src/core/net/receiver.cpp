@@ -2,6 +2,7 @@
 
 #include "core/io/capture_file.h"
 #include "core/net/frame_pipeline.h"
+#include "core/net/rig_table.h"
 #include "core/net/sender_table.h"
 #include "core/net/socket.h"
 #include "core/remote/remote_channel.h"
@@ -451,6 +452,10 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
     po.stale_timeout_ms = std::max(1, config.stale_timeout_ms);
     po.record_frames = config.enable_record_queue ? size_t(std::max(1, config.record_queue_capacity)) : 0;
     po.event_capacity = size_t(std::max(8, config.event_queue_capacity));
+    po.rigs = config.rigs;
+    if (po.rigs) {
+        po.rigs->restart_writer(); // no writer runs now
+    }
     d.pipeline.reset(po);
     if (!d.buffer) {
         d.buffer.reset(new uint8_t[kReadBuffer]);

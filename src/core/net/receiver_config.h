@@ -4,9 +4,12 @@
 #include "core/sim/simulator_config.h"
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 namespace axis {
+
+class RigTable;
 
 enum class Transport : uint8_t {
     Tcp,       // connect to Axis Studio's BVH / Calc broadcast server (host:port)
@@ -46,6 +49,10 @@ struct ReceiverConfig {
     int command_timeout_ms = 3000; // a request silent this long reports "no reply"
 
     SimulatorConfig sim; // Transport::Simulated only
+
+    // Rigs the network thread retargets onto, right after decoding each BVH frame's pose onto the
+    // skeleton set with set_pose_skeleton (net/rig_table.h). Shared so that it can outlive a session.
+    std::shared_ptr<RigTable> rigs;
 };
 
 } // namespace axis

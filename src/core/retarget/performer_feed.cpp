@@ -28,8 +28,8 @@ struct PerformerFeed::Tap {
 };
 
 PerformerFeed::PerformerFeed()
-    : skeleton_(SourceSkeleton::standard(SkeletonKind::AxisStudio)), scratch_(std::make_unique<BvhFrame>()),
-      recorded_(std::make_unique<AnyFrame>()), posed_(std::make_unique<PosedFrame>()) {
+    : skeleton_(SourceSkeleton::standard(SkeletonKind::AxisStudio)), posed_(std::make_unique<PosedFrame>()),
+      scratch_(std::make_unique<BvhFrame>()), recorded_(std::make_unique<AnyFrame>()) {
     record_bytes_.reserve(16 * 1024); // above any BVH frame: pops never grow it
 }
 
@@ -91,15 +91,19 @@ const PerformerFrame* PerformerFeed::offer_latest(const BvhFrame& frame, const F
     return &live.frame;
 }
 
-const PerformerFrame* PerformerFeed::latest(Receiver& receiver, int64_t avatar) {
-    if (avatar < 0 || avatar > int64_t(UINT32_MAX)) {
-        return nullptr;
-    }
+void PerformerFeed::hand_skeleton(Receiver& receiver) {
     if (handed_ != &receiver || handed_revision_ != revision_) {
         receiver.set_pose_skeleton(PoseSkeleton{revision_, skeleton_});
         handed_ = &receiver;
         handed_revision_ = revision_;
     }
+}
+
+const PerformerFrame* PerformerFeed::latest(Receiver& receiver, int64_t avatar) {
+    if (avatar < 0 || avatar > int64_t(UINT32_MAX)) {
+        return nullptr;
+    }
+    hand_skeleton(receiver);
     Live& live = live_slot(uint32_t(avatar));
     const uint64_t known = live.valid ? live.frame.sequence : 0; // sequences start at 1
     switch (receiver.latest_posed(uint32_t(avatar), known, revision_, *posed_, live.frame.pose, *scratch_)) {

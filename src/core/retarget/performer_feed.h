@@ -65,6 +65,9 @@ class PerformerFeed {
     // to the receiver, whose thread then decodes every frame (Receiver::set_pose_skeleton): here,
     // a new frame costs a copy, and a frame with no news costs nothing. Use one feed per receiver.
     const PerformerFrame* latest(Receiver& receiver, int64_t avatar);
+    // Hands the skeleton to the receiver (Receiver::set_pose_skeleton) unless it has it already:
+    // latest() does it; a consumer that never calls latest() (RigTable rigs) calls it at start.
+    void hand_skeleton(Receiver& receiver);
     // Same, from a mailbox value the caller read (for callers without a Receiver, e.g. tests).
     const PerformerFrame* offer_latest(const BvhFrame& frame, const FrameInfo& info);
 

@@ -106,6 +106,18 @@ void Retargeter::refresh_given_reads() {
     }
 }
 
+bool Retargeter::reads_given(UndrivenBones undriven) const {
+    if (undriven == UndrivenBones::Reference) {
+        return false;
+    }
+    for (uint8_t read : given_reads_) {
+        if (read != kGivenNothing) {
+            return true;
+        }
+    }
+    return false;
+}
+
 void Retargeter::set_model_transform(const BoneTransform& skeleton_to_model) {
     model_transform_ = skeleton_to_model;
     refresh_frame();

@@ -61,12 +61,14 @@ func measure(rigs: int) -> Dictionary:
 	await wait_frames(30) # warm up
 	var decodes_before: int = receiver.get_stats()["pose_decodes"]
 	var main_decodes_before: int = receiver.get_stats()["main_thread_pose_decodes"]
+	var rig_retargets_before: int = receiver.get_stats().get("receive_thread_retargets", 0)
 	var memory_before := OS.get_static_memory_usage()
 	var driven := await median_update_us(skeletons, SAMPLE_FRAMES)
 	var memory_after := OS.get_static_memory_usage()
 	var stats: Dictionary = receiver.get_stats()
 	var decodes: int = stats["pose_decodes"] - decodes_before
 	var main_decodes: int = stats["main_thread_pose_decodes"] - main_decodes_before
+	var rig_retargets: int = stats.get("receive_thread_retargets", 0) - rig_retargets_before
 	var own := 0.0
 	for m in modifiers:
 		own += m.get_process_time_usec()
@@ -81,7 +83,8 @@ func measure(rigs: int) -> Dictionary:
 	await wait_frames(3)
 	return {"driven": driven, "baseline": baseline, "per_skeleton": (driven - baseline) / rigs,
 			"static_memory_delta": memory_after - memory_before, "decodes_per_frame": float(decodes) / SAMPLE_FRAMES,
-			"main_thread_decodes_per_frame": float(main_decodes) / SAMPLE_FRAMES, "modifier_us": own}
+			"main_thread_decodes_per_frame": float(main_decodes) / SAMPLE_FRAMES, "modifier_us": own,
+			"rig_retargets_per_frame": float(rig_retargets) / SAMPLE_FRAMES}
 
 
 func test_bench_us_per_driven_skeleton() -> void:
@@ -89,5 +92,5 @@ func test_bench_us_per_driven_skeleton() -> void:
 	print("  main-thread cost per render frame (59-bone rigs, 120 Hz, max_fps 60):")
 	for rigs in [1, 8, 32]:
 		var r: Dictionary = await measure(rigs)
-		print("  %2d rigs: %.1f µs/frame driven, %.1f µs/frame inactive -> %.2f µs per driven skeleton, of which the modifier's own pass %.2f µs; %.2f decodes/frame (%.2f on the main thread); Godot static memory delta %d bytes" %
-				[rigs, r["driven"], r["baseline"], r["per_skeleton"], r["modifier_us"], r["decodes_per_frame"], r["main_thread_decodes_per_frame"], r["static_memory_delta"]])
+		print("  %2d rigs: %.1f µs/frame driven, %.1f µs/frame inactive -> %.2f µs per driven skeleton, of which the modifier's own pass %.2f µs; %.2f decodes/frame (%.2f on the main thread), %.2f retargets/frame on the receive thread; Godot static memory delta %d bytes" %
+				[rigs, r["driven"], r["baseline"], r["per_skeleton"], r["modifier_us"], r["decodes_per_frame"], r["main_thread_decodes_per_frame"], r["rig_retargets_per_frame"], r["static_memory_delta"]])

@@ -1,0 +1,135 @@
+#include "rig_table.h"
+
+namespace axis {
+
+namespace {
+// A job as the writer sees it: the job and the id its poses carry.
+struct HandedJob {
+    std::shared_ptr<const RigJob> job;
+    uint64_t id = 0;
+};
+} // namespace
+
+struct RigTable::Rig {
+    std::atomic<bool> open{false};
+    FrameMailbox<HandedJob> jobs; // consumer -> writer
+    FrameMailbox<RigPose> poses;  // writer -> consumer
+    uint64_t job_id = 0;          // consumer only: the job set last (0: none)
+    // Writer only: the filter state of the job it belongs to, and its scratch pose.
+    uint64_t filter_job = 0;
+    PoseFilter filter;
+    SourcePose filtered;
+};
+
+RigTable::RigTable() : rigs_(new Rig[kCapacity]) {}
+
+RigTable::~RigTable() = default;
+
+RigTable::Rig* RigTable::rig(int index) const {
+    return index >= 0 && index < kCapacity ? &rigs_[size_t(index)] : nullptr;
+}
+
+int RigTable::open() {
+    for (int i = 0; i < kCapacity; ++i) {
+        bool expected = false;
+        if (!rigs_[size_t(i)].open.load(std::memory_order_relaxed) &&
+            rigs_[size_t(i)].open.compare_exchange_strong(expected, true, std::memory_order_acq_rel)) {
+            rigs_[size_t(i)].job_id = 0;
+            int seen = high_water_.load(std::memory_order_relaxed);
+            while (seen < i + 1 &&
+                   !high_water_.compare_exchange_weak(seen, i + 1, std::memory_order_acq_rel)) {
+            }
+            return i;
+        }
+    }
+    return -1;
+}
+
+void RigTable::close(int index) {
+    Rig* r = rig(index);
+    if (r == nullptr || !r->open.load(std::memory_order_acquire)) {
+        return;
+    }
+    set_job(index, nullptr);
+    r->open.store(false, std::memory_order_release);
+}
+
+uint64_t RigTable::set_job(int index, std::shared_ptr<const RigJob> job) {
+    Rig* r = rig(index);
+    if (r == nullptr) {
+        return 0;
+    }
+    const uint64_t id = job ? next_job_id_.fetch_add(1, std::memory_order_relaxed) : 0;
+    HandedJob& handed = r->jobs.write_buffer();
+    handed.job = std::move(job); // drops the job this buffer held two hand-overs ago
+    handed.id = id;
+    r->jobs.publish();
+    r->job_id = id;
+    return id;
+}
+
+const RigPose* RigTable::latest(int index) {
+    Rig* r = rig(index);
+    if (r == nullptr || r->job_id == 0) {
+        return nullptr;
+    }
+    const RigPose* pose = r->poses.read();
+    // A pose of an earlier job (or of the rig's previous owner) is never shown.
+    return pose != nullptr && pose->job_id == r->job_id ? pose : nullptr;
+}
+
+void RigTable::run(const FrameInfo& info, uint32_t frame_index, uint64_t pose_revision,
+                   const SourceSkeleton& skeleton, const SourcePose& pose) {
+    const int count = high_water_.load(std::memory_order_acquire);
+    for (int i = 0; i < count; ++i) {
+        Rig& r = rigs_[size_t(i)];
+        if (!r.open.load(std::memory_order_acquire)) {
+            continue;
+        }
+        const HandedJob* handed = r.jobs.read();
+        if (handed == nullptr || !handed->job || handed->job->avatar != info.avatar_index ||
+            handed->job->pose_revision != pose_revision) {
+            continue;
+        }
+        const RigJob& job = *handed->job;
+        const SourcePose* source = &pose;
+        if (job.filter_enabled) {
+            if (r.filter_job != handed->id) {
+                r.filter.rotation = job.filter;
+                r.filter.position = job.filter;
+                r.filter.reset();
+                r.filter_job = handed->id;
+            }
+            r.filtered = pose;
+            r.filter.apply(skeleton, r.filtered, double(info.receive_ns) * 1e-9);
+            source = &r.filtered;
+        }
+        RigPose& out = r.poses.write_buffer();
+        if (out.job_id != handed->id) {
+            // This buffer last held another job's pose: start from the job's given rig pose (the
+            // parts retarget() reads but does not write). Allocates only when the bone count changed.
+            const int bones = job.retargeter.bone_count();
+            if (int(job.given.local.size()) == bones) {
+                out.pose.local = job.given.local;
+                out.pose.global.resize(size_t(bones));
+            } else {
+                out.pose.resize(bones);
+            }
+        }
+        job.retargeter.retarget(*source, out.pose, job.undriven);
+        out.job_id = handed->id;
+        out.sequence = info.sequence;
+        out.receive_ns = info.receive_ns;
+        out.frame_index = frame_index;
+        r.poses.publish();
+        runs_.fetch_add(1, std::memory_order_relaxed);
+    }
+}
+
+void RigTable::restart_writer() {
+    for (int i = 0; i < kCapacity; ++i) {
+        rigs_[size_t(i)].filter_job = 0;
+    }
+}
+
+} // namespace axis

@@ -1,0 +1,332 @@
+// Retargeting on the writer thread (net/rig_table.h): the pose a rig gets is the retarget of that
+// very frame by that very job, jobs never mix, and the table is bounded. Driven through a
+// FramePipeline with real encoded frames, and through a Receiver on real loopback UDP while the
+// consumer swaps jobs (run under TSan by tests/run_all.sh).
+#include "core/net/frame_pipeline.h"
+#include "core/net/receiver.h"
+#include "core/net/rig_table.h"
+#include "core/net/socket.h"
+#include "core/retarget/auto_map.h"
+#include "net/net_test_util.h"
+#include "retarget/retarget_test_util.h"
+
+#include <doctest/doctest.h>
+#include <map>
+#include <memory>
+
+using namespace axis;
+using axis::test::bvh_bytes;
+using axis::test::copy_of_source;
+using axis::test::wait_until;
+
+namespace {
+
+constexpr int64_t kMs = 1000000;
+
+// The Axis Studio skeleton under a "Root" bone: the rig shape (Rigify, Unreal) whose retarget in
+// UndrivenBones::Given reads the root's pose.
+TargetSkeleton rig_with_root(const SourceSkeleton& s) {
+    TargetSkeleton flat = copy_of_source(s);
+    TargetSkeleton t;
+    const int root = t.add_bone("Root", -1, BoneTransform{});
+    for (int i = 0; i < kBoneCount; ++i) {
+        t.add_bone(flat.names[size_t(i)], flat.parents[size_t(i)] < 0 ? root : flat.parents[size_t(i)] + 1,
+                   flat.rests[size_t(i)]);
+    }
+    return t;
+}
+
+std::shared_ptr<RigJob> make_job(const SourceSkeleton& s, const TargetSkeleton& t, uint32_t avatar,
+                                 uint64_t revision, UndrivenBones undriven = UndrivenBones::Reference) {
+    auto job = std::make_shared<RigJob>();
+    job->avatar = avatar;
+    job->pose_revision = revision;
+    REQUIRE(job->retargeter.setup(s, t, auto_map(s.kind, t).mapping));
+    job->undriven = undriven;
+    return job;
+}
+
+// The frame a pipeline fed last, decoded and retargeted on this thread: what the rig must show.
+TargetPose expected(const FramePipeline& p, uint32_t avatar, const SourceSkeleton& s, const RigJob& job,
+                    const TargetPose* given = nullptr) {
+    BvhFrame latest;
+    REQUIRE(p.latest_bvh(avatar, latest, nullptr));
+    auto pose = std::make_unique<SourcePose>();
+    pose_from_frame(s, latest, *pose);
+    TargetPose out;
+    out.resize(job.retargeter.bone_count());
+    if (given) {
+        out.local = given->local;
+    }
+    job.retargeter.retarget(*pose, out, job.undriven);
+    return out;
+}
+
+bool same_local(const TargetPose& a, const TargetPose& b) {
+    if (a.local.size() != b.local.size()) {
+        return false;
+    }
+    for (size_t i = 0; i < a.local.size(); ++i) {
+        if (a.local[i].rotation != b.local[i].rotation || a.local[i].position != b.local[i].position ||
+            a.local[i].scale != b.local[i].scale) {
+            return false;
+        }
+    }
+    return true;
+}
+
+struct Fixture {
+    SourceSkeleton skeleton = SourceSkeleton::standard(SkeletonKind::AxisStudio, RotationOrder::YXZ);
+    std::shared_ptr<RigTable> rigs = std::make_shared<RigTable>();
+    FramePipeline pipeline;
+    Framer framer;
+    int64_t now = 0;
+
+    Fixture() {
+        PipelineOptions o;
+        o.rigs = rigs;
+        pipeline.reset(o);
+        pipeline.set_pose_skeleton(PoseSkeleton{5, skeleton});
+    }
+    void send(uint32_t avatar, uint32_t frame_index, float first_value = 1.5f) {
+        auto bytes = bvh_bytes(avatar, frame_index, "p" + std::to_string(avatar), first_value);
+        now += 8 * kMs;
+        pipeline.feed(framer, bytes.data(), bytes.size(), now);
+    }
+};
+
+} // namespace
+
+TEST_CASE(
+    "rig table: the writer retargets each frame of the job's avatar, bit for bit the consumer's retarget") {
+    Fixture f;
+    const TargetSkeleton target = copy_of_source(f.skeleton);
+    const int rig = f.rigs->open();
+    REQUIRE(rig >= 0);
+    CHECK(f.rigs->latest(rig) == nullptr); // no job yet
+    auto job = make_job(f.skeleton, target, 3, 5);
+    const uint64_t id = f.rigs->set_job(rig, job);
+    CHECK(id != 0);
+    CHECK(f.rigs->latest(rig) == nullptr); // no frame yet
+    for (uint32_t i = 1; i <= 5; ++i) {
+        f.send(3, 100 + i, 0.5f * float(i));
+        const RigPose* pose = f.rigs->latest(rig);
+        REQUIRE(pose != nullptr);
+        CHECK(pose->job_id == id);
+        CHECK(pose->frame_index == 100 + i);
+        CHECK(pose->sequence == i);
+        CHECK(pose->receive_ns == f.now);
+        CHECK(same_local(pose->pose, expected(f.pipeline, 3, f.skeleton, *job)));
+    }
+    CHECK(f.rigs->runs() == 5);
+    // Another avatar's frames, and frames decoded with another skeleton revision, are not its own.
+    f.send(4, 1);
+    CHECK(f.rigs->runs() == 5);
+    f.pipeline.set_pose_skeleton(PoseSkeleton{6, f.skeleton});
+    f.send(3, 200);
+    CHECK(f.rigs->runs() == 5);
+    CHECK(f.rigs->latest(rig)->frame_index == 105); // the newest it made stays
+}
+
+TEST_CASE("rig table: a new job's rig never shows the old job's pose; close stops the work") {
+    Fixture f;
+    const TargetSkeleton target = copy_of_source(f.skeleton);
+    const int rig = f.rigs->open();
+    auto plain = make_job(f.skeleton, target, 0, 5);
+    f.rigs->set_job(rig, plain);
+    f.send(0, 1);
+    REQUIRE(f.rigs->latest(rig) != nullptr);
+    auto mirrored = make_job(f.skeleton, target, 0, 5);
+    RetargetSettings settings;
+    settings.mirror = true;
+    mirrored->retargeter.set_settings(settings);
+    const uint64_t second = f.rigs->set_job(rig, mirrored);
+    CHECK(f.rigs->latest(rig) == nullptr); // the frame it has was made by the first job
+    f.send(0, 2);
+    const RigPose* pose = f.rigs->latest(rig);
+    REQUIRE(pose != nullptr);
+    CHECK(pose->job_id == second);
+    CHECK(same_local(pose->pose, expected(f.pipeline, 0, f.skeleton, *mirrored)));
+    CHECK_FALSE(same_local(pose->pose, expected(f.pipeline, 0, f.skeleton, *plain)));
+    // No job: no work. Closed: no work, and the next owner of the rig starts empty.
+    f.rigs->set_job(rig, nullptr);
+    const uint64_t runs = f.rigs->runs();
+    f.send(0, 3);
+    CHECK(f.rigs->runs() == runs);
+    CHECK(f.rigs->latest(rig) == nullptr);
+    f.rigs->set_job(rig, plain);
+    f.rigs->close(rig);
+    f.send(0, 4);
+    CHECK(f.rigs->runs() == runs);
+    const int again = f.rigs->open();
+    CHECK(again == rig);
+    CHECK(f.rigs->latest(again) == nullptr);
+}
+
+TEST_CASE("rig table: four rigs on one avatar are each retargeted once per frame, from one decode") {
+    Fixture f;
+    const TargetSkeleton target = copy_of_source(f.skeleton);
+    std::vector<int> rigs;
+    for (int i = 0; i < 4; ++i) {
+        rigs.push_back(f.rigs->open());
+        f.rigs->set_job(rigs.back(), make_job(f.skeleton, target, 1, 5));
+    }
+    CHECK(rigs == std::vector<int>{0, 1, 2, 3});
+    for (uint32_t i = 1; i <= 10; ++i) {
+        f.send(1, i);
+    }
+    CHECK(f.rigs->runs() == 40);
+    for (int rig : rigs) {
+        REQUIRE(f.rigs->latest(rig) != nullptr);
+        CHECK(f.rigs->latest(rig)->frame_index == 10);
+    }
+}
+
+TEST_CASE("rig table: Given mode starts from the job's rig pose (a rotated Root above the Hips)") {
+    Fixture f;
+    const TargetSkeleton target = rig_with_root(f.skeleton);
+    auto job = make_job(f.skeleton, target, 0, 5, UndrivenBones::Given);
+    REQUIRE(job->retargeter.reads_given(UndrivenBones::Given));
+    CHECK_FALSE(job->retargeter.reads_given(UndrivenBones::Reference));
+    job->given = axis::test::rest_pose(target);
+    job->given.local[0].rotation = glm::angleAxis(glm::radians(40.0f), glm::vec3(0, 1, 0));
+    job->given.local[0].position = glm::vec3(0.5f, 0, -1);
+    const int rig = f.rigs->open();
+    f.rigs->set_job(rig, job);
+    // Three frames: each of the three buffers starts from the given pose once.
+    for (uint32_t i = 1; i <= 4; ++i) {
+        f.send(0, i, float(i));
+        const RigPose* pose = f.rigs->latest(rig);
+        REQUIRE(pose != nullptr);
+        const TargetPose want = expected(f.pipeline, 0, f.skeleton, *job, &job->given);
+        CHECK(same_local(pose->pose, want));
+        // The Hips are placed under the turned Root: their world rotation includes its 40 degrees.
+        const int hips = job->retargeter.target_hips();
+        CHECK(pose->pose.global[size_t(hips)].rotation == want.global[size_t(hips)].rotation);
+    }
+    // With the rest as the given pose the result differs: the given pose is really used.
+    auto at_rest = make_job(f.skeleton, target, 0, 5, UndrivenBones::Given);
+    at_rest->given = axis::test::rest_pose(target);
+    CHECK_FALSE(same_local(expected(f.pipeline, 0, f.skeleton, *at_rest, &at_rest->given),
+                           f.rigs->latest(rig)->pose));
+}
+
+TEST_CASE("rig table: the filter runs on every stream frame, at its receive time") {
+    Fixture f;
+    const TargetSkeleton target = copy_of_source(f.skeleton);
+    auto job = make_job(f.skeleton, target, 0, 5);
+    job->filter_enabled = true;
+    job->filter.min_cutoff = 0.5f;
+    job->filter.beta = 0.1f;
+    const int rig = f.rigs->open();
+    f.rigs->set_job(rig, job);
+    PoseFilter filter;
+    filter.rotation = job->filter;
+    filter.position = job->filter;
+    auto pose = std::make_unique<SourcePose>();
+    for (uint32_t i = 1; i <= 6; ++i) {
+        f.send(0, i, 0.3f * float(i * i)); // moving, so that filtering changes the result
+        BvhFrame latest;
+        FrameInfo info;
+        REQUIRE(f.pipeline.latest_bvh(0, latest, &info));
+        pose_from_frame(f.skeleton, latest, *pose);
+        filter.apply(f.skeleton, *pose, double(info.receive_ns) * 1e-9);
+        TargetPose want;
+        want.resize(target.size());
+        job->retargeter.retarget(*pose, want);
+        CHECK(same_local(f.rigs->latest(rig)->pose, want));
+        if (i > 1) {
+            CHECK_FALSE(same_local(f.rigs->latest(rig)->pose, expected(f.pipeline, 0, f.skeleton, *job)));
+        }
+    }
+}
+
+TEST_CASE("rig table: bounded at kCapacity rigs; a closed rig is reused") {
+    RigTable table;
+    std::vector<int> opened;
+    for (int i = 0; i < RigTable::kCapacity; ++i) {
+        opened.push_back(table.open());
+        CHECK(opened.back() == i);
+    }
+    CHECK(table.open() == -1);
+    table.close(17);
+    CHECK(table.open() == 17);
+    CHECK(table.open() == -1);
+    // Out-of-range rigs are refused, not touched.
+    CHECK(table.set_job(-1, std::make_shared<RigJob>()) == 0);
+    CHECK(table.set_job(RigTable::kCapacity, std::make_shared<RigJob>()) == 0);
+    CHECK(table.latest(RigTable::kCapacity) == nullptr);
+    table.close(-3);
+}
+
+TEST_CASE("rig table: over loopback UDP, every pose the consumer takes is its job's retarget of that frame") {
+    const SourceSkeleton skeleton = SourceSkeleton::standard(SkeletonKind::AxisStudio, RotationOrder::YXZ);
+    const TargetSkeleton target = copy_of_source(skeleton);
+    ReceiverConfig rc = axis::test::udp_loopback_config();
+    rc.rigs = std::make_shared<RigTable>();
+    rc.record_queue_capacity = 8192;
+    Receiver rx;
+    rx.set_pose_skeleton(PoseSkeleton{9, skeleton});
+    std::string error;
+    REQUIRE(rx.start(rc, &error));
+    Socket s;
+    REQUIRE(s.open(Socket::Type::Udp));
+    const Endpoint to{0x7f000001, rx.bound_port()};
+    // Two jobs that give different poses, swapped by the consumer while frames flow.
+    std::shared_ptr<RigJob> jobs[2] = {make_job(skeleton, target, 2, 9), make_job(skeleton, target, 2, 9)};
+    RetargetSettings mirrored;
+    mirrored.mirror = true;
+    jobs[1]->retargeter.set_settings(mirrored);
+    const int rig = rc.rigs->open();
+    std::map<uint64_t, int> job_of_id;
+    std::map<uint64_t, std::pair<uint64_t, TargetPose>> seen; // sequence -> (job id, pose)
+    constexpr uint32_t kFrames = 400;
+    for (uint32_t i = 0; i < kFrames; ++i) {
+        if (i % 50 == 0) {
+            job_of_id[rc.rigs->set_job(rig, jobs[(i / 50) % 2])] = int((i / 50) % 2);
+        }
+        auto bytes = bvh_bytes(2, i, "udp", 0.01f * float(i));
+        REQUIRE(s.send_to(bytes.data(), bytes.size(), to) == long(bytes.size()));
+        auto take = [&] {
+            const RigPose* pose = rc.rigs->latest(rig);
+            if (pose != nullptr) {
+                seen.emplace(pose->sequence, std::make_pair(pose->job_id, pose->pose));
+            }
+            return pose;
+        };
+        take(); // whatever is newest, mid-stream
+        if (i % 10 == 9) {
+            // Every tenth frame, wait for its own pose: at least kFrames / 10 are checked.
+            REQUIRE(wait_until(
+                [&] {
+                    const RigPose* pose = take();
+                    return pose != nullptr && pose->sequence == i + 1;
+                },
+                5000));
+        }
+    }
+    REQUIRE(wait_until([&] { return rx.stats().frames == kFrames; }, 5000));
+    rx.stop();
+    // Every frame, from the record queue, by sequence: the pose seen for it is its job's retarget.
+    AnyFrame frame;
+    FrameInfo info;
+    auto pose = std::make_unique<SourcePose>();
+    size_t checked = 0;
+    while (rx.pop_recorded(frame, &info)) {
+        auto it = seen.find(info.sequence);
+        if (it == seen.end()) {
+            continue;
+        }
+        REQUIRE(job_of_id.count(it->second.first) == 1);
+        const RigJob& job = *jobs[job_of_id[it->second.first]];
+        pose_from_frame(skeleton, frame.bvh, *pose);
+        TargetPose want;
+        want.resize(target.size());
+        job.retargeter.retarget(*pose, want);
+        CHECK(same_local(it->second.second, want));
+        ++checked;
+    }
+    INFO("poses checked: " << checked);
+    CHECK(checked >= kFrames / 10);
+    CHECK(rc.rigs->runs() == kFrames);
+}
