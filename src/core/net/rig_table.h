@@ -1,9 +1,10 @@
-// RigTable: retargeting on the receive thread. A consumer whose retarget needs nothing from the
-// live rig (Retargeter::given_reads() all kGivenNothing, or UndrivenBones::Reference) and shows
-// each new frame as it is (no render-time interpolation) hands its configured Retargeter over as a
-// RigJob; the receive thread then retargets every BVH frame of the job's avatar right after
+// RigTable: retargeting on the receive thread. A consumer that shows each newest frame as it is (no
+// render-time interpolation) hands its configured Retargeter over as a RigJob, with the parts of
+// the live rig its retarget reads (Retargeter::given_reads(), e.g. a Root above the Hips) as they
+// are now; the receive thread then retargets every BVH frame of the job's avatar right after
 // decoding its source pose, and the consumer takes the newest result without copying it. What is
-// left on the consumer's thread (Godot's main thread) is writing the bones.
+// left on the consumer's thread (Godot's main thread) is writing the bones. When those rig parts
+// move, the consumer makes a new job (or retargets on its own thread while they keep moving).
 //
 //   // consumer thread, once per setup change (allocates):
 //   int rig = table.open();                          // -1 when kCapacity rigs are open
