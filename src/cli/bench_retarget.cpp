@@ -118,7 +118,7 @@ void bench_retarget(std::vector<BenchResult>& out, bool quick) {
             auto job = std::make_shared<RigJob>();
             job->pose_revision = 1;
             job->retargeter = rt;
-            table.set_job(table.open(), std::move(job));
+            table.set_job(table.open(), std::move(job), 0);
         }
         FrameInfo info;
         double four_ns = measure_ns(

@@ -193,7 +193,7 @@ bool AxisMocapReceiver::start() {
 
 uint64_t AxisMocapReceiver::set_rig_job(int p_rig, std::shared_ptr<const axis::RigJob> p_job) {
     feed.hand_skeleton(*receiver);
-    return rigs->set_job(p_rig, std::move(p_job));
+    return rigs->set_job(p_rig, std::move(p_job), axis::monotonic_ns());
 }
 
 void AxisMocapReceiver::stop() {

@@ -150,7 +150,7 @@ class AxisMocapReceiver : public Node {
     void close_rig(int p_rig) { rigs->close(p_rig); }
     // Also hands the source skeleton to a running receiver: the job's pose revision is the feed's.
     uint64_t set_rig_job(int p_rig, std::shared_ptr<const axis::RigJob> p_job);
-    const axis::RigPose* latest_rig_pose(int p_rig) { return rigs->latest(p_rig); }
+    const axis::RigPose* latest_rig_pose(int p_rig) { return rigs->latest(p_rig, axis::monotonic_ns()); }
 
     AXIS_CONFIGURATION_WARNINGS(receiver_warnings)
 

@@ -49,13 +49,20 @@ timeout -k 10 "$timeout_s" "$godot" --headless --import --path project >"$log_di
     echo "WARNING: the import pass failed (see $log_dir/import.log); tests of imported rigs will skip"
 echo "Godot $version; library $(basename "$lib")"
 passed=0 failed=0 skipped=0
+alloc_counter=$repo/build/release/tests/godot/libaxis_alloc_counter.so
 for file in tests/test_*.gd; do
     name=$(basename "$file" .gd)
     if [ $# -gt 0 ] && [[ "$name" != *"$1"* ]]; then
         continue
     fi
     log=$log_dir/$name.log
-    timeout -k 10 "$timeout_s" "$godot" --headless --path project -s res://runner.gd -- "res://tests/$name.gd" >"$log" 2>&1
+    # Benchmarks count heap allocations through tests/godot/alloc_counter (built by `scons tests`);
+    # without it they print that allocations were not counted.
+    preload=()
+    if [[ "$name" == test_bench_* ]] && [ -f "$alloc_counter" ]; then
+        preload=(env LD_PRELOAD="$alloc_counter" AXIS_ALLOC_COUNTER="$log_dir/$name.allocations")
+    fi
+    timeout -k 10 "$timeout_s" ${preload[@]+"${preload[@]}"} "$godot" --headless --path project -s res://runner.gd -- "res://tests/$name.gd" >"$log" 2>&1
     rc=$?
     grep -E '^(PASS|FAIL|SKIP|    - |    \()' "$log"
     result=$(grep -a '^RESULT ' "$log" | tail -n 1)

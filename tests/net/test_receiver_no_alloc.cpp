@@ -18,7 +18,12 @@ using axis::test::wait_until;
 namespace {
 
 // Opens the counting window for `ms` while the main thread keeps reading like a game loop.
-uint64_t allocations_during(Receiver& rx, int avatars, int ms, uint64_t& frames_seen) {
+struct NoConsumer {
+    void operator()() const {}
+};
+
+template <class Consume = NoConsumer>
+uint64_t allocations_during(Receiver& rx, int avatars, int ms, uint64_t& frames_seen, Consume consume = {}) {
     auto bvh = std::make_unique<BvhFrame>();
     auto calc = std::make_unique<CalcFrame>();
     ReceiverEvent ev;
@@ -32,6 +37,7 @@ uint64_t allocations_during(Receiver& rx, int avatars, int ms, uint64_t& frames_
         }
         while (rx.poll_event(ev)) {
         }
+        consume();
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     const uint64_t allocations = scope.count();
@@ -154,22 +160,27 @@ TEST_CASE("no heap allocation per frame with rigs retargeted on the receive thre
             job->given.resize(target.size());
             job->filter_enabled = filtered == 1;
             rigs.push_back(rc.rigs->open());
-            rc.rigs->set_job(rigs.back(), job);
+            rc.rigs->set_job(rigs.back(), job, monotonic_ns());
         }
     }
+    // The game loop takes each rig's newest pose (a rig nobody takes from goes idle).
+    size_t posed = 0;
+    auto take = [&] {
+        posed = 0;
+        for (int rig : rigs) {
+            posed += rc.rigs->latest(rig, monotonic_ns()) != nullptr ? 1 : 0;
+        }
+    };
     REQUIRE(rx.start(rc));
-    warm_up(rx, 4);
+    REQUIRE(wait_until(
+        [&] {
+            take();
+            return posed == rigs.size() && rc.rigs->runs() >= 60 * rigs.size();
+        },
+        5000));
     const uint64_t runs_before = rc.rigs->runs();
     uint64_t frames = 0;
-    uint64_t n = allocations_during(rx, 4, 300, frames);
-    size_t posed = 0;
-    {
-        test::AllocationScope scope; // the consumer's side: taking each rig's newest pose
-        for (int rig : rigs) {
-            posed += rc.rigs->latest(rig) != nullptr ? 1 : 0;
-        }
-        n += scope.count();
-    }
+    uint64_t n = allocations_during(rx, 4, 300, frames, take);
     CHECK(posed == rigs.size());
     CHECK(frames > 100);
     CHECK(rc.rigs->runs() - runs_before >= 2 * frames - 16); // every frame, both rigs of its avatar

@@ -103,14 +103,14 @@ TEST_CASE(
     const TargetSkeleton target = copy_of_source(f.skeleton);
     const int rig = f.rigs->open();
     REQUIRE(rig >= 0);
-    CHECK(f.rigs->latest(rig) == nullptr); // no job yet
+    CHECK(f.rigs->latest(rig, f.now) == nullptr); // no job yet
     auto job = make_job(f.skeleton, target, 3, 5);
-    const uint64_t id = f.rigs->set_job(rig, job);
+    const uint64_t id = f.rigs->set_job(rig, job, f.now);
     CHECK(id != 0);
-    CHECK(f.rigs->latest(rig) == nullptr); // no frame yet
+    CHECK(f.rigs->latest(rig, f.now) == nullptr); // no frame yet
     for (uint32_t i = 1; i <= 5; ++i) {
         f.send(3, 100 + i, 0.5f * float(i));
-        const RigPose* pose = f.rigs->latest(rig);
+        const RigPose* pose = f.rigs->latest(rig, f.now);
         REQUIRE(pose != nullptr);
         CHECK(pose->job_id == id);
         CHECK(pose->frame_index == 100 + i);
@@ -125,7 +125,7 @@ TEST_CASE(
     f.pipeline.set_pose_skeleton(PoseSkeleton{6, f.skeleton});
     f.send(3, 200);
     CHECK(f.rigs->runs() == 5);
-    CHECK(f.rigs->latest(rig)->frame_index == 105); // the newest it made stays
+    CHECK(f.rigs->latest(rig, f.now)->frame_index == 105); // the newest it made stays
 }
 
 TEST_CASE("rig table: a new job's rig never shows the old job's pose; close stops the work") {
@@ -133,34 +133,34 @@ TEST_CASE("rig table: a new job's rig never shows the old job's pose; close stop
     const TargetSkeleton target = copy_of_source(f.skeleton);
     const int rig = f.rigs->open();
     auto plain = make_job(f.skeleton, target, 0, 5);
-    f.rigs->set_job(rig, plain);
+    f.rigs->set_job(rig, plain, f.now);
     f.send(0, 1);
-    REQUIRE(f.rigs->latest(rig) != nullptr);
+    REQUIRE(f.rigs->latest(rig, f.now) != nullptr);
     auto mirrored = make_job(f.skeleton, target, 0, 5);
     RetargetSettings settings;
     settings.mirror = true;
     mirrored->retargeter.set_settings(settings);
-    const uint64_t second = f.rigs->set_job(rig, mirrored);
-    CHECK(f.rigs->latest(rig) == nullptr); // the frame it has was made by the first job
+    const uint64_t second = f.rigs->set_job(rig, mirrored, f.now);
+    CHECK(f.rigs->latest(rig, f.now) == nullptr); // the frame it has was made by the first job
     f.send(0, 2);
-    const RigPose* pose = f.rigs->latest(rig);
+    const RigPose* pose = f.rigs->latest(rig, f.now);
     REQUIRE(pose != nullptr);
     CHECK(pose->job_id == second);
     CHECK(same_local(pose->pose, expected(f.pipeline, 0, f.skeleton, *mirrored)));
     CHECK_FALSE(same_local(pose->pose, expected(f.pipeline, 0, f.skeleton, *plain)));
     // No job: no work. Closed: no work, and the next owner of the rig starts empty.
-    f.rigs->set_job(rig, nullptr);
+    f.rigs->set_job(rig, nullptr, f.now);
     const uint64_t runs = f.rigs->runs();
     f.send(0, 3);
     CHECK(f.rigs->runs() == runs);
-    CHECK(f.rigs->latest(rig) == nullptr);
-    f.rigs->set_job(rig, plain);
+    CHECK(f.rigs->latest(rig, f.now) == nullptr);
+    f.rigs->set_job(rig, plain, f.now);
     f.rigs->close(rig);
     f.send(0, 4);
     CHECK(f.rigs->runs() == runs);
     const int again = f.rigs->open();
     CHECK(again == rig);
-    CHECK(f.rigs->latest(again) == nullptr);
+    CHECK(f.rigs->latest(again, f.now) == nullptr);
 }
 
 TEST_CASE("rig table: four rigs on one avatar are each retargeted once per frame, from one decode") {
@@ -169,7 +169,7 @@ TEST_CASE("rig table: four rigs on one avatar are each retargeted once per frame
     std::vector<int> rigs;
     for (int i = 0; i < 4; ++i) {
         rigs.push_back(f.rigs->open());
-        f.rigs->set_job(rigs.back(), make_job(f.skeleton, target, 1, 5));
+        f.rigs->set_job(rigs.back(), make_job(f.skeleton, target, 1, 5), f.now);
     }
     CHECK(rigs == std::vector<int>{0, 1, 2, 3});
     for (uint32_t i = 1; i <= 10; ++i) {
@@ -177,8 +177,8 @@ TEST_CASE("rig table: four rigs on one avatar are each retargeted once per frame
     }
     CHECK(f.rigs->runs() == 40);
     for (int rig : rigs) {
-        REQUIRE(f.rigs->latest(rig) != nullptr);
-        CHECK(f.rigs->latest(rig)->frame_index == 10);
+        REQUIRE(f.rigs->latest(rig, f.now) != nullptr);
+        CHECK(f.rigs->latest(rig, f.now)->frame_index == 10);
     }
 }
 
@@ -192,11 +192,11 @@ TEST_CASE("rig table: Given mode starts from the job's rig pose (a rotated Root 
     job->given.local[0].rotation = glm::angleAxis(glm::radians(40.0f), glm::vec3(0, 1, 0));
     job->given.local[0].position = glm::vec3(0.5f, 0, -1);
     const int rig = f.rigs->open();
-    f.rigs->set_job(rig, job);
+    f.rigs->set_job(rig, job, f.now);
     // Three frames: each of the three buffers starts from the given pose once.
     for (uint32_t i = 1; i <= 4; ++i) {
         f.send(0, i, float(i));
-        const RigPose* pose = f.rigs->latest(rig);
+        const RigPose* pose = f.rigs->latest(rig, f.now);
         REQUIRE(pose != nullptr);
         const TargetPose want = expected(f.pipeline, 0, f.skeleton, *job, &job->given);
         CHECK(same_local(pose->pose, want));
@@ -208,7 +208,7 @@ TEST_CASE("rig table: Given mode starts from the job's rig pose (a rotated Root 
     auto at_rest = make_job(f.skeleton, target, 0, 5, UndrivenBones::Given);
     at_rest->given = axis::test::rest_pose(target);
     CHECK_FALSE(same_local(expected(f.pipeline, 0, f.skeleton, *at_rest, &at_rest->given),
-                           f.rigs->latest(rig)->pose));
+                           f.rigs->latest(rig, f.now)->pose));
 }
 
 TEST_CASE("rig table: the filter runs on every stream frame, at its receive time") {
@@ -219,7 +219,7 @@ TEST_CASE("rig table: the filter runs on every stream frame, at its receive time
     job->filter.min_cutoff = 0.5f;
     job->filter.beta = 0.1f;
     const int rig = f.rigs->open();
-    f.rigs->set_job(rig, job);
+    f.rigs->set_job(rig, job, f.now);
     PoseFilter filter;
     filter.rotation = job->filter;
     filter.position = job->filter;
@@ -234,11 +234,38 @@ TEST_CASE("rig table: the filter runs on every stream frame, at its receive time
         TargetPose want;
         want.resize(target.size());
         job->retargeter.retarget(*pose, want);
-        CHECK(same_local(f.rigs->latest(rig)->pose, want));
+        CHECK(same_local(f.rigs->latest(rig, f.now)->pose, want));
         if (i > 1) {
-            CHECK_FALSE(same_local(f.rigs->latest(rig)->pose, expected(f.pipeline, 0, f.skeleton, *job)));
+            CHECK_FALSE(
+                same_local(f.rigs->latest(rig, f.now)->pose, expected(f.pipeline, 0, f.skeleton, *job)));
         }
     }
+}
+
+TEST_CASE("rig table: a rig nobody takes poses of costs the writer nothing, and never shows an old pose") {
+    Fixture f;
+    const TargetSkeleton target = copy_of_source(f.skeleton);
+    const int rig = f.rigs->open();
+    f.rigs->set_job(rig, make_job(f.skeleton, target, 0, 5), f.now);
+    f.send(0, 1);
+    REQUIRE(f.rigs->latest(rig, f.now) != nullptr);
+    // The consumer stops taking (an inactive modifier): after kIdleNs the writer skips the rig.
+    const int64_t taken = f.now;
+    while (f.now - taken <= RigTable::kIdleNs) {
+        f.send(0, 2);
+    }
+    const uint64_t runs = f.rigs->runs();
+    for (uint32_t i = 3; i < 10; ++i) {
+        f.send(0, i);
+    }
+    CHECK(f.rigs->runs() == runs);
+    // Back: the newest pose it has is old, so none this time; the next frame is retargeted again.
+    CHECK(f.rigs->latest(rig, f.now) == nullptr);
+    f.send(0, 10);
+    CHECK(f.rigs->runs() == runs + 1);
+    const RigPose* pose = f.rigs->latest(rig, f.now);
+    REQUIRE(pose != nullptr);
+    CHECK(pose->frame_index == 10);
 }
 
 TEST_CASE("rig table: bounded at kCapacity rigs; a closed rig is reused") {
@@ -253,9 +280,9 @@ TEST_CASE("rig table: bounded at kCapacity rigs; a closed rig is reused") {
     CHECK(table.open() == 17);
     CHECK(table.open() == -1);
     // Out-of-range rigs are refused, not touched.
-    CHECK(table.set_job(-1, std::make_shared<RigJob>()) == 0);
-    CHECK(table.set_job(RigTable::kCapacity, std::make_shared<RigJob>()) == 0);
-    CHECK(table.latest(RigTable::kCapacity) == nullptr);
+    CHECK(table.set_job(-1, std::make_shared<RigJob>(), 0) == 0);
+    CHECK(table.set_job(RigTable::kCapacity, std::make_shared<RigJob>(), 0) == 0);
+    CHECK(table.latest(RigTable::kCapacity, 0) == nullptr);
     table.close(-3);
 }
 
@@ -283,12 +310,12 @@ TEST_CASE("rig table: over loopback UDP, every pose the consumer takes is its jo
     constexpr uint32_t kFrames = 400;
     for (uint32_t i = 0; i < kFrames; ++i) {
         if (i % 50 == 0) {
-            job_of_id[rc.rigs->set_job(rig, jobs[(i / 50) % 2])] = int((i / 50) % 2);
+            job_of_id[rc.rigs->set_job(rig, jobs[(i / 50) % 2], monotonic_ns())] = int((i / 50) % 2);
         }
         auto bytes = bvh_bytes(2, i, "udp", 0.01f * float(i));
         REQUIRE(s.send_to(bytes.data(), bytes.size(), to) == long(bytes.size()));
         auto take = [&] {
-            const RigPose* pose = rc.rigs->latest(rig);
+            const RigPose* pose = rc.rigs->latest(rig, monotonic_ns());
             if (pose != nullptr) {
                 seen.emplace(pose->sequence, std::make_pair(pose->job_id, pose->pose));
             }

@@ -15,6 +15,8 @@ struct RigTable::Rig {
     FrameMailbox<HandedJob> jobs; // consumer -> writer
     FrameMailbox<RigPose> poses;  // writer -> consumer
     uint64_t job_id = 0;          // consumer only: the job set last (0: none)
+    // When the consumer last set a job or took a pose (its clock); the writer skips idle rigs.
+    std::atomic<int64_t> taken_ns{0};
     // Writer only: the filter state of the job it belongs to, and its scratch pose.
     uint64_t filter_job = 0;
     PoseFilter filter;
@@ -50,15 +52,16 @@ void RigTable::close(int index) {
     if (r == nullptr || !r->open.load(std::memory_order_acquire)) {
         return;
     }
-    set_job(index, nullptr);
+    set_job(index, nullptr, 0);
     r->open.store(false, std::memory_order_release);
 }
 
-uint64_t RigTable::set_job(int index, std::shared_ptr<const RigJob> job) {
+uint64_t RigTable::set_job(int index, std::shared_ptr<const RigJob> job, int64_t now_ns) {
     Rig* r = rig(index);
     if (r == nullptr) {
         return 0;
     }
+    r->taken_ns.store(now_ns, std::memory_order_relaxed);
     const uint64_t id = job ? next_job_id_.fetch_add(1, std::memory_order_relaxed) : 0;
     HandedJob& handed = r->jobs.write_buffer();
     handed.job = std::move(job); // drops the job this buffer held two hand-overs ago
@@ -68,12 +71,16 @@ uint64_t RigTable::set_job(int index, std::shared_ptr<const RigJob> job) {
     return id;
 }
 
-const RigPose* RigTable::latest(int index) {
+const RigPose* RigTable::latest(int index, int64_t now_ns) {
     Rig* r = rig(index);
     if (r == nullptr || r->job_id == 0) {
         return nullptr;
     }
+    const int64_t before = r->taken_ns.exchange(now_ns, std::memory_order_relaxed);
     const RigPose* pose = r->poses.read();
+    if (now_ns - before > kIdleNs) {
+        return nullptr; // away long enough for the writer to have paused: the newest may be old
+    }
     // A pose of an earlier job (or of the rig's previous owner) is never shown.
     return pose != nullptr && pose->job_id == r->job_id ? pose : nullptr;
 }
@@ -90,6 +97,9 @@ void RigTable::run(const FrameInfo& info, uint32_t frame_index, uint64_t pose_re
         if (handed == nullptr || !handed->job || handed->job->avatar != info.avatar_index ||
             handed->job->pose_revision != pose_revision) {
             continue;
+        }
+        if (info.receive_ns - r.taken_ns.load(std::memory_order_relaxed) > kIdleNs) {
+            continue; // nobody takes its poses (an inactive modifier): no work for nobody
         }
         const RigJob& job = *handed->job;
         const SourcePose* source = &pose;

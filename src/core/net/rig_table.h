@@ -9,9 +9,9 @@
 //   // consumer thread, once per setup change (allocates):
 //   int rig = table.open();                          // -1 when kCapacity rigs are open
 //   auto job = std::make_shared<axis::RigJob>();     // avatar, pose_revision, retargeter, ...
-//   table.set_job(rig, job);
+//   table.set_job(rig, job, axis::monotonic_ns());
 //   // consumer thread, each render frame (never allocates, never waits):
-//   if (const axis::RigPose* p = table.latest(rig)) write(p->pose);
+//   if (const axis::RigPose* p = table.latest(rig, axis::monotonic_ns())) write(p->pose);
 //   table.close(rig);
 //
 // Threading: one writer thread (FramePipeline's, through run()). Each open rig has one consumer
@@ -73,11 +73,15 @@ class RigTable {
     void close(int rig);
     // The rig's consumer: from the next frame of job->avatar on, the writer runs this job (nullptr:
     // none). Returns the id the job's poses carry. Frees the previous job here or on the writer
-    // thread, whichever drops it last.
-    uint64_t set_job(int rig, std::shared_ptr<const RigJob> job);
+    // thread, whichever drops it last. `now_ns`: the receiver's clock (monotonic_ns()).
+    uint64_t set_job(int rig, std::shared_ptr<const RigJob> job, int64_t now_ns);
     // The rig's consumer: the newest pose of the rig's current job, or nullptr before its first
     // frame. The pointer stays valid, and the pose unchanged, until the next latest() of the rig.
-    const RigPose* latest(int rig);
+    // A rig nobody took a pose of for kIdleNs (an inactive modifier, a rig not processed) costs
+    // the writer nothing: it skips the rig until the next latest(), which answers nullptr then,
+    // since the newest pose may be old (the consumer does the frame itself).
+    const RigPose* latest(int rig, int64_t now_ns);
+    static constexpr int64_t kIdleNs = 250'000'000;
 
     // ---- writer side (one thread) ----
     // Retargets `pose` (the frame `info` decoded onto skeleton revision `pose_revision`) for every

@@ -2,7 +2,8 @@
 # render frame for 1, 8 and 32 rigs of 59 bones, each following its own avatar of a 120 Hz
 # simulator stream, with the main loop at 60 fps: the skeleton update (modifier + pose) timed
 # around Skeleton3D's own update notification, against a baseline in the same process (the same
-# skeletons with the modifiers inactive).
+# skeletons with the modifiers inactive). Run through tests/godot/run.sh after `scons tests`, it
+# also counts heap allocations per frame (tests/godot/alloc_counter, preloaded).
 extends "res://test_case.gd"
 
 const Rigs := preload("res://rigs.gd")
@@ -17,6 +18,16 @@ func _enter_tree() -> void:
 
 func _exit_tree() -> void:
 	Engine.max_fps = saved_max_fps
+
+
+## Heap allocations so far, [main thread, other threads], when run.sh preloaded the counter
+## (tests/godot/alloc_counter), else empty.
+func allocations() -> PackedInt64Array:
+	var path := OS.get_environment("AXIS_ALLOC_COUNTER")
+	var file := FileAccess.open(path, FileAccess.READ) if not path.is_empty() else null
+	if file == null:
+		return PackedInt64Array()
+	return PackedInt64Array([file.get_64(), file.get_64()])
 
 
 ## Median over `frames` render frames of the time to update every skeleton once (the
@@ -63,7 +74,9 @@ func measure(rigs: int) -> Dictionary:
 	var main_decodes_before: int = receiver.get_stats()["main_thread_pose_decodes"]
 	var rig_retargets_before: int = receiver.get_stats().get("receive_thread_retargets", 0)
 	var memory_before := OS.get_static_memory_usage()
+	var allocations_before := allocations()
 	var driven := await median_update_us(skeletons, SAMPLE_FRAMES)
+	var allocations_driven := allocations()
 	var memory_after := OS.get_static_memory_usage()
 	var stats: Dictionary = receiver.get_stats()
 	var decodes: int = stats["pose_decodes"] - decodes_before
@@ -76,7 +89,19 @@ func measure(rigs: int) -> Dictionary:
 	for m in modifiers:
 		m.active = false
 	await wait_frames(5)
+	var allocations_inactive_before := allocations()
 	var baseline := await median_update_us(skeletons, SAMPLE_FRAMES)
+	var allocations_inactive := allocations()
+	# Per render frame: on the main thread, the driven window's allocations beyond the inactive
+	# window's (the engine's own and the harness's are the same in both), i.e. what driving the
+	# rigs allocates there; on the other threads (receive thread, simulator), all of the driven
+	# window's.
+	var extra := [NAN, NAN]
+	if allocations_before.size() == 2 and allocations_inactive.size() == 2:
+		var driven_count := allocations_driven[0] - allocations_before[0]
+		var inactive_count := allocations_inactive[0] - allocations_inactive_before[0]
+		extra[0] = float(driven_count - inactive_count) / SAMPLE_FRAMES
+		extra[1] = float(allocations_driven[1] - allocations_before[1]) / SAMPLE_FRAMES
 	receiver.queue_free()
 	for s in skeletons:
 		s.queue_free()
@@ -84,7 +109,7 @@ func measure(rigs: int) -> Dictionary:
 	return {"driven": driven, "baseline": baseline, "per_skeleton": (driven - baseline) / rigs,
 			"static_memory_delta": memory_after - memory_before, "decodes_per_frame": float(decodes) / SAMPLE_FRAMES,
 			"main_thread_decodes_per_frame": float(main_decodes) / SAMPLE_FRAMES, "modifier_us": own,
-			"rig_retargets_per_frame": float(rig_retargets) / SAMPLE_FRAMES}
+			"rig_retargets_per_frame": float(rig_retargets) / SAMPLE_FRAMES, "allocations": extra}
 
 
 func test_bench_us_per_driven_skeleton() -> void:
@@ -94,3 +119,8 @@ func test_bench_us_per_driven_skeleton() -> void:
 		var r: Dictionary = await measure(rigs)
 		print("  %2d rigs: %.1f µs/frame driven, %.1f µs/frame inactive -> %.2f µs per driven skeleton, of which the modifier's own pass %.2f µs; %.2f decodes/frame (%.2f on the main thread), %.2f retargets/frame on the receive thread; Godot static memory delta %d bytes" %
 				[rigs, r["driven"], r["baseline"], r["per_skeleton"], r["modifier_us"], r["decodes_per_frame"], r["main_thread_decodes_per_frame"], r["rig_retargets_per_frame"], r["static_memory_delta"]])
+		var extra: Array = r["allocations"]
+		if is_nan(extra[0]):
+			print("      heap allocations not counted (run through tests/godot/run.sh after `scons tests`)")
+		else:
+			print("      heap allocations per render frame: main thread %.2f beyond the inactive rigs', other threads %.2f" % extra)

@@ -1,7 +1,7 @@
 # AxisMocapModifier3D.retarget_on_receive_thread: the receiver's thread retargets every stream frame
 # and the main thread only sets the bones. The rig shows the same pose as when the main thread
 # retargets; a rig whose root an animation moves, an interpolation delay, or the switch turned off
-# keep the work on the main thread; a freed modifier stops the receive thread's work for it.
+# keep the work on the main thread; an inactive or freed modifier stops the receive thread's work.
 extends "res://test_case.gd"
 
 const Rigs := preload("res://rigs.gd")
@@ -185,6 +185,17 @@ func test_delay_switch_and_freeing_stop_the_receive_thread_work() -> void:
 	before = retargets(receiver)
 	await wait_frames(10)
 	check(retargets(receiver) > before, "switched on again")
+	# An inactive modifier takes no poses: after a quarter second the receive thread skips it.
+	modifier.active = false
+	await get_tree().create_timer(0.4).timeout
+	before = retargets(receiver)
+	await wait_frames(20)
+	check_eq(retargets(receiver) - before, 0, "an inactive modifier: nothing on the receive thread")
+	modifier.active = true
+	await wait_frames(5)
+	before = retargets(receiver)
+	await wait_frames(10)
+	check(retargets(receiver) > before and modifier.has_pose(), "active again: retargeted there again")
 	modifier.queue_free()
 	await wait_frames(3)
 	before = retargets(receiver)
