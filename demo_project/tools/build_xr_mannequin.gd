@@ -1,10 +1,15 @@
 extends SceneTree
 ## Generates the demo's XR mannequin, res://xr_mannequin.tscn, once; the output is committed:
 ##   godot --headless --path demo_project -s res://tools/build_xr_mannequin.gd
-## Its skeleton is tests/godot/project/rigs.gd's profile_rig() (every SkeletonProfileHumanoid bone
-## with the profile's reference rests), the rig the XR tests measure, under an XRNode3D with an
-## XRBodyModifier3D; one capsule per bone (a head sphere) that res://xr_mannequin.gd stretches from
-## joint to joint each frame.
+## Its skeleton is tests/godot/project/rigs.gd's xr_body_rig(), the rig the XR tests measure: every
+## SkeletonProfileHumanoid bone with the profile's reference rests, plus the XRBodyTracker joints the
+## profile lacks (head tip, palms, wrists, metacarpals, finger tips). XRBodyModifier3D looks a bone
+## up for each of its 76 joints and warns "Couldn't obtain bone for ..." for every one it misses,
+## each time the scene enters the tree or the tracker changes. Switching the hands off in its
+## body_update would silence it too, but also stop the hands and fingers, which the performer's
+## suit tracks; with the bones the mannequin shows all of what AxisMocapReceiver publishes,
+## including the last finger phalanges. Under an XRNode3D with an XRBodyModifier3D; one capsule per
+## bone (a head sphere) that res://xr_mannequin.gd stretches from joint to joint each frame.
 
 const MannequinScript := preload("res://xr_mannequin.gd")
 ## From the demo project's folder; rigs.gd needs nothing of its own project.
@@ -27,7 +32,7 @@ func _initialize() -> void:
 	node.name = "XRNode3D"
 	node.tracker = TRACKER
 	_add(root, root, node)
-	var skeleton: Skeleton3D = rigs.profile_rig()
+	var skeleton: Skeleton3D = rigs.xr_body_rig()
 	_add(root, node, skeleton)
 	var modifier := XRBodyModifier3D.new()
 	modifier.name = "XRBodyModifier3D"
@@ -55,8 +60,10 @@ func _add(root: Node, parent: Node, child: Node) -> void:
 	child.unique_name_in_owner = child is XRNode3D or child is Skeleton3D or child is XRBodyModifier3D
 
 
-## A capsule from each bone's parent joint to its joint (none for the root's children, the eyes and
-## the jaw) and a sphere on the head, tagged with the bones xr_mannequin.gd places them by.
+## A capsule from each bone's parent joint to its joint (none for the root's children, the eyes, the
+## jaw, and the joints that are points rather than bones: the head tip, inside the head's sphere, and
+## the wrists and palms, inside the hands) and a sphere on the head, tagged with the bones
+## xr_mannequin.gd places them by.
 func _add_segments(root: Node, skeleton: Skeleton3D) -> void:
 	var material := StandardMaterial3D.new()
 	material.albedo_color = COLOR
@@ -66,7 +73,8 @@ func _add_segments(root: Node, skeleton: Skeleton3D) -> void:
 	for b in skeleton.get_bone_count():
 		var p := skeleton.get_bone_parent(b)
 		var bone_name := skeleton.get_bone_name(b)
-		if p < 0 or p == skipped_parent or bone_name.ends_with("Eye") or bone_name == "Jaw":
+		if p < 0 or p == skipped_parent or bone_name.ends_with("Eye") or bone_name in ["Jaw", "HeadTip"] \
+				or bone_name.ends_with("Wrist") or bone_name.ends_with("Palm"):
 			continue
 		var radius := _radius(skeleton.get_bone_name(p))
 		if not capsules.has(radius):

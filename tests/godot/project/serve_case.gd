@@ -17,6 +17,27 @@ func free_tcp_port() -> int:
 	return port
 
 
+## Waits (bounded) until something accepts TCP connections on 127.0.0.1:`port`, such as a server
+## serve() started; true once it does. A refused attempt leaves StreamPeerTCP in STATUS_ERROR, where
+## connect_to_host() fails with an engine error (ERR_ALREADY_IN_USE) every call until
+## disconnect_from_host() resets it: each retry starts from a reset probe.
+func wait_listening(port: int, timeout_s: float = 5.0) -> bool:
+	var probe := StreamPeerTCP.new()
+	var connected := func() -> bool:
+		probe.poll()
+		match probe.get_status():
+			StreamPeerTCP.STATUS_CONNECTED:
+				return true
+			StreamPeerTCP.STATUS_CONNECTING:
+				return false
+		probe.disconnect_from_host()
+		probe.connect_to_host("127.0.0.1", port)
+		return false
+	var listening := await wait_until(connected, timeout_s)
+	probe.disconnect_from_host()
+	return listening
+
+
 ## Starts `axis-mocap` with `args`; returns its pid (<= 0 when it did not start).
 func serve(args: PackedStringArray) -> int:
 	var pid := OS.create_process(cli(), args)

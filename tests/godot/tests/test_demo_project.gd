@@ -1,9 +1,20 @@
 # demo_project/ as a user gets it: the editor opens it with the plugin enabled and the main scene
 # open without script errors, and the game, with nothing answering on its port, falls back to the
 # built-in simulator within its one-second wait, says so on screen, and moves three performers
-# plus the A-pose rig, which points its arms like the T-pose rig of the same avatar.
-# Each check runs the same Godot binary as a child process on the demo project.
-extends "res://test_case.gd"
+# plus the A-pose rig, which points its arms like the T-pose rig of the same avatar. None of it
+# prints a warning or an error a user would take for a fault.
+# Each check runs the same Godot binary as a child process on the demo project and reads its output.
+extends "res://serve_case.gd"
+
+## What the headless editor and game print on their own, whatever the project: this build has no
+## fontconfig, the text server lacks some locales, and --verbose reports the dummy navigation
+## servers. Any other WARNING or ERROR line comes from the demo (or an engine class it misuses) and
+## would reach a user's Output panel.
+const HEADLESS_NOTICES := [
+	"compiled without fontconfig",
+	"locales are not properly supported",
+	"Failed to initialize NavigationServer",
+]
 
 
 func _demo_dir() -> String:
@@ -27,6 +38,21 @@ static func _error_lines(log: String) -> PackedStringArray:
 	return bad
 
 
+## Every WARNING or ERROR line but the headless engine's own notices, with the line after it (where
+## it was raised).
+static func _warning_lines(log: String) -> PackedStringArray:
+	var lines := log.split("\n")
+	var found := PackedStringArray()
+	for i in lines.size():
+		var line := lines[i]
+		if not (line.begins_with("WARNING:") or line.begins_with("ERROR:")):
+			continue
+		if HEADLESS_NOTICES.any(func(notice: String) -> bool: return line.contains(notice)):
+			continue
+		found.append(line.strip_edges() + (" | " + lines[i + 1].strip_edges() if i + 1 < lines.size() else ""))
+	return found
+
+
 ## Running a project loads only the extensions listed in .godot/extension_list.cfg, which the
 ## editor writes on its first scan, after plugins were enabled: write it first, as run.sh does.
 static func _ensure_extension_list(demo: String) -> void:
@@ -39,16 +65,6 @@ static func _ensure_extension_list(demo: String) -> void:
 	f.close()
 
 
-## A TCP port with nothing listening: bound once to learn a free one, then released.
-static func _closed_port() -> int:
-	var server := TCPServer.new()
-	for port in range(47000, 47100):
-		if server.listen(port, "127.0.0.1") == OK:
-			server.stop()
-			return port
-	return 47999
-
-
 func test_editor_opens_demo_with_plugin() -> void:
 	var demo := _demo_dir()
 	if not FileAccess.file_exists(demo.path_join("project.godot")):
@@ -59,6 +75,10 @@ func test_editor_opens_demo_with_plugin() -> void:
 	var log: String = result[1]
 	var errors := _error_lines(log)
 	check(errors.is_empty(), "editor log has no script errors:\n" + "\n".join(errors))
+	# XRBodyModifier3D warns once per XRBodyTracker joint the XR mannequin has no bone for.
+	check(not log.contains("Couldn't obtain bone"), "the XR mannequin has a bone for every XR body joint")
+	var warnings := _warning_lines(log)
+	check(warnings.is_empty(), "opening the demo prints no warning or error:\n" + "\n".join(warnings))
 	check(log.contains("Axis Mocap: editor plugin ready"), "the plugin started (verbose log)")
 	# The dock found the demo's nodes, including the modifiers the @tool mannequins generate.
 	check(log.contains("Axis Mocap panel: 1 receiver(s), 4 modifier(s), 1 AnimationPlayer(s)"),
@@ -71,12 +91,15 @@ func test_game_falls_back_to_simulator() -> void:
 		skip("demo_project/ not found at %s" % demo)
 		return
 	_ensure_extension_list(demo)
-	var port := _closed_port()
+	var port := free_tcp_port()
 	var result := _run_godot(PackedStringArray(["--headless", "--path", demo, "--", "--self-check", "--port=%d" % port]))
 	var log: String = result[1]
 	check_eq(int(result[0]), 0, "the demo exits cleanly")
 	var errors := _error_lines(log)
 	check(errors.is_empty(), "demo log has no script errors:\n" + "\n".join(errors))
+	# Falling back to the simulator is the demo's normal start without a suit: nothing to warn about.
+	var warnings := _warning_lines(log)
+	check(warnings.is_empty(), "running the demo prints no warning or error:\n" + "\n".join(warnings))
 	var report: Dictionary = {}
 	for line in log.split("\n"):
 		if line.begins_with("AXIS_DEMO_CHECK "):
@@ -125,28 +148,21 @@ func test_game_falls_back_to_simulator() -> void:
 ## stays on the live stream: no fallback, no note, three live performers.
 func test_game_uses_the_live_stream_when_it_answers() -> void:
 	var demo := _demo_dir()
-	var cli := ProjectSettings.globalize_path("res://").path_join("../../../bin/axis-mocap").simplify_path()
-	if not FileAccess.file_exists(demo.path_join("project.godot")) or not FileAccess.file_exists(cli):
+	if not FileAccess.file_exists(demo.path_join("project.godot")) or not FileAccess.file_exists(cli()):
 		skip("demo_project/ or bin/axis-mocap not found")
 		return
 	_ensure_extension_list(demo)
-	var port := _closed_port()
-	var server := OS.create_process(cli, PackedStringArray(["serve", "--tcp", str(port), "--avatars", "3", "--duration", "40"]))
-	check(server > 0, "axis-mocap serve started")
-	# Let the server bind before the demo's one-second wait starts.
-	var probe := StreamPeerTCP.new()
-	var deadline := Time.get_ticks_msec() + 5000
-	while Time.get_ticks_msec() < deadline:
-		probe.poll()
-		if probe.get_status() == StreamPeerTCP.STATUS_CONNECTED:
-			break
-		if probe.get_status() != StreamPeerTCP.STATUS_CONNECTING:
-			probe.connect_to_host("127.0.0.1", port)
-		await get_tree().process_frame
-	probe.disconnect_from_host()
+	var port := free_tcp_port()
+	var server := serve(PackedStringArray(["serve", "--tcp", str(port), "--avatars", "3", "--duration", "40"]))
+	if not check(server > 0, "axis-mocap serve started"):
+		return
+	# The server must listen before the demo's one-second wait starts.
+	if not check(await wait_listening(port), "axis-mocap serve listens on port %d" % port):
+		return
 	var result := _run_godot(PackedStringArray(["--headless", "--path", demo, "--", "--self-check", "--port=%d" % port]))
-	OS.kill(server)
 	var log: String = result[1]
+	var warnings := _warning_lines(log)
+	check(warnings.is_empty(), "the demo on the live stream prints no warning or error:\n" + "\n".join(warnings))
 	var report: Dictionary = {}
 	for line in log.split("\n"):
 		if line.begins_with("AXIS_DEMO_CHECK "):

@@ -152,6 +152,61 @@ func test_body_modifier_matches_axis_modifier_within_one_degree() -> void:
 	print("XR body vs AxisMocapModifier3D: worst bone %.4f°" % worst)
 
 
+## For each body joint the tracker marks valid: whether one of the first `bone_count` bones of
+## `skeleton` sits on it, i.e. has the joint's transform relative to the root joint as its
+## skeleton-space pose (XRBodyModifier3D sets each bone to parent joint^-1 * joint, the Root bone to
+## the root joint). Returns [valid joints, joints with a bone on them].
+static func joints_on_bones(skeleton: Skeleton3D, tracker: XRBodyTracker, bone_count: int) -> Array[int]:
+	var valid := XRBodyTracker.JOINT_FLAG_POSITION_VALID | XRBodyTracker.JOINT_FLAG_ORIENTATION_VALID
+	var root := tracker.get_joint_transform(XRBodyTracker.JOINT_ROOT).affine_inverse()
+	var counts: Array[int] = [0, 0]
+	for j in XRBodyTracker.JOINT_MAX:
+		if tracker.get_joint_flags(j) & valid != valid:
+			continue
+		counts[0] += 1
+		var expected := root * tracker.get_joint_transform(j)
+		for b in bone_count:
+			var pose := skeleton.get_bone_global_pose(b)
+			if pose.origin.distance_to(expected.origin) < 1e-4 \
+					and pose.basis.get_rotation_quaternion().angle_to(expected.basis.get_rotation_quaternion()) < deg_to_rad(0.1):
+				counts[1] += 1
+				break
+	return counts
+
+
+## The demo's XR mannequin rig (rigs.gd's xr_body_rig()) has a bone for every joint the body tracker
+## publishes, so XRBodyModifier3D finds them all (it warns for each joint it has no bone for) and
+## shows the finger tips, metacarpals, palms and head tip the receiver publishes. Its first bones
+## are SkeletonProfileHumanoid's, which alone leave some of those joints without a bone.
+func test_xr_body_rig_has_a_bone_on_every_published_joint() -> void:
+	receiver = make_receiver()
+	add_child(receiver)
+	check(await wait_until(func(): return receiver.get_xr_tracker_name(0) != ""), "body tracker published")
+	var tracker := XRServer.get_tracker(receiver.get_xr_tracker_name(0)) as XRBodyTracker
+	if not check(tracker != null, "XRServer has the body tracker"):
+		return
+	var rig := Rigs.xr_body_rig("XrBodyRig")
+	add_child(rig)
+	var body := XRBodyModifier3D.new()
+	body.body_tracker = tracker.name
+	rig.add_child(body)
+	var profile_bones := SkeletonProfileHumanoid.new().bone_size
+	var grab := func(s: Skeleton3D):
+		return [joints_on_bones(s, tracker, s.get_bone_count()), joints_on_bones(s, tracker, profile_bones)]
+	var samples := sample(rig, grab)
+	await wait_until(func(): return samples.size() >= 5, 20.0)
+	if not check(samples.size() >= 5, "samples (%d)" % samples.size()):
+		return
+	for entry in samples:
+		var all: Array[int] = entry["data"][0]
+		var profile: Array[int] = entry["data"][1]
+		check_eq(all[0], XRBodyTracker.JOINT_MAX, "the tracker publishes every body joint")
+		check_eq(all[1], all[0], "a bone on each of the %d published joints" % all[0])
+		check(profile[1] < all[0], "the profile's bones alone cover %d of them" % profile[1])
+	print("XR body rig: %d bones on %d joints; the profile's %d bones on %d"
+			% [rig.get_bone_count(), samples[0]["data"][0][1], profile_bones, samples[0]["data"][1][1]])
+
+
 func test_hand_modifier_curls_fingers_like_the_stream() -> void:
 	receiver = make_receiver()
 	add_child(receiver)
