@@ -175,6 +175,29 @@ func test_unreachable_hosts_do_not_stall_frames() -> void:
 	silent.stop()
 
 
+## A UDP port another program holds is reported once, by start() failing with one warning and one
+## error_occurred naming the port; the receiver does not retry it (which would repeat the message
+## every reconnect_interval in the user's Output panel).
+func test_busy_udp_port_is_reported_once() -> void:
+	var holder := PacketPeerUDP.new()
+	check_eq(holder.bind(0, "127.0.0.1"), OK, "a UDP port is taken")
+	var port := holder.get_local_port()
+	var receiver := make_receiver(false)
+	receiver.transport = AxisMocapReceiver.TRANSPORT_UDP
+	receiver.port = port
+	receiver.reconnect_interval = 0.02
+	var errors := record_signal(receiver.error_occurred)
+	add_child(receiver) # autostart
+	check(not receiver.is_running(), "the receiver does not run on a busy port")
+	# Long enough for many reconnect intervals, were it retrying.
+	await wait_frames(30)
+	check_eq(errors.size(), 1, "error_occurred once")
+	if errors.size() > 0:
+		check(String(errors[0][0]).contains(str(port)), "the message names the port: " + String(errors[0][0]))
+	check(not receiver.is_running(), "still stopped")
+	holder.close()
+
+
 ## A simulating receiver sending `packets`, in the tree, once it has emitted three Calc frames.
 func _calc_receiver(packets: AxisMocapReceiver.SimulatorPackets) -> AxisMocapReceiver:
 	var receiver := make_receiver()
