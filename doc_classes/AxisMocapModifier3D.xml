@@ -37,6 +37,12 @@
 				Whether the last modification pass applied a mocap pose (there was a receiver, a mapping and a frame).
 			</description>
 		</method>
+		<method name="is_retargeted_on_receive_thread" qualifiers="const">
+			<return type="bool" />
+			<description>
+				Whether the last modification pass applied a pose that the [AxisMocapReceiver]'s thread had retargeted (see [member retarget_on_receive_thread]); [code]false[/code] when the main thread retargeted it, or when no pose was applied.
+			</description>
+		</method>
 	</methods>
 	<members>
 		<member name="avatar_index" type="int" setter="set_avatar_index" getter="get_avatar_index" default="0">

@@ -157,7 +157,8 @@ void AxisMocapModifier3D::process_pose() {
         output_valid = false;
         drop_rig_job();
     }
-    if (drive_from_receive_thread(skeleton, receiver, avatar)) {
+    last_pass_threaded = drive_from_receive_thread(skeleton, receiver, avatar);
+    if (last_pass_threaded) {
         pose_applied_now();
         return;
     }
@@ -360,8 +361,8 @@ void AxisMocapModifier3D::_notification(int p_what) {
 void AxisMocapModifier3D::_bind_methods() {
     // get_configuration_warnings: the Scene dock calls the virtual; this makes the same list
     // readable from scripts and tests.
-    AXIS_BIND_METHODS(get_detected_rig_frame, calibrate, has_pose, get_process_time_usec,
-                      get_configuration_warnings);
+    AXIS_BIND_METHODS(get_detected_rig_frame, calibrate, has_pose, is_retargeted_on_receive_thread,
+                      get_process_time_usec, get_configuration_warnings);
 
     AXIS_BIND_PROPERTY_NODE_PATH(receiver, "path", "AxisMocapReceiver");
     AXIS_BIND_PROPERTY_RANGE(INT, avatar_index, "index", "0,31");

@@ -53,6 +53,8 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
 
     bool calibrate();
     bool has_pose() const { return pose_valid; }
+    // Whether the last pass set a pose the receive thread had retargeted (retarget_on_receive_thread).
+    bool is_retargeted_on_receive_thread() const { return pose_valid && last_pass_threaded; }
     // Main thread: this modifier's own time per skeleton update, µs, averaged over the last
     // kProcessWindow updates (what driving this rig costs, without the engine's bone update).
     double get_process_time_usec() const;
@@ -146,6 +148,7 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     int64_t process_ns_sum = 0;
     uint64_t process_updates = 0;
     bool pose_valid = false;
+    bool last_pass_threaded = false;
     bool output_valid = false; // `output` is the retarget of the stream's current frame
     uint64_t output_setup = 0;
 };

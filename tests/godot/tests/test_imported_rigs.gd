@@ -14,14 +14,18 @@ const POSE_NAMES := "res://rigs/poses.txt"
 const RIG_SIZE := 1.1
 ## Per case: the file, the character's facing in its model root as make_rigs.py built it (yaw in
 ## degrees about +Y, 0: facing +Z), the frame the modifier must report, and MocapSkeleton.rig_frame.
-## The last case is the control: the raw skeleton space must be visibly wrong on a Blender armature.
+## The fifth value: AxisMocapModifier3D.retarget_on_receive_thread (the default, true, except for two
+## copies that retarget on the main thread). The last case is the control: the raw skeleton space
+## must be visibly wrong on a Blender armature.
 const CASES := [
-	["blender_mixamo", 0.0, "up +Z, forward -Y (armature rotated, scale 0.01)", MocapSkeleton.RIG_FRAME_AUTO],
-	["facing_neg_z", 180.0, "up +Y, forward -Z (faces -Z in the model)", MocapSkeleton.RIG_FRAME_AUTO],
-	["rolls_ue", -90.0, "up +Y, forward -X (faces -X in the model)", MocapSkeleton.RIG_FRAME_AUTO],
-	["extras_scaled", 0.0, "up +Y, forward +Z (scale 100)", MocapSkeleton.RIG_FRAME_AUTO],
-	["blender_bonemap", 0.0, "up +Y, forward +Z", MocapSkeleton.RIG_FRAME_AUTO],
-	["blender_mixamo", 0.0, "up +Y, forward +Z (raw skeleton space, scale 0.01)", MocapSkeleton.RIG_FRAME_SKELETON],
+	["blender_mixamo", 0.0, "up +Z, forward -Y (armature rotated, scale 0.01)", MocapSkeleton.RIG_FRAME_AUTO, true],
+	["facing_neg_z", 180.0, "up +Y, forward -Z (faces -Z in the model)", MocapSkeleton.RIG_FRAME_AUTO, true],
+	["rolls_ue", -90.0, "up +Y, forward -X (faces -X in the model)", MocapSkeleton.RIG_FRAME_AUTO, true],
+	["extras_scaled", 0.0, "up +Y, forward +Z (scale 100)", MocapSkeleton.RIG_FRAME_AUTO, true],
+	["blender_bonemap", 0.0, "up +Y, forward +Z", MocapSkeleton.RIG_FRAME_AUTO, true],
+	["blender_mixamo", 0.0, "up +Z, forward -Y (armature rotated, scale 0.01)", MocapSkeleton.RIG_FRAME_AUTO, false],
+	["extras_scaled", 0.0, "up +Y, forward +Z (scale 100)", MocapSkeleton.RIG_FRAME_AUTO, false],
+	["blender_mixamo", 0.0, "up +Y, forward +Z (raw skeleton space, scale 0.01)", MocapSkeleton.RIG_FRAME_SKELETON, true],
 ]
 ## Source bones that tell the poses apart.
 const SIGNATURE_BONES := [0, 4, 8, 12, 15, 37, 44]
@@ -146,8 +150,9 @@ func test_imported_rigs_follow_the_performer_in_their_own_frame() -> void:
 		check(mapped["mapped"] >= 45, "%s: %d Axis bones mapped" % [rig_name, mapped["mapped"]])
 		check(mocap.validate(skeleton).is_empty(), "%s: mapping valid: %s" % [rig_name, str(mocap.validate(skeleton))])
 		var modifier := add_modifier(skeleton, receiver, mocap)
+		modifier.retarget_on_receive_thread = case[4]
 		var rig := {"name": rig_name, "case": case, "model": model, "skeleton": skeleton, "mocap": mocap,
-				"modifier": modifier, "yaw": case[1], "last_row": -1, "results": {}}
+				"modifier": modifier, "yaw": case[1], "last_row": -1, "results": {}, "passes": [0, 0]}
 		rigs.append(rig)
 		# Bone poses after the modifiers are readable only while the skeleton reports its update.
 		skeleton.skeleton_updated.connect(func():
@@ -156,7 +161,8 @@ func test_imported_rigs_follow_the_performer_in_their_own_frame() -> void:
 			var stable: bool = row >= 0 and row == rig["last_row"]
 			rig["last_row"] = row
 			if stable and not rig["results"].has(row) and modifier.has_pose():
-				rig["results"][row] = measure(model, skeleton, mocap, rig["yaw"], hips_reference))
+				rig["results"][row] = measure(model, skeleton, mocap, rig["yaw"], hips_reference)
+				rig["passes"][1 if modifier.is_retargeted_on_receive_thread() else 0] += 1)
 
 	var all_seen := func() -> bool:
 		for rig in rigs:
@@ -171,8 +177,19 @@ func test_imported_rigs_follow_the_performer_in_their_own_frame() -> void:
 		var control: bool = rig["case"][3] == MocapSkeleton.RIG_FRAME_SKELETON
 		if control:
 			rig_name += " (raw skeleton space)"
+		var threaded: bool = rig["case"][4]
+		if not threaded:
+			rig_name += " (main thread)"
+		# Which path posed the measured frames: the receive thread's once the setup held still.
+		var passes: Array = rig["passes"]
+		print("%s: %d poses measured from the main thread's retarget, %d from the receive thread's" %
+				[rig_name, passes[0], passes[1]])
+		if threaded:
+			check(passes[1] >= rows.size() - 2, "%s: measured on the receive thread's path (%s)" % [rig_name, str(passes)])
+		else:
+			check_eq(passes[1], 0, "%s: never the receive thread" % rig_name)
 		check_eq(rig["modifier"].detected_rig_frame, rig["case"][2], "%s: detected frame" % rig_name)
-		if rig_name == "blender_bonemap":
+		if rig["name"] == "blender_bonemap":
 			var skeleton: Skeleton3D = rig["skeleton"]
 			check(skeleton.find_bone("Hips") >= 0 and skeleton.find_bone("mixamorig_Hips") < 0,
 					"blender_bonemap went through Godot's retarget (bones renamed to the profile)")

@@ -101,6 +101,8 @@ func test_same_pose_from_either_thread_one_retarget_per_stream_frame() -> void:
 		check(frames > 10, "%s: the stream runs" % what)
 		# Only the threaded rig, once per stream frame (a frame may land between the two reads).
 		check(abs(done - frames) <= 2, "%s: %d retargets for %d stream frames" % [what, done, frames])
+		check(pair[0].is_retargeted_on_receive_thread(), "%s: the first rig's pose came from the receive thread" % what)
+		check(not pair[1].is_retargeted_on_receive_thread(), "%s: the second rig's from the main thread" % what)
 		receiver.stop() # the last frame stays: both rigs show it
 		await check_same_pose(pair, what)
 		receiver.queue_free()
@@ -128,6 +130,7 @@ func test_a_moving_root_keeps_the_work_on_the_main_thread() -> void:
 	before = retargets(receiver)
 	await wait_frames(30)
 	check_eq(retargets(receiver) - before, 0, "a root turning every frame: nothing retargeted on the receive thread")
+	check(not pair[0].is_retargeted_on_receive_thread(), "a root turning every frame: the main thread's pose")
 	receiver.stop()
 	await check_same_pose(pair, "turning root")
 	# The root holds still again: after a few passes the receive thread takes over again, with the
