@@ -204,6 +204,22 @@ TEST_CASE("rig table: Given mode starts from the job's rig pose (a rotated Root 
         const int hips = job->retargeter.target_hips();
         CHECK(pose->pose.global[size_t(hips)].rotation == want.global[size_t(hips)].rotation);
     }
+    // Root motion: the Root is driven and its scale still comes from the given pose.
+    auto rooted = make_job(f.skeleton, target, 0, 5, UndrivenBones::Given);
+    RetargetSettings root_motion;
+    root_motion.root_motion = true;
+    rooted->retargeter.set_settings(root_motion);
+    REQUIRE(rooted->retargeter.drives_position(0));
+    rooted->given = job->given;
+    rooted->given.local[0].scale = glm::vec3(1.5f);
+    f.rigs->set_job(rig, rooted, f.now);
+    for (uint32_t i = 5; i <= 9; ++i) {
+        f.send(0, i, float(i));
+        const RigPose* pose = f.rigs->latest(rig, f.now);
+        REQUIRE(pose != nullptr);
+        CHECK(same_local(pose->pose, expected(f.pipeline, 0, f.skeleton, *rooted, &rooted->given)));
+        CHECK(pose->pose.global[1].scale == glm::vec3(1.5f));
+    }
     // With the rest as the given pose the result differs: the given pose is really used.
     auto at_rest = make_job(f.skeleton, target, 0, 5, UndrivenBones::Given);
     at_rest->given = axis::test::rest_pose(target);

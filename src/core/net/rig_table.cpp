@@ -115,16 +115,14 @@ void RigTable::run(const FrameInfo& info, uint32_t frame_index, uint64_t pose_re
             source = &r.filtered;
         }
         RigPose& out = r.poses.write_buffer();
-        if (out.job_id != handed->id) {
-            // This buffer last held another job's pose: start from the job's given rig pose (the
-            // parts retarget() reads but does not write). Allocates only when the bone count changed.
-            const int bones = job.retargeter.bone_count();
-            if (int(job.given.local.size()) == bones) {
-                out.pose.local = job.given.local;
-                out.pose.global.resize(size_t(bones));
-            } else {
-                out.pose.resize(bones);
-            }
+        const int bones = job.retargeter.bone_count();
+        if (int(job.given.local.size()) == bones) {
+            // The rig's pose as the consumer read it, every frame, as the consumer's own path fills
+            // its output from the rig before each retarget: the same input, the same result.
+            out.pose.local = job.given.local; // no allocation once the buffer has the bone count
+            out.pose.global.resize(size_t(bones));
+        } else if (out.job_id != handed->id) {
+            out.pose.resize(bones); // allocates only when the bone count changed
         }
         job.retargeter.retarget(*source, out.pose, job.undriven);
         out.job_id = handed->id;
