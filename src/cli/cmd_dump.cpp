@@ -9,23 +9,38 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <thread>
 
 namespace axis::cli {
 
 namespace {
 
+// "60.0 fps, 120 frames, 0 missing, jitter 0.120 ms": one stream of the avatar (motion or Calc).
+std::string stream_text(const StreamStats& s) {
+    char text[128];
+    std::snprintf(text, sizeof text, "%.1f fps, %llu frames, %llu missing, jitter %.3f ms", s.fps,
+                  static_cast<unsigned long long>(s.frames),
+                  static_cast<unsigned long long>(s.frames_missing), s.jitter_ms);
+    return text;
+}
+
 void print_avatar(const Receiver& rx, const AvatarInfo& a, RotationOrder order, BvhFrame& bvh,
                   CalcFrame& calc, LegacyCalcFrame& legacy) {
     const AvatarStats& s = a.stats;
-    std::printf(
-        "avatar %u \"%s\" %s %s: %.1f fps, %llu frames, %llu missing, %llu bytes, %llu resyncs, jitter "
-        "%.3f ms, last %.0f ms ago\n",
-        a.avatar_index, terminal_safe(a.name.view()).c_str(), std::string(to_string(a.last_kind)).c_str(),
-        a.active ? "active" : "LOST", s.fps, static_cast<unsigned long long>(s.frames),
-        static_cast<unsigned long long>(s.frames_missing), static_cast<unsigned long long>(s.bytes),
-        static_cast<unsigned long long>(s.resyncs), s.jitter_ms,
-        double(monotonic_ns() - s.last_receive_ns) / 1e6);
+    // The motion (BVH) figures first and unprefixed, then the Calc ones after "calc": an avatar
+    // sending both at 60 Hz reads 60 fps twice, never 120.
+    std::string streams;
+    if (s.motion.frames > 0 || s.calc.frames == 0) {
+        streams = stream_text(s.motion);
+    }
+    if (s.calc.frames > 0) {
+        streams += (streams.empty() ? "calc " : "; calc ") + stream_text(s.calc);
+    }
+    std::printf("avatar %u \"%s\" %s %s: %s; %llu bytes, %llu resyncs, last %.0f ms ago\n", a.avatar_index,
+                terminal_safe(a.name.view()).c_str(), std::string(to_string(a.last_kind)).c_str(),
+                a.active ? "active" : "LOST", streams.c_str(), static_cast<unsigned long long>(s.bytes),
+                static_cast<unsigned long long>(s.resyncs), double(monotonic_ns() - s.last_receive_ns) / 1e6);
     if (rx.latest_bvh(a.avatar_index, bvh)) {
         const int hand = find_bone(SkeletonKind::AxisStudio, "RightHand");
         glm::vec3 p = bvh.position(0), e = bvh.euler(0), h = bvh.euler(hand);

@@ -339,13 +339,20 @@ TypedArray<Dictionary> AxisMocapReceiver::get_avatars() const {
         entry["index"] = int64_t(avatar.avatar_index);
         entry["name"] = to_godot(avatar.name.view());
         entry["active"] = avatar.active;
-        entry["fps"] = avatar.stats.fps;
+        const axis::StreamStats& motion = avatar.stats.motion;
+        const axis::StreamStats& calc = avatar.stats.calc;
         entry["frames"] = int64_t(avatar.stats.frames);
-        entry["frames_missing"] = int64_t(avatar.stats.frames_missing);
         entry["latency_ms"] =
             avatar.stats.last_receive_ns > 0 ? double(now - avatar.stats.last_receive_ns) / 1e6 : -1.0;
-        entry["jitter_ms"] = avatar.stats.jitter_ms;
-        entry["last_frame_index"] = int64_t(avatar.stats.last_frame_index);
+        // Unprefixed: the motion (BVH) stream, what drives the rigs; calc_*: the Calc stream.
+        entry["fps"] = motion.fps;
+        entry["frames_missing"] = int64_t(motion.frames_missing);
+        entry["jitter_ms"] = motion.jitter_ms;
+        entry["last_frame_index"] = int64_t(motion.last_frame_index);
+        entry["calc_fps"] = calc.fps;
+        entry["calc_frames_missing"] = int64_t(calc.frames_missing);
+        entry["calc_jitter_ms"] = calc.jitter_ms;
+        entry["calc_last_frame_index"] = int64_t(calc.last_frame_index);
         result.push_back(entry);
     }
     return result;

@@ -110,4 +110,22 @@ inline std::vector<uint8_t> bvh_bytes(uint32_t avatar, uint32_t frame_index, con
     return out;
 }
 
+// An Axis Studio Calc frame (category 1, mask 0xFE, 59 parts) whose values are all zero but the
+// Hips position, which holds frame_index so that frames differ.
+inline std::vector<uint8_t> calc_bytes(uint32_t avatar, uint32_t frame_index, const std::string& name) {
+    CalcFrame f;
+    f.version = kVersionGenC;
+    f.avatar_index = avatar;
+    f.avatar_name.assign(name);
+    f.frame_index = frame_index;
+    f.category = 1;
+    f.mask = 0xFE;
+    f.body_count = kBoneCount;
+    f.data_size = uint32_t(calc_block_size(1, 0xFE) * kBoneCount);
+    f.parts[0].position = glm::vec3(float(frame_index), 0.0f, 0.0f);
+    std::vector<uint8_t> out;
+    encode_calc(f, out);
+    return out;
+}
+
 } // namespace axis::test

@@ -8,10 +8,12 @@
 #include "net/net_test_util.h"
 
 #include <doctest/doctest.h>
+#include <iterator>
 #include <vector>
 
 using namespace axis;
 using axis::test::bvh_bytes;
+using axis::test::calc_bytes;
 using axis::test::wait_until;
 
 namespace {
@@ -63,7 +65,7 @@ TEST_CASE("pipeline: avatars appear on their first frame and are lost after the 
     REQUIRE(p.avatar(0, info));
     CHECK(info.active);
     CHECK(info.stats.frames == 12);
-    CHECK(info.stats.fps == doctest::Approx(10).epsilon(0.15));
+    CHECK(info.stats.motion.fps == doctest::Approx(10).epsilon(0.15));
 
     // Bob comes back: added again.
     auto back = bvh_bytes(7, 2, "bob");
@@ -88,10 +90,10 @@ TEST_CASE("pipeline: frame_index gaps count as missing frames; a restart does no
     }
     AvatarInfo info;
     REQUIRE(p.avatar(0, info));
-    CHECK(info.stats.frames_missing == 2 + 4);
-    CHECK(info.stats.last_frame_index == 4);
+    CHECK(info.stats.motion.frames_missing == 2 + 4);
+    CHECK(info.stats.motion.last_frame_index == 4);
     CHECK(info.stats.bytes == 7 * 1480);
-    CHECK(info.stats.jitter_ms == doctest::Approx(0));
+    CHECK(info.stats.motion.jitter_ms == doctest::Approx(0));
     BvhFrame latest;
     FrameInfo fi;
     REQUIRE(p.latest_bvh(0, latest, &fi));
@@ -189,7 +191,7 @@ TEST_CASE("udp: two senders interleave halves of split frames; each is reassembl
     CHECK(rx.stats().resyncs == 0);
     AvatarInfo info;
     REQUIRE(rx.avatar(1, info));
-    CHECK(info.stats.frames_missing == 0);
+    CHECK(info.stats.motion.frames_missing == 0);
 }
 
 TEST_CASE("pipeline: after 32 fake avatar indices a real avatar still gets a slot") {
@@ -229,7 +231,7 @@ TEST_CASE("pipeline: after 32 fake avatar indices a real avatar still gets a slo
     CHECK(info.active);
     CHECK(info.name.view() == "real");
     CHECK(info.stats.frames == uint64_t(kept));
-    CHECK(info.stats.frames_missing == 0); // the slot's old frame counters were not inherited
+    CHECK(info.stats.motion.frames_missing == 0); // the slot's old frame counters were not inherited
     BvhFrame latest;
     REQUIRE(p.latest_bvh(7, latest, nullptr));
     CHECK(latest.values[0] == 2.5f);
@@ -328,4 +330,92 @@ TEST_CASE("pipeline: BVH frames are posed on the writer thread with the skeleton
     auto fourth = bvh_bytes(0, 4, "a");
     p.feed(framer, fourth.data(), fourth.size(), 4 * kMs);
     CHECK(p.latest_posed(0, 0, 7, meta, *pose, *raw) == LatestPosed::Raw);
+}
+
+// Axis Studio with both broadcasts on: a Calc frame right after each BVH frame of the same avatar.
+// Each kind is a stream of its own: a 50 Hz avatar reads 50 fps and 50 calc fps, not 100; the
+// interleaving is no jitter; each kind's frame_index gaps are its own.
+TEST_CASE("pipeline: BVH and Calc of one avatar are counted as two streams") {
+    constexpr int kRate = 50;
+    constexpr int64_t kPeriod = 1000 * kMs / kRate;
+    constexpr int64_t kCalcDelay = 1 * kMs; // how long after its BVH frame the Calc frame arrives
+    constexpr uint32_t kFrames = 3 * kRate + 1;
+    FramePipeline p;
+    p.reset(PipelineOptions{});
+    Framer framer;
+    const int64_t t0 = 500 * kMs;
+    for (uint32_t i = 0; i < kFrames; ++i) {
+        const int64_t t = t0 + int64_t(i) * kPeriod;
+        auto b = bvh_bytes(0, 100 + i, "a");
+        auto c = calc_bytes(0, 100 + i, "a");
+        p.feed(framer, b.data(), b.size(), t);
+        p.feed(framer, c.data(), c.size(), t + kCalcDelay);
+    }
+    AvatarInfo info;
+    REQUIRE(p.avatar(0, info));
+    const AvatarStats& st = info.stats;
+    CHECK(st.frames == 2 * kFrames);
+    CHECK(st.motion.frames == kFrames);
+    CHECK(st.calc.frames == kFrames);
+    // The last window of each stream closed on a frame exactly a second after its start.
+    CHECK(st.motion.fps == doctest::Approx(kRate));
+    CHECK(st.calc.fps == doctest::Approx(kRate));
+    CHECK(st.motion.frames_missing == 0);
+    CHECK(st.calc.frames_missing == 0);
+    CHECK(st.motion.jitter_ms == doctest::Approx(0));
+    CHECK(st.calc.jitter_ms == doctest::Approx(0));
+    CHECK(st.motion.last_frame_index == 100 + kFrames - 1);
+    CHECK(st.calc.last_frame_index == 100 + kFrames - 1);
+    CHECK(info.last_kind == FrameKind::Calc);
+
+    // The Calc broadcast is switched off, BVH goes on: within two windows calc_fps reads 0.
+    const int64_t t_end = t0 + int64_t(kFrames - 1) * kPeriod;
+    for (uint32_t i = 1; i <= 2 * kRate; ++i) {
+        const int64_t t = t_end + int64_t(i) * kPeriod;
+        auto b = bvh_bytes(0, 100 + kFrames - 1 + i, "a");
+        p.feed(framer, b.data(), b.size(), t);
+        p.tick(t);
+    }
+    REQUIRE(p.avatar(0, info));
+    CHECK(info.active);
+    CHECK(info.stats.calc.fps == 0);
+    CHECK(info.stats.motion.fps == doctest::Approx(kRate).epsilon(1.0 / kRate));
+    CHECK(info.stats.calc.frames == kFrames);
+}
+
+TEST_CASE("pipeline: frame_index gaps are counted per kind, BVH and Calc interleaved") {
+    FramePipeline p;
+    p.reset(PipelineOptions{});
+    Framer framer;
+    // BVH misses frame 3; Calc misses 2 and 5. Interleaved, a shared counter would see gaps on
+    // every Calc frame after a BVH frame of another number, and none of these.
+    const uint32_t bvh[] = {1, 2, 4, 5, 6};
+    const uint32_t calc[] = {1, 3, 4, 6};
+    auto gaps = [](const uint32_t* first, const uint32_t* last) {
+        uint64_t n = 0;
+        for (const uint32_t* i = first + 1; i < last; ++i) {
+            n += *i - *(i - 1) - 1;
+        }
+        return n;
+    };
+    const uint64_t bvh_missing = gaps(std::begin(bvh), std::end(bvh));
+    const uint64_t calc_missing = gaps(std::begin(calc), std::end(calc));
+    REQUIRE(bvh_missing != calc_missing); // so that a mix-up shows
+    int64_t t = 0;
+    for (size_t i = 0, j = 0; i < std::size(bvh) || j < std::size(calc);) {
+        if (i < std::size(bvh)) {
+            auto f = bvh_bytes(0, bvh[i++], "a");
+            p.feed(framer, f.data(), f.size(), t += 8 * kMs);
+        }
+        if (j < std::size(calc)) {
+            auto f = calc_bytes(0, calc[j++], "a");
+            p.feed(framer, f.data(), f.size(), t += 8 * kMs);
+        }
+    }
+    AvatarInfo info;
+    REQUIRE(p.avatar(0, info));
+    CHECK(info.stats.motion.frames_missing == bvh_missing);
+    CHECK(info.stats.calc.frames_missing == calc_missing);
+    CHECK(info.stats.motion.last_frame_index == bvh[std::size(bvh) - 1]);
+    CHECK(info.stats.calc.last_frame_index == calc[std::size(calc) - 1]);
 }

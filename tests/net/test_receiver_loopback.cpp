@@ -5,8 +5,11 @@
 #include "core/sim/simulator.h"
 #include "net/net_test_util.h"
 
+#include <algorithm>
+#include <cmath>
 #include <doctest/doctest.h>
 #include <map>
+#include <vector>
 
 using namespace axis;
 using axis::test::wait_until;
@@ -91,7 +94,12 @@ void check_all_frames(Receiver& rx, const SimulatorConfig& sc, bool exact = true
         REQUIRE(rx.avatar(uint32_t(a), ai));
         CHECK(ai.name.view() == reference.avatar_name(a));
         CHECK(ai.stats.frames == next_tick[uint32_t(a)]);
-        CHECK(ai.stats.frames_missing == 0);
+        // Every frame counts in the stream of its kind, and only there.
+        const bool calc = sc.kind == SimPacketKind::Calc;
+        CHECK((calc ? ai.stats.calc : ai.stats.motion).frames == next_tick[uint32_t(a)]);
+        CHECK((calc ? ai.stats.motion : ai.stats.calc).frames == 0);
+        CHECK(ai.stats.motion.frames_missing == 0);
+        CHECK(ai.stats.calc.frames_missing == 0);
         if (exact) {
             CHECK(next_tick[uint32_t(a)] == kBatches);
         }
@@ -230,4 +238,85 @@ TEST_CASE("loopback TCP: one simulator server streams to several clients at once
         check_all_frames(rx, sc.sim);
     }
     CHECK(server.wait_finished(5000));
+}
+
+namespace {
+
+// What a stream's fps may read if its frames were sent at `rate` Hz: for any window of W >= 1 s,
+// |frames in it - rate W| <= D + 1, where D is the spread of (n - rate t_n) over its frames'
+// receive times t_n: how far their arrival strayed from a steady rate (send and scheduling
+// delays), taken from what arrived. So |fps - rate| <= D + 1 frames per second.
+double fps_tolerance(const std::vector<int64_t>& receive_ns, double rate) {
+    double lo = 0, hi = 0;
+    for (size_t n = 0; n < receive_ns.size(); ++n) {
+        const double u = double(n) - rate * double(receive_ns[n] - receive_ns[0]) / 1e9;
+        lo = std::min(lo, u);
+        hi = std::max(hi, u);
+    }
+    return hi - lo + 1;
+}
+
+// The jitter estimate is a running average of |interval difference|: never above the largest one.
+double max_interval_change_ms(const std::vector<int64_t>& receive_ns) {
+    double most = 0;
+    for (size_t n = 2; n < receive_ns.size(); ++n) {
+        const int64_t a = receive_ns[n - 1] - receive_ns[n - 2], b = receive_ns[n] - receive_ns[n - 1];
+        most = std::max(most, std::fabs(double(b - a)) / 1e6);
+    }
+    return most;
+}
+
+} // namespace
+
+TEST_CASE("loopback TCP: BVH + Calc at N Hz read N fps and N calc fps, not 2N") {
+    SimServerConfig sc;
+    sc.sim.rate_hz = 60;
+    sc.sim.with_calc = true;
+    sc.tcp_port = 0;
+    sc.wait_for_clients = 1;
+    SimServer server;
+    std::string error;
+    REQUIRE_MESSAGE(server.start(sc, &error), error);
+    ReceiverConfig rc;
+    rc.port = server.tcp_port();
+    rc.enable_record_queue = true;
+    rc.record_queue_capacity = 4096;
+    Receiver rx;
+    REQUIRE_MESSAGE(rx.start(rc, &error), error);
+    const double rate = sc.sim.rate_hz;
+    // Two full fps windows of both kinds, then the figures while the stream runs.
+    const size_t two_windows = size_t(2 * 2.5 * rate);
+    REQUIRE(wait_until([&] { return rx.recorded_pending() >= two_windows; }, 20000));
+    AvatarInfo live;
+    REQUIRE(rx.avatar(0, live));
+    // Frames after the end of the window those figures came from, for the bound's lower side.
+    const size_t after = rx.recorded_pending() + 4;
+    REQUIRE(wait_until([&] { return rx.recorded_pending() >= after; }, 5000));
+    rx.stop();
+    server.stop();
+    AvatarInfo final_info;
+    REQUIRE(rx.avatar(0, final_info));
+    CHECK(rx.stats().record_overflows == 0);
+
+    std::vector<int64_t> motion_ns, calc_ns;
+    auto frame = std::make_unique<AnyFrame>();
+    FrameInfo info;
+    while (rx.pop_recorded(*frame, &info)) {
+        (is_calc_kind(info.kind) ? calc_ns : motion_ns).push_back(info.receive_ns);
+    }
+    const double motion_tol = fps_tolerance(motion_ns, rate), calc_tol = fps_tolerance(calc_ns, rate);
+    MESSAGE("fps " << live.stats.motion.fps << " (+-" << motion_tol << "), calc fps " << live.stats.calc.fps
+                   << " (+-" << calc_tol << "), jitter " << final_info.stats.motion.jitter_ms << " / "
+                   << final_info.stats.calc.jitter_ms << " ms");
+    CHECK(std::fabs(live.stats.motion.fps - rate) <= motion_tol);
+    CHECK(std::fabs(live.stats.calc.fps - rate) <= calc_tol);
+
+    const AvatarStats& st = final_info.stats;
+    CHECK(st.motion.frames == motion_ns.size());
+    CHECK(st.calc.frames == calc_ns.size());
+    CHECK(st.frames == motion_ns.size() + calc_ns.size());
+    CHECK(st.motion.frames_missing == 0);
+    CHECK(st.calc.frames_missing == 0);
+    CHECK(st.motion.jitter_ms <= max_interval_change_ms(motion_ns) + 1e-9);
+    CHECK(st.calc.jitter_ms <= max_interval_change_ms(calc_ns) + 1e-9);
 }

@@ -63,10 +63,10 @@ TEST_CASE("stress: 16 avatars x 240 Hz x 10 s, zero frames missing, record queue
     CHECK(avatars.size() == size_t(kAvatars));
     for (const AvatarInfo& a : avatars) {
         CHECK(a.stats.frames == kBatches);
-        CHECK(a.stats.frames_missing == 0);
+        CHECK(a.stats.motion.frames_missing == 0);
         CHECK(got[a.avatar_index] == kBatches);
     }
     MESSAGE("frames " << total << ", receive thread CPU " << double(st.thread_cpu_ns) / 1e6 << " ms, fps "
-                      << avatars.front().stats.fps << ", jitter " << avatars.front().stats.jitter_ms
-                      << " ms");
+                      << avatars.front().stats.motion.fps << ", jitter "
+                      << avatars.front().stats.motion.jitter_ms << " ms");
 }

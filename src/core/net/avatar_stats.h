@@ -8,17 +8,35 @@
 
 namespace axis {
 
-struct AvatarStats {
-    uint64_t frames = 0;         // frames received
-    uint64_t frames_missing = 0; // sum of forward gaps in frame_index (binary frames)
-    uint64_t bytes = 0;          // bytes of this avatar's frames
-    uint64_t resyncs = 0;        // framer resyncs seen just before this avatar's frames
-    uint64_t decode_errors = 0;
-    double fps = 0;              // frames per second over the last full second
-    double jitter_ms = 0;        // inter-arrival jitter, RFC 3550 style (|D| smoothed by 1/16)
-    int64_t last_receive_ns = 0; // monotonic_ns() of the newest frame
-    uint32_t last_frame_index = 0;
+// One kind of data of an avatar: its motion (BVH frames, binary or string) or its Calc frames
+// (Axis Studio's or Axis Neuron's). Kept apart because Axis Studio sends both for the same avatar
+// on one connection: counted together, a 60 Hz avatar read "120 fps" and its inter-arrival jitter
+// was half a frame period.
+struct StreamStats {
+    uint64_t frames = 0;
+    uint64_t frames_missing = 0;   // sum of forward gaps in frame_index (binary frames)
+    double fps = 0;                // frames per second over the last full second; 0 once silent
+    double jitter_ms = 0;          // inter-arrival jitter, RFC 3550 style (|D| smoothed by 1/16)
+    uint32_t last_frame_index = 0; // of the newest binary frame
 };
+
+struct AvatarStats {
+    uint64_t frames = 0;  // frames of every kind
+    uint64_t bytes = 0;   // bytes of this avatar's frames
+    uint64_t resyncs = 0; // framer resyncs seen just before this avatar's frames
+    uint64_t decode_errors = 0;
+    int64_t last_receive_ns = 0; // monotonic_ns() of the newest frame of any kind
+    StreamStats motion;          // BVH: what "fps" means to a user
+    StreamStats calc;
+};
+
+// The stream a frame kind belongs to.
+inline bool is_calc_kind(FrameKind kind) {
+    return kind == FrameKind::Calc || kind == FrameKind::CalcLegacy;
+}
+inline StreamStats& stream_of(AvatarStats& stats, FrameKind kind) {
+    return is_calc_kind(kind) ? stats.calc : stats.motion;
+}
 
 struct AvatarInfo {
     uint32_t avatar_index = 0;

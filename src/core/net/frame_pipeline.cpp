@@ -47,6 +47,55 @@ void publish_posed(FrameMailbox<Entry<BvhFrame>>& box, const BvhFrame& frame, co
     }
     box.publish();
 }
+// The timing of one stream of an avatar (stats.h StreamStats): its fps window and the interval
+// its jitter compares with.
+struct StreamClock {
+    int64_t last_receive_ns = 0;
+    int64_t prev_interval_ns = -1; // -1: none since the stream (re)started
+    bool window_open = false;      // false until the stream's first frame, and once lost
+    int64_t window_start_ns = 0;
+    uint64_t window_frames = 0;
+
+    void restart() {
+        prev_interval_ns = -1;
+        window_open = false;
+        window_frames = 0;
+    }
+};
+
+void count_arrival(StreamStats& st, StreamClock& c, int64_t now_ns) {
+    if (st.frames > 0 && c.window_open) {
+        const int64_t interval = now_ns - c.last_receive_ns;
+        if (c.prev_interval_ns >= 0) {
+            const double d = double(interval - c.prev_interval_ns) / 1e6;
+            st.jitter_ms += (std::fabs(d) - st.jitter_ms) / 16.0;
+        }
+        c.prev_interval_ns = interval;
+    }
+    ++st.frames;
+    c.last_receive_ns = now_ns;
+    if (!c.window_open) {
+        // The window starts at this frame, so it counts the frames after it: N frames a second
+        // read N fps, not N + 1 in the first window.
+        c.window_open = true;
+        c.window_start_ns = now_ns;
+        c.window_frames = 0;
+        return;
+    }
+    ++c.window_frames;
+}
+
+// Ends the fps window once it spans a second; a silent stream's windows end with no frames (its
+// fps falls to 0). Returns true when fps was updated.
+bool close_window(StreamStats& st, StreamClock& c, int64_t now_ns) {
+    if (!c.window_open || now_ns - c.window_start_ns < kNsPerSecond) {
+        return false;
+    }
+    st.fps = double(c.window_frames) * 1e9 / double(now_ns - c.window_start_ns);
+    c.window_start_ns = now_ns;
+    c.window_frames = 0;
+    return true;
+}
 } // namespace
 
 struct FramePipeline::Slot {
@@ -60,9 +109,9 @@ struct FramePipeline::Slot {
     AvatarInfo info;
     bool have_index[kKinds] = {};
     uint32_t last_index[kKinds] = {};
-    int64_t prev_interval_ns = -1;
-    int64_t window_start_ns = 0;
-    uint64_t window_frames = 0;
+    StreamClock motion_clock, calc_clock;
+
+    StreamClock& clock_of(FrameKind kind) { return is_calc_kind(kind) ? calc_clock : motion_clock; }
 };
 
 FramePipeline::FramePipeline() = default;
@@ -112,8 +161,8 @@ FramePipeline::Slot* FramePipeline::slot_for(uint32_t avatar_index, const Avatar
                 bool was_active = s.info.active;
                 s.info.active = true;
                 s.info.name = name;
-                s.window_start_ns = now_ns;
-                s.window_frames = 0;
+                s.motion_clock.restart();
+                s.calc_clock.restart();
                 if (!was_active) {
                     ReceiverEvent ev;
                     ev.type = ReceiverEventType::AvatarAdded;
@@ -170,9 +219,8 @@ FramePipeline::Slot* FramePipeline::slot_for(uint32_t avatar_index, const Avatar
         s.have_index[k] = false;
         s.last_index[k] = 0;
     }
-    s.prev_interval_ns = -1;
-    s.window_start_ns = now_ns;
-    s.window_frames = 0;
+    s.motion_clock = StreamClock{};
+    s.calc_clock = StreamClock{};
     // Readers check the avatar_index of what they read, so the old avatar's mailboxes are never
     // handed out as the new one's.
     s.key.store(int64_t(avatar_index), std::memory_order_release);
@@ -250,35 +298,26 @@ void FramePipeline::handle(const RawFrame& raw, int64_t now_ns) {
         return;
     }
     AvatarStats& st = slot->info.stats;
+    StreamStats& stream = stream_of(st, f.kind);
+    StreamClock& clock = slot->clock_of(f.kind);
     const int k = int(f.kind);
     if (f.kind != FrameKind::BvhString) {
+        // Each kind has its own frame counter: BVH and Calc frames interleave without a gap.
         uint32_t fi = f.frame_index();
         if (slot->have_index[k] && fi > slot->last_index[k]) {
-            st.frames_missing += fi - slot->last_index[k] - 1;
+            stream.frames_missing += fi - slot->last_index[k] - 1;
         }
         slot->have_index[k] = true;
         slot->last_index[k] = fi;
-        st.last_frame_index = fi;
+        stream.last_frame_index = fi;
     }
-    if (st.frames > 0) {
-        int64_t interval = now_ns - st.last_receive_ns;
-        if (slot->prev_interval_ns >= 0) {
-            double d = double(interval - slot->prev_interval_ns) / 1e6;
-            st.jitter_ms += (std::fabs(d) - st.jitter_ms) / 16.0;
-        }
-        slot->prev_interval_ns = interval;
-    }
+    count_arrival(stream, clock, now_ns);
+    close_window(stream, clock, now_ns);
     ++st.frames;
     st.bytes += raw.size;
     st.resyncs += pending_resyncs_;
     pending_resyncs_ = 0;
     st.last_receive_ns = now_ns;
-    ++slot->window_frames;
-    if (now_ns - slot->window_start_ns >= kNsPerSecond) {
-        st.fps = double(slot->window_frames) * 1e9 / double(now_ns - slot->window_start_ns);
-        slot->window_start_ns = now_ns;
-        slot->window_frames = 0;
-    }
     slot->info.last_kind = f.kind;
 
     FrameInfo info;
@@ -322,17 +361,14 @@ void FramePipeline::tick(int64_t now_ns) {
         if (!s.info.active) {
             continue;
         }
-        bool changed = false;
-        if (now_ns - s.window_start_ns >= kNsPerSecond) {
-            s.info.stats.fps = double(s.window_frames) * 1e9 / double(now_ns - s.window_start_ns);
-            s.window_start_ns = now_ns;
-            s.window_frames = 0;
-            changed = true;
-        }
+        bool changed = close_window(s.info.stats.motion, s.motion_clock, now_ns);
+        changed |= close_window(s.info.stats.calc, s.calc_clock, now_ns);
         if (now_ns - s.info.stats.last_receive_ns > stale_ns) {
             s.info.active = false;
-            s.info.stats.fps = 0;
-            s.prev_interval_ns = -1;
+            s.info.stats.motion.fps = 0;
+            s.info.stats.calc.fps = 0;
+            s.motion_clock.restart();
+            s.calc_clock.restart();
             changed = true;
             ReceiverEvent ev;
             ev.type = ReceiverEventType::AvatarLost;
