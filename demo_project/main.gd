@@ -195,8 +195,9 @@ func hud_text() -> String:
 		lines.append("No avatars yet")
 	for a: Dictionary in avatars:
 		var mark := "▶" if int(a.index) == selected_avatar else " "
-		lines.append("%s avatar %d  %-10s %5.1f fps  latency %5.1f ms  missing %d" % [
-			mark, int(a.index), String(a.name), float(a.fps), float(a.latency_ms), int(a.frames_missing)])
+		lines.append("%s avatar %d  %-10s %5.1f fps  Calc %5.1f fps  latency %5.1f ms  missing %d" % [
+			mark, int(a.index), String(a.name), float(a.fps), float(a.calc_fps), float(a.latency_ms),
+			int(a.frames_missing)])
 	lines.append("Selected avatar %d (the A-pose rig follows it; its hips leave the trail)" % selected_avatar)
 	var in_place: bool = performers[0].mocap_skeleton.lock_horizontal
 	lines.append("Hips translation: %s" % ("in place (H: full)" if in_place else "full (H: in place)"))

@@ -29,7 +29,7 @@
 		<method name="get_avatars" qualifiers="const">
 			<return type="Dictionary[]" />
 			<description>
-				Every avatar seen since [method start], active or lost, as dictionaries with the keys [code]index[/code] (int), [code]name[/code] (String), [code]active[/code] (bool, false once lost), [code]fps[/code] (float, frames per second over the last second), [code]frames[/code] (int), [code]frames_missing[/code] (int, gaps in the frame numbers), [code]latency_ms[/code] (float, age of the newest frame, -1 before any), [code]jitter_ms[/code] (float) and [code]last_frame_index[/code] (int).
+				Every avatar seen since [method start], active or lost, as dictionaries with the keys [code]index[/code] (int), [code]name[/code] (String), [code]active[/code] (bool, false once lost), [code]frames[/code] (int, frames of every kind), [code]latency_ms[/code] (float, age of the newest frame, -1 before any), then for the motion (BVH) stream [code]fps[/code] (float, frames per second over about the last second, 0 after a second without one), [code]frames_missing[/code] (int, gaps in the frame numbers), [code]jitter_ms[/code] (float, inter-arrival jitter) and [code]last_frame_index[/code] (int), and the same for the Calc stream: [code]calc_fps[/code], [code]calc_frames_missing[/code], [code]calc_jitter_ms[/code] and [code]calc_last_frame_index[/code]. Axis Studio sends BVH and Calc frames for the same avatar when both broadcasts are on; each kind is counted on its own, so a 60 Hz avatar reads 60 [code]fps[/code] and 60 [code]calc_fps[/code], and the two kinds' frame numbers never count as gaps of each other.
 			</description>
 		</method>
 		<method name="get_bone_global_transform" qualifiers="const">

@@ -4,6 +4,7 @@ The reference for "identical" is `decode` on the bytes a plain Python client rec
 import csv
 import json
 import os
+import re
 import socket
 import subprocess
 import threading
@@ -174,6 +175,28 @@ def test_dump_prints_live_stats_and_joint_values():
     assert 'avatar 1 "Bob" bvh active' in out
     assert "Hips pos" in out and "fps" in out
     assert out.count("--- ") >= 2
+
+
+def test_dump_counts_bvh_and_calc_of_one_avatar_apart():
+    rate = 90
+    server, port = start_server("serve", "--tcp", "0", "--kind", "bvh+calc", "--rate", str(rate),
+                                "--duration", "30")
+    try:
+        res = run("dump", "127.0.0.1:%d" % port, "--duration", "3.3")
+    finally:
+        server.terminate()
+        server.wait(timeout=TIMEOUT)
+    assert res.returncode == 0
+    stream = r"([\d.]+) fps, (\d+) frames, (\d+) missing, jitter ([\d.]+) ms"
+    lines = re.findall(r'avatar 0 "chr00" \w+ active: %s; calc %s;' % (stream, stream), res.stdout.decode())
+    assert len(lines) >= 2, res.stdout.decode()
+    fps, frames, missing, _, calc_fps, calc_frames, calc_missing, _ = lines[-1]
+    # Counted together the two kinds read twice the rate; a quarter of it leaves room for a busy
+    # machine and still tells the two apart.
+    assert abs(float(fps) - rate) < rate / 4
+    assert abs(float(calc_fps) - rate) < rate / 4
+    assert abs(int(frames) - int(calc_frames)) <= 1  # a BVH and its Calc frame go out together
+    assert int(missing) == 0 and int(calc_missing) == 0
 
 
 def test_bad_inputs_fail_with_a_message(tmp_path):

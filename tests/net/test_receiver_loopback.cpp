@@ -242,10 +242,11 @@ TEST_CASE("loopback TCP: one simulator server streams to several clients at once
 
 namespace {
 
-// What a stream's fps may read if its frames were sent at `rate` Hz: for any window of W >= 1 s,
-// |frames in it - rate W| <= D + 1, where D is the spread of (n - rate t_n) over its frames'
-// receive times t_n: how far their arrival strayed from a steady rate (send and scheduling
-// delays), taken from what arrived. So |fps - rate| <= D + 1 frames per second.
+// What a stream's fps may read if its frames were sent at `rate` Hz. The receiver's fps windows
+// run from one frame to another, W >= 1 s apart, so frames in a window - rate W is a difference
+// of (n - rate t_n) between two of its frames' receive times t_n: at most D, the spread of
+// (n - rate t_n), which measures how far the arrivals strayed from a steady rate (send and
+// scheduling delays), taken from what arrived. So |fps - rate| <= D / W <= D.
 double fps_tolerance(const std::vector<int64_t>& receive_ns, double rate) {
     double lo = 0, hi = 0;
     for (size_t n = 0; n < receive_ns.size(); ++n) {
@@ -253,7 +254,7 @@ double fps_tolerance(const std::vector<int64_t>& receive_ns, double rate) {
         lo = std::min(lo, u);
         hi = std::max(hi, u);
     }
-    return hi - lo + 1;
+    return hi - lo + 1e-6; // + rounding
 }
 
 // The jitter estimate is a running average of |interval difference|: never above the largest one.
@@ -289,9 +290,6 @@ TEST_CASE("loopback TCP: BVH + Calc at N Hz read N fps and N calc fps, not 2N") 
     REQUIRE(wait_until([&] { return rx.recorded_pending() >= two_windows; }, 20000));
     AvatarInfo live;
     REQUIRE(rx.avatar(0, live));
-    // Frames after the end of the window those figures came from, for the bound's lower side.
-    const size_t after = rx.recorded_pending() + 4;
-    REQUIRE(wait_until([&] { return rx.recorded_pending() >= after; }, 5000));
     rx.stop();
     server.stop();
     AvatarInfo final_info;

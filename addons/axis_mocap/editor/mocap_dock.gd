@@ -66,9 +66,12 @@ func _ready() -> void:
 	# clipped to "1" at the title's width), whatever the editor's font and scale.
 	var font := _avatar_tree.get_theme_font(&"font")
 	var font_size := _avatar_tree.get_theme_font_size(&"font_size")
-	var titles: Array[String] = ["#", "Avatar", "fps", "latency ms", "missing"]
-	var widest: Array[String] = ["00", "", "000.0", "000.0", "00000"]
-	for c in 5:
+	# "fps" is the motion (BVH) rate and "Calc fps" the Calc rate: Axis Studio sends both for one
+	# avatar, and a 60 Hz avatar is 60 fps, not 120.
+	var titles: Array[String] = ["#", "Avatar", "fps", "Calc fps", "latency ms", "missing"]
+	var widest: Array[String] = ["00", "", "000.0", "000.0", "000.0", "00000"]
+	_avatar_tree.columns = titles.size()
+	for c in titles.size():
 		_avatar_tree.set_column_title(c, titles[c])
 		_avatar_tree.set_column_expand(c, c == 1)
 		if c != 1:
@@ -221,9 +224,14 @@ func _update_avatars(avatars: Array) -> void:
 		var item := _avatar_tree.create_item(root)
 		item.set_text(0, str(a.get("index", 0)))
 		item.set_text(1, String(a.get("name", "")))
+		var calc_fps := float(a.get("calc_fps", 0.0))
 		item.set_text(2, "%.1f" % float(a.get("fps", 0.0)))
-		item.set_text(3, "%.1f" % float(a.get("latency_ms", 0.0)))
-		item.set_text(4, str(a.get("frames_missing", 0)))
+		item.set_text(3, "%.1f" % calc_fps if calc_fps > 0.0 else "-")
+		item.set_text(4, "%.1f" % float(a.get("latency_ms", 0.0)))
+		item.set_text(5, str(a.get("frames_missing", 0)))
+		var tip := _stream_tooltip(a)
+		for c in _avatar_tree.columns:
+			item.set_tooltip_text(c, tip)
 		ids.append(int(a.get("index", 0)))
 	if ids != _avatar_ids:
 		_avatar_ids = ids
@@ -237,6 +245,24 @@ func _update_avatars(avatars: Array) -> void:
 		elif _plot_avatar.item_count > 0:
 			_plot_avatar.select(0)
 			_on_plot_selection()
+
+
+## Both streams of an avatar: "BVH 60.0 fps, 0 missing, jitter 0.40 ms" and the same for Calc.
+static func _stream_tooltip(a: Dictionary) -> String:
+	var lines := PackedStringArray()
+	for kind: Array in [["BVH", ""], ["Calc", "calc_"]]:
+		lines.append(
+			(
+				"%s %.1f fps, %d missing, jitter %.2f ms"
+				% [
+					kind[0],
+					float(a.get(kind[1] + "fps", 0.0)),
+					int(a.get(kind[1] + "frames_missing", 0)),
+					float(a.get(kind[1] + "jitter_ms", 0.0)),
+				]
+			)
+		)
+	return "\n".join(lines)
 
 
 func _update_recording() -> void:

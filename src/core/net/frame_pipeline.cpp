@@ -85,15 +85,25 @@ void count_arrival(StreamStats& st, StreamClock& c, int64_t now_ns) {
     ++c.window_frames;
 }
 
-// Ends the fps window once it spans a second; a silent stream's windows end with no frames (its
-// fps falls to 0). Returns true when fps was updated.
-bool close_window(StreamStats& st, StreamClock& c, int64_t now_ns) {
-    if (!c.window_open || now_ns - c.window_start_ns < kNsPerSecond) {
+// On a frame: ends the fps window once it spans a second. Windows run from frame to frame, so a
+// steady N Hz stream reads N fps exactly; ending one at a clock tick between two frames would
+// read N - 1 (N - 1 frames in a second and a bit).
+void close_window_on_frame(StreamStats& st, StreamClock& c, int64_t now_ns) {
+    if (c.window_open && now_ns - c.window_start_ns >= kNsPerSecond) {
+        st.fps = double(c.window_frames) * 1e9 / double(now_ns - c.window_start_ns);
+        c.window_start_ns = now_ns;
+        c.window_frames = 0;
+    }
+}
+
+// On a clock tick: a stream silent for a second (the Calc broadcast switched off while BVH goes
+// on) reads 0 fps and starts afresh with its next frame. Returns true when fps changed.
+bool check_silence(StreamStats& st, StreamClock& c, int64_t now_ns) {
+    if (!c.window_open || now_ns - c.last_receive_ns < kNsPerSecond) {
         return false;
     }
-    st.fps = double(c.window_frames) * 1e9 / double(now_ns - c.window_start_ns);
-    c.window_start_ns = now_ns;
-    c.window_frames = 0;
+    st.fps = 0;
+    c.restart();
     return true;
 }
 } // namespace
@@ -312,7 +322,7 @@ void FramePipeline::handle(const RawFrame& raw, int64_t now_ns) {
         stream.last_frame_index = fi;
     }
     count_arrival(stream, clock, now_ns);
-    close_window(stream, clock, now_ns);
+    close_window_on_frame(stream, clock, now_ns);
     ++st.frames;
     st.bytes += raw.size;
     st.resyncs += pending_resyncs_;
@@ -361,8 +371,8 @@ void FramePipeline::tick(int64_t now_ns) {
         if (!s.info.active) {
             continue;
         }
-        bool changed = close_window(s.info.stats.motion, s.motion_clock, now_ns);
-        changed |= close_window(s.info.stats.calc, s.calc_clock, now_ns);
+        bool changed = check_silence(s.info.stats.motion, s.motion_clock, now_ns);
+        changed |= check_silence(s.info.stats.calc, s.calc_clock, now_ns);
         if (now_ns - s.info.stats.last_receive_ns > stale_ns) {
             s.info.active = false;
             s.info.stats.motion.fps = 0;

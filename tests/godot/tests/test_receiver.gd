@@ -27,9 +27,31 @@ func test_simulator_connects_and_avatar_appears() -> void:
 		var a: Dictionary = avatars[0]
 		check_eq(a["index"], 0, "avatar index")
 		check_eq(a["name"], "chr00", "avatar name")
-		for key in ["fps", "frames_missing", "latency_ms", "last_frame_index"]:
+		for key in ["fps", "frames_missing", "latency_ms", "jitter_ms", "last_frame_index", "calc_fps",
+				"calc_frames_missing", "calc_jitter_ms", "calc_last_frame_index"]:
 			check(a.has(key), "avatar entry has " + key)
 	check(await wait_until(func(): return receiver.get_stats()["frames"] >= 10), "frames counted in stats")
+
+
+## The simulator sending BVH and Calc for one avatar, as Axis Studio does with both broadcasts on:
+## "fps" is the motion rate and "calc_fps" the Calc rate, each the simulator's rate, never the sum.
+func test_bvh_and_calc_rates_are_apart() -> void:
+	var receiver := make_receiver()
+	receiver.simulator_packets = AxisMocapReceiver.SIMULATOR_PACKETS_BVH_AND_CALC
+	add_child(receiver)
+	var rated := func() -> bool:
+		var avatars := receiver.get_avatars()
+		return avatars.size() > 0 and avatars[0]["fps"] > 0.0 and avatars[0]["calc_fps"] > 0.0
+	check(await wait_until(rated, 5.0), "both rates measured")
+	var a: Dictionary = receiver.get_avatars()[0]
+	var rate := float(receiver.simulator_rate)
+	# Both kinds counted together read twice the rate; a quarter of it leaves room for a busy
+	# machine and still tells the two apart.
+	check_near(a["fps"], rate, rate / 4, "fps is the BVH rate")
+	check_near(a["calc_fps"], rate, rate / 4, "calc_fps is the Calc rate")
+	check_eq(a["frames_missing"], 0, "no BVH frame missing")
+	check_eq(a["calc_frames_missing"], 0, "no Calc frame missing (interleaved with BVH, no false gaps)")
+	receiver.stop()
 
 
 func test_bone_transforms_move_and_global_is_fk_of_local() -> void:
