@@ -30,16 +30,18 @@ void print_avatar(const Receiver& rx, const AvatarInfo& a, RotationOrder order, 
     const AvatarStats& s = a.stats;
     // The motion (BVH) figures first and unprefixed, then the Calc ones after "calc": an avatar
     // sending both at 60 Hz reads 60 fps twice, never 120.
-    std::string streams;
+    std::string kinds, streams;
     if (s.motion.frames > 0 || s.calc.frames == 0) {
+        kinds = std::string(to_string(s.motion.kind));
         streams = stream_text(s.motion);
     }
     if (s.calc.frames > 0) {
+        kinds += (kinds.empty() ? "" : "+") + std::string(to_string(s.calc.kind));
         streams += (streams.empty() ? "calc " : "; calc ") + stream_text(s.calc);
     }
     std::printf("avatar %u \"%s\" %s %s: %s; %llu bytes, %llu resyncs, last %.0f ms ago\n", a.avatar_index,
-                terminal_safe(a.name.view()).c_str(), std::string(to_string(a.last_kind)).c_str(),
-                a.active ? "active" : "LOST", streams.c_str(), static_cast<unsigned long long>(s.bytes),
+                terminal_safe(a.name.view()).c_str(), kinds.c_str(), a.active ? "active" : "LOST",
+                streams.c_str(), static_cast<unsigned long long>(s.bytes),
                 static_cast<unsigned long long>(s.resyncs), double(monotonic_ns() - s.last_receive_ns) / 1e6);
     if (rx.latest_bvh(a.avatar_index, bvh)) {
         const int hand = find_bone(SkeletonKind::AxisStudio, "RightHand");

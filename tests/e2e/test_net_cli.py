@@ -188,7 +188,7 @@ def test_dump_counts_bvh_and_calc_of_one_avatar_apart():
         server.wait(timeout=TIMEOUT)
     assert res.returncode == 0
     stream = r"([\d.]+) fps, (\d+) frames, (\d+) missing, jitter ([\d.]+) ms"
-    lines = re.findall(r'avatar 0 "chr00" \w+ active: %s; calc %s;' % (stream, stream), res.stdout.decode())
+    lines = re.findall(r'avatar 0 "chr00" bvh\+calc active: %s; calc %s;' % (stream, stream), res.stdout.decode())
     assert len(lines) >= 2, res.stdout.decode()
     fps, frames, missing, _, calc_fps, calc_frames, calc_missing, _ = lines[-1]
     # Counted together the two kinds read twice the rate; a quarter of it leaves room for a busy

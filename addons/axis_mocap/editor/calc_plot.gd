@@ -53,21 +53,13 @@ func _draw() -> void:
 		draw_line(Vector2(x, plot.position.y), Vector2(x, plot.end.y), Color(1, 1, 1, 0.06))
 		s += 1.0
 
-	var px := PackedVector2Array()
-	var py := PackedVector2Array()
-	var pz := PackedVector2Array()
-	px.resize(n)
-	py.resize(n)
-	pz.resize(n)
-	for i in n:
-		var x := plot.position.x + (buffer.time_at(i) - t_start) / buffer.window_seconds * plot.size.x
-		var v := buffer.value_at(i)
-		px[i] = Vector2(x, _y_of(v.x, lo, hi, plot))
-		py[i] = Vector2(x, _y_of(v.y, lo, hi, plot))
-		pz[i] = Vector2(x, _y_of(v.z, lo, hi, plot))
-	draw_polyline(px, AXIS_COLORS[0], 1.5, true)
-	draw_polyline(py, AXIS_COLORS[1], 1.5, true)
-	draw_polyline(pz, AXIS_COLORS[2], 1.5, true)
+	for axis in 3:
+		draw_multiline(
+			trace_segments(buffer, axis, Vector2(t_start, lo), Vector2(buffer.window_seconds, hi - lo), plot),
+			AXIS_COLORS[axis],
+			1.5,
+			true
+		)
 
 	var label_color := Color(0.8, 0.8, 0.8)
 	draw_string(
@@ -90,6 +82,37 @@ func _draw() -> void:
 	draw_string(
 		font, Vector2(margin_left, size.y - 4), legend, HORIZONTAL_ALIGNMENT_LEFT, plot.size.x, font_size, label_color
 	)
+
+
+## The trace of one axis (0 x, 1 y, 2 z) of the visible samples in `plot`, as the segments
+## between neighbouring samples, two points each, for draw_multiline: `origin` is the time and
+## value at the plot's left and bottom edges, `span` the time and value ranges it shows.
+##
+## Not one draw_polyline: a wide polyline moves each point along the mean of its two segments'
+## normals, so where the trace turns sharply (an acceleration spike: a few samples, a fifth of
+## the plot's height each) its two edges cross and the segments around it thin to nothing; what
+## is left were short vertical strokes that looked like gaps in the stream. A segment on its own
+## keeps its width at any angle.
+static func trace_segments(
+	buffer: PlotBuffer, axis: int, origin: Vector2, span: Vector2, plot: Rect2
+) -> PackedVector2Array:
+	var n := buffer.visible_count()
+	var out := PackedVector2Array()
+	if n < 2:
+		return out
+	out.resize(2 * (n - 1))
+	var previous := Vector2.ZERO
+	for i in n:
+		var v := buffer.value_at(i)
+		var p := Vector2(
+			plot.position.x + (buffer.time_at(i) - origin.x) / span.x * plot.size.x,
+			plot.end.y - (v[axis] - origin.y) / span.y * plot.size.y
+		)
+		if i > 0:
+			out[2 * i - 2] = previous
+			out[2 * i - 1] = p
+		previous = p
+	return out
 
 
 static func _y_of(value: float, lo: float, hi: float, plot: Rect2) -> float:

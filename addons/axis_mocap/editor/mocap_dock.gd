@@ -251,15 +251,18 @@ func _update_avatars(avatars: Array) -> void:
 static func _stream_tooltip(a: Dictionary) -> String:
 	var lines := PackedStringArray()
 	for kind: Array in [["BVH", ""], ["Calc", "calc_"]]:
-		lines.append(
-			(
-				"%s %.1f fps, %d missing, jitter %.2f ms"
-				% [
-					kind[0],
-					float(a.get(kind[1] + "fps", 0.0)),
-					int(a.get(kind[1] + "frames_missing", 0)),
-					float(a.get(kind[1] + "jitter_ms", 0.0)),
-				]
+		(
+			lines
+			. append(
+				(
+					"%s %.1f fps, %d missing, jitter %.2f ms"
+					% [
+						kind[0],
+						float(a.get(kind[1] + "fps", 0.0)),
+						int(a.get(kind[1] + "frames_missing", 0)),
+						float(a.get(kind[1] + "jitter_ms", 0.0)),
+					]
+				)
 			)
 		)
 	return "\n".join(lines)

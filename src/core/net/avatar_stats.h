@@ -14,11 +14,12 @@ namespace axis {
 // was half a frame period.
 struct StreamStats {
     uint64_t frames = 0;
-    uint64_t frames_missing = 0;   // sum of forward gaps in frame_index (binary frames)
-    double fps = 0;                // frames per second, over the frames of the last second or so;
-                                   // 0 after a second without a frame
-    double jitter_ms = 0;          // inter-arrival jitter, RFC 3550 style (|D| smoothed by 1/16)
-    uint32_t last_frame_index = 0; // of the newest binary frame
+    uint64_t frames_missing = 0;     // sum of forward gaps in frame_index (binary frames)
+    double fps = 0;                  // frames per second, over the frames of the last second or so;
+                                     // 0 after a second without a frame
+    double jitter_ms = 0;            // inter-arrival jitter, RFC 3550 style (|D| smoothed by 1/16)
+    uint32_t last_frame_index = 0;   // of the newest binary frame
+    FrameKind kind = FrameKind::Bvh; // of the newest frame
 };
 
 struct AvatarStats {

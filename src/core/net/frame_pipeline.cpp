@@ -321,6 +321,7 @@ void FramePipeline::handle(const RawFrame& raw, int64_t now_ns) {
         slot->last_index[k] = fi;
         stream.last_frame_index = fi;
     }
+    stream.kind = f.kind;
     count_arrival(stream, clock, now_ns);
     close_window_on_frame(stream, clock, now_ns);
     ++st.frames;

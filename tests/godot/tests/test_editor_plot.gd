@@ -5,6 +5,7 @@ extends "res://test_case.gd"
 
 const PlotBuffer := preload("res://addons/axis_mocap/editor/plot_buffer.gd")
 const CalcSampler := preload("res://addons/axis_mocap/editor/calc_sampler.gd")
+const CalcPlot := preload("res://addons/axis_mocap/editor/calc_plot.gd")
 
 
 func test_buffer_keeps_the_last_ten_seconds() -> void:
@@ -42,6 +43,42 @@ func test_buffer_wraps_around() -> void:
 	check_eq(buffer.value_at(0).x, 89.0, "oldest kept")
 	buffer.clear()
 	check_eq(buffer.visible_count(), 0, "clear")
+
+
+## The trace is drawn as one segment per pair of neighbouring samples, each from one sample's
+## point to the next one's: a wide polyline thinned to nothing where the trace turned sharply and
+## left short vertical strokes. Here a zig-zag from the bottom to the top edge at every sample, the
+## sharpest turn there is.
+func test_plot_trace_is_a_segment_between_each_pair_of_samples() -> void:
+	var buffer := PlotBuffer.new(10.0, 240.0)
+	var rate := 12.0  # a slow editor redraw: few samples, far apart
+	var samples := int(buffer.window_seconds * rate) + 1
+	var amplitude := 5.0
+	for i in samples:
+		buffer.push(i / rate, Vector3(0.0, amplitude if i % 2 == 1 else -amplitude, 1.0))
+	var n := buffer.visible_count()
+	check_eq(n, samples, "the whole window is visible")
+	var plot := Rect2(56, 4, 530, 330)
+	var origin := Vector2(buffer.newest_time() - buffer.window_seconds, -amplitude)
+	var span := Vector2(buffer.window_seconds, 2.0 * amplitude)
+	var segments := CalcPlot.trace_segments(buffer, 1, origin, span, plot)
+	if not check_eq(segments.size(), 2 * (n - 1), "two points per segment, n - 1 segments"):
+		return
+	var joined := true
+	for k in n - 1:
+		var x0 := plot.position.x + float(k) / float(n - 1) * plot.size.x
+		var x1 := plot.position.x + float(k + 1) / float(n - 1) * plot.size.x
+		var y0 := plot.end.y if k % 2 == 0 else plot.position.y
+		var y1 := plot.position.y if k % 2 == 0 else plot.end.y
+		joined = (
+			joined
+			and segments[2 * k].is_equal_approx(Vector2(x0, y0))
+			and segments[2 * k + 1].is_equal_approx(Vector2(x1, y1))
+		)
+	check(joined, "segment k runs from sample k's point to sample k + 1's, edge to edge")
+	var flat := CalcPlot.trace_segments(buffer, 2, Vector2(origin.x, 0.0), Vector2(span.x, 2.0), plot)
+	check_near(flat[0].y, plot.get_center().y, 1e-3, "another axis: z = 1 of 0..2 is mid-height")
+	check_eq(CalcPlot.trace_segments(PlotBuffer.new(), 0, origin, span, plot).size(), 0, "no samples, no trace")
 
 
 func _frame(index: int, parts: int, offset: float) -> Dictionary:
