@@ -136,6 +136,19 @@ func _run() -> void:
 	var csv_text := FileAccess.get_file_as_string("res://calc_probe.csv")
 	result.csv_header_start = csv_text.substr(0, 100)
 	result.csv_lines = csv_text.strip_edges().split("\n").size()
+	# The avatar list once both rates are measured: BVH and Calc fps side by side.
+	deadline = Time.get_ticks_msec() + 5000
+	while float(receiver.get_avatars()[0].get("calc_fps", 0.0)) <= 0.0 and Time.get_ticks_msec() < deadline:
+		await _frames(1)
+	dock._update_status(receiver)
+	var titles := []
+	for c in dock._avatar_tree.columns:
+		titles.append(dock._avatar_tree.get_column_title(c))
+	result.avatar_titles = titles
+	var row: TreeItem = dock._avatar_tree.get_root().get_child(0)
+	result.avatar_fps = row.get_text(titles.find("fps"))
+	result.avatar_calc_fps = row.get_text(titles.find("Calc fps"))
+	result.simulator_rate = receiver.simulator_rate
 	dock._on_simulate_toggled(false)
 	_finish()
 
@@ -235,4 +248,10 @@ func test_inspector_and_panel_in_a_real_editor() -> void:
 			"Export CSV writes the core's columns: %s" % report.get("csv_header_start", ""))
 	check(int(report.get("csv_lines", 0)) == int(report.get("csv_frames", -1)) + 1,
 			"header plus the kept frames (%s lines, %s frames): %s" % [report.get("csv_lines"), report.get("csv_frames"), report.get("export_status")])
+	var titles: Array = report.get("avatar_titles", [])
+	check(titles.has("fps") and titles.has("Calc fps"), "the avatar list has fps and Calc fps columns: %s" % str(titles))
+	# Counted together the two kinds read twice the rate; a quarter of it tells the two apart.
+	var rate := float(report.get("simulator_rate", 0))
+	check_near(float(report.get("avatar_fps", "0")), rate, rate / 4, "the avatar's fps is the BVH rate")
+	check_near(float(report.get("avatar_calc_fps", "0")), rate, rate / 4, "its Calc fps the Calc rate")
 	OS.execute("rm", PackedStringArray(["-rf", dir]))
