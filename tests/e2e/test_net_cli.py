@@ -160,14 +160,18 @@ def test_csv_live_over_udp_bvh_columns(tmp_path):
     assert indices == list(range(indices[0], indices[0] + 40))
 
 
-def test_dump_prints_live_stats_and_joint_values():
-    server, port = start_server("serve", "--tcp", "0", "--avatars", "2", "--names", "Alice,Bob", "--rate", "90",
-                                "--duration", "30")
+def dump_of_serve(seconds, *serve_args):
+    """`dump` for `seconds` of what `serve *serve_args` streams over TCP."""
+    server, port = start_server("serve", "--tcp", "0", "--duration", "30", *serve_args)
     try:
-        res = run("dump", "127.0.0.1:%d" % port, "--duration", "2.3")
+        return run("dump", "127.0.0.1:%d" % port, "--duration", str(seconds))
     finally:
         server.terminate()
         server.wait(timeout=TIMEOUT)
+
+
+def test_dump_prints_live_stats_and_joint_values():
+    res = dump_of_serve(2.3, "--avatars", "2", "--names", "Alice,Bob", "--rate", "90")
     out = res.stdout.decode()
     assert res.returncode == 0
     assert "event connected" in out
@@ -179,13 +183,7 @@ def test_dump_prints_live_stats_and_joint_values():
 
 def test_dump_counts_bvh_and_calc_of_one_avatar_apart():
     rate = 90
-    server, port = start_server("serve", "--tcp", "0", "--kind", "bvh+calc", "--rate", str(rate),
-                                "--duration", "30")
-    try:
-        res = run("dump", "127.0.0.1:%d" % port, "--duration", "3.3")
-    finally:
-        server.terminate()
-        server.wait(timeout=TIMEOUT)
+    res = dump_of_serve(3.3, "--kind", "bvh+calc", "--rate", str(rate))
     assert res.returncode == 0
     stream = r"([\d.]+) fps, (\d+) frames, (\d+) missing, jitter ([\d.]+) ms"
     lines = re.findall(r'avatar 0 "chr00" bvh\+calc active: %s; calc %s;' % (stream, stream), res.stdout.decode())

@@ -5,6 +5,7 @@
 #include "core/net/receiver.h"
 #include "core/protocol/bone_table.h"
 #include "core/protocol/encoder.h"
+#include "core/sim/sim_server.h"
 #include "core/sim/simulator.h"
 
 #include <chrono>
@@ -89,6 +90,19 @@ inline ReceiverConfig udp_loopback_config() {
     rc.port = 0;
     rc.enable_record_queue = true;
     return rc;
+}
+
+// `server` serving `sc` on a free loopback TCP port and `rx` connected to it, keeping every frame
+// in its record queue.
+inline bool start_tcp_pair(SimServerConfig sc, SimServer& server, Receiver& rx, std::string& error) {
+    sc.tcp_port = 0;
+    if (!server.start(sc, &error)) {
+        return false;
+    }
+    ReceiverConfig rc;
+    rc.port = server.tcp_port();
+    rc.enable_record_queue = true;
+    return rx.start(rc, &error);
 }
 
 // A binary BVH frame (Axis Studio skeleton, displacement) whose values are first_value + i.

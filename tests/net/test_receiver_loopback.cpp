@@ -273,17 +273,11 @@ TEST_CASE("loopback TCP: BVH + Calc at N Hz read N fps and N calc fps, not 2N") 
     SimServerConfig sc;
     sc.sim.rate_hz = 60;
     sc.sim.with_calc = true;
-    sc.tcp_port = 0;
     sc.wait_for_clients = 1;
     SimServer server;
-    std::string error;
-    REQUIRE_MESSAGE(server.start(sc, &error), error);
-    ReceiverConfig rc;
-    rc.port = server.tcp_port();
-    rc.enable_record_queue = true;
-    rc.record_queue_capacity = 4096;
     Receiver rx;
-    REQUIRE_MESSAGE(rx.start(rc, &error), error);
+    std::string error;
+    REQUIRE_MESSAGE(test::start_tcp_pair(sc, server, rx, error), error);
     const double rate = sc.sim.rate_hz;
     // Two full fps windows of both kinds, then the figures while the stream runs.
     const size_t two_windows = size_t(2 * 2.5 * rate);

@@ -16,19 +16,12 @@ TEST_CASE("stress: 16 avatars x 240 Hz x 10 s, zero frames missing, record queue
     SimServerConfig sc;
     sc.sim.rate_hz = 240;
     sc.sim.avatar_count = kAvatars;
-    sc.tcp_port = 0;
     sc.max_batches = kBatches;
     sc.wait_for_clients = 1;
     SimServer server;
-    std::string error;
-    REQUIRE_MESSAGE(server.start(sc, &error), error);
-
-    ReceiverConfig rc;
-    rc.port = server.tcp_port();
-    rc.enable_record_queue = true;
-    rc.record_queue_capacity = 4096;
     Receiver rx;
-    REQUIRE_MESSAGE(rx.start(rc, &error), error);
+    std::string error;
+    REQUIRE_MESSAGE(test::start_tcp_pair(sc, server, rx, error), error);
 
     std::vector<uint32_t> next_index(kAvatars, 0);
     std::vector<uint64_t> got(kAvatars, 0);
