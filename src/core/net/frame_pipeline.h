@@ -43,7 +43,8 @@ class FramePipeline {
     void feed(Framer& framer, const uint8_t* data, size_t size, int64_t now_ns);
     // Handles one already framed frame.
     void handle(const RawFrame& raw, int64_t now_ns);
-    // Stale detection and fps windows; call a few times per second even without data.
+    // Stale detection, and fps 0 for streams silent for a second; call a few times per second
+    // even without data.
     void tick(int64_t now_ns);
     void post_event(ReceiverEventType type, std::string_view message, int64_t now_ns);
     void count_connect();
