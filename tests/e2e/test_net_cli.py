@@ -4,6 +4,7 @@ The reference for "identical" is `decode` on the bytes a plain Python client rec
 import csv
 import json
 import os
+import re
 import socket
 import subprocess
 import threading
@@ -159,14 +160,18 @@ def test_csv_live_over_udp_bvh_columns(tmp_path):
     assert indices == list(range(indices[0], indices[0] + 40))
 
 
-def test_dump_prints_live_stats_and_joint_values():
-    server, port = start_server("serve", "--tcp", "0", "--avatars", "2", "--names", "Alice,Bob", "--rate", "90",
-                                "--duration", "30")
+def dump_of_serve(seconds, *serve_args):
+    """`dump` for `seconds` of what `serve *serve_args` streams over TCP."""
+    server, port = start_server("serve", "--tcp", "0", "--duration", "30", *serve_args)
     try:
-        res = run("dump", "127.0.0.1:%d" % port, "--duration", "2.3")
+        return run("dump", "127.0.0.1:%d" % port, "--duration", str(seconds))
     finally:
         server.terminate()
         server.wait(timeout=TIMEOUT)
+
+
+def test_dump_prints_live_stats_and_joint_values():
+    res = dump_of_serve(2.3, "--avatars", "2", "--names", "Alice,Bob", "--rate", "90")
     out = res.stdout.decode()
     assert res.returncode == 0
     assert "event connected" in out
@@ -174,6 +179,22 @@ def test_dump_prints_live_stats_and_joint_values():
     assert 'avatar 1 "Bob" bvh active' in out
     assert "Hips pos" in out and "fps" in out
     assert out.count("--- ") >= 2
+
+
+def test_dump_counts_bvh_and_calc_of_one_avatar_apart():
+    rate = 90
+    res = dump_of_serve(3.3, "--kind", "bvh+calc", "--rate", str(rate))
+    assert res.returncode == 0
+    stream = r"([\d.]+) fps, (\d+) frames, (\d+) missing, jitter ([\d.]+) ms"
+    lines = re.findall(r'avatar 0 "chr00" bvh\+calc active: %s; calc %s;' % (stream, stream), res.stdout.decode())
+    assert len(lines) >= 2, res.stdout.decode()
+    fps, frames, missing, _, calc_fps, calc_frames, calc_missing, _ = lines[-1]
+    # Counted together the two kinds read twice the rate; a quarter of it leaves room for a busy
+    # machine and still tells the two apart.
+    assert abs(float(fps) - rate) < rate / 4
+    assert abs(float(calc_fps) - rate) < rate / 4
+    assert abs(int(frames) - int(calc_frames)) <= 1  # a BVH and its Calc frame go out together
+    assert int(missing) == 0 and int(calc_missing) == 0
 
 
 def test_bad_inputs_fail_with_a_message(tmp_path):

@@ -5,6 +5,7 @@
 #include "core/net/receiver.h"
 #include "core/protocol/bone_table.h"
 #include "core/protocol/encoder.h"
+#include "core/sim/sim_server.h"
 #include "core/sim/simulator.h"
 
 #include <chrono>
@@ -91,6 +92,19 @@ inline ReceiverConfig udp_loopback_config() {
     return rc;
 }
 
+// `server` serving `sc` on a free loopback TCP port and `rx` connected to it, keeping every frame
+// in its record queue.
+inline bool start_tcp_pair(SimServerConfig sc, SimServer& server, Receiver& rx, std::string& error) {
+    sc.tcp_port = 0;
+    if (!server.start(sc, &error)) {
+        return false;
+    }
+    ReceiverConfig rc;
+    rc.port = server.tcp_port();
+    rc.enable_record_queue = true;
+    return rx.start(rc, &error);
+}
+
 // A binary BVH frame (Axis Studio skeleton, displacement) whose values are first_value + i.
 inline std::vector<uint8_t> bvh_bytes(uint32_t avatar, uint32_t frame_index, const std::string& name,
                                       float first_value = 1.5f) {
@@ -107,6 +121,24 @@ inline std::vector<uint8_t> bvh_bytes(uint32_t avatar, uint32_t frame_index, con
     }
     std::vector<uint8_t> out;
     encode_bvh(f, out);
+    return out;
+}
+
+// An Axis Studio Calc frame (category 1, mask 0xFE, 59 parts) whose values are all zero but the
+// Hips position, which holds frame_index so that frames differ.
+inline std::vector<uint8_t> calc_bytes(uint32_t avatar, uint32_t frame_index, const std::string& name) {
+    CalcFrame f;
+    f.version = kVersionGenC;
+    f.avatar_index = avatar;
+    f.avatar_name.assign(name);
+    f.frame_index = frame_index;
+    f.category = 1;
+    f.mask = 0xFE;
+    f.body_count = kBoneCount;
+    f.data_size = uint32_t(calc_block_size(1, 0xFE) * kBoneCount);
+    f.parts[0].position = glm::vec3(float(frame_index), 0.0f, 0.0f);
+    std::vector<uint8_t> out;
+    encode_calc(f, out);
     return out;
 }
 

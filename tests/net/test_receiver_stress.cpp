@@ -16,19 +16,12 @@ TEST_CASE("stress: 16 avatars x 240 Hz x 10 s, zero frames missing, record queue
     SimServerConfig sc;
     sc.sim.rate_hz = 240;
     sc.sim.avatar_count = kAvatars;
-    sc.tcp_port = 0;
     sc.max_batches = kBatches;
     sc.wait_for_clients = 1;
     SimServer server;
-    std::string error;
-    REQUIRE_MESSAGE(server.start(sc, &error), error);
-
-    ReceiverConfig rc;
-    rc.port = server.tcp_port();
-    rc.enable_record_queue = true;
-    rc.record_queue_capacity = 4096;
     Receiver rx;
-    REQUIRE_MESSAGE(rx.start(rc, &error), error);
+    std::string error;
+    REQUIRE_MESSAGE(test::start_tcp_pair(sc, server, rx, error), error);
 
     std::vector<uint32_t> next_index(kAvatars, 0);
     std::vector<uint64_t> got(kAvatars, 0);
@@ -63,10 +56,10 @@ TEST_CASE("stress: 16 avatars x 240 Hz x 10 s, zero frames missing, record queue
     CHECK(avatars.size() == size_t(kAvatars));
     for (const AvatarInfo& a : avatars) {
         CHECK(a.stats.frames == kBatches);
-        CHECK(a.stats.frames_missing == 0);
+        CHECK(a.stats.motion.frames_missing == 0);
         CHECK(got[a.avatar_index] == kBatches);
     }
     MESSAGE("frames " << total << ", receive thread CPU " << double(st.thread_cpu_ns) / 1e6 << " ms, fps "
-                      << avatars.front().stats.fps << ", jitter " << avatars.front().stats.jitter_ms
-                      << " ms");
+                      << avatars.front().stats.motion.fps << ", jitter "
+                      << avatars.front().stats.motion.jitter_ms << " ms");
 }
