@@ -284,6 +284,34 @@ TEST_CASE("rig table: a rig nobody takes poses of costs the writer nothing, and 
     CHECK(pose->frame_index == 10);
 }
 
+TEST_CASE(
+    "rig table: back from idle with no frame since, the rig shows no pose from before the skipped ones") {
+    Fixture f;
+    const TargetSkeleton target = copy_of_source(f.skeleton);
+    const int rig = f.rigs->open();
+    f.rigs->set_job(rig, make_job(f.skeleton, target, 0, 5), f.now);
+    f.send(0, 1);
+    REQUIRE(f.rigs->latest(rig, f.now) != nullptr);
+    const int64_t taken = f.now;
+    uint32_t index = 2;
+    while (f.now - taken <= RigTable::kIdleNs + 40 * kMs) {
+        f.send(0, index++);
+    }
+    const uint32_t newest = index - 1;
+    // Back (a modifier made active again): the first take is the consumer's own work...
+    CHECK(f.rigs->latest(rig, f.now) == nullptr);
+    // ... and so is the next one while no frame came since (a render frame between two stream
+    // frames): the newest pose the writer made is from before the frames it skipped.
+    const RigPose* pose = f.rigs->latest(rig, f.now + kMs);
+    if (pose != nullptr) {
+        CHECK(pose->frame_index == newest);
+    }
+    f.send(0, index);
+    pose = f.rigs->latest(rig, f.now);
+    REQUIRE(pose != nullptr);
+    CHECK(pose->frame_index == index);
+}
+
 TEST_CASE("rig table: bounded at kCapacity rigs; a closed rig is reused") {
     RigTable table;
     std::vector<int> opened;

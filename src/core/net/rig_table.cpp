@@ -19,6 +19,8 @@ struct RigTable::Rig {
     std::atomic<int64_t> taken_ns{0};
     // Writer only: the filter state of the job it belongs to, and its scratch pose.
     uint64_t filter_job = 0;
+    // Writer only: the newest pose published is a "skipped" mark (job_id 0), not a retarget.
+    bool skip_marked = false;
     PoseFilter filter;
     SourcePose filtered;
 };
@@ -99,7 +101,16 @@ void RigTable::run(const FrameInfo& info, uint32_t frame_index, uint64_t pose_re
             continue;
         }
         if (info.receive_ns - r.taken_ns.load(std::memory_order_relaxed) > kIdleNs) {
-            continue; // nobody takes its poses (an inactive modifier): no work for nobody
+            // Nobody takes its poses (an inactive modifier): no work for nobody. Once per idle
+            // spell, a pose of no job goes out, so that the consumer, back, never takes the pose
+            // from before the frames skipped here for the newest (a render frame before the next
+            // stream frame would show it).
+            if (!r.skip_marked) {
+                r.poses.write_buffer().job_id = 0;
+                r.poses.publish();
+                r.skip_marked = true;
+            }
+            continue;
         }
         const RigJob& job = *handed->job;
         const SourcePose* source = &pose;
@@ -130,6 +141,7 @@ void RigTable::run(const FrameInfo& info, uint32_t frame_index, uint64_t pose_re
         out.receive_ns = info.receive_ns;
         out.frame_index = frame_index;
         r.poses.publish();
+        r.skip_marked = false;
         runs_.fetch_add(1, std::memory_order_relaxed);
     }
 }

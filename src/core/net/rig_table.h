@@ -79,7 +79,8 @@ class RigTable {
     // frame. The pointer stays valid, and the pose unchanged, until the next latest() of the rig.
     // A rig nobody took a pose of for kIdleNs (an inactive modifier, a rig not processed) costs
     // the writer nothing: it skips the rig until the next latest(), which answers nullptr then,
-    // since the newest pose may be old (the consumer does the frame itself).
+    // since the newest pose may be old (the consumer does the frame itself), and until the writer
+    // has retargeted a frame again: never a pose from before the frames it skipped.
     const RigPose* latest(int rig, int64_t now_ns);
     static constexpr int64_t kIdleNs = 250'000'000;
 
