@@ -80,7 +80,10 @@ bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver
     }
     // Skeleton3D bumps its version when bones are added, renamed or cleared: with the same
     // version, the bone count is the one set up (each engine call here costs, every frame).
+    // The receiver too: another one at the path (the old one freed) has its own source skeleton,
+    // whose revision may read the same, and its own rig table.
     const bool fresh = configured && configured_skeleton == ObjectID(p_skeleton->get_instance_id()) &&
+                       configured_receiver == ObjectID(p_receiver->get_instance_id()) &&
                        configured_skeleton_version == p_skeleton->get_version() &&
                        configured_mapping_revision == mocap_skeleton->get_revision() &&
                        configured_source_revision == p_receiver->get_source_revision();
@@ -89,6 +92,7 @@ bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver
     }
     configured = true; // also when it fails: retry only after something changes, not every frame
     configured_skeleton = ObjectID(p_skeleton->get_instance_id());
+    configured_receiver = ObjectID(p_receiver->get_instance_id());
     configured_skeleton_version = p_skeleton->get_version();
     configured_mapping_revision = mocap_skeleton->get_revision();
     configured_source_revision = p_receiver->get_source_revision();

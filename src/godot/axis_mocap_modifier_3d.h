@@ -121,6 +121,7 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     // What the current setup was built from; a change of any of them rebuilds.
     bool configured = false;
     ObjectID configured_skeleton;
+    ObjectID configured_receiver;
     uint64_t configured_skeleton_version = 0;
     uint64_t configured_mapping_revision = 0;
     uint64_t configured_source_revision = 0;

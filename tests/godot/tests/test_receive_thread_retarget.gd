@@ -204,3 +204,34 @@ func test_delay_switch_and_freeing_stop_the_receive_thread_work() -> void:
 	before = retargets(receiver)
 	await wait_frames(20)
 	check_eq(retargets(receiver) - before, 0, "a freed modifier: nothing on the receive thread")
+
+
+## The receiver node replaced by another at the same path (deleted, a new one added) while a rig
+## is retargeted on the old one's thread: the rig's number belongs to the old receiver's table, and
+## must not be read from the new one's, where another modifier may hold it.
+func test_a_replaced_receiver_is_asked_for_a_rig_of_its_own() -> void:
+	var receiver := make_receiver()
+	receiver.simulator_avatars = 2
+	receiver.name = "Rx"
+	var pair := await rig_pair(receiver, false)
+	check(pair[0].is_retargeted_on_receive_thread(), "on the first receiver's thread")
+	remove_child(receiver)
+	receiver.free()
+	var replacement := make_receiver()
+	replacement.simulator_avatars = 2
+	replacement.name = "Rx"
+	check_eq(pair[0].get_path_to(replacement), pair[0].receiver, "the same path names the new receiver")
+	# Another rig, on the other avatar, takes the first rig of the new receiver's table.
+	var other := Rigs.axis_rig()
+	add_child(other)
+	var mocap := MocapSkeleton.new()
+	mocap.hips_mode = MocapSkeleton.HIPS_ON
+	mocap.auto_map(other)
+	var other_modifier := add_modifier(other, replacement, mocap)
+	other_modifier.avatar_index = 1
+	check(await wait_until(func(): return other_modifier.is_retargeted_on_receive_thread(), 5.0),
+			"the other avatar's rig on the new receiver's thread")
+	check(await wait_until(func(): return pair[0].is_retargeted_on_receive_thread(), 5.0),
+			"the first rig on the new receiver's thread")
+	replacement.stop()
+	await check_same_pose(pair, "after the receiver was replaced")
