@@ -27,12 +27,10 @@ extern void* __libc_memalign(size_t alignment, size_t size);
 
 static uint64_t early_counts[2]; /* until the constructor mapped the file */
 static uint64_t* counts = early_counts;
-static pid_t main_thread;
 /* initial-exec: reading it never calls __tls_get_addr, which may itself allocate. */
 static __thread __attribute__((tls_model("initial-exec"))) int thread_kind = -1;
 
 __attribute__((constructor)) static void map_counter(void) {
-    main_thread = getpid();
     const char* path = getenv("AXIS_ALLOC_COUNTER");
     if (path == NULL) {
         return;
@@ -52,7 +50,10 @@ __attribute__((constructor)) static void map_counter(void) {
 
 static void count(void) {
     if (thread_kind < 0) {
-        thread_kind = (pid_t)syscall(SYS_gettid) == main_thread ? 0 : 1;
+        /* The main thread's id is the process id: known before this library's constructor runs,
+         * which comes after the constructors of the libraries it does not depend on (libstdc++'s
+         * allocates), so the main thread must not be taken from there. */
+        thread_kind = (pid_t)syscall(SYS_gettid) == getpid() ? 0 : 1;
     }
     __atomic_fetch_add(&counts[thread_kind], 1, __ATOMIC_RELAXED);
 }
