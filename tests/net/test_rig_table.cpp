@@ -10,9 +10,12 @@
 #include "net/net_test_util.h"
 #include "retarget/retarget_test_util.h"
 
+#include <atomic>
 #include <doctest/doctest.h>
 #include <map>
 #include <memory>
+#include <thread>
+#include <vector>
 
 using namespace axis;
 using axis::test::bvh_bytes;
@@ -400,4 +403,104 @@ TEST_CASE("rig table: over loopback UDP, every pose the consumer takes is its jo
     INFO("poses checked: " << checked);
     CHECK(checked >= kFrames / 10);
     CHECK(rc.rigs->runs() == kFrames);
+}
+
+TEST_CASE("rig table: consumers opening, swapping jobs and closing on four threads while frames flow and "
+          "the receiver restarts: each pose taken is its own job's retarget of its own avatar") {
+    const SourceSkeleton skeleton = SourceSkeleton::standard(SkeletonKind::AxisStudio, RotationOrder::YXZ);
+    const TargetSkeleton target = copy_of_source(skeleton);
+    constexpr float kValue[2] = {0.5f, 2.5f}; // each avatar holds one pose: a pose taken is checkable
+    // Jobs per avatar, plain and mirrored, and the pose each must give.
+    std::shared_ptr<RigJob> jobs[2][2];
+    TargetPose want[2][2];
+    for (uint32_t a = 0; a < 2; ++a) {
+        Fixture f;
+        f.send(a, 1, kValue[a]);
+        for (int m = 0; m < 2; ++m) {
+            jobs[a][m] = make_job(skeleton, target, a, 9);
+            RetargetSettings settings;
+            settings.mirror = m == 1;
+            jobs[a][m]->retargeter.set_settings(settings);
+            want[a][m] = expected(f.pipeline, a, skeleton, *jobs[a][m]);
+        }
+    }
+    REQUIRE_FALSE(same_local(want[0][0], want[1][0]));
+    REQUIRE_FALSE(same_local(want[0][0], want[0][1]));
+
+    ReceiverConfig rc = axis::test::udp_loopback_config();
+    rc.enable_record_queue = false;
+    rc.rigs = std::make_shared<RigTable>();
+    std::string error;
+    auto rx = std::make_unique<Receiver>();
+    rx->set_pose_skeleton(PoseSkeleton{9, skeleton});
+    REQUIRE(rx->start(rc, &error));
+    std::atomic<uint16_t> port{rx->bound_port()};
+    std::atomic<bool> done{false};
+    std::thread sender([&] {
+        Socket s;
+        if (!s.open(Socket::Type::Udp)) {
+            return;
+        }
+        for (uint32_t i = 0; !done.load(); ++i) {
+            const uint32_t a = i % 2;
+            auto bytes = bvh_bytes(a, i, "p" + std::to_string(a), kValue[a]);
+            s.send_to(bytes.data(), bytes.size(), Endpoint{0x7f000001, port.load()});
+            std::this_thread::sleep_for(std::chrono::microseconds(200));
+        }
+    });
+    std::atomic<int> wrong{0}, taken{0}, waits_failed{0};
+    std::vector<std::thread> consumers;
+    for (int t = 0; t < 4; ++t) {
+        consumers.emplace_back([&, t] {
+            for (int round = 0; !done.load(); ++round) {
+                const int rig = rc.rigs->open();
+                if (rig < 0) {
+                    ++wrong;
+                    return;
+                }
+                for (int k = 0; k < 6; ++k) {
+                    const uint32_t a = uint32_t(t + round + k) % 2;
+                    const int m = k % 2;
+                    const uint64_t id = rc.rigs->set_job(rig, jobs[a][m], monotonic_ns());
+                    auto take = [&] {
+                        const RigPose* pose = rc.rigs->latest(rig, monotonic_ns());
+                        if (pose == nullptr) {
+                            return false;
+                        }
+                        ++taken;
+                        if (pose->job_id != id || !same_local(pose->pose, want[a][m])) {
+                            ++wrong;
+                        }
+                        return true;
+                    };
+                    // The first rounds wait for a pose of each job; later ones swap jobs at once.
+                    if (round < 3 && !wait_until(take, 5000)) {
+                        ++waits_failed;
+                    }
+                    take();
+                }
+                rc.rigs->close(rig);
+            }
+        });
+    }
+    // Restarts as AxisMocapReceiver does them: a new core Receiver on the same table, rigs open.
+    for (int restart = 0; restart < 6; ++restart) {
+        REQUIRE(wait_until([&] { return rx->stats().frames > 40; }, 5000));
+        rx->stop();
+        rx = std::make_unique<Receiver>();
+        rx->set_pose_skeleton(PoseSkeleton{9, skeleton});
+        REQUIRE(rx->start(rc, &error));
+        port.store(rx->bound_port());
+    }
+    REQUIRE(wait_until([&] { return rx->stats().frames > 40; }, 5000));
+    done.store(true);
+    for (auto& c : consumers) {
+        c.join();
+    }
+    sender.join();
+    rx->stop();
+    INFO("poses taken: " << taken.load());
+    CHECK(wrong.load() == 0);
+    CHECK(waits_failed.load() == 0);
+    CHECK(taken.load() >= 4 * 3 * 6);
 }
