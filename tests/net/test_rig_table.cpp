@@ -315,6 +315,28 @@ TEST_CASE(
     CHECK(pose->frame_index == index);
 }
 
+TEST_CASE("rig table: a new receiver session shows no pose of the last one before its first frame") {
+    Fixture f;
+    const TargetSkeleton target = copy_of_source(f.skeleton);
+    const int rig = f.rigs->open();
+    f.rigs->set_job(rig, make_job(f.skeleton, target, 0, 5), f.now);
+    f.send(0, 1);
+    REQUIRE(f.rigs->latest(rig, f.now) != nullptr);
+    // The receiver restarted (AxisMocapReceiver: another host, port or transport) and nothing
+    // came yet: the consumer's own path has no frame, so neither has the rig.
+    f.rigs->restart_writer();
+    PipelineOptions o;
+    o.rigs = f.rigs;
+    f.pipeline.reset(o);
+    CHECK(f.rigs->latest(rig, f.now + kMs) == nullptr);
+    CHECK(f.rigs->latest(rig, f.now + 2 * kMs) == nullptr);
+    f.send(0, 7);
+    const RigPose* pose = f.rigs->latest(rig, f.now);
+    REQUIRE(pose != nullptr);
+    CHECK(pose->frame_index == 7);
+    CHECK(pose->sequence == 1); // the new session's first
+}
+
 TEST_CASE("rig table: bounded at kCapacity rigs; a closed rig is reused") {
     RigTable table;
     std::vector<int> opened;

@@ -150,6 +150,16 @@ void RigTable::restart_writer() {
     for (int i = 0; i < kCapacity; ++i) {
         rigs_[size_t(i)].filter_job = 0;
     }
+    // The last session's poses are not the new one's: a pose of no job goes out (this thread is
+    // the writer for now), so that a rig shows none until the new session's first frame, as the
+    // consumer's own path, whose new receiver has no frame, does.
+    const int count = high_water_.load(std::memory_order_acquire);
+    for (int i = 0; i < count; ++i) {
+        Rig& r = rigs_[size_t(i)];
+        r.poses.write_buffer().job_id = 0;
+        r.poses.publish();
+        r.skip_marked = true;
+    }
 }
 
 } // namespace axis

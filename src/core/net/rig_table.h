@@ -93,7 +93,8 @@ class RigTable {
     // Retargets run() did so far (all rigs), for stats.
     uint64_t runs() const { return runs_.load(std::memory_order_relaxed); }
     // Not thread-safe: call while no writer runs (a new receiver session). Forgets the writer's
-    // filter state so that a new session's first frame does not filter against the last one.
+    // filter state so that a new session's first frame does not filter against the last one, and
+    // the last session's poses: latest() answers nullptr until the new session retargeted a frame.
     void restart_writer();
 
   private:
