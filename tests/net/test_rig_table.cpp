@@ -96,6 +96,23 @@ struct Fixture {
         now += 8 * kMs;
         pipeline.feed(framer, bytes.data(), bytes.size(), now);
     }
+    // A rig whose job (avatar 0) retargeted a first frame, which the consumer took.
+    int posed_rig() {
+        const int rig = rigs->open();
+        rigs->set_job(rig, make_job(skeleton, copy_of_source(skeleton), 0, 5), now);
+        send(0, 1);
+        REQUIRE(rigs->latest(rig, now) != nullptr);
+        return rig;
+    }
+    // Frames of avatar 0 from `index` on, for `span_ns` past now with no pose taken; returns the
+    // index of the next frame.
+    uint32_t send_for(int64_t span_ns, uint32_t index) {
+        const int64_t from = now;
+        while (now - from <= span_ns) {
+            send(0, index++);
+        }
+        return index;
+    }
 };
 
 } // namespace
@@ -263,16 +280,9 @@ TEST_CASE("rig table: the filter runs on every stream frame, at its receive time
 
 TEST_CASE("rig table: a rig nobody takes poses of costs the writer nothing, and never shows an old pose") {
     Fixture f;
-    const TargetSkeleton target = copy_of_source(f.skeleton);
-    const int rig = f.rigs->open();
-    f.rigs->set_job(rig, make_job(f.skeleton, target, 0, 5), f.now);
-    f.send(0, 1);
-    REQUIRE(f.rigs->latest(rig, f.now) != nullptr);
+    const int rig = f.posed_rig();
     // The consumer stops taking (an inactive modifier): after kIdleNs the writer skips the rig.
-    const int64_t taken = f.now;
-    while (f.now - taken <= RigTable::kIdleNs) {
-        f.send(0, 2);
-    }
+    f.send_for(RigTable::kIdleNs, 2);
     const uint64_t runs = f.rigs->runs();
     for (uint32_t i = 3; i < 10; ++i) {
         f.send(0, i);
@@ -290,16 +300,8 @@ TEST_CASE("rig table: a rig nobody takes poses of costs the writer nothing, and 
 TEST_CASE(
     "rig table: back from idle with no frame since, the rig shows no pose from before the skipped ones") {
     Fixture f;
-    const TargetSkeleton target = copy_of_source(f.skeleton);
-    const int rig = f.rigs->open();
-    f.rigs->set_job(rig, make_job(f.skeleton, target, 0, 5), f.now);
-    f.send(0, 1);
-    REQUIRE(f.rigs->latest(rig, f.now) != nullptr);
-    const int64_t taken = f.now;
-    uint32_t index = 2;
-    while (f.now - taken <= RigTable::kIdleNs + 40 * kMs) {
-        f.send(0, index++);
-    }
+    const int rig = f.posed_rig();
+    const uint32_t index = f.send_for(RigTable::kIdleNs + 40 * kMs, 2);
     const uint32_t newest = index - 1;
     // Back (a modifier made active again): the first take is the consumer's own work...
     CHECK(f.rigs->latest(rig, f.now) == nullptr);
@@ -317,11 +319,7 @@ TEST_CASE(
 
 TEST_CASE("rig table: a new receiver session shows no pose of the last one before its first frame") {
     Fixture f;
-    const TargetSkeleton target = copy_of_source(f.skeleton);
-    const int rig = f.rigs->open();
-    f.rigs->set_job(rig, make_job(f.skeleton, target, 0, 5), f.now);
-    f.send(0, 1);
-    REQUIRE(f.rigs->latest(rig, f.now) != nullptr);
+    const int rig = f.posed_rig();
     // The receiver restarted (AxisMocapReceiver: another host, port or transport) and nothing
     // came yet: the consumer's own path has no frame, so neither has the rig.
     f.rigs->restart_writer();
