@@ -235,3 +235,17 @@ func test_a_replaced_receiver_is_asked_for_a_rig_of_its_own() -> void:
 			"the first rig on the new receiver's thread")
 	replacement.stop()
 	await check_same_pose(pair, "after the receiver was replaced")
+
+
+## A restarted receiver (another port: a new session) with nothing coming yet: neither rig shows
+## the last session's pose, whichever thread retargeted it.
+func test_a_restarted_receiver_shows_no_pose_of_its_last_session() -> void:
+	var receiver := make_receiver()
+	var pair := await rig_pair(receiver, false)
+	check(pair[0].is_retargeted_on_receive_thread(), "on the receive thread before the restart")
+	receiver.port = 1 # nothing listens there
+	receiver.simulate = false # restarts the receiver
+	await wait_frames(10)
+	check(receiver.is_running(), "restarted")
+	check(not pair[1].has_pose(), "the main thread's rig has no frame of the new session")
+	check(not pair[0].has_pose(), "nor has the receive thread's")
