@@ -1,5 +1,6 @@
 #include "performer_feed.h"
 
+#include "core/net/calc_taps.h"
 #include "core/net/receiver.h"
 
 namespace {
@@ -179,17 +180,24 @@ bool PerformerFeed::tapped(uint32_t avatar) const {
     return false;
 }
 
-void PerformerFeed::drain(Receiver& receiver) {
+void PerformerFeed::drain(Receiver& receiver, CalcTaps* calc) {
     FrameInfo info;
     while (receiver.pop_recorded_raw(record_bytes_, &info)) {
         // Only the frames somebody records are decoded: untapped avatars cost a copy, not a decode.
-        if ((info.kind != FrameKind::Bvh && info.kind != FrameKind::BvhString) ||
-            !tapped(info.avatar_index)) {
+        const bool motion = info.kind == FrameKind::Bvh || info.kind == FrameKind::BvhString;
+        const bool wanted =
+            motion ? tapped(info.avatar_index) : calc != nullptr && calc->wants(info.avatar_index);
+        if (!wanted) {
             continue;
         }
         const RawFrame raw{info.kind, record_bytes_.data(), record_bytes_.size()};
-        if (decode_frame(raw, *recorded_, nullptr)) {
+        if (!decode_frame(raw, *recorded_, nullptr)) {
+            continue;
+        }
+        if (motion) {
             offer_recorded(*recorded_, info);
+        } else {
+            calc->offer(*recorded_, info);
         }
     }
 }

@@ -9,7 +9,7 @@
 //   if (const axis::PerformerFrame* f = feed.latest(receiver, avatar)) use(f->pose);
 //   // lossless path (every stream frame, for recorders):
 //   int tap = feed.open_tap(avatar);              // allocates the tap's ring here, not later
-//   feed.drain(receiver);                         // record queue -> rings of the tapped avatars
+//   feed.drain(receiver, &calc_taps);             // record queue -> rings of the tapped avatars
 //   while (const axis::PerformerFrame* f = feed.next(tap)) record(*f);
 //   feed.close_tap(tap);
 //
@@ -31,6 +31,7 @@
 namespace axis {
 
 class Receiver;
+class CalcTaps;
 
 // One stream frame of one avatar, decoded onto the performer skeleton.
 struct PerformerFrame {
@@ -75,8 +76,9 @@ class PerformerFeed {
     int open_tap(uint32_t avatar);
     void close_tap(int tap);
     // Moves every frame of the receiver's record queue into the taps of its avatar (each frame is
-    // decoded once, however many taps share the avatar). Frames of untapped avatars are dropped.
-    void drain(Receiver& receiver);
+    // decoded once, however many taps share the avatar), the Calc and legacy Calc frames into the
+    // `calc` taps (core/net/calc_taps.h) when given. Frames nobody taps are dropped undecoded.
+    void drain(Receiver& receiver, CalcTaps* calc = nullptr);
     // Same for one frame already popped from a record queue.
     void offer_recorded(const AnyFrame& frame, const FrameInfo& info);
     // The oldest frame of the tap not yet returned, or nullptr.
