@@ -4,11 +4,12 @@
 		Keeps recent calculation ("Calc") frames of one avatar and writes them as CSV, with the columns of [code]axis-mocap csv[/code].
 	</brief_description>
 	<description>
-		Feed it the frames of [method AxisMocapReceiver.get_calc_frame] with [method capture]; it keeps the last [member max_frames] of them. [method write] writes them with the C++ CSV writer of the command-line tool, so the file has the same header and the same numbers as [code]axis-mocap csv[/code] for those frames: [code]Timestamp, Avatar-Index, Avatar-Name, Frame-Index[/code], then per body part the fields of the frame's [code]mask[/code] in Axis Studio's CSV order, named [code]&lt;Bone&gt;-&lt;Field&gt;-&lt;axis&gt;[/code]: [code]Sensor-Lost[/code], [code]Sensor-Quat-x/y/z/w[/code], [code]Sensor-Gyro[/code], [code]Sensor-Acce[/code], [code]Joint-Velo[/code], [code]Joint-Posi[/code], [code]Bone-Quat[/code]. The "Axis Mocap" editor panel uses it for its Export CSV button.
+		Feed it every frame of a lossless Calc tap with [method capture_calc_tap], or frames of your own (such as [method AxisMocapReceiver.get_calc_frame]'s newest frame, which misses frames when the script runs slower than the stream) with [method capture]; it keeps the last [member max_frames] of them. [method write] writes them with the C++ CSV writer of the command-line tool, so the file has the same header and the same numbers as [code]axis-mocap csv[/code] for those frames: [code]Timestamp, Avatar-Index, Avatar-Name, Frame-Index[/code], then per body part the fields of the frame's [code]mask[/code] in Axis Studio's CSV order, named [code]&lt;Bone&gt;-&lt;Field&gt;-&lt;axis&gt;[/code]: [code]Sensor-Lost[/code], [code]Sensor-Quat-x/y/z/w[/code], [code]Sensor-Gyro[/code], [code]Sensor-Acce[/code], [code]Joint-Velo[/code], [code]Joint-Posi[/code], [code]Bone-Quat[/code]. The "Axis Mocap" editor panel uses it for its Export CSV button.
 		[codeblock]
 		var csv := AxisMocapCalcCsv.new()
+		var tap := receiver.open_calc_tap(0)
 		func _process(_delta):
-		    csv.capture(receiver.get_calc_frame(0), Time.get_ticks_msec() / 1000.0)
+		    csv.capture_calc_tap(receiver, tap)  # every Calc frame since the last call
 		func save():
 		    csv.write("user://calc.csv", receiver.skeleton_kind, 0, "chr00")
 		[/codeblock]
@@ -22,6 +23,14 @@
 			<param index="1" name="time" type="float" />
 			<description>
 				Keeps [param frame] (a [Dictionary] like [method AxisMocapReceiver.get_calc_frame]'s), stamped [param time] seconds, unless it is empty or has the same [code]frame_index[/code] as the frame kept last (without [code]frame_index[/code], the same [code]position[/code] array). The body part count is the length of the longest field array; a missing or shorter array leaves its field at the default (identity quaternion, zero vector, not lost). A frame without [code]mask[/code] (from a legacy Axis Neuron stream) counts as mask [code]0xFE[/code]. When more than [member max_frames] are kept, the oldest is dropped. Returns [code]true[/code] when the frame was kept.
+			</description>
+		</method>
+		<method name="capture_calc_tap">
+			<return type="int" />
+			<param index="0" name="receiver" type="AxisMocapReceiver" />
+			<param index="1" name="tap" type="int" />
+			<description>
+				Keeps every frame of the receiver's Calc tap [param tap] ([method AxisMocapReceiver.open_calc_tap]) not taken before, in order, stamped with its receive time (so the file's [code]Timestamp[/code] is seconds since the first kept frame's arrival, as with a live [code]axis-mocap csv[/code]), and returns how many. Unlike [method capture] it never skips a frame; frames the tap itself lost are counted by [method AxisMocapReceiver.get_calc_tap_overflows]. A legacy Axis Neuron frame is kept as [method capture] keeps one. When more than [member max_frames] are kept, the oldest are dropped.
 			</description>
 		</method>
 		<method name="clear">

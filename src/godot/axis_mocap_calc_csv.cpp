@@ -112,11 +112,46 @@ bool AxisMocapCalcCsv::capture(const Dictionary& p_frame, double p_time) {
         }
         kept.parts.push_back(p);
     }
-    frames.push_back(std::move(kept));
+    keep(std::move(kept));
+    return true;
+}
+
+int AxisMocapCalcCsv::capture_calc_tap(AxisMocapReceiver* p_receiver, int p_tap) {
+    ERR_FAIL_NULL_V(p_receiver, 0);
+    int count = 0;
+    while (const axis::CalcTapFrame* f = p_receiver->next_calc_frame(p_tap)) {
+        Kept kept;
+        kept.time = f->info.receive_ns * 1e-9;
+        kept.frame_index = f->frame_index();
+        if (const axis::CalcFrame* calc = f->calc()) {
+            kept.mask = calc->mask & 0xFF;
+            kept.parts.assign(calc->parts.begin(), calc->parts.begin() + calc->body_count);
+        } else {
+            // As capture() keeps a legacy frame: every Axis Studio field, the bone quaternion twice.
+            const axis::LegacyCalcFrame& legacy = *f->legacy();
+            kept.mask = 0xFE;
+            kept.parts.resize(size_t(legacy.bone_count));
+            for (int i = 0; i < legacy.bone_count; ++i) {
+                const axis::LegacyCalcBone& b = legacy.bones[size_t(i)];
+                axis::CalcBodyPart& p = kept.parts[size_t(i)];
+                p.sensor_quat = p.bone_quat = b.quat_xyzw();
+                p.gyro = b.gyro;
+                p.accel = b.accel;
+                p.velocity = b.velocity;
+                p.position = b.position;
+            }
+        }
+        keep(std::move(kept));
+        ++count;
+    }
+    return count;
+}
+
+void AxisMocapCalcCsv::keep(Kept&& p_kept) {
+    frames.push_back(std::move(p_kept));
     if (int(frames.size()) > max_frames) {
         frames.pop_front();
     }
-    return true;
 }
 
 void AxisMocapCalcCsv::clear() {
@@ -151,6 +186,7 @@ Error AxisMocapCalcCsv::write(const String& p_path, AxisMocapReceiver::SkeletonK
 
 void AxisMocapCalcCsv::_bind_methods() {
     AXIS_BIND_METHOD(capture, "frame", "time");
+    AXIS_BIND_METHOD(capture_calc_tap, "receiver", "tap");
     AXIS_BIND_METHODS(get_frame_count, clear);
     AXIS_BIND_METHOD_DEFVAL(write, ("path", "skeleton", "avatar_index", "avatar_name"),
                             DEFVAL(AxisMocapReceiver::SKELETON_AXIS_STUDIO), DEFVAL(0), DEFVAL(String()));

@@ -1,6 +1,7 @@
-// AxisMocapCalcCsv: keeps the recent Calc frames of one avatar, as AxisMocapReceiver.get_calc_frame()
-// reports them, and writes them with the core's CsvWriter, the writer of `axis-mocap csv`, so the
-// editor's export and the CLI's have one column layout and one number format.
+// AxisMocapCalcCsv: keeps the recent Calc frames of one avatar, every frame of a lossless Calc tap
+// (capture_calc_tap) or the frames a script hands it (capture, e.g. AxisMocapReceiver.get_calc_frame()),
+// and writes them with the core's CsvWriter, the writer of `axis-mocap csv`, so the editor's export
+// and the CLI's have one column layout and one number format.
 #pragma once
 
 #include "axis_mocap_receiver.h"
@@ -24,6 +25,9 @@ class AxisMocapCalcCsv : public RefCounted {
     int get_max_frames() const { return max_frames; }
 
     bool capture(const Dictionary& p_frame, double p_time);
+    // Every frame of the tap not yet taken (AxisMocapReceiver::open_calc_tap), stamped with its
+    // receive time. Returns how many were kept.
+    int capture_calc_tap(AxisMocapReceiver* p_receiver, int p_tap);
     int get_frame_count() const { return int(frames.size()); }
     void clear();
     Error write(const String& p_path, AxisMocapReceiver::SkeletonKind p_skeleton, int p_avatar_index,
@@ -40,6 +44,8 @@ class AxisMocapCalcCsv : public RefCounted {
         uint32_t mask = 0;
         std::vector<axis::CalcBodyPart> parts;
     };
+
+    void keep(Kept&& p_kept);
 
     std::deque<Kept> frames;
     int max_frames = 60 * 120; // two minutes at 60 Hz

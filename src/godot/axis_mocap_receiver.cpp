@@ -176,7 +176,8 @@ bool AxisMocapReceiver::start() {
 
     // A fresh core receiver per start: avatars, mailboxes and stats describe this session only.
     receiver = std::make_unique<axis::Receiver>();
-    feed.clear();                  // sequences restart with the new session
+    feed.clear(); // sequences restart with the new session
+    calc_taps.clear();
     feed.hand_skeleton(*receiver); // rigs on the receive thread need poses before anyone asks
     calc_sequence.clear();
     was_connected = false;
@@ -230,7 +231,9 @@ void AxisMocapReceiver::_notification(int p_what) {
         break;
     case NOTIFICATION_PROCESS:
         drain_events();
-        feed.drain(*receiver); // keeps the record queue short whether or not anybody records
+        // Keeps the record queue short whether or not anybody records; fills the BVH and Calc taps.
+        drain_record_queue();
+        report_calc_tap_overflows();
         if (publish_xr_trackers) {
             // Half the stale timeout: the trackers say "no data" before the avatar is dropped.
             xr_publisher.update(*this, stale_timeout * 0.5);
@@ -283,23 +286,6 @@ void AxisMocapReceiver::drain_events() {
     }
 }
 
-void AxisMocapReceiver::poll_calc_frames() {
-    receiver->avatars(scratch_avatars);
-    for (const axis::AvatarInfo& avatar : scratch_avatars) {
-        axis::FrameInfo info;
-        if (!receiver->latest_calc(avatar.avatar_index, scratch_calc, &info)) {
-            continue;
-        }
-        if (calc_sequence.size() <= avatar.avatar_index) {
-            calc_sequence.resize(avatar.avatar_index + 1, 0);
-        }
-        if (calc_sequence[avatar.avatar_index] != info.sequence) {
-            calc_sequence[avatar.avatar_index] = info.sequence;
-            emit_signal(AXIS_NAME(calc_frame_received), int64_t(avatar.avatar_index));
-        }
-    }
-}
-
 int64_t AxisMocapReceiver::resolve_avatar(int p_index, const String& p_name) const {
     if (p_name.is_empty()) {
         return p_index;
@@ -324,7 +310,7 @@ const axis::SourcePose* AxisMocapReceiver::shared_pose(int p_avatar_index, uint6
 
 int AxisMocapReceiver::open_stream_tap(int64_t p_avatar) {
     ERR_FAIL_COND_V_MSG(p_avatar < 0, -1, "AxisMocapReceiver: no such avatar.");
-    feed.drain(*receiver); // frames queued before the tap opened belong to nobody
+    drain_record_queue(); // frames queued before the tap opened belong to nobody
     return feed.open_tap(uint32_t(p_avatar));
 }
 
@@ -333,7 +319,7 @@ void AxisMocapReceiver::close_stream_tap(int p_tap) {
 }
 
 const axis::PerformerFrame* AxisMocapReceiver::next_stream_frame(int p_tap) {
-    feed.drain(*receiver);
+    drain_record_queue();
     return feed.next(p_tap);
 }
 
@@ -382,57 +368,6 @@ Transform3D AxisMocapReceiver::get_bone_global_transform(int p_avatar, int p_bon
     }
     return Transform3D(Basis(to_godot(pose->global_rotation[p_bone])),
                        to_godot(pose->global_position[p_bone]));
-}
-
-Dictionary AxisMocapReceiver::get_calc_frame(int p_avatar) const {
-    Dictionary result;
-    if (p_avatar < 0) {
-        return result;
-    }
-    PackedVector4Array sensor_quat, bone_quat;
-    PackedVector3Array gyro, accel, velocity, position;
-    PackedInt32Array lost;
-    axis::FrameInfo info;
-    if (receiver->latest_calc(uint32_t(p_avatar), scratch_calc, &info)) {
-        const int count = scratch_calc.body_count;
-        for (int i = 0; i < count; ++i) {
-            const axis::CalcBodyPart& part = scratch_calc.parts[i];
-            sensor_quat.push_back(to_godot(part.sensor_quat));
-            bone_quat.push_back(to_godot(part.bone_quat));
-            gyro.push_back(to_godot(part.gyro));
-            accel.push_back(to_godot(part.accel));
-            velocity.push_back(to_godot(part.velocity));
-            position.push_back(to_godot(part.position));
-            lost.push_back(int32_t(part.lost));
-        }
-        result["frame_index"] = int64_t(scratch_calc.frame_index);
-        result["mask"] = int64_t(scratch_calc.mask);
-    } else {
-        axis::LegacyCalcFrame legacy;
-        if (!receiver->latest_calc_legacy(uint32_t(p_avatar), legacy, &info)) {
-            return result;
-        }
-        for (int i = 0; i < legacy.bone_count; ++i) {
-            const axis::LegacyCalcBone& bone = legacy.bones[i];
-            const Vector4 xyzw = to_godot(bone.quat_xyzw());
-            sensor_quat.push_back(xyzw);
-            bone_quat.push_back(xyzw);
-            gyro.push_back(to_godot(bone.gyro));
-            accel.push_back(to_godot(bone.accel));
-            velocity.push_back(to_godot(bone.velocity));
-            position.push_back(to_godot(bone.position));
-            lost.push_back(0);
-        }
-        result["frame_index"] = int64_t(legacy.frame_index);
-    }
-    result["sensor_quat"] = sensor_quat;
-    result["bone_quat"] = bone_quat;
-    result["gyro"] = gyro;
-    result["accel"] = accel;
-    result["velocity"] = velocity;
-    result["position"] = position;
-    result["lost"] = lost;
-    return result;
 }
 
 Dictionary AxisMocapReceiver::get_timecode(int p_avatar) const {
@@ -506,7 +441,6 @@ void AxisMocapReceiver::_bind_methods() {
     AXIS_BIND_METHOD_DEFVAL(get_xr_tracker_name, ("avatar", "tracker"), DEFVAL(XR_TRACKER_BODY));
     AXIS_BIND_METHOD(get_bone_transform, "avatar", "bone");
     AXIS_BIND_METHOD(get_bone_global_transform, "avatar", "bone");
-    AXIS_BIND_METHOD(get_calc_frame, "avatar");
     AXIS_BIND_METHOD(get_timecode, "avatar");
     AXIS_BIND_STATIC_METHOD(get_bone_names, "skeleton_kind");
     AXIS_BIND_STATIC_METHOD(get_bone_parents, "skeleton_kind");
@@ -533,6 +467,7 @@ void AxisMocapReceiver::_bind_methods() {
     ADD_GROUP("", "");
 
     bind_remote_methods();
+    bind_calc_methods();
     AXIS_ADD_SIGNAL(connected);
     AXIS_ADD_SIGNAL(disconnected, AXIS_ARG(STRING, "reason"));
     AXIS_ADD_SIGNAL(avatar_added, AXIS_ARG(INT, "index"), AXIS_ARG(STRING, "name"));

@@ -4,6 +4,7 @@
 
 #include "axis_mocap_xr_publisher.h"
 #include "configuration_warnings.h"
+#include "core/net/calc_taps.h"
 #include "core/net/receiver.h"
 #include "core/net/rig_table.h"
 #include "core/retarget/performer_feed.h"
@@ -91,7 +92,14 @@ class AxisMocapReceiver : public Node {
     TypedArray<Dictionary> get_avatars() const;
     Transform3D get_bone_transform(int p_avatar, int p_bone) const;
     Transform3D get_bone_global_transform(int p_avatar, int p_bone) const;
+    // Calc (raw sensor) data (axis_mocap_receiver_calc.cpp): the newest frame, and the lossless
+    // taps that keep every frame of an avatar until take_calc_frames() or a CSV takes them.
     Dictionary get_calc_frame(int p_avatar) const;
+    int open_calc_tap(int p_avatar, int p_capacity);
+    void close_calc_tap(int p_tap);
+    TypedArray<Dictionary> take_calc_frames(int p_tap);
+    int64_t get_calc_tap_overflows(int p_tap) const;
+    int64_t get_calc_tap_pending(int p_tap);
     Dictionary get_timecode(int p_avatar) const;
     Dictionary get_stats() const;
     static PackedStringArray get_bone_names(SkeletonKind p_kind);
@@ -143,6 +151,8 @@ class AxisMocapReceiver : public Node {
     void close_stream_tap(int p_tap);
     // The oldest frame of the tap not yet returned (pulls the record queue first), or nullptr.
     const axis::PerformerFrame* next_stream_frame(int p_tap);
+    // The same for a Calc tap (open_calc_tap), for AxisMocapCalcCsv: no Dictionary on the way.
+    const axis::CalcTapFrame* next_calc_frame(int p_tap);
 
     // Retargeting on the receive thread (core/net/rig_table.h), for modifiers whose retarget needs
     // only the stream. The table lives as long as this node, across start()/stop(). Main thread.
@@ -162,6 +172,11 @@ class AxisMocapReceiver : public Node {
     void drain_events();
     static void bind_remote_methods();
     static void bind_prop_methods();
+    static void bind_calc_methods();
+    // Record queue -> the feed's BVH taps and the Calc taps, in one pass.
+    void drain_record_queue();
+    // error_occurred (and a warning) when a Calc tap lost frames since the last report.
+    void report_calc_tap_overflows();
     void apply_remote_config(axis::ReceiverConfig& r_config) const;
     void drain_command_events();
     int64_t send_remote(const axis::RemoteRequest& p_request);
@@ -198,6 +213,8 @@ class AxisMocapReceiver : public Node {
 
     std::unique_ptr<axis::Receiver> receiver;
     mutable axis::PerformerFeed feed;
+    axis::CalcTaps calc_taps;
+    std::vector<uint64_t> calc_tap_reported; // overflows already reported, per Calc tap id
     std::shared_ptr<axis::RigTable> rigs = std::make_shared<axis::RigTable>();
     AxisMocapXrPublisher xr_publisher;
     bool was_connected = false;

@@ -9,6 +9,7 @@ const MappingModel := preload("res://addons/axis_mocap/editor/mapping_model.gd")
 const TakeSession := preload("res://addons/axis_mocap/editor/take_session.gd")
 const CalcSampler := preload("res://addons/axis_mocap/editor/calc_sampler.gd")
 const CalcPlot := preload("res://addons/axis_mocap/editor/calc_plot.gd")
+const CalcExport := preload("res://addons/axis_mocap/editor/calc_export.gd")
 const AxisStudioRow := preload("res://addons/axis_mocap/editor/axis_studio_row.gd")
 
 const STATS_INTERVAL := 0.25
@@ -20,8 +21,9 @@ const COLOR_REC := Color(1.0, 0.35, 0.3)
 var undo_redo: EditorUndoRedoManager
 var session := TakeSession.new()
 var sampler := CalcSampler.new()
-## The avatar's Calc frames for Export CSV, written by the C++ writer of `axis-mocap csv`.
-var csv := AxisMocapCalcCsv.new()
+## Every Calc frame of the plotted avatar for Export CSV, written by the C++ writer of
+## `axis-mocap csv`.
+var export := CalcExport.new()
 
 var _scene_root: Node
 var _receivers: Array[Node] = []
@@ -163,13 +165,17 @@ func _node_label(node: Node) -> String:
 
 func _process(delta: float) -> void:
 	if not is_visible_in_tree():
+		export.close()  # a hidden panel exports nothing (its tap would only overflow)
 		return
 	_clock += delta
 	var receiver := get_receiver()
+	if receiver != null and receiver.is_inside_tree():
+		# Every frame since the last redraw, however slow the redraw.
+		export.follow(receiver, sampler.avatar)
+		export.pump()
 	if receiver != null and receiver.is_inside_tree() and receiver.is_running():
 		if sampler.sample(receiver, _clock):
 			_plot.queue_redraw()
-		csv.capture(receiver.get_calc_frame(sampler.avatar), _clock)
 	_stats_timer -= delta
 	if _stats_timer <= 0.0:
 		_stats_timer = STATS_INTERVAL
@@ -368,8 +374,6 @@ func _on_plot_selection() -> void:
 	var avatar := _plot_avatar.get_selected_id() if _plot_avatar.selected >= 0 else 0
 	var part := maxi(0, _plot_part.selected)
 	var quantity := maxi(0, _plot_quantity.selected)
-	if avatar != sampler.avatar:
-		csv.clear()
 	sampler.select(avatar, part, quantity)
 	_plot.unit = sampler.quantity_unit()
 	_plot.caption = (
@@ -380,7 +384,7 @@ func _on_plot_selection() -> void:
 
 
 func _on_export_pressed() -> void:
-	if csv.get_frame_count() == 0:
+	if export.frame_count() == 0:
 		_export_status.text = (
 			"No Calc frames yet: enable Calculation data broadcasting in Axis Studio. (Without a suit: a "
 			+ "receiver with simulate on and simulator_packets = Binary BVH + Calc.)"
@@ -398,9 +402,17 @@ func _on_export_file_selected(path: String) -> void:
 		for a: Dictionary in receiver.get_avatars():
 			if int(a.get("index", -1)) == sampler.avatar:
 				avatar_name = String(a.get("name", ""))
-	var err := csv.write(path, skeleton, sampler.avatar, avatar_name)
+	var err := export.write(path, skeleton, avatar_name)
+	var lost := export.lost()
 	_export_status.text = (
-		("Wrote %d frames to %s" % [csv.get_frame_count(), path])
+		(
+			"Wrote %d frames to %s%s"
+			% [
+				export.frame_count(),
+				path,
+				" (%d frames lost: the panel was not redrawn for too long)" % lost if lost > 0 else ""
+			]
+		)
 		if err == OK
 		else "Could not write %s: %s" % [path, error_string(err)]
 	)

@@ -130,12 +130,20 @@ func _run() -> void:
 	while dock.sampler.buffer.visible_count() < 10 and Time.get_ticks_msec() < deadline:
 		await _frames(1)
 	result.plot_samples = dock.sampler.buffer.visible_count()
-	result.csv_frames = dock.csv.get_frame_count()
+	result.csv_frames = dock.export.frame_count()
 	dock._on_export_file_selected(ProjectSettings.globalize_path("res://calc_probe.csv"))
 	result.export_status = dock._export_status.text
 	var csv_text := FileAccess.get_file_as_string("res://calc_probe.csv")
 	result.csv_header_start = csv_text.substr(0, 100)
 	result.csv_lines = csv_text.strip_edges().split("\n").size()
+	# Through the panel's Calc tap: consecutive frame indices, whatever the editor's redraw rate.
+	var gaps := 0
+	var previous := -1
+	for line in csv_text.strip_edges().split("\n").slice(1):
+		var index := int(line.split(",")[3])
+		gaps += 1 if previous >= 0 and index != previous + 1 else 0
+		previous = index
+	result.csv_gaps = gaps
 	# The avatar list once both rates are measured: BVH and Calc fps side by side.
 	deadline = Time.get_ticks_msec() + 5000
 	while float(receiver.get_avatars()[0].get("calc_fps", 0.0)) <= 0.0 and Time.get_ticks_msec() < deadline:
@@ -244,6 +252,7 @@ func test_inspector_and_panel_in_a_real_editor() -> void:
 	check_eq(int(report.get("simulator_packets", -1)), AxisMocapReceiver.SIMULATOR_PACKETS_BVH_AND_CALC, "the demo simulates BVH and Calc")
 	check(int(report.get("plot_samples", 0)) >= 10, "the live Calc plot fills from the stream (%s samples)" % report.get("plot_samples"))
 	check(int(report.get("csv_frames", 0)) > 0, "the panel keeps Calc frames for export")
+	check_eq(int(report.get("csv_gaps", -1)), 0, "the export has every Calc frame, no frame_index gap")
 	check(String(report.get("csv_header_start", "")).begins_with("Timestamp,Avatar-Index,Avatar-Name,Frame-Index,Hips-Sensor-Lost"),
 			"Export CSV writes the core's columns: %s" % report.get("csv_header_start", ""))
 	check(int(report.get("csv_lines", 0)) == int(report.get("csv_frames", -1)) + 1,

@@ -1,0 +1,187 @@
+# The lossless Calc path in Godot: AxisMocapReceiver's Calc taps, read by a main loop slower than
+# the stream (Engine.max_fps = 12 against 60 and 120 Hz, as a slow editor redraw), through the
+# panel's export code (editor/calc_export.gd: a tap into AxisMocapCalcCsv) and take_calc_frames().
+# The newest-value path (get_calc_frame once per frame, what the panel exported before) runs beside
+# it for comparison and is printed, not asserted.
+extends "res://test_case.gd"
+
+const CalcExport := preload("res://addons/axis_mocap/editor/calc_export.gd")
+const LOOP_FPS := 12
+
+var saved_max_fps := 0
+
+
+func _enter_tree() -> void:
+	saved_max_fps = Engine.max_fps
+
+
+func _exit_tree() -> void:
+	Engine.max_fps = saved_max_fps
+
+
+func _cli() -> String:
+	return ProjectSettings.globalize_path("res://").path_join("../../../bin/axis-mocap").simplify_path()
+
+
+func _rows(path: String) -> PackedStringArray:
+	return FileAccess.get_file_as_string(path).strip_edges().split("\n")
+
+
+## Frame indices (column 4) of a CSV's rows that are not one more than the row before.
+func _gaps(rows: PackedStringArray) -> int:
+	var gaps := 0
+	for i in range(2, rows.size()):
+		gaps += 1 if int(rows[i].split(",")[3]) != int(rows[i - 1].split(",")[3]) + 1 else 0
+	return gaps
+
+
+## `axis-mocap serve` streams BVH and Calc at 60 Hz to two TCP clients at once: a live
+## `axis-mocap csv` (every frame, the CLI's way) and an AxisMocapReceiver read at 12 fps. The
+## panel's export must have the CLI's rows, one per Calc frame, cell for cell but the timestamp.
+func test_export_at_12_fps_has_every_frame_of_a_60_hz_stream() -> void:
+	var cli := _cli()
+	if not FileAccess.file_exists(cli):
+		skip("%s is not built" % cli)
+		return
+	var dir := ProjectSettings.globalize_path("user://")
+	var cli_csv := dir.path_join("test_calc_tap_cli.csv")
+	var ours_csv := dir.path_join("test_calc_tap_godot.csv")
+	var port := 48200 + randi() % 500
+	var server := OS.create_process(
+		cli,
+		PackedStringArray(
+			["serve", "--tcp", str(port), "--kind", "bvh+calc", "--rate", "60", "--frames", "480", "--wait-clients", "2"]
+		)
+	)
+	if not check(server > 0, "axis-mocap serve started"):
+		return
+	var receiver := AxisMocapReceiver.new()
+	receiver.autostart = false
+	receiver.port = port
+	receiver.reconnect_interval = 0.05
+	add_child(receiver)
+	var export := CalcExport.new()
+	export.follow(receiver, 0)
+	var newest_only := AxisMocapCalcCsv.new()  # the old panel path, for the printed comparison
+	receiver.start()
+	# Both clients retry until the server listens; it holds the stream until both are connected.
+	var client := OS.create_process(cli, PackedStringArray(["csv", "127.0.0.1:%d" % port, "--kind", "calc", "-o", cli_csv]))
+	if not check(client > 0, "axis-mocap csv started"):
+		OS.kill(server)
+		return
+	Engine.max_fps = LOOP_FPS
+	var loops := 0
+	var deadline := Time.get_ticks_msec() + 30000
+	# Until the server has sent everything and closed (both clients see the end).
+	while (OS.is_process_running(server) or OS.is_process_running(client)) and Time.get_ticks_msec() < deadline:
+		export.pump()
+		newest_only.capture(receiver.get_calc_frame(0), loops / float(LOOP_FPS))
+		loops += 1
+		await get_tree().process_frame
+	Engine.max_fps = saved_max_fps
+	await get_tree().process_frame
+	export.pump()
+	var avatar: Dictionary = receiver.get_avatars()[0] if not receiver.get_avatars().is_empty() else {}
+	receiver.stop()
+	if OS.is_process_running(server) or OS.is_process_running(client):
+		OS.kill(server)
+		OS.kill(client)
+		check(false, "the stream did not end in 30 s")
+		return
+	check_eq(export.write(ours_csv, AxisMocapReceiver.SKELETON_AXIS_STUDIO, String(avatar.get("name", ""))), OK, "written")
+	var ours := _rows(ours_csv)
+	var theirs := _rows(cli_csv)
+	# With BVH + Calc the receiver counts both kinds: half of its frames are Calc frames.
+	var calc_frames := int(avatar.get("frames", 0)) / 2
+	print(
+		(
+			"  60 Hz BVH+Calc read at %d fps (%d main-loop frames): %d Calc frames received, CLI csv %d rows, export through the Calc tap %d rows (newest-value path: %d), tap overflows %d"
+			% [LOOP_FPS, loops, calc_frames, theirs.size() - 1, ours.size() - 1, newest_only.get_frame_count(), export.lost()]
+		)
+	)
+	check(loops < calc_frames / 2, "the main loop ran slower than the stream (%d loops, %d frames)" % [loops, calc_frames])
+	check_eq(ours.size() - 1, calc_frames, "one row per Calc frame the receiver counted")
+	check_eq(ours.size(), theirs.size(), "as many rows as the CLI's csv of the same stream")
+	check_eq(_gaps(ours), 0, "no gap in frame_index")
+	check_eq(export.lost(), 0, "the tap lost nothing")
+	check_eq(ours[0], theirs[0], "the same header")
+	var same := 0
+	for i in range(1, mini(ours.size(), theirs.size())):
+		same += 1 if ours[i].split(",").slice(1) == theirs[i].split(",").slice(1) else 0
+	check_eq(same, ours.size() - 1, "every row equals the CLI's row, in the same order (but the timestamp)")
+	for f in [cli_csv, ours_csv]:
+		DirAccess.remove_absolute(f)
+
+
+## The receiver's own simulator at 120 Hz, Calc only, read with take_calc_frames() at 12 fps: every
+## frame once, in order, each a Dictionary like get_calc_frame()'s with avatar, sequence and time.
+func test_take_calc_frames_at_12_fps_has_every_frame_of_a_120_hz_stream() -> void:
+	var receiver := AxisMocapReceiver.new()
+	receiver.autostart = false
+	receiver.simulate = true
+	receiver.simulator_rate = 120
+	receiver.simulator_avatars = 2
+	receiver.simulator_packets = AxisMocapReceiver.SIMULATOR_PACKETS_CALC
+	add_child(receiver)
+	var tap := receiver.open_calc_tap(1)
+	check(tap >= 0, "a tap id")
+	receiver.start()
+	Engine.max_fps = LOOP_FPS
+	var frames: Array[Dictionary] = []
+	var loops := 0
+	var deadline := Time.get_ticks_msec() + 20000
+	while frames.size() < 360 and Time.get_ticks_msec() < deadline:
+		frames.append_array(receiver.take_calc_frames(tap))
+		loops += 1
+		await get_tree().process_frame
+	Engine.max_fps = saved_max_fps
+	receiver.stop()
+	frames.append_array(receiver.take_calc_frames(tap))
+	var counted := 0
+	for a: Dictionary in receiver.get_avatars():
+		if int(a["index"]) == 1:
+			counted = int(a["frames"])
+	print("  120 Hz Calc read at %d fps (%d loops): %d frames received for avatar 1, %d taken" % [LOOP_FPS, loops, counted, frames.size()])
+	if not check(frames.size() >= 360, "360 frames taken, got %d" % frames.size()):
+		return
+	check(loops < frames.size() / 4, "several frames per main-loop frame (%d loops)" % loops)
+	check_eq(frames.size(), counted, "every frame the receiver counted")
+	check_eq(receiver.get_calc_tap_overflows(tap), 0, "no overflow")
+	var in_order := true
+	for i in range(1, frames.size()):
+		in_order = (
+			in_order
+			and int(frames[i]["frame_index"]) == int(frames[i - 1]["frame_index"]) + 1
+			and int(frames[i]["sequence"]) > int(frames[i - 1]["sequence"])
+			and float(frames[i]["time"]) >= float(frames[i - 1]["time"])
+		)
+	check(in_order, "consecutive frame indices, increasing sequence and time")
+	var f := frames[0]
+	check_eq(int(f["avatar"]), 1, "the tapped avatar")
+	var keys := receiver.get_calc_frame(1).keys()
+	for k in keys:
+		check(f.has(k), "has get_calc_frame()'s key %s" % k)
+	check((f["accel"] as PackedVector3Array).size() > 0, "per-part arrays")
+	check(receiver.take_calc_frames(tap).is_empty(), "nothing twice")
+	receiver.close_calc_tap(tap)
+
+
+## A tap nobody reads overflows: its oldest frames are lost, counted and reported.
+func test_unread_tap_counts_and_reports_overflows() -> void:
+	var receiver := AxisMocapReceiver.new()
+	receiver.autostart = false
+	receiver.simulate = true
+	receiver.simulator_rate = 240
+	receiver.simulator_packets = AxisMocapReceiver.SIMULATOR_PACKETS_BVH_AND_CALC
+	add_child(receiver)
+	var errors := record_signal(receiver.error_occurred)
+	var tap := receiver.open_calc_tap(0, 8)
+	receiver.start()
+	check(await wait_until(func() -> bool: return receiver.get_calc_tap_overflows(tap) > 0, 10.0), "overflowed")
+	check(await wait_until(func() -> bool: return not errors.is_empty(), 5.0), "error_occurred reported it")
+	if not errors.is_empty():
+		check(String(errors[0][0]).contains("lost"), "the message says frames were lost: %s" % errors[0][0])
+	var frames := receiver.take_calc_frames(tap)
+	check_eq(frames.size(), 8, "the ring's capacity, the newest frames")
+	receiver.stop()
+	check_eq(receiver.open_calc_tap(-1), -1, "a negative avatar is refused")
