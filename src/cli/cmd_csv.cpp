@@ -90,7 +90,7 @@ int run_csv(int argc, char** argv) {
                      {&order, &cfg.sim.rotation_order});
     args.choice("--skeleton", "bone names: Axis Studio or Axis Neuron (default studio)", {"studio", "neuron"},
                 skeleton);
-    add_frames_option(args, max_frames, "stop after N rows (one per frame, every avatar's counted)");
+    add_frames_option(args, max_frames, "stop after N rows, one per frame");
     add_duration_option(args, duration);
     add_progress_option(args, progress_s);
     add_live_source_options(args, cfg, live, false, false);

@@ -63,7 +63,7 @@ int run_replay(int argc, char** argv) {
                  net.wait_for_clients);
     args.flag("--no-wait", "--tcp: start at once, without waiting for a client", no_wait);
     args.flag("--loop", "--tcp/--udp: start over at the end", loop);
-    add_frames_option(args, max_frames, "--json: stop after N frames (every avatar's frames counted)");
+    add_frames_option(args, max_frames, "--json: stop after N frames");
     add_progress_option(args, progress_s);
     if (int rc = args.parse(argc, argv); rc >= 0) {
         return rc;

@@ -31,7 +31,7 @@ int run_serve(int argc, char** argv) {
     args.integer("--split", "BYTES", "split UDP datagrams above BYTES, like Axis Neuron on macOS (1024)", 1,
                  65507, cfg.udp_split);
     add_frames_option(args, max_frames,
-                      "stop after N frames (rounded up to whole batches of one frame per avatar)");
+                      "stop after N frames, rounded up to whole batches of one frame per avatar");
     add_duration_option(args, duration);
     args.integer("--wait-clients", "N", "TCP: hold the stream until N clients are connected", 0, 16,
                  cfg.wait_for_clients);

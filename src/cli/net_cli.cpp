@@ -194,7 +194,7 @@ void add_tcp_target(ArgParser& args, ReceiverConfig& cfg, bool& have_source) {
 }
 
 void add_frames_option(ArgParser& args, uint64_t& frames, const char* what) {
-    args.integer("--frames", "N", std::string(what) + " (decoded frames, every avatar's counted)", 1,
+    args.integer("--frames", "N", std::string(what) + " (every avatar's frames counted)", 1,
                  INT64_MAX, frames);
 }
 

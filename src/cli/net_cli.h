@@ -49,10 +49,9 @@ bool parse_tcp_target(const std::string& text, ReceiverConfig& cfg);
 // HOST:PORT as the positional argument of record and dump.
 void add_tcp_target(ArgParser& args, ReceiverConfig& cfg, bool& have_source);
 
-// --frames N (the same meaning in every command: N decoded frames, every avatar's counted) and
-// --duration S (seconds, > 0).
-void add_frames_option(ArgParser& args, uint64_t& frames,
-                       const char* what = "stop after N frames (every avatar's frames counted)");
+// --frames N (the same meaning in every command: N frames, every avatar's counted; this is the one
+// place that says so, after the command's own `what`) and --duration S (seconds, > 0).
+void add_frames_option(ArgParser& args, uint64_t& frames, const char* what = "stop after N frames");
 void add_duration_option(ArgParser& args, double& seconds);
 
 // Frames from a capture file (per-sender framers, chunk times) or a raw stream file (one

@@ -441,6 +441,14 @@ def test_help_goes_to_stdout_and_version_exists(command):
     assert res.returncode == 0 and res.stdout.decode() == "axis-mocap %s\n" % version_h()
 
 
+@pytest.mark.parametrize("command", ["serve", "record", "replay", "csv"])
+def test_help_says_what_frames_counts_once(command):
+    # add_frames_option is the one home of the shared meaning; a command's own text once repeated it.
+    lines = [l for l in run(command, "--help").stdout.decode().splitlines() if l.strip().startswith("--frames")]
+    assert len(lines) == 1
+    assert lines[0].count("every avatar") == 1, lines[0]
+
+
 def test_top_level_help_and_version():
     res = run("--help")
     assert res.returncode == 0 and b"commands:" in res.stdout
