@@ -194,8 +194,8 @@ void add_tcp_target(ArgParser& args, ReceiverConfig& cfg, bool& have_source) {
 }
 
 void add_frames_option(ArgParser& args, uint64_t& frames, const char* what) {
-    args.integer("--frames", "N", std::string(what) + " (every avatar's frames counted)", 1,
-                 INT64_MAX, frames);
+    args.integer("--frames", "N", std::string(what) + " (every avatar's frames counted)", 1, INT64_MAX,
+                 frames);
 }
 
 void add_duration_option(ArgParser& args, double& seconds) {
