@@ -18,11 +18,10 @@
 #include "core/net/frame_info.h"
 #include "core/protocol/calc_frame.h"
 #include "core/protocol/decoder.h"
+#include "tap_set.h"
 
 #include <cstdint>
-#include <memory>
 #include <variant>
-#include <vector>
 
 namespace axis {
 
@@ -41,31 +40,26 @@ class CalcTaps {
     // Frames a tap holds between two reads by default: over 8 s at 60 Hz, 2 s at 240 Hz.
     static constexpr size_t kDefaultFrames = 512;
 
-    CalcTaps();
-    ~CalcTaps();
-
     // A tap sees every Calc frame of `avatar` offered after it opened. Returns its id (>= 0).
-    int open(uint32_t avatar, size_t capacity = kDefaultFrames);
-    void close(int tap);
-    bool is_open(int tap) const;
+    int open(uint32_t avatar, size_t capacity = kDefaultFrames) { return taps_.open(avatar, capacity); }
+    void close(int tap) { taps_.close(tap); }
+    bool is_open(int tap) const { return taps_.is_open(tap); }
     // Whether any open tap wants this avatar's Calc frames (the drain decodes only those).
-    bool wants(uint32_t avatar) const;
+    bool wants(uint32_t avatar) const { return taps_.wants(avatar); }
     // Copies a decoded Calc or legacy Calc frame into every tap of its avatar; other kinds are
     // ignored. When a ring is full its oldest frame is overwritten and counted.
     void offer(const AnyFrame& frame, const FrameInfo& info);
     // The oldest frame of the tap not yet returned, or nullptr. Valid until the next offer().
-    const CalcTapFrame* next(int tap);
+    const CalcTapFrame* next(int tap) { return taps_.next(tap); }
     // Frames waiting in the tap.
-    size_t pending(int tap) const;
+    size_t pending(int tap) const { return taps_.pending(tap); }
     // Frames the tap lost because nobody read them before its ring filled.
-    uint64_t overflows(int tap) const;
+    uint64_t overflows(int tap) const { return taps_.overflows(tap); }
     // Forgets every pending frame (a new receiver session); taps stay open, overflows stay counted.
-    void clear();
+    void clear() { taps_.clear(); }
 
   private:
-    struct Tap;
-    const Tap* find(int tap) const;
-    std::vector<std::unique_ptr<Tap>> taps_; // index = tap id; nullptr when closed
+    TapSet<CalcTapFrame> taps_;
 };
 
 } // namespace axis

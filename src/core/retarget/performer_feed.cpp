@@ -20,14 +20,6 @@ struct PerformerFeed::Live {
     PerformerFrame frame;
 };
 
-struct PerformerFeed::Tap {
-    uint32_t avatar = 0;
-    std::vector<PerformerFrame> ring; // kTapFrames, allocated by open_tap()
-    uint64_t head = 0;                // frames written (monotonic)
-    uint64_t tail = 0;                // frames returned by next()
-    uint64_t overflows = 0;
-};
-
 PerformerFeed::PerformerFeed()
     : skeleton_(SourceSkeleton::standard(SkeletonKind::AxisStudio)), posed_(std::make_unique<PosedFrame>()),
       scratch_(std::make_unique<BvhFrame>()), recorded_(std::make_unique<AnyFrame>()) {
@@ -47,11 +39,7 @@ void PerformerFeed::clear() {
     for (auto& live : live_) {
         live->valid = false;
     }
-    for (auto& tap : taps_) {
-        if (tap) {
-            tap->tail = tap->head;
-        }
-    }
+    taps_.clear();
 }
 
 void PerformerFeed::set_identity(FrameKind kind, uint32_t frame_index,
@@ -125,23 +113,11 @@ const PerformerFrame* PerformerFeed::latest(Receiver& receiver, int64_t avatar) 
 }
 
 int PerformerFeed::open_tap(uint32_t avatar) {
-    auto tap = std::make_unique<Tap>();
-    tap->avatar = avatar;
-    tap->ring.resize(kTapFrames);
-    for (size_t i = 0; i < taps_.size(); ++i) {
-        if (!taps_[i]) {
-            taps_[i] = std::move(tap);
-            return int(i);
-        }
-    }
-    taps_.push_back(std::move(tap));
-    return int(taps_.size() - 1);
+    return taps_.open(avatar, kTapFrames);
 }
 
 void PerformerFeed::close_tap(int tap) {
-    if (tap >= 0 && size_t(tap) < taps_.size()) {
-        taps_[size_t(tap)].reset();
-    }
+    taps_.close(tap);
 }
 
 void PerformerFeed::offer_recorded(const AnyFrame& frame, const FrameInfo& info) {
@@ -150,15 +126,7 @@ void PerformerFeed::offer_recorded(const AnyFrame& frame, const FrameInfo& info)
     }
     const uint32_t avatar = frame.avatar_index();
     const PerformerFrame* decoded = nullptr;
-    for (auto& tap : taps_) {
-        if (!tap || tap->avatar != avatar) {
-            continue;
-        }
-        if (tap->head - tap->tail >= kTapFrames) {
-            ++tap->tail; // the oldest is overwritten: the recorder sees a frame_index gap
-            ++tap->overflows;
-        }
-        PerformerFrame& slot = tap->ring[size_t(tap->head % kTapFrames)];
+    taps_.push(avatar, [&](PerformerFrame& slot) {
         if (decoded) {
             slot = *decoded; // decoded once per frame, copied to the other taps of the avatar
         } else {
@@ -167,17 +135,7 @@ void PerformerFeed::offer_recorded(const AnyFrame& frame, const FrameInfo& info)
             decode(frame.bvh, fixed, slot);
             decoded = &slot;
         }
-        ++tap->head;
-    }
-}
-
-bool PerformerFeed::tapped(uint32_t avatar) const {
-    for (const auto& tap : taps_) {
-        if (tap && tap->avatar == avatar) {
-            return true;
-        }
-    }
-    return false;
+    });
 }
 
 void PerformerFeed::drain(Receiver& receiver, CalcTaps* calc) {
@@ -186,7 +144,7 @@ void PerformerFeed::drain(Receiver& receiver, CalcTaps* calc) {
         // Only the frames somebody records are decoded: untapped avatars cost a copy, not a decode.
         const bool motion = info.kind == FrameKind::Bvh || info.kind == FrameKind::BvhString;
         const bool wanted =
-            motion ? tapped(info.avatar_index) : calc != nullptr && calc->wants(info.avatar_index);
+            motion ? taps_.wants(info.avatar_index) : calc != nullptr && calc->wants(info.avatar_index);
         if (!wanted) {
             continue;
         }
@@ -203,21 +161,11 @@ void PerformerFeed::drain(Receiver& receiver, CalcTaps* calc) {
 }
 
 const PerformerFrame* PerformerFeed::next(int tap) {
-    if (tap < 0 || size_t(tap) >= taps_.size() || !taps_[size_t(tap)]) {
-        return nullptr;
-    }
-    Tap& t = *taps_[size_t(tap)];
-    if (t.tail == t.head) {
-        return nullptr;
-    }
-    return &t.ring[size_t(t.tail++ % kTapFrames)];
+    return taps_.next(tap);
 }
 
 uint64_t PerformerFeed::tap_overflows(int tap) const {
-    if (tap < 0 || size_t(tap) >= taps_.size() || !taps_[size_t(tap)]) {
-        return 0;
-    }
-    return taps_[size_t(tap)]->overflows;
+    return taps_.overflows(tap);
 }
 
 } // namespace axis

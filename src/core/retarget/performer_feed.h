@@ -18,6 +18,7 @@
 
 #include "core/net/frame_info.h"
 #include "core/net/posed_frame.h"
+#include "core/net/tap_set.h"
 #include "core/protocol/decoder.h"
 #include "core/protocol/timecode.h"
 #include "source_pose.h"
@@ -95,12 +96,10 @@ class PerformerFeed {
 
   private:
     struct Live;
-    struct Tap;
     void decode(const BvhFrame& frame, const FrameInfo& info, PerformerFrame& out);
     static void set_identity(FrameKind kind, uint32_t frame_index, const std::optional<Timecode>& timecode,
                              const FrameInfo& info, PerformerFrame& out);
     Live& live_slot(uint32_t avatar);
-    bool tapped(uint32_t avatar) const;
 
     SourceSkeleton skeleton_;
     uint64_t revision_ = 1;
@@ -110,7 +109,7 @@ class PerformerFeed {
     uint64_t handed_revision_ = 0;
     std::unique_ptr<PosedFrame> posed_;
     std::vector<std::unique_ptr<Live>> live_;
-    std::vector<std::unique_ptr<Tap>> taps_; // index = tap id; nullptr when closed
+    TapSet<PerformerFrame> taps_;
     std::unique_ptr<BvhFrame> scratch_;
     std::unique_ptr<AnyFrame> recorded_;
     std::vector<uint8_t> record_bytes_;

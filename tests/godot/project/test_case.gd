@@ -10,6 +10,31 @@ extends Node
 
 var failures := PackedStringArray()
 var skipped_reason := ""
+var _saved_max_fps := -1
+
+
+func _notification(what: int) -> void:
+	if what == NOTIFICATION_EXIT_TREE and _saved_max_fps >= 0:
+		Engine.max_fps = _saved_max_fps
+		_saved_max_fps = -1
+
+
+## Caps the main loop at `fps` (Engine.max_fps), e.g. slower than a stream; the test's end
+## restores the previous cap.
+func set_main_loop_fps(fps: int) -> void:
+	if _saved_max_fps < 0:
+		_saved_max_fps = Engine.max_fps
+	Engine.max_fps = fps
+
+
+## The built command-line tool (bin/axis-mocap of the repository); when it is not built, "" and
+## the running test is marked skipped (it returns at once).
+func require_cli() -> String:
+	var cli := ProjectSettings.globalize_path("res://").path_join("../../../bin/axis-mocap").simplify_path()
+	if FileAccess.file_exists(cli):
+		return cli
+	skip("%s is not built" % cli)
+	return ""
 
 
 func check(condition: bool, message: String) -> bool:

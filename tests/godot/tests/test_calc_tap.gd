@@ -7,20 +7,20 @@ extends "res://test_case.gd"
 
 const CalcExport := preload("res://addons/axis_mocap/editor/calc_export.gd")
 const LOOP_FPS := 12
-
-var saved_max_fps := 0
-
-
-func _enter_tree() -> void:
-	saved_max_fps = Engine.max_fps
+const CLI_CSV := "user://test_calc_tap_cli.csv"  # `axis-mocap csv` of the stream
+const OURS_CSV := "user://test_calc_tap_godot.csv"  # the panel's export of the same stream
 
 
-func _exit_tree() -> void:
-	Engine.max_fps = saved_max_fps
-
-
-func _cli() -> String:
-	return ProjectSettings.globalize_path("res://").path_join("../../../bin/axis-mocap").simplify_path()
+## A receiver on its own simulator, not started.
+func _simulator(rate: int, packets: AxisMocapReceiver.SimulatorPackets, avatars := 1) -> AxisMocapReceiver:
+	var receiver := AxisMocapReceiver.new()
+	receiver.autostart = false
+	receiver.simulate = true
+	receiver.simulator_rate = rate
+	receiver.simulator_avatars = avatars
+	receiver.simulator_packets = packets
+	add_child(receiver)
+	return receiver
 
 
 func _rows(path: String) -> PackedStringArray:
@@ -39,13 +39,9 @@ func _gaps(rows: PackedStringArray) -> int:
 ## `axis-mocap csv` (every frame, the CLI's way) and an AxisMocapReceiver read at 12 fps. The
 ## panel's export must have the CLI's rows, one per Calc frame, cell for cell but the timestamp.
 func test_export_at_12_fps_has_every_frame_of_a_60_hz_stream() -> void:
-	var cli := _cli()
-	if not FileAccess.file_exists(cli):
-		skip("%s is not built" % cli)
+	var cli := require_cli()
+	if cli.is_empty():
 		return
-	var dir := ProjectSettings.globalize_path("user://")
-	var cli_csv := dir.path_join("test_calc_tap_cli.csv")
-	var ours_csv := dir.path_join("test_calc_tap_godot.csv")
 	var port := 48200 + randi() % 500
 	var server := OS.create_process(
 		cli,
@@ -65,11 +61,11 @@ func test_export_at_12_fps_has_every_frame_of_a_60_hz_stream() -> void:
 	var newest_only := AxisMocapCalcCsv.new()  # the old panel path, for the printed comparison
 	receiver.start()
 	# Both clients retry until the server listens; it holds the stream until both are connected.
-	var client := OS.create_process(cli, PackedStringArray(["csv", "127.0.0.1:%d" % port, "--kind", "calc", "-o", cli_csv]))
+	var client := OS.create_process(cli, PackedStringArray(["csv", "127.0.0.1:%d" % port, "--kind", "calc", "-o", ProjectSettings.globalize_path(CLI_CSV)]))
 	if not check(client > 0, "axis-mocap csv started"):
 		OS.kill(server)
 		return
-	Engine.max_fps = LOOP_FPS
+	set_main_loop_fps(LOOP_FPS)
 	var loops := 0
 	var deadline := Time.get_ticks_msec() + 30000
 	# Until the server has sent everything and closed (both clients see the end).
@@ -78,7 +74,7 @@ func test_export_at_12_fps_has_every_frame_of_a_60_hz_stream() -> void:
 		newest_only.capture(receiver.get_calc_frame(0), loops / float(LOOP_FPS))
 		loops += 1
 		await get_tree().process_frame
-	Engine.max_fps = saved_max_fps
+	set_main_loop_fps(0)  # as fast as it goes: the test's remaining waits are short
 	await get_tree().process_frame
 	export.pump()
 	var avatar: Dictionary = receiver.get_avatars()[0] if not receiver.get_avatars().is_empty() else {}
@@ -88,9 +84,9 @@ func test_export_at_12_fps_has_every_frame_of_a_60_hz_stream() -> void:
 		OS.kill(client)
 		check(false, "the stream did not end in 30 s")
 		return
-	check_eq(export.write(ours_csv, AxisMocapReceiver.SKELETON_AXIS_STUDIO, String(avatar.get("name", ""))), OK, "written")
-	var ours := _rows(ours_csv)
-	var theirs := _rows(cli_csv)
+	check_eq(export.write(ProjectSettings.globalize_path(OURS_CSV), AxisMocapReceiver.SKELETON_AXIS_STUDIO, String(avatar.get("name", ""))), OK, "written")
+	var ours := _rows(OURS_CSV)
+	var theirs := _rows(CLI_CSV)
 	# With BVH + Calc the receiver counts both kinds: half of its frames are Calc frames.
 	var calc_frames := int(avatar.get("frames", 0)) / 2
 	print(
@@ -109,24 +105,18 @@ func test_export_at_12_fps_has_every_frame_of_a_60_hz_stream() -> void:
 	for i in range(1, mini(ours.size(), theirs.size())):
 		same += 1 if ours[i].split(",").slice(1) == theirs[i].split(",").slice(1) else 0
 	check_eq(same, ours.size() - 1, "every row equals the CLI's row, in the same order (but the timestamp)")
-	for f in [cli_csv, ours_csv]:
-		DirAccess.remove_absolute(f)
+	for f in [CLI_CSV, OURS_CSV]:
+		DirAccess.remove_absolute(ProjectSettings.globalize_path(f))
 
 
 ## The receiver's own simulator at 120 Hz, Calc only, read with take_calc_frames() at 12 fps: every
 ## frame once, in order, each a Dictionary like get_calc_frame()'s with avatar, sequence and time.
 func test_take_calc_frames_at_12_fps_has_every_frame_of_a_120_hz_stream() -> void:
-	var receiver := AxisMocapReceiver.new()
-	receiver.autostart = false
-	receiver.simulate = true
-	receiver.simulator_rate = 120
-	receiver.simulator_avatars = 2
-	receiver.simulator_packets = AxisMocapReceiver.SIMULATOR_PACKETS_CALC
-	add_child(receiver)
+	var receiver := _simulator(120, AxisMocapReceiver.SIMULATOR_PACKETS_CALC, 2)
 	var tap := receiver.open_calc_tap(1)
 	check(tap >= 0, "a tap id")
 	receiver.start()
-	Engine.max_fps = LOOP_FPS
+	set_main_loop_fps(LOOP_FPS)
 	var frames: Array[Dictionary] = []
 	var loops := 0
 	var deadline := Time.get_ticks_msec() + 20000
@@ -134,7 +124,7 @@ func test_take_calc_frames_at_12_fps_has_every_frame_of_a_120_hz_stream() -> voi
 		frames.append_array(receiver.take_calc_frames(tap))
 		loops += 1
 		await get_tree().process_frame
-	Engine.max_fps = saved_max_fps
+	set_main_loop_fps(0)  # as fast as it goes: the test's remaining waits are short
 	receiver.stop()
 	frames.append_array(receiver.take_calc_frames(tap))
 	var counted := 0
@@ -168,12 +158,7 @@ func test_take_calc_frames_at_12_fps_has_every_frame_of_a_120_hz_stream() -> voi
 
 ## A tap nobody reads overflows: its oldest frames are lost, counted and reported.
 func test_unread_tap_counts_and_reports_overflows() -> void:
-	var receiver := AxisMocapReceiver.new()
-	receiver.autostart = false
-	receiver.simulate = true
-	receiver.simulator_rate = 240
-	receiver.simulator_packets = AxisMocapReceiver.SIMULATOR_PACKETS_BVH_AND_CALC
-	add_child(receiver)
+	var receiver := _simulator(240, AxisMocapReceiver.SIMULATOR_PACKETS_BVH_AND_CALC)
 	var errors := record_signal(receiver.error_occurred)
 	var tap := receiver.open_calc_tap(0, 8)
 	receiver.start()

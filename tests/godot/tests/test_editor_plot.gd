@@ -227,9 +227,8 @@ func test_csv_export_matches_axis_studio_layout() -> void:
 ## frame the writer kept must be the CLI's row for that frame index, cell for cell (but the
 ## timestamp, which is the test's clock here and the capture's there).
 func test_csv_export_equals_the_cli_csv() -> void:
-	var cli := ProjectSettings.globalize_path("res://").path_join("../../../bin/axis-mocap").simplify_path()
-	if not FileAccess.file_exists(cli):
-		skip("%s is not built" % cli)
+	var cli := require_cli()
+	if cli.is_empty():
 		return
 	var dir := ProjectSettings.globalize_path("user://")
 	var capture := dir.path_join("test_calc_export.cap")
