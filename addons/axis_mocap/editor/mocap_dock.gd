@@ -9,7 +9,7 @@ const MappingModel := preload("res://addons/axis_mocap/editor/mapping_model.gd")
 const TakeSession := preload("res://addons/axis_mocap/editor/take_session.gd")
 const CalcSampler := preload("res://addons/axis_mocap/editor/calc_sampler.gd")
 const CalcPlot := preload("res://addons/axis_mocap/editor/calc_plot.gd")
-const CalcExport := preload("res://addons/axis_mocap/editor/calc_export.gd")
+const CalcStream := preload("res://addons/axis_mocap/editor/calc_stream.gd")
 const AxisStudioRow := preload("res://addons/axis_mocap/editor/axis_studio_row.gd")
 
 const STATS_INTERVAL := 0.25
@@ -21,16 +21,15 @@ const COLOR_REC := Color(1.0, 0.35, 0.3)
 var undo_redo: EditorUndoRedoManager
 var session := TakeSession.new()
 var sampler := CalcSampler.new()
-## Every Calc frame of the plotted avatar for Export CSV, written by the C++ writer of
-## `axis-mocap csv`.
-var export := CalcExport.new()
+## Every Calc frame of the plotted avatar, for the plot and for Export CSV (written by the C++
+## writer of `axis-mocap csv`).
+var calc := CalcStream.new()
 
 var _scene_root: Node
 var _receivers: Array[Node] = []
 var _modifiers: Array[Node] = []
 var _players: Array[Node] = []
 var _stats_timer := 0.0
-var _clock := 0.0
 var _avatar_ids := PackedInt32Array()
 
 @onready var _receiver_option: OptionButton = %ReceiverOption
@@ -165,16 +164,16 @@ func _node_label(node: Node) -> String:
 
 func _process(delta: float) -> void:
 	if not is_visible_in_tree():
-		export.close()  # a hidden panel exports nothing (its tap would only overflow)
+		calc.close()  # a hidden panel plots and exports nothing (its taps would only overflow)
 		return
-	_clock += delta
 	var receiver := get_receiver()
 	if receiver != null and receiver.is_inside_tree():
-		# Every frame since the last redraw, however slow the redraw.
-		export.follow(receiver, sampler.avatar)
-		export.pump()
-	if receiver != null and receiver.is_inside_tree() and receiver.is_running():
-		if sampler.sample(receiver, _clock):
+		# Every frame since the last redraw, however slow the redraw, at its receive time.
+		calc.follow(receiver, sampler.avatar)
+		var plotted := false
+		for frame in calc.pump():
+			plotted = sampler.sample_frame(frame, frame["time"]) or plotted
+		if plotted:
 			_plot.queue_redraw()
 	_stats_timer -= delta
 	if _stats_timer <= 0.0:
@@ -384,7 +383,7 @@ func _on_plot_selection() -> void:
 
 
 func _on_export_pressed() -> void:
-	if export.frame_count() == 0:
+	if calc.frame_count() == 0:
 		_export_status.text = (
 			"No Calc frames yet: enable Calculation data broadcasting in Axis Studio. (Without a suit: a "
 			+ "receiver with simulate on and simulator_packets = Binary BVH + Calc.)"
@@ -402,13 +401,13 @@ func _on_export_file_selected(path: String) -> void:
 		for a: Dictionary in receiver.get_avatars():
 			if int(a.get("index", -1)) == sampler.avatar:
 				avatar_name = String(a.get("name", ""))
-	var err := export.write(path, skeleton, avatar_name)
-	var lost := export.lost()
+	var err := calc.write(path, skeleton, avatar_name)
+	var lost := calc.lost()
 	_export_status.text = (
 		(
 			"Wrote %d frames to %s%s"
 			% [
-				export.frame_count(),
+				calc.frame_count(),
 				path,
 				" (%d frames lost: the panel was not redrawn for too long)" % lost if lost > 0 else ""
 			]

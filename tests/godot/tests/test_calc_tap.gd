@@ -1,11 +1,12 @@
 # The lossless Calc path in Godot: AxisMocapReceiver's Calc taps, read by a main loop slower than
 # the stream (Engine.max_fps = 12 against 60 and 120 Hz, as a slow editor redraw), through the
-# panel's export code (editor/calc_export.gd: a tap into AxisMocapCalcCsv) and take_calc_frames().
+# panel's export code (editor/calc_stream.gd: taps into AxisMocapCalcCsv and the plot's sampler) and take_calc_frames().
 # The newest-value path (get_calc_frame once per frame, what the panel exported before) runs beside
 # it for comparison and is printed, not asserted.
 extends "res://test_case.gd"
 
-const CalcExport := preload("res://addons/axis_mocap/editor/calc_export.gd")
+const CalcStream := preload("res://addons/axis_mocap/editor/calc_stream.gd")
+const CalcSampler := preload("res://addons/axis_mocap/editor/calc_sampler.gd")
 const LOOP_FPS := 12
 const CLI_CSV := "user://test_calc_tap_cli.csv"  # `axis-mocap csv` of the stream
 const OURS_CSV := "user://test_calc_tap_godot.csv"  # the panel's export of the same stream
@@ -56,8 +57,10 @@ func test_export_at_12_fps_has_every_frame_of_a_60_hz_stream() -> void:
 	receiver.port = port
 	receiver.reconnect_interval = 0.05
 	add_child(receiver)
-	var export := CalcExport.new()
+	var export := CalcStream.new()
 	export.follow(receiver, 0)
+	var sampler := CalcSampler.new()  # the plot's, fed as the panel feeds it
+	var plotted := 0
 	var newest_only := AxisMocapCalcCsv.new()  # the old panel path, for the printed comparison
 	receiver.start()
 	# Both clients retry until the server listens; it holds the stream until both are connected.
@@ -70,13 +73,15 @@ func test_export_at_12_fps_has_every_frame_of_a_60_hz_stream() -> void:
 	var deadline := Time.get_ticks_msec() + 30000
 	# Until the server has sent everything and closed (both clients see the end).
 	while (OS.is_process_running(server) or OS.is_process_running(client)) and Time.get_ticks_msec() < deadline:
-		export.pump()
+		for frame in export.pump():
+			plotted += 1 if sampler.sample_frame(frame, frame["time"]) else 0
 		newest_only.capture(receiver.get_calc_frame(0), loops / float(LOOP_FPS))
 		loops += 1
 		await get_tree().process_frame
 	set_main_loop_fps(0)  # as fast as it goes: the test's remaining waits are short
 	await get_tree().process_frame
-	export.pump()
+	for frame in export.pump():
+		plotted += 1 if sampler.sample_frame(frame, frame["time"]) else 0
 	var avatar: Dictionary = receiver.get_avatars()[0] if not receiver.get_avatars().is_empty() else {}
 	receiver.stop()
 	if OS.is_process_running(server) or OS.is_process_running(client):
@@ -91,8 +96,8 @@ func test_export_at_12_fps_has_every_frame_of_a_60_hz_stream() -> void:
 	var calc_frames := int(avatar.get("frames", 0)) / 2
 	print(
 		(
-			"  60 Hz BVH+Calc read at %d fps (%d main-loop frames): %d Calc frames received, CLI csv %d rows, export through the Calc tap %d rows (newest-value path: %d), tap overflows %d"
-			% [LOOP_FPS, loops, calc_frames, theirs.size() - 1, ours.size() - 1, newest_only.get_frame_count(), export.lost()]
+			"  60 Hz BVH+Calc read at %d fps (%d main-loop frames): %d Calc frames received, CLI csv %d rows, export through the Calc tap %d rows (newest-value path: %d), tap overflows %d, plotted %d"
+			% [LOOP_FPS, loops, calc_frames, theirs.size() - 1, ours.size() - 1, newest_only.get_frame_count(), export.lost(), plotted]
 		)
 	)
 	check(loops < calc_frames / 2, "the main loop ran slower than the stream (%d loops, %d frames)" % [loops, calc_frames])
@@ -100,6 +105,8 @@ func test_export_at_12_fps_has_every_frame_of_a_60_hz_stream() -> void:
 	check_eq(ours.size(), theirs.size(), "as many rows as the CLI's csv of the same stream")
 	check_eq(_gaps(ours), 0, "no gap in frame_index")
 	check_eq(export.lost(), 0, "the tap lost nothing")
+	check_eq(plotted, calc_frames, "the plot got every frame too")
+	check_eq(sampler.buffer.stored_count(), calc_frames, "and keeps them (under 10 s of stream)")
 	check_eq(ours[0], theirs[0], "the same header")
 	var same := 0
 	for i in range(1, mini(ours.size(), theirs.size())):

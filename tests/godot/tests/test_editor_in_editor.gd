@@ -130,7 +130,7 @@ func _run() -> void:
 	while dock.sampler.buffer.visible_count() < 10 and Time.get_ticks_msec() < deadline:
 		await _frames(1)
 	result.plot_samples = dock.sampler.buffer.visible_count()
-	result.csv_frames = dock.export.frame_count()
+	result.csv_frames = dock.calc.frame_count()
 	dock._on_export_file_selected(ProjectSettings.globalize_path("res://calc_probe.csv"))
 	result.export_status = dock._export_status.text
 	var csv_text := FileAccess.get_file_as_string("res://calc_probe.csv")
