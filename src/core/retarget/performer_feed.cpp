@@ -1,5 +1,6 @@
 #include "performer_feed.h"
 
+#include "core/net/calc_taps.h"
 #include "core/net/receiver.h"
 
 namespace {
@@ -17,14 +18,6 @@ struct PerformerFeed::Live {
     uint32_t avatar = 0;
     bool valid = false;
     PerformerFrame frame;
-};
-
-struct PerformerFeed::Tap {
-    uint32_t avatar = 0;
-    std::vector<PerformerFrame> ring; // kTapFrames, allocated by open_tap()
-    uint64_t head = 0;                // frames written (monotonic)
-    uint64_t tail = 0;                // frames returned by next()
-    uint64_t overflows = 0;
 };
 
 PerformerFeed::PerformerFeed()
@@ -46,11 +39,7 @@ void PerformerFeed::clear() {
     for (auto& live : live_) {
         live->valid = false;
     }
-    for (auto& tap : taps_) {
-        if (tap) {
-            tap->tail = tap->head;
-        }
-    }
+    taps_.clear();
 }
 
 void PerformerFeed::set_identity(FrameKind kind, uint32_t frame_index,
@@ -124,23 +113,11 @@ const PerformerFrame* PerformerFeed::latest(Receiver& receiver, int64_t avatar) 
 }
 
 int PerformerFeed::open_tap(uint32_t avatar) {
-    auto tap = std::make_unique<Tap>();
-    tap->avatar = avatar;
-    tap->ring.resize(kTapFrames);
-    for (size_t i = 0; i < taps_.size(); ++i) {
-        if (!taps_[i]) {
-            taps_[i] = std::move(tap);
-            return int(i);
-        }
-    }
-    taps_.push_back(std::move(tap));
-    return int(taps_.size() - 1);
+    return taps_.open(avatar, kTapFrames);
 }
 
 void PerformerFeed::close_tap(int tap) {
-    if (tap >= 0 && size_t(tap) < taps_.size()) {
-        taps_[size_t(tap)].reset();
-    }
+    taps_.close(tap);
 }
 
 void PerformerFeed::offer_recorded(const AnyFrame& frame, const FrameInfo& info) {
@@ -149,15 +126,7 @@ void PerformerFeed::offer_recorded(const AnyFrame& frame, const FrameInfo& info)
     }
     const uint32_t avatar = frame.avatar_index();
     const PerformerFrame* decoded = nullptr;
-    for (auto& tap : taps_) {
-        if (!tap || tap->avatar != avatar) {
-            continue;
-        }
-        if (tap->head - tap->tail >= kTapFrames) {
-            ++tap->tail; // the oldest is overwritten: the recorder sees a frame_index gap
-            ++tap->overflows;
-        }
-        PerformerFrame& slot = tap->ring[size_t(tap->head % kTapFrames)];
+    taps_.push(avatar, [&](PerformerFrame& slot) {
         if (decoded) {
             slot = *decoded; // decoded once per frame, copied to the other taps of the avatar
         } else {
@@ -166,50 +135,37 @@ void PerformerFeed::offer_recorded(const AnyFrame& frame, const FrameInfo& info)
             decode(frame.bvh, fixed, slot);
             decoded = &slot;
         }
-        ++tap->head;
-    }
+    });
 }
 
-bool PerformerFeed::tapped(uint32_t avatar) const {
-    for (const auto& tap : taps_) {
-        if (tap && tap->avatar == avatar) {
-            return true;
-        }
-    }
-    return false;
-}
-
-void PerformerFeed::drain(Receiver& receiver) {
+void PerformerFeed::drain(Receiver& receiver, CalcTaps* calc) {
     FrameInfo info;
     while (receiver.pop_recorded_raw(record_bytes_, &info)) {
         // Only the frames somebody records are decoded: untapped avatars cost a copy, not a decode.
-        if ((info.kind != FrameKind::Bvh && info.kind != FrameKind::BvhString) ||
-            !tapped(info.avatar_index)) {
+        const bool motion = info.kind == FrameKind::Bvh || info.kind == FrameKind::BvhString;
+        const bool wanted =
+            motion ? taps_.wants(info.avatar_index) : calc != nullptr && calc->wants(info.avatar_index);
+        if (!wanted) {
             continue;
         }
         const RawFrame raw{info.kind, record_bytes_.data(), record_bytes_.size()};
-        if (decode_frame(raw, *recorded_, nullptr)) {
+        if (!decode_frame(raw, *recorded_, nullptr)) {
+            continue;
+        }
+        if (motion) {
             offer_recorded(*recorded_, info);
+        } else {
+            calc->offer(*recorded_, info);
         }
     }
 }
 
 const PerformerFrame* PerformerFeed::next(int tap) {
-    if (tap < 0 || size_t(tap) >= taps_.size() || !taps_[size_t(tap)]) {
-        return nullptr;
-    }
-    Tap& t = *taps_[size_t(tap)];
-    if (t.tail == t.head) {
-        return nullptr;
-    }
-    return &t.ring[size_t(t.tail++ % kTapFrames)];
+    return taps_.next(tap);
 }
 
 uint64_t PerformerFeed::tap_overflows(int tap) const {
-    if (tap < 0 || size_t(tap) >= taps_.size() || !taps_[size_t(tap)]) {
-        return 0;
-    }
-    return taps_[size_t(tap)]->overflows;
+    return taps_.overflows(tap);
 }
 
 } // namespace axis

@@ -9,7 +9,7 @@
 //   if (const axis::PerformerFrame* f = feed.latest(receiver, avatar)) use(f->pose);
 //   // lossless path (every stream frame, for recorders):
 //   int tap = feed.open_tap(avatar);              // allocates the tap's ring here, not later
-//   feed.drain(receiver);                         // record queue -> rings of the tapped avatars
+//   feed.drain(receiver, &calc_taps);             // record queue -> rings of the tapped avatars
 //   while (const axis::PerformerFrame* f = feed.next(tap)) record(*f);
 //   feed.close_tap(tap);
 //
@@ -18,6 +18,7 @@
 
 #include "core/net/frame_info.h"
 #include "core/net/posed_frame.h"
+#include "core/net/tap_set.h"
 #include "core/protocol/decoder.h"
 #include "core/protocol/timecode.h"
 #include "source_pose.h"
@@ -31,6 +32,7 @@
 namespace axis {
 
 class Receiver;
+class CalcTaps;
 
 // One stream frame of one avatar, decoded onto the performer skeleton.
 struct PerformerFrame {
@@ -75,8 +77,9 @@ class PerformerFeed {
     int open_tap(uint32_t avatar);
     void close_tap(int tap);
     // Moves every frame of the receiver's record queue into the taps of its avatar (each frame is
-    // decoded once, however many taps share the avatar). Frames of untapped avatars are dropped.
-    void drain(Receiver& receiver);
+    // decoded once, however many taps share the avatar), the Calc and legacy Calc frames into the
+    // `calc` taps (core/net/calc_taps.h) when given. Frames nobody taps are dropped undecoded.
+    void drain(Receiver& receiver, CalcTaps* calc = nullptr);
     // Same for one frame already popped from a record queue.
     void offer_recorded(const AnyFrame& frame, const FrameInfo& info);
     // The oldest frame of the tap not yet returned, or nullptr.
@@ -93,12 +96,10 @@ class PerformerFeed {
 
   private:
     struct Live;
-    struct Tap;
     void decode(const BvhFrame& frame, const FrameInfo& info, PerformerFrame& out);
     static void set_identity(FrameKind kind, uint32_t frame_index, const std::optional<Timecode>& timecode,
                              const FrameInfo& info, PerformerFrame& out);
     Live& live_slot(uint32_t avatar);
-    bool tapped(uint32_t avatar) const;
 
     SourceSkeleton skeleton_;
     uint64_t revision_ = 1;
@@ -108,7 +109,7 @@ class PerformerFeed {
     uint64_t handed_revision_ = 0;
     std::unique_ptr<PosedFrame> posed_;
     std::vector<std::unique_ptr<Live>> live_;
-    std::vector<std::unique_ptr<Tap>> taps_; // index = tap id; nullptr when closed
+    TapSet<PerformerFrame> taps_;
     std::unique_ptr<BvhFrame> scratch_;
     std::unique_ptr<AnyFrame> recorded_;
     std::vector<uint8_t> record_bytes_;
