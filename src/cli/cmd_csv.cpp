@@ -103,7 +103,10 @@ int run_csv(int argc, char** argv) {
     if (!live && file.empty()) {
         return args.usage_error("no source: give FILE, HOST:PORT, --udp PORT or --sim");
     }
-    std::FILE* out = out_path.empty() || out_path == "-" ? stdout : std::fopen(out_path.c_str(), "w");
+    std::FILE* out =
+        out_path.empty() || out_path == "-"
+            ? stdout
+            : std::fopen(out_path.c_str(), "wb"); // "\n" on every platform: the same file everywhere
     if (!out) {
         print_error("csv", "cannot write '" + out_path + "': " + std::strerror(errno));
         return kExitError;

@@ -64,6 +64,8 @@ for file in tests/test_*.gd; do
     fi
     timeout -k 10 "$timeout_s" ${preload[@]+"${preload[@]}"} "$godot" --headless --path project -s res://runner.gd -- "res://tests/$name.gd" >"$log" 2>&1
     rc=$?
+    # A Windows Godot (GODOT may be a wrapper running it under Wine) writes CRLF lines.
+    tr -d '\r' <"$log" >"$log.tmp" && mv "$log.tmp" "$log"
     grep -E '^(PASS|FAIL|SKIP|    - |    \()' "$log"
     result=$(grep -a '^RESULT ' "$log" | tail -n 1)
     if [ -z "$result" ]; then

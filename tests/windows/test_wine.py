@@ -163,6 +163,37 @@ def test_decode_matches_linux_byte_for_byte(tmp_path):
     assert run(windows("decode", "-"), input=data).stdout == run(linux("decode", "-"), input=data).stdout
 
 
+def test_csv_and_bvh_files_match_linux(tmp_path):
+    # The files a researcher gets from a capture: "\n" line ends on Windows too (not the C runtime's
+    # text-mode "\r\n"). The CSV copies the stream's values, so it is the same bytes; the BVH is
+    # computed (quaternions to Euler angles), and the two C libraries' sin/atan2 may differ in the
+    # last bit, so its numbers agree within a few float steps and everything else is identical.
+    for kind, command, ext in (("calc", "csv", "csv"), ("bvh", "bvh", "bvh")):
+        capture = str(tmp_path / ("capture_%s.bin" % kind))
+        serve_then_record(linux("serve", "--tcp", "0", "--frames", "30", "--kind", kind, "--wait-clients", "1"),
+                          lambda addr: linux("record", addr, "-o", capture))
+        want, got = str(tmp_path / ("linux." + ext)), str(tmp_path / ("windows." + ext))
+        lin = run(linux(command, capture, "-o", want))
+        win = run(windows(command, capture, "-o", got))
+        assert lin.returncode == 0 and win.returncode == 0, text(lin.stderr) + text(win.stderr)
+        with open(want, "rb") as a, open(got, "rb") as b:
+            expected, actual = a.read(), b.read()
+        assert expected and b"\r\n" not in actual, command + ": CRLF line ends on Windows"
+        if command == "csv":
+            assert actual == expected, "csv: the Windows file differs from Linux's"
+            continue
+        lines_expected, lines_actual = expected.split(b"\n"), actual.split(b"\n")
+        assert len(lines_actual) == len(lines_expected)
+        for e, g in zip(lines_expected, lines_actual):
+            te, tg = e.split(b" "), g.split(b" ")
+            assert len(te) == len(tg), "bvh: a line differs in shape"
+            for x, y in zip(te, tg):
+                if x == y:
+                    continue
+                fx, fy = float(x), float(y)  # words that differ must be numbers, a step apart
+                assert abs(fx - fy) <= 1e-5 * max(1.0, abs(fx)), "bvh: %r against %r" % (x, y)
+
+
 def test_windows_serve_windows_record_decode_round_trip(tmp_path):
     capture = str(tmp_path / "win.bin")
     rec = serve_then_record(windows("serve", "--tcp", "0", "--frames", "270", "--kind", "bvh", "--avatars", "3",

@@ -5,10 +5,6 @@ extends "res://test_case.gd"
 var servers: Array[int] = []
 
 
-func cli() -> String:
-	return ProjectSettings.globalize_path("res://").path_join("../../../bin/axis-mocap").simplify_path()
-
-
 func free_tcp_port() -> int:
 	var server := TCPServer.new()
 	server.listen(0, "127.0.0.1")

@@ -29,11 +29,20 @@ func set_main_loop_fps(fps: int) -> void:
 
 ## The built command-line tool (bin/axis-mocap of the repository); when it is not built, "" and
 ## the running test is marked skipped (it returns at once).
+## The CLI the tests drive (`scons cli`; under a Windows Godot, the mingw-w64 build of
+## `scons core_platform=windows cli`, which a Windows process can start and kill).
+func cli() -> String:
+	var repo := ProjectSettings.globalize_path("res://").path_join("../../..").simplify_path()
+	if OS.get_name() == "Windows":
+		return repo.path_join("build/windows-x86_64/cli/axis-mocap.exe")
+	return repo.path_join("bin/axis-mocap")
+
+
 func require_cli() -> String:
-	var cli := ProjectSettings.globalize_path("res://").path_join("../../../bin/axis-mocap").simplify_path()
-	if FileAccess.file_exists(cli):
-		return cli
-	skip("%s is not built" % cli)
+	var path := cli()
+	if FileAccess.file_exists(path):
+		return path
+	skip("%s is not built" % path)
 	return ""
 
 
@@ -70,6 +79,15 @@ func check_rotation(actual: Quaternion, expected: Quaternion, tolerance_deg: flo
 ## Marks the running test as skipped (neither passed nor failed) and says why.
 func skip(reason: String) -> void:
 	skipped_reason = reason
+
+
+## True in an editor build of Godot; else the test reports a skip (an export template, e.g. a
+## Windows template under Wine, cannot open the editor).
+func require_editor_build() -> bool:
+	if OS.has_feature("editor"):
+		return true
+	skip("needs an editor build of Godot (this one is an export template)")
+	return false
 
 
 func wait_frames(count: int) -> void:

@@ -40,12 +40,12 @@ func _gaps(rows: PackedStringArray) -> int:
 ## `axis-mocap csv` (every frame, the CLI's way) and an AxisMocapReceiver read at 12 fps. The
 ## panel's export must have the CLI's rows, one per Calc frame, cell for cell but the timestamp.
 func test_export_at_12_fps_has_every_frame_of_a_60_hz_stream() -> void:
-	var cli := require_cli()
-	if cli.is_empty():
+	var cli_path := require_cli()
+	if cli_path.is_empty():
 		return
 	var port := 48200 + randi() % 500
 	var server := OS.create_process(
-		cli,
+		cli_path,
 		PackedStringArray(
 			["serve", "--tcp", str(port), "--kind", "bvh+calc", "--rate", "60", "--frames", "480", "--wait-clients", "2"]
 		)
@@ -64,7 +64,7 @@ func test_export_at_12_fps_has_every_frame_of_a_60_hz_stream() -> void:
 	var newest_only := AxisMocapCalcCsv.new()  # the old panel path, for the printed comparison
 	receiver.start()
 	# Both clients retry until the server listens; it holds the stream until both are connected.
-	var client := OS.create_process(cli, PackedStringArray(["csv", "127.0.0.1:%d" % port, "--kind", "calc", "-o", ProjectSettings.globalize_path(CLI_CSV)]))
+	var client := OS.create_process(cli_path, PackedStringArray(["csv", "127.0.0.1:%d" % port, "--kind", "calc", "-o", ProjectSettings.globalize_path(CLI_CSV)]))
 	if not check(client > 0, "axis-mocap csv started"):
 		OS.kill(server)
 		return

@@ -19,6 +19,15 @@ func _updates_of(node: Node) -> int:
 	return _changed.count(node)
 
 
+## The engine reports re-checks (update_configuration_warnings) only in editor builds; an export
+## template (e.g. a Windows template under Wine) has the warnings but no re-check signal.
+func _check_rechecked(condition: bool, message: String) -> void:
+	if OS.has_feature("editor"):
+		check(condition, message)
+	else:
+		print("    (not checked on an export template: %s)" % message)
+
+
 func _has(warnings: PackedStringArray, text: String) -> bool:
 	for w in warnings:
 		if w.contains(text):
@@ -49,7 +58,7 @@ func test_modifier_warns_about_receiver_and_mapping() -> void:
 
 	var before := _updates_of(modifier)
 	modifier.receiver = modifier.get_path_to(skeleton)
-	check(_updates_of(modifier) > before, "setting receiver re-checks the warnings")
+	_check_rechecked(_updates_of(modifier) > before, "setting receiver re-checks the warnings")
 	w = modifier.get_configuration_warnings()
 	check(_has(w, "is not an AxisMocapReceiver"), "a path to another node is reported: %s" % str(w))
 	modifier.receiver = modifier.get_path_to(receiver)
@@ -59,13 +68,13 @@ func test_modifier_warns_about_receiver_and_mapping() -> void:
 	var mapping := MocapSkeleton.new()
 	before = _updates_of(modifier)
 	modifier.mocap_skeleton = mapping
-	check(_updates_of(modifier) > before, "setting mocap_skeleton re-checks the warnings")
+	_check_rechecked(_updates_of(modifier) > before, "setting mocap_skeleton re-checks the warnings")
 	w = modifier.get_configuration_warnings()
 	check(_has(w, "The bone mapping is invalid") and _has(w, "Hips"), "an empty mapping is invalid: %s" % str(w))
 
 	before = _updates_of(modifier)
 	mapping.auto_map(skeleton)
-	check(_updates_of(modifier) > before, "editing the mapping re-checks the modifier's warnings")
+	_check_rechecked(_updates_of(modifier) > before, "editing the mapping re-checks the modifier's warnings")
 	w = modifier.get_configuration_warnings()
 	check_eq(w.size(), 0, "auto-mapped onto a humanoid with a receiver: no warnings (%s)" % str(w))
 
@@ -105,7 +114,7 @@ func test_recorder_warns_without_modifier_or_player() -> void:
 	var before := _updates_of(recorder)
 	recorder.modifier = recorder.get_path_to(player)
 	recorder.animation_player = recorder.get_path_to(modifier)
-	check(_updates_of(recorder) >= before + 2, "each path change re-checks the warnings")
+	_check_rechecked(_updates_of(recorder) >= before + 2, "each path change re-checks the warnings")
 	w = recorder.get_configuration_warnings()
 	check(_has(w, "is not an AxisMocapModifier3D") and _has(w, "is not an AnimationPlayer"), "swapped paths: %s" % str(w))
 	recorder.modifier = recorder.get_path_to(modifier)
@@ -122,7 +131,7 @@ func test_receiver_warns_about_port_and_host() -> void:
 	check_eq(receiver.get_configuration_warnings().size(), 0, "the defaults (TCP 127.0.0.1:7001) are fine")
 	var before := _updates_of(receiver)
 	receiver.port = 0
-	check(_updates_of(receiver) > before, "a port change re-checks the warnings")
+	_check_rechecked(_updates_of(receiver) > before, "a port change re-checks the warnings")
 	var w: PackedStringArray = receiver.get_configuration_warnings()
 	check(_has(w, "Port 0") and _has(w, "7001"), "TCP port 0: %s" % str(w))
 	receiver.transport = AxisMocapReceiver.TRANSPORT_UDP

@@ -66,6 +66,8 @@ static func _ensure_extension_list(demo: String) -> void:
 
 
 func test_editor_opens_demo_with_plugin() -> void:
+	if not require_editor_build():
+		return
 	var demo := _demo_dir()
 	if not FileAccess.file_exists(demo.path_join("project.godot")):
 		skip("demo_project/ not found at %s" % demo)

@@ -182,6 +182,8 @@ func _copy_tree(from: String, to: String) -> void:
 
 
 func test_inspector_and_panel_in_a_real_editor() -> void:
+	if not require_editor_build():
+		return
 	var demo := ProjectSettings.globalize_path("res://").path_join("../../../demo_project").simplify_path()
 	var addon := ProjectSettings.globalize_path("res://").path_join("../../../addons/axis_mocap").simplify_path()
 	if not FileAccess.file_exists(demo.path_join("main.tscn")):

@@ -134,12 +134,12 @@ func test_sampler_reads_the_receiver() -> void:
 	var server_pid := -1
 	if not got:
 		receiver.stop()
-		var cli := ProjectSettings.globalize_path("res://").path_join("../../../bin/axis-mocap").simplify_path()
-		if not FileAccess.file_exists(cli):
-			skip("no Calc source: the in-process simulator sends none and %s is not built" % cli)
+		var cli_path := cli()
+		if not FileAccess.file_exists(cli_path):
+			skip("no Calc source: the in-process simulator sends none and %s is not built" % cli_path)
 			return
 		var port := 47200 + randi() % 500
-		server_pid = OS.create_process(cli, PackedStringArray(["serve", "--tcp", str(port), "--kind", "calc", "--duration", "30"]))
+		server_pid = OS.create_process(cli_path, PackedStringArray(["serve", "--tcp", str(port), "--kind", "calc", "--duration", "30"]))
 		check(server_pid > 0, "axis-mocap serve started")
 		receiver.simulate = false
 		receiver.host = "127.0.0.1"
@@ -227,26 +227,26 @@ func test_csv_export_matches_axis_studio_layout() -> void:
 ## frame the writer kept must be the CLI's row for that frame index, cell for cell (but the
 ## timestamp, which is the test's clock here and the capture's there).
 func test_csv_export_equals_the_cli_csv() -> void:
-	var cli := require_cli()
-	if cli.is_empty():
+	var cli_path := require_cli()
+	if cli_path.is_empty():
 		return
 	var dir := ProjectSettings.globalize_path("user://")
 	var capture := dir.path_join("test_calc_export.cap")
 	var cli_csv := dir.path_join("test_calc_export_cli.csv")
 	var output := []
 	var rc := OS.execute(
-		cli,
+		cli_path,
 		PackedStringArray(["record", "--sim", "--kind", "calc", "--frames", "90", "--force", "-o", capture]),
 		output,
 		true
 	)
 	if not check_eq(rc, 0, "axis-mocap record: %s" % str(output)):
 		return
-	rc = OS.execute(cli, PackedStringArray(["csv", capture, "-o", cli_csv]), output, true)
+	rc = OS.execute(cli_path, PackedStringArray(["csv", capture, "-o", cli_csv]), output, true)
 	if not check_eq(rc, 0, "axis-mocap csv: %s" % str(output)):
 		return
 	var port := 47700 + randi() % 500
-	var server_pid := OS.create_process(cli, PackedStringArray(["replay", capture, "--tcp", str(port)]))
+	var server_pid := OS.create_process(cli_path, PackedStringArray(["replay", capture, "--tcp", str(port)]))
 	check(server_pid > 0, "axis-mocap replay started")
 	var receiver := AxisMocapReceiver.new()
 	receiver.autostart = false

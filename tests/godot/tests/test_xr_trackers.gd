@@ -340,10 +340,6 @@ func test_names_are_unique_across_two_receivers() -> void:
 	check_eq(second.get_xr_tracker_name(0), "/stage2/" + avatar, "published again")
 
 
-func cli() -> String:
-	return ProjectSettings.globalize_path("res://").path_join("../../../bin/axis-mocap").simplify_path()
-
-
 func test_lifecycle_appears_goes_stale_and_is_removed() -> void:
 	if not FileAccess.file_exists(cli()):
 		skip("bin/axis-mocap is not built")
