@@ -19,6 +19,13 @@ func retargets(receiver: AxisMocapReceiver) -> int:
 	return receiver.get_stats()["receive_thread_retargets"]
 
 
+## Retargets the receive thread does over the next `frames` render frames.
+func retargets_over(receiver: AxisMocapReceiver, frames: int) -> int:
+	var before := retargets(receiver)
+	await wait_frames(frames)
+	return retargets(receiver) - before
+
+
 func stream_frames(receiver: AxisMocapReceiver) -> int:
 	return receiver.get_avatars()[0]["frames"]
 
@@ -116,9 +123,7 @@ func test_a_moving_root_keeps_the_work_on_the_main_thread() -> void:
 	var pair := await rig_pair(receiver, true)
 	var skeletons: Array[Skeleton3D] = [pair[0].get_parent(), pair[1].get_parent()]
 	var root := skeletons[0].find_bone("Root")
-	var before := retargets(receiver)
-	await wait_frames(10)
-	check(retargets(receiver) > before, "a still root: the receive thread retargets")
+	check(await retargets_over(receiver, 10) > 0, "a still root: the receive thread retargets")
 	# An animation turning the root every frame, before the modification pass.
 	var angle := [0.0]
 	var turn := func():
@@ -127,9 +132,7 @@ func test_a_moving_root_keeps_the_work_on_the_main_thread() -> void:
 			s.set_bone_pose_rotation(root, Quaternion(Vector3.UP, angle[0]))
 	get_tree().process_frame.connect(turn)
 	await wait_frames(3)
-	before = retargets(receiver)
-	await wait_frames(30)
-	check_eq(retargets(receiver) - before, 0, "a root turning every frame: nothing retargeted on the receive thread")
+	check_eq(await retargets_over(receiver, 30), 0, "a root turning every frame: nothing retargeted on the receive thread")
 	check(not pair[0].is_retargeted_on_receive_thread(), "a root turning every frame: the main thread's pose")
 	receiver.stop()
 	await check_same_pose(pair, "turning root")
@@ -138,9 +141,7 @@ func test_a_moving_root_keeps_the_work_on_the_main_thread() -> void:
 	get_tree().process_frame.disconnect(turn)
 	receiver.start()
 	await wait_frames(20)
-	before = retargets(receiver)
-	await wait_frames(10)
-	check(retargets(receiver) > before, "the root still again: the receive thread retargets again")
+	check(await retargets_over(receiver, 10) > 0, "the root still again: the receive thread retargets again")
 	receiver.stop()
 	await check_same_pose(pair, "root turned, then still")
 	var hips := skeletons[0].find_bone("Hips")
@@ -160,50 +161,34 @@ func test_delay_switch_and_freeing_stop_the_receive_thread_work() -> void:
 	var modifier := add_modifier(skeleton, receiver, mocap)
 	check(await wait_until(func(): return modifier.has_pose(), 5.0), "driven")
 	await wait_frames(20)
-	var before := retargets(receiver)
-	await wait_frames(10)
-	check(retargets(receiver) > before, "default: retargeted on the receive thread")
+	check(await retargets_over(receiver, 10) > 0, "default: retargeted on the receive thread")
 	# The filter runs there too, on every stream frame.
 	mocap.filter_enabled = true
 	await wait_frames(20)
-	before = retargets(receiver)
-	await wait_frames(10)
-	check(retargets(receiver) > before, "filtered: still on the receive thread")
+	check(await retargets_over(receiver, 10) > 0, "filtered: still on the receive thread")
 	# Interpolation resamples at render time: the main thread's work.
 	mocap.interpolation_delay = 0.05
 	await wait_frames(3)
-	before = retargets(receiver)
-	await wait_frames(20)
-	check_eq(retargets(receiver) - before, 0, "an interpolation delay: nothing on the receive thread")
+	check_eq(await retargets_over(receiver, 20), 0, "an interpolation delay: nothing on the receive thread")
 	check(modifier.has_pose(), "still driven with a delay")
 	mocap.interpolation_delay = 0.0
 	await wait_frames(20)
 	modifier.retarget_on_receive_thread = false
 	await wait_frames(3)
-	before = retargets(receiver)
-	await wait_frames(20)
-	check_eq(retargets(receiver) - before, 0, "switched off: nothing on the receive thread")
+	check_eq(await retargets_over(receiver, 20), 0, "switched off: nothing on the receive thread")
 	modifier.retarget_on_receive_thread = true
 	await wait_frames(20)
-	before = retargets(receiver)
-	await wait_frames(10)
-	check(retargets(receiver) > before, "switched on again")
+	check(await retargets_over(receiver, 10) > 0, "switched on again")
 	# An inactive modifier takes no poses: after a quarter second the receive thread skips it.
 	modifier.active = false
 	await get_tree().create_timer(0.4).timeout
-	before = retargets(receiver)
-	await wait_frames(20)
-	check_eq(retargets(receiver) - before, 0, "an inactive modifier: nothing on the receive thread")
+	check_eq(await retargets_over(receiver, 20), 0, "an inactive modifier: nothing on the receive thread")
 	modifier.active = true
 	await wait_frames(5)
-	before = retargets(receiver)
-	await wait_frames(10)
-	check(retargets(receiver) > before and modifier.has_pose(), "active again: retargeted there again")
+	check(await retargets_over(receiver, 10) > 0 and modifier.has_pose(), "active again: retargeted there again")
 	modifier.queue_free()
 	await wait_frames(3)
-	before = retargets(receiver)
-	await wait_frames(20)
-	check_eq(retargets(receiver) - before, 0, "a freed modifier: nothing on the receive thread")
+	check_eq(await retargets_over(receiver, 20), 0, "a freed modifier: nothing on the receive thread")
 
 
 ## The receiver node replaced by another at the same path (deleted, a new one added) while a rig
