@@ -254,31 +254,29 @@ bool AxisMocapModifier3D::hand_rig_job(AxisMocapReceiver* p_receiver, int64_t p_
         job->given = rig_given;
     }
     rig_job_id = p_receiver->set_rig_job(rig_slot, std::move(job));
-    rig_job_running = true;
     return rig_job_id != 0;
 }
 
 void AxisMocapModifier3D::drop_rig_job() {
-    rig_job_id = 0;
     rig_stable_frames = 0;
-    if (!rig_job_running) {
-        return;
+    if (rig_job_id == 0) {
+        return; // none handed, or already stopped
     }
-    rig_job_running = false;
+    rig_job_id = 0;
     // Stop the receive thread's work for it (once, not every frame the job stays dropped).
-    if (AxisMocapReceiver* receiver =
-            Object::cast_to<AxisMocapReceiver>(ObjectDB::get_instance(rig_receiver))) {
+    if (AxisMocapReceiver* receiver = rig_owner()) {
         receiver->set_rig_job(rig_slot, nullptr);
     }
 }
 
+AxisMocapReceiver* AxisMocapModifier3D::rig_owner() const {
+    return Object::cast_to<AxisMocapReceiver>(ObjectDB::get_instance(rig_receiver));
+}
+
 void AxisMocapModifier3D::release_rig() {
     drop_rig_job();
-    if (rig_slot >= 0) {
-        if (AxisMocapReceiver* receiver =
-                Object::cast_to<AxisMocapReceiver>(ObjectDB::get_instance(rig_receiver))) {
-            receiver->close_rig(rig_slot);
-        }
+    if (AxisMocapReceiver* receiver = rig_slot >= 0 ? rig_owner() : nullptr) {
+        receiver->close_rig(rig_slot);
     }
     rig_slot = -1;
     rig_receiver = ObjectID();

@@ -104,7 +104,8 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     // The job no longer matches the setup: the receive thread stops it, and a new one is handed
     // once the setup has held still for kRigStableFrames passes.
     void drop_rig_job();
-    void release_rig(); // and gives the rig back to its receiver's table
+    void release_rig();                   // and gives the rig back to its receiver's table
+    AxisMocapReceiver* rig_owner() const; // the receiver holding rig_slot, while it lives
 
     NodePath receiver_path;
     mutable ObjectID receiver_cache; // find_receiver()'s last answer, while that node lives
@@ -138,10 +139,9 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     static constexpr int kRigStableFrames = 8;
     ObjectID rig_receiver; // the receiver whose rig table holds rig_slot
     int rig_slot = -1;
-    uint64_t rig_job_id = 0;      // the job handed for the current setup, 0 when none
-    bool rig_job_running = false; // a job was handed and not stopped since
-    int rig_stable_frames = 0;    // passes since the setup (or the parts below) last changed
-    axis::TargetPose rig_given;   // the rig's parts that retarget(Given) reads, as last seen
+    uint64_t rig_job_id = 0;    // the job running on the receive thread for this setup, 0: none
+    int rig_stable_frames = 0;  // passes since the setup (or the parts below) last changed
+    axis::TargetPose rig_given; // the rig's parts that retarget(Given) reads, as last seen
 
     int64_t last_avatar = -1;
     static constexpr uint64_t kProcessWindow = 64;

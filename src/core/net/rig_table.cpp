@@ -25,6 +25,14 @@ struct RigTable::Rig {
     SourcePose filtered;
 };
 
+// Writer side: the newest pose becomes one of no job, which latest() never returns, until the next
+// retarget of the rig.
+void RigTable::publish_no_pose(Rig& r) {
+    r.poses.write_buffer().job_id = 0;
+    r.poses.publish();
+    r.skip_marked = true;
+}
+
 RigTable::RigTable() : rigs_(new Rig[kCapacity]) {}
 
 RigTable::~RigTable() = default;
@@ -106,9 +114,7 @@ void RigTable::run(const FrameInfo& info, uint32_t frame_index, uint64_t pose_re
             // from before the frames skipped here for the newest (a render frame before the next
             // stream frame would show it).
             if (!r.skip_marked) {
-                r.poses.write_buffer().job_id = 0;
-                r.poses.publish();
-                r.skip_marked = true;
+                publish_no_pose(r);
             }
             continue;
         }
@@ -116,9 +122,7 @@ void RigTable::run(const FrameInfo& info, uint32_t frame_index, uint64_t pose_re
         const SourcePose* source = &pose;
         if (job.filter_enabled) {
             if (r.filter_job != handed->id) {
-                r.filter.rotation = job.filter;
-                r.filter.position = job.filter;
-                r.filter.reset();
+                r.filter.configure(job.filter);
                 r.filter_job = handed->id;
             }
             r.filtered = pose;
@@ -147,18 +151,15 @@ void RigTable::run(const FrameInfo& info, uint32_t frame_index, uint64_t pose_re
 }
 
 void RigTable::restart_writer() {
-    for (int i = 0; i < kCapacity; ++i) {
-        rigs_[size_t(i)].filter_job = 0;
-    }
     // The last session's poses are not the new one's: a pose of no job goes out (this thread is
     // the writer for now), so that a rig shows none until the new session's first frame, as the
-    // consumer's own path, whose new receiver has no frame, does.
+    // consumer's own path, whose new receiver has no frame, does. Rigs above the high-water mark
+    // were never opened: they have no filter state and no pose.
     const int count = high_water_.load(std::memory_order_acquire);
     for (int i = 0; i < count; ++i) {
         Rig& r = rigs_[size_t(i)];
-        r.poses.write_buffer().job_id = 0;
-        r.poses.publish();
-        r.skip_marked = true;
+        r.filter_job = 0;
+        publish_no_pose(r);
     }
 }
 

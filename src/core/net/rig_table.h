@@ -100,6 +100,7 @@ class RigTable {
   private:
     struct Rig;
     Rig* rig(int index) const;
+    static void publish_no_pose(Rig& r);
 
     std::unique_ptr<Rig[]> rigs_;
     std::atomic<int> high_water_{0}; // rigs [0, high_water_) have been opened at least once

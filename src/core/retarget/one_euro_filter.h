@@ -49,6 +49,12 @@ class PoseFilter {
 
     void apply(const SourceSkeleton& skeleton, SourcePose& pose, double time_s);
     void reset();
+    // The same parameters for rotations and the Hips position, and a fresh start.
+    void configure(const OneEuroParams& params) {
+        rotation = params;
+        position = params;
+        reset();
+    }
 
   private:
     std::array<OneEuroQuat, kBoneCount> rotations_;

@@ -3,8 +3,7 @@
 namespace axis {
 
 void PoseStream::configure(const OneEuroParams& filter_params, bool filter_enabled, double delay_s) {
-    filter_.rotation = filter_params;
-    filter_.position = filter_params;
+    filter_.configure(filter_params);
     filter_enabled_ = filter_enabled;
     delay_ = delay_s > 0 ? delay_s : 0;
     buffer_.set_delay(delay_);
