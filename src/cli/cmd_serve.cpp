@@ -2,6 +2,7 @@
 #include "command.h"
 #include "net_cli.h"
 #include "sim_commands_cli.h"
+#include "terminal_text.h"
 
 #include "core/net/socket.h"
 #include "core/sim/sim_server.h"
@@ -64,6 +65,11 @@ int run_serve(int argc, char** argv) {
     std::fflush(stdout);
     const auto start = std::chrono::steady_clock::now();
     int clients = 0;
+    auto print_log = [&server]() {
+        for (std::string line; server.next_log(line);) {
+            std::fprintf(stderr, "serve: %s\n", terminal_safe(line).c_str()); // take names come from peers
+        }
+    };
     auto log_clients = [&]() {
         const int now = server.clients();
         if (now != clients) {
@@ -71,6 +77,7 @@ int run_serve(int argc, char** argv) {
                          now);
             clients = now;
         }
+        print_log();
     };
     while (!interrupted() && server.running()) {
         if (duration > 0 &&
@@ -82,7 +89,8 @@ int run_serve(int argc, char** argv) {
     }
     log_clients();
     const uint64_t batches = server.batches_sent(), bytes = server.bytes_sent();
-    server.stop();
+    server.stop(); // bounded, even with a take writer blocked (it is abandoned, with a log line)
+    print_log();
     std::fprintf(stderr, "serve: %llu frames (%llu batches of %llu), %llu bytes\n",
                  static_cast<unsigned long long>(batches * per_batch),
                  static_cast<unsigned long long>(batches), static_cast<unsigned long long>(per_batch),

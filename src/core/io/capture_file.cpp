@@ -6,6 +6,15 @@
 #include <chrono>
 #include <cstring>
 
+#ifdef _WIN32
+#include <fcntl.h>
+#include <io.h>
+#include <sys/stat.h>
+#else
+#include <fcntl.h>
+#include <unistd.h>
+#endif
+
 namespace axis {
 
 namespace {
@@ -34,6 +43,7 @@ uint64_t get_u64(const uint8_t* p) {
     return uint64_t(get_u32(p)) | uint64_t(get_u32(p + 4)) << 32;
 }
 
+constexpr size_t kBufferSize = 1 << 16; // CaptureWriter's, allocated once
 constexpr uint8_t kChunkMagic[4] = {'C', 'H', 'N', 'K'};
 constexpr uint8_t kTypeData = 0, kTypeBoundary = 1;
 // Chunk header (version 2) offsets of the two checksums.
@@ -78,21 +88,35 @@ void CaptureWriter::fail(const char* what) {
     failed_ = true;
 }
 
-bool CaptureWriter::open(const std::string& path, CaptureTransport transport, std::string* error) {
+bool CaptureWriter::open(const std::string& path, CaptureTransport transport, std::string* error,
+                         CaptureCreate how) {
     close();
     path_ = path;
     error_.clear();
-    failed_ = dirty_ = false;
-    file_ = std::fopen(path.c_str(), "wb");
-    if (!file_) {
-        error_ = "cannot write '" + path + "': " + std::strerror(errno);
+    failed_ = dirty_ = exists_ = false;
+    buffered_ = 0;
+#ifdef _WIN32
+    int flags = _O_WRONLY | _O_CREAT | _O_BINARY | _O_NOINHERIT;
+    flags |= how == CaptureCreate::New ? _O_EXCL : _O_TRUNC;
+    fd_ = _open(path.c_str(), flags, _S_IREAD | _S_IWRITE);
+#else
+    int flags = O_WRONLY | O_CREAT | O_CLOEXEC;
+    flags |= how == CaptureCreate::New ? O_EXCL : O_TRUNC;
+    do {
+        fd_ = ::open(path.c_str(), flags, 0666);
+    } while (fd_ < 0 && errno == EINTR);
+#endif
+    if (fd_ < 0) {
+        exists_ = how == CaptureCreate::New && errno == EEXIST;
+        error_ = (exists_ ? "'" + path + "' exists" : "cannot write '" + path + "': " + std::strerror(errno));
         if (error) {
             *error = error_;
         }
         return false;
     }
-    buffer_.reset(new char[1 << 16]);
-    std::setvbuf(file_, buffer_.get(), _IOFBF, 1 << 16);
+    if (!buffer_) {
+        buffer_.reset(new uint8_t[kBufferSize]);
+    }
     uint8_t h[kCaptureHeaderSize] = {};
     std::memcpy(h, kCaptureMagic, sizeof kCaptureMagic);
     put_u16(h + 8, kCaptureVersion);
@@ -115,10 +139,45 @@ bool CaptureWriter::open(const std::string& path, CaptureTransport transport, st
     return true;
 }
 
+// Every byte or a failure: short writes continue, EINTR retries.
+bool CaptureWriter::write_out(const uint8_t* data, size_t size) {
+    while (size > 0) {
+        const unsigned n = unsigned(std::min<size_t>(size, 1u << 30));
+#ifdef _WIN32
+        const int w = _write(fd_, data, n);
+#else
+        const ssize_t w = ::write(fd_, data, n);
+#endif
+        if (w < 0 && errno == EINTR) {
+            continue;
+        }
+        if (w <= 0) {
+            if (w == 0) {
+                errno = EIO;
+            }
+            fail("writing");
+            return false;
+        }
+        data += w;
+        size -= size_t(w);
+    }
+    return true;
+}
+
 bool CaptureWriter::put(const uint8_t* data, size_t size) {
-    if (size > 0 && std::fwrite(data, 1, size, file_) != size) {
-        fail("writing");
-        return false;
+    if (buffered_ + size > kBufferSize) {
+        if (!write_out(buffer_.get(), buffered_)) {
+            return false;
+        }
+        buffered_ = 0;
+    }
+    if (size > kBufferSize) {
+        if (!write_out(data, size)) {
+            return false;
+        }
+    } else if (size > 0) {
+        std::memcpy(buffer_.get() + buffered_, data, size);
+        buffered_ += size;
     }
     dirty_ = true;
     return true;
@@ -149,7 +208,7 @@ bool CaptureWriter::record(uint8_t type, int64_t time_ns, uint32_t ipv4, uint16_
 
 bool CaptureWriter::write(int64_t time_ns, uint32_t source_ipv4, uint16_t source_port, const uint8_t* data,
                           size_t size) {
-    if (!file_ || failed_) {
+    if (fd_ < 0 || failed_) {
         return false;
     }
     while (size > 0) {
@@ -164,14 +223,14 @@ bool CaptureWriter::write(int64_t time_ns, uint32_t source_ipv4, uint16_t source
 }
 
 bool CaptureWriter::write_boundary(int64_t time_ns) {
-    if (!file_ || failed_) {
+    if (fd_ < 0 || failed_) {
         return false;
     }
     return record(kTypeBoundary, time_ns, 0, 0, nullptr, 0);
 }
 
 bool CaptureWriter::flush_if_due(int64_t now_ns) {
-    if (!file_ || failed_ || !dirty_ || now_ns - last_flush_ns_ < kCaptureFlushIntervalNs) {
+    if (fd_ < 0 || failed_ || !dirty_ || now_ns - last_flush_ns_ < kCaptureFlushIntervalNs) {
         return !failed_;
     }
     last_flush_ns_ = now_ns;
@@ -179,26 +238,32 @@ bool CaptureWriter::flush_if_due(int64_t now_ns) {
 }
 
 bool CaptureWriter::flush() {
-    if (!file_ || failed_) {
+    if (fd_ < 0 || failed_) {
         return !failed_;
     }
-    if (std::fflush(file_) != 0) {
-        fail("writing");
+    if (buffered_ > 0 && !write_out(buffer_.get(), buffered_)) {
         return false;
     }
+    buffered_ = 0;
     dirty_ = false;
     return true;
 }
 
 bool CaptureWriter::close(std::string* error) {
-    if (!file_) {
+    if (fd_ < 0) {
         return !failed_;
     }
     flush();
-    if (std::fclose(file_) != 0) {
+#ifdef _WIN32
+    const int closed = _close(fd_);
+#else
+    const int closed = ::close(fd_);
+#endif
+    if (closed != 0 && !(closed < 0 && errno == EINTR)) { // after EINTR the descriptor is gone too
         fail("closing");
     }
-    file_ = nullptr;
+    fd_ = -1;
+    buffered_ = 0;
     if (failed_ && error) {
         *error = error_;
     }

@@ -54,12 +54,27 @@ bool is_capture(const uint8_t* data, size_t size);
 // CRC-32 (IEEE 802.3, as zlib's crc32), continued from `crc`.
 uint32_t capture_crc32(const uint8_t* data, size_t size, uint32_t crc = 0);
 
+// How CaptureWriter::open treats a path that exists.
+enum class CaptureCreate : uint8_t {
+    Replace, // truncate it (a FIFO or a device is opened as it is)
+    New,     // fail, with exists() true: the file is created only if no file of that name exists,
+             // atomically (O_EXCL), so nothing is ever overwritten and a FIFO is never opened
+};
+
+// Writes through a plain file descriptor and its own buffer, not stdio: a writer left blocked in
+// a write (a FIFO nobody reads, a hung share) then cannot hang the process's exit, which flushes
+// every stdio stream.
 class CaptureWriter {
   public:
     CaptureWriter();
     ~CaptureWriter();
-    bool open(const std::string& path, CaptureTransport transport, std::string* error = nullptr);
-    bool is_open() const { return file_ != nullptr; }
+    CaptureWriter(const CaptureWriter&) = delete;
+    CaptureWriter& operator=(const CaptureWriter&) = delete;
+    bool open(const std::string& path, CaptureTransport transport, std::string* error = nullptr,
+              CaptureCreate how = CaptureCreate::Replace);
+    bool is_open() const { return fd_ >= 0; }
+    // The last open() with CaptureCreate::New failed because the path exists.
+    bool exists() const { return exists_; }
     // time_ns is any steady clock; the file stores it relative to the first chunk.
     // Never allocates (the file buffer is allocated in open()). False once anything failed.
     bool write(int64_t time_ns, uint32_t source_ipv4, uint16_t source_port, const uint8_t* data, size_t size);
@@ -77,15 +92,17 @@ class CaptureWriter {
 
   private:
     bool put(const uint8_t* data, size_t size);
+    bool write_out(const uint8_t* data, size_t size);
     bool record(uint8_t type, int64_t time_ns, uint32_t ipv4, uint16_t port, const uint8_t* data, uint32_t n);
     void fail(const char* what);
 
-    std::FILE* file_ = nullptr;
-    std::unique_ptr<char[]> buffer_;
+    int fd_ = -1;
+    std::unique_ptr<uint8_t[]> buffer_;
+    size_t buffered_ = 0;
     std::string path_, error_;
     int64_t origin_ns_ = -1, last_flush_ns_ = 0;
     uint64_t chunks_ = 0, bytes_ = 0;
-    bool failed_ = false, dirty_ = false;
+    bool failed_ = false, dirty_ = false, exists_ = false;
 };
 
 // Reads version 1 and 2 captures from files, pipes or stdin. A damaged chunk is skipped and

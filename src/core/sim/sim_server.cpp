@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
+#include <deque>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -46,6 +47,19 @@ struct SimServer::Impl {
     std::mutex done_mutex;
     std::condition_variable done_cv;
     bool done = false;
+    std::mutex log_mutex; // guards log, log_dropped
+    std::deque<std::string> log;
+    uint64_t log_dropped = 0;
+
+    // Thread note: the streaming thread (SimCommands' log).
+    void add_log(const std::string& line) {
+        std::lock_guard<std::mutex> lock(log_mutex);
+        if (log.size() >= kMaxLogLines) {
+            log.pop_front();
+            ++log_dropped;
+        }
+        log.push_back(line);
+    }
 
     // False when the client has to go (error, or too far behind).
     bool flush(Client& c) {
@@ -294,6 +308,7 @@ bool SimServer::start(const SimServerConfig& config, std::string* error) {
     }
     d.commands.configure(config.sim.commands, &d.sim,
                          config.tcp ? CaptureTransport::Tcp : CaptureTransport::Udp);
+    d.commands.set_log([&d](const std::string& line) { d.add_log(line); });
     if (!d.wake.socket().valid() && !d.wake.open(error)) {
         return false;
     }
@@ -378,6 +393,22 @@ uint64_t SimServer::batches_sent() const {
 }
 uint64_t SimServer::bytes_sent() const {
     return impl_->bytes.load();
+}
+
+bool SimServer::next_log(std::string& line) {
+    Impl& d = *impl_;
+    std::lock_guard<std::mutex> lock(d.log_mutex);
+    if (d.log_dropped) {
+        line = std::to_string(d.log_dropped) + " earlier log lines dropped";
+        d.log_dropped = 0;
+        return true;
+    }
+    if (d.log.empty()) {
+        return false;
+    }
+    line = std::move(d.log.front());
+    d.log.pop_front();
+    return true;
 }
 
 } // namespace axis

@@ -1,5 +1,6 @@
 // The simulator on the network, like Axis Studio: a TCP server that streams to every connected
-// client and/or a UDP sender to one destination. One background thread; stop() joins promptly.
+// client and/or a UDP sender to one destination. One streaming thread (takes of StartRecored are
+// written by a writer thread of their own, sim_commands.h); stop() joins promptly.
 #pragma once
 
 #include "core/sim/simulator_config.h"
@@ -46,6 +47,11 @@ class SimServer {
     int clients() const;
     uint64_t batches_sent() const;
     uint64_t bytes_sent() const;
+    // The next line of the server's log (takes started, finished, failed, abandoned), oldest
+    // first; false when there is none. Holds at most kMaxLogLines (older ones are counted).
+    // Thread note: any thread.
+    bool next_log(std::string& line);
+    static constexpr size_t kMaxLogLines = 256;
 
     struct Impl;
 
