@@ -88,6 +88,8 @@ func test_recording_a_take_in_axis_studio() -> void:
 	receiver.axis_recording_changed.connect(func(recording: bool, take: String, path: String):
 		changes.append([recording, take, path]))
 	add_child(receiver)
+	# A take never overwrites a file (a name in use becomes godot_take-2): clear a failed run's.
+	DirAccess.remove_absolute(ProjectSettings.globalize_path("user://axis_simulator_takes/godot_take.axcap"))
 	var id := receiver.start_recording("godot_take")
 	check(await wait_until(func(): return not final_reply(replies, id).is_empty()), "start answered")
 	check_eq(final_reply(replies, id)[3], 0, "start code 0")
@@ -145,6 +147,7 @@ func test_axis_studio_row_buttons_drive_the_receiver_and_show_the_replies() -> v
 	await wait_frames(5)
 	check(not receiver.is_axis_recording(), "not recording in Axis Studio unless the box is ticked")
 	row.record_too_check.button_pressed = true
+	DirAccess.remove_absolute(ProjectSettings.globalize_path("user://axis_simulator_takes/panel_take.axcap"))
 	row.editor_recording_changed(true, "panel_take")
 	check(await wait_until(func(): return receiver.is_axis_recording()), "Axis Studio records with the panel")
 	check(await wait_until(func(): return row.axis_recording_label.text == "● Axis Studio: recording panel_take"),
