@@ -95,6 +95,10 @@ int run_serve(int argc, char** argv) {
                  static_cast<unsigned long long>(batches * per_batch),
                  static_cast<unsigned long long>(batches), static_cast<unsigned long long>(per_batch),
                  static_cast<unsigned long long>(bytes));
+    if (const uint64_t incomplete = server.incomplete_takes()) {
+        print_error("serve", std::to_string(incomplete) + " take(s) incomplete (see above)");
+        return kExitError;
+    }
     return kExitOk;
 }
 

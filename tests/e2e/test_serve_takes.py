@@ -14,6 +14,7 @@ import time
 
 import pytest
 
+from hung_fs import HungFs
 from test_net_cli import CLI, TIMEOUT, run, start_server
 
 pytestmark = pytest.mark.skipif(not os.path.exists(CLI), reason="bin/axis-mocap not built")
@@ -262,6 +263,128 @@ def test_sigterm_is_prompt_while_a_take_records_and_the_take_is_complete(tmp_pat
     assert latency < 1.5
     assert "serve: take '%s' closed at shutdown" % (tmp_path / "long.axcap") in err, err
     assert len(decoded_frames(tmp_path / "long.axcap")) >= 240 * 8
+
+
+@pytest.fixture
+def hung_share(tmp_path):
+    """A take folder whose writes (after the first `answered` ones) hang, like a share whose
+    server went away (hung_fs.py); skipped visibly where FUSE cannot be mounted."""
+    mounted = []
+
+    def make(answered):
+        mnt = tmp_path / ("share%d" % len(mounted))
+        mnt.mkdir()
+        try:
+            mounted.append(HungFs(mnt, answered_writes=answered).mount())
+        except OSError as e:
+            pytest.skip("cannot mount a FUSE file system: %s" % e)
+        return mounted[-1]
+
+    yield make
+    for fs in mounted:
+        fs.unmount()
+
+
+def frames_received(port, seconds, tmp_path):
+    """Frames another client decodes from what it receives in `seconds`."""
+    got = bytearray()
+    other = socket.create_connection(("127.0.0.1", port), timeout=TIMEOUT)
+    other.settimeout(0.2)
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        try:
+            chunk = other.recv(1 << 20)
+        except socket.timeout:
+            continue
+        if not chunk:
+            break
+        got += chunk
+    other.close()
+    return frames_of(got, tmp_path, "other.bin")
+
+
+def sigterm(server, fs):
+    """SIGTERM latency; an old serve stuck in the share is let go after 10 s."""
+    t0 = time.monotonic()
+    server.send_signal(signal.SIGTERM)
+    try:
+        server.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        fs.release()
+        server.wait(timeout=TIMEOUT)
+    return time.monotonic() - t0
+
+
+RATE, AVATARS = 240, 8  # about 2.9 MB/s: the take queue fills within seconds
+
+
+def test_a_take_on_a_hung_share_holds_up_neither_the_stream_nor_stop_nor_sigterm(tmp_path, hung_share):
+    fs = hung_share(1)  # the header is written, then every write hangs
+    server, port = start_server("serve", "--tcp", "0", "--rate", str(RATE), "--avatars", str(AVATARS),
+                                "--take-dir", fs.path)
+    remote = Remote(port)
+    try:
+        start = remote.result(remote.send("StartRecored", TakeName="hung"), 5)
+        frames = frames_received(port, 3, tmp_path)
+        t0 = time.monotonic()
+        stop_result = remote.result(remote.send("StopRecored"), 10)
+        stop_s = time.monotonic() - t0
+        waiting = fs.waiting_writes()
+    finally:
+        remote.close()
+        latency = sigterm(server, fs)
+    err = server.stderr.read().decode()
+    print("\ntake on a hung share: the other client got %d of ~%d frames in 3 s; StopRecored answered after "
+          "%.2f s; SIGTERM took %.3f s; %d writes hanging" % (frames, 3 * RATE * AVATARS, stop_s, latency, waiting))
+    assert start is not None and start["Code"] == 0, start
+    assert start["Message"] == os.path.join(fs.path, "hung.axcap")
+    assert waiting >= 1
+    assert frames >= 0.8 * 3 * RATE * AVATARS, frames
+    assert stop_result is not None and stop_result["Code"] == 6, stop_result
+    assert "blocked" in stop_result["Message"] and "abandoned" in stop_result["Message"], stop_result
+    assert latency < 1.5, latency
+    assert "is losing chunks" in err, err
+    assert server.returncode == 1 and "1 take(s) incomplete" in err, err
+
+
+def test_sigterm_is_prompt_while_a_take_hangs_on_a_share(tmp_path, hung_share):
+    fs = hung_share(1)
+    server, port = start_server("serve", "--tcp", "0", "--rate", str(RATE), "--avatars", str(AVATARS),
+                                "--take-dir", fs.path)
+    remote = Remote(port)
+    try:
+        start = remote.result(remote.send("StartRecored", TakeName="hung"), 5)
+        time.sleep(1.5)
+    finally:
+        remote.close()
+        latency = sigterm(server, fs)
+    err = server.stderr.read().decode()
+    print("\nSIGTERM while a take hangs on a share: serve exited after %.3f s" % latency)
+    assert start is not None and start["Code"] == 0, start
+    assert latency < 1.5, latency
+    assert "abandoned at shutdown: its writer is blocked" in err, err
+    assert server.returncode == 1, err
+
+
+def test_a_take_whose_open_hangs_is_answered_and_no_second_writer_piles_up(tmp_path, hung_share):
+    fs = hung_share(0)  # even the header write hangs
+    server, port = start_server("serve", "--tcp", "0", "--rate", "60", "--take-dir", fs.path)
+    remote = Remote(port)
+    try:
+        t0 = time.monotonic()
+        start = remote.result(remote.send("StartRecored", TakeName="never"), 10)
+        answered = time.monotonic() - t0
+        again = remote.result(remote.send("StartRecored", TakeName="next"), 5)
+        frames = frames_received(port, 1, tmp_path)
+    finally:
+        remote.close()
+        latency = sigterm(server, fs)
+    print("\na take whose open hangs: answered after %.2f s; the other client got %d of ~60 frames in 1 s; "
+          "SIGTERM took %.3f s" % (answered, frames, latency))
+    assert start is not None and start["Code"] == 6 and "did not finish" in start["Message"], start
+    assert again is not None and again["Code"] == 6 and "still blocked" in again["Message"], again
+    assert frames >= 45
+    assert latency < 1.5
 
 
 # --- 11. calibration Cancel ------------------------------------------------------------------------

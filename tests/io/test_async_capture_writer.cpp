@@ -109,7 +109,9 @@ TEST_CASE("async capture: CaptureCreate::New never opens a path that exists, of 
 
     // The writer thread goes on to the next name; the status says which attempt it opened.
     AsyncCaptureWriter a;
-    auto name = [&](uint32_t k) { return dir + (k == 0 ? "/taken.axcap" : "/taken-" + std::to_string(k + 1) + ".axcap"); };
+    auto name = [&](uint32_t k) {
+        return dir + (k == 0 ? "/taken.axcap" : "/taken-" + std::to_string(k + 1) + ".axcap");
+    };
     REQUIRE(a.start(name, 10, CaptureTransport::Tcp, CaptureCreate::New));
     REQUIRE(a.finish_within(1000, 10000));
     CHECK(a.status().path == dir + "/taken-2.axcap");
@@ -141,14 +143,16 @@ TEST_CASE("async capture: CaptureCreate::New never opens a path that exists, of 
 }
 
 #ifndef _WIN32
-TEST_CASE("async capture: a writer blocked opening a FIFO costs the producer nothing and is abandoned in bounded "
-          "time") {
+TEST_CASE(
+    "async capture: a writer blocked opening a FIFO costs the producer nothing and is abandoned in bounded "
+    "time") {
     const std::string dir = temp_dir("fifo_open");
     const std::string fifo = dir + "/blocked.fifo";
     REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
     AsyncCaptureWriter w;
     // Replace opens what is there, as `record -o FIFO` does: no reader, so open() blocks.
-    REQUIRE(w.start([&](uint32_t) { return fifo; }, 1, CaptureTransport::Tcp, CaptureCreate::Replace, nullptr, 64));
+    REQUIRE(w.start([&](uint32_t) { return fifo; }, 1, CaptureTransport::Tcp, CaptureCreate::Replace, nullptr,
+                    64));
     std::vector<uint8_t> payload(1400, 1);
     const auto t0 = std::chrono::steady_clock::now();
     int accepted = 0;
@@ -173,15 +177,16 @@ TEST_CASE("async capture: a writer blocked opening a FIFO costs the producer not
     CHECK(w.blocked());
     // One writer thread at most: a new start is refused while the abandoned one is blocked.
     std::string error;
-    CHECK_FALSE(w.start([&](uint32_t) { return dir + "/next.axcap"; }, 1, CaptureTransport::Tcp, CaptureCreate::New,
-                        &error));
-    CHECK(error.find("blocked") != std::string::npos);
+    CHECK_FALSE(w.start([&](uint32_t) { return dir + "/next.axcap"; }, 1, CaptureTransport::Tcp,
+                        CaptureCreate::New, &error));
+    CHECK(error.find("blocked on '" + fifo + "'") != std::string::npos);
     // Unblock it: the abandoned thread ends on its own, then a new start works.
     const int reader = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
     REQUIRE(reader >= 0);
     CHECK(wait_for([&] { return !w.blocked(); }, 5000));
     ::close(reader);
-    REQUIRE(w.start([&](uint32_t) { return dir + "/next.axcap"; }, 1, CaptureTransport::Tcp, CaptureCreate::New));
+    REQUIRE(
+        w.start([&](uint32_t) { return dir + "/next.axcap"; }, 1, CaptureTransport::Tcp, CaptureCreate::New));
     REQUIRE(w.finish_within(1000, 10000));
     CHECK(w.status().ok());
 }
@@ -194,8 +199,8 @@ TEST_CASE("async capture: a FIFO whose reader stops reading blocks only the writ
     REQUIRE(reader >= 0);
     AsyncCaptureWriter w;
     {
-        REQUIRE(w.start([&](uint32_t) { return fifo; }, 1, CaptureTransport::Tcp, CaptureCreate::Replace, nullptr,
-                        256));
+        REQUIRE(w.start([&](uint32_t) { return fifo; }, 1, CaptureTransport::Tcp, CaptureCreate::Replace,
+                        nullptr, 256));
         REQUIRE(wait_for([&] { return w.status().state == AsyncCaptureWriter::State::Open; }, 5000));
         std::vector<uint8_t> payload(1400, 2);
         double worst_ms = 0;
@@ -208,9 +213,8 @@ TEST_CASE("async capture: a FIFO whose reader stops reading blocks only the writ
             }
         }
         const AsyncCaptureWriter::Status st = w.status();
-        MESSAGE("2000 pushes of 1400 bytes into a FIFO nobody reads: slowest push " << worst_ms << " ms, "
-                                                                                    << st.chunks << " written, "
-                                                                                    << st.lost << " lost");
+        MESSAGE("2000 pushes of 1400 bytes into a FIFO nobody reads: slowest push "
+                << worst_ms << " ms, " << st.chunks << " written, " << st.lost << " lost");
         CHECK(worst_ms < 200);
         CHECK(st.lost > 0);
         CHECK_FALSE(st.ok());

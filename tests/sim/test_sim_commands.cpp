@@ -80,7 +80,8 @@ std::string temp_dir() {
 
 } // namespace
 
-TEST_CASE("sim commands: Cancel ends the running calibration with the Cancelled code, and nothing of it stays") {
+TEST_CASE(
+    "sim commands: Cancel ends the running calibration with the Cancelled code, and nothing of it stays") {
     SimCommands sc;
     SimCommandsConfig cfg;
     cfg.step_ms = 1000;
@@ -136,7 +137,8 @@ TEST_CASE("sim commands: the reply queue stays bounded whatever a client sends")
     CHECK(sc.overloaded() == overloaded);
 }
 
-TEST_CASE("sim commands: a reused take name gets a fresh numbered file, the Result names it, nothing is truncated") {
+TEST_CASE("sim commands: a reused take name gets a fresh numbered file, the Result names it, nothing is "
+          "truncated") {
     const std::string dir = temp_dir();
     SimCommands sc;
     SimCommandsConfig cfg;
@@ -172,9 +174,13 @@ TEST_CASE("sim commands: a reused take name gets a fresh numbered file, the Resu
             notes.push_back(r.notify + " " + r.take_name);
         }
     }
-    CHECK(notes == std::vector<std::string>{"RecordStarted scene-2", "RecordStoped scene-2", "RecordFinished scene-2"});
+    CHECK(notes == std::vector<std::string>{"RecordStarted scene-2", "RecordStoped scene-2",
+                                            "RecordFinished scene-2"});
     // Default names go on counting past files that exist (an earlier run's take2 here).
-    { CaptureWriter w; REQUIRE(w.open(dir + "/take2.axcap", CaptureTransport::Tcp)); }
+    {
+        CaptureWriter w;
+        REQUIRE(w.open(dir + "/take2.axcap", CaptureTransport::Tcp));
+    }
     CHECK(record("", 1, nullptr) == dir + "/take1.axcap");
     CHECK(record("", 1, nullptr) == dir + "/take3.axcap");
     CHECK(record("", 1, nullptr) == dir + "/take4.axcap");
@@ -201,6 +207,7 @@ TEST_CASE("sim commands: a reused take name gets a fresh numbered file, the Resu
             order.push_back(x.type == RemoteReplyType::Notify ? x.notify : std::string(to_string(x.type)));
         }
     }
-    CHECK(order == std::vector<std::string>{"RecordStarted", "Result", "RecordStoped", "RecordFinished", "Result"});
+    CHECK(order ==
+          std::vector<std::string>{"RecordStarted", "Result", "RecordStoped", "RecordFinished", "Result"});
     std::filesystem::remove_all(dir);
 }

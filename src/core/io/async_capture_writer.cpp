@@ -23,10 +23,11 @@ struct AsyncCaptureWriter::Shared {
     std::atomic<uint8_t> state{kOpening};
     std::atomic<bool> finish{false}, abandon{false}, exited{false};
     std::atomic<uint64_t> chunks{0}, bytes{0}, dropped{0}; // written by the writer thread
-    std::atomic<uint64_t> refused{0};                       // written by the producer
-    mutable std::mutex mutex;                               // guards path, error, attempt
+    std::atomic<uint64_t> refused{0};                      // written by the producer
+    mutable std::mutex mutex;                              // guards path, error, attempt
     std::condition_variable exited_cv;
     std::string path, error;
+    std::string trying; // the path being opened
     uint32_t attempt = 0;
 
     void set_error(const std::string& why) {
@@ -43,6 +44,10 @@ struct AsyncCaptureWriter::Shared {
         bool opened = false;
         for (uint32_t a = 0; a < max_attempts && !abandon.load(); ++a) {
             last = path_for(a);
+            {
+                std::lock_guard<std::mutex> lock(mutex);
+                trying = last;
+            }
             if (w.open(last, transport, &why, how)) {
                 std::lock_guard<std::mutex> lock(mutex);
                 path = last;
@@ -194,7 +199,10 @@ void AsyncCaptureWriter::abandon() {
     run_->abandon.store(true);
     run_->thread.detach();
     abandoned_ = true;
-    abandoned_path_ = status().path;
+    {
+        std::lock_guard<std::mutex> lock(run_->mutex);
+        abandoned_path_ = run_->path.empty() ? run_->trying : run_->path;
+    }
     stuck_ = run_;
 }
 

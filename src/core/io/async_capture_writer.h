@@ -44,13 +44,13 @@ class AsyncCaptureWriter {
 
     struct Status {
         State state = State::Idle;
-        std::string path;   // the file being (or that was) written; empty until opened
-        std::string error;  // why it failed (open, write or close), empty when none
-        uint32_t attempt = 0;  // which attempt of PathFor was opened
-        uint64_t chunks = 0;   // chunks written to the file
-        uint64_t bytes = 0;    // payload bytes written
-        uint64_t lost = 0;     // chunks refused by push() (queue full) or not written (failure)
-        uint64_t queued = 0;   // chunks waiting in the queue
+        std::string path;     // the file being (or that was) written; empty until opened
+        std::string error;    // why it failed (open, write or close), empty when none
+        uint32_t attempt = 0; // which attempt of PathFor was opened
+        uint64_t chunks = 0;  // chunks written to the file
+        uint64_t bytes = 0;   // payload bytes written
+        uint64_t lost = 0;    // chunks refused by push() (queue full) or not written (failure)
+        uint64_t queued = 0;  // chunks waiting in the queue
         bool ok() const { return error.empty() && lost == 0; }
     };
 
@@ -88,8 +88,8 @@ class AsyncCaptureWriter {
     struct Shared;
 
   private:
-    std::shared_ptr<Shared> run_;     // the running (or finished) writer
-    std::shared_ptr<Shared> stuck_;   // an abandoned one that may still be blocked
+    std::shared_ptr<Shared> run_;   // the running (or finished) writer
+    std::shared_ptr<Shared> stuck_; // an abandoned one that may still be blocked
     bool abandoned_ = false;
     std::string abandoned_path_;
 };

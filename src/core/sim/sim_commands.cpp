@@ -79,7 +79,7 @@ void SimCommands::configure(const SimCommandsConfig& config, Simulator* sim, Cap
     sim_ = sim;
     transport_ = transport;
     queue_.clear();
-    commands_ = malformed_ = overloaded_ = 0;
+    commands_ = malformed_ = overloaded_ = incomplete_takes_ = 0;
     start_ = stop_ = Pending{};
     next_default_take_ = 1;
     take_poll_ns_ = INT64_MAX;
@@ -97,6 +97,9 @@ void SimCommands::close() {
         const bool closed =
             take_.finish_within(AsyncCaptureWriter::kCloseGraceMs / 4, AsyncCaptureWriter::kCloseGraceMs);
         const AsyncCaptureWriter::Status st = take_.status();
+        if (!closed || !st.ok()) {
+            ++incomplete_takes_;
+        }
         if (closed && !st.path.empty()) {
             log("take '" + st.path + "' closed at shutdown: " + take_summary(st));
         } else if (!closed) {
@@ -350,6 +353,7 @@ void SimCommands::poll_take(int64_t now) {
                                     " s (a FIFO or a hung disk?); abandoned";
             result(cmd, start_.index, code(SimResult::TakeFailed), why, now);
             log("take not started: " + why);
+            ++incomplete_takes_;
             take_.abandon();
             take_.reset();
         }
@@ -382,6 +386,7 @@ void SimCommands::poll_take(int64_t now) {
                 const std::string why = "the take '" + take_path_ + "' is incomplete: " + take_summary(st);
                 result(cmd, stop_.index, code(SimResult::TakeFailed), why, now);
                 log(why);
+                ++incomplete_takes_;
             }
             take_.reset();
         } else if (now - stop_.since_ns >= kTakeStallNs) {
@@ -392,6 +397,7 @@ void SimCommands::poll_take(int64_t now) {
                 " chunks not written; abandoned, the file is incomplete";
             result(cmd, stop_.index, code(SimResult::TakeFailed), why, now);
             log(why);
+            ++incomplete_takes_;
             take_.abandon();
             take_.reset();
         }

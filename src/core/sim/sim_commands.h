@@ -59,6 +59,8 @@ class SimCommands {
     // Commands not answered because the reply queue was full (kMaxQueuedReplies).
     uint64_t overloaded() const { return overloaded_; }
     size_t queued_replies() const { return queue_.size(); }
+    // Takes that lost chunks, failed to write or were abandoned with a blocked writer.
+    uint64_t incomplete_takes() const { return incomplete_takes_; }
     // Stops a take still recording: the file is closed and complete, or, when its writer stays
     // blocked (bounded wait), abandoned with a log line.
     void close();
@@ -109,7 +111,7 @@ class SimCommands {
     uint64_t take_lost_logged_ = 0;
     uint32_t next_default_take_ = 1; // take<N>: N goes on through the run, past names in use
     int64_t take_poll_ns_ = INT64_MAX;
-    uint64_t commands_ = 0, malformed_ = 0, overloaded_ = 0;
+    uint64_t commands_ = 0, malformed_ = 0, overloaded_ = 0, incomplete_takes_ = 0;
     uint32_t calibration_index_ = 0;
     std::function<void(const std::string&)> log_;
 };

@@ -395,6 +395,10 @@ uint64_t SimServer::bytes_sent() const {
     return impl_->bytes.load();
 }
 
+uint64_t SimServer::incomplete_takes() const {
+    return impl_->commands.incomplete_takes();
+}
+
 bool SimServer::next_log(std::string& line) {
     Impl& d = *impl_;
     std::lock_guard<std::mutex> lock(d.log_mutex);

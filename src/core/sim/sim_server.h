@@ -51,6 +51,9 @@ class SimServer {
     // first; false when there is none. Holds at most kMaxLogLines (older ones are counted).
     // Thread note: any thread.
     bool next_log(std::string& line);
+    // Takes that ended incomplete (lost chunks, a write error, a blocked writer abandoned).
+    // Thread note: read it after stop().
+    uint64_t incomplete_takes() const;
     static constexpr size_t kMaxLogLines = 256;
 
     struct Impl;
