@@ -459,3 +459,22 @@ def test_calibrate_cancel_pairs_keep_serve_in_bounded_memory():
     print("\n%d Calibrate/Cancel pairs in 4 s: serve RSS %.1f MB -> %.1f MB" % (pairs, before / 1024, after / 1024))
     assert alive
     assert after - before < 8 * 1024, (before, after)
+
+
+# --- found on the way: an overloaded serve starved its sockets ---------------------------------------
+
+def test_a_serve_behind_schedule_still_accepts_clients_and_answers_commands():
+    # 64 avatars of BVH and Calc at 10 kHz: more than any machine generates, so serve is always
+    # behind schedule. It used to send batches only, never accepting a client or reading a command.
+    server, port = start_server("serve", "--tcp", "0", "--rate", "10000", "--avatars", "64", "--kind", "bvh+calc")
+    try:
+        time.sleep(0.5)
+        t0 = time.monotonic()
+        remote = Remote(port)
+        result = remote.result(remote.send("ZeroPosition"), 5)
+        answered = time.monotonic() - t0
+        remote.close()
+    finally:
+        stop(server)
+    print("\nserve behind schedule: a new client's ZeroPosition answered after %.3f s" % answered)
+    assert result is not None and result["Code"] == 0, result

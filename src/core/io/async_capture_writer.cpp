@@ -228,6 +228,10 @@ bool AsyncCaptureWriter::blocked() const {
     return stuck_ && !stuck_->exited.load();
 }
 
+uint64_t AsyncCaptureWriter::lost() const {
+    return run_ ? run_->refused.load() + run_->dropped.load() : 0;
+}
+
 AsyncCaptureWriter::Status AsyncCaptureWriter::status() const {
     Status st;
     if (!run_) {

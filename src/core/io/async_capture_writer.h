@@ -82,6 +82,8 @@ class AsyncCaptureWriter {
     // An abandoned writer thread has not ended yet (start() refuses meanwhile).
     bool blocked() const;
     Status status() const;
+    // Status::lost alone (no copy of the strings: no allocation).
+    uint64_t lost() const;
 
     static constexpr int kCloseGraceMs = 1000;
 

@@ -323,6 +323,10 @@ void SimCommands::poll_take(int64_t now) {
         take_poll_ns_ = INT64_MAX;
         return;
     }
+    if (!start_.waiting && !stop_.waiting && take_.lost() == take_lost_logged_) {
+        take_poll_ns_ = now + kTakeWatchNs; // recording, nothing to report: no allocation
+        return;
+    }
     const AsyncCaptureWriter::Status st = take_.status();
     using State = AsyncCaptureWriter::State;
     if (start_.waiting) {

@@ -18,6 +18,7 @@ namespace axis {
 
 namespace {
 constexpr int kMaxPollMs = 50;
+constexpr int64_t kMaxPollGapNs = 10'000'000;
 constexpr int64_t kMs = 1000000;
 
 struct Client {
@@ -176,6 +177,7 @@ struct SimServer::Impl {
         bool have = sim.next(batch);
         bool started = !(cfg.tcp && cfg.wait_for_clients > 0);
         int64_t start = monotonic_ns();
+        int64_t last_poll = start;
         while (!stop_requested.load(std::memory_order_acquire)) {
             if (!have || (cfg.max_batches && batches.load() >= cfg.max_batches)) {
                 break;
@@ -185,7 +187,11 @@ struct SimServer::Impl {
             if (started && now >= start + batch.due_ns) {
                 send_batch();
                 have = sim.next(batch);
-                continue;
+                // Behind schedule (an overloaded machine) the sockets are still looked at every
+                // kMaxPollGapNs, so clients are accepted and commands read.
+                if (!have || now - last_poll < kMaxPollGapNs) {
+                    continue;
+                }
             }
             PollItem items[kMaxPollItems];
             size_t n = 0;
@@ -225,6 +231,7 @@ struct SimServer::Impl {
                 }
             }
             poll_sockets(items, n, timeout);
+            last_poll = monotonic_ns();
             if (items[0].readable) {
                 wake.drain();
             }
