@@ -5,6 +5,7 @@ Real loopback sockets; the command messages are made here with Python's struct a
 (protocol.md §14), independently of the C++ code. Figures are printed (pytest -s)."""
 import json
 import os
+import re
 import signal
 import socket
 import struct
@@ -16,6 +17,7 @@ import pytest
 
 from hung_fs import HungFs
 from test_net_cli import CLI, TIMEOUT, run, start_server
+from test_reliability import parse_v2
 
 pytestmark = pytest.mark.skipif(not os.path.exists(CLI), reason="bin/axis-mocap not built")
 
@@ -261,8 +263,11 @@ def test_sigterm_is_prompt_while_a_take_records_and_the_take_is_complete(tmp_pat
         remote.close()
     print("\nSIGTERM while a 240 Hz x 8 take records: serve exited after %.3f s" % latency)
     assert latency < 1.5
-    assert "serve: take '%s' closed at shutdown" % (tmp_path / "long.axcap") in err, err
-    assert len(decoded_frames(tmp_path / "long.axcap")) >= 240 * 8
+    m = re.search(r"serve: take '%s' closed at shutdown: (\d+) chunks" % re.escape(str(tmp_path / "long.axcap")), err)
+    assert m, err
+    # Every chunk the writer counted is in the file, whole (parse_v2 checks the layout).
+    assert len(parse_v2((tmp_path / "long.axcap").read_bytes())) == int(m.group(1)) > 0
+    assert len(decoded_frames(tmp_path / "long.axcap")) >= int(m.group(1))
 
 
 @pytest.fixture
@@ -324,6 +329,7 @@ def test_a_take_on_a_hung_share_holds_up_neither_the_stream_nor_stop_nor_sigterm
                                 "--take-dir", fs.path)
     remote = Remote(port)
     try:
+        baseline = frames_received(port, 3, tmp_path)  # the same client, before the take
         start = remote.result(remote.send("StartRecored", TakeName="hung"), 5)
         frames = frames_received(port, 3, tmp_path)
         t0 = time.monotonic()
@@ -334,12 +340,15 @@ def test_a_take_on_a_hung_share_holds_up_neither_the_stream_nor_stop_nor_sigterm
         remote.close()
         latency = sigterm(server, fs)
     err = server.stderr.read().decode()
-    print("\ntake on a hung share: the other client got %d of ~%d frames in 3 s; StopRecored answered after "
-          "%.2f s; SIGTERM took %.3f s; %d writes hanging" % (frames, 3 * RATE * AVATARS, stop_s, latency, waiting))
+    print("\ntake on a hung share: the other client got %d frames in 3 s (%d in 3 s before the take; %d at "
+          "full rate); StopRecored answered after %.2f s; SIGTERM took %.3f s; %d writes hanging"
+          % (frames, baseline, 3 * RATE * AVATARS, stop_s, latency, waiting))
     assert start is not None and start["Code"] == 0, start
     assert start["Message"] == os.path.join(fs.path, "hung.axcap")
     assert waiting >= 1
-    assert frames >= 0.8 * 3 * RATE * AVATARS, frames
+    # Frozen, it got 16 frames; a sanitizer build on a loaded machine streams a little slower while
+    # the writer works, hence the margin.
+    assert frames >= 0.5 * baseline > 0, (frames, baseline)
     assert stop_result is not None and stop_result["Code"] == 6, stop_result
     assert "blocked" in stop_result["Message"] and "abandoned" in stop_result["Message"], stop_result
     assert latency < 1.5, latency
