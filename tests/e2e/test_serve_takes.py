@@ -208,21 +208,7 @@ def test_a_take_on_a_fifo_neither_freezes_the_stream_for_others_nor_delays_sigte
     try:
         remote.send("StartRecored", TakeName="blocked")
         time.sleep(0.05)
-        # What another client receives in 3 s (about 180 frames at 60 Hz).
-        got = bytearray()
-        other = socket.create_connection(("127.0.0.1", port), timeout=TIMEOUT)
-        other.settimeout(0.2)
-        end = time.monotonic() + 3
-        while time.monotonic() < end:
-            try:
-                chunk = other.recv(65536)
-            except socket.timeout:
-                continue
-            if not chunk:
-                break
-            got += chunk
-        other.close()
-        frames = frames_of(got, tmp_path, "other.bin")
+        frames = frames_received(port, 3, tmp_path)  # about 180 at 60 Hz
         result = remote.wait(lambda r: r.get("Type") == "Result" and r.get("Command") == "StartRecored", 3)
         t0 = time.monotonic()
         server.send_signal(signal.SIGTERM)
