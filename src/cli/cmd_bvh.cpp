@@ -1,13 +1,15 @@
 // axis-mocap bvh: the BVH frames of one avatar of a capture (or raw stream) file, written as a
-// BVH motion file on the Axis skeleton the stream used.
+// BVH motion file on the Axis skeleton the stream used. The frames come from the reader `decode`
+// uses (FileFrameReader) and go through the one BVH exporter (core/record/bvh_export.h), frame by
+// frame: memory does not grow with the file.
 #include "command.h"
 #include "net_cli.h"
 
-#include "core/io/bvh_file.h"
-#include "core/record/take_recorder.h"
+#include "core/record/bvh_export.h"
 #include "core/retarget/axis_space.h"
 #include "core/retarget/source_pose.h"
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -36,10 +38,15 @@ int run_bvh(int argc, char** argv) {
     double rate = 60;
     ArgParser args(
         "bvh", "FILE -o OUT.bvh [--avatar N] [--order YXZ] [--skeleton studio|neuron] [--rate HZ]",
-        "One avatar's BVH frames of a capture (.axcap) or raw stream file as a BVH motion file.\n"
-        "Without --avatar, the first avatar with a BVH frame. Joint offsets come from the stream when\n"
-        "its frames carry displacement, else from the standard skeleton. Frames missing from the\n"
-        "stream (frame_index gaps) repeat the previous pose, so the file keeps the stream's timing.");
+        "One avatar's BVH frames of a capture (.axcap) or raw stream file as a BVH motion file: one BVH\n"
+        "frame per decoded frame, in frame_index order. Without --avatar, the first avatar with a BVH\n"
+        "frame. Joint offsets come from the stream when its frames carry displacement, else from the\n"
+        "standard skeleton. Up to " +
+            std::to_string(kMaxFilledFrames) +
+            " frames missing in a row (a frame_index gap) repeat the previous pose, so the\n"
+            "file keeps the stream's timing; a longer gap or a frame_index that goes back (a new\n"
+            "session) is a break: the next segment follows in the same file, and stderr says where.\n"
+            "A non-finite value repeats the channel's last finite one.");
     args.single_positional("FILE", "a capture or raw stream file (- for stdin)", file);
     args.text("-o,--output", "OUT.bvh", "the BVH file to write (required)", out_path);
     args.integer("--avatar", "N", "this avatar index (default: the first with a BVH frame)", 0, UINT32_MAX,
@@ -47,8 +54,10 @@ int run_bvh(int argc, char** argv) {
     add_order_option(args, "the stream's BVH rotation order (default YXZ)", {&order});
     args.choice("--skeleton", "the stream's skeleton: Axis Studio or Axis Neuron (default studio)",
                 {"studio", "neuron"}, skeleton_choice);
-    args.number("--rate", "HZ", "frame rate when FILE has no receive times (raw files); default 60", 0.001,
-                10000, rate);
+    args.number("--rate", "HZ",
+                "the stream's frame rate (default: fitted to a capture's receive times; raw files, or a "
+                "capture whose times give none: 60)",
+                0.001, 10000, rate);
     if (int rc = args.parse(argc, argv); rc >= 0) {
         return rc;
     }
@@ -67,12 +76,12 @@ int run_bvh(int argc, char** argv) {
     }
     auto frame = std::make_unique<AnyFrame>();
     auto pose = std::make_unique<SourcePose>();
-    TakeRecorder take;
+    BvhFileOutput out;
+    BvhExport bvh;
     SourceSkeleton skeleton;
     bool started = false;
-    uint32_t last_index = 0;
-    uint64_t frames = 0, filled = 0;
-    double t = 0, last_time = 0;
+    uint32_t strings = 0; // string frames carry no frame_index: they are numbered in order
+    double t = 0;
     while (reader.next(*frame, t)) {
         if (frame->kind != FrameKind::Bvh && frame->kind != FrameKind::BvhString) {
             continue;
@@ -83,51 +92,55 @@ int run_bvh(int argc, char** argv) {
         if (int64_t(frame->avatar_index()) != avatar) {
             continue;
         }
-        const BvhFrame& bvh = frame->bvh;
-        // String frames carry no frame_index: count them.
-        const uint32_t index = frame->kind == FrameKind::Bvh ? bvh.frame_index : uint32_t(frames + filled);
-        // Captures: the receive time. Raw files have none: the frame_index at --rate.
-        const double time = reader.is_capture() ? t : double(index) / rate;
+        const BvhFrame& f = frame->bvh;
         if (!started) {
-            skeleton = stream_skeleton(kind, order, bvh);
-            take.begin_source(skeleton, bvh.with_disp);
+            // The output is opened at the first frame: no frame, no file.
+            skeleton = stream_skeleton(kind, order, f);
+            if (!out.open(out_path, &error) ||
+                !bvh.begin(out, source_bvh_hierarchy(skeleton), order, &error)) {
+                out.close(&error);
+                print_error("bvh", error);
+                return kExitError;
+            }
             started = true;
-        } else {
-            const uint32_t step = index - last_index;
-            if (step == 0 || step >= 0x80000000u || !(time > last_time)) {
-                continue; // a repeated or older frame
-            }
-            // Missing frames hold the previous pose at their own times: BVH has one frame time.
-            for (uint32_t k = 1; k < step; ++k, ++filled) {
-                take.add_source_pose(last_time + (time - last_time) * double(k) / double(step),
-                                     last_index + k, *pose);
-            }
         }
-        pose_from_frame(skeleton, bvh, *pose);
-        if (take.add_source_pose(time, index, *pose)) {
-            ++frames;
+        pose_from_frame(skeleton, f, *pose);
+        const uint32_t index = frame->kind == FrameKind::Bvh ? f.frame_index : strings++;
+        // Raw files have no receive times: the fit then gives nothing and --rate stands.
+        if (!bvh.add(index, reader.is_capture() ? t : NAN, pose->local_rotation.data(),
+                     pose->local_position.data())) {
+            break;
         }
-        last_index = index;
-        last_time = time;
     }
-    if (reader.read_failed()) {
-        print_error("bvh", "reading " + file + " failed part-way: " + reader.error());
-        return kExitError;
-    }
-    if (!started || frames == 0) {
+    if (!started) {
+        if (reader.read_failed()) {
+            print_error("bvh", "reading " + file + " failed part-way: " + reader.error());
+            return kExitError;
+        }
         print_error("bvh", "no BVH frame" + (avatar >= 0 ? " of avatar " + std::to_string(avatar) : "") +
                                " in " + file);
         return kExitError;
     }
-    BvhFile out;
-    const double frame_time = reader.is_capture() ? 0 : 1.0 / rate; // captures: the mean interval
-    if (!take.to_bvh(out, frame_time, &error) || !write_bvh_file(out_path, out, &error)) {
+    const bool written = bvh.finish(args.given("--rate") ? 1.0 / rate : 0, 1.0 / rate, &error);
+    if (!out.close(&error) || !written) {
         print_error("bvh", error);
         return kExitError;
     }
-    std::fprintf(stderr, "bvh: avatar %lld, %llu frames (%llu missing filled), %.6f s per frame -> %s\n",
-                 static_cast<long long>(avatar), static_cast<unsigned long long>(frames + filled),
-                 static_cast<unsigned long long>(filled), out.frame_time, out_path.c_str());
+    const BvhExportReport& report = bvh.report();
+    const char* timing =
+        report.frame_time_source == BvhExportReport::FrameTime::Fitted ? "fitted"
+        : report.frame_time_source == BvhExportReport::FrameTime::Given
+            ? "--rate"
+            : (reader.is_capture() ? "the receive times give none: 60 Hz" : "no receive times: 60 Hz");
+    std::fprintf(stderr, "bvh: avatar %lld, %s, %.6f s per frame (%s)%s -> %s\n",
+                 static_cast<long long>(avatar), report.describe().c_str(), report.frame_time, timing,
+                 damage_summary(reader).c_str(), out_path.c_str());
+    if (reader.read_failed()) {
+        // What was read is in the file (a valid BVH); the rest is not.
+        print_error("bvh", "reading " + file + " failed part-way: " + reader.error() + "; " + out_path +
+                               " holds the frames before it");
+        return kExitError;
+    }
     return kExitOk;
 }
 

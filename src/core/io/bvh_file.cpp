@@ -417,7 +417,7 @@ void close_joint(std::string& s, const BvhJoint& joint, size_t depth) {
 
 } // namespace
 
-std::string write_bvh(const BvhFile& file) {
+std::vector<int> append_bvh_hierarchy(std::string& s, const BvhFile& file) {
     const size_t n = file.joints.size();
     std::vector<std::vector<int>> children(n);
     std::vector<int> first_column(n);
@@ -432,9 +432,14 @@ std::string write_bvh(const BvhFile& file) {
     }
     // Depth-first without recursion (a hostile file may nest deeply). The motion columns follow the
     // order the joints are written in, so a file whose joints are not depth-first still reads back right.
-    std::string s = "HIERARCHY\n";
-    std::vector<int> order;
-    order.reserve(n);
+    s += "HIERARCHY\n";
+    std::vector<int> columns;
+    columns.reserve(size_t(col));
+    auto add_columns = [&](int j) {
+        for (size_t c = 0; c < file.joints[size_t(j)].channels.size(); ++c) {
+            columns.push_back(first_column[size_t(j)] + int(c));
+        }
+    };
     struct Open {
         int joint;
         size_t next_child;
@@ -446,38 +451,49 @@ std::string write_bvh(const BvhFile& file) {
         }
         stack.push_back({int(r), 0});
         open_joint(s, file.joints[r], 0);
-        order.push_back(int(r));
+        add_columns(int(r));
         while (!stack.empty()) {
             const int j = stack.back().joint;
             if (stack.back().next_child < children[size_t(j)].size()) {
                 const int c = children[size_t(j)][stack.back().next_child++];
                 stack.push_back({c, 0});
                 open_joint(s, file.joints[size_t(c)], stack.size() - 1);
-                order.push_back(c);
+                add_columns(c);
             } else {
                 close_joint(s, file.joints[size_t(j)], stack.size() - 1);
                 stack.pop_back();
             }
         }
     }
-    s += "MOTION\nFrames: " + std::to_string(file.frame_count) + "\nFrame Time: ";
-    append_double(s, file.frame_time);
+    s += "MOTION\n";
+    return columns;
+}
+
+void append_bvh_row(std::string& s, const float* row, const std::vector<int>& columns) {
+    bool first = true;
+    for (int c : columns) {
+        if (!first) {
+            s += ' ';
+        }
+        first = false;
+        append_float(s, row[c]);
+    }
+    s += '\n';
+}
+
+void append_bvh_frame_time(std::string& s, double frame_time) {
+    append_double(s, frame_time);
+}
+
+std::string write_bvh(const BvhFile& file) {
+    std::string s;
+    const std::vector<int> columns = append_bvh_hierarchy(s, file);
+    s += "Frames: " + std::to_string(file.frame_count) + "\nFrame Time: ";
+    append_bvh_frame_time(s, file.frame_time);
     s += '\n';
     s.reserve(s.size() + file.motion.size() * 11);
     for (int f = 0; f < file.frame_count; ++f) {
-        const float* row = file.frame(f);
-        bool first = true;
-        for (int j : order) {
-            const int c0 = first_column[size_t(j)];
-            for (size_t c = 0; c < file.joints[size_t(j)].channels.size(); ++c) {
-                if (!first) {
-                    s += ' ';
-                }
-                first = false;
-                append_float(s, row[c0 + int(c)]);
-            }
-        }
-        s += '\n';
+        append_bvh_row(s, file.frame(f), columns);
     }
     return s;
 }

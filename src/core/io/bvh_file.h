@@ -39,4 +39,12 @@ bool read_bvh_file(const std::string& path, BvhFile& out, std::string* error = n
 std::string write_bvh(const BvhFile& file);
 bool write_bvh_file(const std::string& path, const BvhFile& file, std::string* error = nullptr);
 
+// The pieces of write_bvh, for writers that stream the motion (BvhMotionWriter): the hierarchy
+// and the MOTION line; it returns, per written column, the channel index in `file`'s joint order.
+std::vector<int> append_bvh_hierarchy(std::string& s, const BvhFile& file);
+// One motion row (`row` in `file`'s channel order, the columns append_bvh_hierarchy returned).
+void append_bvh_row(std::string& s, const float* row, const std::vector<int>& columns);
+// The Frame Time value: the shortest decimal that reads back as the same double.
+void append_bvh_frame_time(std::string& s, double frame_time);
+
 } // namespace axis

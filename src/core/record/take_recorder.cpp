@@ -10,17 +10,6 @@ namespace axis {
 
 namespace {
 
-float nearest_turn(float angle, float reference) {
-    return angle + 360.0f * std::round((reference - angle) / 360.0f);
-}
-
-glm::vec3 unwrap(glm::vec3 e, const glm::vec3& previous) {
-    for (int i = 0; i < 3; ++i) {
-        e[i] = nearest_turn(e[i], previous[i]);
-    }
-    return e;
-}
-
 // Reduces the keys between gaps separately and joins the segments with hold keys, so that playback
 // shows the last pose before a gap until the first frame after it (nothing is invented in between).
 template <class Key>
@@ -50,16 +39,6 @@ void reduce_across_gaps(std::vector<Key>& keys, const std::vector<FrameGap>& gap
 }
 
 } // namespace
-
-glm::vec3 continuous_euler(const glm::vec3& e, const glm::vec3& previous) {
-    // Every Tait-Bryan triple (a, b, c) has the twin (a + 180, 180 - b, c + 180) for the same rotation,
-    // and each angle may move by whole turns: take the candidate nearest the previous frame, so that
-    // curves in Blender / Axis Studio do not jump by 360 degrees or flip through the twin.
-    glm::vec3 a = unwrap(e, previous);
-    glm::vec3 b = unwrap(glm::vec3(e.x + 180.0f, 180.0f - e.y, e.z + 180.0f), previous);
-    auto dist = [&](const glm::vec3& v) { return glm::dot(v - previous, v - previous); };
-    return dist(b) < dist(a) ? b : a;
-}
 
 void TakeRecorder::begin_target(const TargetSkeleton& skeleton, const std::vector<int>& position_bones) {
     *this = TakeRecorder{};
@@ -99,6 +78,7 @@ void TakeRecorder::reserve(int frames) {
     }
     frame_stream_index_.reserve(size_t(frames));
     frame_receive_time_.reserve(size_t(frames));
+    frame_index_.reserve(size_t(frames));
     if (source_mode_) {
         source_rotations_.reserve(size_t(frames) * kBoneCount);
         source_positions_.reserve(size_t(frames) * kBoneCount);
@@ -106,29 +86,35 @@ void TakeRecorder::reserve(int frames) {
 }
 
 bool TakeRecorder::note_frame(double time_s, uint32_t frame_index, float& take_time) {
-    if (frames_ == 0) {
+    const FrameStep step = sequence_.step(frame_index);
+    if (step == FrameStep::Repeat) {
+        return false;
+    }
+    if (step == FrameStep::First) {
         start_time_ = time_s;
         take_time = 0;
     } else {
-        if (frame_index == last_index_) {
-            return false;
-        }
+        // Frames of one network read share a receive time: the order is the frame_index's.
         take_time = float(time_s - start_time_);
-        if (!(take_time > last_time_)) {
-            return false;
+        if (step == FrameStep::Next) {
+            if (sequence_.missing() > 0) {
+                gaps_.push_back(FrameGap{sequence_.previous(), frame_index, take_time});
+                gap_frames_.push_back(frames_);
+            }
+            stream_index_ += uint64_t(sequence_.missing()) + 1;
+        } else {
+            // A new session (the sender restarted its counter) or a jump too long to be a gap:
+            // the take goes on one frame later, and the pause is not fitted as frame periods.
+            ++breaks_;
+            stream_index_ += 1;
+            session_start_ = stream_index_;
+            period_fit_.new_session();
         }
-        // Unsigned difference, so a wrap of the u32 counter is not a gap of 4 billion frames.
-        uint32_t step = frame_index - last_index_;
-        if (step > 1 && step < 0x80000000u) {
-            gaps_.push_back(FrameGap{last_index_, frame_index, take_time});
-            gap_frames_.push_back(frames_);
-        }
-        // A backwards jump (the sender restarted its counter) continues the count.
-        stream_index_ += step < 0x80000000u ? step : 1;
     }
+    period_fit_.add(double(stream_index_ - session_start_), double(take_time));
     frame_stream_index_.push_back(stream_index_);
     frame_receive_time_.push_back(double(take_time));
-    last_index_ = frame_index;
+    frame_index_.push_back(frame_index);
     last_time_ = take_time;
     ++frames_;
     return true;
@@ -170,36 +156,9 @@ bool TakeRecorder::add_source_pose(double time_s, uint32_t frame_index, const So
     return true;
 }
 
-bool TakeRecorder::stream_clock(double& offset_s, double& period_s) const {
-    // Least squares of receive time over the stream's frame counter: network and scheduling jitter
-    // (frames read in bursts) averages out, gaps keep their length.
-    if (frames_ < 2) {
-        return false;
-    }
-    double mean_i = 0, mean_t = 0;
-    for (int f = 0; f < frames_; ++f) {
-        mean_i += double(frame_stream_index_[size_t(f)]);
-        mean_t += frame_receive_time_[size_t(f)];
-    }
-    mean_i /= frames_;
-    mean_t /= frames_;
-    double sii = 0, sit = 0;
-    for (int f = 0; f < frames_; ++f) {
-        const double di = double(frame_stream_index_[size_t(f)]) - mean_i;
-        sii += di * di;
-        sit += di * (frame_receive_time_[size_t(f)] - mean_t);
-    }
-    if (!(sii > 0) || !(sit > 0)) {
-        return false;
-    }
-    period_s = sit / sii;
-    offset_s = mean_t - period_s * mean_i;
-    return true;
-}
-
 float TakeRecorder::frame_time(int frame) const {
-    double offset = 0, period = 0;
-    if (!stream_clock(offset, period)) {
+    const double period = period_fit_.period();
+    if (!(period > 0)) {
         return float(frame_receive_time_[size_t(frame)]);
     }
     return float(period * double(frame_stream_index_[size_t(frame)] - frame_stream_index_[0]));
@@ -232,16 +191,11 @@ Take TakeRecorder::finish(const KeyReductionBounds& bounds) const {
 }
 
 double TakeRecorder::stream_period() const {
-    double offset = 0, period = 0;
-    return stream_clock(offset, period) ? period : 0;
+    return period_fit_.period();
 }
 
-double TakeRecorder::mean_frame_time(double given) const {
-    const double period = stream_period();
-    return given > 0 ? given : period > 0 ? period : 1.0 / 60;
-}
-
-bool TakeRecorder::target_to_bvh(BvhFile& out, double frame_time_s, std::string* error) const {
+bool TakeRecorder::export_bvh(BvhOutput& out, double frame_time_s, BvhExportReport* report,
+                              std::string* error) const {
     auto fail = [&](const std::string& why) {
         if (error) {
             *error = why;
@@ -251,84 +205,58 @@ bool TakeRecorder::target_to_bvh(BvhFile& out, double frame_time_s, std::string*
     if (frames_ == 0) {
         return fail("the take has no frames");
     }
-    const int bones = target_.size();
-    int roots = 0;
-    for (int b = 0; b < bones; ++b) {
-        roots += target_.parents[size_t(b)] < 0;
-    }
-    if (bones == 0 || roots != 1) {
-        return fail("BVH needs a rig with exactly one root bone (this one has " + std::to_string(roots) +
-                    ")");
-    }
-    const auto default_order = kDefaultRotationOrder;
-    out = BvhFile{};
-    std::vector<bool> six(static_cast<size_t>(bones));
-    for (int b = 0; b < bones; ++b) {
-        BvhJoint j;
-        j.name = target_.names[size_t(b)];
-        j.parent = target_.parents[size_t(b)];
-        j.offset = godot_to_axis_position(target_.rests[size_t(b)].position);
-        six[size_t(b)] = j.parent < 0 || !raw_.tracks[size_t(b)].position.empty();
-        j.channels = axis_joint_channels(six[size_t(b)], default_order);
-        out.joints.push_back(std::move(j));
-    }
-    out.frame_count = frames_;
-    out.frame_time = mean_frame_time(frame_time_s);
-    std::vector<glm::vec3> previous(static_cast<size_t>(bones));
-    for (int f = 0; f < frames_; ++f) {
-        for (int b = 0; b < bones; ++b) {
-            const BoneTrack& track = raw_.tracks[size_t(b)];
-            if (six[size_t(b)]) {
-                const glm::vec3 p =
-                    godot_to_axis_position(track.position.empty() ? target_.rests[size_t(b)].position
-                                                                  : track.position[size_t(f)].value);
-                out.motion.insert(out.motion.end(), {p.x, p.y, p.z});
-            }
-            glm::vec3 e =
-                quat_to_euler(godot_to_axis_rotation(track.rotation[size_t(f)].value), default_order);
-            if (f > 0) {
-                e = continuous_euler(e, previous[size_t(b)]);
-            }
-            previous[size_t(b)] = e;
-            out.motion.insert(out.motion.end(), {e.x, e.y, e.z});
+    BvhFile hierarchy;
+    RotationOrder order = kDefaultRotationOrder;
+    if (source_mode_) {
+        hierarchy = source_bvh_hierarchy(source_);
+        order = source_.order;
+    } else {
+        std::vector<bool> with_position(raw_.tracks.size());
+        for (size_t b = 0; b < raw_.tracks.size(); ++b) {
+            with_position[b] = !raw_.tracks[b].position.empty();
+        }
+        if (!target_bvh_hierarchy(target_, with_position, hierarchy, error)) {
+            return false;
         }
     }
-    return true;
+    BvhExport bvh;
+    if (!bvh.begin(out, hierarchy, order, error)) {
+        return false;
+    }
+    // Frame by frame, as they were recorded: the exporter holds one row, whatever the take's length.
+    const size_t joints = hierarchy.joints.size();
+    std::vector<glm::quat> rotations(joints);
+    std::vector<glm::vec3> positions(joints);
+    bool ok = true;
+    for (int f = 0; f < frames_ && ok; ++f) {
+        const double time = frame_receive_time_[size_t(f)];
+        if (source_mode_) {
+            const size_t k = size_t(f) * kBoneCount;
+            ok = bvh.add(frame_index_[size_t(f)], time, source_rotations_.data() + k,
+                         source_positions_.data() + k);
+            continue;
+        }
+        for (size_t b = 0; b < joints; ++b) {
+            const BoneTrack& track = raw_.tracks[b];
+            rotations[b] = track.rotation[size_t(f)].value;
+            positions[b] =
+                track.position.empty() ? target_.rests[b].position : track.position[size_t(f)].value;
+        }
+        ok = bvh.add(frame_index_[size_t(f)], time, rotations.data(), positions.data());
+    }
+    ok = ok && bvh.finish(frame_time_s, 1.0 / 60, error);
+    if (report) {
+        *report = bvh.report();
+    }
+    if (!ok && error && error->empty()) {
+        *error = "cannot write the BVH";
+    }
+    return ok;
 }
 
 bool TakeRecorder::to_bvh(BvhFile& out, double frame_time_s, std::string* error) const {
-    if (!source_mode_) {
-        return target_to_bvh(out, frame_time_s, error);
-    }
-    const BoneTable& table = bone_table(source_.kind);
-    out = BvhFile{};
-    const std::vector<BvhChannel> channels = axis_joint_channels(true, source_.order);
-    // The bone table is in depth-first order, which is what BVH files need.
-    for (int b = 0; b < kBoneCount; ++b) {
-        BvhJoint j;
-        j.name = std::string(table.names[size_t(b)]);
-        j.parent = source_.parents[size_t(b)];
-        j.offset = godot_to_axis_position(source_.rest_offsets[size_t(b)]);
-        j.channels = channels;
-        out.joints.push_back(std::move(j));
-    }
-    out.frame_count = frames_;
-    out.frame_time = mean_frame_time(frame_time_s);
-    out.motion.reserve(size_t(frames_) * kBoneCount * 6);
-    std::array<glm::vec3, kBoneCount> previous{};
-    for (int f = 0; f < frames_; ++f) {
-        for (int b = 0; b < kBoneCount; ++b) {
-            size_t k = size_t(f) * kBoneCount + size_t(b);
-            glm::vec3 p = godot_to_axis_position(source_positions_[k]);
-            glm::vec3 e = quat_to_euler(godot_to_axis_rotation(source_rotations_[k]), source_.order);
-            if (f > 0) {
-                e = continuous_euler(e, previous[size_t(b)]);
-            }
-            previous[size_t(b)] = e;
-            out.motion.insert(out.motion.end(), {p.x, p.y, p.z, e.x, e.y, e.z});
-        }
-    }
-    return true;
+    BvhStringOutput text;
+    return export_bvh(text, frame_time_s, nullptr, error) && parse_bvh(text.text, out, error);
 }
 
 } // namespace axis

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "applied_pose.h"
+#include "bvh_export.h"
 #include "core/io/bvh_file.h"
 #include "core/retarget/source_pose.h"
 #include "core/retarget/target_skeleton.h"
@@ -19,10 +20,6 @@
 #include <vector>
 
 namespace axis {
-
-// Channel-order degrees for the same rotation as `euler`, chosen nearest to `previous` (whole turns
-// and the Tait-Bryan twin), for Euler curves without jumps.
-glm::vec3 continuous_euler(const glm::vec3& euler, const glm::vec3& previous);
 
 class TakeRecorder {
   public:
@@ -34,7 +31,9 @@ class TakeRecorder {
     void begin_source(const SourceSkeleton& skeleton, bool record_offsets = false);
     void reserve(int frames);
 
-    // False (and nothing recorded) for a repeated frame_index or a time that does not advance.
+    // Frames are taken by frame_index (FrameSequence, the rule BVH export follows), not by time:
+    // false (and nothing recorded) for a repeated frame_index. A break (a new session, or a jump
+    // beyond kMaxFilledFrames) continues the take one frame period after the last frame.
     bool add_target_pose(double time_s, uint32_t frame_index, const TargetPose& pose);
     bool add_source_pose(double time_s, uint32_t frame_index, const SourcePose& pose);
     bool add_applied(const AppliedPose& applied) {
@@ -46,6 +45,8 @@ class TakeRecorder {
     // frames). finish() keys every frame on this clock, so bursty arrival does not bunch keys.
     double stream_period() const;
     const std::vector<FrameGap>& gaps() const { return gaps_; }
+    // Breaks in frame_index met so far (new sessions and jumps beyond kMaxFilledFrames).
+    uint64_t breaks() const { return breaks_; }
 
     // The take with keys reduced within `bounds` (bounds of 0 keep every key), keyed on the stream
     // clock (stream_period()). Across a gap in
@@ -53,18 +54,19 @@ class TakeRecorder {
     // key (the last value before the gap, kHoldSeconds before the first frame after it) joins them.
     Take finish(const KeyReductionBounds& bounds = {}) const;
 
-    // A source take as BVH on the source skeleton: 6 channels per joint (cm, degrees in the skeleton's
-    // rotation order), frame time = the mean frame interval unless given.
-    // A target take as BVH on the rig: its bones (one root), rest positions as offsets, the root and
-    // the position-tracked bones with 6 channels, the others with 3 (YXZ), local pose rotations.
+    // The take through the BVH exporter (bvh_export.h: the same rules as `axis-mocap bvh`): a source
+    // take on the source skeleton, 6 channels per joint (cm, degrees in the skeleton's rotation
+    // order); a target take on the rig, its bones (one root), rest positions as offsets, the root
+    // and the position-tracked bones with 6 channels, the others with 3 (YXZ), local pose rotations.
+    // Frame time: `frame_time_s` when > 0, else the fitted stream period, else 1/60 s.
+    bool export_bvh(BvhOutput& out, double frame_time_s = 0, BvhExportReport* report = nullptr,
+                    std::string* error = nullptr) const;
+    // The same, into memory.
     bool to_bvh(BvhFile& out, double frame_time_s = 0, std::string* error = nullptr) const;
 
   private:
     bool note_frame(double time_s, uint32_t frame_index, float& take_time);
-    bool target_to_bvh(BvhFile& out, double frame_time_s, std::string* error) const;
-    bool stream_clock(double& offset_s, double& period_s) const;
     float frame_time(int frame) const;
-    double mean_frame_time(double given) const;
 
     bool source_mode_ = false;
     SourceSkeleton source_;
@@ -72,12 +74,16 @@ class TakeRecorder {
     double start_time_ = 0;
     float last_time_ = 0;
     int frames_ = 0;
-    uint32_t last_index_ = 0;
+    FrameSequence sequence_;
+    StreamPeriodFit period_fit_;
+    uint64_t session_start_ = 0; // stream_index_ of the session's first frame
+    uint64_t breaks_ = 0;
     std::vector<FrameGap> gaps_;
     std::vector<int> gap_frames_;              // per gap: the ordinal of the frame after it
     uint64_t stream_index_ = 0;                // the frame counter, unwrapped, from the first frame
     std::vector<uint64_t> frame_stream_index_; // per recorded frame
     std::vector<double> frame_receive_time_;   // per recorded frame, seconds from the first
+    std::vector<uint32_t> frame_index_;        // per recorded frame, as the stream sent it
     Take raw_;                                 // every key, reduced in finish()
     std::vector<bool> position_track_;         // per track
     std::vector<glm::quat> source_rotations_;  // frames x 59 local rotations (source mode, for BVH)
