@@ -2,7 +2,7 @@
 
 #include "assign_changed.h"
 #include "bind_macros.h"
-#include "core/io/bvh_file.h"
+#include "core/io/bvh_motion_writer.h"
 #include "godot_conversions.h"
 #include "node_path_target.h"
 
@@ -299,32 +299,54 @@ Ref<Animation> AxisMocapRecorder::stop() {
     return animation;
 }
 
+namespace {
+
+// The core BVH exporter's output on a FileAccess (res://, user:// and absolute paths alike).
+class FileAccessBvhOutput : public axis::BvhOutput {
+  public:
+    explicit FileAccessBvhOutput(const Ref<FileAccess>& p_file) : file(p_file) {}
+    bool write(const char* p_data, size_t p_size) override {
+        bytes.resize(int64_t(p_size));
+        memcpy(bytes.ptrw(), p_data, p_size);
+        return file->store_buffer(bytes);
+    }
+    bool overwrite(uint64_t p_offset, const char* p_data, size_t p_size) override {
+        file->seek(p_offset);
+        const bool ok = write(p_data, p_size);
+        file->seek_end();
+        return ok;
+    }
+
+  private:
+    Ref<FileAccess> file;
+    PackedByteArray bytes;
+};
+
+} // namespace
+
 bool AxisMocapRecorder::write_take_bvh(const String& p_name) {
     // Next to the AnimationLibrary, on the performer's skeleton (the hierarchy the stream used) or
-    // on the rig's.
+    // on the rig's, through the exporter `axis-mocap bvh` uses (the same frame rules).
     const String dir = library_path.is_empty() ? String("user://") : library_path.get_base_dir();
     const String path = dir.path_join(p_name.validate_filename() + ".bvh");
-    axis::BvhFile bvh;
-    std::string error;
-    if (!(bvh_on_rig ? recorder : source_recorder).to_bvh(bvh, 0, &error)) {
-        UtilityFunctions::push_error("AxisMocapRecorder: BVH export failed: ", to_godot(error));
-        return false;
-    }
-    const std::string text = axis::write_bvh(bvh);
     const Ref<FileAccess> file = FileAccess::open(path, FileAccess::WRITE);
     if (file.is_null()) {
         UtilityFunctions::push_error("AxisMocapRecorder: could not write ", path, " (error ",
                                      int64_t(FileAccess::get_open_error()), ").");
         return false;
     }
-    PackedByteArray bytes;
-    bytes.resize(int64_t(text.size()));
-    memcpy(bytes.ptrw(), text.data(), text.size());
-    file->store_buffer(bytes);
+    FileAccessBvhOutput output(file);
+    axis::BvhExportReport report;
+    std::string error;
+    const bool written = (bvh_on_rig ? recorder : source_recorder).export_bvh(output, 0, &report, &error);
     file->close();
-    if (file->get_error() != OK && file->get_error() != ERR_FILE_EOF) {
-        UtilityFunctions::push_error("AxisMocapRecorder: could not write ", path, ".");
+    if (!written) {
+        UtilityFunctions::push_error("AxisMocapRecorder: BVH export of ", path, " failed: ", to_godot(error));
         return false;
+    }
+    // Missing frames are the take's dropped frames (get_dropped_frames()); the rest is news.
+    if (report.breaks > 0 || report.held_values > 0 || report.repeated > 0) {
+        UtilityFunctions::push_warning("AxisMocapRecorder: ", path, ": ", to_godot(report.describe()), ".");
     }
     last_bvh_path = path;
     emit_signal(AXIS_NAME(take_saved), path);

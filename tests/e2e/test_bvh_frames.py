@@ -299,3 +299,24 @@ def test_a_repeated_frame_index_is_reported(tmp_path):
     count, _, rows = motion(out)
     assert count == 10 and hips_yaw(rows) == pytest.approx([float(i) for i in range(10)], abs=1e-3)
     assert "1 repeated frame_index skipped" in res.stderr
+
+
+# --- memory does not grow with the take (issue 25 asks the same of the recorder's export) ----------
+
+def test_bvh_memory_does_not_grow_with_the_number_of_frames(tmp_path):
+    peaks = {}
+    for n in (200, 20000):
+        values = [0.0] * 354
+        values[1] = 91.43
+        frames = []
+        for i in range(n):
+            values[3] = float(i % 360)
+            frames.append(bvh_frame(values, with_disp=1, with_ref=0, frame_index=i))
+        src = tmp_path / ("long%d.raw" % n)
+        src.write_bytes(b"".join(frames))
+        rc, err, peaks[n] = run_measured(["bvh", str(src), "-o", str(tmp_path / ("long%d.bvh" % n))], tmp_path)
+        assert rc == 0, err
+        assert "%d frames (0 missing filled)" % n in err
+    print("bvh peak RSS: %.1f MiB for 200 frames, %.1f MiB for 20000 frames (%.0f MB of input)"
+          % (peaks[200], peaks[20000], 20000 * 1480 / 1e6))
+    assert peaks[20000] < peaks[200] + 8

@@ -223,3 +223,84 @@ func test_takes_export_as_bvh_on_the_performer_or_the_rig() -> void:
 		check_eq(bvh_frames(path), recorder.get_recorded_frames(), "one BVH frame per recorded stream frame (rig: %s)" % on_rig)
 		DirAccess.remove_absolute(path)
 	DirAccess.remove_absolute("user://bvh_export_takes.res")
+
+
+## (frame count, the Hips Yrotation of every row) of a BVH file; the Hips channels come first.
+func bvh_hips_yaw(path: String, yaw_column: int) -> Array:
+	var lines := FileAccess.get_file_as_string(path).split("\n")
+	var at := lines.find("MOTION")
+	var count := lines[at + 1].get_slice(":", 1).strip_edges().to_int()
+	var yaw := []
+	for i in range(at + 3, lines.size()):
+		if lines[i].strip_edges().is_empty():
+			continue
+		yaw.append(lines[i].split(" ", false)[yaw_column].to_float())
+	return [count, yaw]
+
+
+## Issue 20: the BVH export follows the rules of `axis-mocap bvh`, through the same core exporter.
+## Frames that arrive in one TCP read (one receive time) are each a frame, in frame_index order; a
+## frame_index reset continues the file as a new segment; a NaN is held from the last finite value.
+func test_frames_of_one_read_a_reset_and_a_nan_export_like_the_cli() -> void:
+	var server := TCPServer.new()
+	check_eq(server.listen(0, "127.0.0.1"), OK, "a loopback TCP server")
+	var rx := AxisMocapReceiver.new()
+	rx.transport = AxisMocapReceiver.TRANSPORT_TCP
+	rx.host = "127.0.0.1"
+	rx.port = server.get_local_port()
+	setup_scene(rx)
+	recorder.library_path = "user://recorder_bvh_rules.res"
+	recorder.export_bvh = true
+	if not check(await wait_until(func(): return server.is_connection_available(), 5.0), "the receiver connects"):
+		return
+	var peer := server.take_connection()
+	peer.put_data(bvh_packet(999, -1.0, 0))
+	if not check(await wait_until(func(): return modifier.has_pose(), 5.0), "the modifier drives the rig"):
+		return
+	# Session 1: frames 1000..1099, four to a write (the receiver reads them together, one receive
+	# time); session 2 after a restart: frames 0..39, frame 20's yaw NaN.
+	var sent := []
+	for i in 100:
+		sent.append([1000 + i, float(i)])
+	for i in 40:
+		sent.append([i, NAN if i == 20 else float(100 + i)])
+	for on_rig in [false, true]:
+		recorder.bvh_on_rig = on_rig
+		check(recorder.start("bvh_rules"), "start()")
+		for k in range(0, sent.size(), 4):
+			var batch := PackedByteArray()
+			for j in range(k, mini(k + 4, sent.size())):
+				batch.append_array(bvh_packet(sent[j][0], sent[j][1], 0))
+			peer.put_data(batch)
+			await get_tree().process_frame
+		var last: int = sent[-1][0]
+		await wait_until(func(): return receiver.get_avatars()[0]["last_frame_index"] == last, 5.0)
+		await wait_frames(3)
+		recorder.stop()
+		check_eq(recorder.get_recorded_frames(), sent.size(), "every frame recorded (rig: %s)" % on_rig)
+		var path := recorder.get_last_bvh_path()
+		if not check(FileAccess.file_exists(path), "BVH written: %s" % path):
+			return
+		check(not FileAccess.get_file_as_string(path).to_lower().contains("nan"), "no nan in the file")
+		# Hips: 6 channels, Y rotation after the 3 positions.
+		var got: Array = bvh_hips_yaw(path, 3)
+		check_eq(got[0], sent.size(), "one BVH frame per stream frame (rig: %s)" % on_rig)
+		var yaw: Array = got[1]
+		if on_rig:
+			# The rig's Hips rotation is local to its rest: every stream frame still its own row.
+			var distinct := 0
+			for i in range(1, yaw.size()):
+				distinct += 1 if absf(yaw[i] - yaw[i - 1]) > 1e-4 else 0
+			check(distinct >= sent.size() - 3, "rows change frame by frame on the rig (%d)" % distinct)
+			yaw = []
+		for i in mini(yaw.size(), sent.size()):
+			var expected: float = sent[i][1] if not is_nan(sent[i][1]) else sent[i - 1][1]
+			if not check_near(yaw[i], expected, 0.01, "row %d holds frame %d's yaw (rig: %s)" % [i, sent[i][0], on_rig]):
+				break
+		DirAccess.remove_absolute(path)
+		# The next pass starts a fresh session after the same reset.
+		peer.put_data(bvh_packet(999, -1.0, 0))
+		await wait_until(func(): return receiver.get_avatars()[0]["last_frame_index"] == 999, 5.0)
+	DirAccess.remove_absolute("user://recorder_bvh_rules.res")
+	peer.disconnect_from_host()
+	server.stop()
