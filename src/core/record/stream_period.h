@@ -10,6 +10,9 @@
 
 namespace axis {
 
+// The frame period assumed when the receive times give none (all frames in one read or chunk).
+constexpr double kFallbackFramePeriod = 1.0 / 60;
+
 class StreamPeriodFit {
   public:
     // Frame at `position` (its place in the session: 0, 1, 2 ... counting missing frames) received

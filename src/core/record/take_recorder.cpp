@@ -157,10 +157,9 @@ bool TakeRecorder::add_source_pose(double time_s, uint32_t frame_index, const So
 }
 
 float TakeRecorder::frame_time(int frame) const {
-    const double period = period_fit_.period();
-    if (!(period > 0)) {
-        return float(frame_receive_time_[size_t(frame)]);
-    }
+    // Frames that all came in one read share one receive time: the fallback period keeps their keys apart.
+    const double fitted = period_fit_.period();
+    const double period = fitted > 0 ? fitted : kFallbackFramePeriod;
     return float(period * double(frame_stream_index_[size_t(frame)] - frame_stream_index_[0]));
 }
 
@@ -244,7 +243,7 @@ bool TakeRecorder::export_bvh(BvhOutput& out, double frame_time_s, BvhExportRepo
         }
         ok = bvh.add(frame_index_[size_t(f)], time, rotations.data(), positions.data());
     }
-    ok = ok && bvh.finish(frame_time_s, 1.0 / 60, error);
+    ok = ok && bvh.finish(frame_time_s, kFallbackFramePeriod, error);
     if (report) {
         *report = bvh.report();
     }

@@ -41,8 +41,9 @@ class TakeRecorder {
     }
 
     int frame_count() const { return frames_; }
-    // Seconds per stream frame, fitted to the receive times over the frame counter (0 below two
-    // frames). finish() keys every frame on this clock, so bursty arrival does not bunch keys.
+    // Seconds per stream frame, fitted to the receive times over the frame counter, each session
+    // apart (StreamPeriodFit; 0 when the times give none). finish() keys every frame on this clock
+    // (kFallbackFramePeriod without one), so bursty arrival does not bunch keys.
     double stream_period() const;
     const std::vector<FrameGap>& gaps() const { return gaps_; }
     // Breaks in frame_index met so far (new sessions and jumps beyond kMaxFilledFrames).
@@ -58,7 +59,7 @@ class TakeRecorder {
     // take on the source skeleton, 6 channels per joint (cm, degrees in the skeleton's rotation
     // order); a target take on the rig, its bones (one root), rest positions as offsets, the root
     // and the position-tracked bones with 6 channels, the others with 3 (YXZ), local pose rotations.
-    // Frame time: `frame_time_s` when > 0, else the fitted stream period, else 1/60 s.
+    // Frame time: `frame_time_s` when > 0, else the fitted stream period, else kFallbackFramePeriod.
     bool export_bvh(BvhOutput& out, double frame_time_s = 0, BvhExportReport* report = nullptr,
                     std::string* error = nullptr) const;
     // The same, into memory.
