@@ -284,3 +284,22 @@ TEST_CASE("bvh export: a recorder take keeps every frame of a shared receive tim
         }
     }
 }
+
+TEST_CASE("bvh export: a take whose frames all share one receive time keys them at the fallback period") {
+    const SourceSkeleton s = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    TakeRecorder rec;
+    rec.begin_source(s);
+    for (uint32_t i = 0; i < 3; ++i) {
+        REQUIRE(rec.add_source_pose(7.0, 40 + i, SourcePose::rest(s)));
+    }
+    CHECK(rec.stream_period() == 0);
+    const Take take = rec.finish(KeyReductionBounds{0, 0});
+    REQUIRE(take.tracks[0].rotation.size() == 3);
+    for (size_t k = 0; k < 3; ++k) {
+        CHECK(take.tracks[0].rotation[k].time == doctest::Approx(double(k) * kFallbackFramePeriod));
+    }
+    BvhFile f;
+    REQUIRE(rec.to_bvh(f));
+    CHECK(f.frame_count == 3);
+    CHECK(f.frame_time == doctest::Approx(kFallbackFramePeriod));
+}
