@@ -223,6 +223,10 @@ int ArgParser::parse(int argc, char** argv) {
             if (!spec) {
                 return usage_error("unknown option " + quoted(name));
             }
+            if (spec->seen) {
+                // The last one winning would silently drop what the user typed first.
+                return usage_error(name + " given twice");
+            }
             std::string value, why;
             if (!spec->metavar.empty()) {
                 if (eq != std::string::npos) {

@@ -2,6 +2,7 @@
 // BVH motion file on the Axis skeleton the stream used.
 #include "command.h"
 #include "net_cli.h"
+#include "output_file.h"
 
 #include "core/io/bvh_file.h"
 #include "core/record/take_recorder.h"
@@ -42,6 +43,8 @@ int run_bvh(int argc, char** argv) {
         "stream (frame_index gaps) repeat the previous pose, so the file keeps the stream's timing.");
     args.single_positional("FILE", "a capture or raw stream file (- for stdin)", file);
     args.text("-o,--output", "OUT.bvh", "the BVH file to write (required)", out_path);
+    bool force = false;
+    args.flag("--force", "overwrite OUT.bvh if it exists (never FILE itself)", force);
     args.integer("--avatar", "N", "this avatar index (default: the first with a BVH frame)", 0, UINT32_MAX,
                  avatar);
     add_order_option(args, "the stream's BVH rotation order (default YXZ)", {&order});
@@ -57,6 +60,10 @@ int run_bvh(int argc, char** argv) {
     }
     if (out_path.empty()) {
         return args.usage_error("no output: give -o OUT.bvh");
+    }
+    if (std::string why; !output_allowed(out_path, force, {file}, why)) {
+        print_error("bvh", why);
+        return kExitError;
     }
     const SkeletonKind kind = skeleton_choice == 1 ? SkeletonKind::AxisNeuron : SkeletonKind::AxisStudio;
     FileFrameReader reader;

@@ -192,14 +192,27 @@ int run_command(int argc, char** argv) {
     }
     const uint32_t id = rx.send_command(request);
     int status = -1;
+    // The tracker times a request out when nothing is heard for --timeout; this deadline backs
+    // it up, so the command ends even if its final event were lost.
+    const auto grace = std::chrono::milliseconds(cfg.command_timeout_ms + 1000);
+    auto last_heard = std::chrono::steady_clock::now();
     while (status < 0 && !interrupted()) {
         RemoteEvent ev;
         if (!rx.poll_command_event(ev)) {
+            if (std::chrono::steady_clock::now() - last_heard > grace) {
+                print_error("command", terminal_safe(request.command) + ": no final reply within " +
+                                           std::to_string(cfg.command_timeout_ms) + " ms");
+                status = 1;
+                break;
+            }
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
             continue;
         }
         if (ev.stage != RemoteStage::Notify && ev.id != id) {
             continue;
+        }
+        if (ev.stage != RemoteStage::Notify) {
+            last_heard = std::chrono::steady_clock::now();
         }
         print_event(ev);
         if (ev.stage == RemoteStage::Result) {
@@ -221,6 +234,14 @@ int run_command(int argc, char** argv) {
         } else {
             std::this_thread::sleep_for(std::chrono::milliseconds(2));
         }
+    }
+    const RemoteStats stats = rx.command_stats();
+    if (stats.notifies_dropped > 0 || stats.replies_dropped > 0) {
+        // Never silent: the lines that could not be kept are counted.
+        std::fprintf(stderr,
+                     "command: warning: %llu notification(s) and %llu reply step(s) dropped (queue full)\n",
+                     static_cast<unsigned long long>(stats.notifies_dropped),
+                     static_cast<unsigned long long>(stats.replies_dropped));
     }
     rx.stop();
     if (std::fflush(stdout) != 0 || std::ferror(stdout)) {

@@ -2,6 +2,7 @@
 // capture / raw stream file or from a live stream.
 #include "command.h"
 #include "net_cli.h"
+#include "output_file.h"
 #include "progress.h"
 #include "terminal_text.h"
 
@@ -49,7 +50,7 @@ bool write_frame(CsvWriter& w, double t, const AnyFrame& f) {
 int run_csv(int argc, char** argv) {
     ReceiverConfig cfg;
     std::string file, out_path;
-    bool live = false;
+    bool live = false, force = false;
     Filter filter;
     RotationOrder order = kDefaultRotationOrder;
     int skeleton = 0;
@@ -74,6 +75,7 @@ int run_csv(int argc, char** argv) {
                         return true;
                     });
     args.text("-o,--output", "OUT", "the CSV file (default: stdout)", out_path);
+    args.flag("--force", "overwrite OUT if it exists (never FILE itself)", force);
     // One --kind: which frames become rows, and (with --sim) what the simulator sends.
     args.add("--kind", "calc|bvh|bvh-a|string",
              "rows from Calc or BVH frames (with --sim: the simulated kind)",
@@ -102,6 +104,10 @@ int run_csv(int argc, char** argv) {
     }
     if (!live && file.empty()) {
         return args.usage_error("no source: give FILE, HOST:PORT, --udp PORT or --sim");
+    }
+    if (std::string why; !out_path.empty() && !output_allowed(out_path, force, {file}, why)) {
+        print_error("csv", why);
+        return kExitError;
     }
     std::FILE* out =
         out_path.empty() || out_path == "-"

@@ -1,6 +1,7 @@
 // axis-mocap record: the raw stream into a capture file, with receive times per chunk.
 #include "command.h"
 #include "net_cli.h"
+#include "output_file.h"
 #include "progress.h"
 #include "terminal_text.h"
 
@@ -8,34 +9,11 @@
 
 #include <chrono>
 #include <cstdio>
-#include <sys/stat.h>
 #include <thread>
 
 namespace axis::cli {
 
 namespace {
-
-bool is_regular_file(const std::string& path) {
-    struct stat st {};
-    return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
-}
-
-// Frames in the capture as it is on disk, so the count reported is what the file holds.
-bool frames_in_file(const std::string& path, uint64_t& frames) {
-    FileFrameReader reader;
-    std::string error;
-    if (!is_regular_file(path) || !reader.open(path, &error)) {
-        return false;
-    }
-    auto frame = std::make_unique<AnyFrame>();
-    double t = 0;
-    frames = 0;
-    while (reader.next(*frame, t)) {
-        ++frames;
-    }
-    frames += reader.undecodable();
-    return !reader.read_failed();
-}
 
 int run_record(int argc, char** argv) {
     ReceiverConfig cfg;
@@ -65,8 +43,12 @@ int run_record(int argc, char** argv) {
     if (out.empty()) {
         return args.usage_error("-o FILE is required");
     }
-    if (!force && is_regular_file(out)) {
-        print_error("record", "'" + out + "' exists; use --force to overwrite it");
+    std::vector<std::string> inputs;
+    if (cfg.transport == Transport::Simulated && cfg.sim.source != SimSource::Procedural) {
+        inputs.push_back(cfg.sim.path);
+    }
+    if (std::string why; !output_allowed(out, force, inputs, why)) {
+        print_error("record", why);
         return kExitError;
     }
     // Before start(): opening a FIFO blocks until someone reads it.
@@ -79,12 +61,24 @@ int run_record(int argc, char** argv) {
         print_error("record", error);
         return kExitError;
     }
+    // What was opened: if the path stops naming it (removed, or its folder), the data is lost.
+    const FileIdentity opened = identify(out);
+    std::string lost;
+    auto last_check = std::chrono::steady_clock::now();
     const auto start = std::chrono::steady_clock::now();
     Progress progress(progress_s);
-    bool was_connected = false;
+    bool was_connected = false, server_closed = false, refused = false;
     ReceiverEvent ev;
+    RemoteEvent notice;
     auto drain_events = [&]() {
         bool closed = false;
+        while (rx.poll_command_event(notice)) {
+            // A server that turns us away says so (serve: "ServerFull") before closing.
+            if (notice.stage == RemoteStage::Notify && !notice.message.empty()) {
+                std::fprintf(stderr, "record: the server says: %s\n", terminal_safe(notice.message).c_str());
+                refused |= notice.notify == "ServerFull";
+            }
+        }
         while (rx.poll_event(ev)) {
             const std::string message = terminal_safe(ev.message_view());
             if (ev.type == ReceiverEventType::Connected) {
@@ -93,6 +87,7 @@ int run_record(int argc, char** argv) {
             } else if (ev.type == ReceiverEventType::Disconnected) {
                 std::fprintf(stderr, "record: disconnected (%s)\n", message.c_str());
                 closed |= was_connected;
+                server_closed |= was_connected;
             } else if (ev.type == ReceiverEventType::Error) {
                 std::fprintf(stderr, "record: %s\n", message.c_str());
             } else if (ev.type == ReceiverEventType::AvatarAdded) {
@@ -113,6 +108,13 @@ int run_record(int argc, char** argv) {
         if (duration > 0 && elapsed >= duration) {
             break;
         }
+        if (std::chrono::steady_clock::now() - last_check >= std::chrono::milliseconds(250)) {
+            last_check = std::chrono::steady_clock::now();
+            lost = still_there(out, opened);
+            if (!lost.empty()) {
+                break;
+            }
+        }
         if (progress.due()) {
             const ReceiverStats s = rx.stats();
             std::fprintf(stderr, "record: %.0f s, %llu frames, %llu bytes\n", elapsed,
@@ -124,19 +126,34 @@ int run_record(int argc, char** argv) {
     output_unblocked();
     drain_events(); // a failed close is reported last
     const ReceiverStats s = rx.stats();
-    uint64_t in_file = s.frames;
-    const bool verified = frames_in_file(out, in_file);
+    // Counted as written, never by reading the file back (that took a second per 300 MB at stop).
+    const uint64_t in_file = rx.capture_frames();
+    if (lost.empty()) {
+        lost = still_there(out, opened);
+    }
     std::fprintf(stderr, "record: %llu frames, %llu bytes, %llu resyncs -> %s\n",
                  static_cast<unsigned long long>(in_file), static_cast<unsigned long long>(s.bytes),
                  static_cast<unsigned long long>(s.resyncs), out.c_str());
+    if (!lost.empty()) {
+        print_error("record", lost);
+        return kExitError;
+    }
     if (rx.capture_failed()) {
         print_error("record", "the capture is incomplete: " + std::to_string(in_file) + " of " +
                                   std::to_string(s.frames) + " frames received are in '" + out + "'");
         return kExitError;
     }
-    if (verified && in_file != s.frames) {
+    if (in_file != s.frames) {
         print_error("record", std::to_string(s.frames) + " frames received but " + std::to_string(in_file) +
                                   " in '" + out + "'");
+        return kExitError;
+    }
+    if (refused) {
+        print_error("record", "the server refused this client: nothing was recorded");
+        return kExitError;
+    }
+    if (s.frames == 0 && server_closed && !keep_going) {
+        print_error("record", "the server closed the connection without sending a frame");
         return kExitError;
     }
     if (s.frames == 0) {

@@ -3,6 +3,7 @@
 #include "command.h"
 #include "frame_json.h"
 #include "net_cli.h"
+#include "output_file.h"
 #include "progress.h"
 
 #include "core/net/socket.h"
@@ -40,7 +41,7 @@ int output_failed(const char* what) {
 
 int run_replay(int argc, char** argv) {
     std::string path, raw_out;
-    bool fast = false, json = false, loop = false, no_wait = false;
+    bool fast = false, json = false, loop = false, no_wait = false, force = false;
     double speed = 1, progress_s = 5;
     uint64_t max_frames = 0;
     SimServerConfig net;
@@ -56,6 +57,7 @@ int run_replay(int argc, char** argv) {
                 kMaxSpeed, speed);
     args.flag("--json", "one JSON object per frame on stdout, like decode (the default)", json);
     args.text("--raw", "OUT", "the recorded bytes, chunk by chunk, into OUT (- for stdout)", raw_out);
+    args.flag("--force", "--raw: overwrite OUT if it exists (never FILE itself)", force);
     args.port("--tcp", "serve it on this TCP port like Axis Studio (0: any free port)", net.tcp_port, true);
     add_udp_destination(args, "send it as UDP datagrams to HOST:PORT", net.udp_host, net.udp_port, net.udp);
     args.text("--host", "ADDR", "--tcp: the address to listen on (default 127.0.0.1)", net.tcp_host);
@@ -77,6 +79,10 @@ int run_replay(int argc, char** argv) {
     }
     if (fast && args.given("--speed")) {
         return args.usage_error("--fast and --speed exclude each other");
+    }
+    if (std::string why; !raw_out.empty() && !output_allowed(raw_out, force, {path}, why)) {
+        print_error("replay", why);
+        return kExitError;
     }
     install_interrupt_handler();
 

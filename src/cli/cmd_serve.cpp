@@ -64,7 +64,15 @@ int run_serve(int argc, char** argv) {
     std::fflush(stdout);
     const auto start = std::chrono::steady_clock::now();
     int clients = 0;
+    uint64_t refused = 0;
     auto log_clients = [&]() {
+        if (const uint64_t r = server.clients_refused(); r != refused) {
+            std::fprintf(stderr,
+                         "serve: refused %llu client(s): %d connected, the limit (%llu refused in all)\n",
+                         static_cast<unsigned long long>(r - refused), cfg.max_clients,
+                         static_cast<unsigned long long>(r));
+            refused = r;
+        }
         const int now = server.clients();
         if (now != clients) {
             std::fprintf(stderr, "serve: client %s (%d connected)\n", now > clients ? "connected" : "left",

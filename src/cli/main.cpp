@@ -9,6 +9,8 @@
 #ifdef _WIN32
 #include <fcntl.h>
 #include <io.h>
+#else
+#include <csignal>
 #endif
 
 namespace axis::cli {
@@ -35,6 +37,10 @@ int main(int argc, char** argv) {
     // JSON/CSV output is the same bytes as on Linux: no CRLF translation, no ^Z end of file.
     _setmode(_fileno(stdin), _O_BINARY);
     _setmode(_fileno(stdout), _O_BINARY);
+#else
+    // A reader that goes away (`| head`, a FIFO's reader) makes writes fail with EPIPE, which
+    // every command checks and reports, instead of killing the process without a word (rc 141).
+    std::signal(SIGPIPE, SIG_IGN);
 #endif
     if (argc < 2) {
         return usage(stderr);

@@ -141,6 +141,10 @@ void add_live_source_options(ArgParser& args, ReceiverConfig& cfg, bool& have_so
     args.add("--udp", "PORT", "receive UDP datagrams on this local port",
              [&cfg, &have_source](const std::string& v, std::string& why) {
                  int64_t port = 0;
+                 if (have_source) {
+                     why = "more than one source (--udp " + v + ")";
+                     return false;
+                 }
                  if (!parse_integer(v, 1, 65535, port, why)) {
                      why = "'" + v + "' is not a port number (1..65535)";
                      return false;
@@ -152,7 +156,11 @@ void add_live_source_options(ArgParser& args, ReceiverConfig& cfg, bool& have_so
                  return true;
              });
     args.add("--sim", "", "the built-in simulator instead of the network (with the options below)",
-             [&cfg, &have_source](const std::string&, std::string&) {
+             [&cfg, &have_source](const std::string&, std::string& why) {
+                 if (have_source) {
+                     why = "more than one source (--sim)";
+                     return false;
+                 }
                  cfg.transport = Transport::Simulated;
                  have_source = true;
                  return true;

@@ -5,6 +5,9 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
+#include <cstring>
+
 using namespace axis;
 using namespace axis::test;
 
@@ -478,10 +481,11 @@ TEST_CASE("framer: random garbage of any bytes between random frames loses no fr
             }
             Bytes f;
             const uint32_t kind = rng.next() % 4;
-            // Digits right before a string frame would read as part of its avatar index: that
-            // ambiguity is inherent to the text format, so the garbage avoids it.
-            if (kind == 3 && !g.empty() && g.back() >= '0' && g.back() <= '9') {
-                g.back() = 'x';
+            // Text right before a string frame would read as part of it (digits as its avatar
+            // index, "7 A " as a candidate whose rejection covers it): that ambiguity is inherent
+            // to the text format, so the garbage ends the way senders end a line.
+            if (kind == 3 && !g.empty()) {
+                g.back() = '\n';
             }
             append(stream, g);
             switch (kind) {
@@ -606,22 +610,60 @@ TEST_CASE("framer: the linear scan emits exactly what scanning every candidate a
     CHECK(frames > 100);
 }
 
-TEST_CASE("framer: a frame right after a too-long run of values is still found") {
-    // "1 a" repeated past the value limit, then "||": the leftmost candidate with at most
-    // kMaxBvhValues values is the frame (what the grammar says), found without rescanning.
+TEST_CASE("framer: no string frame starts inside a rejected one") {
+    // "1 a" repeated past the value limit, then "||": every later candidate is the rejected
+    // candidate's tail (a value read as an index, the next as a name), so none is a frame.
     Bytes stream;
     for (int k = 0; k < 1000; ++k) {
         append(stream, std::string_view("1 a "));
     }
     append(stream, std::string_view("||"));
     const FramedOutput ref = run_reference(stream);
-    REQUIRE(ref.frames.size() == 1);
+    CHECK(ref.frames.empty());
     for (size_t chunk : {size_t(1), size_t(64), stream.size()}) {
         FramedOutput out = run_framer(stream, [chunk](size_t) { return chunk; });
-        CHECK(out.frames == ref.frames);
+        CHECK(out.frames.empty());
         CHECK(out.stats.bytes_skipped == ref.stats.bytes_skipped);
     }
-    // Index, name and exactly kMaxBvhValues values: the longest frame that fits.
-    CHECK(ref.frames[0].size() == 4 * (1 + kMaxBvhValues / 2) + 2);
-    CHECK(ref.stats.bytes_skipped == stream.size() - ref.frames[0].size());
+    // A value no number is written with ends the frame that holds it, not where a frame starts:
+    // the next frame after the line end is found, nothing in between.
+    Bytes bad, good;
+    append(bad, std::string_view("0 chr00 1.5 500000 7up 2.5 3.5 ||\r\n"));
+    encode_bvh_string(make_bvh(true, false, 0, "chr00", 0, 1), good, true);
+    append(bad, good);
+    for (size_t chunk : {size_t(1), size_t(5), bad.size()}) {
+        FramedOutput out = run_framer(bad, [chunk](size_t) { return chunk; });
+        REQUIRE(out.frames.size() == 1);
+        CHECK(out.frames[0] == Bytes(good.begin(), good.end() - 2));
+        CHECK(run_reference(bad).frames == out.frames);
+    }
+}
+
+TEST_CASE("string frames: every platform's NaN and infinity, and hexadecimal floats, decode") {
+    const char* text = "3 chr03 -nan(ind) 1.#QNAN -1.#IND 1.#INF -1.#INF00 1.#QNAN0 0x1p3 -0X1.8P1 nan inf "
+                       "-infinity NaN 1e-400 1e400 +2.5 ||";
+    const Bytes bytes(text, text + std::strlen(text));
+    FramedOutput out = run_whole(bytes);
+    REQUIRE(out.frames.size() == 1);
+    BvhFrame f;
+    std::string error;
+    REQUIRE(decode_bvh_string(out.frames[0].data(), out.frames[0].size(), f, &error));
+    CHECK(f.avatar_index == 3);
+    CHECK(f.avatar_name.view() == "chr03");
+    REQUIRE(f.data_count == 15);
+    for (int k : {0, 1, 2, 5, 8, 11}) {
+        CHECK(std::isnan(f.values[size_t(k)]));
+    }
+    CHECK(f.values[3] == HUGE_VALF);
+    CHECK(f.values[4] == -HUGE_VALF);
+    CHECK(f.values[6] == 8.0f);
+    CHECK(f.values[7] == -3.0f);
+    CHECK(f.values[9] == HUGE_VALF);
+    CHECK(f.values[10] == -HUGE_VALF);
+    CHECK(f.values[12] == 0.0f);
+    CHECK(f.values[13] == HUGE_VALF);
+    CHECK(f.values[14] == 2.5f);
+    // A value spelling is never a name: "5 1.#QNAN ..." is the tail of a frame, not avatar 5.
+    const char* tail = "5 1.#QNAN 2 3 ||\r\n6 -nan(ind) 1 ||\r\n7 nan 1 ||";
+    CHECK(run_whole(Bytes(tail, tail + std::strlen(tail))).frames.empty());
 }

@@ -6,6 +6,9 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
+#include <utility>
+
 using namespace axis;
 using namespace axis::test;
 
@@ -32,6 +35,26 @@ TEST_CASE("json: accepts RFC 8259 values and decodes escapes and UTF-8") {
     CHECK(i == 4294967295ll);
     CHECK_FALSE(v.get_integer("f", 0, 10, i));
     CHECK_FALSE(v.get_integer("missing", 0, 10, i));
+}
+
+TEST_CASE("json: every valid number is accepted, out of double range too") {
+    // RFC 8259 sets no range: below the smallest double reads as 0, beyond the largest as infinity.
+    const std::pair<const char*, double> cases[] = {
+        {"1e-400", 0.0},       {"-1e-400", -0.0},  {"0.0001e-320", 0.0},   {"1e999", HUGE_VAL},
+        {"-1e999", -HUGE_VAL}, {"1000e-402", 0.0}, {"2.5e-310", 2.5e-310}, {"0.000e-99999", 0.0}};
+    for (const auto& [text, want] : cases) {
+        JsonValue v;
+        std::string error;
+        REQUIRE_MESSAGE(parse_json(text, v, &error), text);
+        CHECK_MESSAGE(v.number == want, text);
+        CHECK_MESSAGE(std::signbit(v.number) == std::signbit(want), text);
+    }
+    JsonValue v;
+    REQUIRE(parse_json("{\"Code\":1e999,\"Index\":1e-400}", v));
+    int64_t n = 5;
+    CHECK(!v.get_integer("Code", INT64_MIN, INT64_MAX, n)); // infinity is no integer
+    CHECK(v.get_integer("Index", 0, 10, n));
+    CHECK(n == 0);
 }
 
 TEST_CASE("json: rejects everything that is not exactly one JSON value") {
@@ -64,7 +87,6 @@ TEST_CASE("json: rejects everything that is not exactly one JSON value") {
                          "{\"a\":1}{",
                          "{\"a\":1} x",
                          "{\"a\":1,\"a\":2}",
-                         "1e999",
                          "\"\xC0\xAF\"",
                          "\"\xED\xA0\x80\"",
                          "\"\xF5\x80\x80\x80\"",

@@ -1,4 +1,5 @@
 #include "bvh_file.h"
+#include "input_file.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -338,11 +339,8 @@ bool parse_bvh(std::string_view text, BvhFile& out, std::string* error) {
 }
 
 bool read_bvh_file(const std::string& path, BvhFile& out, std::string* error) {
-    FILE* f = std::fopen(path.c_str(), "rb");
+    FILE* f = open_input_file(path, kMaxWholeFileBytes, error); // read whole: kind and size first
     if (!f) {
-        if (error) {
-            *error = "cannot open " + path + ": " + std::strerror(errno);
-        }
         return false;
     }
     std::string text;

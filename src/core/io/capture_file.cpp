@@ -1,4 +1,5 @@
 #include "capture_file.h"
+#include "input_file.h"
 
 #include <algorithm>
 #include <array>
@@ -212,11 +213,9 @@ CaptureReader::~CaptureReader() {
 
 bool CaptureReader::open(const std::string& path, std::string* error) {
     close();
-    std::FILE* f = std::fopen(path.c_str(), "rb");
+    // Read as a stream (no size bound), but rewound: a regular file only, never a device.
+    std::FILE* f = open_input_file(path, UINT64_MAX, error);
     if (!f) {
-        if (error) {
-            *error = "cannot read '" + path + "': " + std::strerror(errno);
-        }
         return false;
     }
     return open_stream(f, true, nullptr, 0, path, error);

@@ -64,6 +64,9 @@ struct Receiver::Impl {
     std::atomic<bool> connected{false};
     std::atomic<uint16_t> bound_port{0};
     std::atomic<bool> capture_failed{false};
+    // Frames whose bytes are all in the capture: counted as they are written, so the owner never
+    // has to read the file back to know what it holds.
+    std::atomic<uint64_t> capture_frames{0};
 
     Socket udp; // bound in start(), used by the thread
     std::unique_ptr<Simulator> sim;
@@ -159,10 +162,20 @@ struct Receiver::Impl {
     }
 
     void on_bytes(Framer& framer, const uint8_t* data, size_t size, int64_t now, uint32_t ip, uint16_t port) {
+        bool written = false;
         if (capture.is_open()) {
-            capture_checked(capture.write(now, ip, port, data, size), now);
+            written = capture.write(now, ip, port, data, size);
+            capture_checked(written, now);
         }
+        const uint64_t before = framer.stats().frames;
         pipeline.feed(framer, data, size, now);
+        if (written) {
+            // A frame completed by these bytes has all its bytes in the file (earlier chunks of it
+            // were written too, or the capture would have failed before).
+            capture_frames.store(capture_frames.load(std::memory_order_relaxed) + framer.stats().frames -
+                                     before,
+                                 std::memory_order_relaxed);
+        }
     }
 
     void report_error(const std::string& text, int64_t now) {
@@ -523,6 +536,7 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
     }
     d.last_tick_ns = 0;
     d.capture_failed.store(false);
+    d.capture_frames.store(0);
     // UDP is bound and the simulator open: they are "connected" from here on.
     d.connected.store(config.transport != Transport::Tcp);
     d.running.store(true);
@@ -554,6 +568,9 @@ bool Receiver::running() const {
 }
 bool Receiver::capture_failed() const {
     return impl_->capture_failed.load();
+}
+uint64_t Receiver::capture_frames() const {
+    return impl_->capture_frames.load();
 }
 bool Receiver::connected() const {
     return impl_->connected.load();

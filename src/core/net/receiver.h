@@ -57,6 +57,8 @@ class Receiver {
     // ReceiverConfig::capture_path could not be written (an Error event says why); the capture
     // stops there.
     bool capture_failed() const;
+    // Frames written whole into ReceiverConfig::capture_path so far (any thread; final after stop()).
+    uint64_t capture_frames() const;
     // UDP: the bound local port (useful with port 0). 0 otherwise.
     uint16_t bound_port() const;
 

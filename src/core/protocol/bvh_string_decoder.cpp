@@ -2,9 +2,7 @@
 #include "bvh_string_scanner.h"
 #include "decoder.h"
 
-#include <cfloat>
 #include <charconv>
-#include <cmath>
 
 namespace axis {
 
@@ -48,34 +46,12 @@ bool decode_bvh_string(const uint8_t* data, size_t size, BvhFrame& out, std::str
         if (q >= end) {
             break;
         }
-        if (*q == '+') {
-            ++q; // from_chars does not take a leading plus
+        const char* after = q;
+        while (after < end && !is_string_separator(uint8_t(*after))) {
+            ++after;
         }
         float v = 0;
-        auto [after, vec] = std::from_chars(q, end, v);
-        if (vec == std::errc::result_out_of_range) {
-            // Beyond float range or below its smallest denormal: go through double and saturate.
-            double d = 0;
-            auto wide = std::from_chars(q, end, d);
-            after = wide.ptr;
-            vec = wide.ec;
-            if (vec == std::errc::result_out_of_range) {
-                bool tiny = false;
-                for (const char* c = q; c + 1 < after; ++c) {
-                    tiny = tiny || ((*c == 'e' || *c == 'E') && c[1] == '-');
-                }
-                v = tiny ? 0.0f : ((*q == '-') ? -HUGE_VALF : HUGE_VALF);
-                vec = std::errc();
-            } else if (d > FLT_MAX || d < -FLT_MAX) {
-                v = (*q == '-') ? -HUGE_VALF : HUGE_VALF;
-            } else {
-                v = float(d);
-            }
-        }
-        if (vec != std::errc()) {
-            return fail(error, "BVH string frame value is not a number");
-        }
-        if (after == q || (after < end && !is_string_separator(uint8_t(*after)))) {
+        if (!parse_string_value(q, after, v)) {
             return fail(error, "BVH string frame value is not a number");
         }
         out.values[size_t(count++)] = v;

@@ -4,7 +4,12 @@
 #include "frame_kind.h"
 #include "framer.h"
 
+#include <cfloat>
+#include <charconv>
+#include <cmath>
 #include <cstring>
+#include <limits>
+#include <string_view>
 
 namespace axis {
 
@@ -26,7 +31,9 @@ struct ClassTable {
                     b |= kValue | kNumeric;
                 }
             }
-            for (char v : {'n', 'N', 'a', 'A', 'i', 'I', 'f', 'F'}) {
+            // nan, inf, infinity; MSVC's 1.#QNAN, 1.#SNAN, -1.#IND, 1.#INF, -nan(ind); hex 0x1.8p3.
+            for (char v : {'n', 'N', 'a', 'A', 'i', 'I', 'f', 'F', 't', 'T', 'y', 'Y', '#', 'q', 'Q',
+                           's', 'S', 'd', 'D', 'x', 'X', 'p', 'P', 'b', 'B', 'c', 'C', '(', ')', '_'}) {
                 if (c == v) {
                     b |= kValue;
                 }
@@ -43,7 +50,6 @@ struct ClassTable {
 };
 
 constexpr ClassTable kClasses;
-static_assert(StringTail::kTokens > uint32_t(kMaxBvhValues), "a full ring proves a count over the limit");
 
 inline bool is_digit(uint8_t c) {
     return kClasses.bits[c] & kDigit;
@@ -81,73 +87,96 @@ inline size_t skip_separators(const uint8_t* p, size_t i, size_t limit) {
     return i;
 }
 
-// Tokens of the tail that start at or after `e`: the values a candidate whose name ends at `e`
-// has already seen. Names end further on with each candidate, so the cursor only moves forward.
-// When starts were dropped and `e` precedes the oldest kept one, the answer is kTokens, which is
-// over the limit just as the true count is.
-uint32_t values_from(StringTail& t, uint64_t e) {
-    const uint64_t oldest = t.pushed > StringTail::kTokens ? t.pushed - StringTail::kTokens : 0;
-    if (t.cursor < oldest) {
-        t.cursor = oldest;
+// The NaN spellings a token may carry after "1.#" (MSVC), trailing zeros removed.
+bool is_msvc_special(std::string_view rest, bool& infinite) {
+    while (!rest.empty() && rest.back() == '0') {
+        rest.remove_suffix(1);
     }
-    while (t.cursor < t.pushed && t.starts[t.cursor % StringTail::kTokens] < e) {
-        ++t.cursor;
-    }
-    return uint32_t(t.pushed - t.cursor);
-}
-
-void push_token(StringTail& t, uint64_t start) {
-    t.starts[t.pushed % StringTail::kTokens] = start;
-    ++t.pushed;
+    infinite = rest == "INF";
+    return infinite || rest == "QNAN" || rest == "SNAN" || rest == "IND";
 }
 
 } // namespace
+
+bool parse_string_value(const char* begin, const char* end, float& out) {
+    const char* q = begin;
+    bool negative = false;
+    if (q < end && (*q == '+' || *q == '-')) {
+        negative = *q == '-';
+        ++q; // from_chars takes no plus, and the sign is applied below for every spelling
+    }
+    if (end - q >= 3 && q[0] == '1' && q[1] == '.' && q[2] == '#') {
+        bool infinite = false;
+        if (!is_msvc_special(std::string_view(q + 3, size_t(end - q - 3)), infinite)) {
+            return false;
+        }
+        const float v = infinite ? HUGE_VALF : std::numeric_limits<float>::quiet_NaN();
+        out = negative ? -v : v;
+        return true;
+    }
+    const bool hex = end - q > 2 && q[0] == '0' && (q[1] == 'x' || q[1] == 'X');
+    const char* digits = hex ? q + 2 : q;
+    const std::chars_format format = hex ? std::chars_format::hex : std::chars_format::general;
+    if (digits < end && (*digits == '+' || *digits == '-')) {
+        return false; // a second sign
+    }
+    float v = 0;
+    auto [after, ec] = std::from_chars(digits, end, v, format);
+    if (ec == std::errc::result_out_of_range) {
+        // Beyond float range or below its smallest denormal: go through double and saturate.
+        double d = 0;
+        auto wide = std::from_chars(digits, end, d, format);
+        after = wide.ptr;
+        ec = wide.ec;
+        if (ec == std::errc::result_out_of_range) {
+            bool tiny = false;
+            for (const char* c = digits; c + 1 < after; ++c) {
+                tiny = tiny || ((*c == 'e' || *c == 'E' || (hex && (*c == 'p' || *c == 'P'))) && c[1] == '-');
+            }
+            v = tiny ? 0.0f : HUGE_VALF;
+            ec = std::errc();
+        } else if (d > FLT_MAX) {
+            v = HUGE_VALF;
+        } else {
+            v = float(d);
+        }
+    }
+    if (ec != std::errc() || after != end || after == digits) {
+        return false;
+    }
+    out = negative ? -v : v;
+    return true;
+}
 
 StringScanResult scan_bvh_string(const uint8_t* p, size_t n) {
     StringScanState state;
     return scan_bvh_string(p, n, state);
 }
 
-StringScanResult scan_bvh_string(const uint8_t* p, size_t n, StringScanState& state, StringTail* tail,
-                                 uint64_t pos) {
+StringScanResult scan_bvh_string(const uint8_t* p, size_t n, StringScanState& state) {
     // Every verdict depends only on bytes already seen, so a NeedMore answer can never turn into a
     // different verdict than the one the whole stream would have given.
     //
-    // A rejection also says how many leading bytes cannot begin a frame. The argument: a later
-    // candidate whose values reach the byte that failed this one fails there too (same byte, same
-    // stage, a count no higher), so only candidates whose index or name covers that byte remain,
-    // i.e. those from the token before the failing one. Names are the only part that may hold a
-    // byte starting a binary packet; the skip stops before the first such byte.
+    // A rejection also says how many leading bytes cannot begin a frame. Before the name is read,
+    // the candidates skipped fail the same way (the same digits before the same wrong byte, the
+    // same name). After it, no string frame may start inside the rejected candidate at all (see
+    // StringScanResult::poisoned), so the skip goes to the byte that decided; only names may hold
+    // a byte starting a binary packet, and the skip stops before the first such byte.
     enum Stage : uint8_t { kIndex, kAfterIndex, kName, kBetween, kValue, kBar };
     const size_t limit = n < kMaxStringFrameBytes ? n : kMaxStringFrameBytes;
     StringScanState s = state;
     size_t i = s.at;
-    auto save_tail = [&] {
-        if (tail && s.extends_tail && (s.stage == kBetween || s.stage == kValue)) {
-            tail->end = pos + i;
-            tail->stage = s.stage;
-            tail->token_begin = pos + s.token_begin;
-        }
-    };
     auto reject = [&](size_t skip) {
-        save_tail();
         if (s.first_binary != 0 && skip > s.first_binary) {
             skip = s.first_binary;
         }
-        return StringScanResult{StringScan::NotAFrame, skip < 1 ? 1 : skip};
+        return StringScanResult{StringScan::NotAFrame, skip < 1 ? 1 : skip, 0};
     };
-    // This candidate has K = s.values > kMaxBvhValues values t1..tK after its name t0. A later
-    // candidate whose name is tj has K - j of them, so it too fails by count once token
-    // kMaxBvhValues + 1 + j completes: every candidate whose index lies before token
-    // K - kMaxBvhValues - 1 is dead, all found in one pass over the run instead of one rescan each.
-    auto past_limit_skip = [&]() -> size_t {
-        const uint32_t dead =
-            uint32_t(s.values) - uint32_t(kMaxBvhValues) - 1; // index of the first live index token
-        if (dead == 0) {
-            return s.name_begin;
-        }
-        return size_t(tail->starts[(tail->pushed - (uint32_t(kMaxBvhValues) + 2)) % StringTail::kTokens] -
-                      pos);
+    // A candidate whose name was read is rejected at byte `at`: nothing before it starts a frame.
+    auto reject_read = [&](size_t at) {
+        StringScanResult r = reject(at);
+        r.poisoned = at < 1 ? 1 : at;
+        return r;
     };
     while (i < limit) {
         const uint8_t c = p[i];
@@ -172,19 +201,7 @@ StringScanResult scan_bvh_string(const uint8_t* p, size_t n, StringScanState& st
             break;
         case kAfterIndex:
             if (is_separator(c)) {
-                // Up to ten candidates (the digits of one index) cross the same separators: a
-                // long run is crossed once and remembered.
-                if (tail && pos + i >= tail->separators_begin && pos + i < tail->separators_end) {
-                    i = size_t(tail->separators_end - pos);
-                    i = i < limit ? i : limit;
-                    break;
-                }
-                const size_t from = i;
                 i = skip_separators(p, i + 1, limit);
-                if (tail) {
-                    tail->separators_begin = pos + from;
-                    tail->separators_end = pos + i;
-                }
             } else {
                 s.stage = kName;
                 s.name_begin = uint32_t(i);
@@ -201,36 +218,14 @@ StringScanResult scan_bvh_string(const uint8_t* p, size_t n, StringScanState& st
                     s.first_binary = uint32_t(i);
                 }
                 ++i;
-            } else if (i == s.name_begin || s.numeric || !is_string_separator(c)) {
-                return reject(s.name_begin);
             } else {
-                s.stage = kBetween;
-                s.last_token_begin = s.name_begin;
-                if (tail) {
-                    const uint64_t e = pos + i;
-                    s.extends_tail = true;
-                    if (tail->valid && tail->begin <= e && e < tail->end) {
-                        // The rest up to tail->end was checked for an earlier candidate.
-                        const uint32_t seen = values_from(*tail, e);
-                        if (seen > uint32_t(kMaxBvhValues)) {
-                            s.extends_tail = false;
-                            return reject(1);
-                        }
-                        s.values = uint16_t(seen);
-                        if (seen > 0) {
-                            s.last_token_begin =
-                                uint32_t(tail->starts[(tail->pushed - 1) % StringTail::kTokens] - pos);
-                        }
-                        s.stage = tail->stage;
-                        s.token_begin = uint32_t(tail->token_begin - pos);
-                        i = size_t(tail->end - pos);
-                    } else {
-                        tail->valid = true;
-                        tail->begin = tail->end = e;
-                        tail->stage = kBetween;
-                        tail->pushed = tail->cursor = 0;
-                    }
+                float unused = 0;
+                if (i == s.name_begin || s.numeric || !is_string_separator(c) ||
+                    parse_string_value(reinterpret_cast<const char*>(p) + s.name_begin,
+                                       reinterpret_cast<const char*>(p) + i, unused)) {
+                    return reject(s.name_begin);
                 }
+                s.stage = kBetween;
             }
             break;
         case kBetween:
@@ -244,17 +239,15 @@ StringScanResult scan_bvh_string(const uint8_t* p, size_t n, StringScanState& st
                     }
                     const uint8_t b = p[i];
                     if (b == '|') {
-                        save_tail(); // the bar ends the run other candidates may share
                         if (s.values > kMaxBvhValues) {
-                            return reject(past_limit_skip());
+                            return reject_read(i);
                         }
-                        s.extends_tail = false;
                         s.stage = kBar;
                         ++i;
                         break;
                     }
                     if (!is_value_char(b)) {
-                        return reject(s.last_token_begin); // a byte that belongs to no part of the grammar
+                        return reject_read(i); // a byte that belongs to no part of the grammar
                     }
                     s.stage = kValue;
                     s.token_begin = uint32_t(i);
@@ -269,33 +262,25 @@ StringScanResult scan_bvh_string(const uint8_t* p, size_t n, StringScanState& st
                 }
                 const uint8_t b = p[i];
                 if (is_value_char(b) || (!is_separator(b) && b != '|')) {
-                    return reject(s.last_token_begin); // too long, or a byte no value has
+                    return reject_read(i); // too long, or a byte no value has
                 }
-                if (tail && s.extends_tail) {
-                    push_token(*tail, pos + s.token_begin);
-                }
-                s.last_token_begin = s.token_begin;
                 s.stage = kBetween;
-                if (++s.values > kMaxBvhValues && !tail) {
-                    return reject(1); // later candidates have fewer values here: they may be frames
+                if (s.values <= kMaxBvhValues) {
+                    ++s.values; // past the limit: read on to the candidate's end, which it poisons
                 }
-                // With a tail, a candidate over the limit reads on (see past_limit_skip).
             }
             break;
         case kBar:
             if (c != '|' || s.values == 0) {
-                return reject(s.last_token_begin);
+                return reject_read(i);
             }
-            return {StringScan::Frame, i + 1};
+            return {StringScan::Frame, i + 1, 0};
         }
     }
-    if (s.values > kMaxBvhValues) {
-        return reject(past_limit_skip());
-    }
     if (n >= kMaxStringFrameBytes) {
-        return reject(1); // later candidates have room left
+        // Too long for a frame: after the name, so is every candidate inside this one.
+        return s.stage >= kBetween ? reject_read(limit) : reject(1);
     }
-    save_tail();
     s.at = uint32_t(i);
     state = s;
     return kNeedMore;

@@ -101,7 +101,7 @@ void Framer::reset() {
     resyncing_ = false;
     after_string_ = false;
     string_scan_ = StringScanState{};
-    string_tail_.clear();
+    string_floor_ = 0;
 }
 
 void Framer::feed(const uint8_t* data, size_t size) {
@@ -303,13 +303,18 @@ Framer::Step Framer::scan(const uint8_t* p, size_t n) {
         return {Scan::Frame, size, kind};
     }
     if (b0 >= '0' && b0 <= '9') {
-        StringScanResult r = exhaustive_ ? scan_bvh_string(p, n, string_scan_)
-                                         : scan_bvh_string(p, n, string_scan_, &string_tail_, pos_);
+        if (pos_ < string_floor_) {
+            return garbage1; // inside a rejected string frame: its tail is no frame
+        }
+        StringScanResult r = scan_bvh_string(p, n, string_scan_);
         if (r.status == StringScan::Frame) {
             return {Scan::Frame, r.size, FrameKind::BvhString};
         }
         if (r.status == StringScan::NeedMore) {
             return need_more;
+        }
+        if (r.poisoned > 0 && pos_ + r.poisoned > string_floor_) {
+            string_floor_ = pos_ + r.poisoned;
         }
         return {Scan::Garbage, exhaustive_ ? 1 : r.size, FrameKind::Bvh};
     }

@@ -47,8 +47,8 @@ class Framer {
     static constexpr size_t kMaxBuffer = 1 << 16;
 
     Framer();
-    // exhaustive: scan every string candidate from scratch, as the grammar reads; quadratic on
-    // some inputs. Only for tests, which check that the fast path emits exactly the same.
+    // exhaustive: scan every string candidate from scratch, one byte on after each rejection;
+    // slower. Only for tests, which check that the fast path's skips emit exactly the same.
     explicit Framer(bool exhaustive);
 
     // Hands the framer the next bytes of the stream. Never blocks, never fails; garbage is
@@ -93,7 +93,7 @@ class Framer {
     bool after_string_ = false; // CR/LF/NUL/space after a string frame are filler, not garbage
     bool exhaustive_ = false;
     StringScanState string_scan_; // progress on a string candidate at the stream position
-    StringTail string_tail_;      // value runs already checked, shared by later candidates
+    uint64_t string_floor_ = 0;   // no string frame starts before this offset: a rejected one reaches it
     FramerStats stats_;
     RemoteSink remote_sink_ = nullptr;
     void* remote_context_ = nullptr;

@@ -204,12 +204,55 @@ struct Parser {
         // from_chars: locale-independent (Godot may have set a locale with a decimal comma).
         auto r = std::from_chars(start, p, out);
         if (r.ec == std::errc::result_out_of_range) {
-            return fail("number out of range");
+            // Valid JSON all the same (RFC 8259 sets no range): below the smallest double it
+            // reads as 0, beyond the largest as infinity (which no integer look-up accepts).
+            const bool negative = *start == '-';
+            out = decimal_magnitude(start + (negative ? 1 : 0), p) < 0 ? 0.0 : HUGE_VAL;
+            out = negative ? -out : out;
+            return true;
         }
-        if (r.ec != std::errc() || r.ptr != p || !std::isfinite(out)) {
+        if (r.ec != std::errc() || r.ptr != p) {
             return fail("bad number");
         }
         return true;
+    }
+
+    // The decimal exponent of the leading digit of a syntactically valid, non-zero JSON number
+    // without its sign ("123.4" -> 2, "0.05e-3" -> -5), saturated far beyond any double.
+    static int64_t decimal_magnitude(const char* b, const char* e) {
+        const char* q = b;
+        int64_t mag = 0;
+        if (*q == '0') {
+            ++q;
+            int64_t zeros = 0;
+            if (q < e && *q == '.') {
+                for (++q; q < e && *q == '0'; ++q) {
+                    ++zeros;
+                }
+            }
+            mag = -(zeros + 1);
+        } else {
+            for (; q < e && *q >= '0' && *q <= '9'; ++q) {
+                mag = mag < 100000000 ? mag + 1 : mag;
+            }
+            --mag;
+        }
+        while (q < e && *q != 'e' && *q != 'E') {
+            ++q;
+        }
+        if (q < e) {
+            ++q;
+            const bool neg = q < e && *q == '-';
+            if (q < e && (*q == '+' || *q == '-')) {
+                ++q;
+            }
+            int64_t x = 0;
+            for (; q < e; ++q) {
+                x = x < 100000000 ? x * 10 + (*q - '0') : x;
+            }
+            mag += neg ? -x : x;
+        }
+        return mag;
     }
 
     bool value(JsonValue& out, size_t depth) {

@@ -3,6 +3,7 @@
 #include "core/net/frame_info.h"
 #include "core/remote/remote_message.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace axis {
@@ -34,16 +35,29 @@ void RemoteChannel::reset() {
     tracker_ = RequestTracker(first_index());
     tracker_.set_timeout_ms(timeout);
     outbox_.clear();
-    events_.clear();
+    replies_.clear();
+    notifies_.clear();
 }
 
 void RemoteChannel::push_events() {
     for (RemoteEvent& ev : scratch_) {
-        if (events_.size() >= kMaxEvents) {
-            events_.pop_front();
-            ++events_dropped_;
+        if (ev.stage == RemoteStage::Notify) {
+            if (notifies_.size() >= kMaxNotifies) {
+                notifies_.pop_front();
+                ++notifies_dropped_;
+            }
+            notifies_.push_back({seq_++, std::move(ev)});
+            continue;
         }
-        events_.push_back(std::move(ev));
+        if (replies_.size() >= kMaxEvents) {
+            // Drop the oldest step on the way (Response, Progress); a final event only if all are.
+            auto victim = std::find_if(replies_.begin(), replies_.end(), [](const Queued& q) {
+                return q.event.stage == RemoteStage::Response || q.event.stage == RemoteStage::Progress;
+            });
+            replies_.erase(victim != replies_.end() ? victim : replies_.begin());
+            ++replies_dropped_;
+        }
+        replies_.push_back({seq_++, std::move(ev)});
     }
     scratch_.clear();
 }
@@ -79,17 +93,23 @@ uint32_t RemoteChannel::request(const RemoteRequest& request, int64_t now_ns) {
 
 bool RemoteChannel::poll(RemoteEvent& out) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (events_.empty()) {
+    if (replies_.empty() && notifies_.empty()) {
         return false;
     }
-    out = std::move(events_.front());
-    events_.pop_front();
+    const bool reply =
+        notifies_.empty() || (!replies_.empty() && replies_.front().seq < notifies_.front().seq);
+    std::deque<Queued>& queue = reply ? replies_ : notifies_;
+    out = std::move(queue.front().event);
+    queue.pop_front();
     return true;
 }
 
 RemoteStats RemoteChannel::stats() const {
     std::lock_guard<std::mutex> lock(mutex_);
-    return tracker_.stats();
+    RemoteStats s = tracker_.stats();
+    s.replies_dropped = replies_dropped_;
+    s.notifies_dropped = notifies_dropped_;
+    return s;
 }
 
 bool RemoteChannel::take_outgoing(Outgoing& out) {
@@ -122,7 +142,7 @@ void RemoteChannel::on_json(std::string_view json, int64_t now_ns) {
 void RemoteChannel::on_message(const uint8_t* message, size_t size, int64_t now_ns) {
     if (scan_remote_message(message, size).status != RemoteScan::Message) {
         std::lock_guard<std::mutex> lock(mutex_);
-        tracker_.count_malformed();
+        tracker_.count_malformed("a damaged 0xD4DF message frame");
         return;
     }
     on_json(remote_message_json(message, size), now_ns);

@@ -15,7 +15,12 @@ namespace axis {
 
 class RemoteChannel {
   public:
-    static constexpr size_t kMaxEvents = 1024; // oldest dropped beyond this
+    // Replies and notifications wait in queues of their own, so a flood of Notify messages can
+    // never push out a Result. Beyond kMaxNotifies the oldest notification is dropped; beyond
+    // kMaxEvents the oldest Response / Progress is (a final event only when nothing else is
+    // left). Both are counted in stats().
+    static constexpr size_t kMaxEvents = 1024;
+    static constexpr size_t kMaxNotifies = 1024;
 
     RemoteChannel();
     void set_timeout_ms(int ms);
@@ -27,6 +32,7 @@ class RemoteChannel {
     // Index, and a SendFailed event says why; with RequestTracker::kMaxPending requests waiting
     // it returns 0 and the SendFailed event carries id 0.
     uint32_t request(const RemoteRequest& request, int64_t now_ns);
+    // The oldest event of either queue, in the order they arrived.
     bool poll(RemoteEvent& out);
     RemoteStats stats() const;
 
@@ -54,9 +60,13 @@ class RemoteChannel {
     mutable std::mutex mutex_;
     RequestTracker tracker_;
     std::deque<Outgoing> outbox_;
-    std::deque<RemoteEvent> events_;
+    struct Queued {
+        uint64_t seq;
+        RemoteEvent event;
+    };
+    std::deque<Queued> replies_, notifies_;
     std::vector<RemoteEvent> scratch_;
-    uint64_t events_dropped_ = 0;
+    uint64_t seq_ = 0, replies_dropped_ = 0, notifies_dropped_ = 0;
 };
 
 } // namespace axis

@@ -51,7 +51,7 @@ uint32_t RequestTracker::add(std::string_view command, int64_t now_ns) {
     do {
         index = next_index_++;
     } while (index == 0 || find(index));
-    pending_.push_back({index, std::string(command), now_ns, now_ns, {}});
+    pending_.push_back({index, std::string(command), now_ns, now_ns, {}, stats_.malformed});
     ++stats_.requests;
     return index;
 }
@@ -76,8 +76,10 @@ void RequestTracker::fail(uint32_t index, std::string_view why, int64_t now_ns,
 
 void RequestTracker::on_message(std::string_view json, int64_t now_ns, std::vector<RemoteEvent>& out) {
     RemoteReply reply;
-    if (!parse_remote_message(json, reply)) {
+    std::string why;
+    if (!parse_remote_message(json, reply, &why)) {
         ++stats_.malformed;
+        last_rejected_ = why.empty() ? std::string("not a valid message") : why;
         return;
     }
     if (reply.type == RemoteReplyType::Notify) {
@@ -87,6 +89,7 @@ void RequestTracker::on_message(std::string_view json, int64_t now_ns, std::vect
         ev.take_dir = reply.take_dir;
         ev.take_name = reply.take_name;
         ev.suffix = reply.suffix;
+        ev.message = reply.message;
         out.push_back(std::move(ev));
         ++stats_.notifies;
         return;
@@ -149,6 +152,12 @@ void RequestTracker::expire(int64_t now_ns, std::vector<RemoteEvent>& out) {
         ev.command = p.command;
         ev.code = -1;
         ev.message = "no reply within " + std::to_string(timeout_ms_) + " ms";
+        if (stats_.malformed > p.malformed_at) {
+            // Something came back but could not be read: say why, not just "no reply".
+            ev.message = "no valid reply within " + std::to_string(timeout_ms_) +
+                         " ms: " + std::to_string(stats_.malformed - p.malformed_at) +
+                         " message(s) rejected meanwhile, the last because of: " + last_rejected_;
+        }
         ev.elapsed_ms = ms_between(p.sent_ns, now_ns);
         out.push_back(std::move(ev));
         ++stats_.timeouts;

@@ -46,11 +46,13 @@ struct RemoteStats {
     uint64_t requests = 0;
     uint64_t replies = 0; // matched Response / Progress / Result
     uint64_t notifies = 0;
-    uint64_t malformed = 0; // not a JSON object, or a bad frame body
+    uint64_t malformed = 0; // not a JSON object, or a bad frame body (last_rejected() says why)
     uint64_t unknown = 0;   // unknown Type (or none)
     uint64_t unmatched = 0; // Response / Progress / Result for no pending (Command, Index)
     uint64_t timeouts = 0;
     uint64_t send_failures = 0;
+    uint64_t replies_dropped = 0;  // RemoteChannel: queue full (Response / Progress first)
+    uint64_t notifies_dropped = 0; // RemoteChannel: queue full
 };
 
 class RequestTracker {
@@ -70,10 +72,15 @@ class RequestTracker {
     void on_message(std::string_view json, int64_t now_ns, std::vector<RemoteEvent>& out);
     // Reports NoReply for every request silent for timeout_ms.
     void expire(int64_t now_ns, std::vector<RemoteEvent>& out);
-    void count_malformed() { ++stats_.malformed; }
+    void count_malformed(std::string_view why) {
+        ++stats_.malformed;
+        last_rejected_ = std::string(why);
+    }
     void count_send_failure() { ++stats_.send_failures; }
 
     size_t pending() const { return pending_.size(); }
+    // Why the last malformed message was rejected ("duplicate key \"Index\"", ...).
+    const std::string& last_rejected() const { return last_rejected_; }
     const RemoteStats& stats() const { return stats_; }
 
   private:
@@ -83,6 +90,7 @@ class RequestTracker {
         int64_t sent_ns;
         int64_t last_ns;
         std::vector<std::string> poses;
+        uint64_t malformed_at; // stats_.malformed when it was sent
     };
     Pending* find(uint32_t index);
     void erase(uint32_t index);
@@ -91,6 +99,7 @@ class RequestTracker {
     uint32_t next_index_;
     int timeout_ms_ = 3000;
     RemoteStats stats_;
+    std::string last_rejected_;
 };
 
 } // namespace axis

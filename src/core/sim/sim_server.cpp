@@ -42,7 +42,7 @@ struct SimServer::Impl {
     std::atomic<uint16_t> port{0}, udp_local_port{0};
     RemoteMessageReader udp_commands;
     std::atomic<int> client_count{0};
-    std::atomic<uint64_t> batches{0}, bytes{0};
+    std::atomic<uint64_t> batches{0}, bytes{0}, refused{0};
     std::mutex done_mutex;
     std::condition_variable done_cv;
     bool done = false;
@@ -96,6 +96,19 @@ struct SimServer::Impl {
         }
     }
 
+    // Tells a client over the limit why it is closed at once (a Notify message it can print),
+    // instead of a silent close that reads as "no frames yet".
+    void refuse(Socket& s) {
+        const std::string json =
+            "{\"Type\":\"Notify\",\"ServerFull\":{\"MaxClients\":" + std::to_string(cfg.max_clients) +
+            "},\"Message\":\"the server takes at most " + std::to_string(cfg.max_clients) + " clients\"}";
+        std::vector<uint8_t> message;
+        if (encode_remote_message(json, message)) {
+            s.send(message.data(), message.size()); // a fresh socket's buffer holds it; best effort
+        }
+        refused.fetch_add(1);
+    }
+
     void accept_clients() {
         for (;;) {
             Socket s = listener.accept();
@@ -103,6 +116,7 @@ struct SimServer::Impl {
                 return;
             }
             if (int(clients.size()) >= cfg.max_clients) {
+                refuse(s);
                 continue; // closes it
             }
             s.set_no_delay(true);
@@ -370,6 +384,10 @@ uint16_t SimServer::tcp_port() const {
 uint16_t SimServer::udp_port() const {
     return impl_->udp_local_port.load();
 }
+uint64_t SimServer::clients_refused() const {
+    return impl_->refused.load();
+}
+
 int SimServer::clients() const {
     return impl_->client_count.load();
 }

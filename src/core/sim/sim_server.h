@@ -44,6 +44,8 @@ class SimServer {
     // (bound on tcp_host). 0 without UDP.
     uint16_t udp_port() const;
     int clients() const;
+    // TCP clients turned away because max_clients were connected (each told why, then closed).
+    uint64_t clients_refused() const;
     uint64_t batches_sent() const;
     uint64_t bytes_sent() const;
 
