@@ -146,8 +146,10 @@ int run_command(int argc, char** argv) {
         cfg.command_host = cfg.host;
         cfg.command_port = cfg.port;
         // Replies come back to this port; stay on loopback when Axis Studio is local.
-        cfg.host = cfg.command_host.rfind("127.", 0) == 0 || cfg.command_host == "localhost" ? "127.0.0.1"
-                                                                                             : "0.0.0.0";
+        const bool v6 = cfg.command_host.find(':') != std::string::npos;
+        const bool local = cfg.command_host.rfind("127.", 0) == 0 || cfg.command_host == "localhost" ||
+                           cfg.command_host == "::1";
+        cfg.host = v6 ? (local ? "::1" : "::") : (local ? "127.0.0.1" : "0.0.0.0");
         cfg.port = udp_port;
     }
     if (request.command == remote_command::kCalibrateMotion) {

@@ -21,9 +21,10 @@ Kind look_up(const std::string& path, bool for_output, FileIdentity& id) {
     id = FileIdentity{};
 #ifdef _WIN32
     // stat() has no inode on Windows: the volume serial and file index are its equivalent.
-    HANDLE h = path == "-" ? HANDLE(_get_osfhandle(for_output ? 1 : 0))
-                           : CreateFileA(path.c_str(), 0, FILE_SHARE_READ | FILE_SHARE_WRITE | FILE_SHARE_DELETE,
-                                         nullptr, OPEN_EXISTING, FILE_FLAG_BACKUP_SEMANTICS, nullptr);
+    HANDLE h = path == "-"
+                   ? HANDLE(_get_osfhandle(for_output ? 1 : 0))
+                   : CreateFileA(path.c_str(), 0, FILE_SHARE_READ | FILE_SHARE_WRITE | FILE_SHARE_DELETE,
+                                 nullptr, OPEN_EXISTING, FILE_FLAG_BACKUP_SEMANTICS, nullptr);
     if (h == INVALID_HANDLE_VALUE) {
         return Kind::Missing;
     }

@@ -370,26 +370,36 @@ def ipv6_loopback():
 
 @pytest.mark.skipif(not ipv6_loopback(), reason="no IPv6 loopback (::1) on this machine")
 def test_ipv6_addresses_work_like_ipv4_ones(tmp_path):
-    proc, port = start_server("serve", "--tcp", "0", "--host", "::1", "--frames", "60")
+    # record from serve, both on ::1 over TCP
+    proc, port = start_server("serve", "--tcp", "0", "--host", "::1", "--frames", "600", "--rate", "240")
     try:
         out = str(tmp_path / "v6.axcap")
         res = run("record", "[::1]:%d" % port, "-o", out, "--frames", "60")
-        assert res.returncode == 0, res.stderr.decode()
-        assert "60 frames" in res.stderr.decode()
+        err = res.stderr.decode()
+        assert res.returncode == 0, err
+        assert "connected ([::1]:%d)" % port in err
+        lines = json_lines(run("decode", out))
+        assert len(lines) >= 60 and lines[0]["avatar_name"] == "chr00"
     finally:
         proc.send_signal(signal.SIGTERM)
         proc.communicate(timeout=TIMEOUT)
-    # A raw IPv6 client of `serve`, and a UDP stream to ::1.
-    proc, port = start_server("serve", "--tcp", "0", "--host", "::1", "--frames", "10")
+    # a remote command to serve on ::1
+    proc, port = start_server("serve", "--tcp", "0", "--host", "::1")
     try:
-        s = socket.create_connection(("::1", port), timeout=TIMEOUT)
-        data = b""
-        while True:
-            chunk = s.recv(65536)
-            if not chunk:
-                break
-            data += chunk
-        s.close()
-        assert data.count(b"\xff\xdd") >= 10
+        res = run("command", "[::1]:%d" % port, "zero-position")
+        assert res.returncode == 0, res.stderr.decode()
+        assert [l["stage"] for l in json_lines(res)] == ["response", "result"]
     finally:
+        proc.send_signal(signal.SIGTERM)
         proc.communicate(timeout=TIMEOUT)
+    # serve's UDP stream to an IPv6 destination
+    sink = socket.socket(socket.AF_INET6, socket.SOCK_DGRAM)
+    sink.bind(("::1", 0))
+    sink.settimeout(TIMEOUT)
+    res = run("serve", "--udp", "[::1]:%d" % sink.getsockname()[1], "--frames", "5")
+    assert res.returncode == 0, res.stderr.decode()
+    data = sink.recv(65536)
+    sink.close()
+    assert data[:2] == b"\xff\xdd"
+    # "::1:7001" is ambiguous: brackets are required with a port
+    assert run("record", "::1:7001", "-o", str(tmp_path / "x.axcap")).returncode == 2

@@ -140,7 +140,7 @@ TEST_CASE("capture: not a capture, a future version and a truncated chunk are re
     CaptureReader r;
     std::string error;
     CHECK_FALSE(r.open(path + ".missing", &error));
-    CHECK(error.find("cannot read") != std::string::npos);
+    CHECK(error.find("cannot open") != std::string::npos);
 
     std::FILE* f = std::fopen(path.c_str(), "wb");
     std::fputs("\xff\xdd not a capture, a raw stream..........", f);

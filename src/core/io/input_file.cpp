@@ -45,8 +45,8 @@ std::FILE* open_input_file(const std::string& path, uint64_t max_bytes, std::str
         return nullptr;
     }
     if (uint64_t(st.st_size) > max_bytes) {
-        set(error, "'" + path + "' is " + std::to_string(uint64_t(st.st_size)) + " bytes, over the limit of " +
-                       std::to_string(max_bytes) + " bytes");
+        set(error, "'" + path + "' is " + std::to_string(uint64_t(st.st_size)) +
+                       " bytes, over the limit of " + std::to_string(max_bytes) + " bytes");
         std::fclose(f);
         return nullptr;
     }

@@ -214,7 +214,8 @@ void Receiver::Impl::run_tcp() {
     Socket sock;
     int64_t retry_at = 0, deadline = 0, last_rx = 0;
     int backoff = std::max(1, cfg.reconnect_min_ms);
-    const std::string target = cfg.host + ":" + std::to_string(cfg.port);
+    const std::string target = (cfg.host.find(':') != std::string::npos ? "[" + cfg.host + "]" : cfg.host) +
+                               ":" + std::to_string(cfg.port);
 
     auto fail = [&](const std::string& why, int64_t now) {
         sock.close();
@@ -253,7 +254,8 @@ void Receiver::Impl::run_tcp() {
         if (state == State::Idle && now >= retry_at) {
             Endpoint ep;
             std::string error;
-            if (!resolve_ipv4(cfg.host, cfg.port, ep, &error) || !sock.open(Socket::Type::Tcp, &error)) {
+            if (!resolve_host(cfg.host, cfg.port, ep, &error) ||
+                !sock.open(Socket::Type::Tcp, &error, ep.is_v6)) {
                 fail(error, now);
             } else {
                 sock.set_receive_buffer(1 << 20);
@@ -495,8 +497,8 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
         break;
     case Transport::Udp: {
         Endpoint local;
-        if (!resolve_ipv4(config.host.empty() ? "0.0.0.0" : config.host, config.port, local, error) ||
-            !d.udp.open(Socket::Type::Udp, error)) {
+        if (!resolve_host(config.host.empty() ? "0.0.0.0" : config.host, config.port, local, error) ||
+            !d.udp.open(Socket::Type::Udp, error, local.is_v6)) {
             return false;
         }
         d.udp.set_receive_buffer(8 << 20);
@@ -508,7 +510,7 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
         d.senders.clear();
         d.senders.set_remote_sink(&RemoteChannel::sink, &d.remote);
         if (!config.command_host.empty() &&
-            !resolve_ipv4(config.command_host, config.command_port, d.command_to, error)) {
+            !resolve_host(config.command_host, config.command_port, d.command_to, error)) {
             d.udp.close();
             return false;
         }

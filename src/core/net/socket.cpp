@@ -1,5 +1,6 @@
 #include "socket.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 
@@ -80,17 +81,48 @@ bool ensure_startup() {
 }
 #endif
 
-sockaddr_in to_sockaddr(const Endpoint& e) {
-    sockaddr_in sa;
-    std::memset(&sa, 0, sizeof sa);
-    sa.sin_family = AF_INET;
-    sa.sin_port = htons(e.port);
-    sa.sin_addr.s_addr = htonl(e.ipv4);
-    return sa;
+// Both families in one buffer; the length says which.
+struct SockAddr {
+    sockaddr_storage storage;
+    socklen_t size;
+    sockaddr* get() { return reinterpret_cast<sockaddr*>(&storage); }
+};
+
+SockAddr to_sockaddr(const Endpoint& e) {
+    SockAddr a;
+    std::memset(&a.storage, 0, sizeof a.storage);
+    if (e.is_v6) {
+        sockaddr_in6* sa = reinterpret_cast<sockaddr_in6*>(&a.storage);
+        sa->sin6_family = AF_INET6;
+        sa->sin6_port = htons(e.port);
+        std::memcpy(&sa->sin6_addr, e.ipv6, 16);
+        a.size = sizeof(sockaddr_in6);
+    } else {
+        sockaddr_in* sa = reinterpret_cast<sockaddr_in*>(&a.storage);
+        sa->sin_family = AF_INET;
+        sa->sin_port = htons(e.port);
+        sa->sin_addr.s_addr = htonl(e.ipv4);
+        a.size = sizeof(sockaddr_in);
+    }
+    return a;
 }
 
-Endpoint from_sockaddr(const sockaddr_in& sa) {
+Endpoint from_sockaddr(const sockaddr_storage& storage) {
     Endpoint e;
+    if (storage.ss_family == AF_INET6) {
+        const sockaddr_in6& sa = reinterpret_cast<const sockaddr_in6&>(storage);
+        e.is_v6 = true;
+        std::memcpy(e.ipv6, &sa.sin6_addr, 16);
+        e.port = ntohs(sa.sin6_port);
+        // FNV-1a over the 16 bytes: the key of this sender in (ipv4, port) tables.
+        uint32_t h = 2166136261u;
+        for (uint8_t b : e.ipv6) {
+            h = (h ^ b) * 16777619u;
+        }
+        e.ipv4 = h;
+        return e;
+    }
+    const sockaddr_in& sa = reinterpret_cast<const sockaddr_in&>(storage);
     e.ipv4 = ntohl(sa.sin_addr.s_addr);
     e.port = ntohs(sa.sin_port);
     return e;
@@ -120,27 +152,51 @@ std::string last_socket_error() {
 #endif
 }
 
+bool operator==(const Endpoint& a, const Endpoint& b) {
+    return a.is_v6 == b.is_v6 && a.ipv4 == b.ipv4 && a.port == b.port &&
+           (!a.is_v6 || std::memcmp(a.ipv6, b.ipv6, 16) == 0);
+}
+
 std::string Endpoint::to_string() const {
-    char buf[32];
+    char buf[80];
+    if (is_v6) {
+        char text[64] = {};
+        inet_ntop(AF_INET6, ipv6, text, sizeof text);
+        std::snprintf(buf, sizeof buf, "[%s]:%u", text, unsigned(port));
+        return buf;
+    }
     std::snprintf(buf, sizeof buf, "%u.%u.%u.%u:%u", ipv4 >> 24, (ipv4 >> 16) & 255, (ipv4 >> 8) & 255,
                   ipv4 & 255, unsigned(port));
     return buf;
 }
 
-bool resolve_ipv4(const std::string& host, uint16_t port, Endpoint& out, std::string* error) {
+bool resolve_host(const std::string& name, uint16_t port, Endpoint& out, std::string* error) {
     if (!ensure_startup()) {
         set_error(error, "WSAStartup");
         return false;
     }
+    const std::string host =
+        name.size() > 2 && name.front() == '[' && name.back() == ']' ? name.substr(1, name.size() - 2) : name;
+    out = Endpoint{};
     in_addr addr;
     if (inet_pton(AF_INET, host.c_str(), &addr) == 1) {
         out.ipv4 = ntohl(addr.s_addr);
         out.port = port;
         return true;
     }
+    in6_addr addr6;
+    if (inet_pton(AF_INET6, host.c_str(), &addr6) == 1) {
+        sockaddr_storage st;
+        std::memset(&st, 0, sizeof st);
+        st.ss_family = AF_INET6;
+        std::memcpy(&reinterpret_cast<sockaddr_in6&>(st).sin6_addr, &addr6, 16);
+        out = from_sockaddr(st);
+        out.port = port;
+        return true;
+    }
     addrinfo hints;
     std::memset(&hints, 0, sizeof hints);
-    hints.ai_family = AF_INET;
+    hints.ai_family = AF_UNSPEC;
     addrinfo* list = nullptr;
     if (getaddrinfo(host.c_str(), nullptr, &hints, &list) != 0 || !list) {
         if (error) {
@@ -148,7 +204,17 @@ bool resolve_ipv4(const std::string& host, uint16_t port, Endpoint& out, std::st
         }
         return false;
     }
-    out = from_sockaddr(*reinterpret_cast<const sockaddr_in*>(list->ai_addr));
+    const addrinfo* pick = list;
+    for (const addrinfo* a = list; a; a = a->ai_next) {
+        if (a->ai_family == AF_INET) {
+            pick = a; // IPv4 first: what every earlier version connected to
+            break;
+        }
+    }
+    sockaddr_storage st;
+    std::memset(&st, 0, sizeof st);
+    std::memcpy(&st, pick->ai_addr, std::min<size_t>(pick->ai_addrlen, sizeof st));
+    out = from_sockaddr(st);
     out.port = port;
     freeaddrinfo(list);
     return true;
@@ -170,6 +236,11 @@ bool parse_host_port(const std::string& text, std::string& host, uint16_t& port)
         }
     }
     host = colon ? text.substr(0, colon) : "127.0.0.1";
+    if (host.size() > 2 && host.front() == '[' && host.back() == ']') {
+        host = host.substr(1, host.size() - 2); // "[::1]:7001"
+    } else if (host.find(':') != std::string::npos) {
+        return false; // "::1:7001" is ambiguous: IPv6 with a port takes brackets
+    }
     port = uint16_t(p);
     return true;
 }
@@ -183,13 +254,13 @@ Socket& Socket::operator=(Socket&& other) noexcept {
     return *this;
 }
 
-bool Socket::open(Type type, std::string* error) {
+bool Socket::open(Type type, std::string* error, bool ipv6) {
     close();
     if (!ensure_startup()) {
         set_error(error, "WSAStartup");
         return false;
     }
-    native_t s = ::socket(AF_INET, type == Type::Tcp ? SOCK_STREAM : SOCK_DGRAM,
+    native_t s = ::socket(ipv6 ? AF_INET6 : AF_INET, type == Type::Tcp ? SOCK_STREAM : SOCK_DGRAM,
                           type == Type::Tcp ? IPPROTO_TCP : IPPROTO_UDP);
 #ifdef _WIN32
     if (s == INVALID_SOCKET) {
@@ -218,8 +289,8 @@ void Socket::close() {
 }
 
 Socket::ConnectResult Socket::connect(const Endpoint& to, std::string* error) {
-    sockaddr_in sa = to_sockaddr(to);
-    if (::connect(native(handle_), reinterpret_cast<const sockaddr*>(&sa), sizeof sa) == 0) {
+    SockAddr sa = to_sockaddr(to);
+    if (::connect(native(handle_), sa.get(), sa.size) == 0) {
         return ConnectResult::Connected;
     }
     if (in_progress()) {
@@ -249,8 +320,8 @@ bool Socket::finish_connect(std::string* error) {
 }
 
 bool Socket::bind(const Endpoint& local, std::string* error) {
-    sockaddr_in sa = to_sockaddr(local);
-    if (::bind(native(handle_), reinterpret_cast<const sockaddr*>(&sa), sizeof sa) != 0) {
+    SockAddr sa = to_sockaddr(local);
+    if (::bind(native(handle_), sa.get(), sa.size) != 0) {
         set_error(error, ("bind " + local.to_string()).c_str());
         return false;
     }
@@ -266,7 +337,8 @@ bool Socket::listen(int backlog, std::string* error) {
 }
 
 Socket Socket::accept(Endpoint* peer) {
-    sockaddr_in sa;
+    sockaddr_storage sa;
+    std::memset(&sa, 0, sizeof sa);
     socklen_t len = sizeof sa;
     native_t s = ::accept(native(handle_), reinterpret_cast<sockaddr*>(&sa), &len);
     Socket out;
@@ -291,7 +363,7 @@ Socket Socket::accept(Endpoint* peer) {
 }
 
 Endpoint Socket::local_endpoint() const {
-    sockaddr_in sa;
+    sockaddr_storage sa;
     std::memset(&sa, 0, sizeof sa);
     socklen_t len = sizeof sa;
     getsockname(native(handle_), reinterpret_cast<sockaddr*>(&sa), &len);
@@ -333,7 +405,7 @@ long Socket::send(const void* data, size_t size) {
 }
 
 long Socket::recv_from(void* data, size_t size, Endpoint* from) {
-    sockaddr_in sa;
+    sockaddr_storage sa;
     std::memset(&sa, 0, sizeof sa);
     socklen_t len = sizeof sa;
     long n = long(::recvfrom(native(handle_), static_cast<char*>(data), int(size), 0,
@@ -363,9 +435,9 @@ long Socket::recv_from(void* data, size_t size, Endpoint* from) {
 }
 
 long Socket::send_to(const void* data, size_t size, const Endpoint& to) {
-    sockaddr_in sa = to_sockaddr(to);
-    long n = long(::sendto(native(handle_), static_cast<const char*>(data), int(size), kSendFlags,
-                           reinterpret_cast<const sockaddr*>(&sa), sizeof sa));
+    SockAddr sa = to_sockaddr(to);
+    long n = long(
+        ::sendto(native(handle_), static_cast<const char*>(data), int(size), kSendFlags, sa.get(), sa.size));
     if (n >= 0) {
         return n;
     }

@@ -1,4 +1,4 @@
-// The only place that knows about BSD sockets or Winsock: a small move-only IPv4 socket, a poll
+// The only place that knows about BSD sockets or Winsock: a small move-only IPv4/IPv6 socket, a poll
 // over several of them, and a wake-up socket that lets another thread interrupt a poll.
 // Every platform #ifdef lives in socket.cpp.
 #pragma once
@@ -10,19 +10,22 @@
 namespace axis {
 
 struct Endpoint {
-    uint32_t ipv4 = 0; // host byte order, 127.0.0.1 = 0x7f000001
+    // IPv4: host byte order, 127.0.0.1 = 0x7f000001. IPv6: a 32-bit fold of the address, so that
+    // tables keyed by (ipv4, port) (UDP senders, capture chunks) keep IPv6 senders apart too.
+    uint32_t ipv4 = 0;
     uint16_t port = 0;
+    bool is_v6 = false;
+    uint8_t ipv6[16] = {}; // network order, when is_v6
 
-    std::string to_string() const; // "127.0.0.1:7001"
-    friend bool operator==(const Endpoint& a, const Endpoint& b) {
-        return a.ipv4 == b.ipv4 && a.port == b.port;
-    }
+    std::string to_string() const; // "127.0.0.1:7001", "[::1]:7001"
+    friend bool operator==(const Endpoint& a, const Endpoint& b);
     friend bool operator!=(const Endpoint& a, const Endpoint& b) { return !(a == b); }
 };
 
-// "127.0.0.1", "localhost", "0.0.0.0" or a host name (first IPv4 address).
-bool resolve_ipv4(const std::string& host, uint16_t port, Endpoint& out, std::string* error = nullptr);
-// "host:port" (port required).
+// "127.0.0.1", "::1", "[::1]", "localhost", "0.0.0.0", "::" or a host name (its first address,
+// IPv4 preferred).
+bool resolve_host(const std::string& host, uint16_t port, Endpoint& out, std::string* error = nullptr);
+// "host:port" or "[ipv6]:port" (port required); the host is returned without brackets.
 bool parse_host_port(const std::string& text, std::string& host, uint16_t& port);
 
 // recv/send results other than a byte count.
@@ -41,8 +44,8 @@ class Socket {
     Socket(const Socket&) = delete;
     Socket& operator=(const Socket&) = delete;
 
-    // A new non-blocking socket.
-    bool open(Type type, std::string* error = nullptr);
+    // A new non-blocking socket of the family of the endpoints it will be used with.
+    bool open(Type type, std::string* error = nullptr, bool ipv6 = false);
     bool valid() const { return handle_ != kInvalid; }
     void close();
 

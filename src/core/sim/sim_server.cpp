@@ -321,8 +321,8 @@ bool SimServer::start(const SimServerConfig& config, std::string* error) {
     d.udp.close();
     if (config.tcp) {
         Endpoint local;
-        if (!resolve_ipv4(config.tcp_host, config.tcp_port, local, error) ||
-            !d.listener.open(Socket::Type::Tcp, error)) {
+        if (!resolve_host(config.tcp_host, config.tcp_port, local, error) ||
+            !d.listener.open(Socket::Type::Tcp, error, local.is_v6)) {
             return false;
         }
         d.listener.set_reuse_address(true);
@@ -333,14 +333,20 @@ bool SimServer::start(const SimServerConfig& config, std::string* error) {
         d.port.store(d.listener.local_endpoint().port);
     }
     if (config.udp) {
-        if (!resolve_ipv4(config.udp_host, config.udp_port, d.udp_to, error) ||
-            !d.udp.open(Socket::Type::Udp, error)) {
+        if (!resolve_host(config.udp_host, config.udp_port, d.udp_to, error) ||
+            !d.udp.open(Socket::Type::Udp, error, d.udp_to.is_v6)) {
             d.listener.close();
             return false;
         }
         d.udp.set_send_buffer(4 << 20);
         Endpoint local;
-        if (!resolve_ipv4(config.tcp_host, 0, local, error) || !d.udp.bind(local, error)) {
+        // The command port listens on tcp_host, in the destination's family (its loopback when
+        // tcp_host is the other family's, e.g. the default 127.0.0.1 with a [::1] destination).
+        const bool ok = resolve_host(config.tcp_host, 0, local, error);
+        if (ok && local.is_v6 != d.udp_to.is_v6) {
+            resolve_host(d.udp_to.is_v6 ? "::1" : "127.0.0.1", 0, local, error);
+        }
+        if (!ok || !d.udp.bind(local, error)) {
             d.udp.close();
             d.listener.close();
             return false;
