@@ -76,6 +76,10 @@ SEEDS = {
     + struct.pack("<HHI", 0xD4DF, 0x004A, 1 << 20) + string(4),
     # Runs that keep many string candidates alive: over the value limit, then a bar.
     "value_run": b"1 a " * 500 + b"||" + b"12 nan 3 " * 20 + b"1234567890123" + b" " * 300 + b"x 1 ||",
+    # Every platform's NaN / infinity spelling and hexadecimal floats, then a frame whose bad token
+    # must not lend its tail to a phantom frame ("500000 7up ..."), then a good one.
+    "nan_spellings": b"0 chr00 -nan(ind) 1.#QNAN -1.#IND 1.#INF -1.#INF00 1.#SNAN nan(snan) 0x1p3 -0X1.8P+1 "
+    b"infinity -inf NaN 1e-400 1e400 ||\r\n0 chr00 1.5 500000 7up 2.5 ||\r\n" + string(6),
 }
 
 for target in ("fuzz_framer", "fuzz_decoders"):
@@ -136,6 +140,10 @@ REMOTE_SEEDS = {
     + remote('{"Type":"Progress","Command":"CalibrateMotion","Index":2,"ExtraType":"PoseCollect","Pose":"APose",'
              '"Progress":50}'),
     "notify": b'{"Type":"Notify","RecordStarted":{"TakeDir":"D:/t","TakeName":"\\u6f14\\ud83d\\ude00","Suffix":"raw"}}',
+    # Out-of-range numbers (valid JSON), a duplicate key, a lone surrogate, trailing bytes.
+    "numbers_and_rejects": remote('{"Type":"Result","Command":"ZeroPosition","Index":4,"Code":0,"TimeStamp":1e-400,'
+                                  '"Big":-1e999}')
+    + remote('{"Type":"Result","Index":5,"Index":5}') + remote('{"Message":"\\ud800"}') + remote('{"Code":0} x'),
     "huge_n": struct.pack("<HHI", 0xD4DF, 0x004A, 0xFFFFFFFF)
     + remote('{"Type":"Result","Command":"StopRecored","Index":3,"Code":1}'),
 }
