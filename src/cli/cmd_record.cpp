@@ -67,7 +67,7 @@ int run_record(int argc, char** argv) {
     auto last_check = std::chrono::steady_clock::now();
     const auto start = std::chrono::steady_clock::now();
     Progress progress(progress_s);
-    bool was_connected = false, server_closed = false, refused = false;
+    bool was_connected = false, server_closed = false, refused = false, stopping = false;
     ReceiverEvent ev;
     RemoteEvent notice;
     auto drain_events = [&]() {
@@ -87,7 +87,7 @@ int run_record(int argc, char** argv) {
             } else if (ev.type == ReceiverEventType::Disconnected) {
                 std::fprintf(stderr, "record: disconnected (%s)\n", message.c_str());
                 closed |= was_connected;
-                server_closed |= was_connected;
+                server_closed |= was_connected && !stopping; // not our own stop()
             } else if (ev.type == ReceiverEventType::Error) {
                 std::fprintf(stderr, "record: %s\n", message.c_str());
             } else if (ev.type == ReceiverEventType::AvatarAdded) {
@@ -122,6 +122,7 @@ int run_record(int argc, char** argv) {
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
+    stopping = true;
     rx.stop(); // closes the capture
     output_unblocked();
     drain_events(); // a failed close is reported last

@@ -326,12 +326,14 @@ def strace_works():
 
 
 def test_record_stops_without_reading_the_capture_back(tmp_path):
-    strace = strace_works()
+    # Timed without strace (it slows every system call); the re-read is looked for in a run of its own.
     small, small_size, _ = stop_after_sigterm(tmp_path, 1, False)
-    large, large_size, reopened = stop_after_sigterm(tmp_path, 24, strace)
-    print("\nrecord stop after SIGTERM: %.1f ms for %.1f MB, %.1f ms for %.1f MB (ratio %.2f)%s"
-          % (small * 1e3, small_size / 1e6, large * 1e3, large_size / 1e6, large / small,
-             "" if strace else " (strace unavailable: the re-read is not checked)"))
+    large, large_size, _ = stop_after_sigterm(tmp_path, 24, False)
+    print("\nrecord stop after SIGTERM: %.1f ms for %.1f MB, %.1f ms for %.1f MB (ratio %.2f)"
+          % (small * 1e3, small_size / 1e6, large * 1e3, large_size / 1e6, large / small))
+    if not strace_works():
+        pytest.skip("strace unavailable here: the re-read at stop is not checked")
+    _, _, reopened = stop_after_sigterm(tmp_path, 4, True)
     assert not reopened, "record opened its capture for reading at stop"
 
 

@@ -1,5 +1,6 @@
 // Request tracking of the remote-control channel: matching on (Command, Index), stages,
 // timeouts, Notify, and counting of everything that does not fit.
+#include "core/remote/remote_channel.h"
 #include "core/remote/request_tracker.h"
 
 #include <doctest/doctest.h>
@@ -136,4 +137,46 @@ TEST_CASE("tracker: a bounded number of pending requests") {
         REQUIRE(t.add("ZeroPosition", 0) != 0);
     }
     CHECK(t.add("ZeroPosition", 0) == 0);
+}
+
+TEST_CASE("channel: a Notify flood never pushes out the Result; what is dropped is counted") {
+    RemoteChannel ch;
+    RemoteRequest req;
+    req.command = "ZeroPosition";
+    const uint32_t id = ch.request(req, 0);
+    REQUIRE(id != 0);
+    RemoteChannel::Outgoing out;
+    REQUIRE(ch.take_outgoing(out));
+    ch.on_json(reply("Response", "ZeroPosition", id), kMs);
+    for (int i = 0; i < 5000; ++i) {
+        ch.on_json(R"({"Type":"Notify","RecordStarted":{"TakeName":"t"}})", 2 * kMs);
+    }
+    ch.on_json(reply("Result", "ZeroPosition", id, R"(,"Code":0,"Message":"")"), 3 * kMs);
+    std::vector<RemoteStage> stages;
+    size_t notifies = 0;
+    RemoteEvent ev;
+    while (ch.poll(ev)) {
+        if (ev.stage == RemoteStage::Notify) {
+            ++notifies;
+        } else {
+            stages.push_back(ev.stage);
+        }
+    }
+    CHECK(stages == std::vector<RemoteStage>{RemoteStage::Response, RemoteStage::Result});
+    CHECK(notifies == RemoteChannel::kMaxNotifies);
+    CHECK(ch.stats().notifies_dropped == 5000 - RemoteChannel::kMaxNotifies);
+    CHECK(ch.stats().replies_dropped == 0);
+}
+
+TEST_CASE("tracker: a request whose reply was rejected times out saying why") {
+    RequestTracker t(7);
+    const uint32_t a = t.add("ZeroPosition", 0);
+    std::vector<RemoteEvent> ev;
+    t.on_message(R"({"Type":"Result","Command":"ZeroPosition","Index":7,"Index":7,"Code":0})", kMs, ev);
+    t.expire(4000 * kMs, ev);
+    REQUIRE(ev.size() == 1);
+    CHECK(ev[0].id == a);
+    CHECK(ev[0].stage == RemoteStage::NoReply);
+    CHECK(ev[0].message.find("duplicate key") != std::string::npos);
+    CHECK(t.stats().malformed == 1);
 }
