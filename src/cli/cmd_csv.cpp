@@ -105,7 +105,11 @@ int run_csv(int argc, char** argv) {
     if (!live && file.empty()) {
         return args.usage_error("no source: give FILE, HOST:PORT, --udp PORT or --sim");
     }
-    if (std::string why; !out_path.empty() && !output_allowed(out_path, force, {file}, why)) {
+    std::vector<std::string> inputs{file};
+    if (live && cfg.transport == Transport::Simulated && cfg.sim.source != SimSource::Procedural) {
+        inputs.push_back(cfg.sim.path); // --sim --capture FILE / --bvh FILE
+    }
+    if (std::string why; !out_path.empty() && !output_allowed(out_path, force, inputs, why)) {
         print_error("csv", why);
         return kExitError;
     }

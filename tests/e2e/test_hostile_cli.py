@@ -403,5 +403,22 @@ def test_ipv6_addresses_work_like_ipv4_ones(tmp_path):
     data = sink.recv(65536)
     sink.close()
     assert data[:2] == b"\xff\xdd"
+    # record --udp PORT receives IPv6 senders as well as IPv4 ones (one dual-stack socket)
+    for host in ("::1", "127.0.0.1"):
+        fam = socket.AF_INET6 if ":" in host else socket.AF_INET
+        probe = socket.socket(fam, socket.SOCK_DGRAM)
+        probe.bind((host, 0))
+        port = probe.getsockname()[1]
+        probe.close()
+        out = str(tmp_path / ("udp%d.axcap" % fam))
+        rec = subprocess.Popen([CLI, "record", "--udp", str(port), "-o", out, "--frames", "20"],
+                               stderr=subprocess.PIPE)
+        time.sleep(0.5)
+        target = "[%s]:%d" % (host, port) if ":" in host else "%s:%d" % (host, port)
+        res = run("serve", "--udp", target, "--frames", "200", "--rate", "240")
+        assert res.returncode == 0, res.stderr.decode()
+        _, err = rec.communicate(timeout=TIMEOUT)
+        assert rec.returncode == 0, err.decode()
+        assert len(json_lines(run("decode", out))) >= 20
     # "::1:7001" is ambiguous: brackets are required with a port
     assert run("record", "::1:7001", "-o", str(tmp_path / "x.axcap")).returncode == 2

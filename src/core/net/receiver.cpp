@@ -497,7 +497,12 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
         break;
     case Transport::Udp: {
         Endpoint local;
-        if (!resolve_host(config.host.empty() ? "0.0.0.0" : config.host, config.port, local, error) ||
+        if (!resolve_host(config.host.empty() ? "0.0.0.0" : config.host, config.port, local, error)) {
+            return false;
+        }
+        // Every address: IPv6 senders too, on one dual-stack socket where the system has IPv6.
+        const bool any = !local.is_v6 && local.ipv4 == 0;
+        if (!(any && d.udp.open_dual_stack(Socket::Type::Udp)) &&
             !d.udp.open(Socket::Type::Udp, error, local.is_v6)) {
             return false;
         }

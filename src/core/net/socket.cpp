@@ -88,14 +88,24 @@ struct SockAddr {
     sockaddr* get() { return reinterpret_cast<sockaddr*>(&storage); }
 };
 
-SockAddr to_sockaddr(const Endpoint& e) {
+// `v6_socket`: an IPv4 endpoint is written as its v4-mapped IPv6 address (::ffff:a.b.c.d).
+SockAddr to_sockaddr(const Endpoint& e, bool v6_socket = false) {
     SockAddr a;
     std::memset(&a.storage, 0, sizeof a.storage);
-    if (e.is_v6) {
+    if (e.is_v6 || v6_socket) {
         sockaddr_in6* sa = reinterpret_cast<sockaddr_in6*>(&a.storage);
         sa->sin6_family = AF_INET6;
         sa->sin6_port = htons(e.port);
-        std::memcpy(&sa->sin6_addr, e.ipv6, 16);
+        if (e.is_v6) {
+            std::memcpy(&sa->sin6_addr, e.ipv6, 16);
+        } else if (e.ipv4 != 0) { // 0.0.0.0 stays "::", every address of both families
+            uint8_t* b = reinterpret_cast<uint8_t*>(&sa->sin6_addr);
+            b[10] = b[11] = 0xFF;
+            b[12] = uint8_t(e.ipv4 >> 24);
+            b[13] = uint8_t(e.ipv4 >> 16);
+            b[14] = uint8_t(e.ipv4 >> 8);
+            b[15] = uint8_t(e.ipv4);
+        }
         a.size = sizeof(sockaddr_in6);
     } else {
         sockaddr_in* sa = reinterpret_cast<sockaddr_in*>(&a.storage);
@@ -111,6 +121,14 @@ Endpoint from_sockaddr(const sockaddr_storage& storage) {
     Endpoint e;
     if (storage.ss_family == AF_INET6) {
         const sockaddr_in6& sa = reinterpret_cast<const sockaddr_in6&>(storage);
+        const uint8_t* b = reinterpret_cast<const uint8_t*>(&sa.sin6_addr);
+        static const uint8_t kMapped[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0xFF, 0xFF};
+        if (std::memcmp(b, kMapped, 12) == 0) {
+            // An IPv4 peer of a dual-stack socket: the same endpoint as on an IPv4 socket.
+            e.ipv4 = uint32_t(b[12]) << 24 | uint32_t(b[13]) << 16 | uint32_t(b[14]) << 8 | b[15];
+            e.port = ntohs(sa.sin6_port);
+            return e;
+        }
         e.is_v6 = true;
         std::memcpy(e.ipv6, &sa.sin6_addr, 16);
         e.port = ntohs(sa.sin6_port);
@@ -249,6 +267,7 @@ Socket& Socket::operator=(Socket&& other) noexcept {
     if (this != &other) {
         close();
         handle_ = other.handle_;
+        ipv6_ = other.ipv6_;
         other.handle_ = kInvalid;
     }
     return *this;
@@ -278,6 +297,21 @@ bool Socket::open(Type type, std::string* error, bool ipv6) {
     fcntl(s, F_SETFD, FD_CLOEXEC);
 #endif
     handle_ = intptr_t(s);
+    ipv6_ = ipv6;
+    return true;
+}
+
+bool Socket::open_dual_stack(Type type, std::string* error) {
+    if (!open(type, error, true)) {
+        return false;
+    }
+    int off = 0; // Windows defaults to IPv6 only
+    if (setsockopt(native(handle_), IPPROTO_IPV6, IPV6_V6ONLY, reinterpret_cast<const char*>(&off),
+                   sizeof off) != 0) {
+        set_error(error, "dual-stack socket");
+        close();
+        return false;
+    }
     return true;
 }
 
@@ -289,7 +323,7 @@ void Socket::close() {
 }
 
 Socket::ConnectResult Socket::connect(const Endpoint& to, std::string* error) {
-    SockAddr sa = to_sockaddr(to);
+    SockAddr sa = to_sockaddr(to, ipv6_);
     if (::connect(native(handle_), sa.get(), sa.size) == 0) {
         return ConnectResult::Connected;
     }
@@ -320,7 +354,7 @@ bool Socket::finish_connect(std::string* error) {
 }
 
 bool Socket::bind(const Endpoint& local, std::string* error) {
-    SockAddr sa = to_sockaddr(local);
+    SockAddr sa = to_sockaddr(local, ipv6_);
     if (::bind(native(handle_), sa.get(), sa.size) != 0) {
         set_error(error, ("bind " + local.to_string()).c_str());
         return false;
@@ -356,6 +390,7 @@ Socket Socket::accept(Endpoint* peer) {
     fcntl(s, F_SETFD, FD_CLOEXEC);
 #endif
     out.handle_ = intptr_t(s);
+    out.ipv6_ = ipv6_;
     if (peer) {
         *peer = from_sockaddr(sa);
     }
@@ -435,7 +470,7 @@ long Socket::recv_from(void* data, size_t size, Endpoint* from) {
 }
 
 long Socket::send_to(const void* data, size_t size, const Endpoint& to) {
-    SockAddr sa = to_sockaddr(to);
+    SockAddr sa = to_sockaddr(to, ipv6_);
     long n = long(
         ::sendto(native(handle_), static_cast<const char*>(data), int(size), kSendFlags, sa.get(), sa.size));
     if (n >= 0) {

@@ -39,13 +39,16 @@ class Socket {
 
     Socket() = default;
     ~Socket() { close(); }
-    Socket(Socket&& other) noexcept : handle_(other.handle_) { other.handle_ = kInvalid; }
+    Socket(Socket&& other) noexcept : handle_(other.handle_), ipv6_(other.ipv6_) { other.handle_ = kInvalid; }
     Socket& operator=(Socket&& other) noexcept;
     Socket(const Socket&) = delete;
     Socket& operator=(const Socket&) = delete;
 
     // A new non-blocking socket of the family of the endpoints it will be used with.
     bool open(Type type, std::string* error = nullptr, bool ipv6 = false);
+    // An IPv6 socket that also takes IPv4 (dual stack), e.g. to receive UDP from both families on
+    // one port; IPv4 peers read as IPv4 endpoints. False where the system has no IPv6.
+    bool open_dual_stack(Type type, std::string* error = nullptr);
     bool valid() const { return handle_ != kInvalid; }
     void close();
 
@@ -74,6 +77,7 @@ class Socket {
   private:
     static constexpr intptr_t kInvalid = -1;
     intptr_t handle_ = kInvalid;
+    bool ipv6_ = false; // IPv4 endpoints go as v4-mapped addresses (dual stack)
 };
 
 struct PollItem {
