@@ -45,6 +45,7 @@ class SimServer {
     uint16_t udp_port() const;
     int clients() const;
     // TCP clients turned away because max_clients were connected (each told why, then closed).
+    // Any thread; counted on the streaming thread.
     uint64_t clients_refused() const;
     uint64_t batches_sent() const;
     uint64_t bytes_sent() const;
