@@ -4,6 +4,7 @@
 // frame: memory does not grow with the file.
 #include "command.h"
 #include "net_cli.h"
+#include "output_file.h"
 
 #include "core/record/bvh_export.h"
 #include "core/retarget/axis_space.h"
@@ -49,6 +50,8 @@ int run_bvh(int argc, char** argv) {
             "A non-finite value repeats the channel's last finite one.");
     args.single_positional("FILE", "a capture or raw stream file (- for stdin)", file);
     args.text("-o,--output", "OUT.bvh", "the BVH file to write (required)", out_path);
+    bool force = false;
+    args.flag("--force", "overwrite OUT.bvh if it exists (never FILE itself)", force);
     args.integer("--avatar", "N", "this avatar index (default: the first with a BVH frame)", 0, UINT32_MAX,
                  avatar);
     add_order_option(args, "the stream's BVH rotation order (default YXZ)", {&order});
@@ -66,6 +69,10 @@ int run_bvh(int argc, char** argv) {
     }
     if (out_path.empty()) {
         return args.usage_error("no output: give -o OUT.bvh");
+    }
+    if (std::string why; !output_allowed(out_path, force, {file}, why)) {
+        print_error("bvh", why);
+        return kExitError;
     }
     const SkeletonKind kind = skeleton_choice == 1 ? SkeletonKind::AxisNeuron : SkeletonKind::AxisStudio;
     FileFrameReader reader;

@@ -64,6 +64,9 @@ struct Receiver::Impl {
     std::atomic<bool> connected{false};
     std::atomic<uint16_t> bound_port{0};
     std::atomic<bool> capture_failed{false};
+    // Frames whose bytes are all in the capture: counted as they are written, so the owner never
+    // has to read the file back to know what it holds.
+    std::atomic<uint64_t> capture_frames{0};
 
     Socket udp; // bound in start(), used by the thread
     std::unique_ptr<Simulator> sim;
@@ -159,10 +162,20 @@ struct Receiver::Impl {
     }
 
     void on_bytes(Framer& framer, const uint8_t* data, size_t size, int64_t now, uint32_t ip, uint16_t port) {
+        bool written = false;
         if (capture.is_open()) {
-            capture_checked(capture.write(now, ip, port, data, size), now);
+            written = capture.write(now, ip, port, data, size);
+            capture_checked(written, now);
         }
+        const uint64_t before = framer.stats().frames;
         pipeline.feed(framer, data, size, now);
+        if (written) {
+            // A frame completed by these bytes has all its bytes in the file (earlier chunks of it
+            // were written too, or the capture would have failed before).
+            capture_frames.store(capture_frames.load(std::memory_order_relaxed) + framer.stats().frames -
+                                     before,
+                                 std::memory_order_relaxed);
+        }
     }
 
     void report_error(const std::string& text, int64_t now) {
@@ -201,7 +214,8 @@ void Receiver::Impl::run_tcp() {
     Socket sock;
     int64_t retry_at = 0, deadline = 0, last_rx = 0;
     int backoff = std::max(1, cfg.reconnect_min_ms);
-    const std::string target = cfg.host + ":" + std::to_string(cfg.port);
+    const std::string target = (cfg.host.find(':') != std::string::npos ? "[" + cfg.host + "]" : cfg.host) +
+                               ":" + std::to_string(cfg.port);
 
     auto fail = [&](const std::string& why, int64_t now) {
         sock.close();
@@ -240,7 +254,8 @@ void Receiver::Impl::run_tcp() {
         if (state == State::Idle && now >= retry_at) {
             Endpoint ep;
             std::string error;
-            if (!resolve_ipv4(cfg.host, cfg.port, ep, &error) || !sock.open(Socket::Type::Tcp, &error)) {
+            if (!resolve_host(cfg.host, cfg.port, ep, &error) ||
+                !sock.open(Socket::Type::Tcp, &error, ep.is_v6)) {
                 fail(error, now);
             } else {
                 sock.set_receive_buffer(1 << 20);
@@ -482,8 +497,13 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
         break;
     case Transport::Udp: {
         Endpoint local;
-        if (!resolve_ipv4(config.host.empty() ? "0.0.0.0" : config.host, config.port, local, error) ||
-            !d.udp.open(Socket::Type::Udp, error)) {
+        if (!resolve_host(config.host.empty() ? "0.0.0.0" : config.host, config.port, local, error)) {
+            return false;
+        }
+        // Every address: IPv6 senders too, on one dual-stack socket where the system has IPv6.
+        const bool any = !local.is_v6 && local.ipv4 == 0;
+        if (!(any && d.udp.open_dual_stack(Socket::Type::Udp)) &&
+            !d.udp.open(Socket::Type::Udp, error, local.is_v6)) {
             return false;
         }
         d.udp.set_receive_buffer(8 << 20);
@@ -495,7 +515,7 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
         d.senders.clear();
         d.senders.set_remote_sink(&RemoteChannel::sink, &d.remote);
         if (!config.command_host.empty() &&
-            !resolve_ipv4(config.command_host, config.command_port, d.command_to, error)) {
+            !resolve_host(config.command_host, config.command_port, d.command_to, error)) {
             d.udp.close();
             return false;
         }
@@ -523,6 +543,7 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
     }
     d.last_tick_ns = 0;
     d.capture_failed.store(false);
+    d.capture_frames.store(0);
     // UDP is bound and the simulator open: they are "connected" from here on.
     d.connected.store(config.transport != Transport::Tcp);
     d.running.store(true);
@@ -554,6 +575,9 @@ bool Receiver::running() const {
 }
 bool Receiver::capture_failed() const {
     return impl_->capture_failed.load();
+}
+uint64_t Receiver::capture_frames() const {
+    return impl_->capture_frames.load();
 }
 bool Receiver::connected() const {
     return impl_->connected.load();

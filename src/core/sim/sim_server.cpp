@@ -44,7 +44,7 @@ struct SimServer::Impl {
     std::atomic<uint16_t> port{0}, udp_local_port{0};
     RemoteMessageReader udp_commands;
     std::atomic<int> client_count{0};
-    std::atomic<uint64_t> batches{0}, bytes{0};
+    std::atomic<uint64_t> batches{0}, bytes{0}, refused{0};
     std::mutex done_mutex;
     std::condition_variable done_cv;
     bool done = false;
@@ -111,6 +111,19 @@ struct SimServer::Impl {
         }
     }
 
+    // Tells a client over the limit why it is closed at once (a Notify message it can print),
+    // instead of a silent close that reads as "no frames yet".
+    void refuse(Socket& s) {
+        const std::string json =
+            "{\"Type\":\"Notify\",\"ServerFull\":{\"MaxClients\":" + std::to_string(cfg.max_clients) +
+            "},\"Message\":\"the server takes at most " + std::to_string(cfg.max_clients) + " clients\"}";
+        std::vector<uint8_t> message;
+        if (encode_remote_message(json, message)) {
+            s.send(message.data(), message.size()); // a fresh socket's buffer holds it; best effort
+        }
+        refused.fetch_add(1);
+    }
+
     void accept_clients() {
         for (;;) {
             Socket s = listener.accept();
@@ -118,6 +131,7 @@ struct SimServer::Impl {
                 return;
             }
             if (int(clients.size()) >= cfg.max_clients) {
+                refuse(s);
                 continue; // closes it
             }
             s.set_no_delay(true);
@@ -329,8 +343,8 @@ bool SimServer::start(const SimServerConfig& config, std::string* error) {
     d.udp.close();
     if (config.tcp) {
         Endpoint local;
-        if (!resolve_ipv4(config.tcp_host, config.tcp_port, local, error) ||
-            !d.listener.open(Socket::Type::Tcp, error)) {
+        if (!resolve_host(config.tcp_host, config.tcp_port, local, error) ||
+            !d.listener.open(Socket::Type::Tcp, error, local.is_v6)) {
             return false;
         }
         d.listener.set_reuse_address(true);
@@ -341,14 +355,20 @@ bool SimServer::start(const SimServerConfig& config, std::string* error) {
         d.port.store(d.listener.local_endpoint().port);
     }
     if (config.udp) {
-        if (!resolve_ipv4(config.udp_host, config.udp_port, d.udp_to, error) ||
-            !d.udp.open(Socket::Type::Udp, error)) {
+        if (!resolve_host(config.udp_host, config.udp_port, d.udp_to, error) ||
+            !d.udp.open(Socket::Type::Udp, error, d.udp_to.is_v6)) {
             d.listener.close();
             return false;
         }
         d.udp.set_send_buffer(4 << 20);
         Endpoint local;
-        if (!resolve_ipv4(config.tcp_host, 0, local, error) || !d.udp.bind(local, error)) {
+        // The command port listens on tcp_host, in the destination's family (its loopback when
+        // tcp_host is the other family's, e.g. the default 127.0.0.1 with a [::1] destination).
+        const bool ok = resolve_host(config.tcp_host, 0, local, error);
+        if (ok && local.is_v6 != d.udp_to.is_v6) {
+            resolve_host(d.udp_to.is_v6 ? "::1" : "127.0.0.1", 0, local, error);
+        }
+        if (!ok || !d.udp.bind(local, error)) {
             d.udp.close();
             d.listener.close();
             return false;
@@ -392,6 +412,10 @@ uint16_t SimServer::tcp_port() const {
 uint16_t SimServer::udp_port() const {
     return impl_->udp_local_port.load();
 }
+uint64_t SimServer::clients_refused() const {
+    return impl_->refused.load();
+}
+
 int SimServer::clients() const {
     return impl_->client_count.load();
 }
