@@ -117,7 +117,11 @@ bool CaptureWriter::open(const std::string& path, CaptureTransport transport, st
     }
     if (!buffer_) {
         buffer_.reset(new uint8_t[kBufferSize]);
+        marks_.reset(new Mark[kMaxMarks]);
     }
+    written_ = 0;
+    mark_head_ = mark_count_ = 0;
+    durable_mark_ = 0;
     uint8_t h[kCaptureHeaderSize] = {};
     std::memcpy(h, kCaptureMagic, sizeof kCaptureMagic);
     put_u16(h + 8, kCaptureVersion);
@@ -161,8 +165,33 @@ bool CaptureWriter::write_out(const uint8_t* data, size_t size) {
         }
         data += w;
         size -= size_t(w);
+        written_ += uint64_t(w);
+        retire_marks();
     }
     return true;
+}
+
+void CaptureWriter::retire_marks() {
+    while (mark_count_ > 0 && marks_[mark_head_].end <= written_) {
+        durable_mark_ = marks_[mark_head_].value;
+        mark_head_ = (mark_head_ + 1) % kMaxMarks;
+        --mark_count_;
+    }
+}
+
+void CaptureWriter::mark(uint64_t value) {
+    if (fd_ < 0 || failed_) {
+        return;
+    }
+    if (buffered_ == 0) { // everything is with the OS already
+        durable_mark_ = value;
+        return;
+    }
+    if (mark_count_ == kMaxMarks && !flush()) {
+        return;
+    }
+    marks_[(mark_head_ + mark_count_) % kMaxMarks] = Mark{written_ + buffered_, value};
+    ++mark_count_;
 }
 
 bool CaptureWriter::put(const uint8_t* data, size_t size) {

@@ -89,8 +89,20 @@ class CaptureWriter {
     const std::string& error() const { return error_; }
     uint64_t chunks() const { return chunks_; }
     uint64_t bytes() const { return bytes_; }
+    // Ties `value` (say, the frames complete so far) to everything written up to now. durable_mark()
+    // is the last value all of whose bytes reached the OS: buffered bytes that a failing flush (a full
+    // disk) never wrote do not count. Never allocates; a full set of pending marks flushes first.
+    void mark(uint64_t value);
+    uint64_t durable_mark() const { return durable_mark_; }
 
   private:
+    static constexpr size_t kMaxMarks = 1024;
+    struct Mark {
+        uint64_t end = 0; // file offset just past the marked bytes
+        uint64_t value = 0;
+    };
+    void retire_marks();
+
     bool put(const uint8_t* data, size_t size);
     bool write_out(const uint8_t* data, size_t size);
     bool record(uint8_t type, int64_t time_ns, uint32_t ipv4, uint16_t port, const uint8_t* data, uint32_t n);
@@ -102,6 +114,10 @@ class CaptureWriter {
     std::string path_, error_;
     int64_t origin_ns_ = -1, last_flush_ns_ = 0;
     uint64_t chunks_ = 0, bytes_ = 0;
+    uint64_t written_ = 0; // bytes the OS accepted
+    std::unique_ptr<Mark[]> marks_;
+    size_t mark_head_ = 0, mark_count_ = 0;
+    uint64_t durable_mark_ = 0;
     bool failed_ = false, dirty_ = false, exists_ = false;
 };
 

@@ -67,6 +67,7 @@ struct Receiver::Impl {
     // Frames whose bytes are all in the capture: counted as they are written, so the owner never
     // has to read the file back to know what it holds.
     std::atomic<uint64_t> capture_frames{0};
+    uint64_t capture_marked = 0; // thread only: frames complete in what was handed to the capture
 
     Socket udp; // bound in start(), used by the thread
     std::unique_ptr<Simulator> sim;
@@ -150,6 +151,7 @@ struct Receiver::Impl {
             pipeline.set_thread_cpu_ns(thread_cpu_ns());
             pipeline.tick(now);
             capture_checked(capture.flush_if_due(now), now);
+            capture_frames.store(capture.durable_mark(), std::memory_order_relaxed);
             remote.tick(now);
         }
     }
@@ -170,11 +172,11 @@ struct Receiver::Impl {
         const uint64_t before = framer.stats().frames;
         pipeline.feed(framer, data, size, now);
         if (written) {
-            // A frame completed by these bytes has all its bytes in the file (earlier chunks of it
-            // were written too, or the capture would have failed before).
-            capture_frames.store(capture_frames.load(std::memory_order_relaxed) + framer.stats().frames -
-                                     before,
-                                 std::memory_order_relaxed);
+            // A frame completed by these bytes is in the file once these bytes reach the OS (earlier
+            // chunks of it were written too, or the capture would have failed before).
+            capture_marked += framer.stats().frames - before;
+            capture.mark(capture_marked);
+            capture_frames.store(capture.durable_mark(), std::memory_order_relaxed);
         }
     }
 
@@ -205,6 +207,7 @@ struct Receiver::Impl {
         pipeline.publish_totals();
         if (capture.is_open()) {
             capture_checked(capture.close(), monotonic_ns());
+            capture_frames.store(capture.durable_mark(), std::memory_order_relaxed);
         }
     }
 };
@@ -544,6 +547,7 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
     d.last_tick_ns = 0;
     d.capture_failed.store(false);
     d.capture_frames.store(0);
+    d.capture_marked = 0;
     // UDP is bound and the simulator open: they are "connected" from here on.
     d.connected.store(config.transport != Transport::Tcp);
     d.running.store(true);
