@@ -1,5 +1,7 @@
 #include "frame_pipeline.h"
 
+#include "core/relay/relay_outbox.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -347,6 +349,9 @@ void FramePipeline::handle(const RawFrame& raw, int64_t now_ns) {
             pose_skeleton_ = *fresh; // copied only when the reader side published a new one
         }
         publish_posed(slot->bvh, f.bvh, info, pose_skeleton_, options_.rigs.get());
+        if (options_.relay) {
+            options_.relay->publish(f.bvh);
+        }
         break;
     case FrameKind::Calc:
         publish_frame(slot->calc, f.calc, info);

@@ -23,6 +23,10 @@
 
 namespace axis {
 
+namespace relay {
+class RelayOutbox;
+}
+
 struct PipelineOptions {
     int max_avatars = 32;
     int stale_timeout_ms = 1000;
@@ -30,6 +34,8 @@ struct PipelineOptions {
     size_t event_capacity = 256;
     // Rigs retargeted on the writer thread from each BVH frame's pose (nullptr: none).
     std::shared_ptr<RigTable> rigs;
+    // A stage's relay: every BVH frame also becomes a pose packet there (nullptr: none).
+    std::shared_ptr<relay::RelayOutbox> relay;
 };
 
 class FramePipeline {

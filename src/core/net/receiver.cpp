@@ -5,6 +5,8 @@
 #include "core/net/rig_table.h"
 #include "core/net/sender_table.h"
 #include "core/net/socket.h"
+#include "core/protocol/encoder.h"
+#include "core/relay/relay_outbox.h"
 #include "core/remote/remote_channel.h"
 #include "core/remote/remote_message.h"
 #include "core/sim/sim_commands.h"
@@ -47,6 +49,7 @@ CaptureTransport capture_transport(Transport t) {
     case Transport::Udp:
         return CaptureTransport::Udp;
     case Transport::Simulated:
+    case Transport::Relay: // rebuilt frames, like a simulator's
         return CaptureTransport::Simulated;
     }
     return CaptureTransport::Unknown;
@@ -83,6 +86,10 @@ struct Receiver::Impl {
     std::unique_ptr<SimCommands> sim_commands; // Simulated: answers like Axis Studio
     RemoteMessageReader sim_command_reader;
     std::vector<uint8_t> sim_replies;
+
+    relay::RelayInbox relay_in;            // Relay: packets from the main thread
+    std::unique_ptr<BvhFrame> relay_frame; // Relay: the frame rebuilt from a pose packet
+    std::vector<uint8_t> relay_bytes;      // ...and its wire bytes, which take the socket path's route
 
     // TCP: queue what the main thread asked for and push it into the socket. Without a
     // connection the requests fail at once (while connecting they wait).
@@ -175,6 +182,7 @@ struct Receiver::Impl {
     void run_tcp();
     void run_udp();
     void run_sim();
+    void run_relay();
     void run() {
         switch (cfg.transport) {
         case Transport::Tcp:
@@ -185,6 +193,9 @@ struct Receiver::Impl {
             break;
         case Transport::Simulated:
             run_sim();
+            break;
+        case Transport::Relay:
+            run_relay();
             break;
         }
         connected.store(false);
@@ -421,6 +432,43 @@ void Receiver::Impl::run_sim() {
     }
 }
 
+void Receiver::Impl::run_relay() {
+    bool had_roster = false;
+    while (!stop_requested.load(std::memory_order_acquire)) {
+        PollItem item;
+        item.socket = &wake.socket();
+        item.want_read = true;
+        poll_sockets(&item, 1, kMaxPollMs);
+        if (item.readable) {
+            wake.drain();
+        }
+        int64_t now = monotonic_ns();
+        // Bounded per wake-up like the socket reads; the ring itself bounds what can be waiting.
+        for (int i = 0; i < 1024 && !stop_requested.load(std::memory_order_relaxed); ++i) {
+            if (!relay_in.next(cfg.rotation_order, *relay_frame)) {
+                break;
+            }
+            if (!had_roster) {
+                had_roster = true;
+                connected.store(true);
+                pipeline.count_connect();
+                pipeline.post_event(ReceiverEventType::Connected, "relay", now);
+            }
+            // Re-encoded into the bytes Axis would send: framer, decoder, mailboxes, stats, record
+            // queue, rigs and the relay outbox see exactly what a socket would have given them.
+            relay_bytes.clear();
+            encode_bvh(*relay_frame, relay_bytes);
+            now = monotonic_ns();
+            on_bytes(stream_framer, relay_bytes.data(), relay_bytes.size(), now, 0, 0);
+        }
+        tick(now);
+    }
+    if (had_roster) {
+        pipeline.count_disconnect();
+        pipeline.post_event(ReceiverEventType::Disconnected, "stopped", monotonic_ns());
+    }
+}
+
 Receiver::Receiver() : impl_(new Impl) {}
 
 Receiver::~Receiver() {
@@ -453,6 +501,7 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
     po.record_frames = config.enable_record_queue ? size_t(std::max(1, config.record_queue_capacity)) : 0;
     po.event_capacity = size_t(std::max(8, config.event_queue_capacity));
     po.rigs = config.rigs;
+    po.relay = config.relay_out;
     if (po.rigs) {
         po.rigs->restart_writer(); // no writer runs now
     }
@@ -515,6 +564,13 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
         d.sim_commands->configure(config.sim.commands, d.sim.get(), CaptureTransport::Simulated);
         d.sim_command_reader.reset();
         break;
+    case Transport::Relay:
+        d.relay_in.reset(config.relay_authority);
+        if (!d.relay_frame) {
+            d.relay_frame.reset(new BvhFrame);
+        }
+        d.relay_bytes.reserve(2048);
+        break;
     }
     if (!config.capture_path.empty() &&
         !d.capture.open(config.capture_path, capture_transport(config.transport), error)) {
@@ -524,7 +580,7 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
     d.last_tick_ns = 0;
     d.capture_failed.store(false);
     // UDP is bound and the simulator open: they are "connected" from here on.
-    d.connected.store(config.transport != Transport::Tcp);
+    d.connected.store(config.transport != Transport::Tcp && config.transport != Transport::Relay);
     d.running.store(true);
     d.thread = std::thread([&d] {
         d.run();
@@ -607,6 +663,20 @@ size_t Receiver::recorded_pending() const {
 }
 ReceiverStats Receiver::stats() const {
     return impl_->pipeline.stats();
+}
+
+void Receiver::push_relay_packet(int64_t sender, const uint8_t* data, size_t size) {
+    Impl& d = *impl_;
+    if (d.cfg.transport != Transport::Relay || !d.running.load(std::memory_order_acquire)) {
+        return;
+    }
+    if (d.relay_in.push(sender, data, size)) {
+        d.wake.signal();
+    }
+}
+
+relay::InboxStats Receiver::relay_stats() const {
+    return impl_->relay_in.stats();
 }
 
 uint32_t Receiver::send_command(const RemoteRequest& request) {

@@ -30,6 +30,7 @@
 #include "core/net/receiver_config.h"
 #include "core/net/receiver_event.h"
 #include "core/protocol/decoder.h"
+#include "core/relay/relay_inbox.h"
 #include "core/remote/request_tracker.h"
 
 #include <memory>
@@ -91,6 +92,13 @@ class Receiver {
     size_t recorded_pending() const;
 
     ReceiverStats stats() const;
+
+    // Transport::Relay, from one thread (Godot's main thread, SceneMultiplayer.peer_packet): one
+    // packet from multiplayer peer `sender`. Never blocks: a packet that cannot be queued is
+    // counted and dropped. Packets of peers other than relay_authority are counted and ignored.
+    void push_relay_packet(int64_t sender, const uint8_t* data, size_t size);
+    // Any thread: what push_relay_packet accepted, rebuilt and dropped this session.
+    relay::InboxStats relay_stats() const;
 
     // Remote control (protocol.md §14): queues a command for Axis Studio (any thread, never
     // blocks) and returns its request Index; its replies, timeouts and Notify messages come

@@ -1,6 +1,7 @@
 // How a Receiver gets its bytes. Plain data; copy it into Receiver::start().
 #pragma once
 
+#include "core/protocol/rotation_order.h"
 #include "core/sim/simulator_config.h"
 
 #include <cstdint>
@@ -10,11 +11,15 @@
 namespace axis {
 
 class RigTable;
+namespace relay {
+class RelayOutbox;
+}
 
 enum class Transport : uint8_t {
     Tcp,       // connect to Axis Studio's BVH / Calc broadcast server (host:port)
     Udp,       // bind host:port locally and take datagrams from any sender
     Simulated, // no socket: an in-process Simulator feeds the same framer pipeline
+    Relay,     // no socket: a stage's relay packets, handed over by Receiver::push_relay_packet
 };
 
 struct ReceiverConfig {
@@ -53,6 +58,13 @@ struct ReceiverConfig {
     // Rigs the network thread retargets onto, right after decoding each BVH frame's pose onto the
     // skeleton set with set_pose_skeleton (net/rig_table.h). Shared so that it can outlive a session.
     std::shared_ptr<RigTable> rigs;
+
+    // Relay (core/relay, docs/protocol.md §8). Transport::Relay: only packets of this peer count
+    // (1: the multiplayer server), and rebuilt frames carry their Euler angles in `rotation_order`.
+    int64_t relay_authority = 1;
+    RotationOrder rotation_order = kDefaultRotationOrder;
+    // Any transport: every BVH frame is also turned into a pose packet here, for a stage to send on.
+    std::shared_ptr<relay::RelayOutbox> relay_out;
 };
 
 } // namespace axis
