@@ -6,6 +6,9 @@ extends Node3D
 ## saved in main.tscn: the mannequin scenes, each with an AxisMocapModifier3D and a MocapSkeleton
 ## .tres (click a modifier to see its mapping table), the receiver, the recorder and the player.
 ## The selected performer's hips leave a trail, and its timecode shows at the top right.
+## Several machines (user args after `--`): `--stage` also serves the performers to viewers over
+## ENet (port relay_port, `--relay-port=N`); `--viewer HOST` shows a stage's performers instead of
+## connecting to Axis Studio (docs/user_guide.md, "Several machines").
 
 const Mannequin := preload("res://mannequin/mannequin.gd")
 
@@ -14,6 +17,8 @@ const Mannequin := preload("res://mannequin/mannequin.gd")
 @export var fallback_seconds := 1.0
 @export var simulator_avatars := 3
 @export var take_library_path := "user://demo_takes.res"
+@export var relay_port := 7010
+@export var relay_max_viewers := 32
 
 @onready var receiver: AxisMocapReceiver = $AxisMocapReceiver
 @onready var performers: Array[Mannequin] = [$Performer0, $Performer1, $Performer2]
@@ -35,6 +40,8 @@ var fell_back := false
 var last_take := ""
 var _start_msec := 0
 var _take_counter := 0
+var _stage := false
+var _viewer_host := ""
 # --self-check: run, then print one "AXIS_DEMO_CHECK {json}" line with what happened and quit
 # (tests/godot/tests/test_demo_project.gd reads it).
 var _self_check := false
@@ -44,18 +51,60 @@ const SELF_CHECK_TIMEOUT_MSEC := 15000
 
 
 func _ready() -> void:
-	for arg in OS.get_cmdline_user_args():
+	var args := OS.get_cmdline_user_args()
+	for i in args.size():
+		var arg := args[i]
 		if arg.begins_with("--port="):
 			live_port = int(arg.trim_prefix("--port="))
+		elif arg.begins_with("--relay-port="):
+			relay_port = int(arg.trim_prefix("--relay-port="))
+		elif arg == "--stage":
+			_stage = true
+		elif arg == "--viewer" and i + 1 < args.size():
+			_viewer_host = args[i + 1]
+		elif arg.begins_with("--viewer="):
+			_viewer_host = arg.trim_prefix("--viewer=")
 		elif arg == "--self-check":
 			_self_check = true
 	note_label.visible = false
+	if not _viewer_host.is_empty():
+		_start_viewer()
+		return
+	if _stage:
+		_start_stage()
 	# The receiver autostarts with the scene's settings; restart it with ours.
 	receiver.stop()
 	receiver.simulate = false
 	receiver.host = live_host
 	receiver.port = live_port
 	receiver.start()
+	_start_msec = Time.get_ticks_msec()
+	_select_avatar(0)
+
+
+## Stage: an ENet server for the viewers; the receiver relays every performer to them.
+func _start_stage() -> void:
+	var peer := ENetMultiplayerPeer.new()
+	var error := peer.create_server(relay_port, relay_max_viewers)
+	if error != OK:
+		push_warning("Cannot serve viewers on UDP port %d (error %d)." % [relay_port, error])
+		return
+	multiplayer.multiplayer_peer = peer
+	receiver.relay_to_multiplayer = true
+
+
+## Viewer: the performers of the stage at `_viewer_host`, through the multiplayer peer.
+func _start_viewer() -> void:
+	var peer := ENetMultiplayerPeer.new()
+	var error := peer.create_client(_viewer_host, relay_port)
+	if error != OK:
+		push_warning("Cannot reach the stage at %s:%d (error %d)." % [_viewer_host, relay_port, error])
+	multiplayer.multiplayer_peer = peer
+	receiver.stop()
+	receiver.simulate = false
+	receiver.transport = AxisMocapReceiver.TRANSPORT_MULTIPLAYER
+	receiver.start()
+	fell_back = true # a viewer never falls back to the simulator
 	_start_msec = Time.get_ticks_msec()
 	_select_avatar(0)
 
@@ -183,12 +232,17 @@ func hud_text() -> String:
 	var lines := PackedStringArray()
 	var state := "stopped"
 	if receiver.is_running():
-		if receiver.simulate:
+		if receiver.transport == AxisMocapReceiver.TRANSPORT_MULTIPLAYER and not receiver.simulate:
+			state = "viewer of the stage at %s:%d%s" % [_viewer_host, relay_port,
+					"" if receiver.is_source_connected() else " (waiting for its roster)"]
+		elif receiver.simulate:
 			state = "built-in simulator"
 		elif receiver.is_source_connected():
 			state = "live from %s:%d" % [receiver.host, receiver.port]
 		else:
 			state = "waiting for %s:%d" % [receiver.host, receiver.port]
+	if _stage and receiver.relay_to_multiplayer:
+		state += "; stage for %d viewer(s) on UDP %d" % [multiplayer.get_peers().size(), relay_port]
 	lines.append("Axis Mocap demo: %s   (%d fps)" % [state, Engine.get_frames_per_second()])
 	var avatars := receiver.get_avatars()
 	if avatars.is_empty():

@@ -252,6 +252,12 @@
 		<member name="publish_xr_trackers" type="bool" setter="set_publish_xr_trackers" getter="get_publish_xr_trackers" default="true">
 			If [code]true[/code], every avatar is also published on the [XRServer] as an [XRBodyTracker] and two [XRHandTracker]s while it is active, so that [XRBodyModifier3D], [XRHandModifier3D], [XRNode3D] and tools that take body trackers can use it. The trackers are added when the avatar appears and removed when it is lost or the receiver stops. Each stream frame updates them once, on the main thread; [member XRBodyTracker.has_tracking_data] turns [code]false[/code] when no frame came for half the [member stale_timeout]. Joints follow the Godot humanoid convention of [SkeletonProfileHumanoid]; the body tracker's [code]"default"[/code] pose is the hips on the floor, each hand tracker's is its palm. The conversion is described in [code]docs/xr_trackers.md[/code].
 		</member>
+		<member name="relay_channel" type="int" setter="set_relay_channel" getter="get_relay_channel" default="0">
+			The [MultiplayerPeer] channel the relay sends on ([member relay_to_multiplayer]). 0 uses the peer's default channels; another channel must exist on the peer (for ENet, [code]channel_count[/code] of [method ENetMultiplayerPeer.create_server]).
+		</member>
+		<member name="relay_to_multiplayer" type="bool" setter="set_relay_to_multiplayer" getter="get_relay_to_multiplayer" default="false">
+			If [code]true[/code], this receiver is a stage: while the tree's [SceneMultiplayer] is a server, every performer is sent to every connected peer, one pose packet per stream frame (300 bytes for 59 joints: the hips position in 0.1 mm steps and every rotation within 0.04°, docs/protocol.md §8) with [method SceneMultiplayer.send_bytes] on an unreliable-ordered channel, and the roster (names, skeleton, bone offsets, rate) reliably whenever it changes and to every peer that connects. The packets are encoded on the network thread; the main thread only sends them. Viewers set [member transport] to [constant TRANSPORT_MULTIPLAYER]. Changing it while running restarts.
+		</member>
 		<member name="reconnect_interval" type="float" setter="set_reconnect_interval" getter="get_reconnect_interval" default="0.5">
 			Longest wait in seconds between two connection attempts; retries start faster and back off up to this.
 		</member>
@@ -283,7 +289,7 @@
 			Start of the XR tracker names: the body tracker of avatar [code]chr00[/code] is [code]&lt;prefix&gt;/chr00[/code], its hands [code]&lt;prefix&gt;/chr00/left_hand[/code] and [code]&lt;prefix&gt;/chr00/right_hand[/code] (an avatar without a name is [code]avatar&lt;index&gt;[/code]). When another tracker already has the name, for example the same performer through a second receiver, [code]_2[/code], [code]_3[/code], ... is appended, so names never collide; give each receiver its own prefix to make the names predictable. [method get_xr_tracker_name] returns the name in use.
 		</member>
 		<member name="transport" type="int" setter="set_transport" getter="get_transport" enum="AxisMocapReceiver.Transport" default="0">
-			Connect to Axis Studio over TCP, or receive its UDP datagrams. Changing it while running reconnects.
+			Connect to Axis Studio over TCP, receive its UDP datagrams, or take a stage's performers over the tree's multiplayer peer ([constant TRANSPORT_MULTIPLAYER]). Changing it while running reconnects.
 		</member>
 	</members>
 	<signals>
@@ -359,6 +365,9 @@
 		</constant>
 		<constant name="TRANSPORT_UDP" value="1" enum="Transport">
 			Bind a UDP port and take the datagrams Axis Studio sends to it.
+		</constant>
+		<constant name="TRANSPORT_MULTIPLAYER" value="2" enum="Transport">
+			A viewer of a stage's relay ([member relay_to_multiplayer]): the packets [signal SceneMultiplayer.peer_packet] delivers from the multiplayer server (peer 1), and only those, become frames that take the same route as a socket's, so modifiers, recorders, XR trackers and [method get_stats] work unchanged (the props and foot grounding of generation C frames are not relayed yet). Set the tree's [member MultiplayerAPI.multiplayer_peer] to a client ([ENetMultiplayerPeer], [WebSocketMultiplayerPeer], ...) set [member skeleton_kind] as on the stage and leave [member simulate] off; [member host] and [member port] are not used. The node must be in the tree when it starts. [member rotation_order] may differ from the stage's.
 		</constant>
 		<constant name="ROTATION_ORDER_XYZ" value="0" enum="RotationOrder">
 			Channels X, Y, Z.

@@ -154,8 +154,10 @@ bool AxisMocapReceiver::start() {
         return true;
     }
     axis::ReceiverConfig config;
-    config.transport = simulate ? axis::Transport::Simulated
-                                : (transport == TRANSPORT_UDP ? axis::Transport::Udp : axis::Transport::Tcp);
+    config.transport = simulate                       ? axis::Transport::Simulated
+                       : transport == TRANSPORT_UDP   ? axis::Transport::Udp
+                       : uses_multiplayer_transport() ? axis::Transport::Relay
+                                                      : axis::Transport::Tcp;
     config.host = axis_godot::to_std(host);
     config.port = uint16_t(port);
     const int interval_ms = int(std::lround(reconnect_interval * 1000.0));
@@ -172,6 +174,7 @@ bool AxisMocapReceiver::start() {
                       : simulator_packets == SIMULATOR_PACKETS_BVH_STRING ? axis::SimPacketKind::String
                                                                           : axis::SimPacketKind::BvhB;
     apply_remote_config(config);
+    apply_relay_config(config);
     config.sim.with_calc = simulator_packets == SIMULATOR_PACKETS_BVH_AND_CALC;
 
     // A fresh core receiver per start: avatars, mailboxes and stats describe this session only.
@@ -188,6 +191,7 @@ bool AxisMocapReceiver::start() {
         emit_signal(AXIS_NAME(error_occurred), message);
         return false;
     }
+    connect_relay_signals(true);
     set_process(true);
     return true;
 }
@@ -202,6 +206,7 @@ void AxisMocapReceiver::stop() {
         return;
     }
     receiver->stop();
+    connect_relay_signals(false);
     // Events queued before the join (the final Disconnected, lost avatars) still reach the signals.
     if (is_inside_tree()) {
         drain_events();
@@ -233,6 +238,7 @@ void AxisMocapReceiver::_notification(int p_what) {
         drain_events();
         // Keeps the record queue short whether or not anybody records; fills the BVH and Calc taps.
         drain_record_queue();
+        publish_relay();
         report_calc_tap_overflows();
         if (publish_xr_trackers) {
             // Half the stale timeout: the trackers say "no data" before the avatar is dropped.
@@ -407,6 +413,7 @@ Dictionary AxisMocapReceiver::get_stats() const {
     result["pose_decodes"] = int64_t(feed.decode_count());
     result["main_thread_pose_decodes"] = int64_t(feed.local_decode_count());
     result["receive_thread_retargets"] = int64_t(rigs->runs());
+    relay_stats(result);
     return result;
 }
 
@@ -448,7 +455,7 @@ void AxisMocapReceiver::_bind_methods() {
 
     AXIS_BIND_PROPERTY(STRING, host, "host");
     AXIS_BIND_PROPERTY_RANGE(INT, port, "port", "0,65535");
-    AXIS_BIND_PROPERTY_ENUM(transport, "transport", "TCP,UDP");
+    AXIS_BIND_PROPERTY_ENUM(transport, "transport", "TCP,UDP,Multiplayer");
     AXIS_BIND_PROPERTY(BOOL, autostart, "enabled");
     AXIS_BIND_PROPERTY_RANGE(FLOAT, reconnect_interval, "seconds", "0.02,10,0.01,suffix:s");
     AXIS_BIND_PROPERTY_RANGE(FLOAT, stale_timeout, "seconds", "0.05,30,0.01,suffix:s");
@@ -468,6 +475,7 @@ void AxisMocapReceiver::_bind_methods() {
 
     bind_remote_methods();
     bind_calc_methods();
+    bind_relay_methods();
     AXIS_ADD_SIGNAL(connected);
     AXIS_ADD_SIGNAL(disconnected, AXIS_ARG(STRING, "reason"));
     AXIS_ADD_SIGNAL(avatar_added, AXIS_ARG(INT, "index"), AXIS_ARG(STRING, "name"));
@@ -475,7 +483,7 @@ void AxisMocapReceiver::_bind_methods() {
     AXIS_ADD_SIGNAL(calc_frame_received, AXIS_ARG(INT, "index"));
     AXIS_ADD_SIGNAL(error_occurred, AXIS_ARG(STRING, "message"));
 
-    AXIS_BIND_ENUM_CONSTANTS(TRANSPORT_TCP, TRANSPORT_UDP);
+    AXIS_BIND_ENUM_CONSTANTS(TRANSPORT_TCP, TRANSPORT_UDP, TRANSPORT_MULTIPLAYER);
     AXIS_BIND_ENUM_CONSTANTS(ROTATION_ORDER_XYZ, ROTATION_ORDER_XZY, ROTATION_ORDER_YXZ, ROTATION_ORDER_YZX,
                              ROTATION_ORDER_ZXY, ROTATION_ORDER_ZYX);
     AXIS_BIND_ENUM_CONSTANTS(SKELETON_AXIS_STUDIO, SKELETON_AXIS_NEURON);

@@ -7,12 +7,14 @@
 #include "core/net/calc_taps.h"
 #include "core/net/receiver.h"
 #include "core/net/rig_table.h"
+#include "core/relay/relay_outbox.h"
 #include "core/retarget/performer_feed.h"
 #include "core/retarget/source_pose.h"
 #include "core/retarget/source_skeleton.h"
 
 #include <godot_cpp/classes/node.hpp>
 #include <godot_cpp/variant/dictionary.hpp>
+#include <godot_cpp/variant/packed_byte_array.hpp>
 #include <godot_cpp/variant/packed_int32_array.hpp>
 #include <godot_cpp/variant/packed_string_array.hpp>
 #include <godot_cpp/variant/packed_vector3_array.hpp>
@@ -27,7 +29,8 @@ class AxisMocapReceiver : public Node {
     GDCLASS(AxisMocapReceiver, Node)
 
   public:
-    enum Transport { TRANSPORT_TCP, TRANSPORT_UDP };
+    // MULTIPLAYER: a stage's relay packets through the tree's SceneMultiplayer (a viewer).
+    enum Transport { TRANSPORT_TCP, TRANSPORT_UDP, TRANSPORT_MULTIPLAYER };
     enum RotationOrder {
         ROTATION_ORDER_XYZ,
         ROTATION_ORDER_XZY,
@@ -83,6 +86,13 @@ class AxisMocapReceiver : public Node {
     void set_xr_tracker_prefix(const String& p_prefix);
     String get_xr_tracker_prefix() const { return xr_tracker_prefix; }
     String get_xr_tracker_name(int p_avatar, XrTracker p_tracker) const;
+
+    // Multiplayer relay (axis_mocap_receiver_relay.cpp): a stage publishes every performer to the
+    // tree's multiplayer peers; a viewer uses TRANSPORT_MULTIPLAYER.
+    void set_relay_to_multiplayer(bool p_relay);
+    bool get_relay_to_multiplayer() const { return relay_to_multiplayer; }
+    void set_relay_channel(int p_channel);
+    int get_relay_channel() const { return relay_channel; }
 
     bool start();
     void stop();
@@ -173,6 +183,14 @@ class AxisMocapReceiver : public Node {
     static void bind_remote_methods();
     static void bind_prop_methods();
     static void bind_calc_methods();
+    static void bind_relay_methods();
+    bool uses_multiplayer_transport() const { return !simulate && transport == TRANSPORT_MULTIPLAYER; }
+    void apply_relay_config(axis::ReceiverConfig& r_config);
+    void connect_relay_signals(bool p_connect);
+    void on_relay_packet(int64_t p_sender, const PackedByteArray& p_packet);
+    void on_relay_peer_connected(int64_t p_peer);
+    void publish_relay();
+    void relay_stats(Dictionary& r_stats) const;
     // Record queue -> the feed's BVH taps and the Calc taps, in one pass.
     void drain_record_queue();
     // error_occurred (and a warning) when a Calc tap lost frames since the last report.
@@ -210,6 +228,8 @@ class AxisMocapReceiver : public Node {
     double command_timeout = 3.0;
     bool axis_recording = false;
     bool simulator_prop = false;
+    bool relay_to_multiplayer = false;
+    int relay_channel = 0;
 
     std::unique_ptr<axis::Receiver> receiver;
     mutable axis::PerformerFeed feed;
@@ -218,6 +238,14 @@ class AxisMocapReceiver : public Node {
     std::shared_ptr<axis::RigTable> rigs = std::make_shared<axis::RigTable>();
     AxisMocapXrPublisher xr_publisher;
     bool was_connected = false;
+    std::shared_ptr<axis::relay::RelayOutbox> relay_outbox = std::make_shared<axis::relay::RelayOutbox>();
+    uint64_t relay_multiplayer_id = 0; // the SceneMultiplayer whose signals are connected
+    uint64_t relay_sent = 0;
+    int64_t relay_send_ns = 0;    // main-thread time spent handing packets to SceneMultiplayer
+    PackedByteArray relay_roster; // the newest roster, for peers that join later
+    std::vector<uint8_t> relay_roster_bytes;
+    axis::relay::PosePacket relay_packet;
+    PackedByteArray relay_packet_bytes;
 
     // Scratch, reused so that the per-frame paths do not allocate.
     mutable axis::BvhFrame scratch_bvh;

@@ -144,3 +144,35 @@ os.makedirs(d, exist_ok=True)
 for name, data in REMOTE_SEEDS.items():
     with open(os.path.join(d, name + ".bin"), "wb") as f:
         f.write(data)
+
+
+# fuzz_relay: relay rosters and pose packets (protocol.md §8); the first byte picks the sender
+# (odd: the authority).
+def relay_roster(avatars, disp=True):
+    out = struct.pack("<BBBBfB", 0xA2, 1, 0, 2, 120.0, avatars)
+    for i in range(avatars):
+        name = ("chr%02d" % i).encode()
+        out += struct.pack("<IB", i, len(name)) + name + bytes([1, 0, 1, 1]) + struct.pack("<BI", 1 if disp else 0, 1)
+        if disp:
+            out += struct.pack("<174f", *[float(k % 7) for k in range(174)])
+    return out
+
+
+def relay_pose(slot, ref=False):
+    bits = (60 if ref else 59) * 38
+    body = bytes((k * 37) & 0x3F for k in range((bits + 7) // 8))  # small components: valid codes
+    return struct.pack("<BBII", 0xA1, slot, 1234, 0) + b"\x10\x00\x00" * (6 if ref else 3) + body
+
+
+RELAY_SEEDS = {
+    "roster": b"\x01" + relay_roster(2),
+    "roster_no_disp": b"\x01" + relay_roster(3, disp=False),
+    "pose": b"\x01" + relay_pose(0),
+    "pose_ref": b"\x03" + relay_pose(1, ref=True),
+    "spoofed": b"\x02" + relay_pose(0),
+}
+d = os.path.join(HERE, "seeds", "fuzz_relay")
+os.makedirs(d, exist_ok=True)
+for name, data in RELAY_SEEDS.items():
+    with open(os.path.join(d, name + ".bin"), "wb") as f:
+        f.write(data)

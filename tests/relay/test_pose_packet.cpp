@@ -56,15 +56,18 @@ Worst round_trip(const std::vector<BvhFrame>& frames, RotationOrder order) {
             CHECK(back.timecode->pack() == f.timecode->pack());
         }
         for (int b = 0; b < kBoneCount; ++b) {
-            w.rotation_deg = std::max(w.rotation_deg, angle_deg(f.rotation(b, order), back.rotation(b, order)));
+            w.rotation_deg =
+                std::max(w.rotation_deg, angle_deg(f.rotation(b, order), back.rotation(b, order)));
             if (b > 0 && f.with_disp) {
                 CHECK(back.position(b) == f.position(b)); // offsets travel exactly, in the roster
             }
         }
         if (f.with_ref) {
-            w.rotation_deg = std::max(w.rotation_deg, angle_deg(euler_to_quat(f.reference_euler(), order),
-                                                                euler_to_quat(back.reference_euler(), order)));
-            w.hips_cm = std::max(w.hips_cm, double(glm::length(f.reference_position() - back.reference_position())));
+            w.rotation_deg =
+                std::max(w.rotation_deg, angle_deg(euler_to_quat(f.reference_euler(), order),
+                                                   euler_to_quat(back.reference_euler(), order)));
+            w.hips_cm =
+                std::max(w.hips_cm, double(glm::length(f.reference_position() - back.reference_position())));
         }
         w.hips_cm = std::max(w.hips_cm, double(glm::length(f.position(0) - back.position(0))));
     }
@@ -94,8 +97,8 @@ TEST_CASE("relay smallest-three: the rotation bits are chosen by measurement aga
             REQUIRE(unpack_smallest_three(pack_smallest_three(q, bits), bits, back));
             worst = std::max(worst, angle_deg(q, back));
         }
-        MESSAGE(bits << " bits per component (" << 2 + 3 * bits << " per bone): worst " << worst << " degrees over "
-                     << samples.size() << " rotations");
+        MESSAGE(bits << " bits per component (" << 2 + 3 * bits << " per bone): worst " << worst
+                     << " degrees over " << samples.size() << " rotations");
         if (bits == kRotationBits) {
             chosen = worst;
         } else if (bits == kRotationBits - 1) {
@@ -132,8 +135,8 @@ TEST_CASE("relay pose packet: the simulator's motion comes back within 0.05 degr
                 const Worst w = round_trip(frames, order);
                 const std::string what =
                     std::string(to_string(order)) + (with_ref ? " +ref" : "") + (with_disp ? " +disp" : "");
-                MESSAGE(what << ": worst bone " << w.rotation_deg << " deg, hips "
-                                         << w.hips_cm * 10 << " mm");
+                MESSAGE(what << ": worst bone " << w.rotation_deg << " deg, hips " << w.hips_cm * 10
+                             << " mm");
                 CHECK(w.rotation_deg <= kBudgetDeg);
                 CHECK(w.hips_cm <= kBudgetCm);
             }

@@ -9,6 +9,7 @@
 #include "core/relay/relay_outbox.h"
 #include "net/net_test_util.h"
 #include "relay/relay_test_util.h"
+#include "support/alloc_counter.h"
 
 #include <atomic>
 #include <doctest/doctest.h>
@@ -175,4 +176,59 @@ TEST_CASE("relay loopback: a viewer receiver rebuilds the stage's frames through
     }
     CHECK(frames == in.poses);
     CHECK(viewer.stats().decode_errors == 0);
+}
+
+TEST_CASE("relay loopback: steady-state frames make no heap allocation on either side") {
+    auto outbox = std::make_shared<RelayOutbox>();
+    outbox->configure(SkeletonKind::AxisStudio, kDefaultRotationOrder, 240);
+    ReceiverConfig stage_cfg;
+    stage_cfg.transport = Transport::Simulated;
+    stage_cfg.sim.rate_hz = 240;
+    stage_cfg.sim.avatar_count = 4;
+    stage_cfg.relay_out = outbox;
+    ReceiverConfig viewer_cfg;
+    viewer_cfg.transport = Transport::Relay;
+    Receiver stage, viewer;
+    REQUIRE(viewer.start(viewer_cfg));
+    REQUIRE(stage.start(stage_cfg));
+    std::vector<uint8_t> roster;
+    roster.reserve(1 << 16);
+    PosePacket p;
+    auto pump = [&] {
+        if (outbox->take_roster(roster)) {
+            viewer.push_relay_packet(1, roster.data(), roster.size());
+        }
+        while (outbox->pop(p)) {
+            viewer.push_relay_packet(1, p.bytes.data(), p.size);
+            viewer.push_relay_packet(9, p.bytes.data(), p.size); // rejected: costs nothing either
+        }
+    };
+    auto bvh = std::make_unique<BvhFrame>();
+    AvatarInfo info;
+    REQUIRE(wait_until(
+        [&] {
+            pump();
+            return viewer.avatar(3, info) && info.stats.frames >= 60;
+        },
+        5000));
+    const uint64_t before = viewer.relay_stats().poses;
+    uint64_t allocations = 0;
+    {
+        axis::test::AllocationScope scope;
+        const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+        while (std::chrono::steady_clock::now() < until) {
+            pump();
+            for (uint32_t a = 0; a < 4; ++a) {
+                viewer.latest_bvh(a, *bvh);
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        }
+        allocations = scope.count();
+    }
+    const uint64_t frames = viewer.relay_stats().poses - before;
+    stage.stop();
+    viewer.stop();
+    MESSAGE(frames << " relayed frames, " << allocations << " allocations");
+    CHECK(frames > 200);
+    CHECK(allocations == 0);
 }

@@ -58,7 +58,8 @@ void set_vec3(float* v, const glm::vec3& x) {
 
 } // namespace
 
-size_t encode_pose_packet(const BvhFrame& frame, uint8_t slot, RotationOrder order, uint8_t* out, bool* clamped) {
+size_t encode_pose_packet(const BvhFrame& frame, uint8_t slot, RotationOrder order, uint8_t* out,
+                          bool* clamped) {
     const bool ref = frame.with_ref;
     const size_t size = pose_packet_size(kBoneCount, ref);
     out[0] = kPoseType;

@@ -49,7 +49,8 @@ void RelayOutbox::publish(const BvhFrame& frame) {
         rosters_.fetch_add(1, std::memory_order_relaxed);
     }
     bool clamped = false;
-    scratch_->size = uint16_t(encode_pose_packet(frame, uint8_t(slot), order_, scratch_->bytes.data(), &clamped));
+    scratch_->size =
+        uint16_t(encode_pose_packet(frame, uint8_t(slot), order_, scratch_->bytes.data(), &clamped));
     if (clamped) {
         clamped_.fetch_add(1, std::memory_order_relaxed);
     }

@@ -1,0 +1,252 @@
+# The multiplayer relay with real processes (issue 23): this process is the stage (the simulator as
+# the source, an ENet or WebSocket server on loopback, the receiver's relay_to_multiplayer), and
+# headless Godot viewers (res://relay_viewer.gd) join it, each driving the same Axis rig from a
+# receiver on TRANSPORT_MULTIPLAYER. Every viewer's rig must match the stage's for the same frame
+# index (every bone within 0.05°, the hips within 0.5 mm); a late joiner moves with the first pose
+# after its roster; a killed viewer leaves the others at full rate; a hostile peer's crafted packets
+# change nothing and are counted.
+extends "res://test_case.gd"
+
+const Rigs := preload("res://rigs.gd")
+const RATE := 60
+
+var pids: Array[int] = []
+var receiver: AxisMocapReceiver
+var skeleton: Skeleton3D
+var modifier: AxisMocapModifier3D
+var stage_samples := {} # frame index -> [local rotations, hips]
+var index_before := -1
+
+
+func _exit_tree() -> void:
+	for pid in pids:
+		if OS.is_process_running(pid):
+			OS.kill(pid)
+	get_multiplayer().multiplayer_peer = OfflineMultiplayerPeer.new()
+
+
+func _process(_delta: float) -> void:
+	if receiver != null:
+		index_before = _frame_index()
+
+
+func _frame_index() -> int:
+	var avatars := receiver.get_avatars()
+	return -1 if avatars.is_empty() else int(avatars[0]["last_frame_index"])
+
+
+func _on_skeleton_updated() -> void:
+	if index_before < 0 or _frame_index() != index_before or not modifier.has_pose():
+		return
+	if stage_samples.has(index_before):
+		return
+	var rotations := []
+	for b in skeleton.get_bone_count():
+		var q := skeleton.get_bone_pose_rotation(b)
+		rotations.append_array([q.x, q.y, q.z, q.w])
+	var hips := skeleton.get_bone_pose_position(0)
+	stage_samples[index_before] = [rotations, [hips.x, hips.y, hips.z]]
+
+
+func free_port() -> int:
+	var udp := PacketPeerUDP.new()
+	udp.bind(0, "127.0.0.1")
+	var port := udp.get_local_port()
+	udp.close()
+	return port
+
+
+## The stage: a server on loopback, the simulator receiver relaying, the Axis rig. Returns the port
+## (0 when the server could not start).
+func start_stage(websocket: bool, compress: bool) -> int:
+	set_main_loop_fps(120)
+	var port := free_port()
+	if websocket:
+		var ws := WebSocketMultiplayerPeer.new()
+		if ws.create_server(port, "127.0.0.1") != OK:
+			return 0
+		get_multiplayer().multiplayer_peer = ws
+	else:
+		var enet := ENetMultiplayerPeer.new()
+		enet.set_bind_ip("127.0.0.1")
+		if enet.create_server(port, 32) != OK:
+			return 0
+		if compress:
+			enet.host.compress(ENetConnection.COMPRESS_RANGE_CODER)
+		get_multiplayer().multiplayer_peer = enet
+	receiver = AxisMocapReceiver.new()
+	receiver.simulate = true
+	receiver.simulator_rate = RATE
+	receiver.relay_to_multiplayer = true
+	receiver.publish_xr_trackers = false
+	add_child(receiver)
+	skeleton = Rigs.axis_rig()
+	add_child(skeleton)
+	var mocap := MocapSkeleton.new()
+	mocap.hips_mode = MocapSkeleton.HIPS_ON
+	mocap.auto_map(skeleton)
+	modifier = AxisMocapModifier3D.new()
+	modifier.mocap_skeleton = mocap
+	modifier.retarget_on_receive_thread = false
+	skeleton.add_child(modifier)
+	modifier.receiver = modifier.get_path_to(receiver)
+	skeleton.skeleton_updated.connect(_on_skeleton_updated)
+	return port
+
+
+func out_path(tag: String) -> String:
+	var dir := ProjectSettings.globalize_path("user://relay")
+	DirAccess.make_dir_recursive_absolute(dir)
+	var path := dir.path_join("%s_%d.json" % [tag, OS.get_process_id()])
+	DirAccess.remove_absolute(path)
+	return path
+
+
+func spawn_viewer(port: int, out: String, seconds: float, extra: Array = []) -> int:
+	var args := PackedStringArray(["--headless", "--path", ProjectSettings.globalize_path("res://"),
+			"-s", "res://relay_viewer.gd", "--", "--port", str(port), "--seconds", str(seconds), "--out", out])
+	args.append_array(PackedStringArray(extra))
+	var pid := OS.create_process(OS.get_executable_path(), args)
+	if pid > 0:
+		pids.append(pid)
+	return pid
+
+
+func peer_count() -> int:
+	return get_multiplayer().get_peers().size()
+
+
+## Waits (bounded) until every file exists, then parses them; a missing one is null.
+func read_results(paths: Array) -> Array:
+	await wait_until(func(): return paths.all(func(p): return FileAccess.file_exists(p)), 40.0)
+	await wait_frames(5)
+	var results := []
+	for p in paths:
+		results.append(JSON.parse_string(FileAccess.get_file_as_string(p)) if FileAccess.file_exists(p) else null)
+	return results
+
+
+## Every bone of a viewer's rig against the stage's rig for the same frame indices. Returns
+## [compared frames, worst bone degrees, worst hips metres].
+func compare_rigs(result: Dictionary, label: String) -> Array:
+	var samples: Dictionary = result.get("samples", {})
+	var compared := 0
+	var worst_deg := 0.0
+	var worst_m := 0.0
+	for key in samples:
+		var index := int(key)
+		if not stage_samples.has(index):
+			continue
+		var mine: Array = samples[key]
+		var theirs: Array = stage_samples[index]
+		var a: Array = mine[0]
+		var b: Array = theirs[0]
+		for bone in a.size() / 4:
+			var qa := Quaternion(a[4 * bone], a[4 * bone + 1], a[4 * bone + 2], a[4 * bone + 3])
+			var qb := Quaternion(b[4 * bone], b[4 * bone + 1], b[4 * bone + 2], b[4 * bone + 3])
+			worst_deg = maxf(worst_deg, angle_deg(qa, qb))
+		var ha := Vector3(mine[1][0], mine[1][1], mine[1][2])
+		var hb := Vector3(theirs[1][0], theirs[1][1], theirs[1][2])
+		worst_m = maxf(worst_m, ha.distance_to(hb))
+		compared += 1
+	print("    (%s: %d frames compared, worst bone %.4f°, hips %.4f mm)" % [label, compared, worst_deg, worst_m * 1000.0])
+	check(compared >= 30, "%s: at least 30 frames compared with the stage (got %d)" % [label, compared])
+	check(worst_deg <= 0.05, "%s: every bone within 0.05° of the stage's (worst %.4f°)" % [label, worst_deg])
+	check(worst_m <= 0.0005, "%s: the hips within 0.5 mm of the stage's (worst %.4f mm)" % [label, worst_m * 1000.0])
+	return [compared, worst_deg, worst_m]
+
+
+## Poses rebuilt over the last `window_ms` of a viewer's run, as a share of the stream rate.
+func tail_rate(result: Dictionary, window_ms: int) -> float:
+	var timeline: Array = result.get("timeline", [])
+	if timeline.size() < 2:
+		return 0.0
+	var last: Array = timeline[timeline.size() - 1]
+	var first: Array = last
+	for entry in timeline:
+		if int(last[0]) - int(entry[0]) <= window_ms:
+			first = entry
+			break
+	var span_ms := int(last[0]) - int(first[0])
+	if span_ms <= 0:
+		return 0.0
+	return float(int(last[1]) - int(first[1])) / (float(span_ms) / 1000.0 * RATE)
+
+
+func test_enet_stage_and_viewers() -> void:
+	var port := start_stage(false, false)
+	if not check(port > 0, "the ENet server listens on 127.0.0.1"):
+		return
+	check(await wait_until(func(): return receiver.get_avatars().size() > 0, 5.0), "the stage streams")
+	var paths := []
+	var viewer_pids := []
+	for i in 4:
+		paths.append(out_path("viewer%d" % i))
+		viewer_pids.append(spawn_viewer(port, paths[i], 9.0))
+	check(viewer_pids.all(func(p): return p > 0), "4 viewers started")
+	check(await wait_until(func(): return peer_count() >= 4, 20.0), "4 viewers connected (%d)" % peer_count())
+	# The hostile peer and the late joiner come once the viewers are streaming.
+	await wait_until(func(): return false, 1.0)
+	var hostile_path := out_path("hostile")
+	spawn_viewer(port, hostile_path, 3.0, ["--hostile"])
+	var late_path := out_path("late")
+	spawn_viewer(port, late_path, 4.0)
+	check(await wait_until(func(): return peer_count() >= 6, 20.0), "the hostile peer and the late joiner connected")
+	await wait_until(func(): return false, 1.0)
+	OS.kill(viewer_pids[0]) # mid-stream: the others must not notice
+	var killed_at := Time.get_ticks_msec()
+	var stage_sent_at_kill: int = receiver.get_stats()["relay_sent"]
+	var results: Array = await read_results([paths[1], paths[2], paths[3], late_path, hostile_path])
+	var stats := receiver.get_stats()
+	print("    (stage: %d pose packets sent, %d queued, %d send overflows, %d roster revisions)"
+			% [stats["relay_sent"], stats["relay_queued"], stats["relay_send_overflows"], stats["relay_roster_revisions"]])
+	check_eq(stats["relay_send_overflows"], 0, "the stage's outbox never overflowed")
+	check(int(stats["relay_sent"]) > stage_sent_at_kill, "the stage kept sending after the kill")
+	check_eq(stats["relay_roster_revisions"], 1, "one roster for the whole run (sent on change only)")
+	var hostile = results[4]
+	var hostile_sent := 0
+	if check(hostile != null, "the hostile peer reported"):
+		hostile_sent = int(hostile["hostile_sent"])
+		check(hostile_sent > 100, "the hostile peer sent crafted packets (%d)" % hostile_sent)
+	for r in 3:
+		var label := "viewer %d" % (r + 1)
+		var result = results[r]
+		if not check(result != null, "%s wrote its result" % label):
+			continue
+		compare_rigs(result, label)
+		var vs: Dictionary = result["stats"]
+		var rate := tail_rate(result, 2000)
+		print("    (%s: %d poses, %d rejected from other peers, %d malformed, %d awaiting roster, rate over the last 2 s %.0f%%, %d frames missing)"
+				% [label, vs["relay_poses"], vs["relay_rejected_sender"], vs["relay_malformed"], vs["relay_awaiting_roster"],
+				rate * 100.0, result["avatars"][0]["frames_missing"] if result["avatars"].size() > 0 else -1])
+		check(rate >= 0.9, "%s: full rate after viewer 0 was killed (%.0f%%)" % [label, rate * 100.0])
+		check(int(vs["relay_rejected_sender"]) > 0, "%s: the hostile peer's packets were counted as rejected" % label)
+		check(int(vs["relay_rejected_sender"]) <= hostile_sent, "%s: only the hostile packets were rejected" % label)
+		check_eq(vs["relay_malformed"], 0, "%s: nothing from the stage was malformed" % label)
+		check_eq(vs["decode_errors"], 0, "%s: no decode errors" % label)
+		if result["avatars"].size() > 0:
+			check(int(result["avatars"][0]["frames_missing"]) <= 3, "%s: at most 3 frames missing" % label)
+	var late = results[3]
+	if check(late != null, "the late joiner wrote its result"):
+		compare_rigs(late, "late joiner")
+		print("    (late joiner: roster at %d ms (%d poses), rig moving at %d ms (%d poses))"
+				% [late["roster_ms"], late["roster_poses"], late["moved_ms"], late["moved_poses"]])
+		check(int(late["roster_ms"]) >= 0, "the late joiner got the roster")
+		check(int(late["moved_ms"]) >= 0, "the late joiner's rig moved")
+		check(int(late["moved_poses"]) - int(late["roster_poses"]) <= 2,
+				"the late joiner moved with the first pose after the roster (%d poses later)"
+				% (int(late["moved_poses"]) - int(late["roster_poses"])))
+	check(Time.get_ticks_msec() >= killed_at, "clock")
+
+
+func test_websocket_viewer() -> void:
+	var port := start_stage(true, false)
+	if not check(port > 0, "the WebSocket server listens on 127.0.0.1"):
+		return
+	check(await wait_until(func(): return receiver.get_avatars().size() > 0, 5.0), "the stage streams")
+	var path := out_path("ws_viewer")
+	check(spawn_viewer(port, path, 4.0, ["--ws"]) > 0, "the viewer started")
+	var results: Array = await read_results([path])
+	if check(results[0] != null, "the WebSocket viewer wrote its result"):
+		compare_rigs(results[0], "WebSocket viewer")
+		check_eq(results[0]["stats"]["relay_malformed"], 0, "nothing malformed over WebSocket")
