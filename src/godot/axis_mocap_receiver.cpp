@@ -232,6 +232,9 @@ void AxisMocapReceiver::_notification(int p_what) {
         if (autostart) {
             start();
         }
+        if (is_running()) {
+            connect_relay_signals(true); // started before it was in a tree: the relay needs the tree's
+        }
         set_process(true);
         break;
     case NOTIFICATION_PROCESS:

@@ -138,7 +138,8 @@ void AxisMocapReceiver::publish_relay() {
             relay_packet_bytes.resize(int64_t(relay_packet.size));
         }
         std::memcpy(relay_packet_bytes.ptrw(), relay_packet.bytes.data(), relay_packet.size);
-        mp->send_bytes(relay_packet_bytes, 0, MultiplayerPeer::TRANSFER_MODE_UNRELIABLE_ORDERED, relay_channel);
+        mp->send_bytes(relay_packet_bytes, 0, MultiplayerPeer::TRANSFER_MODE_UNRELIABLE_ORDERED,
+                       relay_channel);
         ++relay_sent;
     }
     relay_send_ns += axis::monotonic_ns() - started;

@@ -51,10 +51,20 @@ Worst round_trip(const std::vector<BvhFrame>& frames, RotationOrder order) {
         CHECK(back.data_count == f.data_count);
         CHECK(back.with_disp == f.with_disp);
         CHECK(back.with_ref == f.with_ref);
-        CHECK(back.timecode.has_value() == f.timecode.has_value());
-        if (f.timecode && back.timecode) {
-            CHECK(back.timecode->pack() == f.timecode->pack());
+        if (back.generation != HeaderGeneration::A) {
+            CHECK(back.timecode.has_value() == f.timecode.has_value());
+            if (f.timecode && back.timecode) {
+                CHECK(back.timecode->pack() == f.timecode->pack());
+            }
         }
+        // The rebuilt frame is one the socket path reads back unchanged.
+        std::vector<uint8_t> wire_bytes;
+        encode_bvh(back, wire_bytes);
+        BvhFrame again;
+        REQUIRE_MESSAGE(decode_bvh(wire_bytes.data(), wire_bytes.size(), again, &error), error);
+        CHECK(again.frame_index == back.frame_index);
+        CHECK(again.generation == back.generation);
+        CHECK(again.values == back.values);
         for (int b = 0; b < kBoneCount; ++b) {
             w.rotation_deg =
                 std::max(w.rotation_deg, angle_deg(f.rotation(b, order), back.rotation(b, order)));
@@ -140,6 +150,22 @@ TEST_CASE("relay pose packet: the simulator's motion comes back within 0.05 degr
                 CHECK(w.rotation_deg <= kBudgetDeg);
                 CHECK(w.hips_cm <= kBudgetCm);
             }
+        }
+    }
+}
+
+TEST_CASE(
+    "relay pose packet: string, generation A and generation C frames come back as frames the decoder reads") {
+    for (SimPacketKind kind : {SimPacketKind::String, SimPacketKind::BvhA, SimPacketKind::BvhB}) {
+        for (bool prop : {false, true}) {
+            SimulatorConfig sc;
+            sc.kind = kind;
+            sc.prop = prop && kind == SimPacketKind::BvhB; // generation C
+            const std::vector<BvhFrame> frames = simulated_frames(sc, 100);
+            REQUIRE(frames.size() == 100);
+            const Worst w = round_trip(frames, kDefaultRotationOrder);
+            CHECK(w.rotation_deg <= kBudgetDeg);
+            CHECK(w.hips_cm <= kBudgetCm);
         }
     }
 }

@@ -21,6 +21,23 @@ using namespace axis;
 using namespace axis::relay;
 using namespace axis::test;
 
+namespace {
+
+// A simulated stage with `avatars` performers at `rate_hz` relaying into `outbox`, and a viewer
+// on Transport::Relay; record queues on both when `record`.
+void configure_pair(RelayOutbox& outbox, int rate_hz, bool record, ReceiverConfig& stage,
+                    ReceiverConfig& viewer) {
+    outbox.configure(SkeletonKind::AxisStudio, kDefaultRotationOrder, float(rate_hz));
+    stage.transport = Transport::Simulated;
+    stage.sim.rate_hz = rate_hz;
+    stage.sim.avatar_count = 4;
+    stage.enable_record_queue = record;
+    viewer.transport = Transport::Relay;
+    viewer.enable_record_queue = record;
+}
+
+} // namespace
+
 TEST_CASE("relay inbox: authority, malformed, awaiting roster and overflow are counted") {
     RelayInbox in;
     in.reset(1, 4);
@@ -69,16 +86,9 @@ TEST_CASE("relay inbox: authority, malformed, awaiting roster and overflow are c
 
 TEST_CASE("relay loopback: a viewer receiver rebuilds the stage's frames through the same pipeline") {
     auto outbox = std::make_shared<RelayOutbox>();
-    outbox->configure(SkeletonKind::AxisStudio, kDefaultRotationOrder, 120);
-    ReceiverConfig stage_cfg;
-    stage_cfg.transport = Transport::Simulated;
-    stage_cfg.sim.rate_hz = 120;
-    stage_cfg.sim.avatar_count = 4;
-    stage_cfg.enable_record_queue = true;
+    ReceiverConfig stage_cfg, viewer_cfg;
+    configure_pair(*outbox, 120, true, stage_cfg, viewer_cfg);
     stage_cfg.relay_out = outbox;
-    ReceiverConfig viewer_cfg;
-    viewer_cfg.transport = Transport::Relay;
-    viewer_cfg.enable_record_queue = true;
 
     Receiver stage, viewer;
     std::string error;
@@ -180,14 +190,9 @@ TEST_CASE("relay loopback: a viewer receiver rebuilds the stage's frames through
 
 TEST_CASE("relay loopback: steady-state frames make no heap allocation on either side") {
     auto outbox = std::make_shared<RelayOutbox>();
-    outbox->configure(SkeletonKind::AxisStudio, kDefaultRotationOrder, 240);
-    ReceiverConfig stage_cfg;
-    stage_cfg.transport = Transport::Simulated;
-    stage_cfg.sim.rate_hz = 240;
-    stage_cfg.sim.avatar_count = 4;
+    ReceiverConfig stage_cfg, viewer_cfg;
+    configure_pair(*outbox, 240, false, stage_cfg, viewer_cfg);
     stage_cfg.relay_out = outbox;
-    ReceiverConfig viewer_cfg;
-    viewer_cfg.transport = Transport::Relay;
     Receiver stage, viewer;
     REQUIRE(viewer.start(viewer_cfg));
     REQUIRE(stage.start(stage_cfg));

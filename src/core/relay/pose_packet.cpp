@@ -103,7 +103,11 @@ bool decode_pose_packet(const uint8_t* data, size_t size, const RosterEntry& ent
         return fail(error, "pose packet size does not match its roster entry");
     }
     out.kind = FrameKind::Bvh;
-    out.generation = HeaderGeneration::B;
+    // The header layout the version implies, as the decoder reads it (§2.1): string frames (no
+    // version) come back as generation A, 2.x as generation C without sections.
+    out.generation = entry.version < kVersionAxisNeuron ? HeaderGeneration::A
+                     : entry.version < kVersionGenC     ? HeaderGeneration::B
+                                                        : HeaderGeneration::C;
     out.version = entry.version;
     out.with_disp = entry.with_disp;
     out.with_ref = entry.with_ref;
@@ -115,6 +119,12 @@ bool decode_pose_packet(const uint8_t* data, size_t size, const RosterEntry& ent
     out.raw54 = wire::u32(data + 6);
     out.raw58 = 0;
     out.timecode = Timecode::unpack(out.raw54);
+    if (out.generation == HeaderGeneration::A) {
+        out.raw50 = 0;
+        out.raw54 = 0; // generation A has no timecode
+        out.raw58 = out.frame_index;
+        out.timecode.reset();
+    }
     out.gen_c.clear();
 
     const BvhLayout layout = out.layout();

@@ -150,6 +150,9 @@ bool decode_roster(const uint8_t* data, size_t size, Roster& out, std::string* e
         e.name.assign(std::string_view(reinterpret_cast<const char*>(data + p), name_len));
         p += name_len;
         e.version = Version::from_wire(data + p);
+        if (e.version.major > 2) {
+            return fail(error, "unsupported BVH version"); // no frame of it could be rebuilt
+        }
         const uint8_t flags = data[p + 4];
         if (flags & ~(kFlagDisp | kFlagRef)) {
             return fail(error, "unknown avatar flags");

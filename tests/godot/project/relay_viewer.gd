@@ -8,7 +8,7 @@
 # every other peer instead of viewing.
 extends SceneTree
 
-const Rigs := preload("res://rigs.gd")
+const RelayCase := preload("res://relay_case.gd")
 
 var args := {}
 var receiver: AxisMocapReceiver
@@ -59,41 +59,21 @@ func _initialize() -> void:
 	receiver.transport = AxisMocapReceiver.TRANSPORT_MULTIPLAYER
 	receiver.publish_xr_trackers = false
 	root.add_child(receiver)
-	skeleton = Rigs.axis_rig()
-	root.add_child(skeleton)
-	var mocap := MocapSkeleton.new()
-	mocap.hips_mode = MocapSkeleton.HIPS_ON
-	mocap.auto_map(skeleton)
-	modifier = AxisMocapModifier3D.new()
-	modifier.mocap_skeleton = mocap
-	# The main thread's retarget reads the mailbox the frame index comes from: a sample is exact.
-	modifier.retarget_on_receive_thread = false
-	skeleton.add_child(modifier)
-	modifier.receiver = modifier.get_path_to(receiver)
-	skeleton.skeleton_updated.connect(_on_skeleton_updated)
-
-
-func _frame_index() -> int:
-	var avatars := receiver.get_avatars()
-	return -1 if avatars.is_empty() else int(avatars[0]["last_frame_index"])
+	modifier = RelayCase.add_driven_rig(root, receiver, _on_skeleton_updated)
+	skeleton = modifier.get_skeleton()
 
 
 func _on_skeleton_updated() -> void:
-	if index_before < 0 or _frame_index() != index_before or not modifier.has_pose():
-		return # a frame arrived while the modifiers ran: which one the rig shows is not known
+	var sample := RelayCase.sample_rig(receiver, modifier, index_before)
+	if sample.is_empty():
+		return
 	if moved_ms < 0:
 		moved_ms = Time.get_ticks_msec() - started_ms
 		moved_poses = int(receiver.get_stats()["relay_poses"])
 	if not applied.has(index_before) and applied.size() < 20000:
-		applied[index_before] = Time.get_unix_time_from_system()
-	if samples.size() >= 400 or samples.has(index_before):
-		return
-	var rotations := PackedFloat32Array()
-	for b in skeleton.get_bone_count():
-		var q := skeleton.get_bone_pose_rotation(b)
-		rotations.append_array([q.x, q.y, q.z, q.w])
-	var hips := skeleton.get_bone_pose_position(0)
-	samples[index_before] = [Array(rotations), [hips.x, hips.y, hips.z]]
+		applied[index_before] = sample[2]
+	if samples.size() < 400 and not samples.has(index_before):
+		samples[index_before] = sample
 
 
 func _send_hostile() -> void:
@@ -143,7 +123,7 @@ func _process(_delta: float) -> bool:
 		for a in avatars:
 			missing += int(a["frames_missing"])
 		timeline.append([now, int(stats["relay_poses"]), missing])
-	index_before = _frame_index()
+	index_before = RelayCase.frame_index(receiver)
 	return false
 
 

@@ -7,86 +7,10 @@
 # baseline), its network-thread cost, the added send -> applied latency of a viewer's rig against
 # the stage's own rig for the same frame (p50, p99; wall clock, same machine), and frames lost per
 # viewer. AXIS_RELAY_BENCH=full adds 16 viewers at 32 performers and compression for every run.
-extends "res://test_case.gd"
+extends "res://relay_case.gd"
 
-const Rigs := preload("res://rigs.gd")
 const RATE := 120
 const WINDOW_S := 3.0
-
-var pids: Array[int] = []
-var receiver: AxisMocapReceiver
-var skeleton: Skeleton3D
-var modifier: AxisMocapModifier3D
-var stage_applied := {} # frame index of avatar 0 -> wall-clock time the stage's rig showed it
-var index_before := -1
-
-
-func _exit_tree() -> void:
-	for pid in pids:
-		if OS.is_process_running(pid):
-			OS.kill(pid)
-	get_multiplayer().multiplayer_peer = OfflineMultiplayerPeer.new()
-
-
-func _process(_delta: float) -> void:
-	if receiver != null and receiver.is_inside_tree():
-		index_before = _frame_index()
-
-
-func _frame_index() -> int:
-	var avatars := receiver.get_avatars()
-	return -1 if avatars.is_empty() else int(avatars[0]["last_frame_index"])
-
-
-func _on_skeleton_updated() -> void:
-	if index_before >= 0 and _frame_index() == index_before and not stage_applied.has(index_before):
-		stage_applied[index_before] = Time.get_unix_time_from_system()
-
-
-func free_port() -> int:
-	var udp := PacketPeerUDP.new()
-	udp.bind(0, "127.0.0.1")
-	var port := udp.get_local_port()
-	udp.close()
-	return port
-
-
-func start_stage(performers: int, compress: bool) -> ENetMultiplayerPeer:
-	var enet := ENetMultiplayerPeer.new()
-	enet.set_bind_ip("127.0.0.1")
-	if enet.create_server(free_port(), 32) != OK:
-		return null
-	if compress:
-		enet.host.compress(ENetConnection.COMPRESS_RANGE_CODER)
-	get_multiplayer().multiplayer_peer = enet
-	receiver = AxisMocapReceiver.new()
-	receiver.simulate = true
-	receiver.simulator_rate = RATE
-	receiver.simulator_avatars = performers
-	receiver.relay_to_multiplayer = true
-	receiver.publish_xr_trackers = false
-	add_child(receiver)
-	skeleton = Rigs.axis_rig()
-	add_child(skeleton)
-	var mocap := MocapSkeleton.new()
-	mocap.hips_mode = MocapSkeleton.HIPS_ON
-	mocap.auto_map(skeleton)
-	modifier = AxisMocapModifier3D.new()
-	modifier.mocap_skeleton = mocap
-	modifier.retarget_on_receive_thread = false
-	skeleton.add_child(modifier)
-	modifier.receiver = modifier.get_path_to(receiver)
-	skeleton.skeleton_updated.connect(_on_skeleton_updated)
-	stage_applied.clear()
-	return enet
-
-
-func stop_stage() -> void:
-	receiver.queue_free()
-	skeleton.queue_free()
-	receiver = null
-	get_multiplayer().multiplayer_peer = OfflineMultiplayerPeer.new()
-	await wait_frames(3)
 
 
 func percentile(values: PackedFloat64Array, p: float) -> float:
@@ -98,9 +22,9 @@ func percentile(values: PackedFloat64Array, p: float) -> float:
 
 ## One configuration; returns its figures.
 func run(performers: int, viewers: int, compress: bool) -> Dictionary:
-	var enet := start_stage(performers, compress)
-	if enet == null:
+	if start_stage(false, compress, performers, RATE) == 0:
 		return {}
+	var enet := get_multiplayer().multiplayer_peer as ENetMultiplayerPeer
 	await wait_until(func(): return receiver.get_avatars().size() >= performers, 5.0)
 	var dir := ProjectSettings.globalize_path("user://relay_bench")
 	DirAccess.make_dir_recursive_absolute(dir)
@@ -111,14 +35,8 @@ func run(performers: int, viewers: int, compress: bool) -> Dictionary:
 		var out := dir.path_join("v%d_%d.json" % [i, OS.get_process_id()])
 		DirAccess.remove_absolute(out)
 		outs.append(out)
-		var args := PackedStringArray(["--headless", "--path", ProjectSettings.globalize_path("res://"), "-s",
-				"res://relay_viewer.gd", "--", "--port", str(enet.host.get_local_port()), "--seconds", "60",
-				"--stop-file", stop_file, "--out", out])
-		if compress:
-			args.append("--compress")
-		var pid := OS.create_process(OS.get_executable_path(), args)
-		if pid > 0:
-			pids.append(pid)
+		spawn_viewer(enet.host.get_local_port(), out, 60.0,
+				["--stop-file", stop_file] + (["--compress"] if compress else []))
 	if viewers > 0:
 		await wait_until(func(): return get_multiplayer().get_peers().size() >= viewers, 40.0)
 	await wait_until(func(): return false, 1.0) # every viewer has its roster and is streaming
@@ -160,17 +78,14 @@ func run(performers: int, viewers: int, compress: bool) -> Dictionary:
 		lost.append(int(timeline[timeline.size() - 1][2]) if timeline.size() > 0 else -1)
 		var applied: Dictionary = result["applied"]
 		for key in applied:
-			if stage_applied.has(int(key)):
-				latencies.append((float(applied[key]) - float(stage_applied[int(key)])) * 1000.0)
+			if stage_samples.has(int(key)):
+				latencies.append((float(applied[key]) - float(stage_samples[int(key)][2])) * 1000.0)
 	figures["latency_p50_ms"] = percentile(latencies, 0.5)
 	figures["latency_p99_ms"] = percentile(latencies, 0.99)
 	figures["latency_samples"] = latencies.size()
 	figures["lost_per_viewer"] = lost
 	await stop_stage()
-	for pid in pids:
-		if OS.is_process_running(pid):
-			OS.kill(pid)
-	pids.clear()
+	kill_viewers()
 	return figures
 
 

@@ -5,125 +5,9 @@
 # index (every bone within 0.05°, the hips within 0.5 mm); a late joiner moves with the first pose
 # after its roster; a killed viewer leaves the others at full rate; a hostile peer's crafted packets
 # change nothing and are counted.
-extends "res://test_case.gd"
+extends "res://relay_case.gd"
 
-const Rigs := preload("res://rigs.gd")
 const RATE := 60
-
-var pids: Array[int] = []
-var receiver: AxisMocapReceiver
-var skeleton: Skeleton3D
-var modifier: AxisMocapModifier3D
-var stage_samples := {} # frame index -> [local rotations, hips]
-var index_before := -1
-
-
-func _exit_tree() -> void:
-	for pid in pids:
-		if OS.is_process_running(pid):
-			OS.kill(pid)
-	get_multiplayer().multiplayer_peer = OfflineMultiplayerPeer.new()
-
-
-func _process(_delta: float) -> void:
-	if receiver != null:
-		index_before = _frame_index()
-
-
-func _frame_index() -> int:
-	var avatars := receiver.get_avatars()
-	return -1 if avatars.is_empty() else int(avatars[0]["last_frame_index"])
-
-
-func _on_skeleton_updated() -> void:
-	if index_before < 0 or _frame_index() != index_before or not modifier.has_pose():
-		return
-	if stage_samples.has(index_before):
-		return
-	var rotations := []
-	for b in skeleton.get_bone_count():
-		var q := skeleton.get_bone_pose_rotation(b)
-		rotations.append_array([q.x, q.y, q.z, q.w])
-	var hips := skeleton.get_bone_pose_position(0)
-	stage_samples[index_before] = [rotations, [hips.x, hips.y, hips.z]]
-
-
-func free_port() -> int:
-	var udp := PacketPeerUDP.new()
-	udp.bind(0, "127.0.0.1")
-	var port := udp.get_local_port()
-	udp.close()
-	return port
-
-
-## The stage: a server on loopback, the simulator receiver relaying, the Axis rig. Returns the port
-## (0 when the server could not start).
-func start_stage(websocket: bool, compress: bool) -> int:
-	set_main_loop_fps(120)
-	var port := free_port()
-	if websocket:
-		var ws := WebSocketMultiplayerPeer.new()
-		if ws.create_server(port, "127.0.0.1") != OK:
-			return 0
-		get_multiplayer().multiplayer_peer = ws
-	else:
-		var enet := ENetMultiplayerPeer.new()
-		enet.set_bind_ip("127.0.0.1")
-		if enet.create_server(port, 32) != OK:
-			return 0
-		if compress:
-			enet.host.compress(ENetConnection.COMPRESS_RANGE_CODER)
-		get_multiplayer().multiplayer_peer = enet
-	receiver = AxisMocapReceiver.new()
-	receiver.simulate = true
-	receiver.simulator_rate = RATE
-	receiver.relay_to_multiplayer = true
-	receiver.publish_xr_trackers = false
-	add_child(receiver)
-	skeleton = Rigs.axis_rig()
-	add_child(skeleton)
-	var mocap := MocapSkeleton.new()
-	mocap.hips_mode = MocapSkeleton.HIPS_ON
-	mocap.auto_map(skeleton)
-	modifier = AxisMocapModifier3D.new()
-	modifier.mocap_skeleton = mocap
-	modifier.retarget_on_receive_thread = false
-	skeleton.add_child(modifier)
-	modifier.receiver = modifier.get_path_to(receiver)
-	skeleton.skeleton_updated.connect(_on_skeleton_updated)
-	return port
-
-
-func out_path(tag: String) -> String:
-	var dir := ProjectSettings.globalize_path("user://relay")
-	DirAccess.make_dir_recursive_absolute(dir)
-	var path := dir.path_join("%s_%d.json" % [tag, OS.get_process_id()])
-	DirAccess.remove_absolute(path)
-	return path
-
-
-func spawn_viewer(port: int, out: String, seconds: float, extra: Array = []) -> int:
-	var args := PackedStringArray(["--headless", "--path", ProjectSettings.globalize_path("res://"),
-			"-s", "res://relay_viewer.gd", "--", "--port", str(port), "--seconds", str(seconds), "--out", out])
-	args.append_array(PackedStringArray(extra))
-	var pid := OS.create_process(OS.get_executable_path(), args)
-	if pid > 0:
-		pids.append(pid)
-	return pid
-
-
-func peer_count() -> int:
-	return get_multiplayer().get_peers().size()
-
-
-## Waits (bounded) until every file exists, then parses them; a missing one is null.
-func read_results(paths: Array) -> Array:
-	await wait_until(func(): return paths.all(func(p): return FileAccess.file_exists(p)), 40.0)
-	await wait_frames(5)
-	var results := []
-	for p in paths:
-		results.append(JSON.parse_string(FileAccess.get_file_as_string(p)) if FileAccess.file_exists(p) else null)
-	return results
 
 
 ## Every bone of a viewer's rig against the stage's rig for the same frame indices. Returns
@@ -174,7 +58,8 @@ func tail_rate(result: Dictionary, window_ms: int) -> float:
 
 
 func test_enet_stage_and_viewers() -> void:
-	var port := start_stage(false, false)
+	set_main_loop_fps(120)
+	var port := start_stage(false, false, 1, RATE)
 	if not check(port > 0, "the ENet server listens on 127.0.0.1"):
 		return
 	check(await wait_until(func(): return receiver.get_avatars().size() > 0, 5.0), "the stage streams")
@@ -240,7 +125,8 @@ func test_enet_stage_and_viewers() -> void:
 
 
 func test_websocket_viewer() -> void:
-	var port := start_stage(true, false)
+	set_main_loop_fps(120)
+	var port := start_stage(true, false, 1, RATE)
 	if not check(port > 0, "the WebSocket server listens on 127.0.0.1"):
 		return
 	check(await wait_until(func(): return receiver.get_avatars().size() > 0, 5.0), "the stage streams")
