@@ -367,7 +367,7 @@
 			Bind a UDP port and take the datagrams Axis Studio sends to it.
 		</constant>
 		<constant name="TRANSPORT_MULTIPLAYER" value="2" enum="Transport">
-			A viewer of a stage's relay ([member relay_to_multiplayer]): the packets [signal SceneMultiplayer.peer_packet] delivers from the multiplayer server (peer 1), and only those, become frames that take the same route as a socket's, so modifiers, recorders, XR trackers and [method get_stats] work unchanged (the props and foot grounding of generation C frames are not relayed yet). Set the tree's [member MultiplayerAPI.multiplayer_peer] to a client ([ENetMultiplayerPeer], [WebSocketMultiplayerPeer], ...) set [member skeleton_kind] as on the stage and leave [member simulate] off; [member host] and [member port] are not used. The node must be in the tree when it starts. [member rotation_order] may differ from the stage's.
+			A viewer of a stage's relay ([member relay_to_multiplayer]): the packets [signal SceneMultiplayer.peer_packet] delivers from the multiplayer server (peer 1), and only those, become frames that take the same route as a socket's, so modifiers, recorders, XR trackers and [method get_stats] work unchanged (the props and foot grounding of generation C frames are not relayed yet). Set the tree's [member MultiplayerAPI.multiplayer_peer] to a client ([ENetMultiplayerPeer], [WebSocketMultiplayerPeer], ...) and leave [member simulate] off; [member skeleton_kind] follows the stage's roster; [member host] and [member port] are not used. The node must be in the tree when it starts. [member rotation_order] may differ from the stage's.
 		</constant>
 		<constant name="ROTATION_ORDER_XYZ" value="0" enum="RotationOrder">
 			Channels X, Y, Z.

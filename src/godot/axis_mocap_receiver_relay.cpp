@@ -103,6 +103,12 @@ void AxisMocapReceiver::connect_relay_signals(bool p_connect) {
 // Main thread (SceneMultiplayer.peer_packet, during the tree's multiplayer poll).
 void AxisMocapReceiver::on_relay_packet(int64_t p_sender, const PackedByteArray& p_packet) {
     receiver->push_relay_packet(p_sender, p_packet.ptr(), size_t(p_packet.size()));
+    // The stage's skeleton is the fact: a viewer follows its roster, no setting to match by hand.
+    const int kind = receiver->relay_skeleton_kind();
+    if (kind >= 0 && kind != int(skeleton_kind)) {
+        set_skeleton_kind(kind == int(axis::SkeletonKind::AxisNeuron) ? SKELETON_AXIS_NEURON
+                                                                      : SKELETON_AXIS_STUDIO);
+    }
 }
 
 // Main thread (SceneMultiplayer.peer_connected): a late joiner gets the roster before its first pose.

@@ -57,7 +57,9 @@ TEST_CASE("relay inbox: authority, malformed, awaiting roster and overflow are c
     encode_roster(r, roster);
     CHECK_FALSE(in.push(3, roster.data(), roster.size())); // a spoofed roster changes nothing
     CHECK_FALSE(in.push(1, roster.data(), roster.size() - 1));
+    CHECK(in.roster_skeleton_kind() == -1);
     CHECK_FALSE(in.push(1, roster.data(), roster.size())); // accepted (nothing to wake for)
+    CHECK(in.roster_skeleton_kind() == int(SkeletonKind::AxisStudio));
     CHECK(in.push(1, packet, size));
     REQUIRE(in.next(kDefaultRotationOrder, out));
     CHECK(out.frame_index == f.frame_index);

@@ -679,6 +679,10 @@ relay::InboxStats Receiver::relay_stats() const {
     return impl_->relay_in.stats();
 }
 
+int Receiver::relay_skeleton_kind() const {
+    return impl_->relay_in.roster_skeleton_kind();
+}
+
 uint32_t Receiver::send_command(const RemoteRequest& request) {
     Impl& d = *impl_;
     const int64_t now = monotonic_ns();

@@ -99,6 +99,8 @@ class Receiver {
     void push_relay_packet(int64_t sender, const uint8_t* data, size_t size);
     // Any thread: what push_relay_packet accepted, rebuilt and dropped this session.
     relay::InboxStats relay_stats() const;
+    // The thread that calls push_relay_packet: the stage's skeleton from its newest roster, or -1.
+    int relay_skeleton_kind() const;
 
     // Remote control (protocol.md §14): queues a command for Axis Studio (any thread, never
     // blocks) and returns its request Index; its replies, timeouts and Notify messages come

@@ -23,6 +23,7 @@ void RelayInbox::reset(int64_t authority, size_t capacity) {
     ring_.reset(capacity);
     box_ = std::make_unique<FrameMailbox<Roster>>();
     roster_ = nullptr;
+    roster_kind_ = -1;
     packets_ = poses_ = rosters_ = rejected_ = malformed_ = awaiting_ = overflows_ = 0;
 }
 
@@ -39,6 +40,7 @@ bool RelayInbox::push(int64_t sender, const uint8_t* data, size_t size) {
     if (data[0] == kRosterType) {
         // Decoded in place into the mailbox's spare buffer: published only when whole and valid.
         if (decode_roster(data, size, box_->write_buffer())) {
+            roster_kind_ = int(box_->write_buffer().kind);
             box_->publish();
             bump(rosters_);
         } else {

@@ -39,6 +39,8 @@ class RelayInbox {
     // Main thread: one packet from peer `sender`. True when a pose packet was queued (the receive
     // thread should wake up). Never blocks; never allocates.
     bool push(int64_t sender, const uint8_t* data, size_t size);
+    // Main thread: the skeleton of the newest accepted roster (the stage's), or -1 before one.
+    int roster_skeleton_kind() const { return roster_kind_; }
 
     // Receive thread: the next queued pose packet rebuilt into `out`, Euler angles in `order`.
     // Packets that fail are counted and skipped; false when none is left.
@@ -50,6 +52,7 @@ class RelayInbox {
 
   private:
     int64_t authority_ = 1;
+    int roster_kind_ = -1; // main thread
     SpscRing<PosePacket> ring_;
     std::unique_ptr<FrameMailbox<Roster>> box_; // main thread writes, receive thread reads
     const Roster* roster_ = nullptr;            // receive thread

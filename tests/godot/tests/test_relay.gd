@@ -67,19 +67,18 @@ func test_enet_stage_and_viewers() -> void:
 	var viewer_pids := []
 	for i in 4:
 		paths.append(out_path("viewer%d" % i))
-		viewer_pids.append(spawn_viewer(port, paths[i], 9.0))
+		viewer_pids.append(spawn_viewer(port, paths[i], 12.0))
 	check(viewer_pids.all(func(p): return p > 0), "4 viewers started")
 	check(await wait_until(func(): return peer_count() >= 4, 20.0), "4 viewers connected (%d)" % peer_count())
 	# The hostile peer and the late joiner come once the viewers are streaming.
 	await wait_until(func(): return false, 1.0)
 	var hostile_path := out_path("hostile")
-	spawn_viewer(port, hostile_path, 3.0, ["--hostile"])
+	spawn_viewer(port, hostile_path, 5.0, ["--hostile"])
 	var late_path := out_path("late")
-	spawn_viewer(port, late_path, 4.0)
+	spawn_viewer(port, late_path, 5.0)
 	check(await wait_until(func(): return peer_count() >= 6, 20.0), "the hostile peer and the late joiner connected")
 	await wait_until(func(): return false, 1.0)
 	OS.kill(viewer_pids[0]) # mid-stream: the others must not notice
-	var killed_at := Time.get_ticks_msec()
 	var stage_sent_at_kill: int = receiver.get_stats()["relay_sent"]
 	var results: Array = await read_results([paths[1], paths[2], paths[3], late_path, hostile_path])
 	var stats := receiver.get_stats()
@@ -121,7 +120,6 @@ func test_enet_stage_and_viewers() -> void:
 		check(int(late["moved_poses"]) - int(late["roster_poses"]) <= 2,
 				"the late joiner moved with the first pose after the roster (%d poses later)"
 				% (int(late["moved_poses"]) - int(late["roster_poses"])))
-	check(Time.get_ticks_msec() >= killed_at, "clock")
 
 
 func test_websocket_viewer() -> void:
