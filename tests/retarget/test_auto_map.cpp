@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 using namespace axis;
@@ -365,4 +366,134 @@ TEST_CASE(
         upper_unmapped |= t.names[size_t(b)] == "LeftUpperArm";
     }
     CHECK(upper_unmapped);
+}
+
+namespace {
+
+// A rig from (name, parent name, position in skeleton space) rows: rests are translations only.
+TargetSkeleton placed_rig(const std::vector<std::tuple<std::string, std::string, glm::vec3>>& bones) {
+    TargetSkeleton t;
+    std::vector<glm::vec3> at;
+    for (const auto& [name, parent, position] : bones) {
+        const int p = parent.empty() ? -1 : t.find(parent);
+        BoneTransform r;
+        r.position = position - (p < 0 ? glm::vec3(0) : at[size_t(p)]);
+        t.add_bone(name, p, r);
+        at.push_back(position);
+    }
+    return t;
+}
+
+std::string mapped_name(const TargetSkeleton& t, const AutoMapResult& r, const char* axis_name) {
+    const int b = r.mapping.target[size_t(find_bone(SkeletonKind::AxisStudio, axis_name))];
+    return b >= 0 ? t.names[size_t(b)] : std::string();
+}
+
+const AutoMapDecision& decision(const AutoMapResult& r, const char* axis_name) {
+    return r.decisions[size_t(find_bone(SkeletonKind::AxisStudio, axis_name))];
+}
+
+} // namespace
+
+TEST_CASE("auto-map by structure: the spine between hips and neck, fingers counted from the hand, sides "
+          "from the body") {
+    using V = glm::vec3;
+    std::vector<std::tuple<std::string, std::string, V>> b = {{"Hips", "", V(0, 1, 0)},
+                                                              {"Abdomen", "Hips", V(0, 1.1f, 0)},
+                                                              {"Torso", "Abdomen", V(0, 1.2f, 0)},
+                                                              {"Chest", "Torso", V(0, 1.3f, 0)},
+                                                              {"Neck", "Chest", V(0, 1.5f, 0)},
+                                                              {"Head", "Neck", V(0, 1.6f, 0)},
+                                                              {"Head_end", "Head", V(0, 1.8f, 0)}};
+    // Sides by the body only: no .L / .R, the left limbs at +X (the character faces +Z).
+    for (const auto& [suffix, x] :
+         {std::pair{std::string(""), 1.0f}, std::pair{std::string(".001"), -1.0f}}) {
+        b.push_back({"Shoulder" + suffix, "Chest", V(0.05f * x, 1.45f, 0)});
+        b.push_back({"UpperArm" + suffix, "Shoulder" + suffix, V(0.15f * x, 1.45f, 0)});
+        b.push_back({"LowerArm" + suffix, "UpperArm" + suffix, V(0.4f * x, 1.45f, 0)});
+        b.push_back({"Hand" + suffix, "LowerArm" + suffix, V(0.65f * x, 1.45f, 0)});
+        b.push_back({"Thigh" + suffix, "Hips", V(0.1f * x, 0.95f, 0)});
+        b.push_back({"Shin" + suffix, "Thigh" + suffix, V(0.1f * x, 0.5f, 0)});
+        b.push_back({"Foot" + suffix, "Shin" + suffix, V(0.1f * x, 0.1f, 0)});
+    }
+    // Left fingers, each numbered its own way: thumb 1-3 + Nub, index 2-4 + _end, middle 0-2,
+    // ring with metacarpal and 1-3, pinky 1-4 (Mixamo: the childless 4th is the tip).
+    auto finger = [&](const std::string& hand, const std::vector<std::string>& names, float x, float z) {
+        std::string parent = hand;
+        for (size_t k = 0; k < names.size(); ++k) {
+            b.push_back({names[k], parent, V(x * (0.7f + 0.03f * float(k)), 1.45f, z)});
+            parent = names[k];
+        }
+    };
+    finger("Hand", {"Thumb1.L", "Thumb2.L", "Thumb3.L", "Thumb3.L_Nub"}, 1, 0.03f);
+    finger("Hand", {"Index2", "Index3", "Index4", "Index4_end"}, 1, 0.02f);
+    finger("Hand", {"middle_0", "middle_1", "middle_2"}, 1, 0);
+    finger("Hand", {"RingMetacarpal", "Ring1", "Ring2", "Ring3"}, 1, -0.01f);
+    finger("Hand", {"Pinky1", "Pinky2", "Pinky3", "Pinky4"}, 1, -0.02f);
+    finger("Hand.001", {"Index2.R", "Index3.R", "Index4.R", "Index4.R_end"}, -1, 0.02f);
+    const TargetSkeleton t = placed_rig(b);
+    const AutoMapResult r = auto_map(SkeletonKind::AxisStudio, t);
+    check_unique(r);
+
+    CHECK(mapped_name(t, r, "Spine") == "Abdomen");
+    CHECK(mapped_name(t, r, "Spine1") == "Torso");
+    CHECK(mapped_name(t, r, "Spine2") == "Chest");
+    CHECK(decision(r, "Spine").how == AutoMapHow::Structure);
+    CHECK(decision(r, "Spine").why == "1st of 3 bones between the hips and the neck");
+    CHECK(decision(r, "Spine2").how == AutoMapHow::Name); // "Chest" says spine, in its place
+    CHECK(decision(r, "Neck1").how == AutoMapHow::LeftOut);
+    CHECK(decision(r, "Neck1").why.find("neck has 1 bones") != std::string::npos);
+
+    CHECK(mapped_name(t, r, "LeftArm") == "UpperArm");
+    CHECK(mapped_name(t, r, "RightArm") == "UpperArm.001");
+    CHECK(mapped_name(t, r, "RightUpLeg") == "Thigh.001");
+    CHECK(mapped_name(t, r, "LeftFoot") == "Foot");
+    CHECK(decision(r, "RightArm").how == AutoMapHow::Structure);
+    CHECK(decision(r, "RightArm").why.find("side by structure") != std::string::npos);
+    CHECK(decision(r, "RightShoulder").why.find("on the body's right") != std::string::npos);
+
+    CHECK(mapped_name(t, r, "LeftHandThumb3") == "Thumb3.L");
+    CHECK(mapped_name(t, r, "LeftHandIndex1") == "Index2");
+    CHECK(mapped_name(t, r, "LeftHandIndex3") == "Index4");
+    CHECK(decision(r, "LeftHandIndex1").how == AutoMapHow::Structure);
+    CHECK(mapped_name(t, r, "LeftHandMiddle1") == "middle_0");
+    CHECK(mapped_name(t, r, "LeftHandMiddle3") == "middle_2");
+    CHECK(mapped_name(t, r, "LeftInHandMiddle").empty());
+    CHECK(mapped_name(t, r, "LeftInHandRing") == "RingMetacarpal");
+    CHECK(mapped_name(t, r, "LeftHandRing3") == "Ring3");
+    CHECK(mapped_name(t, r, "LeftHandPinky3") == "Pinky3");
+    CHECK(mapped_name(t, r, "RightHandIndex3") == "Index4.R");
+    std::set<std::string> tips;
+    for (const auto& [bone, why] : r.target_notes) {
+        if (why.find("tip") != std::string::npos) {
+            tips.insert(t.names[size_t(bone)]);
+        }
+    }
+    CHECK(tips == std::set<std::string>{"Thumb3.L_Nub", "Index4_end", "Pinky4", "Index4.R_end"});
+    for (const AutoMapDecision& d : r.decisions) {
+        CHECK(!d.why.empty());
+    }
+}
+
+TEST_CASE("auto-map: a humanoid table (VRM roles or profile names) comes before any guess") {
+    TargetSkeleton t = rig({{"Hips", ""},
+                            {"tummy", "Hips"},
+                            {"Spine", "tummy"}, // an Axis name the table calls the chest
+                            {"nape", "Spine"},
+                            {"skull", "nape"},
+                            {"ua.l", "Spine"},
+                            {"f2a.l", "ua.l"}});
+    HumanoidTable table;
+    table.origin = "VRM 0.x humanBones";
+    table.bones = {{"hips", "Hips"},  {"spine", "tummy"},       {"chest", "Spine"},      {"neck", "nape"},
+                   {"head", "skull"}, {"leftUpperArm", "ua.l"}, {"leftHand", "missing"}, {"jaw", "skull"}};
+    const AutoMapResult r = auto_map(SkeletonKind::AxisStudio, t, &table);
+    CHECK(r.table_origin == "VRM 0.x humanBones");
+    CHECK(mapped_name(t, r, "Spine") == "tummy");
+    CHECK(mapped_name(t, r, "Spine1") == "Spine");
+    CHECK(mapped_name(t, r, "Neck") == "nape");
+    CHECK(mapped_name(t, r, "LeftArm") == "ua.l");
+    CHECK(decision(r, "LeftArm").how == AutoMapHow::Table);
+    CHECK(decision(r, "LeftArm").why == "from the VRM 0.x humanBones");
+    CHECK(r.from_table == 6);
 }

@@ -130,6 +130,10 @@ TEST_CASE("retarget: an A-pose rig calibrated against a T-pose shows a raised ar
     }
     Retargeter rt;
     REQUIRE(rt.setup(s, t, identity_mapping(t, s.kind)));
+    // The rest as the reference (by default an A-pose gets the automatic T-pose, below).
+    RetargetSettings rest_reference;
+    rest_reference.reference = ReferencePose::Rest;
+    rt.set_settings(rest_reference);
     std::vector<int> order;
     REQUIRE(t.processing_order(order));
     const int la = bone("LeftArm"), lf = bone("LeftForeArm"), ra = bone("RightArm"),
@@ -193,6 +197,15 @@ TEST_CASE("retarget: an A-pose rig calibrated against a T-pose shows a raised ar
     rt.calibrate(sloppy, tpose);
     rt.retarget(sloppy, out);
     CHECK(arm_dir(la, lf).x > 0.9999f);
+
+    // By default, uncalibrated: the rest is an A-pose, the reference the automatic T-pose.
+    Retargeter automatic;
+    REQUIRE(automatic.setup(s, t, identity_mapping(t, s.kind)));
+    CHECK(automatic.uses_automatic_t_pose());
+    CHECK(automatic.reference_description() == "automatic T-pose (rest is an A-pose, arms 45\u00b0 down)");
+    automatic.retarget(raised, out);
+    CHECK(arm_dir(la, lf).y > 0.9999f);
+    CHECK(arm_dir(ra, rf).y > 0.9999f);
 }
 
 TEST_CASE("retarget: Neck1 and the InHand metacarpals fold into their mapped descendants") {

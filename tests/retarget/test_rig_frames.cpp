@@ -32,6 +32,8 @@ struct RigFile {
     TargetSkeleton target;
     glm::quat frame{1, 0, 0, 0}; // the truth: character frame -> skeleton space
     BoneTransform armature;      // skeleton -> model root
+    HumanoidTable humanoid;      // the VRM humanBones table the .glb carries (roles -> bones)
+    std::string twin;            // the T-pose twin of a rig whose rest is not a T-pose
 };
 
 bool load_rig(const std::string& name, RigFile& rig) {
@@ -61,6 +63,13 @@ bool load_rig(const std::string& name, RigFile& rig) {
             s >> bone >> parent >> r.rotation.x >> r.rotation.y >> r.rotation.z >> r.rotation.w >>
                 r.position.x >> r.position.y >> r.position.z;
             rig.target.add_bone(bone, parent, r);
+        } else if (key == "humanoid") {
+            std::string version, role, bone;
+            s >> version >> role >> bone;
+            rig.humanoid.origin = version == "VRM0" ? "VRM 0.x humanBones" : "VRM 1.0 humanBones";
+            rig.humanoid.bones.push_back({role, bone});
+        } else if (key == "twin") {
+            s >> rig.twin;
         }
     }
     return rig.target.size() > 0;
@@ -125,7 +134,14 @@ TargetSkeleton pitched(const RigFile& rig, float degrees) {
     return t;
 }
 
-const char* const kRigs[] = {"blender_mixamo", "facing_neg_z", "rolls_ue", "extras_scaled"};
+// Auto-map with the defaults: the file's humanoid table when it has one.
+AutoMapResult map_rig(const RigFile& rig, SkeletonKind kind) {
+    return auto_map(kind, rig.target, rig.humanoid.bones.empty() ? nullptr : &rig.humanoid);
+}
+
+// Every rig whose rest is a T-pose (issue 21's shapes after the first four).
+const char* const kRigs[] = {"blender_mixamo", "facing_neg_z", "rolls_ue",  "extras_scaled", "abdomen_scaled",
+                             "vrm0_custom",    "vrm1_helpers", "ue_rooted", "a_pose_twin"};
 
 } // namespace
 
@@ -151,12 +167,17 @@ TEST_CASE("rig frames: imported-style rigs follow the performer in the character
         {"facing_neg_z", "up +Y, forward -Z (faces -Z in the model)"},
         {"rolls_ue", "up +Y, forward -X (faces -X in the model)"},
         {"extras_scaled", "up +Y, forward +Z (scale 100)"},
+        {"abdomen_scaled", "up +Y, forward +Z (scale 100)"},
+        {"vrm0_custom", "up +Y, forward -Z (faces -Z in the model)"},
+        {"vrm1_helpers", "up +Y, forward +Z"},
+        {"ue_rooted", "up +Y, forward +Z"},
+        {"a_pose_twin", "up +Y, forward +Z"},
     };
     float worst_overall = 0, worst_hips = 0;
     for (const std::string name : kRigs) {
         RigFile rig;
         REQUIRE_MESSAGE(load_rig(name, rig), name);
-        const AutoMapResult am = auto_map(source.kind, rig.target);
+        const AutoMapResult am = map_rig(rig, source.kind);
         CHECK_MESSAGE(am.mapping.mapped_count() >= 45,
                       name << ": " << am.mapping.mapped_count() << " mapped");
         Retargeter rt;
@@ -260,7 +281,7 @@ TEST_CASE("rig frames: a real Axis Neuron frame (shared data) on every rig" *
     for (const std::string name : kRigs) {
         RigFile rig;
         REQUIRE(load_rig(name, rig));
-        const AutoMapResult am = auto_map(source.kind, rig.target);
+        const AutoMapResult am = map_rig(rig, source.kind);
         Retargeter rt;
         rt.set_model_transform(rig.armature);
         REQUIRE(rt.setup(source, rig.target, am.mapping));
@@ -415,4 +436,265 @@ TEST_CASE("rig frames: a rest pose that is not upright falls back to the model r
     CHECK_FALSE(rt.rig_frame().from_rest_pose);
     CHECK(angle_deg(rt.rig_frame().rotation, glm::quat(1, 0, 0, 0)) < 1e-4f);
     CHECK(rt.rig_frame().description.find("not upright") != std::string::npos);
+}
+
+namespace {
+
+// The rows of poses.bvh as source poses.
+std::vector<SourcePose> test_poses(const SourceSkeleton& source) {
+    BvhFile poses;
+    std::string err;
+    REQUIRE_MESSAGE(read_bvh_file(rigs_dir() + "poses.bvh", poses, &err), err);
+    std::vector<SourcePose> out(size_t(poses.frame_count));
+    for (int row = 0; row < poses.frame_count; ++row) {
+        REQUIRE(pose_from_bvh_row(source, poses, row, out[size_t(row)]));
+    }
+    return out;
+}
+
+// Limb segments (issue 21): upper arm, forearm, hand, thigh, shin, finger bones. Each is measured
+// from its joint to the next Axis joint down the chain that is mapped (the middle finger for a hand,
+// the tip child for a finger's last bone).
+std::vector<std::pair<int, int>> limb_segments(const TargetSkeleton& t, const BoneMapping& m,
+                                               SkeletonKind kind) {
+    std::vector<std::pair<int, int>> out;
+    auto mapped = [&](const std::string& name) {
+        const int s = find_bone(kind, name);
+        return s >= 0 ? m.target[size_t(s)] : -1;
+    };
+    auto add = [&](int a, int b) {
+        if (a >= 0 && b >= 0) {
+            out.push_back({a, b});
+        }
+    };
+    for (const std::string side : {"Left", "Right"}) {
+        add(mapped(side + "Arm"), mapped(side + "ForeArm"));
+        add(mapped(side + "ForeArm"), mapped(side + "Hand"));
+        add(mapped(side + "Hand"), mapped(side + "HandMiddle1"));
+        add(mapped(side + "UpLeg"), mapped(side + "Leg"));
+        add(mapped(side + "Leg"), mapped(side + "Foot"));
+        for (const std::string f : {"Thumb", "Index", "Middle", "Ring", "Pinky"}) {
+            for (int k = 1; k <= 3; ++k) {
+                const int a = mapped(side + "Hand" + f + std::to_string(k));
+                int b = k < 3 ? mapped(side + "Hand" + f + std::to_string(k + 1)) : -1;
+                for (int c = 0; c < t.size() && k == 3 && b < 0; ++c) {
+                    b = a >= 0 && t.parents[size_t(c)] == a ? c : -1;
+                }
+                add(a, b);
+            }
+        }
+    }
+    return out;
+}
+
+// The world direction (character frame) of each segment in a pose.
+std::vector<glm::vec3> segment_directions(const RigFile& rig,
+                                          const std::vector<std::pair<int, int>>& segments,
+                                          const TargetPose& pose) {
+    std::vector<glm::vec3> out;
+    for (auto [a, b] : segments) {
+        out.push_back(glm::conjugate(rig.frame) *
+                      glm::normalize(pose.global[size_t(b)].position - pose.global[size_t(a)].position));
+    }
+    return out;
+}
+
+float angle_between_deg(const glm::vec3& a, const glm::vec3& b) {
+    return glm::degrees(std::acos(glm::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0f, 1.0f)));
+}
+
+} // namespace
+
+TEST_CASE("rig shapes (issue 21): Axis bones mapped with defaults, and how") {
+    const SourceSkeleton source = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    // 50 = 59 Axis bones less Neck1 and the eight InHand metacarpals, which these rigs lack.
+    const std::map<std::string, int> expected = {
+        {"abdomen_scaled", 50}, {"vrm0_custom", 50}, {"vrm1_helpers", 50},    {"ue_rooted", 50},
+        {"a_pose", 50},         {"a_pose_twin", 50}, {"arms_down_mixamo", 50}};
+    for (const auto& [name, count] : expected) {
+        RigFile rig;
+        REQUIRE_MESSAGE(load_rig(name, rig), name);
+        const AutoMapResult am = map_rig(rig, source.kind);
+        MESSAGE(name << ": " << am.mapping.mapped_count() << " Axis bones mapped (" << am.from_table
+                     << " from the humanoid table, " << am.by_name << " by name, " << am.by_structure
+                     << " by structure)");
+        CHECK_MESSAGE(am.mapping.mapped_count() == count, name);
+        CHECK(int(am.decisions.size()) == kBoneCount);
+        for (const AutoMapDecision& d : am.decisions) {
+            CHECK_MESSAGE(!d.why.empty(), name << " " << bone_table(source.kind).names[size_t(d.source)]);
+            CHECK((d.target >= 0) == (d.how != AutoMapHow::LeftOut));
+        }
+        if (!rig.humanoid.bones.empty()) {
+            CHECK(am.from_table == count);
+            CHECK(am.table_origin == rig.humanoid.origin);
+            // Without the table, the names alone (VRM 0.x's tummy, f2a.l) give much less.
+            const AutoMapResult names_only = auto_map(source.kind, rig.target);
+            MESSAGE(name << " without its humanoid table: " << names_only.mapping.mapped_count()
+                         << " mapped");
+            if (name == "vrm0_custom") {
+                CHECK(names_only.mapping.mapped_count() < 30);
+            }
+        }
+    }
+    // The Abdomen / Torso / Chest rig: the spine by structure, the fingers' 2-4 as phalanges 1-3,
+    // the _end leaves as tips.
+    RigFile rig;
+    REQUIRE(load_rig("abdomen_scaled", rig));
+    const AutoMapResult am = map_rig(rig, source.kind);
+    auto target_of = [&](const char* axis_name) {
+        const int t = am.mapping.target[size_t(find_bone(source.kind, axis_name))];
+        return t >= 0 ? rig.target.names[size_t(t)] : std::string();
+    };
+    CHECK(target_of("Spine") == "Abdomen");
+    CHECK(target_of("Spine1") == "Torso");
+    CHECK(target_of("Spine2") == "Chest");
+    CHECK(target_of("LeftHandIndex1") == "Index2.L");
+    CHECK(target_of("LeftHandIndex3") == "Index4.L");
+    CHECK(target_of("RightHandThumb3") == "Thumb4.R");
+    CHECK(target_of("LeftInHandIndex").empty());
+    CHECK(am.decisions[size_t(find_bone(source.kind, "Spine"))].how == AutoMapHow::Structure);
+    CHECK(am.decisions[size_t(find_bone(source.kind, "LeftHandIndex1"))].how == AutoMapHow::Structure);
+    bool tip_noted = false;
+    for (const auto& [t, why] : am.target_notes) {
+        tip_noted |= rig.target.names[size_t(t)] == "Index4.L_end" && why.find("tip") != std::string::npos;
+    }
+    CHECK(tip_noted);
+}
+
+TEST_CASE(
+    "automatic T-pose (issue 21): A-pose and arms-down rigs match their T-pose twins within 3 degrees") {
+    const SourceSkeleton source = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    const std::vector<SourcePose> poses = test_poses(source);
+    REQUIRE(poses.size() >= 20);
+    const std::map<std::string, std::string> expected_reference = {
+        {"a_pose", "automatic T-pose (rest is an A-pose, arms 56\u00b0 down)"},
+        {"arms_down_mixamo", "automatic T-pose (rest is arms down 79\u00b0)"}};
+    for (const auto& [name, description] : expected_reference) {
+        RigFile rig, twin;
+        REQUIRE(load_rig(name, rig));
+        REQUIRE(load_rig(rig.twin, twin));
+        const AutoMapResult am = map_rig(rig, source.kind), twin_am = map_rig(twin, source.kind);
+        Retargeter rt, twin_rt;
+        rt.set_model_transform(rig.armature);
+        twin_rt.set_model_transform(twin.armature);
+        REQUIRE(rt.setup(source, rig.target, am.mapping));
+        REQUIRE(twin_rt.setup(source, twin.target, twin_am.mapping));
+        MESSAGE(name << ": reference " << rt.reference_description() << "; twin " << rig.twin << ": "
+                     << twin_rt.reference_description());
+        CHECK(rt.reference_description() == description);
+        CHECK(rt.uses_automatic_t_pose());
+        CHECK_FALSE(twin_rt.uses_automatic_t_pose());
+        CHECK(twin_rt.t_pose_reference().rest_is_t_pose);
+        const auto segments = limb_segments(rig.target, am.mapping, source.kind);
+        const auto twin_segments = limb_segments(twin.target, twin_am.mapping, source.kind);
+        REQUIRE(segments.size() == twin_segments.size());
+        CHECK(segments.size() >= 40);
+        std::vector<int> order, twin_order;
+        REQUIRE(rig.target.processing_order(order));
+        REQUIRE(twin.target.processing_order(twin_order));
+        TargetPose out, twin_out;
+        out.resize(rig.target.size());
+        twin_out.resize(twin.target.size());
+        float worst = 0, worst_rest = 0;
+        for (size_t row = 0; row < poses.size(); ++row) {
+            rt.retarget(poses[row], out);
+            twin_rt.retarget(poses[row], twin_out);
+            const auto d = segment_directions(rig, segments, out);
+            const auto e = segment_directions(twin, twin_segments, twin_out);
+            for (size_t k = 0; k < d.size(); ++k) {
+                worst = std::max(worst, angle_between_deg(d[k], e[k]));
+            }
+        }
+        // Control: the rest as the reference leaves the arms where the A-pose has them.
+        RetargetSettings rest;
+        rest.reference = ReferencePose::Rest;
+        rt.set_settings(rest);
+        CHECK(rt.reference_description().rfind("rest (chosen; rest is ", 0) == 0);
+        for (size_t row = 0; row < poses.size(); ++row) {
+            rt.retarget(poses[row], out);
+            twin_rt.retarget(poses[row], twin_out);
+            const auto d = segment_directions(rig, segments, out);
+            const auto e = segment_directions(twin, twin_segments, twin_out);
+            for (size_t k = 0; k < d.size(); ++k) {
+                worst_rest = std::max(worst_rest, angle_between_deg(d[k], e[k]));
+            }
+        }
+        MESSAGE(name << ": worst limb segment off its twin's over " << poses.size() << " poses: " << worst
+                     << " deg with the automatic T-pose, " << worst_rest
+                     << " deg with the rest as reference");
+        CHECK(worst < 3.0f);
+        CHECK(worst_rest > 40.0f);
+    }
+}
+
+TEST_CASE("automatic T-pose: a swing per bone (roll kept), nothing on a T-pose, calibration on top") {
+    const SourceSkeleton source = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    RigFile rig;
+    REQUIRE(load_rig("a_pose", rig));
+    const AutoMapResult am = map_rig(rig, source.kind);
+    Retargeter rt;
+    REQUIRE(rt.setup(source, rig.target, am.mapping));
+    const TPoseReference& tp = rt.t_pose_reference();
+    CHECK(tp.measured);
+    CHECK_FALSE(tp.rest_is_t_pose);
+    CHECK(tp.arms_down_degrees == doctest::Approx(56).epsilon(0.01));
+    // The reference feeds the one mechanism: the calibration's rig pose.
+    REQUIRE(rt.calibration().target_local.size() == tp.local.size());
+    const TargetPose rest = rest_pose(rig);
+    TargetPose ref;
+    ref.resize(rig.target.size());
+    ref.local = rt.calibration().target_local;
+    std::vector<int> order;
+    REQUIRE(rig.target.processing_order(order));
+    forward_kinematics(rig.target, order, ref);
+    // The upper arm (its shoulder keeps its rest): its reference is its rest turned by the
+    // shortest rotation onto the character's left; its own axis (roll) is unchanged.
+    const int arm = am.mapping.target[size_t(find_bone(source.kind, "LeftArm"))];
+    const int fore = am.mapping.target[size_t(find_bone(source.kind, "LeftForeArm"))];
+    const glm::vec3 from =
+        glm::normalize(rest.global[size_t(fore)].position - rest.global[size_t(arm)].position);
+    const glm::vec3 to = glm::normalize(ref.global[size_t(fore)].position - ref.global[size_t(arm)].position);
+    CHECK(angle_between_deg(to, glm::conjugate(rig.frame) * glm::vec3(1, 0, 0)) < 0.01f);
+    const glm::vec3 axis = glm::normalize(glm::cross(from, to));
+    const glm::quat swing = glm::angleAxis(glm::radians(angle_between_deg(from, to)), axis);
+    CHECK(angle_deg(ref.global[size_t(arm)].rotation, swing * rest.global[size_t(arm)].rotation) < 0.01f);
+    // Hips, shoulders and feet keep their rest.
+    for (const char* kept : {"Hips", "LeftShoulder", "LeftFoot", "Head"}) {
+        const int j = am.mapping.target[size_t(find_bone(source.kind, kept))];
+        CHECK_MESSAGE(angle_deg(ref.local[size_t(j)].rotation, rig.target.rests[size_t(j)].rotation) < 1e-4f,
+                      kept);
+    }
+
+    // Forced on a T-pose rig, it changes (almost) nothing.
+    RigFile twin;
+    REQUIRE(load_rig("a_pose_twin", twin));
+    Retargeter forced;
+    REQUIRE(forced.setup(source, twin.target, map_rig(twin, source.kind).mapping));
+    RetargetSettings st;
+    st.reference = ReferencePose::Automatic;
+    forced.set_settings(st);
+    CHECK(forced.uses_automatic_t_pose());
+    for (int j = 0; j < twin.target.size(); ++j) {
+        CHECK(angle_deg(forced.calibration().target_local[size_t(j)].rotation,
+                        twin.target.rests[size_t(j)].rotation) < 0.05f);
+    }
+
+    // Calibrate with the rig at its rest: the performer's pose is taken, the automatic T-pose stays.
+    SourcePose performer = SourcePose::rest(source);
+    performer.local_rotation[size_t(find_bone(source.kind, "LeftArm"))] =
+        glm::angleAxis(glm::radians(-8.0f), glm::vec3(0, 0, 1));
+    forward_kinematics(source, performer);
+    TargetPose at_rest = rest;
+    rt.calibrate_performer(performer, at_rest);
+    CHECK(rt.uses_automatic_t_pose());
+    CHECK(rt.reference_description().rfind("automatic T-pose", 0) == 0);
+    TargetPose out;
+    out.resize(rig.target.size());
+    rt.retarget(performer, out);
+    CHECK(angle_deg(out.global[size_t(arm)].rotation, ref.global[size_t(arm)].rotation) < 0.01f);
+    // Posed by hand ("Rig pose as reference" or Calibrate on a posed rig): that pose is the reference.
+    TargetPose posed = ref;
+    rt.calibrate_performer(performer, posed);
+    CHECK_FALSE(rt.uses_automatic_t_pose());
+    CHECK(rt.reference_description() == "calibrated");
 }

@@ -76,6 +76,7 @@ bool Retargeter::setup(const SourceSkeleton& source, const TargetSkeleton& targe
     forward_kinematics(target_, order_, rest_);
     rig_frame_ =
         detect_rig_frame(target_, rest_, mapping_, source_.kind, model_transform_, settings_.rig_frame);
+    t_pose_ = automatic_t_pose(source_, target_, order_, rest_, mapping_, rig_frame_);
     refresh_given_reads();
     reset_calibration();
     return true;
@@ -126,13 +127,45 @@ void Retargeter::set_model_transform(const BoneTransform& skeleton_to_model) {
 void Retargeter::refresh_frame() {
     rig_frame_ =
         detect_rig_frame(target_, rest_, mapping_, source_.kind, model_transform_, settings_.rig_frame);
+    // The automatic T-pose is measured in the character's frame: it follows the rig frame.
+    t_pose_ = automatic_t_pose(source_, target_, order_, rest_, mapping_, rig_frame_);
+    if (!calibrated_target_) {
+        calibration_.target_local = default_reference();
+    }
     refresh_reference();
+}
+
+bool Retargeter::automatic_default() const {
+    switch (settings_.reference) {
+    case ReferencePose::Rest:
+        return false;
+    case ReferencePose::Automatic:
+        return true;
+    case ReferencePose::Auto:
+        break;
+    }
+    return !t_pose_.rest_is_t_pose;
+}
+
+const std::vector<BoneTransform>& Retargeter::default_reference() const {
+    return automatic_default() && t_pose_.local.size() == target_.rests.size() ? t_pose_.local
+                                                                               : target_.rests;
+}
+
+std::string Retargeter::reference_description() const {
+    if (calibrated_target_) {
+        return "calibrated";
+    }
+    const bool chosen = settings_.reference != ReferencePose::Auto;
+    const std::string why = std::string(chosen ? "chosen; " : "") + "rest is " + t_pose_.rest_shape;
+    return (automatic_default() ? "automatic T-pose (" : "rest (") + why + ")";
 }
 
 void Retargeter::reset_calibration() {
     calibration_ = Calibration{};
     calibration_.source_hips = source_.rest_offsets[0];
-    calibration_.target_local = target_.rests;
+    calibrated_target_ = false;
+    calibration_.target_local = default_reference();
     refresh_reference();
 }
 
@@ -141,18 +174,36 @@ void Retargeter::calibrate(const SourcePose& source, const TargetPose& target) {
     calibration_.source_hips = source.global_position[0];
     if (int(target.local.size()) == target_.size()) {
         calibration_.target_local = target.local;
+        calibrated_target_ = true;
     }
+    refresh_reference();
+}
+
+void Retargeter::calibrate_performer(const SourcePose& source, const TargetPose& rig_now) {
+    bool at_rest = int(rig_now.local.size()) == target_.size();
+    for (size_t j = 0; at_rest && j < rig_now.local.size(); ++j) {
+        const BoneTransform &a = rig_now.local[j], &b = target_.rests[j];
+        at_rest = std::fabs(glm::dot(a.rotation, b.rotation)) > 1 - 1e-6f &&
+                  glm::length(a.position - b.position) <= 1e-5f * (1 + glm::length(b.position));
+    }
+    if (!at_rest) {
+        calibrate(source, rig_now);
+        return;
+    }
+    calibration_.source_global = source.global_rotation;
+    calibration_.source_hips = source.global_position[0];
     refresh_reference();
 }
 
 void Retargeter::calibrate_target(const TargetPose& target) {
     if (int(target.local.size()) == target_.size()) {
         calibration_.target_local = target.local;
+        calibrated_target_ = true;
         refresh_reference();
     }
 }
 
-bool Retargeter::set_calibration(const Calibration& calibration, std::string* error) {
+bool Retargeter::set_calibration(const Calibration& calibration, std::string* error, bool with_target) {
     if (int(calibration.target_local.size()) != target_.size()) {
         if (error) {
             *error = "calibration is for a skeleton with " + std::to_string(calibration.target_local.size()) +
@@ -161,6 +212,10 @@ bool Retargeter::set_calibration(const Calibration& calibration, std::string* er
         return false;
     }
     calibration_ = calibration;
+    calibrated_target_ = with_target;
+    if (!with_target) {
+        calibration_.target_local = default_reference();
+    }
     refresh_reference();
     return true;
 }

@@ -40,6 +40,7 @@
 #include "rig_frame.h"
 #include "source_pose.h"
 #include "source_skeleton.h"
+#include "t_pose_reference.h"
 #include "target_skeleton.h"
 
 #include <cstdint>
@@ -73,6 +74,9 @@ struct RetargetSettings {
     // How the character's frame is found (rig_frame.h); Auto works for Blender armatures, rigs
     // facing -Z or +-X and scaled armatures.
     RigFrameMode rig_frame = RigFrameMode::Auto;
+    // The rig's reference pose when no calibration gives one (t_pose_reference.h): by default the
+    // automatic T-pose for a rig whose rest is not a T-pose, else the rest.
+    ReferencePose reference = ReferencePose::Auto;
 };
 
 // What retarget() does with the target bones it does not drive (unmapped, disabled by a mask).
@@ -97,14 +101,32 @@ class Retargeter {
     void set_root_bone(int target_bone) { root_bone_ = target_bone; }
     int root_bone() const { return root_bone_; }
 
+    // Back to the default reference: the performer's Axis T-pose, and the rig's rest or automatic
+    // T-pose as settings().reference says.
     void reset_calibration();
     // Current performer pose and current rig pose become the reference.
     void calibrate(const SourcePose& source, const TargetPose& target);
+    // The "Calibrate" button: the performer's pose becomes its reference, and the rig's current
+    // pose the rig's, unless the rig shows its rest (nobody posed it): then the rig keeps its
+    // default reference (the automatic T-pose of an A-pose rig), so calibrating works on top of it.
+    void calibrate_performer(const SourcePose& source, const TargetPose& rig_now);
     // Only the rig's reference (e.g. an A-pose rig posed into a T-pose); the performer's reference
     // stays as it is (by default the Axis T-pose).
     void calibrate_target(const TargetPose& target);
-    bool set_calibration(const Calibration& calibration, std::string* error = nullptr);
+    // With `with_target` false only the performer's part is taken; the rig's reference stays the
+    // default (the reference option overriding a stored calibration's rig pose).
+    bool set_calibration(const Calibration& calibration, std::string* error = nullptr,
+                         bool with_target = true);
     const Calibration& calibration() const { return calibration_; }
+    // The rig's reference when no calibration gives one (rest or automatic T-pose), and what the
+    // rest was measured to be.
+    const std::vector<BoneTransform>& default_reference() const;
+    const TPoseReference& t_pose_reference() const { return t_pose_; }
+    // True when the reference in use is the automatic T-pose (not a calibrated or rest pose).
+    bool uses_automatic_t_pose() const { return !calibrated_target_ && automatic_default(); }
+    // For people: "automatic T-pose (rest is an A-pose, arms 56° down)", "rest (a T-pose)",
+    // "calibrated".
+    std::string reference_description() const;
 
     // The skeleton's transform in its model root (for Godot: the Node3D chain from the Skeleton3D
     // up to the model's root). Its rotation and scale enter the rig frame. Allocates.
@@ -151,12 +173,15 @@ class Retargeter {
     void refresh_reference();
     void refresh_frame();
     void refresh_given_reads();
+    bool automatic_default() const;
 
     SourceSkeleton source_;
     TargetSkeleton target_;
     BoneMapping mapping_;
     RetargetSettings settings_;
     Calibration calibration_;
+    bool calibrated_target_ = false; // calibration_.target_local came from calibrate / set_calibration
+    TPoseReference t_pose_;          // recomputed with the rig frame
     std::vector<int> order_;
     std::vector<int> driver_;          // source bone per target bone, -1
     std::vector<uint8_t> given_reads_; // GivenRead per target bone

@@ -19,6 +19,16 @@ performer) built in a different skeleton space:
                    random bone rests
   blender_bonemap  the blender_mixamo file imported through Godot's own retarget path (BoneMap with
                    SkeletonProfileHumanoid, rest fixer): its .glb.import is written here too
+  abdomen_scaled   an "Armature" node scaled 100; spine Abdomen / Torso / Chest, fingers numbered 2-4
+                   plus _end leaves (Index2.L ... Index4.L_end), Blender .L / .R sides
+  vrm0_custom      VRM 0.x (faces -Z) with names no matcher reads (tummy, f2a.l, Finger.001.l) and its
+                   humanoid table in extensions.VRM.humanoid.humanBones
+  vrm1_helpers     VRM 1.0 (J_Bip_* names, random rests) with twist, aim and copy helper bones and its
+                   table in extensions.VRMC_vrm.humanoid.humanBones
+  ue_rooted        UE names under an extra "root" bone rotated 90 degrees about X
+  a_pose           an A-pose rest (upper arms 56 degrees below horizontal), and a_pose_twin, the same
+                   rig with a T-pose rest (same names)
+  arms_down_mixamo blender_mixamo with the arms hanging 79 degrees in the rest (its twin: blender_mixamo)
 
 Plain Python 3 (no packages): glTF is written as JSON + a binary chunk with struct.
 The Axis template and the real frame come from ../shared/data (or $AXIS_SHARED_DATA):
@@ -174,14 +184,24 @@ for name, parent, offset, _ in TEMPLATE:
 # The character: (mixamo key, parent key, position in metres in the character frame).
 
 
-def character():
+def character(arm_down=0.0):
+    """arm_down: degrees the upper arms hang below horizontal (an A-pose rest), turned about the
+    character's forward at the upper arm's joint; everything below the upper arm turns with it."""
     bones = []
 
     def bone(key, parent, pos):
         bones.append((key, parent, scale(pos, SIZE)))
 
     def at(name):
-        return AXIS_POS[name]
+        pos = AXIS_POS[name]
+        for side, sign in (("Left", -1), ("Right", 1)):
+            below_arm = name.startswith(side) and not name.startswith(side + "Shoulder") and \
+                not name.startswith(side + "Up") and not name.startswith(side + "Leg") and \
+                not name.startswith(side + "Foot") and not name.startswith(side + "Toe") and name != side + "Arm"
+            if arm_down and below_arm:
+                pivot = AXIS_POS[side + "Arm"]
+                pos = add(pivot, qrot(qaxis((0, 0, 1), sign * arm_down), sub(pos, pivot)))
+        return pos
 
     bone("Hips", None, at("Hips"))
     bone("Spine", "Hips", at("Spine"))
@@ -256,15 +276,21 @@ def ue_name(key):
 
 class Rig:
     def __init__(self, name, frame, units_per_metre, armature_rotation, armature_scale, namer, axis_rule,
-                 seed=0, extras=False):
+                 seed=0, extras=False, arm_down=0.0, helpers=None, root=None, humanoid=None):
+        """arm_down: an A-pose rest (character(arm_down)); helpers(keys, parents, positions, units) adds
+        bones; root: the rotation of an extra root bone above the hips (UE style); humanoid: "VRM0" or
+        "VRM1" writes the VRM humanoid table (humanBones) into the glTF's extensions."""
         self.name = name
         self.frame = frame  # character frame -> skeleton space (the truth the tests check against)
         self.armature_rotation = armature_rotation
         self.armature_scale = armature_scale
+        self.humanoid = humanoid
+        self.arm_down = arm_down
         rng = random.Random(seed)
         keys, parents, positions = [], [], []
         index = {}
-        for key, parent, pos in character():
+        self.roles = {}  # bone name -> VRM humanoid role
+        for key, parent, pos in character(arm_down):
             name_ = namer(key)
             if name_ is None:
                 continue
@@ -272,8 +298,19 @@ class Rig:
             keys.append(name_)
             parents.append(index[parent] if parent else -1)
             positions.append(scale(qrot(frame, pos), units_per_metre))
+            role = vrm_role(key, humanoid)
+            if humanoid and role:
+                self.roles[name_] = role
         if extras:
             self._add_extras(keys, parents, positions, units_per_metre)
+        if helpers:
+            helpers(keys, parents, positions, units_per_metre)
+        if root is not None:
+            keys.append("root")
+            parents.append(-1)
+            positions.append((0.0, 0.0, 0.0))
+            parents[keys.index(namer("Hips"))] = len(keys) - 1
+        self.root_rotation = root
         children = [[] for _ in keys]
         for i, p in enumerate(parents):
             if p >= 0:
@@ -296,6 +333,8 @@ class Rig:
                 q = qnorm(tuple(rng.gauss(0, 1) for _ in range(4)))
             else:  # "frame": the bones' axes are the character's
                 q = frame
+            if root is not None and keys[i] == "root":
+                q = root
             globals_.append(qnorm(q))
         self.bones = []
         for i in range(len(keys)):
@@ -341,6 +380,129 @@ class Rig:
         # Root comes last: a parent after its children (glTF and Skeleton3D allow it).
 
 
+def vrm_role(key, version):
+    """The VRM humanoid role of a character bone (VRM 0.x and 1.0 differ in the thumb), or None."""
+    if not version:
+        return None
+    centre = {"Hips": "hips", "Spine": "spine", "Spine1": "chest", "Spine2": "upperChest", "Neck": "neck",
+              "Head": "head"}
+    if key in centre:
+        return centre[key]
+    limbs = {"Shoulder": "Shoulder", "Arm": "UpperArm", "ForeArm": "LowerArm", "Hand": "Hand", "UpLeg": "UpperLeg",
+             "Leg": "LowerLeg", "Foot": "Foot", "ToeBase": "Toes"}
+    for side in ("Left", "Right"):
+        if not key.startswith(side):
+            continue
+        part = key[len(side):]
+        if part in limbs:
+            return side.lower() + limbs[part]
+        if part.startswith("Hand") and part[-1].isdigit() and int(part[-1]) <= 3:
+            finger, k = part[4:-1], int(part[-1])
+            finger = "Little" if finger == "Pinky" else finger
+            if finger == "Thumb":
+                segs = ("Proximal", "Intermediate", "Distal") if version == "VRM0" else ("Metacarpal", "Proximal", "Distal")
+            else:
+                segs = ("Proximal", "Intermediate", "Distal")
+            return side.lower() + finger + segs[k - 1]
+    return None
+
+
+def quaternius_name(key):
+    """Abdomen / Torso / Chest, fingers numbered 2-4 with _end leaves, Blender .L / .R sides."""
+    centre = {"Hips": "Hips", "Spine": "Abdomen", "Spine1": "Torso", "Spine2": "Chest", "Neck": "Neck", "Head": "Head",
+              "HeadTop_End": "Head_end"}
+    if key in centre:
+        return centre[key]
+    parts = {"Shoulder": "Shoulder", "Arm": "UpperArm", "ForeArm": "LowerArm", "Hand": "Wrist", "UpLeg": "UpperLeg",
+             "Leg": "LowerLeg", "Foot": "Foot", "ToeBase": "Toes", "Toe_End": "Toes_end"}
+    for side, s in (("Left", "L"), ("Right", "R")):
+        if not key.startswith(side):
+            continue
+        part = key[len(side):]
+        if part in parts:
+            name = parts[part]
+            return name.replace("_end", "") + "." + s + "_end" if name.endswith("_end") else name + "." + s
+        finger, k = part[4:-1], int(part[-1])
+        if k == 4:
+            return "%s4.%s_end" % (finger, s)
+        return "%s%d.%s" % (finger, k + 1, s)
+    return None
+
+
+VRM0_CUSTOM = {"Hips": "hip", "Spine": "tummy", "Spine1": "ribs", "Spine2": "breast", "Neck": "nape", "Head": "skull",
+               "Shoulder": "collar", "Arm": "ua", "ForeArm": "la", "Hand": "paw", "UpLeg": "haunch", "Leg": "shank",
+               "Foot": "hoof", "ToeBase": "toe"}
+
+
+def vrm0_name(key):
+    """Non-standard names a name matcher cannot read (tummy, f2a.l, Finger.001.l)."""
+    if key in VRM0_CUSTOM:
+        return VRM0_CUSTOM[key]
+    for side, s in (("Left", "l"), ("Right", "r")):
+        if not key.startswith(side):
+            continue
+        part = key[len(side):]
+        if part in VRM0_CUSTOM:
+            return VRM0_CUSTOM[part] + "." + s
+        if part.startswith("Hand") and part[-1].isdigit():
+            finger, k = part[4:-1], int(part[-1])
+            if k == 4:
+                return None
+            if finger in ("Thumb", "Index"):
+                return "f%d%s.%s" % (1 if finger == "Thumb" else 2, "abc"[k - 1], s)
+            n = {"Middle": 0, "Ring": 3, "Pinky": 6}[finger] + k
+            return "Finger.%03d.%s" % (n, s)
+    return None
+
+
+VRM1_PARTS = {"Hips": "C_Hips", "Spine": "C_Spine", "Spine1": "C_Chest", "Spine2": "C_UpperChest", "Neck": "C_Neck",
+              "Head": "C_Head"}
+
+
+def vrm1_name(key):
+    """VRoid-style J_Bip_* names."""
+    if key in VRM1_PARTS:
+        return "J_Bip_" + VRM1_PARTS[key]
+    parts = {"Shoulder": "Shoulder", "Arm": "UpperArm", "ForeArm": "LowerArm", "Hand": "Hand", "UpLeg": "UpperLeg",
+             "Leg": "LowerLeg", "Foot": "Foot", "ToeBase": "ToeBase"}
+    for side, s in (("Left", "L"), ("Right", "R")):
+        if not key.startswith(side):
+            continue
+        part = key[len(side):]
+        if part in parts:
+            return "J_Bip_%s_%s" % (s, parts[part])
+        if part.startswith("Hand") and part[-1].isdigit():
+            finger, k = part[4:-1], int(part[-1])
+            if k == 4:
+                return None
+            return "J_Bip_%s_%s%d" % (s, "Little" if finger == "Pinky" else finger, k)
+    return None
+
+
+def vrm1_helpers(keys, parents, positions, units):
+    """VRM 1.0 avatars' helper bones: twist bones inside the arm chains, aim and copy bones beside."""
+    def insert_between(name, child):
+        c = keys.index(child)
+        p = parents[c]
+        keys.append(name)
+        parents.append(p)
+        positions.append(scale(add(positions[p], positions[c]), 0.5))
+        parents[c] = len(keys) - 1
+
+    def leaf(name, parent, at_bone, offset=(0, 0, 0)):
+        keys.append(name)
+        parents.append(keys.index(parent))
+        positions.append(add(positions[keys.index(at_bone)], scale(offset, units)))
+
+    for s in ("L", "R"):
+        insert_between("J_Sec_%s_UpperArmTwist" % s, "J_Bip_%s_LowerArm" % s)
+        insert_between("J_Sec_%s_LowerArmTwist" % s, "J_Bip_%s_Hand" % s)
+        leaf("J_Aim_%s_Elbow" % s, "J_Bip_%s_UpperArm" % s, "J_Bip_%s_LowerArm" % s, (0, 0, -0.05))
+        leaf("J_Copy_%s_Hand" % s, "J_Sec_%s_LowerArmTwist" % s, "J_Bip_%s_Hand" % s)
+        leaf("J_Sec_%s_Bust1" % s, "J_Bip_C_UpperChest", "J_Bip_C_UpperChest", (0.08 if s == "L" else -0.08, 0, 0.1))
+    leaf("J_Adj_C_Face", "J_Bip_C_Head", "J_Bip_C_Head", (0, 0.08, 0.06))
+
+
 RIGS = [
     Rig("blender_mixamo", qaxis((1, 0, 0), 90), 100.0, qaxis((1, 0, 0), -90), 0.01,
         lambda k: "mixamorig:" + k, "y_along"),
@@ -348,7 +510,19 @@ RIGS = [
     Rig("rolls_ue", qaxis((0, 1, 0), -90), 1.0, (0, 0, 0, 1), 1.0, ue_name, "x_along", seed=9),
     Rig("extras_scaled", (0, 0, 0, 1), 0.01, (0, 0, 0, 1), 100.0, profile_name, "random", seed=4,
         extras=True),
+    # Issue 21's shapes.
+    Rig("abdomen_scaled", (0, 0, 0, 1), 0.01, (0, 0, 0, 1), 100.0, quaternius_name, "y_along"),
+    Rig("vrm0_custom", qaxis((0, 1, 0), 180), 1.0, (0, 0, 0, 1), 1.0, vrm0_name, "y_along", humanoid="VRM0"),
+    Rig("vrm1_helpers", (0, 0, 0, 1), 1.0, (0, 0, 0, 1), 1.0, vrm1_name, "random", seed=5, helpers=vrm1_helpers,
+        humanoid="VRM1"),
+    Rig("ue_rooted", (0, 0, 0, 1), 1.0, (0, 0, 0, 1), 1.0, ue_name, "x_along", seed=11, root=qaxis((1, 0, 0), 90)),
+    Rig("a_pose", (0, 0, 0, 1), 1.0, (0, 0, 0, 1), 1.0, lambda k: k, "y_along", arm_down=56.0),
+    Rig("a_pose_twin", (0, 0, 0, 1), 1.0, (0, 0, 0, 1), 1.0, lambda k: k, "y_along"),
+    Rig("arms_down_mixamo", qaxis((1, 0, 0), 90), 100.0, qaxis((1, 0, 0), -90), 0.01, lambda k: "mixamorig:" + k,
+        "y_along", arm_down=79.0),
 ]
+# The T-pose twin each rest-not-T-pose rig is measured against (same bone names).
+TWINS = {"a_pose": "a_pose_twin", "arms_down_mixamo": "blender_mixamo"}
 
 # ---------------------------------------------------------------------------------------------
 # glTF binary.
@@ -396,7 +570,7 @@ def write_glb(rig, path):
     # One small triangle at the hips, skinned to Hips, so that the importer builds a Skeleton3D
     # exactly as for a real character.
     hips = [n for n, *_ in rig.bones].index(next(n for n, *_ in rig.bones if n.lower().endswith("hips")
-                                                 or n == "pelvis"))
+                                                 or n in ("pelvis", "hip")))
     h = [g(hips)[r][3] for r in range(3)]
     d = 0.1 * max(abs(c) for c in h) or 0.1
     verts = [h, [h[0] + d, h[1], h[2]], [h[0], h[1] + d, h[2]]]
@@ -413,6 +587,14 @@ def write_glb(rig, path):
     mesh_node = len(nodes)
     nodes.append({"name": rig.name + "_mesh", "mesh": 0, "skin": 0})
     nodes[0]["children"].append(mesh_node)
+    extensions = {}
+    node_of = {name: bone_node[i] for i, (name, *_rest) in enumerate(rig.bones)}
+    if rig.humanoid == "VRM0":
+        extensions["VRM"] = {"specVersion": "0.0", "humanoid": {"humanBones": [
+            {"bone": role, "node": node_of[name], "useDefaultValues": True} for name, role in rig.roles.items()]}}
+    elif rig.humanoid == "VRM1":
+        extensions["VRMC_vrm"] = {"specVersion": "1.0", "humanoid": {"humanBones": {
+            role: {"node": node_of[name]} for name, role in rig.roles.items()}}}
     gltf = {
         "asset": {"version": "2.0", "generator": "axis_mocap tests/godot/rigs/make_rigs.py"},
         "scene": 0,
@@ -430,6 +612,9 @@ def write_glb(rig, path):
         "bufferViews": views,
         "buffers": [{"byteLength": len(bin_)}],
     }
+    if extensions:
+        gltf["extensionsUsed"] = sorted(extensions)
+        gltf["extensions"] = extensions
     js = json.dumps(gltf, separators=(",", ":")).encode()
     js += b" " * (-len(js) % 4)
     bin_ += b"\0" * (-len(bin_) % 4)
@@ -452,6 +637,12 @@ def write_rig_text(rig, path):
         f.write("armature %s %s\n" % (fmt(rig.armature_rotation), fmt([rig.armature_scale])))
         for name, parent, rot, pos in rig.bones:
             f.write("bone %s %d %s %s\n" % (name, parent, fmt(rot), fmt(pos)))
+        if rig.humanoid:
+            f.write("# humanoid: the VRM humanBones table the .glb carries (%s), as role and bone name\n" % rig.humanoid)
+            for name, role in rig.roles.items():
+                f.write("humanoid %s %s %s\n" % (rig.humanoid, role, name))
+        if rig.name in TWINS:
+            f.write("twin %s\n" % TWINS[rig.name])
 
 
 # ---------------------------------------------------------------------------------------------
@@ -503,6 +694,17 @@ def poses():
                     vals["Zposition"] - TEMPLATE[0][2][2])
     local["Spine2"] = qmul(local["Spine2"], local.pop("Spine3"))
     pose("real_neuron_frame", {b: euler_yxz(q) for b, q in local.items() if b in AXIS_NAMES}, hips=hips)
+    # Issue 21: at least 20 poses; the performer in an A-pose and with the arms hanging, more
+    # random poses, and the real frame with the arms raised and the body turned on top.
+    pose("performer_a_pose", {"LeftArm": (0, 0, -56), "RightArm": (0, 0, 56)})
+    pose("arms_hanging", {"LeftArm": (0, 0, -80), "RightArm": (0, 0, 80), "LeftForeArm": (-20, 0, 0),
+                          "RightForeArm": (20, 0, 0)})
+    real = {b: euler_yxz(q) for b, q in local.items() if b in AXIS_NAMES}
+    real.update({"LeftArm": (10, 0, 60), "RightArm": (-10, 0, -60), "Hips": (45, 0, 0)})
+    pose("real_neuron_frame_arms_up", real, hips=hips)
+    for n in range(3, 9):
+        rot = {b: (rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)) for b in AXIS_NAMES}
+        pose("random_%d" % n, rot, hips=(rng.uniform(-30, 30), rng.uniform(-15, 5), rng.uniform(-30, 30)))
     return out
 
 
