@@ -51,6 +51,9 @@
 		<member name="avatar_name" type="String" setter="set_avatar_name" getter="get_avatar_name" default="&quot;&quot;">
 			When not empty, follow the avatar with this name instead of [member avatar_index].
 		</member>
+		<member name="detected_reference" type="String" setter="" getter="get_detected_reference" default="&quot;&quot;">
+			Read-only: the rig's reference pose the retargeter uses and why, for example [code]automatic T-pose (rest is an A-pose, arms 56° down)[/code], [code]rest (rest is a T-pose, arms 0° off)[/code] or [code]calibrated[/code]. Chosen by [member MocapSkeleton.reference_pose]. Empty until the first pass with a receiver and a mapping.
+		</member>
 		<member name="detected_rig_frame" type="String" setter="" getter="get_detected_rig_frame" default="&quot;&quot;">
 			Read-only: the character's frame the retargeter uses, in the skeleton's own space and in words, for example [code]up +Z, forward -Y (armature rotated, scale 0.01)[/code] for a Blender export, or [code]up +Y, forward -Z (faces -Z in the model)[/code]. It is worked out from the rest pose (up from Hips to Head, left from the right thigh to the left thigh) and squared to the axes of the model root (the skeleton's owner, i.e. the imported scene's root) through the node transforms between them. Empty until the first pass with a receiver and a mapping. If it is wrong, set [member MocapSkeleton.rig_frame] and [member MocapSkeleton.facing_yaw].
 		</member>

@@ -15,8 +15,8 @@
 			<param index="0" name="skeleton" type="Skeleton3D" />
 			<param index="1" name="preset" type="int" default="0" />
 			<description>
-				Replaces [member bone_map] with a mapping found from the bone names of [param skeleton]: Axis names, Godot's SkeletonProfileHumanoid, Mixamo, Unity/VRM humanoid and common Blender conventions; finger, spine and neck chains are matched by their order along the chain. No target bone is used twice. [param preset] is an index into [method get_preset_names] (0, auto-detect, is the only one so far).
-				Returns [code]mapped[/code] (int), [code]unmapped_axis[/code] and [code]unmapped_target[/code] ([PackedStringArray]) and [code]scores[/code] (Axis bone name to confidence: 1 exact name, 0.9 known synonym, 0.8 matched by chain position, 0 unmapped).
+				Replaces [member bone_map] with a mapping found for [param skeleton], in this order of trust: the humanoid table the file carries (the VRM 0.x or 1.0 [code]humanBones[/code], or the [BoneMap] set in the import dock, which the addon's importers keep on the [Skeleton3D] as the [code]axis_mocap_humanoid[/code] metadata); exact Axis names; what the names say (Godot's SkeletonProfileHumanoid, Mixamo, Unity/VRM humanoid, Blender and UE conventions); and the structure: the spine is whatever lies between the hips and the neck, spread over the Axis spine bones by order; fingers are chains counted from the hand whatever their numbering (0-2, 1-3, 2-4), with or without metacarpals, and a leaf ([code]_end[/code], [code]Tip[/code], [code]Nub[/code], or a childless bone past the Axis finger's length) is a tip, never a phalanx; a limb whose name gives no side takes it from its place on the body. No target bone is used twice. [param preset] is an index into [method get_preset_names] (0, auto-detect, is the only one so far).
+				Returns [code]mapped[/code] (int), [code]unmapped_axis[/code] and [code]unmapped_target[/code] ([PackedStringArray]), [code]scores[/code] (Axis bone name to confidence: 1 exact name or the file's table, 0.9 known synonym, 0.8 by structure, 0 unmapped), [code]decisions[/code] (one [Dictionary] per Axis bone: [code]axis[/code], [code]target[/code], [code]how[/code] - [code]"humanoid table"[/code], [code]"name"[/code], [code]"structure"[/code] or [code]"left out"[/code] - and [code]why[/code] in words), [code]target_notes[/code] (rig bones deliberately left out, such as finger tips, with [code]target[/code] and [code]why[/code]), [code]table[/code] (the table used, e.g. [code]"VRM 0.x humanBones"[/code], or empty) and the counts [code]from_table[/code], [code]by_name[/code] and [code]by_structure[/code].
 			</description>
 		</method>
 		<method name="calibrate">
@@ -25,7 +25,7 @@
 			<param index="1" name="avatar" type="int" />
 			<param index="2" name="skeleton" type="Skeleton3D" />
 			<description>
-				Makes the performer's current pose (the newest frame of [param avatar]) and the rig's current bone poses the reference pair: from now on that performer pose shows that rig pose. Use it when the rig's rest is not a T-pose (pose the rig into a T-pose first) or to remove a performer's offsets. Stores the result in [member calibration]. Returns [code]false[/code] when no frame has arrived or the mapping is unusable.
+				Makes the performer's current pose (the newest frame of [param avatar]) and the rig's current bone poses the reference pair: from now on that performer pose shows that rig pose. A rig left at its rest keeps its default reference (see [member reference_pose]: the automatic T-pose of an A-pose rig), so calibrating works on top of it; a rig posed by hand makes that pose the reference. Use it to remove a performer's offsets. Stores the result in [member calibration]. Returns [code]false[/code] when no frame has arrived or the mapping is unusable.
 			</description>
 		</method>
 		<method name="calibrate_reference_pose">
@@ -157,6 +157,9 @@
 		<member name="rig_frame" type="int" setter="set_rig_frame" getter="get_rig_frame" enum="MocapSkeleton.RigFrame" default="0">
 			How the character's frame (its left, up and forward in the skeleton's space) is found; the performer's motion is applied in that frame. [constant RIG_FRAME_AUTO] works for Blender armatures, rigs facing -Z or +-X and scaled armatures; [member AxisMocapModifier3D.detected_rig_frame] shows the result. Use another value when the result is wrong, e.g. for a rig whose rest pose is not standing.
 		</member>
+		<member name="reference_pose" type="int" setter="set_reference_pose" getter="get_reference_pose" enum="MocapSkeleton.ReferencePose" default="0">
+			The rig's reference pose, which the performer's reference pose (the Axis T-pose, or a calibrated pose) maps to. [constant REFERENCE_AUTO] uses the calibrated rig pose when there is one, else the automatic T-pose when the rig's rest is not a T-pose (its upper arms more than 15 degrees off the T-pose, as in an A-pose), else the rest. [member AxisMocapModifier3D.detected_reference] shows what was chosen and why.
+		</member>
 		<member name="root_motion" type="bool" setter="set_root_motion" getter="get_root_motion" default="false">
 			Put the horizontal Hips motion and the facing direction on the rig's root bone (an ancestor of the mapped Hips named "Root"); the Hips keep the same world transform.
 		</member>
@@ -185,6 +188,18 @@
 		</constant>
 		<constant name="RIG_FRAME_SKELETON" value="3" enum="RigFrame">
 			The raw skeleton space, +Y up, facing +Z, ignoring the node transforms' rotation (the behaviour before rig frames). Combine with [member facing_yaw] for rigs built in code.
+		</constant>
+		<constant name="REFERENCE_AUTO" value="0" enum="ReferencePose">
+			The calibrated rig pose when there is one; else the automatic T-pose when the rest is not a T-pose; else the rest.
+		</constant>
+		<constant name="REFERENCE_REST" value="1" enum="ReferencePose">
+			The rig's rest as it is, even when it is an A-pose or a calibration holds a rig pose (the calibration's performer pose still counts).
+		</constant>
+		<constant name="REFERENCE_AUTOMATIC_T_POSE" value="2" enum="ReferencePose">
+			A T-pose computed from the rig itself: each bone's rest turned by the shortest rotation (its roll about its own axis kept) that points it as the same Axis bones point in the Axis T-pose: arms and hands straight out to the character's left and right, legs straight down, the spine and neck up, fingers straight along the hand, the thumb as Axis holds it. Hips, shoulders, feet and head keep their rest. Overrides a calibration's rig pose.
+		</constant>
+		<constant name="REFERENCE_CALIBRATED" value="3" enum="ReferencePose">
+			The rig pose stored by [method calibrate] or [method calibrate_reference_pose] (as [constant REFERENCE_AUTO] does when there is one); until something is calibrated, the default reference, with a warning.
 		</constant>
 	</constants>
 </class>

@@ -70,6 +70,8 @@ void AxisMocapModifier3D::set_model_transform(const Transform3D& p_model) {
     configured_model_transform = p_model;
     rt.set_model_transform(axis_godot::to_core(p_model));
     detected_rig_frame = axis_godot::to_godot(rt.rig_frame().description);
+    // The automatic T-pose follows the rig frame: refreshed with it.
+    detected_reference = axis_godot::to_godot(rt.reference_description());
 }
 
 bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver* p_receiver) {
@@ -363,8 +365,8 @@ void AxisMocapModifier3D::_notification(int p_what) {
 void AxisMocapModifier3D::_bind_methods() {
     // get_configuration_warnings: the Scene dock calls the virtual; this makes the same list
     // readable from scripts and tests.
-    AXIS_BIND_METHODS(get_detected_rig_frame, calibrate, has_pose, is_retargeted_on_receive_thread,
-                      get_process_time_usec, get_configuration_warnings);
+    AXIS_BIND_METHODS(get_detected_rig_frame, get_detected_reference, calibrate, has_pose,
+                      is_retargeted_on_receive_thread, get_process_time_usec, get_configuration_warnings);
 
     AXIS_BIND_PROPERTY_NODE_PATH(receiver, "path", "AxisMocapReceiver");
     AXIS_BIND_PROPERTY_RANGE(INT, avatar_index, "index", "0,31");
@@ -376,6 +378,9 @@ void AxisMocapModifier3D::_bind_methods() {
     ADD_PROPERTY(PropertyInfo(Variant::STRING, "detected_rig_frame", PROPERTY_HINT_NONE, "",
                               PROPERTY_USAGE_EDITOR | PROPERTY_USAGE_READ_ONLY),
                  "", "get_detected_rig_frame");
+    ADD_PROPERTY(PropertyInfo(Variant::STRING, "detected_reference", PROPERTY_HINT_NONE, "",
+                              PROPERTY_USAGE_EDITOR | PROPERTY_USAGE_READ_ONLY),
+                 "", "get_detected_reference");
 
     AXIS_ADD_SIGNAL(pose_applied);
 }

@@ -50,6 +50,9 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     bool get_retarget_on_receive_thread() const { return retarget_on_receive_thread; }
     // The rig frame the retargeter uses, in words (read-only in the inspector).
     String get_detected_rig_frame() const { return detected_rig_frame; }
+    // The rig's reference pose the retargeter uses and why, in words (read-only in the inspector),
+    // e.g. "automatic T-pose (rest is an A-pose, arms 56° down)".
+    String get_detected_reference() const { return detected_reference; }
 
     bool calibrate();
     bool has_pose() const { return pose_valid; }
@@ -117,6 +120,7 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     bool reset_undriven_bones = false;
     bool retarget_on_receive_thread = true;
     String detected_rig_frame;
+    String detected_reference;
     Transform3D configured_model_transform;
 
     // What the current setup was built from; a change of any of them rebuilds.

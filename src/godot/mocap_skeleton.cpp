@@ -88,6 +88,9 @@ axis::RetargetSettings MocapSkeleton::build_settings() const {
     settings.mirror = mirror;
     settings.target_facing_yaw_degrees = float(facing_yaw);
     settings.rig_frame = axis::RigFrameMode(int(rig_frame));
+    settings.reference = reference_pose == REFERENCE_REST               ? axis::ReferencePose::Rest
+                         : reference_pose == REFERENCE_AUTOMATIC_T_POSE ? axis::ReferencePose::Automatic
+                                                                        : axis::ReferencePose::Auto;
     uint32_t groups = 0;
     groups |= enable_body ? uint32_t(axis::kGroupBody) : 0u;
     groups |= enable_left_hand ? uint32_t(axis::kGroupLeftHand) : 0u;
@@ -112,14 +115,19 @@ bool MocapSkeleton::configure(axis::Retargeter& r_retargeter, const axis::Source
     }
     r_retargeter.set_settings(build_settings());
     if (!calibration.is_empty()) {
+        // Rest / automatic T-pose override the calibration's rig pose; its performer pose stays.
+        const bool with_target = reference_pose == REFERENCE_AUTO || reference_pose == REFERENCE_CALIBRATED;
         axis::Calibration stored;
         if (!stored.from_floats(calibration.ptr(), size_t(calibration.size()), &error) ||
-            !r_retargeter.set_calibration(stored, &error)) {
+            !r_retargeter.set_calibration(stored, &error, with_target)) {
             if (r_error) {
                 *r_error = "calibration ignored: " + to_godot(error);
             }
             r_retargeter.reset_calibration();
         }
+    } else if (reference_pose == REFERENCE_CALIBRATED && r_error) {
+        *r_error =
+            "reference_pose is Calibrated but nothing is calibrated yet: the default reference is used";
     }
     return true;
 }
@@ -128,7 +136,19 @@ Dictionary MocapSkeleton::auto_map(Skeleton3D* p_skeleton, int p_preset) {
     Dictionary result;
     ERR_FAIL_NULL_V(p_skeleton, result);
     const axis::TargetSkeleton target = axis_godot::target_from_skeleton(*p_skeleton);
-    const axis::AutoMapResult mapped = axis::auto_map(core_kind(), target);
+    // The humanoid table an importer left on the skeleton (VRM humanBones, a BoneMap) comes first.
+    axis::HumanoidTable humanoid;
+    if (p_skeleton->has_meta(kHumanoidMeta)) {
+        const Dictionary meta = p_skeleton->get_meta(kHumanoidMeta);
+        humanoid.origin = to_std(String(meta.get("origin", "humanoid table")));
+        const Dictionary bones = meta.get("bones", Dictionary());
+        const Array roles = bones.keys();
+        for (int64_t i = 0; i < roles.size(); ++i) {
+            humanoid.bones.push_back({to_std(String(roles[i])), to_std(String(bones[roles[i]]))});
+        }
+    }
+    const axis::AutoMapResult mapped =
+        axis::auto_map(core_kind(), target, humanoid.bones.empty() ? nullptr : &humanoid);
     const axis::BoneTable& table = axis::bone_table(core_kind());
 
     Dictionary map;
@@ -153,10 +173,34 @@ Dictionary MocapSkeleton::auto_map(Skeleton3D* p_skeleton, int p_preset) {
         changed();
     }
 
+    // Every decision: by the file's table, by name, by structure, or left out, and why.
+    Array decisions;
+    for (const axis::AutoMapDecision& d : mapped.decisions) {
+        Dictionary entry;
+        entry["axis"] = to_godot(table.names[size_t(d.source)]);
+        entry["target"] = d.target >= 0 ? to_godot(target.names[size_t(d.target)]) : String();
+        entry["how"] = String(axis::auto_map_how_name(d.how));
+        entry["why"] = to_godot(d.why);
+        decisions.push_back(entry);
+    }
+    Array notes;
+    for (const auto& [bone, why] : mapped.target_notes) {
+        Dictionary entry;
+        entry["target"] = to_godot(target.names[size_t(bone)]);
+        entry["why"] = to_godot(why);
+        notes.push_back(entry);
+    }
+
     result["mapped"] = int64_t(mapped.mapping.mapped_count());
     result["unmapped_axis"] = unmapped_axis;
     result["unmapped_target"] = unmapped_target;
     result["scores"] = scores;
+    result["decisions"] = decisions;
+    result["target_notes"] = notes;
+    result["table"] = to_godot(mapped.table_origin);
+    result["from_table"] = int64_t(mapped.from_table);
+    result["by_name"] = int64_t(mapped.by_name);
+    result["by_structure"] = int64_t(mapped.by_structure);
     return result;
 }
 
@@ -222,7 +266,7 @@ PackedStringArray MocapSkeleton::validate(Skeleton3D* p_skeleton, int p_skeleton
 
 bool MocapSkeleton::store_calibration(const axis::SourceSkeleton& p_source,
                                       const axis::SourcePose& p_source_pose, Skeleton3D* p_skeleton,
-                                      const char* p_caller) {
+                                      const char* p_caller, bool p_rig_pose_is_reference) {
     const axis::TargetSkeleton target = axis_godot::target_from_skeleton(*p_skeleton);
     axis::Retargeter retargeter;
     String error;
@@ -237,9 +281,17 @@ bool MocapSkeleton::store_calibration(const axis::SourceSkeleton& p_source,
     }
     axis::TargetPose rig_pose;
     axis_godot::pose_from_skeleton(*p_skeleton, rig_pose);
-    retargeter.calibrate(p_source_pose, rig_pose);
+    if (p_rig_pose_is_reference) {
+        retargeter.calibrate(p_source_pose, rig_pose);
+    } else {
+        retargeter.calibrate_performer(p_source_pose, rig_pose); // on top of the automatic T-pose
+    }
+    axis::Calibration stored = retargeter.calibration();
+    if (!retargeter.has_calibrated_target()) {
+        stored.target_local.clear(); // the default reference, whatever the rig becomes
+    }
     std::vector<float> floats;
-    retargeter.calibration().to_floats(floats);
+    stored.to_floats(floats);
     PackedFloat32Array data;
     data.resize(int64_t(floats.size()));
     std::copy(floats.begin(), floats.end(), data.ptrw());
@@ -255,13 +307,14 @@ bool MocapSkeleton::calibrate(AxisMocapReceiver* p_receiver, int p_avatar, Skele
         UtilityFunctions::push_warning("MocapSkeleton.calibrate: no frame from avatar ", p_avatar, " yet.");
         return false;
     }
-    return store_calibration(p_receiver->source_skeleton(), *source_pose, p_skeleton, "calibrate");
+    return store_calibration(p_receiver->source_skeleton(), *source_pose, p_skeleton, "calibrate", false);
 }
 
 bool MocapSkeleton::calibrate_reference_pose(Skeleton3D* p_skeleton) {
     ERR_FAIL_NULL_V(p_skeleton, false);
     const axis::SourceSkeleton source = axis::SourceSkeleton::standard(core_kind());
-    return store_calibration(source, axis::SourcePose::rest(source), p_skeleton, "calibrate_reference_pose");
+    return store_calibration(source, axis::SourcePose::rest(source), p_skeleton, "calibrate_reference_pose",
+                             true);
 }
 
 void MocapSkeleton::clear_calibration() {
@@ -320,6 +373,7 @@ void MocapSkeleton::_bind_methods() {
     AXIS_BIND_PROPERTY_RANGE(FLOAT, floor_offset, "metres", "-2,2,0.001,or_less,or_greater,suffix:m");
     AXIS_BIND_PROPERTY_RANGE(FLOAT, facing_yaw, "degrees", "-180,180,0.1,degrees");
     AXIS_BIND_PROPERTY_ENUM(rig_frame, "frame", "Auto,Rest Pose,Model Root,Skeleton Space");
+    AXIS_BIND_PROPERTY_ENUM(reference_pose, "pose", "Auto,Rest,Automatic T-Pose,Calibrated");
     AXIS_BIND_PROPERTY(BOOL, root_motion, "enabled");
     ADD_GROUP("Bones", "");
     AXIS_BIND_PROPERTY(BOOL, mirror, "enabled");
@@ -337,4 +391,6 @@ void MocapSkeleton::_bind_methods() {
 
     AXIS_BIND_ENUM_CONSTANTS(HIPS_OFF, HIPS_ON, HIPS_SCALED);
     AXIS_BIND_ENUM_CONSTANTS(RIG_FRAME_AUTO, RIG_FRAME_REST_POSE, RIG_FRAME_MODEL_ROOT, RIG_FRAME_SKELETON);
+    AXIS_BIND_ENUM_CONSTANTS(REFERENCE_AUTO, REFERENCE_REST, REFERENCE_AUTOMATIC_T_POSE,
+                             REFERENCE_CALIBRATED);
 }

@@ -24,6 +24,14 @@ class MocapSkeleton : public Resource {
     enum HipsMode { HIPS_OFF, HIPS_ON, HIPS_SCALED };
     // Order as axis::RigFrameMode.
     enum RigFrame { RIG_FRAME_AUTO, RIG_FRAME_REST_POSE, RIG_FRAME_MODEL_ROOT, RIG_FRAME_SKELETON };
+    // The rig's reference pose (what the performer's reference maps to). Auto: the calibration's
+    // rig pose when there is one, else the automatic T-pose when the rest is not a T-pose, else the
+    // rest. Rest / Automatic override the calibration's rig pose (its performer pose still counts).
+    enum ReferencePose { REFERENCE_AUTO, REFERENCE_REST, REFERENCE_AUTOMATIC_T_POSE, REFERENCE_CALIBRATED };
+    // The Skeleton3D metadata where an importer leaves the humanoid table a file carries
+    // (addons/axis_mocap/editor: VRM humanBones, the import dock's BoneMap):
+    // {"origin": String, "bones": {role or SkeletonProfileHumanoid name: bone name}}.
+    static constexpr const char* kHumanoidMeta = "axis_mocap_humanoid";
 
     void set_source_skeleton(AxisMocapReceiver::SkeletonKind p_kind) { set_setting(source_skeleton, p_kind); }
     AxisMocapReceiver::SkeletonKind get_source_skeleton() const { return source_skeleton; }
@@ -43,6 +51,8 @@ class MocapSkeleton : public Resource {
     double get_facing_yaw() const { return facing_yaw; }
     void set_rig_frame(RigFrame p_frame) { set_setting(rig_frame, p_frame); }
     RigFrame get_rig_frame() const { return rig_frame; }
+    void set_reference_pose(ReferencePose p_pose) { set_setting(reference_pose, p_pose); }
+    ReferencePose get_reference_pose() const { return reference_pose; }
     void set_root_motion(bool p_enabled) { set_setting(root_motion, p_enabled); }
     bool get_root_motion() const { return root_motion; }
     void set_mirror(bool p_enabled) { set_setting(mirror, p_enabled); }
@@ -104,8 +114,10 @@ class MocapSkeleton : public Resource {
         }
     }
     std::vector<axis::MappingEntry> mapping_entries() const;
+    // p_rig_pose_is_reference: "Rig pose as reference" (the rig's pose, whatever it is); else
+    // Calibrate, which keeps the default reference of a rig left at its rest.
     bool store_calibration(const axis::SourceSkeleton& p_source, const axis::SourcePose& p_source_pose,
-                           Skeleton3D* p_skeleton, const char* p_caller);
+                           Skeleton3D* p_skeleton, const char* p_caller, bool p_rig_pose_is_reference);
 
     AxisMocapReceiver::SkeletonKind source_skeleton = AxisMocapReceiver::SKELETON_AXIS_STUDIO;
     Dictionary bone_map;
@@ -116,6 +128,7 @@ class MocapSkeleton : public Resource {
     double floor_offset = 0.0;
     double facing_yaw = 0.0;
     RigFrame rig_frame = RIG_FRAME_AUTO;
+    ReferencePose reference_pose = REFERENCE_AUTO;
     bool root_motion = false;
     bool mirror = false;
     bool enable_body = true;
@@ -133,3 +146,4 @@ class MocapSkeleton : public Resource {
 
 VARIANT_ENUM_CAST(MocapSkeleton::HipsMode);
 VARIANT_ENUM_CAST(MocapSkeleton::RigFrame);
+VARIANT_ENUM_CAST(MocapSkeleton::ReferencePose);

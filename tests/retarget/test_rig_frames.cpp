@@ -595,30 +595,27 @@ TEST_CASE(
         TargetPose out, twin_out;
         out.resize(rig.target.size());
         twin_out.resize(twin.target.size());
-        float worst = 0, worst_rest = 0;
-        for (size_t row = 0; row < poses.size(); ++row) {
-            rt.retarget(poses[row], out);
-            twin_rt.retarget(poses[row], twin_out);
-            const auto d = segment_directions(rig, segments, out);
-            const auto e = segment_directions(twin, twin_segments, twin_out);
-            for (size_t k = 0; k < d.size(); ++k) {
-                worst = std::max(worst, angle_between_deg(d[k], e[k]));
+        // The worst segment off the twin's over every pose.
+        auto worst_off_twin = [&] {
+            float worst = 0;
+            for (size_t row = 0; row < poses.size(); ++row) {
+                rt.retarget(poses[row], out);
+                twin_rt.retarget(poses[row], twin_out);
+                const auto d = segment_directions(rig, segments, out);
+                const auto e = segment_directions(twin, twin_segments, twin_out);
+                for (size_t k = 0; k < d.size(); ++k) {
+                    worst = std::max(worst, angle_between_deg(d[k], e[k]));
+                }
             }
-        }
+            return worst;
+        };
+        const float worst = worst_off_twin();
         // Control: the rest as the reference leaves the arms where the A-pose has them.
         RetargetSettings rest;
         rest.reference = ReferencePose::Rest;
         rt.set_settings(rest);
         CHECK(rt.reference_description().rfind("rest (chosen; rest is ", 0) == 0);
-        for (size_t row = 0; row < poses.size(); ++row) {
-            rt.retarget(poses[row], out);
-            twin_rt.retarget(poses[row], twin_out);
-            const auto d = segment_directions(rig, segments, out);
-            const auto e = segment_directions(twin, twin_segments, twin_out);
-            for (size_t k = 0; k < d.size(); ++k) {
-                worst_rest = std::max(worst_rest, angle_between_deg(d[k], e[k]));
-            }
-        }
+        const float worst_rest = worst_off_twin();
         MESSAGE(name << ": worst limb segment off its twin's over " << poses.size() << " poses: " << worst
                      << " deg with the automatic T-pose, " << worst_rest
                      << " deg with the rest as reference");
@@ -691,6 +688,20 @@ TEST_CASE("automatic T-pose: a swing per bone (roll kept), nothing on a T-pose, 
     TargetPose out;
     out.resize(rig.target.size());
     rt.retarget(performer, out);
+    CHECK(angle_deg(out.global[size_t(arm)].rotation, ref.global[size_t(arm)].rotation) < 0.01f);
+    // Stored, the rig's part stays out: the default reference comes back with it.
+    CHECK_FALSE(rt.has_calibrated_target());
+    Calibration stored = rt.calibration();
+    stored.target_local.clear();
+    std::vector<float> floats;
+    stored.to_floats(floats);
+    Calibration loaded;
+    REQUIRE(loaded.from_floats(floats.data(), floats.size()));
+    Retargeter reloaded;
+    REQUIRE(reloaded.setup(source, rig.target, am.mapping));
+    REQUIRE(reloaded.set_calibration(loaded));
+    CHECK(reloaded.uses_automatic_t_pose());
+    reloaded.retarget(performer, out);
     CHECK(angle_deg(out.global[size_t(arm)].rotation, ref.global[size_t(arm)].rotation) < 0.01f);
     // Posed by hand ("Rig pose as reference" or Calibrate on a posed rig): that pose is the reference.
     TargetPose posed = ref;

@@ -11,6 +11,10 @@ const REQUIRED_CLASSES: Array[StringName] = [
 ]
 
 var _inspector_plugin: EditorInspectorPlugin
+## The humanoid tables a file carries, kept on the imported skeleton for auto-map (VRM humanBones
+## through a glTF document extension, the import dock's BoneMap through a post-import plugin).
+var _vrm_import: GLTFDocumentExtension
+var _bone_map_import: EditorScenePostImportPlugin
 var _dock: Control
 var _dock_button: Button
 var _scene_root_id := -1  # instance id of the scene root the dock shows; 0 for none
@@ -27,6 +31,10 @@ func _enter_tree() -> void:
 			return
 	# Loaded here rather than preloaded so that a missing extension gives the warning above and
 	# not parse errors about unknown classes.
+	_vrm_import = load("res://addons/axis_mocap/editor/vrm_humanoid_import.gd").new()
+	GLTFDocument.register_gltf_document_extension(_vrm_import)
+	_bone_map_import = load("res://addons/axis_mocap/editor/bone_map_import.gd").new()
+	add_scene_post_import_plugin(_bone_map_import)
 	_inspector_plugin = load("res://addons/axis_mocap/editor/mapping_inspector_plugin.gd").new(get_undo_redo())
 	add_inspector_plugin(_inspector_plugin)
 	_dock = (load("res://addons/axis_mocap/editor/mocap_dock.tscn") as PackedScene).instantiate()
@@ -37,6 +45,12 @@ func _enter_tree() -> void:
 
 
 func _exit_tree() -> void:
+	if _vrm_import != null:
+		GLTFDocument.unregister_gltf_document_extension(_vrm_import)
+		_vrm_import = null
+	if _bone_map_import != null:
+		remove_scene_post_import_plugin(_bone_map_import)
+		_bone_map_import = null
 	if _inspector_plugin != null:
 		remove_inspector_plugin(_inspector_plugin)
 		_inspector_plugin = null

@@ -311,11 +311,7 @@ func _on_auto_map() -> void:
 	var report := actions.apply_auto_map(
 		get_mocap(), _skeleton, _preset_option.get_selected_id(), MappingModel.stream_kind(get_mocap(), scene_root)
 	)
-	var unmapped: PackedStringArray = report.get("unmapped_axis", PackedStringArray())
-	var text := "Auto-map: %d bones mapped." % int(report.get("mapped", 0))
-	if not unmapped.is_empty():
-		text += " Not found on the rig: " + ", ".join(unmapped)
-	_show_report(text)
+	_show_report(MappingModel.describe_auto_map(report))
 	refresh()
 
 

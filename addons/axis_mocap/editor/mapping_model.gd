@@ -124,3 +124,33 @@ static func nodes_of_class(root: Node, wanted_class: String) -> Array[Node]:
 		out.append(root)
 	out.append_array(root.find_children("*", wanted_class, true, false))
 	return out
+
+
+## The auto-map report in words (MocapSkeleton.auto_map's result): how many bones were mapped and
+## how (the file's humanoid table, names, structure), then each decision the names alone would not
+## have made, each Axis bone left out and why, and the rig's bones taken for tips.
+static func describe_auto_map(report: Dictionary) -> String:
+	var lines := PackedStringArray()
+	var how := PackedStringArray()
+	var table: String = report.get("table", "")
+	if int(report.get("from_table", 0)) > 0:
+		how.append("%d from the %s" % [int(report["from_table"]), table])
+	if int(report.get("by_name", 0)) > 0:
+		how.append("%d by name" % int(report["by_name"]))
+	if int(report.get("by_structure", 0)) > 0:
+		how.append("%d by structure" % int(report["by_structure"]))
+	var summary := "Auto-map: %d bones mapped" % int(report.get("mapped", 0))
+	if not how.is_empty():
+		summary += " (" + ", ".join(how) + ")"
+	lines.append(summary + ".")
+	if not table.is_empty():
+		lines.append("Used the %s the file carries before any guess." % table)
+	for decision: Dictionary in report.get("decisions", []):
+		if decision["how"] == "structure":
+			lines.append("By structure: %s -> %s (%s)" % [decision["axis"], decision["target"], decision["why"]])
+	for decision: Dictionary in report.get("decisions", []):
+		if decision["how"] == "left out":
+			lines.append("Left out: %s (%s)" % [decision["axis"], decision["why"]])
+	for note: Dictionary in report.get("target_notes", []):
+		lines.append("Not mapped: %s (%s)" % [note["target"], note["why"]])
+	return "\n".join(lines)

@@ -20,7 +20,8 @@ struct Calibration {
     // The performer's Hips position in the reference pose, metres. Hips motion is measured from
     // here, so calibrating also sets the origin.
     glm::vec3 source_hips{0};
-    // The rig's reference pose, local to each parent (default: the rests).
+    // The rig's reference pose, local to each parent (default: the rests). Empty: not calibrated,
+    // the retargeter's default reference (rest or automatic T-pose, Retargeter::default_reference).
     std::vector<BoneTransform> target_local;
 
     Calibration() { source_global.fill(glm::quat(1, 0, 0, 0)); }

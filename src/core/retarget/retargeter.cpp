@@ -204,7 +204,9 @@ void Retargeter::calibrate_target(const TargetPose& target) {
 }
 
 bool Retargeter::set_calibration(const Calibration& calibration, std::string* error, bool with_target) {
-    if (int(calibration.target_local.size()) != target_.size()) {
+    if (calibration.target_local.empty()) {
+        with_target = false; // the performer's part only (calibrate_performer on a rig at rest)
+    } else if (int(calibration.target_local.size()) != target_.size()) {
         if (error) {
             *error = "calibration is for a skeleton with " + std::to_string(calibration.target_local.size()) +
                      " bones, the target has " + std::to_string(target_.size());

@@ -118,6 +118,9 @@ class Retargeter {
     bool set_calibration(const Calibration& calibration, std::string* error = nullptr,
                          bool with_target = true);
     const Calibration& calibration() const { return calibration_; }
+    // Whether the rig's part of calibration() was calibrated (else it is the default reference; a
+    // stored calibration then leaves target_local empty, so the default follows the rig).
+    bool has_calibrated_target() const { return calibrated_target_; }
     // The rig's reference when no calibration gives one (rest or automatic T-pose), and what the
     // rest was measured to be.
     const std::vector<BoneTransform>& default_reference() const;

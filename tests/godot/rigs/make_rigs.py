@@ -350,19 +350,10 @@ class Rig:
     @staticmethod
     def _add_extras(keys, parents, positions, units):
         def insert_between(name, child):
-            """A twist bone halfway along child's parent bone, in the chain above child."""
-            c = keys.index(child)
-            p = parents[c]
-            keys.append(name)
-            parents.append(p)
-            positions.append(scale(add(positions[p], positions[c]), 0.5))
-            parents[c] = len(keys) - 1
+            insert_bone_between(keys, parents, positions, name, child)
 
         def leaf(name, parent, offset):
-            p = keys.index(parent)
-            keys.append(name)
-            parents.append(p)
-            positions.append(add(positions[p], scale(offset, units)))
+            add_leaf_bone(keys, parents, positions, name, parent, parent, scale(offset, units))
 
         insert_between("LeftUpperArmTwist", "LeftLowerArm")
         insert_between("RightLowerArmTwist", "RightHand")
@@ -479,20 +470,30 @@ def vrm1_name(key):
     return None
 
 
+def insert_bone_between(keys, parents, positions, name, child):
+    """A twist bone halfway along child's parent bone, in the chain above child."""
+    c = keys.index(child)
+    p = parents[c]
+    keys.append(name)
+    parents.append(p)
+    positions.append(scale(add(positions[p], positions[c]), 0.5))
+    parents[c] = len(keys) - 1
+
+
+def add_leaf_bone(keys, parents, positions, name, parent, at_bone, offset):
+    """A childless bone under parent, at at_bone's joint moved by offset (skeleton units)."""
+    keys.append(name)
+    parents.append(keys.index(parent))
+    positions.append(add(positions[keys.index(at_bone)], offset))
+
+
 def vrm1_helpers(keys, parents, positions, units):
     """VRM 1.0 avatars' helper bones: twist bones inside the arm chains, aim and copy bones beside."""
     def insert_between(name, child):
-        c = keys.index(child)
-        p = parents[c]
-        keys.append(name)
-        parents.append(p)
-        positions.append(scale(add(positions[p], positions[c]), 0.5))
-        parents[c] = len(keys) - 1
+        insert_bone_between(keys, parents, positions, name, child)
 
     def leaf(name, parent, at_bone, offset=(0, 0, 0)):
-        keys.append(name)
-        parents.append(keys.index(parent))
-        positions.append(add(positions[keys.index(at_bone)], scale(offset, units)))
+        add_leaf_bone(keys, parents, positions, name, parent, at_bone, scale(offset, units))
 
     for s in ("L", "R"):
         insert_between("J_Sec_%s_UpperArmTwist" % s, "J_Bip_%s_LowerArm" % s)

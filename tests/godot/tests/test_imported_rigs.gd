@@ -6,6 +6,9 @@
 # The criterion, per rig and pose: each mapped bone's world rotation equals the performer's
 # world-space rotation delta, in the character's frame, applied to the bone's reference world
 # rotation within 0.5 degrees; the Hips' world position follows the scaled Hips motion within 1 cm.
+# Rigs whose rest is not a T-pose (an A-pose, arms hanging) get the automatic T-pose reference:
+# there, every limb segment's direction (upper arm, forearm, hand, thigh, shin, finger bones) in
+# the model's frame is within 3 degrees of the same segment on the rig's T-pose twin.
 extends "res://serve_case.gd"
 
 const POSES := "res://rigs/poses.bvh"
@@ -26,6 +29,32 @@ const CASES := [
 	["blender_mixamo", 0.0, "up +Z, forward -Y (armature rotated, scale 0.01)", MocapSkeleton.RIG_FRAME_AUTO, false],
 	["extras_scaled", 0.0, "up +Y, forward +Z (scale 100)", MocapSkeleton.RIG_FRAME_AUTO, false],
 	["blender_mixamo", 0.0, "up +Y, forward +Z (raw skeleton space, scale 0.01)", MocapSkeleton.RIG_FRAME_SKELETON, true],
+	# Issue 21's shapes (tests/godot/rigs/make_rigs.py). The sixth value: the T-pose twin a rig
+	# whose rest is not a T-pose is measured against.
+	["abdomen_scaled", 0.0, "up +Y, forward +Z (scale 100)", MocapSkeleton.RIG_FRAME_AUTO, true],
+	["vrm0_custom", 180.0, "up +Y, forward -Z (faces -Z in the model)", MocapSkeleton.RIG_FRAME_AUTO, true],
+	["vrm1_helpers", 0.0, "up +Y, forward +Z", MocapSkeleton.RIG_FRAME_AUTO, true],
+	["ue_rooted", 0.0, "up +Y, forward +Z", MocapSkeleton.RIG_FRAME_AUTO, true],
+	["a_pose_twin", 0.0, "up +Y, forward +Z", MocapSkeleton.RIG_FRAME_AUTO, true],
+	["a_pose", 0.0, "up +Y, forward +Z", MocapSkeleton.RIG_FRAME_AUTO, true, "a_pose_twin"],
+	["arms_down_mixamo", 0.0, "up +Z, forward -Y (armature rotated, scale 0.01)", MocapSkeleton.RIG_FRAME_AUTO, true, "blender_mixamo"],
+]
+## The reference each shape must report (AxisMocapModifier3D.detected_reference); the others: the rest.
+const REFERENCES := {
+	"a_pose": "automatic T-pose (rest is an A-pose, arms 56° down)",
+	"arms_down_mixamo": "automatic T-pose (rest is arms down 79°)",
+}
+## The humanoid table the import keeps for a rig (addons/axis_mocap/editor/vrm_humanoid_import.gd).
+const TABLES := {"vrm0_custom": "VRM 0.x humanBones", "vrm1_helpers": "VRM 1.0 humanBones"}
+## Limb segments, as Axis bone pairs: from a joint to the next one down the chain ("" for a finger's
+## last bone: to its first child, the tip).
+const SEGMENTS := [
+	["Arm", "ForeArm"], ["ForeArm", "Hand"], ["Hand", "HandMiddle1"], ["UpLeg", "Leg"], ["Leg", "Foot"],
+	["HandThumb1", "HandThumb2"], ["HandThumb2", "HandThumb3"], ["HandThumb3", ""],
+	["HandIndex1", "HandIndex2"], ["HandIndex2", "HandIndex3"], ["HandIndex3", ""],
+	["HandMiddle1", "HandMiddle2"], ["HandMiddle2", "HandMiddle3"], ["HandMiddle3", ""],
+	["HandRing1", "HandRing2"], ["HandRing2", "HandRing3"], ["HandRing3", ""],
+	["HandPinky1", "HandPinky2"], ["HandPinky2", "HandPinky3"], ["HandPinky3", ""],
 ]
 ## Source bones that tell the poses apart.
 const SIGNATURE_BONES := [0, 4, 8, 12, 15, 37, 44]
@@ -83,6 +112,29 @@ func instance_rig(rig_name: String, index: int) -> Node3D:
 func find_skeleton(model: Node) -> Skeleton3D:
 	var found := model.find_children("*", "Skeleton3D", true, false)
 	return found[0] if found.size() > 0 else null
+
+
+## Each limb segment's direction in the model's own frame, on the pose the skeleton shows (both
+## sides, SEGMENTS order); Vector3.ZERO for a segment the rig does not have.
+func segment_directions(model: Node3D, skeleton: Skeleton3D, mocap: MocapSkeleton) -> Array:
+	var out := []
+	var to_model := skeleton.global_transform
+	var model_inverse := model.global_basis.orthonormalized().inverse()
+	for side in ["Left", "Right"]:
+		for segment in SEGMENTS:
+			var a := skeleton.find_bone(mocap.get_target_bone(side + segment[0]))
+			var b := -1
+			if segment[1] != "":
+				b = skeleton.find_bone(mocap.get_target_bone(side + segment[1]))
+			elif a >= 0 and skeleton.get_bone_children(a).size() > 0:
+				b = skeleton.get_bone_children(a)[0]
+			if a < 0 or b < 0:
+				out.append(Vector3.ZERO)
+				continue
+			var from := (to_model * skeleton.get_bone_global_pose(a)).origin
+			var to := (to_model * skeleton.get_bone_global_pose(b)).origin
+			out.append((model_inverse * (to - from)).normalized())
+	return out
 
 
 ## Worst bone error (degrees, bone name) and Hips error (cm) on the frame the receiver shows.
@@ -147,12 +199,17 @@ func test_imported_rigs_follow_the_performer_in_their_own_frame() -> void:
 		var mocap := MocapSkeleton.new()
 		mocap.rig_frame = case[3]
 		var mapped: Dictionary = mocap.auto_map(skeleton)
+		print("%s: %d Axis bones mapped with defaults (%d from the file's table, %d by name, %d by structure)" %
+				[rig_name, mapped["mapped"], mapped["from_table"], mapped["by_name"], mapped["by_structure"]])
 		check(mapped["mapped"] >= 45, "%s: %d Axis bones mapped" % [rig_name, mapped["mapped"]])
+		check_eq(mapped["table"], TABLES.get(rig_name, ""), "%s: the humanoid table used" % rig_name)
+		check_eq(mapped["decisions"].size(), 59, "%s: a decision for every Axis bone" % rig_name)
 		check(mocap.validate(skeleton).is_empty(), "%s: mapping valid: %s" % [rig_name, str(mocap.validate(skeleton))])
 		var modifier := add_modifier(skeleton, receiver, mocap)
 		modifier.retarget_on_receive_thread = case[4]
 		var rig := {"name": rig_name, "case": case, "model": model, "skeleton": skeleton, "mocap": mocap,
-				"modifier": modifier, "yaw": case[1], "last_row": -1, "results": {}, "passes": [0, 0]}
+				"modifier": modifier, "yaw": case[1], "last_row": -1, "results": {}, "passes": [0, 0],
+				"directions": {}, "twin": case[5] if case.size() > 5 else ""}
 		rigs.append(rig)
 		# Bone poses after the modifiers are readable only while the skeleton reports its update.
 		skeleton.skeleton_updated.connect(func():
@@ -162,6 +219,7 @@ func test_imported_rigs_follow_the_performer_in_their_own_frame() -> void:
 			rig["last_row"] = row
 			if stable and not rig["results"].has(row) and modifier.has_pose():
 				rig["results"][row] = measure(model, skeleton, mocap, rig["yaw"], hips_reference)
+				rig["directions"][row] = segment_directions(model, skeleton, mocap)
 				rig["passes"][1 if modifier.is_retargeted_on_receive_thread() else 0] += 1)
 
 	var all_seen := func() -> bool:
@@ -194,7 +252,38 @@ func test_imported_rigs_follow_the_performer_in_their_own_frame() -> void:
 			check(skeleton.find_bone("Hips") >= 0 and skeleton.find_bone("mixamorig_Hips") < 0,
 					"blender_bonemap went through Godot's retarget (bones renamed to the profile)")
 		var results: Dictionary = rig["results"]
-		check(results.size() >= 10, "%s: %d poses measured" % [rig_name, results.size()])
+		check(results.size() >= 20, "%s: %d poses measured" % [rig_name, results.size()])
+		if not control:
+			check_eq(rig["modifier"].detected_reference,
+					REFERENCES.get(rig["name"], "rest (rest is a T-pose, arms 0° off)"), "%s: reference" % rig_name)
+		if rig["twin"] != "":
+			# Rest not a T-pose: every limb segment against the T-pose twin's, pose by pose.
+			var twin: Dictionary = {}
+			for other in rigs:
+				if other["name"] == rig["twin"] and other["case"][3] == MocapSkeleton.RIG_FRAME_AUTO and other["twin"] == "":
+					twin = other
+					break
+			if not check(not twin.is_empty(), "%s: twin %s measured" % [rig_name, rig["twin"]]):
+				continue
+			var worst_segment := 0.0
+			var segments := 0
+			for row in rig["directions"]:
+				var mine: Array = rig["directions"][row]
+				var theirs: Array = twin["directions"].get(row, [])
+				check_eq(mine.size(), theirs.size(), "%s / %s: segments" % [rig_name, pose_names[row]])
+				var worst_pose := 0.0
+				for k in mini(mine.size(), theirs.size()):
+					if mine[k] == Vector3.ZERO or theirs[k] == Vector3.ZERO:
+						check(mine[k] == theirs[k], "%s: segment %d on both or neither" % [rig_name, k])
+						continue
+					worst_pose = maxf(worst_pose, rad_to_deg(mine[k].angle_to(theirs[k])))
+					segments = maxi(segments, k + 1)
+				print("%s / %s: worst limb segment %.5f deg off the T-pose twin %s" % [rig_name, pose_names[row], worst_pose, rig["twin"]])
+				check(worst_pose < 3.0, "%s / %s: worst limb segment %.4f deg off the twin" % [rig_name, pose_names[row], worst_pose])
+				worst_segment = maxf(worst_segment, worst_pose)
+			check(segments >= 40, "%s: %d limb segments compared" % [rig_name, segments])
+			print("%s: worst limb segment over all poses %.5f deg off the T-pose twin" % [rig_name, worst_segment])
+			continue
 		var worst_rig := 0.0
 		for row in results:
 			var r: Array = results[row]
@@ -273,3 +362,61 @@ func test_unmapped_and_disabled_bones_keep_the_animation() -> void:
 		var j := skeleton.find_bone(bone)
 		check_rotation(poses[j][1].basis.get_rotation_quaternion(), skeleton.get_bone_rest(j).basis.get_rotation_quaternion(),
 				0.01, "%s reset to the reference pose" % bone)
+
+
+func test_auto_map_report_says_how_each_bone_was_mapped() -> void:
+	if not ResourceLoader.exists("res://rigs/abdomen_scaled.glb"):
+		skip("the rigs are not imported (run.sh runs `godot --headless --import` first)")
+		return
+	var skeleton := find_skeleton(instance_rig("abdomen_scaled", 0))
+	var mocap := MocapSkeleton.new()
+	var report: Dictionary = mocap.auto_map(skeleton)
+	check_eq(mocap.get_target_bone("Spine"), "Abdomen", "Spine -> Abdomen")
+	check_eq(mocap.get_target_bone("Spine1"), "Torso", "Spine1 -> Torso")
+	check_eq(mocap.get_target_bone("LeftHandIndex3"), "Index4.L", "the last phalanx is Index4.L, its _end the tip")
+	# What the mapping table shows under its buttons (addons/axis_mocap/editor/mapping_model.gd).
+	var text: String = load("res://addons/axis_mocap/editor/mapping_model.gd").describe_auto_map(report)
+	print(text.get_slice("\n", 0))
+	for line in ["Auto-map: 50 bones mapped (18 by name, 32 by structure).",
+			"By structure: Spine -> Abdomen (1st of 3 bones between the hips and the neck)",
+			"By structure: LeftHandIndex1 -> Index2.L (1st bone of the left Index finger from the hand (numbered 2))",
+			"Left out: LeftInHandIndex (the rig's finger has no metacarpal; its motion goes to the finger)",
+			"Not mapped: Index4.L_end (a tip (the name says end / tip / nub), never a phalanx)"]:
+		check(text.contains(line), "the report says: %s\n%s" % [line, text])
+
+
+func test_reference_pose_is_shown_and_can_be_overridden() -> void:
+	if not ResourceLoader.exists("res://rigs/a_pose.glb"):
+		skip("the rigs are not imported (run.sh runs `godot --headless --import` first)")
+		return
+	receiver = AxisMocapReceiver.new()
+	receiver.simulate = true
+	add_child(receiver)
+	var skeleton := find_skeleton(instance_rig("a_pose", 0))
+	var mocap := MocapSkeleton.new()
+	mocap.auto_map(skeleton)
+	var modifier := add_modifier(skeleton, receiver, mocap)
+	var shows := func(text: String) -> bool:
+		return await wait_until(func(): return modifier.detected_reference == text)
+	check(await shows.call("automatic T-pose (rest is an A-pose, arms 56° down)"),
+			"default on an A-pose: %s" % modifier.detected_reference)
+	mocap.reference_pose = MocapSkeleton.REFERENCE_REST
+	check(await shows.call("rest (chosen; rest is an A-pose, arms 56° down)"), "rest: %s" % modifier.detected_reference)
+	mocap.reference_pose = MocapSkeleton.REFERENCE_AUTOMATIC_T_POSE
+	check(await shows.call("automatic T-pose (chosen; rest is an A-pose, arms 56° down)"),
+			"automatic: %s" % modifier.detected_reference)
+	# "Rig pose as reference" on the rig's own rest: that pose (the A-pose) is the reference under
+	# Auto and Calibrated; the automatic T-pose override still wins.
+	check(mocap.calibrate_reference_pose(skeleton), "calibrate_reference_pose")
+	check(await shows.call("automatic T-pose (chosen; rest is an A-pose, arms 56° down)"),
+			"automatic over a calibration: %s" % modifier.detected_reference)
+	mocap.reference_pose = MocapSkeleton.REFERENCE_AUTO
+	check(await shows.call("calibrated"), "auto with a calibration: %s" % modifier.detected_reference)
+	# Calibrate (performer) with the rig left at its rest: the automatic T-pose stays the rig's.
+	mocap.clear_calibration()
+	await wait_until(func(): return receiver.get_avatars().size() > 0)
+	check(await shows.call("automatic T-pose (rest is an A-pose, arms 56° down)"), "cleared: %s" % modifier.detected_reference)
+	check(modifier.calibrate(), "calibrate with the simulated performer")
+	check(mocap.is_calibrated(), "calibrated")
+	check(await shows.call("automatic T-pose (rest is an A-pose, arms 56° down)"),
+			"calibrating a rig at its rest keeps the automatic T-pose: %s" % modifier.detected_reference)
