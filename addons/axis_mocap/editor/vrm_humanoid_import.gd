@@ -10,6 +10,11 @@ extends GLTFDocumentExtension
 const META := &"axis_mocap_humanoid"
 
 
+## Only files that use a VRM extension involve this one.
+func _import_preflight(_state: GLTFState, extensions: PackedStringArray) -> Error:
+	return OK if extensions.has("VRM") or extensions.has("VRMC_vrm") else ERR_SKIP
+
+
 func _import_post(state: GLTFState, _root: Node) -> Error:
 	var extensions: Dictionary = state.json.get("extensions", {})
 	var origin := ""
