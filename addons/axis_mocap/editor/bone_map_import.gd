@@ -19,11 +19,11 @@ func _internal_process(category: int, _base_node: Node, node: Node, _resource: R
 	var skeleton := node as Skeleton3D
 	var bones := {}
 	for i in map.profile.bone_size:
-		var profile_name := map.profile.get_bone_name(i)
-		var original := map.get_skeleton_bone_name(profile_name)
+		var profile_name := String(map.profile.get_bone_name(i))
+		var original := String(map.get_skeleton_bone_name(profile_name))
 		if skeleton.find_bone(profile_name) >= 0 and (original.is_empty() or skeleton.find_bone(original) < 0):
-			bones[String(profile_name)] = String(profile_name)  # renamed to the profile already
+			bones[profile_name] = profile_name  # renamed to the profile already
 		elif not original.is_empty() and skeleton.find_bone(original) >= 0:
-			bones[String(profile_name)] = String(original)
+			bones[profile_name] = original
 	if not bones.is_empty():
 		skeleton.set_meta(META, {"origin": "BoneMap (import dock)", "bones": bones})

@@ -46,7 +46,9 @@ func _import_post(state: GLTFState, _root: Node) -> Error:
 		if node.skeleton < 0:
 			continue
 		# The importer names the bone after its (uniquified) glTF node.
-		tables.get_or_add(node.skeleton, {})[role] = String(node.resource_name)
+		if not tables.has(node.skeleton):
+			tables[node.skeleton] = {}
+		tables[node.skeleton][role] = String(node.resource_name)
 	for skeleton_index: int in tables:
 		if skeleton_index >= skeletons.size():
 			continue

@@ -45,7 +45,9 @@ const REFERENCES := {
 	"arms_down_mixamo": "automatic T-pose (rest is arms down 79°)",
 }
 ## The humanoid table the import keeps for a rig (addons/axis_mocap/editor/vrm_humanoid_import.gd).
-const TABLES := {"vrm0_custom": "VRM 0.x humanBones", "vrm1_helpers": "VRM 1.0 humanBones"}
+## (The import dock's BoneMap of blender_bonemap: addons/axis_mocap/editor/bone_map_import.gd.)
+const TABLES := {"vrm0_custom": "VRM 0.x humanBones", "vrm1_helpers": "VRM 1.0 humanBones",
+		"blender_bonemap": "BoneMap (import dock)"}
 ## Limb segments, as Axis bone pairs: from a joint to the next one down the chain ("" for a finger's
 ## last bone: to its first child, the tip).
 const SEGMENTS := [
