@@ -99,7 +99,8 @@ TEST_CASE("spsc ring: producer and consumer threads, nothing lost or reordered")
     CHECK(wrong == 0);
 }
 
-TEST_CASE("record queue: variable sizes wrap around the ring in order; overflow is refused") {
+TEST_CASE(
+    "record queue: variable sizes wrap around the ring in order; frames past the record window are refused") {
     RecordQueue q;
     q.reset(4); // about 4 BVH frames plus slack
     std::vector<uint8_t> out;
@@ -112,6 +113,7 @@ TEST_CASE("record queue: variable sizes wrap around the ring in order; overflow 
         FrameInfo fi;
         fi.sequence = uint64_t(round);
         fi.avatar_index = uint32_t(size);
+        fi.receive_ns = int64_t(round) * 1000000000; // a frame a second: the window holds about 5
         if (q.push(fi, frame.data(), frame.size())) {
             ++pushed;
         } else {

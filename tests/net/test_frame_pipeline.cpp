@@ -135,7 +135,8 @@ TEST_CASE("pipeline: avatars beyond max_avatars are counted, and a full record q
     }
     for (uint32_t i = 2; i < 200; ++i) {
         auto f = bvh_bytes(0, i, "x");
-        p.feed(framer, f.data(), f.size(), 5 * kMs + i);
+        // 100 ms apart: past the record window (5 s) the queue refuses frames.
+        p.feed(framer, f.data(), f.size(), 5 * kMs + int64_t(i) * 100 * kMs);
     }
     ReceiverStats st = p.stats();
     CHECK(st.avatars_dropped == 1);

@@ -28,8 +28,9 @@ TEST_CASE("take recorder: target poses become per-bone tracks, gaps are reported
     Retargeter rt;
     REQUIRE(setup_by_name(rt, s, t));
     TakeRecorder rec;
-    rec.begin_target(t, {rt.target_hips()});
-    rec.reserve(100);
+    rec.begin_target(t, {rt.target_hips()}, KeyReductionBounds{0, 0});
+    TakeRecorder reduced_rec; // the same frames with the default bounds
+    reduced_rec.begin_target(t, {rt.target_hips()});
     std::mt19937 rng(30);
     TargetPose out;
     out.resize(t.size());
@@ -41,6 +42,7 @@ TEST_CASE("take recorder: target poses become per-bone tracks, gaps are reported
         rt.retarget(p, out);
         bool added = rec.add_target_pose(1000.0 + (idx - 100) / 60.0, idx, out);
         CHECK(added == (k != 5)); // the repeated 106 is dropped
+        CHECK(reduced_rec.add_target_pose(1000.0 + (idx - 100) / 60.0, idx, out) == added);
         if (added) {
             kept.push_back(out);
         }
@@ -53,7 +55,7 @@ TEST_CASE("take recorder: target poses become per-bone tracks, gaps are reported
     CHECK(rec.gaps()[0].missing() == 2);
     CHECK(rec.gaps()[0].time == doctest::Approx(5 / 60.0));
     CHECK(rec.gaps()[1].missing() == 2);
-    Take take = rec.finish(KeyReductionBounds{0, 0});
+    Take take = rec.finish();
     CHECK(take.frame_count == 7);
     CHECK(take.length == doctest::Approx(10 / 60.0));
     REQUIRE(take.tracks.size() == size_t(t.size()));
@@ -77,7 +79,7 @@ TEST_CASE("take recorder: target poses become per-bone tracks, gaps are reported
         CHECK(rotation_angle_degrees(sample_track(keys, 3.5f / 60), kept[2].local[b].rotation) < 1e-3f);
     }
     // Reduced with the default bound, every key stays within it.
-    Take reduced = rec.finish();
+    Take reduced = reduced_rec.finish();
     for (size_t b = 0; b < reduced.tracks.size(); ++b) {
         CHECK(reduced.tracks[b].rotation.size() >= 3 * 2 + 2); // each segment keeps its ends + holds
         for (const RotationKey& key : take.tracks[b].rotation) {
@@ -144,7 +146,7 @@ TEST_CASE("take recorder: a target take writes a BVH on the rig that reads back 
     Retargeter rt;
     REQUIRE(setup_by_name(rt, s, t));
     TakeRecorder rec;
-    rec.begin_target(t, {rt.target_hips()});
+    rec.begin_target(t, {rt.target_hips()}, {}, true); // keeps its frames for BVH
     std::vector<TargetPose> poses;
     TargetPose out;
     out.resize(t.size());
@@ -229,7 +231,7 @@ TEST_CASE("take recorder: BVH Euler curves stay continuous through a full turn")
 TEST_CASE("take recorder: keys sit on the stream clock even when frames arrive in bursts") {
     SourceSkeleton s = SourceSkeleton::standard(SkeletonKind::AxisStudio);
     TakeRecorder rec;
-    rec.begin_source(s);
+    rec.begin_source(s, false, KeyReductionBounds{0, 0});
     const SourcePose rest = SourcePose::rest(s);
     // 240 Hz frames read four at a time, 2 us apart, every 1/60 s; frames 50..52 lost.
     int added = 0;
@@ -242,7 +244,7 @@ TEST_CASE("take recorder: keys sit on the stream clock even when frames arrive i
     }
     REQUIRE(added == 117);
     CHECK(rec.stream_period() == doctest::Approx(1 / 240.0).epsilon(0.02));
-    const Take take = rec.finish(KeyReductionBounds{0, 0});
+    const Take take = rec.finish();
     const std::vector<RotationKey>& keys = take.tracks[0].rotation;
     REQUIRE(keys.size() == 117 + 1); // + the hold key of the gap
     float smallest = 1, largest = 0;

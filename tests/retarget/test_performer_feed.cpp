@@ -158,7 +158,8 @@ TEST_CASE("performer feed: taps get every frame of their avatar in order, decode
     CHECK(feed.next(b0) == nullptr);
 }
 
-TEST_CASE("performer feed: a tap that is not read loses its oldest frames and counts them") {
+TEST_CASE(
+    "performer feed: a tap that is not read keeps every frame of the record window, past its first size") {
     Receiver rx;
     std::string error;
     REQUIRE_MESSAGE(rx.start(simulated(240, 1, true), &error), error);
@@ -169,7 +170,9 @@ TEST_CASE("performer feed: a tap that is not read loses its oldest frames and co
     rx.stop();
     const size_t pending = rx.recorded_pending();
     feed.drain(rx);
-    CHECK(feed.tap_overflows(tap) == pending - PerformerFeed::kTapFrames);
+    // About 2.3 s of the stream: within the record window, so the tap grew instead of losing any
+    // (losses past the window: tests/net/test_record_window.cpp).
+    CHECK(feed.tap_overflows(tap) == 0);
     size_t kept = 0;
     uint32_t first = 0;
     while (const PerformerFrame* f = feed.next(tap)) {
@@ -177,8 +180,8 @@ TEST_CASE("performer feed: a tap that is not read loses its oldest frames and co
             first = f->frame_index;
         }
     }
-    CHECK(kept == PerformerFeed::kTapFrames);
-    CHECK(first == 100 + (pending - PerformerFeed::kTapFrames)); // the newest frames survive
+    CHECK(kept == pending);
+    CHECK(first == 100);
 }
 
 TEST_CASE("performer feed: the steady state makes no heap allocation") {

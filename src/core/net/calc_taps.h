@@ -35,6 +35,10 @@ struct CalcTapFrame {
     uint32_t frame_index() const { return calc() ? calc()->frame_index : legacy()->frame_index; }
 };
 
+inline int64_t receive_time_ns(const CalcTapFrame& frame) {
+    return frame.info.receive_ns;
+}
+
 class CalcTaps {
   public:
     // Frames a tap holds between two reads by default: over 8 s at 60 Hz, 2 s at 240 Hz.

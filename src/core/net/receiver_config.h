@@ -35,7 +35,9 @@ struct ReceiverConfig {
     // silent for 100 ms; if every avatar is streaming, its frames are counted and dropped.
     int max_avatars = 32;
     bool enable_record_queue = false; // lossless queue of every frame, for recorders
-    int record_queue_capacity = 4096; // frames
+    // Frames the record queue has room for at start; it grows to hold kRecordWindowSeconds of the
+    // stream (core/net/record_window.h) for a reader that stalls.
+    int record_queue_capacity = 4096;
     int event_queue_capacity = 256;
 
     // When set, every chunk read from the socket is appended to this capture file

@@ -35,18 +35,10 @@ glm::vec3 interp(const PositionKey& a, const PositionKey& b, float t) {
     return a.value + (b.value - a.value) * w;
 }
 
-float error(const RotationKey& a, const RotationKey& b, const RotationKey& m) {
-    return rotation_angle_degrees(interp(a, b, m.time), m.value);
-}
-
-float error(const PositionKey& a, const PositionKey& b, const PositionKey& m) {
-    return glm::length(interp(a, b, m.time) - m.value);
-}
-
 // Whether keys i..j can be replaced by the segment i -> j.
 template <class Key> bool segment_ok(const std::vector<Key>& k, size_t i, size_t j, float bound) {
     for (size_t m = i + 1; m < j; ++m) {
-        if (error(k[i], k[j], k[m]) > bound) {
+        if (interpolation_error(k[i], k[j], k[m]) > bound) {
             return false;
         }
     }
@@ -102,6 +94,14 @@ template <class Key> void reduce(std::vector<Key>& keys, float bound) {
 }
 
 } // namespace
+
+float interpolation_error(const RotationKey& a, const RotationKey& b, const RotationKey& m) {
+    return rotation_angle_degrees(interp(a, b, m.time), m.value);
+}
+
+float interpolation_error(const PositionKey& a, const PositionKey& b, const PositionKey& m) {
+    return glm::length(interp(a, b, m.time) - m.value);
+}
 
 void reduce_keys(std::vector<RotationKey>& keys, float max_error_degrees) {
     // Consecutive keys on the same hemisphere, so that interpolation never takes the long way round.

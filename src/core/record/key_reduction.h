@@ -24,4 +24,9 @@ glm::vec3 sample_track(const std::vector<PositionKey>& keys, float time);
 // Angle between two rotations in degrees (q and -q are the same rotation).
 float rotation_angle_degrees(const glm::quat& a, const glm::quat& b);
 
+// How far key m is from the segment a -> b as Godot plays it (slerp / lerp at m's time): degrees
+// or metres. The one error rule of reduce_keys and KeyStreamReducer.
+float interpolation_error(const RotationKey& a, const RotationKey& b, const RotationKey& m);
+float interpolation_error(const PositionKey& a, const PositionKey& b, const PositionKey& m);
+
 } // namespace axis

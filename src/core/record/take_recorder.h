@@ -2,11 +2,15 @@
 // (Axis bone names; can also be written as a BVH file on the source skeleton).
 //
 //   axis::TakeRecorder rec;
-//   rec.begin_target(target_skeleton, {hips, root});       // position tracks only where they move
+//   rec.begin_target(target_skeleton, {hips, root}, bounds); // position tracks only where they move
 //   each frame: rec.add_target_pose(time_s, frame.frame_index, out_pose);
-//   axis::Take take = rec.finish();                        // key-reduced, gaps reported
+//   axis::Take take = rec.finish();                          // key-reduced, gaps reported
 //
-// Recording appends to vectors (it allocates); reserve() beforehand for long takes.
+// Keys are reduced as frames arrive (KeyStreamReducer, the decisions of reduce_keys on the whole
+// take), so a take holds its reduced keys plus a small window, whatever its length. Only a take
+// that is to become a BVH keeps every frame: source takes, and target takes begun with keep_frames.
+// Recording appends to vectors (it allocates now and then, amortised); not thread-safe, but a
+// recorder may be moved to another thread to finish().
 #pragma once
 
 #include "applied_pose.h"
@@ -14,6 +18,7 @@
 #include "core/retarget/source_pose.h"
 #include "core/retarget/target_skeleton.h"
 #include "key_reduction.h"
+#include "key_stream_reducer.h"
 #include "take.h"
 
 #include <vector>
@@ -28,10 +33,15 @@ class TakeRecorder {
   public:
     static constexpr float kHoldSeconds = 0.0005f;
 
-    // Position tracks for `position_bones` only (empty: every bone).
-    void begin_target(const TargetSkeleton& skeleton, const std::vector<int>& position_bones = {});
-    // Axis bone names; Hips gets a position track, and with record_offsets every bone does.
-    void begin_source(const SourceSkeleton& skeleton, bool record_offsets = false);
+    // Position tracks for `position_bones` only (empty: every bone). `bounds` of 0 keep every key;
+    // keep_frames keeps every frame for to_bvh().
+    void begin_target(const TargetSkeleton& skeleton, const std::vector<int>& position_bones = {},
+                      const KeyReductionBounds& bounds = {}, bool keep_frames = false);
+    // Axis bone names; Hips gets a position track, and with record_offsets every bone does. Every
+    // frame is kept (a source take is for BVH).
+    void begin_source(const SourceSkeleton& skeleton, bool record_offsets = false,
+                      const KeyReductionBounds& bounds = {});
+    // Room for `frames` kept frames (takes that keep frames only).
     void reserve(int frames);
 
     // False (and nothing recorded) for a repeated frame_index or a time that does not advance.
@@ -46,27 +56,39 @@ class TakeRecorder {
     // frames). finish() keys every frame on this clock, so bursty arrival does not bunch keys.
     double stream_period() const;
     const std::vector<FrameGap>& gaps() const { return gaps_; }
+    // The take's length on the stream clock: what finish() gives as Take::length.
+    double length() const;
+    // Heap bytes the take holds: reduced keys, reduction windows, kept frames.
+    size_t memory_bytes() const;
+    // Keys kept so far over all tracks (the reduction's output), and window cuts (see
+    // KeyStreamReducer: each adds a key to what reduce_keys would keep).
+    size_t reduced_keys() const;
+    uint64_t window_cuts() const;
 
-    // The take with keys reduced within `bounds` (bounds of 0 keep every key), keyed on the stream
-    // clock (stream_period()). Across a gap in
-    // frame_index the pose steps instead of blending: each segment is reduced on its own and a hold
-    // key (the last value before the gap, kHoldSeconds before the first frame after it) joins them.
-    Take finish(const KeyReductionBounds& bounds = {}) const;
+    // The take, keys reduced within the bounds given to begin_*, keyed on the stream clock
+    // (stream_period()). Across a gap in frame_index the pose steps instead of blending: each
+    // segment is reduced on its own and a hold key (the last value before the gap, kHoldSeconds
+    // before the first frame after it) joins them. Leaves the recorder as it is.
+    Take finish() const;
 
     // A source take as BVH on the source skeleton: 6 channels per joint (cm, degrees in the skeleton's
     // rotation order), frame time = the mean frame interval unless given.
-    // A target take as BVH on the rig: its bones (one root), rest positions as offsets, the root and
-    // the position-tracked bones with 6 channels, the others with 3 (YXZ), local pose rotations.
+    // A target take (begun with keep_frames) as BVH on the rig: its bones (one root), rest positions
+    // as offsets, the root and the position-tracked bones with 6 channels, the others with 3 (YXZ),
+    // local pose rotations.
     bool to_bvh(BvhFile& out, double frame_time_s = 0, std::string* error = nullptr) const;
 
   private:
-    bool note_frame(double time_s, uint32_t frame_index, float& take_time);
+    void begin_tracks(const std::vector<std::string>& names, const KeyReductionBounds& bounds);
+    bool note_frame(double time_s, uint32_t frame_index);
+    void add_keys(size_t track, const glm::quat& rotation, const glm::vec3& position);
     bool target_to_bvh(BvhFile& out, double frame_time_s, std::string* error) const;
     bool stream_clock(double& offset_s, double& period_s) const;
-    float frame_time(int frame) const;
+    double clock_period() const; // stream_clock's period, or the mean interval without one
     double mean_frame_time(double given) const;
 
     bool source_mode_ = false;
+    bool keep_frames_ = false;
     SourceSkeleton source_;
     TargetSkeleton target_;
     double start_time_ = 0;
@@ -74,14 +96,16 @@ class TakeRecorder {
     int frames_ = 0;
     uint32_t last_index_ = 0;
     std::vector<FrameGap> gaps_;
-    std::vector<int> gap_frames_;              // per gap: the ordinal of the frame after it
-    uint64_t stream_index_ = 0;                // the frame counter, unwrapped, from the first frame
-    std::vector<uint64_t> frame_stream_index_; // per recorded frame
-    std::vector<double> frame_receive_time_;   // per recorded frame, seconds from the first
-    Take raw_;                                 // every key, reduced in finish()
-    std::vector<bool> position_track_;         // per track
-    std::vector<glm::quat> source_rotations_;  // frames x 59 local rotations (source mode, for BVH)
-    std::vector<glm::vec3> source_positions_;  // frames x 59 local positions, metres
+    std::vector<uint64_t> gap_stream_index_; // per gap: the frame counter of the frame after it
+    uint64_t stream_index_ = 0;              // the frame counter, unwrapped, from the first frame
+    // The stream clock's least squares, updated per frame (Welford): receive time over counter.
+    double mean_index_ = 0, mean_time_ = 0, index_m2_ = 0, index_time_c_ = 0;
+    std::vector<std::string> names_;                       // per track
+    std::vector<bool> position_track_;                     // per track
+    std::vector<KeyStreamReducer<RotationKey>> rotations_; // per track, keyed on the counter
+    std::vector<KeyStreamReducer<PositionKey>> positions_; // per track (position tracks only)
+    std::vector<glm::quat> frame_rotations_;               // kept frames x tracks, local rotations (for BVH)
+    std::vector<glm::vec3> frame_positions_;               // kept frames x tracks, local positions, metres
 };
 
 } // namespace axis

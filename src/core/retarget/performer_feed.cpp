@@ -113,7 +113,7 @@ const PerformerFrame* PerformerFeed::latest(Receiver& receiver, int64_t avatar) 
 }
 
 int PerformerFeed::open_tap(uint32_t avatar) {
-    return taps_.open(avatar, kTapFrames);
+    return taps_.open(avatar, kTapFrames, true);
 }
 
 void PerformerFeed::close_tap(int tap) {

@@ -45,9 +45,15 @@ struct PerformerFrame {
     double receive_s() const { return double(receive_ns) * 1e-9; }
 };
 
+// For TapSet's record window.
+inline int64_t receive_time_ns(const PerformerFrame& frame) {
+    return frame.receive_ns;
+}
+
 class PerformerFeed {
   public:
-    // Frames a tap can hold between two drains before the oldest are lost (and show as a gap).
+    // Frames a tap has room for at first; it grows to hold kRecordWindowSeconds of its avatar's
+    // stream between two reads (core/net/record_window.h) before the oldest are lost (as a gap).
     static constexpr size_t kTapFrames = 512;
 
     PerformerFeed();
