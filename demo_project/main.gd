@@ -50,6 +50,9 @@ func _ready() -> void:
 		elif arg == "--self-check":
 			_self_check = true
 	note_label.visible = false
+	recorder.recording_stopped.connect(
+		func(take: String, _animation: Animation) -> void: last_take = "%s/%s" % [recorder.library_name, take]
+	)
 	# The receiver autostarts with the scene's settings; restart it with ours.
 	receiver.stop()
 	receiver.simulate = false
@@ -148,9 +151,8 @@ func toggle_hips_translation() -> void:
 ## Starts recording the selected performer, or stops and keeps the take in the player's library.
 func toggle_recording() -> void:
 	if recorder.is_recording():
-		var animation := recorder.stop()
-		if animation != null:
-			last_take = "%s/%s" % [recorder.library_name, recorder.take_name]
+		# The take is finalised on a worker; recording_stopped names it (see _ready).
+		recorder.stop()
 		return
 	_stop_playback()
 	var rig := performers[selected_avatar]

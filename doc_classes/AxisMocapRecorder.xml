@@ -6,6 +6,7 @@
 	<description>
 		Between [method start] and [method stop] it records every stream frame of the [member modifier]'s avatar, whatever the render rate: frames come from the [AxisMocapReceiver]'s lossless queue, not from render frames, and each is retargeted onto the rig with the modifier's mapping and settings (unfiltered). Keys sit at stream time (the frames' receive times, fitted over the stream's frame counter so that frames read in bursts stay evenly spaced), so a 120 Hz stream gives 120 keys per second before key reduction even with the main loop at 30 fps. Frames missing from the stream (a gap in the BVH frame_index) stay missing: the pose before the gap holds until the first frame after it, nothing is interpolated across it ([method get_dropped_frames] counts them). Then it builds an [Animation] with a rotation-3D track for every bone and position-3D tracks for the bones whose position moves (the Hips, and the root with root motion). Keys are reduced within [member rotation_tolerance_deg] and [member position_tolerance_m] of the recorded curve. Track paths are relative to the root node of [member animation_player], so the clip plays back on that player.
 		The animation carries metadata: [code]axis_first_frame_index[/code] (BVH frame_index of the first frame), [code]axis_dropped_frames[/code], and, when Axis Studio sends timecode, [code]axis_timecode[/code] (a [Dictionary] like [method AxisMocapReceiver.get_timecode]) of the first frame.
+		[method stop] returns at once, whatever the take's length: keys are reduced as frames arrive (the take holds its reduced keys and a small window, not every frame), and a worker thread builds the [Animation] and writes the file. When the Animation is built, it is added to the player's library on the main thread and [signal recording_stopped] hands it over; then [signal take_saved] or [signal take_save_failed] says how the file went. A new take may start while the last one is being finalised ([method get_finalizing_takes], [method get_finalize_progress]). A main thread that stalls for less than 5 seconds loses no frame: the receiver keeps the frames a recorder needs for that long.
 		The take is added to the library [member library_name] of the player (created when missing) and saved to [member library_path]: [code].res[/code] (binary, compressed) by default, or [code].tres[/code]. The file is written next to the target as [code].&lt;name&gt;.saving.&lt;ext&gt;[/code] and then renamed over it, so a failed save never destroys an existing library. Existing takes are never replaced: a name already used gets a [code]_2[/code], [code]_3[/code], ... suffix.
 		It works in the editor as in a running game; in the editor the file system dock is told about the saved file.
 	</description>
@@ -32,6 +33,18 @@
 				Stream frames missing from the current (or just stopped) take: the sum of its frame_index gaps.
 			</description>
 		</method>
+		<method name="get_finalize_progress" qualifiers="const">
+			<return type="float" />
+			<description>
+				How far the oldest take being finalised is, from 0 to 1 (building its [Animation], then writing the file); 1 when none is.
+			</description>
+		</method>
+		<method name="get_finalizing_takes" qualifiers="const">
+			<return type="PackedStringArray" />
+			<description>
+				Names of the takes stopped but not yet saved, oldest first (empty when every take is written). The editor's panel shows their progress.
+			</description>
+		</method>
 		<method name="get_last_bvh_path" qualifiers="const">
 			<return type="String" />
 			<description>
@@ -50,6 +63,12 @@
 				Time in seconds of the newest recorded frame since the first one (by receive time while recording; after [method stop], the key time it got in the [Animation]: keys sit on the stream's clock, the receive times fitted over the frame counter, so frames that arrive in bursts are still evenly spaced).
 			</description>
 		</method>
+		<method name="get_take_memory" qualifiers="const">
+			<return type="int" />
+			<description>
+				Bytes the current take holds: its reduced keys, the reduction windows, and every frame only when a BVH export needs them. It follows the keys that will be saved, not the take's length.
+			</description>
+		</method>
 		<method name="is_recording" qualifiers="const">
 			<return type="bool" />
 			<description>
@@ -64,9 +83,15 @@
 			</description>
 		</method>
 		<method name="stop">
-			<return type="Animation" />
+			<return type="bool" />
 			<description>
-				Ends the take and returns its [Animation]; adds it to the player's library and saves the library (see the description). The animation is returned even when saving fails (an error is printed and [signal take_saved] is not emitted). Leaving the scene tree while recording stops the same way.
+				Ends the take at once and hands it to a worker thread; returns [code]false[/code] when nothing is being recorded. [signal recording_stopped] follows with the [Animation] (added to the player's library), then [signal take_saved] or [signal take_save_failed] for the library file. [method get_recorded_frames], [method get_dropped_frames] and [method get_recorded_length] describe the take right after [method stop]. Leaving the scene tree while recording stops the same way; a recorder that is freed first finishes the takes still on their way.
+			</description>
+		</method>
+		<method name="wait_for_saves">
+			<return type="void" />
+			<description>
+				Blocks until every stopped take is built, added to the library and written, emitting the signals on the way. For teardown and for scripts that need the file now; otherwise let the signals come.
 			</description>
 		</method>
 	</methods>
@@ -110,13 +135,20 @@
 			<param index="0" name="take_name" type="String" />
 			<param index="1" name="animation" type="Animation" />
 			<description>
-				A take ended; [param take_name] is the name it got in the library (possibly with a suffix).
+				A stopped take's [Animation] is built and in the player's library; [param take_name] is the name it got there (possibly with a suffix). Emitted after [method stop] returned, once the worker has built the animation; the library file follows ([signal take_saved]).
 			</description>
 		</signal>
 		<signal name="take_saved">
 			<param index="0" name="path" type="String" />
 			<description>
 				The library holding the take, or its BVH file, was saved to [param path].
+			</description>
+		</signal>
+		<signal name="take_save_failed">
+			<param index="0" name="path" type="String" />
+			<param index="1" name="reason" type="String" />
+			<description>
+				The library file at [param path] could not be written ([param reason] says why); an existing file there is unchanged. The take is still in the player's library and was handed over by [signal recording_stopped].
 			</description>
 		</signal>
 	</signals>

@@ -17,10 +17,113 @@
 #include <godot_cpp/core/class_db.hpp>
 #include <godot_cpp/variant/callable_method_pointer.hpp>
 #include <godot_cpp/variant/utility_functions.hpp>
+
+#include <atomic>
+#include <thread>
 #include <vector>
 
 using namespace godot;
 using axis_godot::to_godot;
+
+// One stopped take: the worker finishes its keys, builds the Animation and (if needed) loads the
+// library file; the main thread adds the Animation to the library; the worker writes the file.
+struct AxisMocapRecorder::Finalizing {
+    enum Stage { Building, Built, Writing, Written };
+
+    String take;
+    axis::TakeRecorder recorder;
+    axis::TakeRecorder source_recorder; // for the BVH export only
+    String skeleton_path;
+    String library_path;
+    double rotation_tolerance = 0;
+    uint32_t first_frame_index = 0;
+    int dropped = 0;
+    Dictionary first_timecode;
+    bool load_library = false; // no player library: the worker reads library_path
+    bool export_bvh = false;
+    bool bvh_on_rig = false;
+
+    std::thread worker;
+    std::atomic<int> stage{Building};
+    std::atomic<int> tracks_done{0};
+    std::atomic<int> tracks_total{1};
+    // Set by the worker before it moves `stage` on, read by the main thread after.
+    Ref<Animation> animation;
+    Ref<AnimationLibrary> library; // the player's, the file's (loaded by the worker) or a new one
+    bool library_unreadable = false;
+    bool report_write = false;     // a file is being written: take_saved or take_save_failed follows
+    Ref<AnimationLibrary> written; // what the worker saves: a copy not shared with anything
+    String error;                  // why the file was not written; empty when it was
+
+    void join() {
+        if (worker.joinable()) {
+            worker.join();
+        }
+    }
+};
+
+namespace {
+
+// Worker thread: a new Animation nobody else holds yet, so building it off the main thread is safe.
+Ref<Animation> build_animation(const axis::Take& p_take, const String& p_skeleton_path,
+                               std::atomic<int>& r_tracks_done) {
+    Ref<Animation> animation;
+    animation.instantiate();
+    for (const axis::BoneTrack& track : p_take.tracks) {
+        const NodePath path(p_skeleton_path + String(":") + to_godot(track.bone));
+        if (!track.rotation.empty()) {
+            const int32_t index = animation->add_track(Animation::TYPE_ROTATION_3D);
+            animation->track_set_path(index, path);
+            for (const axis::RotationKey& key : track.rotation) {
+                animation->rotation_track_insert_key(index, key.time, to_godot(key.value));
+            }
+        }
+        if (!track.position.empty()) {
+            const int32_t index = animation->add_track(Animation::TYPE_POSITION_3D);
+            animation->track_set_path(index, path);
+            for (const axis::PositionKey& key : track.position) {
+                animation->position_track_insert_key(index, key.time, to_godot(key.value));
+            }
+        }
+        r_tracks_done.fetch_add(1, std::memory_order_relaxed);
+    }
+    animation->set_length(p_take.length > 0 ? p_take.length : 0.001);
+    return animation;
+}
+
+// Worker thread: writes `p_library` (a copy only this thread uses) next to `p_path` and renames it
+// over it, so a failed save leaves the old library. Returns why it failed, or an empty string.
+String write_library(const Ref<AnimationLibrary>& p_library, const String& p_path) {
+    const String extension = p_path.get_extension().to_lower();
+    const String temp_path = p_path.get_base_dir().path_join("." + p_path.get_file().get_basename() +
+                                                             String(".saving.") + extension);
+    const int32_t flags = extension == "res" ? ResourceSaver::FLAG_COMPRESS : ResourceSaver::FLAG_NONE;
+    const Error saved = ResourceSaver::get_singleton()->save(p_library, temp_path, flags);
+    if (saved != OK) {
+        if (FileAccess::file_exists(temp_path)) {
+            DirAccess::remove_absolute(temp_path);
+        }
+        return "could not save " + temp_path + " (error " + String::num_int64(saved) + "); " + p_path +
+               " is unchanged";
+    }
+    const Error renamed = DirAccess::rename_absolute(temp_path, p_path);
+    if (renamed != OK) {
+        DirAccess::remove_absolute(temp_path);
+        return "could not replace " + p_path + " (error " + String::num_int64(renamed) + "); it is unchanged";
+    }
+    return String();
+}
+
+} // namespace
+
+AxisMocapRecorder::AxisMocapRecorder() = default;
+
+AxisMocapRecorder::~AxisMocapRecorder() {
+    // NOTIFICATION_PREDELETE finished every take; a worker must never outlive its job.
+    for (auto& job : finalizing) {
+        job->join();
+    }
+}
 
 void AxisMocapRecorder::set_modifier(const NodePath& p_path) {
     if (axis_godot::assign_changed(modifier_path, p_path)) {
@@ -88,6 +191,7 @@ bool AxisMocapRecorder::start(const String& p_take_name) {
     source_recorder = axis::TakeRecorder();
     source_recorder.begin_source(receiver->source_skeleton());
     recording = true;
+    last_bvh_path = String();
     set_process_internal(true);
     emit_signal(AXIS_NAME(recording_started), current_take);
     return true;
@@ -107,7 +211,9 @@ void AxisMocapRecorder::end_tap() {
         receiver->close_stream_tap(tap);
     }
     tap = -1;
-    set_process_internal(false);
+    if (finalizing.empty()) {
+        set_process_internal(false);
+    }
 }
 
 void AxisMocapRecorder::pull_stream() {
@@ -124,8 +230,12 @@ void AxisMocapRecorder::pull_stream() {
         }
         if (recorded_setup == 0) {
             recorded_setup = applied.setup_revision;
-            recorder.begin_target(*applied.skeleton, applied.position_bones());
-            recorder.reserve(120 * 60);
+            axis::KeyReductionBounds bounds;
+            bounds.rotation_degrees = float(rotation_tolerance_deg);
+            bounds.position_metres = float(position_tolerance_m);
+            // Keys are reduced as frames arrive; every frame is kept only for a BVH on the rig.
+            recorder.begin_target(*applied.skeleton, applied.position_bones(), bounds,
+                                  export_bvh && bvh_on_rig);
             first_time = applied.time_s;
             first_frame_index = applied.frame_index;
             if (applied.timecode) {
@@ -146,36 +256,11 @@ void AxisMocapRecorder::pull_stream() {
         // Keys at stream time (when the frame arrived), not at render time.
         if (recorder.add_applied(applied)) {
             last_time = applied.time_s - first_time;
-            if (export_bvh) {
+            if (export_bvh && !bvh_on_rig) {
                 source_recorder.add_source_pose(frame->receive_s(), frame->frame_index, frame->pose);
             }
         }
     }
-}
-
-Ref<Animation> AxisMocapRecorder::build_animation(const axis::Take& p_take) const {
-    Ref<Animation> animation;
-    animation.instantiate();
-    const String base = String(skeleton_path);
-    for (const axis::BoneTrack& track : p_take.tracks) {
-        const NodePath path(base + String(":") + to_godot(track.bone));
-        if (!track.rotation.empty()) {
-            const int32_t index = animation->add_track(Animation::TYPE_ROTATION_3D);
-            animation->track_set_path(index, path);
-            for (const axis::RotationKey& key : track.rotation) {
-                animation->rotation_track_insert_key(index, key.time, to_godot(key.value));
-            }
-        }
-        if (!track.position.empty()) {
-            const int32_t index = animation->add_track(Animation::TYPE_POSITION_3D);
-            animation->track_set_path(index, path);
-            for (const axis::PositionKey& key : track.position) {
-                animation->position_track_insert_key(index, key.time, to_godot(key.value));
-            }
-        }
-    }
-    animation->set_length(p_take.length > 0 ? p_take.length : 0.001);
-    return animation;
 }
 
 String AxisMocapRecorder::free_take_name(const Ref<AnimationLibrary>& p_library, const String& p_name) {
@@ -201,112 +286,195 @@ String AxisMocapRecorder::free_take_name(const Ref<AnimationLibrary>& p_library,
     }
 }
 
-bool AxisMocapRecorder::save_library(const Ref<AnimationLibrary>& p_library) {
-    const String extension = library_path.get_extension().to_lower();
-    const String temp_path = library_path.get_base_dir().path_join(
-        "." + library_path.get_file().get_basename() + String(".saving.") + extension);
-    // Written next to the target and renamed over it, so a failed save leaves the old library.
-    const int32_t flags = extension == "res" ? ResourceSaver::FLAG_COMPRESS : ResourceSaver::FLAG_NONE;
-    const Error saved = ResourceSaver::get_singleton()->save(p_library, temp_path, flags);
-    if (saved != OK) {
-        if (FileAccess::file_exists(temp_path)) {
-            DirAccess::remove_absolute(temp_path);
-        }
-        UtilityFunctions::push_error("AxisMocapRecorder: could not save ", temp_path, " (error ",
-                                     int64_t(saved), "); ", library_path, " is unchanged.");
-        return false;
-    }
-    const Error renamed = DirAccess::rename_absolute(temp_path, library_path);
-    if (renamed != OK) {
-        DirAccess::remove_absolute(temp_path);
-        UtilityFunctions::push_error("AxisMocapRecorder: could not replace ", library_path, " (error ",
-                                     int64_t(renamed), "); it is unchanged.");
-        return false;
-    }
-    if (p_library->get_path() != library_path) {
-        p_library->take_over_path(library_path);
-    }
-    if (Engine::get_singleton()->is_editor_hint()) {
-        if (EditorInterface* editor = EditorInterface::get_singleton()) {
-            if (EditorFileSystem* files = editor->get_resource_filesystem()) {
-                files->update_file(library_path);
-            }
-        }
-    }
-    return true;
-}
-
-Ref<Animation> AxisMocapRecorder::stop() {
-    ERR_FAIL_COND_V_MSG(!recording && recorder.frame_count() == 0, Ref<Animation>(),
+bool AxisMocapRecorder::stop() {
+    // A take the modifier's reconfiguration ended (pull_stream) still has its frames to finish.
+    ERR_FAIL_COND_V_MSG(!recording && recorder.frame_count() == 0, false,
                         "AxisMocapRecorder: not recording.");
     pull_stream(); // the frames that arrived since the last process belong to the take
     recording = false;
     end_tap();
     stopped_frames = recorder.frame_count();
     stopped_dropped = int(dropped_frames());
-    axis::KeyReductionBounds bounds;
-    bounds.rotation_degrees = float(rotation_tolerance_deg);
-    bounds.position_metres = float(position_tolerance_m);
-    const axis::Take take = recorder.finish(bounds);
-    last_time = take.length; // on the stream clock the keys use
-    const Ref<Animation> animation = build_animation(take);
-    // Where the take sits in the performance: the first frame's stream identity.
-    animation->set_meta("axis_first_frame_index", int64_t(first_frame_index));
-    animation->set_meta("axis_dropped_frames", int64_t(stopped_dropped));
-    if (!first_timecode.is_empty()) {
-        animation->set_meta("axis_timecode", first_timecode);
+    last_time = recorder.length(); // on the stream clock the keys use
+    auto job = std::make_unique<Finalizing>();
+    job->take = current_take;
+    job->recorder = std::move(recorder); // vectors move: constant time, whatever the take's length
+    if (export_bvh && !bvh_on_rig) {
+        job->source_recorder = std::move(source_recorder);
     }
-
+    job->skeleton_path = String(skeleton_path);
+    job->library_path = library_path;
+    job->first_frame_index = first_frame_index;
+    job->dropped = stopped_dropped;
+    job->first_timecode = first_timecode.duplicate();
+    job->export_bvh = export_bvh;
+    job->bvh_on_rig = bvh_on_rig;
     AnimationPlayer* player = find_player();
-    const StringName lib_name(library_name);
-    Ref<AnimationLibrary> library;
-    bool loadable = true;
-    if (player && player->has_animation_library(lib_name)) {
-        library = player->get_animation_library(lib_name);
-    } else if (!library_path.is_empty() && FileAccess::file_exists(library_path)) {
-        library = ResourceLoader::get_singleton()->load(library_path, "AnimationLibrary");
-        loadable = library.is_valid();
+    if (player && player->has_animation_library(StringName(library_name))) {
+        job->library = player->get_animation_library(StringName(library_name));
+    } else {
+        job->load_library = !library_path.is_empty() && FileAccess::file_exists(library_path);
     }
-    if (!loadable) {
-        // Never overwrite a library file that cannot be read back: the take is only returned.
-        UtilityFunctions::push_error("AxisMocapRecorder: ", library_path,
-                                     " exists but is not an AnimationLibrary; the take was not saved.");
-        recorder = axis::TakeRecorder();
-        source_recorder = axis::TakeRecorder();
-        emit_signal(AXIS_NAME(recording_stopped), current_take, animation);
-        return animation;
+    Finalizing* raw = job.get();
+    raw->worker = std::thread([raw]() {
+        const axis::Take take = raw->recorder.finish();
+        raw->tracks_total.store(take.tracks.empty() ? 1 : int(take.tracks.size()), std::memory_order_relaxed);
+        if (!raw->export_bvh) {
+            raw->recorder = axis::TakeRecorder(); // the keys are in `take` now
+        }
+        raw->animation = build_animation(take, raw->skeleton_path, raw->tracks_done);
+        // Where the take sits in the performance: the first frame's stream identity.
+        raw->animation->set_meta("axis_first_frame_index", int64_t(raw->first_frame_index));
+        raw->animation->set_meta("axis_dropped_frames", int64_t(raw->dropped));
+        if (!raw->first_timecode.is_empty()) {
+            raw->animation->set_meta("axis_timecode", raw->first_timecode);
+        }
+        if (raw->load_library) {
+            raw->library = ResourceLoader::get_singleton()->load(raw->library_path, "AnimationLibrary");
+            raw->library_unreadable = raw->library.is_null();
+        }
+        raw->stage.store(Finalizing::Built, std::memory_order_release);
+    });
+    finalizing.push_back(std::move(job));
+    recorder = axis::TakeRecorder();
+    source_recorder = axis::TakeRecorder();
+    set_process_internal(true); // polls the worker
+    return true;
+}
+
+void AxisMocapRecorder::take_built(Finalizing& p_job) {
+    p_job.join();
+    const Ref<Animation> animation = p_job.animation;
+    if (p_job.library_unreadable) {
+        // Never overwrite a library file that cannot be read back: the take is only handed over.
+        p_job.error = p_job.library_path + " exists but is not an AnimationLibrary; the take was not saved";
+        UtilityFunctions::push_error("AxisMocapRecorder: ", p_job.error, ".");
+        emit_signal(AXIS_NAME(recording_stopped), p_job.take, animation);
+        emit_signal(AXIS_NAME(take_save_failed), p_job.library_path, p_job.error);
+        p_job.stage.store(Finalizing::Written);
+        return;
     }
+    Ref<AnimationLibrary> library = p_job.library;
     if (library.is_null()) {
         library.instantiate();
     }
-    const String name = free_take_name(library, current_take);
+    p_job.library = library;
+    const String name = free_take_name(library, p_job.take);
     library->add_animation(name, animation);
+    const StringName lib_name(library_name);
+    AnimationPlayer* player = find_player();
     if (player && !player->has_animation_library(lib_name)) {
         player->add_animation_library(lib_name, library);
     }
-    current_take = name;
-    last_bvh_path = String();
-    if (export_bvh && !write_take_bvh(name)) {
+    p_job.take = name;
+    if (p_job.export_bvh) {
         // The AnimationLibrary is still saved below: one failed export loses nothing else.
-        last_bvh_path = String();
+        write_take_bvh(name, p_job.bvh_on_rig ? p_job.recorder : p_job.source_recorder);
+        p_job.recorder = axis::TakeRecorder();
+        p_job.source_recorder = axis::TakeRecorder();
     }
-    recorder = axis::TakeRecorder();
-    source_recorder = axis::TakeRecorder();
     emit_signal(AXIS_NAME(recording_stopped), name, animation);
-    if (!library_path.is_empty() && save_library(library)) {
-        emit_signal(AXIS_NAME(take_saved), library_path);
+    if (p_job.library_path.is_empty()) {
+        p_job.stage.store(Finalizing::Written); // kept in memory only
+        return;
     }
-    return animation;
+    // The worker saves a copy: the library itself stays the main thread's (the player plays from
+    // it, the next take is added to it); the copy shares the Animations, which nobody changes.
+    p_job.written = library->duplicate(false);
+    p_job.report_write = true;
+    p_job.stage.store(Finalizing::Writing);
+    Finalizing* raw = &p_job;
+    raw->worker = std::thread([raw]() {
+        raw->error = write_library(raw->written, raw->library_path);
+        raw->written.unref();
+        raw->stage.store(Finalizing::Written, std::memory_order_release);
+    });
 }
 
-bool AxisMocapRecorder::write_take_bvh(const String& p_name) {
+void AxisMocapRecorder::take_written(Finalizing& p_job) {
+    p_job.join();
+    if (!p_job.error.is_empty()) {
+        UtilityFunctions::push_error("AxisMocapRecorder: ", p_job.error, ".");
+        emit_signal(AXIS_NAME(take_save_failed), p_job.library_path, p_job.error);
+        return;
+    }
+    if (p_job.library->get_path() != p_job.library_path) {
+        p_job.library->take_over_path(p_job.library_path);
+    }
+    if (Engine::get_singleton()->is_editor_hint()) {
+        if (EditorInterface* editor = EditorInterface::get_singleton()) {
+            if (EditorFileSystem* files = editor->get_resource_filesystem()) {
+                files->update_file(p_job.library_path);
+            }
+        }
+    }
+    emit_signal(AXIS_NAME(take_saved), p_job.library_path);
+}
+
+void AxisMocapRecorder::poll_finalizing(bool p_wait) {
+    // In order: takes are added to the library (and named) in the order they were recorded.
+    while (!finalizing.empty()) {
+        Finalizing& job = *finalizing.front();
+        if (p_wait) {
+            job.join();
+        }
+        const int stage = job.stage.load(std::memory_order_acquire);
+        if (stage == Finalizing::Building || (stage == Finalizing::Writing && !p_wait)) {
+            return; // the worker is still at it
+        }
+        if (stage == Finalizing::Built) {
+            take_built(job); // on to Writing, or Written when there is no file to write
+            continue;
+        }
+        if (stage == Finalizing::Writing) {
+            continue; // joined above: Written now
+        }
+        job.join();
+        if (job.report_write) {
+            take_written(job);
+        }
+        finalizing.erase(finalizing.begin());
+    }
+}
+
+PackedStringArray AxisMocapRecorder::get_finalizing_takes() const {
+    PackedStringArray names;
+    for (const auto& job : finalizing) {
+        names.push_back(job->take);
+    }
+    return names;
+}
+
+double AxisMocapRecorder::get_finalize_progress() const {
+    if (finalizing.empty()) {
+        return 1.0;
+    }
+    const Finalizing& job = *finalizing.front();
+    const int stage = job.stage.load(std::memory_order_acquire);
+    if (stage == Finalizing::Building) {
+        // Building the Animation is most of the work before the file.
+        return 0.8 * double(job.tracks_done.load(std::memory_order_relaxed)) /
+               double(job.tracks_total.load(std::memory_order_relaxed));
+    }
+    return stage == Finalizing::Written ? 1.0 : 0.9;
+}
+
+void AxisMocapRecorder::wait_for_saves() {
+    poll_finalizing(true);
+}
+
+int64_t AxisMocapRecorder::get_take_memory() const {
+    return int64_t(recorder.memory_bytes() + source_recorder.memory_bytes());
+}
+
+bool AxisMocapRecorder::write_take_bvh(const String& p_name, const axis::TakeRecorder& p_take) {
     // Next to the AnimationLibrary, on the performer's skeleton (the hierarchy the stream used) or
     // on the rig's.
     const String dir = library_path.is_empty() ? String("user://") : library_path.get_base_dir();
     const String path = dir.path_join(p_name.validate_filename() + ".bvh");
     axis::BvhFile bvh;
     std::string error;
-    if (!(bvh_on_rig ? recorder : source_recorder).to_bvh(bvh, 0, &error)) {
+    if (!p_take.to_bvh(bvh, 0, &error)) {
         UtilityFunctions::push_error("AxisMocapRecorder: BVH export failed: ", to_godot(error));
         return false;
     }
@@ -334,6 +502,10 @@ bool AxisMocapRecorder::write_take_bvh(const String& p_name) {
 void AxisMocapRecorder::_notification(int p_what) {
     if (p_what == NOTIFICATION_INTERNAL_PROCESS) {
         pull_stream();
+        poll_finalizing(false);
+        if (!recording && finalizing.empty()) {
+            set_process_internal(false);
+        }
         return;
     }
     if (p_what == NOTIFICATION_ENTER_TREE) {
@@ -343,6 +515,13 @@ void AxisMocapRecorder::_notification(int p_what) {
         // Leaving the scene (or closing the editor) ends the take; what was recorded is kept.
         stop();
     }
+    if (p_what == NOTIFICATION_PREDELETE) {
+        // Nothing recorded is lost when the node goes: the takes still on their way finish here.
+        if (recording || recorder.frame_count() > 0) {
+            stop();
+        }
+        poll_finalizing(true);
+    }
 }
 
 void AxisMocapRecorder::_bind_methods() {
@@ -351,7 +530,8 @@ void AxisMocapRecorder::_bind_methods() {
     AXIS_BIND_STATIC_METHOD(free_take_name, "library", "name");
     AXIS_BIND_METHOD_DEFVAL(start, ("take_name"), DEFVAL(String()));
     AXIS_BIND_METHODS(stop, is_recording, get_recorded_frames, get_recorded_length, get_dropped_frames,
-                      get_last_bvh_path);
+                      get_last_bvh_path, get_finalizing_takes, get_finalize_progress, wait_for_saves,
+                      get_take_memory);
 
     AXIS_BIND_PROPERTY_NODE_PATH(modifier, "path", "AxisMocapModifier3D");
     AXIS_BIND_PROPERTY_NODE_PATH(animation_player, "path", "AnimationPlayer");
@@ -367,4 +547,5 @@ void AxisMocapRecorder::_bind_methods() {
     AXIS_ADD_SIGNAL(recording_stopped, AXIS_ARG(STRING, "take_name"),
                     PropertyInfo(Variant::OBJECT, "animation", PROPERTY_HINT_RESOURCE_TYPE, "Animation"));
     AXIS_ADD_SIGNAL(take_saved, AXIS_ARG(STRING, "path"));
+    AXIS_ADD_SIGNAL(take_save_failed, AXIS_ARG(STRING, "path"), AXIS_ARG(STRING, "reason"));
 }

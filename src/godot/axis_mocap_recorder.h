@@ -1,5 +1,8 @@
 // AxisMocapRecorder: records what an AxisMocapModifier3D writes into an Animation (rotation-3D
-// and position-3D tracks, key-reduced by the core) and saves it in an AnimationLibrary.
+// and position-3D tracks, key-reduced by the core as frames arrive) and saves it in an
+// AnimationLibrary. stop() hands the take to a worker thread (the last keys, the Animation, the
+// file); the main thread only adds the finished Animation to the library, so a long take never
+// freezes the game or the editor, and the next take may start at once.
 #pragma once
 
 #include "axis_mocap_modifier_3d.h"
@@ -11,6 +14,9 @@
 #include <godot_cpp/classes/animation_player.hpp>
 #include <godot_cpp/classes/node.hpp>
 #include <godot_cpp/variant/node_path.hpp>
+
+#include <memory>
+#include <vector>
 
 namespace godot {
 
@@ -41,8 +47,19 @@ class AxisMocapRecorder : public Node {
     bool get_bvh_on_rig() const { return bvh_on_rig; }
 
     bool start(const String& p_take_name = String());
-    Ref<Animation> stop();
+    // Main thread. Ends the take at once; recording_stopped(name, animation) and take_saved(path) /
+    // take_save_failed(path, reason) follow when the worker is done. False when not recording.
+    bool stop();
     bool is_recording() const { return recording; }
+    // Names of the stopped takes still being finalised (keys, Animation, file), oldest first.
+    PackedStringArray get_finalizing_takes() const;
+    // 0..1: how far the oldest take being finalised is (1 when none is).
+    double get_finalize_progress() const;
+    // Main thread: finishes every take being finalised before returning (blocks; for teardown and
+    // scripts that must have the file now).
+    void wait_for_saves();
+    // Heap bytes the current take holds (reduced keys, reduction windows, kept BVH frames).
+    int64_t get_take_memory() const;
     // Stream frames in the current take, or in the one just stopped.
     int get_recorded_frames() const { return recording ? recorder.frame_count() : stopped_frames; }
     double get_recorded_length() const { return last_time; }
@@ -50,6 +67,9 @@ class AxisMocapRecorder : public Node {
     String get_last_bvh_path() const { return last_bvh_path; }
 
     AXIS_CONFIGURATION_WARNINGS(recorder_warnings)
+
+    AxisMocapRecorder();
+    ~AxisMocapRecorder() override;
 
   protected:
     static void _bind_methods();
@@ -60,9 +80,13 @@ class AxisMocapRecorder : public Node {
     void pull_stream();
     void end_tap();
     uint64_t dropped_frames() const;
-    bool write_take_bvh(const String& p_name);
-    Ref<Animation> build_animation(const axis::Take& p_take) const;
-    bool save_library(const Ref<AnimationLibrary>& p_library);
+    struct Finalizing; // a stopped take on its way to the file (axis_mocap_recorder.cpp)
+    bool write_take_bvh(const String& p_name, const axis::TakeRecorder& p_take);
+    // Main thread: moves finished worker stages on (the library, the signals); `p_wait` joins
+    // the workers first instead of leaving running ones for the next call.
+    void poll_finalizing(bool p_wait);
+    void take_built(Finalizing& p_job);
+    void take_written(Finalizing& p_job);
 
   public:
     // The name a take gets in `p_library`: `p_name` when free, else p_name_2, p_name_3...; an
@@ -102,6 +126,7 @@ class AxisMocapRecorder : public Node {
     int stopped_frames = 0;
     int stopped_dropped = 0;
     String last_bvh_path;
+    std::vector<std::unique_ptr<Finalizing>> finalizing; // oldest first
 };
 
 } // namespace godot

@@ -31,6 +31,7 @@ class AxisStringNames {
     const StringName recording_started = "recording_started";
     const StringName recording_stopped = "recording_stopped";
     const StringName take_saved = "take_saved";
+    const StringName take_save_failed = "take_save_failed";
     // Resource's own signal (MocapSkeleton, watched by the modifier).
     const StringName changed = "changed";
     // The XRPose every tracker publishes, which XRNode3D follows.

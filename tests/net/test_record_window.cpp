@@ -9,8 +9,8 @@
 #include "core/retarget/performer_feed.h"
 #include "net/net_test_util.h"
 
-#include <doctest/doctest.h>
 #include <cstring>
+#include <doctest/doctest.h>
 #include <thread>
 
 using namespace axis;

@@ -16,7 +16,8 @@ using namespace axis::test;
 
 namespace {
 
-template <class Key> bool same_keys(const std::vector<Key>& a, const std::vector<Key>& b, size_t* first_diff) {
+template <class Key>
+bool same_keys(const std::vector<Key>& a, const std::vector<Key>& b, size_t* first_diff) {
     const size_t n = std::min(a.size(), b.size());
     for (size_t k = 0; k < n; ++k) {
         if (a[k].time != b[k].time || std::memcmp(&a[k].value, &b[k].value, sizeof(a[k].value)) != 0) {
@@ -44,8 +45,9 @@ std::vector<Key> batch_reduce(const std::vector<Key>& raw, const std::vector<siz
 }
 
 // The streaming result of a track without its hold keys: what the reducer kept.
-template <class Key> std::vector<Key> stream_reduce(const std::vector<Key>& raw, const std::vector<size_t>& cuts, float bound,
-                                                    size_t* window_peak, uint64_t* window_cuts) {
+template <class Key>
+std::vector<Key> stream_reduce(const std::vector<Key>& raw, const std::vector<size_t>& cuts, float bound,
+                               size_t* window_peak, uint64_t* window_cuts) {
     KeyStreamReducer<Key> r;
     r.begin(bound);
     size_t c = 0;
@@ -158,7 +160,8 @@ TEST_CASE("key stream reducer: a still track holds one run; a zero bound keeps e
     }
 }
 
-TEST_CASE("key stream reducer: the keys of a take reduced as it arrives equal reduce_keys over the whole take") {
+TEST_CASE(
+    "key stream reducer: the keys of a take reduced as it arrives equal reduce_keys over the whole take") {
     const Walk w = simulated_walk(20.0); // 4,756 frames at 240 Hz
     const KeyReductionBounds bounds;     // the recorder's defaults: 0.1 degree, 0.5 mm
     // Raw tracks keyed on the stream's frame counter, cut at the gaps.
@@ -194,15 +197,16 @@ TEST_CASE("key stream reducer: the keys of a take reduced as it arrives equal re
         batch_keys += batch.size() + pbatch.size();
         still_tracks += batch.size() <= 2 * (cuts.size() + 1);
     }
-    MESSAGE(w.poses.size() << " frames x " << bones << " bones: " << raw_keys << " raw keys -> "
-                           << batch_keys << " reduced, the same both ways; " << still_tracks
+    MESSAGE(w.poses.size() << " frames x " << bones << " bones: " << raw_keys << " raw keys -> " << batch_keys
+                           << " reduced, the same both ways; " << still_tracks
                            << " still rotation tracks; largest window " << window_peak << " runs");
     CHECK(still_tracks >= 15); // the unmapped right-hand fingers
     CHECK(window_cuts == 0);   // nothing here drifts long enough to cut a window
     CHECK(batch_keys < raw_keys / 3);
 }
 
-TEST_CASE("take recorder: a take holds its reduced keys and a window, not its frames; keys match the batch reduction") {
+TEST_CASE("take recorder: a take holds its reduced keys and a window, not its frames; keys match the batch "
+          "reduction") {
     const Walk w = simulated_walk(20.0);
     TakeRecorder rec;
     rec.begin_target(w.target, {w.retargeter.target_hips()});

@@ -59,6 +59,7 @@ var _avatar_ids := PackedInt32Array()
 # code: the handlers, the Calc quantities, the plot's buffer.
 func _ready() -> void:
 	session.take_finished.connect(_on_take_finished)
+	session.take_failed.connect(_on_take_failed)
 	_receiver_option.item_selected.connect(_on_receiver_selected)
 	(%RescanButton as Button).pressed.connect(refresh_scene)
 	_simulate_check.toggled.connect(_on_simulate_toggled)
@@ -98,6 +99,7 @@ func _ready() -> void:
 func _exit_tree() -> void:
 	if session.is_recording():
 		session.stop()
+	session.finish_all()  # the panel is going: the takes on their way are written now
 	session.stop_playback()
 
 
@@ -280,6 +282,10 @@ func _update_recording() -> void:
 		_record_status.add_theme_color_override(&"font_color", COLOR_REC)
 	else:
 		_record_button.text = "● Record"
+		if session.is_finishing():
+			# A stopped take still being written: its progress, until take_finished says where.
+			_record_status.text = session.finishing_status()
+			_record_status.add_theme_color_override(&"font_color", COLOR_WAIT)
 		_play_button.text = "■ Stop playback" if session.is_playing() else "▶ Play take"
 
 
@@ -327,10 +333,11 @@ func _on_simulate_toggled(on: bool) -> void:
 
 func _on_record_pressed() -> void:
 	if session.is_recording():
-		var animation := session.stop()
+		var stopped := session.stop()
 		_axis_studio_row.editor_recording_changed(false, "")
-		if animation == null:
+		if not stopped:
 			_record_status.text = session.last_error
+		_update_recording()
 		return
 	var modifier := _selected(_modifier_option, _modifiers) as AxisMocapModifier3D
 	var player := _selected(_player_option, _players) as AnimationPlayer
@@ -342,6 +349,11 @@ func _on_record_pressed() -> void:
 		_record_status.text = session.last_error
 		_record_status.add_theme_color_override(&"font_color", COLOR_WAIT)
 	_update_recording()
+
+
+func _on_take_failed(take_name: String, reason: String) -> void:
+	_record_status.text = "%s was not saved: %s" % [take_name, reason]
+	_record_status.add_theme_color_override(&"font_color", COLOR_WAIT)
 
 
 func _on_take_finished(take_name: String, animation: Animation, library_path: String) -> void:

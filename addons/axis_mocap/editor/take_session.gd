@@ -7,6 +7,8 @@ extends RefCounted
 ## stream off, and switches them back afterwards.
 
 signal take_finished(take_name: String, animation: Animation, library_path: String)
+## The take could not be saved (its Animation is still in the player's library).
+signal take_failed(take_name: String, reason: String)
 
 var recorder: AxisMocapRecorder
 var take_name := ""
@@ -18,6 +20,8 @@ var export_bvh := false
 var last_bvh_path := ""
 var last_error := ""
 var _paused_modifiers: Array[AxisMocapModifier3D] = []
+## Recorders whose take is still being finalised, oldest first.
+var _finishing: Array[AxisMocapRecorder] = []
 var _playing_player: AnimationPlayer
 
 
@@ -71,8 +75,7 @@ func start(
 	recorder.take_name = take_name
 	recorder.export_bvh = export_bvh
 	last_bvh_path = ""
-	# The recorder renames a take whose name is already in the library ("take_001_2").
-	recorder.recording_stopped.connect(func(final_name: String, _animation: Animation) -> void: take_name = final_name)
+	_watch(recorder)
 	if not recorder.start(take_name):
 		last_error = "The recorder did not start (see the Output panel)."
 		_discard_recorder()
@@ -80,20 +83,73 @@ func start(
 	return true
 
 
-## Ends the take. Returns the Animation (already saved and added to the player's library by the
-## recorder), or null.
-func stop() -> Animation:
+## Ends the take at once. Returns false (and sets last_error) when nothing was recording;
+## take_finished (or take_failed) follows when the recorder has saved it.
+func stop() -> bool:
 	if recorder == null:
-		return null
-	var player := recorder.get_node_or_null(recorder.animation_player) as AnimationPlayer
-	var animation := recorder.stop()
-	last_bvh_path = recorder.get_last_bvh_path()
-	_discard_recorder()
-	if animation == null:
+		return false
+	var finishing := recorder
+	recorder = null
+	if finishing.get_recorded_frames() == 0 or not finishing.stop():
 		last_error = "No frames were recorded (is the stream running?)."
-		return null
-	take_finished.emit(take_name, animation, library_path)
-	return animation
+		_free_recorder(finishing)
+		return false
+	finishing.name = "AxisMocapTakeSaving"
+	_finishing.append(finishing)
+	return true
+
+
+## Whether a stopped take is still being written.
+func is_finishing() -> bool:
+	return not _finishing.is_empty()
+
+
+## "Saving take_003… 40%" for the panel, or "" when no take is being written.
+func finishing_status() -> String:
+	if _finishing.is_empty():
+		return ""
+	var r := _finishing[0]
+	var names := r.get_finalizing_takes()
+	var name := names[0] if not names.is_empty() else String(r.take_name)
+	var more := " (+%d)" % (_finishing.size() - 1) if _finishing.size() > 1 else ""
+	return "Saving %s… %d%%%s" % [name, int(r.get_finalize_progress() * 100.0), more]
+
+
+## Blocks until every stopped take is saved (the panel closing, the scene changing).
+func finish_all() -> void:
+	for r in _finishing.duplicate():
+		r.wait_for_saves()
+
+
+func _watch(r: AxisMocapRecorder) -> void:
+	var lib_path := library_path
+	var take := {"name": take_name, "animation": null}
+	# The recorder renames a take whose name is already in the library ("take_001_2").
+	r.recording_stopped.connect(
+		func(final_name: String, animation: Animation) -> void:
+			take["name"] = final_name
+			take["animation"] = animation
+			if recorder == null:  # not while the next take records under its own name
+				take_name = final_name
+			last_bvh_path = r.get_last_bvh_path()
+	)
+	r.take_saved.connect(
+		func(path: String) -> void:
+			if path == lib_path:
+				take_finished.emit(take["name"], take["animation"], lib_path)
+				_done(r)
+	)
+	r.take_save_failed.connect(
+		func(_path: String, reason: String) -> void:
+			last_error = reason
+			take_failed.emit(take["name"], reason)
+			_done(r)
+	)
+
+
+func _done(r: AxisMocapRecorder) -> void:
+	_finishing.erase(r)
+	_free_recorder.call_deferred(r)  # not inside its own signal
 
 
 ## The player's animation name for a take ("mocap/take_001").
@@ -146,7 +202,13 @@ static func next_take_name(player: AnimationPlayer, p_library_name: String) -> S
 func _discard_recorder() -> void:
 	if recorder == null:
 		return
-	if recorder.get_parent() != null:
-		recorder.get_parent().remove_child(recorder)
-	recorder.queue_free()
+	_free_recorder(recorder)
 	recorder = null
+
+
+func _free_recorder(r: AxisMocapRecorder) -> void:
+	if not is_instance_valid(r):
+		return
+	if r.get_parent() != null:
+		r.get_parent().remove_child(r)
+	r.queue_free()

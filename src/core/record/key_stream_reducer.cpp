@@ -137,7 +137,7 @@ template <class Key> void KeyStreamReducer<Key>::push(Key key) {
         orient(key, runs_.empty() ? out_.back().value : runs_.back().value);
     }
     if (!(bound_ > 0)) {
-        out_.push_back(key); // reduce_keys keeps every key
+        out_.push_back(key);                               // reduce_keys keeps every key
         runs_.assign(1, Run{count_, key.time, key.value}); // the previous value, for orient()
         ++count_;
         return;

@@ -106,6 +106,19 @@ func wait_until(condition: Callable, timeout_s: float = 5.0) -> bool:
 	return true
 
 
+## Stops `recorder`'s take and waits until it is finalised (the worker builds the Animation and
+## writes the library file); returns the Animation recording_stopped handed over, or null.
+func stop_take(recorder: AxisMocapRecorder, timeout_s: float = 30.0) -> Animation:
+	var got: Array[Animation] = []
+	var on_stopped := func(_take: String, animation: Animation) -> void: got.append(animation)
+	recorder.recording_stopped.connect(on_stopped)
+	var stopped := recorder.stop()
+	if stopped:
+		await wait_until(func() -> bool: return recorder.get_finalizing_takes().is_empty(), timeout_s)
+	recorder.recording_stopped.disconnect(on_stopped)
+	return got[0] if not got.is_empty() else null
+
+
 ## Collects the arguments of every emission of `sig` into the returned array.
 func record_signal(sig: Signal) -> Array:
 	var calls: Array = []
@@ -137,6 +150,24 @@ func capture(skeleton: Skeleton3D) -> Dictionary:
 
 
 ## An AxisMocapModifier3D with `mocap` under `skeleton`, following `receiver`.
+## A recorder under this node of a modifier that drives `skeleton` from `receiver` (auto-mapped,
+## Hips on): the recording tests' scene. `player` may be null; `library_path` "" keeps takes in memory.
+func add_recorded_rig(
+	skeleton: Skeleton3D, receiver: AxisMocapReceiver, player: AnimationPlayer, library_path: String
+) -> AxisMocapRecorder:
+	var mocap := MocapSkeleton.new()
+	mocap.hips_mode = MocapSkeleton.HIPS_ON
+	mocap.auto_map(skeleton)
+	var modifier := add_modifier(skeleton, receiver, mocap)
+	var recorder := AxisMocapRecorder.new()
+	add_child(recorder)
+	recorder.modifier = recorder.get_path_to(modifier)
+	if player != null:
+		recorder.animation_player = recorder.get_path_to(player)
+	recorder.library_path = library_path
+	return recorder
+
+
 func add_modifier(skeleton: Skeleton3D, receiver: AxisMocapReceiver, mocap: MocapSkeleton) -> AxisMocapModifier3D:
 	var modifier := AxisMocapModifier3D.new()
 	modifier.mocap_skeleton = mocap

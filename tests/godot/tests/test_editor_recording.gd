@@ -62,13 +62,27 @@ func test_record_save_reload_play() -> void:
 	check(session.is_recording(), "recording")
 	check_eq(get_node_or_null("AxisMocapTakeRecorder") != null, true, "the temporary recorder sits under the host")
 	check(await wait_until(func() -> bool: return session.recorded_frames() >= 40, 5.0), "40 frames recorded")
-	var animation := session.stop()
+	var usec := Time.get_ticks_usec()
+	check(session.stop(), "Stop ends the take: " + session.last_error)
+	var stop_ms := (Time.get_ticks_usec() - usec) / 1000.0
 	check(not session.is_recording(), "stopped")
-	check(get_node_or_null("AxisMocapTakeRecorder") == null, "the temporary recorder is gone")
-	if not check(animation != null, "Stop returns the take: " + session.last_error):
+	check(session.is_finishing(), "the take is being written")
+	check(session.finishing_status().begins_with("Saving take_001"), "the panel's progress: " + session.finishing_status())
+	# A new take can start while the last one is written.
+	check(session.start(self, modifier, player, "overlap", library_path), "Record again at once: " + session.last_error)
+	check(await wait_until(func() -> bool: return finished.size() >= 1, 20.0), "take_finished after the file is written")
+	check(session.stop(), "Stop the second take")
+	check(await wait_until(func() -> bool: return not session.is_finishing(), 20.0), "both takes written")
+	await wait_frames(2)
+	check(get_node_or_null("AxisMocapTakeRecorder") == null and get_node_or_null("AxisMocapTakeSaving") == null,
+			"the temporary recorders are gone")
+	print("Stop returned after %.2f ms" % stop_ms)
+	var animation: Animation = finished[0][1] if not finished.is_empty() else null
+	if not check(animation != null, "take_finished hands over the take: " + session.last_error):
 		receiver.stop()
 		return
-	check_eq(finished.size(), 1, "take_finished emitted once")
+	check_eq(finished.size(), 2, "take_finished emitted once per take")
+	check_eq(finished[1][0], "overlap", "the second take under its own name")
 	check(animation.length > 0.3, "the take is %.2f s long" % animation.length)
 	check(animation.get_track_count() > 20, "one track per driven bone (%d)" % animation.get_track_count())
 
@@ -125,4 +139,4 @@ func test_start_refuses_bad_input() -> void:
 	check(not session.start(self, s.modifier, s.player, "t", "/tmp/x.res"), "a path outside res:// and user://")
 	check(not session.is_recording(), "nothing recording")
 	check(get_node_or_null("AxisMocapTakeRecorder") == null, "no recorder left behind")
-	check(session.stop() == null, "Stop without Record returns nothing")
+	check(not session.stop(), "Stop without Record does nothing")

@@ -22,15 +22,8 @@ func setup_scene(library_path: String) -> void:
 	player = AnimationPlayer.new()
 	player.name = "AnimationPlayer"
 	rig.add_child(player)
-	var mocap := MocapSkeleton.new()
-	mocap.hips_mode = MocapSkeleton.HIPS_ON
-	mocap.auto_map(skeleton)
-	modifier = add_modifier(skeleton, receiver, mocap)
-	recorder = AxisMocapRecorder.new()
-	add_child(recorder)
-	recorder.modifier = recorder.get_path_to(modifier)
-	recorder.animation_player = recorder.get_path_to(player)
-	recorder.library_path = library_path
+	recorder = add_recorded_rig(skeleton, receiver, player, library_path)
+	modifier = recorder.get_node(recorder.modifier) as AxisMocapModifier3D
 	recorder.library_name = "mocap"
 	await wait_until(func(): return modifier.has_pose())
 
@@ -124,9 +117,9 @@ func test_recorded_clip_matches_stream_and_is_saved() -> void:
 	var stopped := record_signal(recorder.recording_stopped)
 	var saved := record_signal(recorder.take_saved)
 	var samples: Array = await record_take("walk", 40)
-	var animation := recorder.stop()
+	var animation := await stop_take(recorder)
 	check(not recorder.is_recording(), "stopped")
-	check(animation != null, "stop() returns the Animation")
+	check(animation != null, "recording_stopped hands over the Animation")
 	check_eq(started.size(), 1, "recording_started")
 	check_eq(stopped.size(), 1, "recording_stopped")
 	check_eq(saved, [[path]], "take_saved with the library path")
@@ -145,7 +138,7 @@ func test_recorded_clip_matches_stream_and_is_saved() -> void:
 		check_clip_matches(loaded.get_animation("walk"), samples)
 	# A second take with the same name does not replace the first.
 	await record_take("walk", 5)
-	recorder.stop()
+	await stop_take(recorder)
 	loaded = ResourceLoader.load(path, "", ResourceLoader.CACHE_MODE_IGNORE)
 	check(loaded.has_animation("walk") and loaded.has_animation("walk_2"), "second take saved as walk_2")
 	remove_file(path)
@@ -156,7 +149,7 @@ func test_tres_library() -> void:
 	remove_file(path)
 	await setup_scene(path)
 	var samples: Array = await record_take("tres_take", 20)
-	recorder.stop()
+	await stop_take(recorder)
 	var text := FileAccess.get_file_as_string(path)
 	check(text.begins_with("[gd_resource type=\"AnimationLibrary\""), "text resource written")
 	var loaded: AnimationLibrary = ResourceLoader.load(path, "", ResourceLoader.CACHE_MODE_IGNORE)
@@ -180,10 +173,15 @@ func test_failed_save_keeps_existing_library() -> void:
 	var temp := "user://.test_keep.saving.res"
 	DirAccess.make_dir_absolute(temp)
 	var saved := record_signal(recorder.take_saved)
+	var failed := record_signal(recorder.take_save_failed)
 	await record_take("lost", 5)
-	var animation := recorder.stop()
-	check(animation != null, "the take is still returned")
+	var animation := await stop_take(recorder)
+	check(animation != null, "the take is still handed over")
 	check(saved.is_empty(), "take_saved not emitted")
+	check_eq(failed.size(), 1, "take_save_failed emitted once")
+	if failed.size() == 1:
+		check_eq(failed[0][0], path, "take_save_failed with the library path")
+		check(String(failed[0][1]).contains("unchanged"), "and the reason: %s" % failed[0][1])
 	check_eq(FileAccess.get_file_as_bytes(path), before, "existing library file untouched")
 	var loaded: AnimationLibrary = ResourceLoader.load(path, "", ResourceLoader.CACHE_MODE_IGNORE)
 	check(loaded != null and loaded.has_animation("old"), "existing library still loads")

@@ -85,7 +85,7 @@ func test_modifier_and_skeleton_set_to_themselves_do_not_rebuild() -> void:
 
 	modifier.mocap_skeleton.hips_scale += 0.5
 	check(await wait_until(func(): return not recorder.is_recording()), "a real change rebuilds and ends the take")
-	recorder.stop()
+	await stop_take(recorder)
 
 
 func test_receiver_set_to_itself_does_not_restart() -> void:

@@ -9,6 +9,7 @@ var skeleton: Skeleton3D
 var modifier: AxisMocapModifier3D
 var recorder: AxisMocapRecorder
 var saved_max_fps := 0
+var stopped_takes: Array[Animation] = []
 
 
 func _enter_tree() -> void:
@@ -24,16 +25,11 @@ func setup_scene(rx: AxisMocapReceiver) -> void:
 	add_child(receiver)
 	skeleton = Rigs.axis_rig()
 	add_child(skeleton)
-	var mocap := MocapSkeleton.new()
-	mocap.hips_mode = MocapSkeleton.HIPS_ON
-	mocap.auto_map(skeleton)
-	modifier = add_modifier(skeleton, receiver, mocap)
-	recorder = AxisMocapRecorder.new()
-	add_child(recorder)
-	recorder.modifier = recorder.get_path_to(modifier)
-	recorder.library_path = "" # keep the take in memory
+	recorder = add_recorded_rig(skeleton, receiver, null, "") # "": keep the take in memory
+	modifier = recorder.get_node(recorder.modifier) as AxisMocapModifier3D
 	recorder.rotation_tolerance_deg = 0.0 # every stream frame stays a key
 	recorder.position_tolerance_m = 0.0
+	recorder.recording_stopped.connect(func(_n: String, a: Animation) -> void: stopped_takes.append(a))
 
 
 func simulated(rate: int) -> AxisMocapReceiver:
@@ -66,10 +62,12 @@ func record_at(rate: int, fps: int, seconds: float) -> float:
 		render_frames += 1
 	receiver.stop() # freezes the stream: every frame it sent is in the queue now
 	var last_index: int = receiver.get_avatars()[0]["last_frame_index"]
-	var animation := recorder.stop()
+	check(recorder.stop(), "stop()")
 	var frames := recorder.get_recorded_frames()
 	check(frames > 0, "get_recorded_frames() right after stop() is the take's count, got %d" % frames)
-	if not check(animation != null, "stop() returns the take"):
+	await wait_until(func() -> bool: return recorder.get_finalizing_takes().is_empty(), 30.0)
+	var animation: Animation = stopped_takes.back() if not stopped_takes.is_empty() else null
+	if not check(animation != null, "recording_stopped hands over the take"):
 		return 0.0
 	var take_first: int = animation.get_meta("axis_first_frame_index", -1)
 	check(take_first >= first_index, "the take starts at or after start(): %d >= %d" % [take_first, first_index])
@@ -152,7 +150,7 @@ func test_dropped_frames_stay_gaps_and_keys_match_the_stream() -> void:
 		sent.append(i)
 		await get_tree().process_frame
 	await wait_until(func(): return receiver.get_avatars()[0]["last_frame_index"] == 1060, 5.0)
-	var animation := recorder.stop()
+	var animation := await stop_take(recorder)
 	check_eq(recorder.get_recorded_frames(), sent.size(), "every frame that arrived is a key")
 	check_eq(recorder.get_dropped_frames(), 8, "5 + 3 frames missing")
 	if not check(animation != null, "stop() returns the take"):
@@ -211,7 +209,7 @@ func test_takes_export_as_bvh_on_the_performer_or_the_rig() -> void:
 		var saved := record_signal(recorder.take_saved)
 		check(recorder.start("bvh_take"), "start()")
 		await wait_until(func(): return recorder.get_recorded_frames() >= 30, 5.0)
-		recorder.stop()
+		await stop_take(recorder)
 		var path := recorder.get_last_bvh_path()
 		check(path.ends_with(".bvh") and FileAccess.file_exists(path), "BVH written next to the library: %s" % path)
 		check(saved.any(func(args): return args[0] == path), "take_saved with the BVH path")
