@@ -108,6 +108,11 @@ func _run() -> void:
 	while dock.session.recorded_frames() < 30 and Time.get_ticks_msec() < deadline:
 		await _frames(1)
 	dock._on_record_pressed()
+	# Stop returns at once; the take is written on a worker while the panel shows its progress.
+	result.saving_status = dock._record_status.text
+	deadline = Time.get_ticks_msec() + 20000
+	while dock.session.is_finishing() and Time.get_ticks_msec() < deadline:
+		await _frames(1)
 	var player: AnimationPlayer = root.get_node("AnimationPlayer")
 	result.record_status = dock._record_status.text
 	result.take_in_player = player.has_animation("mocap/take_001")
@@ -245,6 +250,7 @@ func test_inspector_and_panel_in_a_real_editor() -> void:
 	check_eq(int(report.get("avatar_rows", 0)), 1, "one avatar row (the receiver's simulator_avatars)")
 	check(bool(report.get("modifier_listed", false)), "the panel lists the saved modifier")
 	check(bool(report.get("recording", false)), "Record starts a take")
+	check(String(report.get("saving_status", "")).begins_with("Saving take_001"), "the panel shows the take being written: %s" % report.get("saving_status", ""))
 	check(bool(report.get("take_in_player", false)), "Stop puts mocap/take_001 in the AnimationPlayer: %s" % report.get("record_status", ""))
 	check(bool(report.get("library_file", false)), "and saves res://mocap_takes.res")
 	check(bool(report.get("playing", false)), "Play take plays it")
