@@ -221,7 +221,7 @@ TEST_CASE("bvh export: a recorder take keeps every frame of a shared receive tim
     const TargetSkeleton t = test::copy_of_source(s);
     TakeRecorder source, rig;
     source.begin_source(s);
-    rig.begin_target(t, {0});
+    rig.begin_target(t, {0}, {}, true); // keep_frames: for the BVH on the rig
     const float nan = std::numeric_limits<float>::quiet_NaN();
     // Session 1: frames 1000..1099 read 4 at a time (one receive time per read), 1050..1051 lost;
     // then Axis Studio restarts: frames 0..49. Frame 1010's Hips rotation is NaN.
@@ -288,12 +288,12 @@ TEST_CASE("bvh export: a recorder take keeps every frame of a shared receive tim
 TEST_CASE("bvh export: a take whose frames all share one receive time keys them at the fallback period") {
     const SourceSkeleton s = SourceSkeleton::standard(SkeletonKind::AxisStudio);
     TakeRecorder rec;
-    rec.begin_source(s);
+    rec.begin_source(s, false, KeyReductionBounds{0, 0});
     for (uint32_t i = 0; i < 3; ++i) {
         REQUIRE(rec.add_source_pose(7.0, 40 + i, SourcePose::rest(s)));
     }
     CHECK(rec.stream_period() == 0);
-    const Take take = rec.finish(KeyReductionBounds{0, 0});
+    const Take take = rec.finish();
     REQUIRE(take.tracks[0].rotation.size() == 3);
     for (size_t k = 0; k < 3; ++k) {
         CHECK(take.tracks[0].rotation[k].time == doctest::Approx(double(k) * kFallbackFramePeriod));

@@ -129,7 +129,7 @@ bool AsyncCaptureWriter::start(PathFor path_for, uint32_t max_attempts, CaptureT
     reset();
     stuck_.reset();
     auto s = std::make_shared<Shared>();
-    s->queue.reset(queue_frames);
+    s->queue.reset(queue_frames, false); // the bound is in frames (kCaptureQueueFrames)
     run_ = s;
     s->thread = std::thread([s, path_for = std::move(path_for), max_attempts, transport, how] {
         s->run(path_for, max_attempts, transport, how);
