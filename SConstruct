@@ -9,6 +9,11 @@
 #   scons fuzz           libFuzzer targets (clang)
 #   scons core_platform=windows cli tests    Windows x86_64 cross-build with mingw-w64 (in
 #                                            build/windows-x86_64/: axis-mocap.exe, unit_tests.exe)
+#   scons toolchain=zig cli godot            release builds with zig (PyPI ziglang): Linux x86_64
+#                                            against glibc 2.28, static libc++ (in build/zig-linux-x86_64/)
+#   scons toolchain=zig arch=arm64 cli godot      ... Linux arm64 (build/zig-linux-arm64/)
+#   scons toolchain=zig platform=macos cli godot  macOS 11+ universal (arm64 + x86_64, llvm-lipo;
+#                                            build/zig-macos-universal/cli/axis-mocap), no Apple SDK
 #   scons package        dist/axis_mocap-<version>.zip (tools/package.py; needs the cross compilers)
 #
 # On Windows the host compiler is SCons' default (MSVC when installed); `use_mingw=yes` picks MinGW,
@@ -25,6 +30,8 @@ core_vars.Add(BoolVariable("core_debug", "Build the core, CLI and tests without 
 core_vars.Add("core_cxx", "C++ compiler for the engine-free core build (default: $CXX, else SCons' choice)", os.environ.get("CXX", ""))
 core_vars.Add(EnumVariable("core_platform", "Build the core, CLI and tests for this host, or cross-build them for Windows with mingw-w64", "host", allowed_values=("host", "windows")))
 core_vars.Add(BoolVariable("use_mingw", "On a Windows host, build with MinGW instead of MSVC", False))
+core_vars.Add(EnumVariable("toolchain", "native: the host's compiler (development); zig: the release builds for platform=linux|macos, arch=x86_64|arm64 (site_scons/zig_toolchain.py)", "native", allowed_values=("native", "zig")))
+core_vars.Add("zig", "Path of the zig executable (default: $ZIG, zig on PATH, else python3's ziglang module)", "")
 
 host_windows = sys.platform == "win32"
 cross_windows = ARGUMENTS.get("core_platform", "host") == "windows" and not host_windows
@@ -52,6 +59,18 @@ elif sanitizers == ["thread"]:
 if cross_windows:
     variant = "windows-x86_64"
 build_root = "build/" + variant
+
+# toolchain=zig: the release builds, one slice per architecture (macOS: both, combined by lipo).
+use_zig = core_env["toolchain"] == "zig"
+zig = None
+if use_zig:
+    import zig_toolchain
+
+    zig = zig_toolchain.require(core_env, core_env["zig"])
+    zig_platform, zig_arches = zig_toolchain.slices(ARGUMENTS)
+    if sanitizers or cross_windows:
+        print("axis_mocap: toolchain=zig makes release builds (no sanitize=, no core_platform=windows)")
+        Exit(1)
 
 
 # Header-only third-party libraries: the system's copy when the compiler finds it, else the
@@ -95,7 +114,7 @@ def glm_include(env, cross):
     return third_party_include(env, cross, "glm")
 
 
-core_env.Append(CPPPATH=["#src"] + glm_include(core_env, cross_windows))
+core_env.Append(CPPPATH=["#src"] + glm_include(core_env, cross_windows or use_zig))
 core_env.Append(CPPDEFINES=["GLM_FORCE_CXX17", "GLM_ENABLE_EXPERIMENTAL"])
 if msvc:
     core_env.Append(CXXFLAGS=["/std:c++17", "/EHsc", "/W3", "/utf-8", "/O2" if variant == "release" else "/Od", "/Zi"])
@@ -121,17 +140,37 @@ else:
 if "SCONS_CACHE" in os.environ:
     CacheDir(os.environ["SCONS_CACHE"])
 
-Export("core_env", "build_root", "glm_include", "third_party_include", "cross_windows")
-core_targets = SConscript("src/core/SCsub", variant_dir=build_root + "/core", duplicate=0)
-Export("core_targets")
-cli = SConscript("src/cli/SCsub", variant_dir=build_root + "/cli", duplicate=0)
-tests = SConscript("tests/SCsub", variant_dir=build_root + "/tests", duplicate=0)
+Export("core_env", "build_root", "glm_include", "third_party_include", "cross_windows", "use_zig", "zig")
+if use_zig:
+    # The core and the CLI per slice; the unit tests are the native build's (scons tests).
+    slices = []
+    for arch in zig_arches:
+        slice_env = core_env.Clone()
+        zig_toolchain.apply(slice_env, zig_platform, arch, zig)
+        root = "build/zig-%s-%s" % (zig_platform, arch)
+        lib = SConscript("src/core/SCsub", variant_dir=root + "/core", duplicate=0, exports={"core_env": slice_env})
+        prog = SConscript("src/cli/SCsub", variant_dir=root + "/cli", duplicate=0,
+                          exports={"core_env": slice_env, "core_targets": lib, "build_root": root})
+        slices.append((lib, prog))
+    core_targets = slices[0][0]
+    cli = [prog for _, prog in slices]
+    if zig_platform == "macos" and len(zig_arches) > 1:
+        cli = zig_toolchain.universal(core_env, "#build/zig-macos-universal/cli/axis-mocap", cli)
+    core_env.Alias("core", [lib["lib"] for lib, _ in slices])
+    core_env.Alias("cli", cli)
+    Export("core_targets")
+    tests = {"all": []}
+else:
+    core_targets = SConscript("src/core/SCsub", variant_dir=build_root + "/core", duplicate=0)
+    Export("core_targets")
+    cli = SConscript("src/cli/SCsub", variant_dir=build_root + "/cli", duplicate=0)
+    tests = SConscript("tests/SCsub", variant_dir=build_root + "/tests", duplicate=0)
 
-core_env.Alias("core", core_targets["lib"])
-core_env.Alias("cli", cli)
-core_env.Alias("tests", [cli] + tests["all"])
-core_env.Alias("test", core_env.Command("test-run-" + variant, tests["unit"], "$SOURCE"))
-core_env.AlwaysBuild("test-run-" + variant)
+    core_env.Alias("core", core_targets["lib"])
+    core_env.Alias("cli", cli)
+    core_env.Alias("tests", [cli] + tests["all"])
+    core_env.Alias("test", core_env.Command("test-run-" + variant, tests["unit"], "$SOURCE"))
+    core_env.AlwaysBuild("test-run-" + variant)
 
 fuzz = SConscript("tests/fuzz/SCsub", variant_dir="build/fuzz", duplicate=0)
 core_env.Alias("fuzz", fuzz)

@@ -30,6 +30,8 @@ else
     echo "no apt-get: install by hand what .ci/apt_packages lists (SCons, a C++17 compiler, GLM, doctest)"
 fi
 python3 -c 'import pytest' 2>/dev/null || python3 -m pip install -q pytest || true
+# zig, for the release builds (scons package); the development build below does not need it.
+python3 -c 'import ziglang' 2>/dev/null || python3 -m pip install -q "$(python3 site_scons/zig_toolchain.py)" || true
 
 say "2/4 godot-cpp and Godot's extension_api.json"
 GODOT_API_JSON=$(bash .ci/fetch_godot_deps.sh | tail -n 1)

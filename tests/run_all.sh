@@ -197,10 +197,11 @@ elif [ -x tests/godot/run.sh ]; then
         else
             skip "Windows GDExtension build: mingw-w64 not installed"
         fi
-        # The release zip: the remaining variants (Linux release, Linux arm64), then its checks
-        # (layout, architectures, entry symbols, an empty Godot project using it).
+        # The release zip: zig's Linux x86_64/arm64 and macOS builds and the Windows release build,
+        # then its checks (every binary read, the arm64 CLI under qemu, an empty Godot project).
         stage "release package (tools/package.py) and its checks (tests/package)"
-        if command -v aarch64-linux-gnu-g++ >/dev/null && command -v x86_64-w64-mingw32-g++ >/dev/null; then
+        zig_ready() { python3 -c 'import sys; sys.path.insert(0, "site_scons"); import zig_toolchain as z; sys.exit(not (z.find_zig() and z.find_lipo()))'; }
+        if zig_ready && command -v x86_64-w64-mingw32-g++ >/dev/null; then
             t0=$SECONDS
             if python3 tools/package.py --jobs "$JOBS" >"$log_dir/package.log" 2>&1; then
                 passed=$((passed + 1))
@@ -212,7 +213,7 @@ elif [ -x tests/godot/run.sh ]; then
                 failed=$((failed + 1))
             fi
         else
-            skip "release package: needs g++-aarch64-linux-gnu and mingw-w64"
+            skip "release package: needs zig (pip install $(python3 site_scons/zig_toolchain.py)), llvm-lipo (llvm) and mingw-w64"
         fi
     else
         skip "GDExtension builds: no Godot extension_api.json ($(tail -n 1 "$log_dir/fetch-godot-deps.log"))"
