@@ -149,6 +149,8 @@ def apply(env, platform, arch, zig):
                 kept.append(flags[i])
             i += 1
         env[key] = kept
+    # zig tells a link input's kind by its extension, and knows no SCons-style ".os".
+    env["SHOBJSUFFIX"] = ".o"
     if platform == "macos":
         env["SHLIBSUFFIX"] = ".dylib"
         # libSystem holds pthread; zig ships no separate stub for it.

@@ -5,14 +5,15 @@
   release version;
 - every library and program, read by tools/binary_info.py (no tool needed): format and
   architecture (ELF x86_64/aarch64, PE x86_64, Mach-O with an arm64 and an x86_64 slice), the
-  .gdextension's entry symbol exported (and on Linux and macOS nothing else), the highest GLIBC
-  version needed (at most site_scons/zig_toolchain.py's baseline, no GLIBCXX at all), the C++
+  .gdextension's entry symbol exported (on Linux nothing else; on macOS only libc++abi's weak
+  operator new/delete besides), the highest GLIBC version needed (at most
+  site_scons/zig_toolchain.py's baseline, no GLIBCXX at all), the C++
   runtime linked statically, the DLLs imported (only Windows' own) or dylibs linked (only
   libSystem), the minimum macOS, a code signature on each Mach-O slice. The table is printed;
 - unpacked into an empty Godot project: after Godot's import pass the classes load, and a
   receiver on the simulator drives a rig through AxisMocapModifier3D (headless).
 Skipped with the reason when the zip is not built or Godot 4.4+ is missing. The arm64 CLI runs
-under qemu-user in test_package_arm64.py.
+under qemu-user in test_arm64_qemu.py.
 """
 import configparser
 import os
@@ -106,9 +107,15 @@ def check_binary(path, platform, arch, kind, entry=None):
         where = "%s (%s)" % (name, s.arch)
         if entry:
             assert entry in s.exports, "%s: %s not exported" % (where, entry)
-            if platform != "windows":
-                # Symbols hidden: the static C++ runtime's operator new & co. stay inside.
+            if platform == "linux":
+                # Symbols hidden (a version script): the static libc++'s operator new & co. stay inside.
                 assert s.exports == {entry}, "%s exports more than %s: %s" % (where, entry, sorted(s.exports)[:20])
+            elif platform == "macos":
+                # zig 0.17's Mach-O linker ignores -exported_symbols_list: libc++abi's operator
+                # new/delete stay exported as weak definitions, which dyld coalesces across images
+                # (one allocator pair in the process). Nothing else may leave the library.
+                extra = {n for n in s.exports - {entry} if not n.startswith(("_Znw", "_Zna", "_Zdl", "_Zda"))}
+                assert extra <= {"_mh_dylib_header", "__dso_handle"}, "%s exports %s" % (where, sorted(extra)[:20])
         assert s.cxx_runtime == "static", "%s: C++ runtime %s" % (where, s.cxx_runtime)
         if platform == "linux":
             baseline = binary_info._version(zig_toolchain.GLIBC_BASELINE)
