@@ -9,7 +9,7 @@
   operator new/delete besides), the highest GLIBC version needed (at most
   site_scons/zig_toolchain.py's baseline, no GLIBCXX at all), the C++
   runtime linked statically, the DLLs imported (only Windows' own) or dylibs linked (only
-  libSystem), the minimum macOS, a code signature on each Mach-O slice. The table is printed;
+  libSystem), the minimum macOS, a code signature on the arm64 slice. The table is printed;
 - unpacked into an empty Godot project: after Godot's import pass the classes load, and a
   receiver on the simulator drives a rig through AxisMocapModifier3D (headless).
 Skipped with the reason when the zip is not built or Godot 4.4+ is missing. The arm64 CLI runs
@@ -131,7 +131,8 @@ def check_binary(path, platform, arch, kind, entry=None):
         else:
             assert s.needed and set(s.needed) <= set(MACOS_DYLIBS), "%s links %s" % (where, s.needed)
             assert s.min_os == "macOS %s" % zig_toolchain.MACOS_MIN, "%s: minimum %s" % (where, s.min_os)
-            assert s.signed, "%s has no code signature (Apple Silicon refuses to run it)" % where
+            if s.arch == "arm64":  # Intel Macs run unsigned code; zig signs the arm64 slice ad hoc
+                assert s.signed, "%s has no code signature (Apple Silicon refuses to run it)" % where
     return b
 
 
