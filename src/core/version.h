@@ -3,4 +3,4 @@
 // (tools/version.py reads it; tools/check_version.py checks that the others agree).
 #pragma once
 
-#define AXIS_MOCAP_VERSION "0.4.0"
+#define AXIS_MOCAP_VERSION "0.5.0"

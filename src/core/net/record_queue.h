@@ -53,7 +53,7 @@ class RecordQueue {
     int64_t oldest_receive_ns(uint64_t tail) const;
 
     std::unique_ptr<uint8_t[]> ring_;
-    size_t capacity_ = 0;                       // bytes, multiple of 8
+    size_t capacity_ = 0; // bytes, multiple of 8
     bool grows_ = true;
     alignas(64) std::atomic<uint64_t> head_{0}; // bytes written (monotonic)
     alignas(64) std::atomic<uint64_t> tail_{0}; // bytes consumed (monotonic)

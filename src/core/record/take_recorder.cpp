@@ -214,10 +214,10 @@ Take TakeRecorder::finish() const {
 }
 
 size_t TakeRecorder::memory_bytes() const {
-    size_t bytes = frame_rotations_.capacity() * sizeof(glm::quat) +
-                   frame_positions_.capacity() * sizeof(glm::vec3) +
-                   frame_index_.capacity() * sizeof(uint32_t) + frame_receive_time_.capacity() * sizeof(double) +
-                   gaps_.capacity() * (sizeof(FrameGap) + sizeof(uint64_t));
+    size_t bytes =
+        frame_rotations_.capacity() * sizeof(glm::quat) + frame_positions_.capacity() * sizeof(glm::vec3) +
+        frame_index_.capacity() * sizeof(uint32_t) + frame_receive_time_.capacity() * sizeof(double) +
+        gaps_.capacity() * (sizeof(FrameGap) + sizeof(uint64_t));
     for (size_t t = 0; t < names_.size(); ++t) {
         bytes += rotations_[t].memory_bytes() + positions_[t].memory_bytes();
     }

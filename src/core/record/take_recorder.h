@@ -105,10 +105,10 @@ class TakeRecorder {
     uint64_t session_start_ = 0; // stream_index_ of the session's first frame
     uint64_t breaks_ = 0;
     std::vector<FrameGap> gaps_;
-    std::vector<uint64_t> gap_stream_index_;               // per gap: the counter of the frame after it
-    uint64_t stream_index_ = 0;                            // the frame counter, unwrapped, from the first frame
-    std::vector<std::string> names_;                       // per track
-    std::vector<bool> position_track_;                     // per track
+    std::vector<uint64_t> gap_stream_index_; // per gap: the counter of the frame after it
+    uint64_t stream_index_ = 0;              // the frame counter, unwrapped, from the first frame
+    std::vector<std::string> names_;         // per track
+    std::vector<bool> position_track_;       // per track
     std::vector<KeyStreamReducer<RotationKey>> rotations_; // per track, keyed on the counter
     std::vector<KeyStreamReducer<PositionKey>> positions_; // per track (position tracks only)
     // Kept frames (keep_frames_ only, for BVH): frames x tracks local rotations and positions
