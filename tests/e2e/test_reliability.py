@@ -295,15 +295,31 @@ def test_output_errors_give_a_non_zero_exit(tmp_path):
         assert b"Is a directory" in res.stderr, command
 
 
-def test_live_csv_after_a_record_queue_overflow_exits_non_zero():
-    """csv's stdout is a pipe nobody reads for a while: csv blocks, the record queue overflows."""
+# The record queue keeps this many seconds of the stream for a stalled reader
+# (kRecordWindowSeconds, src/core/net/record_window.h).
+RECORD_WINDOW_S = 5
+
+
+def live_csv_with_stdout_unread_for(seconds):
+    """csv's stdout is a pipe nobody reads for `seconds`: csv blocks and its record queue fills."""
     proc = subprocess.Popen([CLI, "csv", "--sim", "--kind", "calc", "--avatars", "64", "--rate", "240",
-                             "--duration", "4", "--progress", "0"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    time.sleep(3)
+                             "--duration", str(seconds + 1), "--progress", "0"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
+    time.sleep(seconds)
     stdout, stderr = proc.communicate(timeout=TIMEOUT)
-    err = stderr.decode()
+    return proc.returncode, stderr.decode()
+
+
+def test_live_csv_rides_out_a_stall_shorter_than_the_record_window():
+    rc, err = live_csv_with_stdout_unread_for(RECORD_WINDOW_S - 2)
+    assert "record queue overflow" not in err, err
+    assert rc == 0, err
+
+
+def test_live_csv_after_a_record_queue_overflow_exits_non_zero():
+    rc, err = live_csv_with_stdout_unread_for(RECORD_WINDOW_S + 2)
     assert "record queue overflow" in err, err
-    assert proc.returncode == 1
+    assert rc == 1
 
 
 # --- 12. signals ---------------------------------------------------------------------------------
