@@ -169,7 +169,10 @@ TEST_CASE("relay loopback: a viewer receiver rebuilds the stage's frames through
     CHECK(compared > 400); // 4 performers x 120 Hz x ~2 s, minus start-up
     CHECK(worst_deg <= 0.05);
     CHECK(worst_cm <= 0.05);
-    CHECK(rosters.load() == 1); // the roster is sent once for all four (on change only)
+    // On change only: at most once per performer that appears (each appears with its first frame,
+    // and a slow machine may read the four first frames in separate TCP reads), never per frame.
+    CHECK(rosters.load() >= 1);
+    CHECK(rosters.load() <= 4);
     const InboxStats in = viewer.relay_stats();
     const OutboxStats out = outbox->stats();
     CHECK(out.overflows == 0);

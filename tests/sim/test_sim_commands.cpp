@@ -184,14 +184,17 @@ TEST_CASE("sim commands: a reused take name gets a fresh numbered file, the Resu
     CHECK(record("", 1, nullptr) == dir + "/take1.axcap");
     CHECK(record("", 1, nullptr) == dir + "/take3.axcap");
     CHECK(record("", 1, nullptr) == dir + "/take4.axcap");
-    CaptureReader r;
-    REQUIRE(r.open(dir + "/scene-2.axcap"));
-    CaptureChunk c;
-    int n = 0;
-    while (r.next(c)) {
-        ++n;
+    {
+        // Closed before remove_all: Windows removes no open file.
+        CaptureReader r;
+        REQUIRE(r.open(dir + "/scene-2.axcap"));
+        CaptureChunk c;
+        int n = 0;
+        while (r.next(c)) {
+            ++n;
+        }
+        CHECK(n == 7);
     }
-    CHECK(n == 7);
     REQUIRE(!logged.empty());
     CHECK(logged.back().find("take '" + dir + "/take4.axcap' finished: 1 chunks") == 0);
     // Start then Stop at once (one write of both): the Stop waits for the start, then finishes.
