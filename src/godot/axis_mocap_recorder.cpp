@@ -54,6 +54,11 @@ struct AxisMocapRecorder::Finalizing {
     bool report_write = false;     // a file is being written: take_saved or take_save_failed follows
     Ref<AnimationLibrary> written; // what the worker saves: a copy not shared with anything
     String error;                  // why the file was not written; empty when it was
+    // The BVH next to the library, written by the same worker (a long take's export would
+    // otherwise stall the main thread): its path, and what the export said.
+    String bvh_path;
+    String bvh_error;   // the export failed: why
+    String bvh_warning; // breaks, held values: the export's report
 
     void join() {
         if (worker.joinable()) {
@@ -368,25 +373,35 @@ void AxisMocapRecorder::take_built(Finalizing& p_job) {
     }
     p_job.take = name;
     if (p_job.export_bvh) {
-        // The AnimationLibrary is still saved below: one failed export loses nothing else.
-        write_take_bvh(name, p_job.bvh_on_rig ? p_job.recorder : p_job.source_recorder);
-        p_job.recorder = axis::TakeRecorder();
-        p_job.source_recorder = axis::TakeRecorder();
+        // Next to the AnimationLibrary (or in user://), named after the take's name in it.
+        const String dir =
+            p_job.library_path.is_empty() ? String("user://") : p_job.library_path.get_base_dir();
+        p_job.bvh_path = dir.path_join(name.validate_filename() + ".bvh");
     }
     emit_signal(AXIS_NAME(recording_stopped), name, animation);
-    if (p_job.library_path.is_empty()) {
+    if (p_job.library_path.is_empty() && !p_job.export_bvh) {
         p_job.stage.store(Finalizing::Written); // kept in memory only
         return;
     }
     // The worker saves a copy: the library itself stays the main thread's (the player plays from
     // it, the next take is added to it); the copy shares the Animations, which nobody changes.
-    p_job.written = library->duplicate(false);
+    if (!p_job.library_path.is_empty()) {
+        p_job.written = library->duplicate(false);
+    }
     p_job.report_write = true;
     p_job.stage.store(Finalizing::Writing);
     Finalizing* raw = &p_job;
     raw->worker = std::thread([raw]() {
-        raw->error = write_library(raw->written, raw->library_path);
-        raw->written.unref();
+        if (raw->export_bvh) {
+            // The AnimationLibrary is still saved below: one failed export loses nothing else.
+            write_take_bvh(*raw);
+            raw->recorder = axis::TakeRecorder();
+            raw->source_recorder = axis::TakeRecorder();
+        }
+        if (raw->written.is_valid()) {
+            raw->error = write_library(raw->written, raw->library_path);
+            raw->written.unref();
+        }
         raw->stage.store(Finalizing::Written, std::memory_order_release);
     });
 }
@@ -418,6 +433,22 @@ class FileAccessBvhOutput : public axis::BvhOutput {
 
 void AxisMocapRecorder::take_written(Finalizing& p_job) {
     p_job.join();
+    if (p_job.export_bvh) {
+        if (!p_job.bvh_error.is_empty()) {
+            UtilityFunctions::push_error("AxisMocapRecorder: ", p_job.bvh_error, ".");
+            emit_signal(AXIS_NAME(take_save_failed), p_job.bvh_path, p_job.bvh_error);
+        } else {
+            if (!p_job.bvh_warning.is_empty()) {
+                UtilityFunctions::push_warning("AxisMocapRecorder: ", p_job.bvh_path, ": ", p_job.bvh_warning,
+                                               ".");
+            }
+            last_bvh_path = p_job.bvh_path;
+            emit_signal(AXIS_NAME(take_saved), p_job.bvh_path);
+        }
+    }
+    if (p_job.library_path.is_empty()) {
+        return; // the BVH only: the library is kept in memory
+    }
     if (!p_job.error.is_empty()) {
         UtilityFunctions::push_error("AxisMocapRecorder: ", p_job.error, ".");
         emit_signal(AXIS_NAME(take_save_failed), p_job.library_path, p_job.error);
@@ -492,33 +523,30 @@ int64_t AxisMocapRecorder::get_take_memory() const {
     return int64_t(recorder.memory_bytes() + source_recorder.memory_bytes());
 }
 
-bool AxisMocapRecorder::write_take_bvh(const String& p_name, const axis::TakeRecorder& p_take) {
-    // Next to the AnimationLibrary, on the performer's skeleton (the hierarchy the stream used) or
-    // on the rig's, through the exporter `axis-mocap bvh` uses (the same frame rules).
-    const String dir = library_path.is_empty() ? String("user://") : library_path.get_base_dir();
-    const String path = dir.path_join(p_name.validate_filename() + ".bvh");
-    const Ref<FileAccess> file = FileAccess::open(path, FileAccess::WRITE);
+// Worker thread (the job's second stage): the performer's skeleton (the hierarchy the stream used)
+// or the rig's, through the exporter `axis-mocap bvh` uses (the same frame rules). Reports go to
+// the job; the main thread shows them (take_written).
+void AxisMocapRecorder::write_take_bvh(Finalizing& p_job) {
+    const Ref<FileAccess> file = FileAccess::open(p_job.bvh_path, FileAccess::WRITE);
     if (file.is_null()) {
-        UtilityFunctions::push_error("AxisMocapRecorder: could not write ", path, " (error ",
-                                     int64_t(FileAccess::get_open_error()), ").");
-        return false;
+        p_job.bvh_error = "could not write " + p_job.bvh_path + " (error " +
+                          String::num_int64(int64_t(FileAccess::get_open_error())) + ")";
+        return;
     }
     FileAccessBvhOutput output(file);
     axis::BvhExportReport report;
     std::string error;
-    const bool written = p_take.export_bvh(output, 0, &report, &error);
+    const axis::TakeRecorder& take = p_job.bvh_on_rig ? p_job.recorder : p_job.source_recorder;
+    const bool written = take.export_bvh(output, 0, &report, &error);
     file->close();
     if (!written) {
-        UtilityFunctions::push_error("AxisMocapRecorder: BVH export of ", path, " failed: ", to_godot(error));
-        return false;
+        p_job.bvh_error = "BVH export of " + p_job.bvh_path + " failed: " + to_godot(error);
+        return;
     }
     // Missing frames are the take's dropped frames (get_dropped_frames()); the rest is news.
     if (report.breaks > 0 || report.held_values > 0 || report.repeated > 0) {
-        UtilityFunctions::push_warning("AxisMocapRecorder: ", path, ": ", to_godot(report.describe()), ".");
+        p_job.bvh_warning = to_godot(report.describe());
     }
-    last_bvh_path = path;
-    emit_signal(AXIS_NAME(take_saved), path);
-    return true;
 }
 
 void AxisMocapRecorder::_notification(int p_what) {

@@ -81,7 +81,7 @@ class AxisMocapRecorder : public Node {
     void end_tap();
     uint64_t dropped_frames() const;
     struct Finalizing; // a stopped take on its way to the file (axis_mocap_recorder.cpp)
-    bool write_take_bvh(const String& p_name, const axis::TakeRecorder& p_take);
+    static void write_take_bvh(Finalizing& p_job); // worker thread
     // Main thread: moves finished worker stages on (the library, the signals); `p_wait` joins
     // the workers first instead of leaving running ones for the next call.
     void poll_finalizing(bool p_wait);

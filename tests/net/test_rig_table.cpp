@@ -494,7 +494,9 @@ TEST_CASE("rig table: consumers opening, swapping jobs and closing on four threa
                         return true;
                     };
                     // The first rounds wait for a pose of each job; later ones swap jobs at once.
-                    if (round < 3 && !wait_until(take, 5000)) {
+                    // The bound only ends a wait that never succeeds: a loaded Wine (CI) was seen
+                    // to need more than 5 s for one pose while four consumers and a restart ran.
+                    if (round < 3 && !wait_until(take, 30000)) {
                         ++waits_failed;
                     }
                     take();

@@ -497,3 +497,32 @@ TEST_CASE("auto-map: a humanoid table (VRM roles or profile names) comes before 
     CHECK(decision(r, "LeftArm").why == "from the VRM 0.x humanBones");
     CHECK(r.from_table == 6);
 }
+
+TEST_CASE("auto-map: a table read before the import renamed the bones to their roles still maps them") {
+    // Godot's BoneMap retarget renames the bones to the profile's names after the importer kept the
+    // dock's table (profile name -> the file's bone name): the bones now carry the roles' names.
+    TargetSkeleton t = rig({{"Hips", ""},
+                            {"Spine", "Hips"},
+                            {"Chest", "Spine"},
+                            {"Neck", "Chest"},
+                            {"Head", "Neck"},
+                            {"LeftUpperArm", "Chest"},
+                            {"LeftLowerArm", "LeftUpperArm"},
+                            {"tail", "Hips"}});
+    HumanoidTable table;
+    table.origin = "BoneMap (import dock)";
+    table.bones = {{"Hips", "mixamorig_Hips"},
+                   {"Spine", "mixamorig_Spine"},
+                   {"Chest", "mixamorig_Spine1"},
+                   {"Neck", "mixamorig_Neck"},
+                   {"Head", "mixamorig_Head"},
+                   {"LeftUpperArm", "mixamorig_LeftArm"},
+                   {"LeftLowerArm", "mixamorig_LeftForeArm"}};
+    const AutoMapResult r = auto_map(SkeletonKind::AxisStudio, t, &table);
+    CHECK(mapped_name(t, r, "Hips") == "Hips");
+    CHECK(mapped_name(t, r, "LeftArm") == "LeftUpperArm");
+    CHECK(mapped_name(t, r, "LeftForeArm") == "LeftLowerArm");
+    CHECK(mapped_name(t, r, "Neck") == "Neck");
+    CHECK(decision(r, "LeftForeArm").how == AutoMapHow::Table);
+    CHECK(r.from_table == 7);
+}

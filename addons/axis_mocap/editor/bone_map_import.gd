@@ -3,8 +3,9 @@ extends EditorScenePostImportPlugin
 ## Keeps the BoneMap set in the import dock (Advanced Import Settings > the skeleton > Retarget >
 ## Bone Map) on the imported Skeleton3D, where MocapSkeleton.auto_map reads it before any guess:
 ## {"origin": "BoneMap (import dock)", "bones": {SkeletonProfileHumanoid name: bone name}}. Godot's
-## own retarget renames the bones to the profile's names; whichever name the skeleton has when
-## this runs is the one kept. Registered by axis_mocap_plugin.gd.
+## own retarget renames the bones to the profile's names, after this runs for the file's bones:
+## auto_map finds a table's bone by its name or, renamed, by its role. Registered by
+## axis_mocap_plugin.gd.
 
 const META := &"axis_mocap_humanoid"
 

@@ -283,7 +283,12 @@ AutoMapResult auto_map(SkeletonKind kind, const TargetSkeleton& target, const Hu
             parsed[size_t(t)].tip = parse_name(target.names[size_t(t)]).tip;
         }
         for (const auto& [role, name] : table->bones) {
-            const int t = target.find(name);
+            // An import that retargets (Godot's BoneMap) renames the bones to their roles after an
+            // importer read the table: the bone then has the role's name.
+            int t = target.find(name);
+            if (t < 0) {
+                t = target.find(role);
+            }
             if (t < 0) {
                 continue;
             }

@@ -142,7 +142,11 @@ func _finish() -> void:
 		out["roster_poses"] = roster_poses
 		out["moved_ms"] = moved_ms
 		out["moved_poses"] = moved_poses
-	var file := FileAccess.open(String(args.get("out", "user://relay_viewer.json")), FileAccess.WRITE)
+	# Written beside, then renamed: the stage waits for the file to exist, and must never read
+	# one half-written.
+	var path := String(args.get("out", "user://relay_viewer.json"))
+	var file := FileAccess.open(path + ".part", FileAccess.WRITE)
 	if file != null:
 		file.store_string(JSON.stringify(out))
 		file.close()
+		DirAccess.rename_absolute(path + ".part", path)

@@ -64,10 +64,29 @@ func check_near(actual: float, expected: float, tolerance: float, message: Strin
 			"%s: expected %f ± %f, got %f" % [message, expected, tolerance, actual])
 
 
-## Angle in degrees between two rotations (q and -q are the same rotation).
+## Angle in degrees between two rotations (q and -q are the same rotation). Computed in double
+## precision from the components (GDScript floats): Quaternion.dot() is single precision, and acos
+## of a dot near 1 cannot tell angles below about 0.04 degrees apart (one float step of the dot is
+## 0.0396 degrees, two are 0.056), which is the size of the budgets measured with it.
 func angle_deg(a: Quaternion, b: Quaternion) -> float:
-	var d := absf(a.normalized().dot(b.normalized()))
-	return rad_to_deg(2.0 * acos(clampf(d, 0.0, 1.0)))
+	var la := sqrt(float(a.x) * a.x + float(a.y) * a.y + float(a.z) * a.z + float(a.w) * a.w)
+	var lb := sqrt(float(b.x) * b.x + float(b.y) * b.y + float(b.z) * b.z + float(b.w) * b.w)
+	if la < 1e-12 or lb < 1e-12:
+		return 180.0
+	var ax := a.x / la
+	var ay := a.y / la
+	var az := a.z / la
+	var aw := a.w / la
+	var bx := b.x / lb
+	var by := b.y / lb
+	var bz := b.z / lb
+	var bw := b.w / lb
+	# The relative rotation conj(a) * b: its vector part is sin(angle / 2), its w cos(angle / 2).
+	var w := aw * bw + ax * bx + ay * by + az * bz
+	var x := aw * bx - ax * bw - ay * bz + az * by
+	var y := aw * by + ax * bz - ay * bw - az * bx
+	var z := aw * bz - ax * by + ay * bx - az * bw
+	return rad_to_deg(2.0 * atan2(sqrt(x * x + y * y + z * z), absf(w)))
 
 
 func check_rotation(actual: Quaternion, expected: Quaternion, tolerance_deg: float, message: String) -> bool:

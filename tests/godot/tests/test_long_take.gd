@@ -45,10 +45,12 @@ func _process(_delta: float) -> void:
 	_last_frame_us = Time.get_ticks_usec()
 
 
-## Resident memory of this process in MB (Linux), or -1.
+## Resident memory of this process in MB (Linux), or -1. Read line by line: /proc files report a
+## length of 0, so FileAccess.get_file_as_string() reads nothing from them.
 func rss_mb() -> float:
-	var status := FileAccess.get_file_as_string("/proc/self/status")
-	for line in status.split("\n"):
+	var status := FileAccess.open("/proc/self/status", FileAccess.READ)
+	while status != null and not status.eof_reached():
+		var line := status.get_line()
 		if line.begins_with("VmRSS:"):
 			return float(line.split(":")[1].strip_edges().split(" ")[0]) / 1024.0
 	return -1.0
@@ -140,6 +142,10 @@ func test_long_take_keeps_every_frame_through_stalls_and_stops_at_once() -> void
 	check_eq(dropped, 0, "no frame dropped through %d stalls of %d ms" % [_stalls, STALL_MS])
 	check_eq(frames, stream_frames, "every stream frame of the take is recorded")
 	check(_stalls >= 3, "the stalls happened (%d)" % _stalls)
+	# Memory, not time: the take's growth stays within 4x the saved file plus 32 MB (issue 25).
+	if rss_start > 0.0:
+		check(rss_peak - rss_start <= 4.0 * size_mb + 32.0,
+				"peak memory %.1f MB above the start is within 4 x %.2f MB + 32 MB" % [rss_peak - rss_start, size_mb])
 	var loaded := ResourceLoader.load(path, "AnimationLibrary", ResourceLoader.CACHE_MODE_IGNORE) as AnimationLibrary
 	check(loaded != null and loaded.has_animation("soak"), "the file holds the take")
 	if loaded != null and loaded.has_animation("soak"):

@@ -17,6 +17,7 @@ func compare_rigs(result: Dictionary, label: String) -> Array:
 	var compared := 0
 	var worst_deg := 0.0
 	var worst_m := 0.0
+	var worst_bone := -1
 	for key in samples:
 		var index := int(key)
 		if not stage_samples.has(index):
@@ -28,12 +29,15 @@ func compare_rigs(result: Dictionary, label: String) -> Array:
 		for bone in a.size() / 4:
 			var qa := Quaternion(a[4 * bone], a[4 * bone + 1], a[4 * bone + 2], a[4 * bone + 3])
 			var qb := Quaternion(b[4 * bone], b[4 * bone + 1], b[4 * bone + 2], b[4 * bone + 3])
-			worst_deg = maxf(worst_deg, angle_deg(qa, qb))
+			if angle_deg(qa, qb) > worst_deg:
+				worst_deg = angle_deg(qa, qb)
+				worst_bone = bone
 		var ha := Vector3(mine[1][0], mine[1][1], mine[1][2])
 		var hb := Vector3(theirs[1][0], theirs[1][1], theirs[1][2])
 		worst_m = maxf(worst_m, ha.distance_to(hb))
 		compared += 1
-	print("    (%s: %d frames compared, worst bone %.4f°, hips %.4f mm)" % [label, compared, worst_deg, worst_m * 1000.0])
+	var worst_name := skeleton.get_bone_name(worst_bone) if worst_bone >= 0 else ""
+	print("    (%s: %d frames compared, worst bone %.4f° (%s), hips %.4f mm)" % [label, compared, worst_deg, worst_name, worst_m * 1000.0])
 	check(compared >= 30, "%s: at least 30 frames compared with the stage (got %d)" % [label, compared])
 	check(worst_deg <= 0.05, "%s: every bone within 0.05° of the stage's (worst %.4f°)" % [label, worst_deg])
 	check(worst_m <= 0.0005, "%s: the hips within 0.5 mm of the stage's (worst %.4f mm)" % [label, worst_m * 1000.0])

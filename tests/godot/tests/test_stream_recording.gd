@@ -274,7 +274,7 @@ func test_frames_of_one_read_a_reset_and_a_nan_export_like_the_cli() -> void:
 		var last: int = sent[-1][0]
 		await wait_until(func(): return receiver.get_avatars()[0]["last_frame_index"] == last, 5.0)
 		await wait_frames(3)
-		recorder.stop()
+		await stop_take(recorder) # the take and its BVH are written off the main thread
 		check_eq(recorder.get_recorded_frames(), sent.size(), "every frame recorded (rig: %s)" % on_rig)
 		var path := recorder.get_last_bvh_path()
 		if not check(FileAccess.file_exists(path), "BVH written: %s" % path):
