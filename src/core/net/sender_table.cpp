@@ -6,7 +6,7 @@ SenderTable::SenderTable(size_t capacity) : capacity_(capacity < 1 ? 1 : capacit
     entries_.reserve(capacity_);
 }
 
-Framer& SenderTable::framer_for(uint32_t ipv4, uint16_t port) {
+size_t SenderTable::slot_for(uint32_t ipv4, uint16_t port) {
     ++uses_;
     Entry* oldest = nullptr;
     Entry* free_entry = nullptr;
@@ -17,7 +17,7 @@ Framer& SenderTable::framer_for(uint32_t ipv4, uint16_t port) {
         }
         if (e.ipv4 == ipv4 && e.port == port) {
             e.last_use = uses_;
-            return *e.framer;
+            return size_t(&e - entries_.data());
         }
         if (!oldest || e.last_use < oldest->last_use) {
             oldest = &e;
@@ -40,7 +40,7 @@ Framer& SenderTable::framer_for(uint32_t ipv4, uint16_t port) {
     e->port = port;
     e->last_use = uses_;
     e->used = true;
-    return *e->framer;
+    return size_t(e - entries_.data());
 }
 
 void SenderTable::set_remote_sink(Framer::RemoteSink p_sink, void* p_context) {

@@ -23,7 +23,11 @@ class SenderTable {
 
     // The framer of that sender. Framers are allocated on first need, up to the capacity; after
     // that this never allocates.
-    Framer& framer_for(uint32_t ipv4, uint16_t port);
+    Framer& framer_for(uint32_t ipv4, uint16_t port) { return framer(slot_for(ipv4, port)); }
+    // The same as an index below capacity(), for state a caller keeps per sender beside the
+    // framer (a slot changes hands only when its sender is evicted or after clear()).
+    size_t slot_for(uint32_t ipv4, uint16_t port);
+    Framer& framer(size_t slot) { return *entries_[slot].framer; }
     // Every sender forgotten and every framer reset (a connection boundary). Stats are kept.
     void clear();
     // Remote-control messages (0xD4DF) seen by any sender's framer go to this sink.
