@@ -141,7 +141,7 @@ int run_bvh(int argc, char** argv) {
             : (reader.is_capture() ? "the receive times give none: 60 Hz" : "no receive times: 60 Hz");
     std::fprintf(stderr, "bvh: avatar %lld, %s, %.6f s per frame (%s)%s -> %s\n",
                  static_cast<long long>(avatar), report.describe().c_str(), report.frame_time, timing,
-                 damage_summary(reader).c_str(), out_path.c_str());
+                 damage_summary(reader.source_stats()).c_str(), out_path.c_str());
     if (reader.read_failed()) {
         // What was read is in the file (a valid BVH); the rest is not.
         print_error("bvh", "reading " + file + " failed part-way: " + reader.error() + "; " + out_path +

@@ -154,7 +154,7 @@ int run_csv(int argc, char** argv) {
             print_error("csv", "error reading '" + file + "': " + reader.error());
             status = kExitError;
         } else if (reader.damage().any()) {
-            std::fprintf(stderr, "csv: %s\n", damage_summary(reader).substr(2).c_str());
+            std::fprintf(stderr, "csv: %s\n", damage_summary(reader.source_stats()).substr(2).c_str());
             status = kExitDamaged;
         }
     } else {

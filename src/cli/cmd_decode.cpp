@@ -71,7 +71,7 @@ int run_decode(int argc, char** argv) {
                  static_cast<unsigned long long>(s.resyncs), static_cast<unsigned long long>(s.bytes_skipped),
                  static_cast<unsigned long long>(s.command_packets),
                  static_cast<unsigned long long>(reader.undecodable()), reader.buffered(),
-                 reader.is_capture() ? " (capture file)" : "", damage_summary(reader).c_str());
+                 reader.is_capture() ? " (capture file)" : "", damage_summary(reader.source_stats()).c_str());
     if (s.frames == 0) {
         std::fprintf(stderr, "decode: warning: 0 frames; the input holds no Axis Studio / Axis Neuron frame "
                              "(a text file? the wrong port's traffic?)\n");

@@ -23,15 +23,23 @@ namespace {
 // The slowest and fastest --speed: slower would wait for years, faster is --fast.
 constexpr double kMinSpeed = 1e-3, kMaxSpeed = 1e6;
 
-void wait_for(std::chrono::steady_clock::time_point start, double at_s, double speed) {
-    // Capped at 30 years so that no time in a capture can overflow the clock arithmetic.
-    const double ns = std::min(at_s / speed * 1e9, 1e18);
-    const auto due = start + std::chrono::nanoseconds(int64_t(ns));
+// Until `due_ns` after `start` (a CapturePiece's due time), or an interrupt.
+void wait_for(std::chrono::steady_clock::time_point start, int64_t due_ns) {
+    const auto due = start + std::chrono::nanoseconds(due_ns);
     while (!interrupted() && std::chrono::steady_clock::now() < due) {
         auto left = due - std::chrono::steady_clock::now();
         std::this_thread::sleep_for(
             std::min<std::chrono::steady_clock::duration>(left, std::chrono::milliseconds(50)));
     }
+}
+
+// Exit status after a playback: a read error, else damage (kExitDamaged), else fine.
+int playback_status(const CaptureSourceStats& stats, const std::string& path) {
+    if (stats.read_failed) {
+        print_error("replay", "error reading '" + path + "': " + stats.error);
+        return kExitError;
+    }
+    return stats.damage.any() ? kExitDamaged : kExitOk;
 }
 
 int output_failed(const char* what) {
@@ -85,6 +93,9 @@ int run_replay(int argc, char** argv) {
         return kExitError;
     }
     install_interrupt_handler();
+    CapturePlayback playback;
+    playback.fast = fast;
+    playback.speed = speed;
 
     if (net.tcp || net.udp) {
         net.sim.source = SimSource::Capture;
@@ -133,31 +144,29 @@ int run_replay(int argc, char** argv) {
         print_error("replay", error);
         return kExitError;
     }
+    reader.set_playback(playback);
     const auto start = std::chrono::steady_clock::now();
     Progress progress(progress_s);
-    int status = kExitOk;
     if (!raw_out.empty()) {
         std::FILE* out = raw_out == "-" ? stdout : std::fopen(raw_out.c_str(), "wb");
         if (!out) {
             print_error("replay", "cannot write '" + raw_out + "': " + std::strerror(errno));
             return kExitError;
         }
-        CaptureChunk chunk;
+        CapturePiece piece;
         uint64_t bytes = 0, chunks = 0;
         bool write_ok = true;
-        while (!interrupted() && reader.next_chunk(chunk)) {
-            if (!fast) {
-                wait_for(start, double(chunk.time_ns) / 1e9, speed);
-            }
+        while (!interrupted() && reader.next_piece(piece)) {
+            wait_for(start, piece.due_ns);
             if (interrupted()) {
                 break; // not yet due: stopped before it
             }
-            write_ok = std::fwrite(chunk.bytes.data(), 1, chunk.bytes.size(), out) == chunk.bytes.size() &&
+            write_ok = std::fwrite(piece.bytes.data(), 1, piece.bytes.size(), out) == piece.bytes.size() &&
                        (fast || std::fflush(out) == 0);
             if (!write_ok) {
                 break;
             }
-            bytes += chunk.bytes.size();
+            bytes += piece.bytes.size();
             ++chunks;
             if (progress.due()) {
                 std::fprintf(stderr, "replay: %.0f s, %llu chunks, %llu bytes\n", progress.elapsed_s(),
@@ -172,58 +181,51 @@ int run_replay(int argc, char** argv) {
             return output_failed(("'" + raw_out + "'").c_str());
         }
         std::fprintf(stderr, "replay: %llu chunks, %llu bytes%s\n", static_cast<unsigned long long>(chunks),
-                     static_cast<unsigned long long>(bytes), damage_summary(reader).c_str());
-    } else {
-        auto frame = std::make_unique<AnyFrame>();
-        std::string line;
-        double t = 0;
-        uint64_t frames = 0;
-        while (!interrupted() && reader.next(*frame, t)) {
-            if (!fast) {
-                wait_for(start, t, speed);
-            }
-            if (interrupted()) {
-                break; // not yet due: stopped before it
-            }
-            line.clear();
-            append_frame_json(*frame, line);
-            line += '\n';
-            if (std::fwrite(line.data(), 1, line.size(), stdout) != line.size() ||
-                (!fast && std::fflush(stdout) != 0)) {
-                return output_failed("the output");
-            }
-            ++frames;
-            if (progress.due()) {
-                std::fprintf(stderr, "replay: %.0f s, %llu frames\n", progress.elapsed_s(),
-                             static_cast<unsigned long long>(frames));
-            }
-            if (max_frames && frames >= max_frames) {
-                break;
-            }
+                     static_cast<unsigned long long>(bytes), damage_summary(reader.source_stats()).c_str());
+        return playback_status(reader.source_stats(), path);
+    }
+
+    auto frame = std::make_unique<AnyFrame>();
+    std::string line;
+    double t = 0;
+    uint64_t frames = 0;
+    while (!interrupted() && reader.next(*frame, t)) {
+        wait_for(start, reader.due_ns());
+        if (interrupted()) {
+            break; // not yet due: stopped before it
         }
-        if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+        line.clear();
+        append_frame_json(*frame, line);
+        line += '\n';
+        if (std::fwrite(line.data(), 1, line.size(), stdout) != line.size() ||
+            (!fast && std::fflush(stdout) != 0)) {
             return output_failed("the output");
         }
-        const FramerStats& s = reader.stats();
-        std::fprintf(
-            stderr, "replay: %llu frames, %llu bytes, %llu resyncs, %llu bytes skipped, %llu undecodable%s\n",
-            static_cast<unsigned long long>(frames), static_cast<unsigned long long>(s.bytes),
-            static_cast<unsigned long long>(s.resyncs), static_cast<unsigned long long>(s.bytes_skipped),
-            static_cast<unsigned long long>(reader.undecodable()), damage_summary(reader).c_str());
-        if (frames == 0 && !interrupted()) {
-            std::fprintf(stderr,
-                         "replay: warning: 0 frames; is '%s' a capture or a raw stream of Axis frames? "
-                         "(`axis-mocap decode` lists what it finds)\n",
-                         path.c_str());
+        ++frames;
+        if (progress.due()) {
+            std::fprintf(stderr, "replay: %.0f s, %llu frames\n", progress.elapsed_s(),
+                         static_cast<unsigned long long>(frames));
+        }
+        if (max_frames && frames >= max_frames) {
+            break;
         }
     }
-    if (reader.read_failed()) {
-        print_error("replay", "error reading '" + path + "': " + reader.error());
-        status = kExitError;
-    } else if (reader.damage().any()) {
-        status = kExitDamaged;
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+        return output_failed("the output");
     }
-    return status;
+    const FramerStats& s = reader.stats();
+    std::fprintf(
+        stderr, "replay: %llu frames, %llu bytes, %llu resyncs, %llu bytes skipped, %llu undecodable%s\n",
+        static_cast<unsigned long long>(frames), static_cast<unsigned long long>(s.bytes),
+        static_cast<unsigned long long>(s.resyncs), static_cast<unsigned long long>(s.bytes_skipped),
+        static_cast<unsigned long long>(reader.undecodable()), damage_summary(reader.source_stats()).c_str());
+    if (frames == 0 && !interrupted()) {
+        std::fprintf(stderr,
+                     "replay: warning: 0 frames; is '%s' a capture or a raw stream of Axis frames? "
+                     "(`axis-mocap decode` lists what it finds)\n",
+                     path.c_str());
+    }
+    return playback_status(reader.source_stats(), path);
 }
 
 } // namespace

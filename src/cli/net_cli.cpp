@@ -211,96 +211,14 @@ void add_duration_option(ArgParser& args, double& seconds) {
 }
 
 bool FileFrameReader::open(const std::string& path, std::string* error) {
-    path_ = path;
-    const bool is_stdin = path == "-";
-    std::FILE* f = is_stdin ? stdin : std::fopen(path.c_str(), "rb");
-    if (!f) {
-        if (error) {
-            *error = "cannot open '" + path + "': " + std::strerror(errno);
-        }
-        return false;
-    }
-    // Sniff the format from the first bytes, then hand them on: nothing is read twice, so
-    // pipes, FIFOs and stdin work like files.
-    uint8_t head[sizeof kCaptureMagic] = {};
-    size_t n = 0;
-    while (n < sizeof head) {
-        size_t got = std::fread(head + n, 1, sizeof head - n, f);
-        if (got == 0) {
-            break;
-        }
-        n += got;
-    }
-    if (std::ferror(f)) {
-        if (error) {
-            *error = "cannot read '" + path + "': " + std::strerror(errno);
-        }
-        if (!is_stdin) {
-            std::fclose(f);
-        }
-        return false;
-    }
-    capture_ = axis::is_capture(head, n);
-    if (capture_) {
-        reader_.set_report_boundaries(true);
-        return reader_.open_stream(f, !is_stdin, head, n, path, error);
-    }
-    pending_.assign(head, head + n);
-    raw_ = f;
-    raw_owned_ = !is_stdin;
-    return true;
-}
-
-bool FileFrameReader::read_chunk(CaptureChunk& chunk) {
-    if (capture_) {
-        std::string error;
-        bool ok = reader_.next(chunk, &error);
-        if (!ok && !error.empty()) {
-            read_failed_ = true;
-            read_error_ = error;
-        }
-        return ok;
-    }
-    if (!raw_) {
-        return false;
-    }
-    chunk.bytes.resize(1 << 16);
-    size_t n = std::min(pending_.size(), chunk.bytes.size());
-    std::memcpy(chunk.bytes.data(), pending_.data(), n);
-    pending_.clear();
-    if (n == 0) {
-        n = std::fread(chunk.bytes.data(), 1, chunk.bytes.size(), raw_);
-    }
-    chunk.bytes.resize(n);
-    if (n == 0 && std::ferror(raw_)) {
-        read_failed_ = true;
-        read_error_ = std::strerror(errno);
-    }
-    chunk.time_ns = 0;
-    chunk.source_ipv4 = 0;
-    chunk.source_port = 0;
-    chunk.boundary = false;
-    if (n == 0 && raw_owned_) {
-        std::fclose(raw_);
-        raw_ = nullptr;
-    }
-    return n > 0;
-}
-
-bool FileFrameReader::next_chunk(CaptureChunk& chunk) {
-    while (read_chunk(chunk)) {
-        if (!chunk.boundary) {
-            return true;
-        }
-        ++boundaries_;
-    }
-    return false;
+    return source_.open(path, error);
 }
 
 bool FileFrameReader::next(AnyFrame& frame, double& time_s, RawFrame* raw_out) {
     for (;;) {
-        RawFrame raw;
-        while (current_ && current_->next(raw)) {
+        while (next_frame_ < piece_.frames.size()) {
+            const CaptureFrameRef& f = piece_.frames[next_frame_++];
+            const RawFrame raw{f.kind, piece_.bytes.data() + f.offset, f.size};
             ++frames_;
             if (!decode(raw, frame, error_log_ ? &error_ : nullptr)) {
                 ++undecodable_;
@@ -311,48 +229,32 @@ bool FileFrameReader::next(AnyFrame& frame, double& time_s, RawFrame* raw_out) {
                 }
                 continue;
             }
-            time_s = current_time_;
+            time_s = double(piece_.time_ns) / 1e9;
             if (raw_out) {
                 *raw_out = raw;
             }
             return true;
         }
-        if (!read_chunk(chunk_)) {
+        next_frame_ = 0;
+        if (!source_.next(piece_)) {
+            piece_.frames.clear();
             return false;
         }
-        if (chunk_.boundary) {
-            // Where the live receiver reset its framer(s): a partial frame must not be spliced
-            // onto the next connection's bytes.
-            ++boundaries_;
-            senders_.clear();
-            current_ = nullptr;
-            continue;
-        }
-        current_ = &senders_.framer_for(chunk_.source_ipv4, chunk_.source_port);
-        current_time_ = double(chunk_.time_ns) / 1e9;
-        bytes_ += chunk_.bytes.size();
-        current_->feed(chunk_.bytes.data(), chunk_.bytes.size());
     }
 }
 
-FramerStats FileFrameReader::stats() const {
-    FramerStats t = senders_.stats();
-    t.frames = frames_;
-    t.bytes = bytes_;
-    return t;
-}
-
-size_t FileFrameReader::buffered() const {
-    return senders_.buffered();
-}
-
-std::string damage_summary(const FileFrameReader& reader) {
-    const CaptureDamage d = reader.damage();
-    if (!d.any()) {
-        return "";
+std::string damage_summary(const CaptureSourceStats& stats) {
+    std::string out;
+    if (stats.cut_frames > 0) {
+        out += ", " + std::to_string(stats.cut_frames) + " incomplete frame(s) (" +
+               std::to_string(stats.cut_bytes) + " bytes) dropped at connection boundaries";
     }
-    return ", " + std::to_string(d.chunks) + " damaged chunk(s) (" + std::to_string(d.bytes_skipped) +
-           " bytes) skipped" + (d.truncated ? ", the capture ends inside a chunk" : "");
+    const CaptureDamage& d = stats.damage;
+    if (d.any()) {
+        out += ", " + std::to_string(d.chunks) + " damaged chunk(s) (" + std::to_string(d.bytes_skipped) +
+               " bytes) skipped" + (d.truncated ? ", the capture ends inside a chunk" : "");
+    }
+    return out;
 }
 
 } // namespace axis::cli

@@ -6,9 +6,9 @@
 
 #include "core/io/capture_file.h"
 #include "core/net/receiver_config.h"
-#include "core/net/sender_table.h"
 #include "core/protocol/decoder.h"
 #include "core/protocol/framer.h"
+#include "core/sim/capture_source.h"
 #include "core/sim/simulator_config.h"
 
 #include <cstdint>
@@ -54,54 +54,48 @@ void add_tcp_target(ArgParser& args, ReceiverConfig& cfg, bool& have_source);
 void add_frames_option(ArgParser& args, uint64_t& frames, const char* what = "stop after N frames");
 void add_duration_option(ArgParser& args, double& seconds);
 
-// Frames from a capture file (per-sender framers, chunk times) or a raw stream file (one
-// framer, no times), in stream order. Reads files, pipes, FIFOs and stdin ("-") alike: the
-// bytes read to tell the formats apart are not lost.
+// Frames from a capture file or a raw stream file, as the one capture source plays them
+// (core/sim/capture_source.h: per-sender framers, connection boundaries, damage, timing), in
+// stream order. Reads files, pipes, FIFOs and stdin ("-") alike.
 class FileFrameReader {
   public:
     bool open(const std::string& path, std::string* error);
-    bool is_capture() const { return capture_; }
-    // Next frame that decodes; `time_s` is the chunk's receive time (0 for raw files).
+    // The timing of due_ns() (the default: the original timing).
+    void set_playback(const CapturePlayback& playback) { source_.set_playback(playback); }
+    bool is_capture() const { return source_.is_capture(); }
+    // Next frame that decodes; `time_s` is its chunk's receive time (0 for raw files).
     // Frames that do not decode are counted in undecodable().
     bool next(AnyFrame& frame, double& time_s, RawFrame* raw = nullptr);
-    // Next chunk of raw bytes, as recorded (raw files: blocks of 64 KiB). Skips boundaries.
-    bool next_chunk(CaptureChunk& chunk);
+    // Or the next piece as the source yields it: one sender's whole frames and the bytes between
+    // them (replay --raw). Do not mix with next().
+    bool next_piece(CapturePiece& piece) { return source_.next(piece); }
+    // When the frame last returned is due, nanoseconds after playback started.
+    int64_t due_ns() const { return piece_.due_ns; }
     uint64_t undecodable() const { return undecodable_; }
     // When set, every frame that does not decode is reported there with the decoder's reason.
     void set_error_log(std::FILE* log) { error_log_ = log; }
     // True when reading failed part-way (as opposed to reaching the end); error() says why.
-    bool read_failed() const { return read_failed_; }
-    const std::string& error() const { return read_error_; }
+    bool read_failed() const { return source_.stats().read_failed; }
+    const std::string& error() const { return source_.stats().error; }
     // Damaged capture chunks that were skipped (captures only).
-    CaptureDamage damage() const { return reader_.damage(); }
-    // Connection boundaries met (captures only): the framers were reset there.
-    uint64_t boundaries() const { return boundaries_; }
-    // Framer statistics summed over every sender; bytes still waiting for the rest of a frame.
-    FramerStats stats() const;
-    size_t buffered() const;
+    CaptureDamage damage() const { return source_.stats().damage; }
+    // Damage, boundaries and the incomplete frames dropped at them.
+    const CaptureSourceStats& source_stats() const { return source_.stats(); }
+    // Framer statistics summed over every sender; bytes of an incomplete frame at the end.
+    FramerStats stats() const { return source_.framer_stats(); }
+    size_t buffered() const { return source_.buffered() + source_.stats().tail_bytes; }
 
   private:
-    bool read_chunk(CaptureChunk& chunk);
-
-    bool capture_ = false;
-    std::string path_;
-    CaptureReader reader_;
-    std::FILE* raw_ = nullptr;
-    bool raw_owned_ = false;
-    std::vector<uint8_t> pending_; // the sniffed bytes of a raw stream, read again first
-    SenderTable senders_;          // the receiver's own bounded table: replay frames as live did
-    Framer* current_ = nullptr;
-    double current_time_ = 0;
-    CaptureChunk chunk_;
-    uint64_t undecodable_ = 0, boundaries_ = 0;
-    uint64_t frames_ = 0, bytes_ = 0;
+    CaptureSource source_;
+    CapturePiece piece_;
+    size_t next_frame_ = 0; // in piece_.frames
+    uint64_t undecodable_ = 0, frames_ = 0;
     std::FILE* error_log_ = nullptr;
-    bool read_failed_ = false;
-    std::string error_, read_error_;
+    std::string error_;
 };
 
-// The summary of what a file reader skipped, e.g. ", 2 damaged chunks (1234 bytes) skipped";
-// empty when nothing was damaged.
-std::string damage_summary(const FileFrameReader& reader);
+// What a capture's playback skipped, e.g. ", 2 damaged chunk(s) (1234 bytes) skipped"; empty
+// when nothing was damaged or cut.
+std::string damage_summary(const CaptureSourceStats& stats);
 
 } // namespace axis::cli
