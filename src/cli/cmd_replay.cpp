@@ -101,6 +101,9 @@ int run_replay(int argc, char** argv) {
         net.sim.source = SimSource::Capture;
         net.sim.path = path;
         net.sim.loop = loop;
+        net.sim.capture_fast = fast;
+        net.sim.capture_speed = speed;
+        net.hold_slow_clients = true; // a replay waits for its clients rather than dropping them
         if (no_wait || !net.tcp) {
             net.wait_for_clients = 0;
         }
@@ -128,14 +131,17 @@ int run_replay(int argc, char** argv) {
                              static_cast<unsigned long long>(server.bytes_sent()), server.clients());
             }
         }
-        std::fprintf(stderr, "replay: %llu chunks, %llu bytes sent\n",
+        server.stop();
+        const CaptureSourceStats stats = server.capture_stats();
+        std::fprintf(stderr, "replay: %llu chunks, %llu bytes sent, paced over %.3f s%s\n",
                      static_cast<unsigned long long>(server.batches_sent()),
-                     static_cast<unsigned long long>(server.bytes_sent()));
+                     static_cast<unsigned long long>(server.bytes_sent()), double(server.last_due_ns()) / 1e9,
+                     damage_summary(stats).c_str());
         if (server.bytes_sent() == 0) {
             std::fprintf(stderr,
                          "replay: warning: nothing was sent (an empty capture, or no client connected)\n");
         }
-        return kExitOk;
+        return playback_status(stats, path);
     }
 
     FileFrameReader reader;

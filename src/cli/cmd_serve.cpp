@@ -99,15 +99,22 @@ int run_serve(int argc, char** argv) {
     const uint64_t batches = server.batches_sent(), bytes = server.bytes_sent();
     server.stop(); // bounded, even with a take writer blocked (it is abandoned, with a log line)
     print_log();
-    std::fprintf(stderr, "serve: %llu frames (%llu batches of %llu), %llu bytes\n",
+    // A capture plays as replay plays it (core/sim/capture_source.h), damage reported the same way.
+    const bool capture = cfg.sim.source == SimSource::Capture;
+    const CaptureSourceStats stats = capture ? server.capture_stats() : CaptureSourceStats{};
+    std::fprintf(stderr, "serve: %llu frames (%llu batches of %llu), %llu bytes%s\n",
                  static_cast<unsigned long long>(batches * per_batch),
                  static_cast<unsigned long long>(batches), static_cast<unsigned long long>(per_batch),
-                 static_cast<unsigned long long>(bytes));
+                 static_cast<unsigned long long>(bytes), damage_summary(stats).c_str());
     if (const uint64_t incomplete = server.incomplete_takes()) {
         print_error("serve", std::to_string(incomplete) + " take(s) incomplete (see above)");
         return kExitError;
     }
-    return kExitOk;
+    if (stats.read_failed) {
+        print_error("serve", "error reading '" + cfg.sim.path + "': " + stats.error);
+        return kExitError;
+    }
+    return stats.damage.any() ? kExitDamaged : kExitOk;
 }
 
 } // namespace

@@ -4,6 +4,7 @@
 #include "core/protocol/decoder.h"
 #include "core/protocol/encoder.h"
 #include "core/sim/capture_source.h"
+#include "core/sim/simulator.h"
 #include "protocol/protocol_fixtures.h"
 
 #include <cstdio>
@@ -269,5 +270,34 @@ TEST_CASE("capture source: a raw stream file is one sender without times") {
     CHECK(frames == 100);
     CHECK(back.size() + source.stats().tail_bytes == stream.size());
     CHECK(std::vector<uint8_t>(back.begin(), back.begin() + long(whole.size())) == whole);
+    std::remove(path.c_str());
+}
+
+TEST_CASE("simulator: a capture piece too big for one datagram is cut at a frame's start") {
+    const std::string path = temp_path("big.axcap");
+    std::vector<std::vector<uint8_t>> frames;
+    for (uint32_t i = 0; i < 60; ++i) {
+        frames.push_back(frame_bytes(0, i));
+    }
+    const auto all = cat(frames);
+    REQUIRE(all.size() > 65507);
+    write_capture(path, {{0, 7004, all}}, CaptureTransport::Udp);
+    SimulatorConfig c;
+    c.source = SimSource::Capture;
+    c.path = path;
+    c.loop = false;
+    Simulator sim;
+    std::string error;
+    REQUIRE_MESSAGE(sim.open(c, &error), error);
+    SimBatch batch;
+    REQUIRE(sim.next(batch));
+    CHECK(batch.bytes == all);
+    REQUIRE(batch.packets.size() == 2);
+    CHECK(batch.packets[0].offset == 0);
+    CHECK(batch.packets[0].size <= 65507);
+    CHECK(batch.packets[0].size % frames[0].size() == 0); // the frames are all the same size
+    CHECK(batch.packets[1].offset == batch.packets[0].size);
+    CHECK(batch.packets[0].size + batch.packets[1].size == all.size());
+    CHECK_FALSE(sim.next(batch));
     std::remove(path.c_str());
 }

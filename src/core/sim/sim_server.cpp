@@ -45,6 +45,7 @@ struct SimServer::Impl {
     RemoteMessageReader udp_commands;
     std::atomic<int> client_count{0};
     std::atomic<uint64_t> batches{0}, bytes{0}, refused{0};
+    std::atomic<int64_t> last_due{0};
     std::mutex done_mutex;
     std::condition_variable done_cv;
     bool done = false;
@@ -144,6 +145,19 @@ struct SimServer::Impl {
         }
     }
 
+    // hold_slow_clients: false while a client could not queue the batch without being dropped.
+    bool clients_have_room() const {
+        if (!cfg.hold_slow_clients) {
+            return true;
+        }
+        for (const Client& c : clients) {
+            if (c.pending.size() - c.sent + batch.bytes.size() > cfg.client_buffer && !c.pending.empty()) {
+                return false;
+            }
+        }
+        return true;
+    }
+
     void send_batch() {
         for (size_t i = 0; i < clients.size();) {
             if (!send_to_client(clients[i], batch.bytes.data(), batch.bytes.size())) {
@@ -164,6 +178,7 @@ struct SimServer::Impl {
         }
         batches.fetch_add(1);
         bytes.fetch_add(batch.bytes.size());
+        last_due.store(batch.due_ns);
         commands.on_stream(batch.bytes.data(), batch.bytes.size(), monotonic_ns());
     }
 
@@ -198,7 +213,8 @@ struct SimServer::Impl {
             }
             int64_t now = monotonic_ns();
             send_replies(now);
-            if (started && now >= start + batch.due_ns) {
+            const bool held = !clients_have_room();
+            if (started && now >= start + batch.due_ns && !held) {
                 send_batch();
                 have = sim.next(batch);
                 // Behind schedule (an overloaded machine) the sockets are still looked at every
@@ -235,7 +251,7 @@ struct SimServer::Impl {
                 timeout =
                     int(std::min<int64_t>(timeout, reply_due <= now ? 0 : (reply_due - now + kMs - 1) / kMs));
             }
-            if (started) {
+            if (started && !held) {
                 int64_t left = start + batch.due_ns - now;
                 timeout = int(std::min<int64_t>(timeout, left <= 0 ? 0 : (left + kMs - 1) / kMs));
                 // Sub-millisecond waits: spin-free short sleep keeps 240 Hz on time.
@@ -286,8 +302,9 @@ struct SimServer::Impl {
                 }
             }
         }
-        // Let queued bytes reach the clients before closing (bounded).
-        int64_t until = monotonic_ns() + 200 * kMs;
+        // Let queued bytes reach the clients before closing (bounded; longer for a replay, whose
+        // clients were waited for all along).
+        int64_t until = monotonic_ns() + (cfg.hold_slow_clients ? 10'000 : 200) * kMs;
         while (!stop_requested.load() && monotonic_ns() < until) {
             bool pending = false;
             for (Client& c : clients) {
@@ -321,6 +338,7 @@ bool SimServer::start(const SimServerConfig& config, std::string* error) {
     d.stop_requested.store(false);
     d.batches.store(0);
     d.bytes.store(0);
+    d.last_due.store(0);
     d.clients.clear();
     d.client_count.store(0);
     d.done = false;
@@ -424,6 +442,12 @@ uint64_t SimServer::batches_sent() const {
 }
 uint64_t SimServer::bytes_sent() const {
     return impl_->bytes.load();
+}
+int64_t SimServer::last_due_ns() const {
+    return impl_->last_due.load();
+}
+CaptureSourceStats SimServer::capture_stats() const {
+    return impl_->sim.capture_stats();
 }
 
 uint64_t SimServer::incomplete_takes() const {

@@ -3,6 +3,7 @@
 // written by a writer thread of their own, sim_commands.h); stop() joins promptly.
 #pragma once
 
+#include "core/sim/capture_source.h"
 #include "core/sim/simulator_config.h"
 
 #include <cstdint>
@@ -24,6 +25,9 @@ struct SimServerConfig {
     uint64_t max_batches = 0;       // stop after this many batches (0: run until stop())
     int wait_for_clients = 0;       // TCP: hold the stream until this many clients are connected
     size_t client_buffer = 4 << 20; // bytes queued for a slow client before it is dropped
+    // Hold the stream while a client has client_buffer bytes queued, instead of dropping it (a
+    // replay, whose schedule is the file's, not a live performance's).
+    bool hold_slow_clients = false;
 };
 
 class SimServer {
@@ -50,6 +54,12 @@ class SimServer {
     uint64_t clients_refused() const;
     uint64_t batches_sent() const;
     uint64_t bytes_sent() const;
+    // When the last batch sent was due, nanoseconds after the stream started: the pacing the
+    // sender followed (a capture at --speed 4 is paced over a quarter of its length).
+    int64_t last_due_ns() const;
+    // A capture source's damage, boundaries and incomplete frames. Thread note: read it after
+    // stop() or wait_finished().
+    CaptureSourceStats capture_stats() const;
     // The next line of the server's log (takes started, finished, failed, abandoned), oldest
     // first; false when there is none. Holds at most kMaxLogLines (older ones are counted).
     // Thread note: any thread.

@@ -1,7 +1,6 @@
 #include "simulator.h"
 
 #include "core/io/bvh_file.h"
-#include "core/io/capture_file.h"
 #include "core/protocol/encoder.h"
 #include "core/sim/procedural_motion.h"
 #include "core/sim/sensor_layout.h"
@@ -67,6 +66,29 @@ Timecode timecode_at(double seconds) {
     return t;
 }
 
+// The largest UDP payload over IPv4.
+constexpr size_t kMaxDatagram = 65507;
+
+// A capture piece as UDP datagrams: as few as fit, each cut at a frame's start, so that every
+// datagram holds whole frames and a receiver frames each one alone, whatever else it receives
+// between them (one socket sends for every original sender).
+void plan_datagrams(const std::vector<CaptureFrameRef>& frames, size_t size, std::vector<SimPacket>& out) {
+    size_t begin = 0;
+    while (begin < size) {
+        size_t end = size;
+        if (end - begin > kMaxDatagram) {
+            end = begin + kMaxDatagram; // bytes that are no frame may be cut anywhere
+            for (const CaptureFrameRef& f : frames) {
+                if (f.offset > begin && f.offset <= begin + kMaxDatagram) {
+                    end = f.offset;
+                }
+            }
+        }
+        out.push_back({uint32_t(begin), uint32_t(end - begin)});
+        begin = end;
+    }
+}
+
 } // namespace
 
 struct Simulator::Impl {
@@ -82,10 +104,8 @@ struct Simulator::Impl {
     std::array<RotationOrder, kBoneCount> file_order{};
     std::array<int, kBoneCount> file_first_channel{};
     // Capture source.
-    CaptureReader capture;
-    CaptureChunk chunk;
-    int64_t capture_offset_ns = 0, capture_last_ns = 0;
-    bool capture_ended = false;
+    CaptureSource capture;
+    CapturePiece piece;
     std::vector<glm::vec3> root_shift; // per avatar, from zero_position()
     // Scratch, reused every batch.
     mutable BvhFrame bvh;
@@ -305,6 +325,10 @@ uint64_t Simulator::tick() const {
 SkeletonKind Simulator::skeleton() const {
     return impl_->skeleton;
 }
+const CaptureSourceStats& Simulator::capture_stats() const {
+    return impl_->capture.stats();
+}
+
 std::string Simulator::avatar_name(int avatar) const {
     return avatar >= 0 && size_t(avatar) < impl_->names.size() ? impl_->names[size_t(avatar)] : std::string();
 }
@@ -380,14 +404,31 @@ bool Simulator::open(const SimulatorConfig& config, std::string* error) {
         }
         break;
     }
-    case SimSource::Capture:
-        if (!d.capture.open(config.path, error)) {
+    case SimSource::Capture: {
+        if (!(config.capture_speed > 0) || config.capture_speed > 1e300) {
+            if (error) {
+                *error = "the capture speed must be positive";
+            }
             return false;
         }
-        d.capture_offset_ns = 0;
-        d.capture_last_ns = 0;
-        d.capture_ended = false;
+        if (!d.capture.open(config.path, error, CaptureInput::RegularFile)) {
+            return false;
+        }
+        if (!d.capture.is_capture()) {
+            d.capture.close();
+            if (error) {
+                *error = "'" + config.path + "' is not a capture file";
+            }
+            return false;
+        }
+        CapturePlayback playback;
+        playback.speed = config.capture_speed;
+        playback.fast = config.capture_fast;
+        playback.loop = config.loop;
+        playback.loop_gap_ns = int64_t(d.period * 1e9);
+        d.capture.set_playback(playback);
         break;
+    }
     }
     return true;
 }
@@ -399,30 +440,14 @@ bool Simulator::next(SimBatch& out) {
     out.source_ipv4 = 0;
     out.source_port = 0;
     if (d.cfg.source == SimSource::Capture) {
-        if (d.capture_ended) {
+        if (!d.capture.next(d.piece)) {
             return false;
         }
-        std::string error;
-        while (!d.capture.next(d.chunk, &error)) {
-            // End of file (or a damaged tail): loop from the start, one period after the last chunk.
-            if (!d.cfg.loop || !d.capture.rewind()) {
-                d.capture_ended = true;
-                return false;
-            }
-            d.capture_offset_ns += d.capture_last_ns + int64_t(d.period * 1e9);
-            d.capture_last_ns = 0;
-            if (!d.capture.next(d.chunk, &error)) {
-                d.capture_ended = true; // an empty capture
-                return false;
-            }
-            break;
-        }
-        d.capture_last_ns = d.chunk.time_ns;
-        out.due_ns = d.capture_offset_ns + d.chunk.time_ns;
-        out.bytes.insert(out.bytes.end(), d.chunk.bytes.begin(), d.chunk.bytes.end());
-        out.packets.push_back({0, uint32_t(out.bytes.size())});
-        out.source_ipv4 = d.chunk.source_ipv4;
-        out.source_port = d.chunk.source_port;
+        out.due_ns = d.piece.due_ns;
+        out.bytes.swap(d.piece.bytes);
+        plan_datagrams(d.piece.frames, out.bytes.size(), out.packets);
+        out.source_ipv4 = d.piece.source_ipv4;
+        out.source_port = d.piece.source_port;
         ++d.tick;
         return true;
     }

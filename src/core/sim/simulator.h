@@ -9,6 +9,7 @@
 #include "core/protocol/bone_table.h"
 #include "core/protocol/bvh_frame.h"
 #include "core/protocol/calc_frame.h"
+#include "core/sim/capture_source.h"
 #include "core/sim/simulator_config.h"
 
 #include <cstdint>
@@ -26,8 +27,10 @@ struct SimPacket {
 struct SimBatch {
     int64_t due_ns = 0; // when to send it, nanoseconds after the simulator started
     std::vector<uint8_t> bytes;
-    std::vector<SimPacket> packets; // one per frame (UDP sends one datagram per packet)
-    uint32_t source_ipv4 = 0;       // capture source: the original sender of this chunk
+    // One per frame (UDP sends one datagram per packet); for a capture, one per datagram that
+    // holds only whole frames (see Simulator::next).
+    std::vector<SimPacket> packets;
+    uint32_t source_ipv4 = 0; // capture source: the original sender of this chunk
     uint16_t source_port = 0;
 };
 
@@ -41,7 +44,7 @@ class Simulator {
     // Loads the source (BVH file, capture) and prepares every buffer. False with a message.
     bool open(const SimulatorConfig& config, std::string* error = nullptr);
     // The next batch: one frame per avatar for generated sources (a BVH then a Calc frame each
-    // with config.with_calc), one chunk for captures.
+    // with config.with_calc), one CapturePiece for captures: one sender's whole frames.
     // False when a non-looping source has ended. Never allocates once warm.
     bool next(SimBatch& out);
     const SimulatorConfig& config() const;
@@ -54,6 +57,8 @@ class Simulator {
     // What Calc sends for an Axis Neuron skeleton: Axis Neuron's own Calc frame (0x88FF).
     void legacy_calc_frame(int avatar, uint64_t tick, LegacyCalcFrame& out) const;
     std::string avatar_name(int avatar) const;
+    // Capture source: damage, boundaries, incomplete frames dropped, read errors so far.
+    const CaptureSourceStats& capture_stats() const;
     // Axis Studio's "back to origin" (remote command ZeroPosition): from the next frame on, the
     // Hips of the avatars called `name` (all when empty) are shifted so that they stand over
     // the origin now, and move on from there.

@@ -20,7 +20,7 @@ enum class SimPacketKind : uint8_t {
 enum class SimSource : uint8_t {
     Procedural, // built-in walk on a circle, 59-bone Axis Studio skeleton
     BvhFile,    // motion rows of an Axis Studio / Axis Neuron .bvh file, looped
-    Capture,    // chunks of a capture file (io/capture_file.h) with their original timing, looped
+    Capture,    // a capture file as CaptureSource plays it (capture_source.h), looped
 };
 
 struct SimulatorConfig {
@@ -37,6 +37,9 @@ struct SimulatorConfig {
     SimSource source = SimSource::Procedural;
     std::string path; // the .bvh or capture file for those sources
     bool loop = true; // restart file sources at their end; false: the simulator ends
+    // Capture source: the timing scale (2 = twice as fast), or every chunk due at once.
+    double capture_speed = 1;
+    bool capture_fast = false;
     uint32_t first_frame_index = 0;
     SimCommandsConfig commands; // how remote-control commands are answered (sim_commands.h)
     // Binary BVH only: generation C frames (2.1.0.4) with a prop in the right hand and foot
