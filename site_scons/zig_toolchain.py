@@ -155,6 +155,12 @@ def apply(env, platform, arch, zig):
         env["SHLIBSUFFIX"] = ".dylib"
         # libSystem holds pthread; zig ships no separate stub for it.
         env["LIBS"] = [lib for lib in env.get("LIBS", []) if str(lib) != "pthread"]
+    if platform == "linux":
+        # zig's shared objects do not call __cxa_finalize when unloaded (no crtbegin): the
+        # destructors of the statically linked libc++ and of our statics, registered with
+        # __cxa_atexit, would then run at exit after Godot unloaded the extension (SIGSEGV at
+        # every exit). The library stays mapped until the process ends (reloadable = false).
+        env.Append(LINKFLAGS=["-Wl,-z,nodelete"])
     # One binary per target, stripped at link time (no strip tool for every format afterwards,
     # and stripping a signed Mach-O would break its signature).
     if "-s" not in [str(f) for f in env["LINKFLAGS"]]:

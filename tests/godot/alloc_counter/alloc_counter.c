@@ -46,10 +46,10 @@ __attribute__((constructor)) static void map_counter(void) {
         }
     }
     close(fd);
-    /* Processes this one starts (a benchmark's viewers) inherit the environment: they would open
-     * the same file with O_TRUNC while it is mapped here (SIGBUS on the next count) and add their
-     * own allocations. They run without the counter. */
-    unsetenv("AXIS_ALLOC_COUNTER");
+    /* Processes this one starts (a benchmark's viewers) inherit the environment: preloaded, they
+     * would open the same file with O_TRUNC while it is mapped here (SIGBUS on the next count)
+     * and add their own allocations. They run without the counter. AXIS_ALLOC_COUNTER stays:
+     * the test reads the file it names. */
     unsetenv("LD_PRELOAD");
 }
 
