@@ -125,8 +125,10 @@ int run_command(int argc, char** argv) {
         operation = "Next";
         return true;
     });
-    args.integer("--timeout", "MS", "the \"no reply\" time in milliseconds (1..3600000)", 1, 3600000,
-                 cfg.command_timeout_ms);
+    args.integer("--timeout", "MS",
+                 "the \"no reply\" time in milliseconds (" + std::to_string(kMinCommandTimeoutMs) + ".." +
+                     std::to_string(kMaxCommandTimeoutMs) + ")",
+                 kMinCommandTimeoutMs, kMaxCommandTimeoutMs, cfg.command_timeout_ms);
     args.port("--udp", "over UDP: receive the replies on this local port (0: any free port)", udp_port, true);
     if (int rc = args.parse(argc, argv); rc >= 0) {
         return rc;

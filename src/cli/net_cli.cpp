@@ -67,9 +67,12 @@ void add_sim_options(ArgParser& args, SimulatorConfig& sim, bool with_kind, bool
     if (with_order) {
         add_order_option(args, "simulated BVH rotation order (default YXZ)", {&sim.rotation_order});
     }
-    args.integer("--rate", "HZ", "simulated frame rate (60, 90, 120, 240; default 60)", 1, 10000,
-                 sim.rate_hz);
-    args.integer("--avatars", "N", "simulated avatars, 1..64 (default 1)", 1, 64, sim.avatar_count);
+    args.integer("--rate", "HZ",
+                 "simulated frame rate, " + std::to_string(kMinSimRateHz) + ".." +
+                     std::to_string(kMaxSimRateHz) + " (Axis Studio: 60, 90, 120, 240; default 60)",
+                 kMinSimRateHz, kMaxSimRateHz, sim.rate_hz);
+    args.integer("--avatars", "N", "simulated avatars, 1.." + std::to_string(kMaxSimAvatars) + " (default 1)",
+                 1, kMaxSimAvatars, sim.avatar_count);
     args.add("--names", "A,B,...", "simulated avatar names", [&sim](const std::string& v, std::string&) {
         sim.avatar_names.clear();
         for (std::string rest = v; !rest.empty();) {

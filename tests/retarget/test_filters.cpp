@@ -202,3 +202,15 @@ TEST_CASE("interpolation buffer: resamples at render time minus the delay") {
     REQUIRE(buf->sample(s, 0.025, out));
     CHECK(out.global_position[0].x == doctest::Approx(0.08f));
 }
+
+TEST_CASE("interpolation buffer: the delay is clamped to 0..kMaxDelaySeconds") {
+    InterpolationBuffer buffer;
+    buffer.set_delay(-1);
+    CHECK(buffer.delay() == 0);
+    buffer.set_delay(10);
+    CHECK(buffer.delay() == InterpolationBuffer::kMaxDelaySeconds);
+    buffer.set_delay(0.025);
+    CHECK(buffer.delay() == 0.025);
+    // kCapacity frames of a 60 Hz stream span the longest delay.
+    CHECK(InterpolationBuffer::kCapacity / 60.0 >= InterpolationBuffer::kMaxDelaySeconds);
+}

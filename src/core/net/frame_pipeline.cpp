@@ -138,9 +138,7 @@ void FramePipeline::reset(const PipelineOptions& options) {
     std::lock_guard<std::mutex> lock(reader_mutex_);
     std::lock_guard<std::mutex> events_lock(event_reader_mutex_);
     options_ = options;
-    if (options_.max_avatars < 1) {
-        options_.max_avatars = 1;
-    }
+    options_.max_avatars = std::clamp(options_.max_avatars, 1, kMaxAvatars);
     slots_.reset(new Slot[size_t(options_.max_avatars)]);
     slot_count_ = 0;
     published_slots_.store(0);

@@ -8,6 +8,7 @@
 #include "core/net/frame_info.h"
 #include "core/net/frame_mailbox.h"
 #include "core/net/posed_frame.h"
+#include "core/net/receiver_config.h"
 #include "core/net/receiver_event.h"
 #include "core/net/record_queue.h"
 #include "core/net/rig_table.h"
@@ -28,7 +29,7 @@ class RelayOutbox;
 }
 
 struct PipelineOptions {
-    int max_avatars = 32;
+    int max_avatars = kMaxAvatars; // 1..kMaxAvatars (receiver_config.h)
     int stale_timeout_ms = 1000;
     size_t record_frames = 0; // 0: no record queue
     size_t event_capacity = 256;

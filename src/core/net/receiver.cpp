@@ -227,7 +227,7 @@ void Receiver::Impl::run_tcp() {
     enum class State { Idle, Connecting, Connected } state = State::Idle;
     Socket sock;
     int64_t retry_at = 0, deadline = 0, last_rx = 0;
-    int backoff = std::max(1, cfg.reconnect_min_ms);
+    int backoff = cfg.reconnect_min_ms; // clamp_to_limits: 1..reconnect_max_ms
     const std::string target = (cfg.host.find(':') != std::string::npos ? "[" + cfg.host + "]" : cfg.host) +
                                ":" + std::to_string(cfg.port);
 
@@ -240,13 +240,13 @@ void Receiver::Impl::run_tcp() {
             pipeline.count_disconnect();
             pipeline.post_event(ReceiverEventType::Disconnected, why, now);
             last_error.clear();
-            backoff = std::max(1, cfg.reconnect_min_ms);
+            backoff = cfg.reconnect_min_ms;
         } else {
             report_error(why, now);
         }
         state = State::Idle;
         retry_at = now + int64_t(backoff) * kMs;
-        backoff = std::min(backoff * 2, std::max(cfg.reconnect_min_ms, cfg.reconnect_max_ms));
+        backoff = std::min(backoff * 2, cfg.reconnect_max_ms);
     };
     auto on_connected = [&](int64_t now) {
         state = State::Connected;
@@ -260,7 +260,7 @@ void Receiver::Impl::run_tcp() {
         pipeline.count_connect();
         pipeline.post_event(ReceiverEventType::Connected, target, now);
         last_error.clear();
-        backoff = std::max(1, cfg.reconnect_min_ms);
+        backoff = cfg.reconnect_min_ms;
     };
 
     while (!stop_requested.load(std::memory_order_acquire)) {
@@ -505,6 +505,7 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
         d.thread.join();
     }
     d.cfg = config;
+    clamp_to_limits(d.cfg);
     d.stop_requested.store(false);
     d.connected.store(false);
     d.bound_port.store(0);
@@ -514,8 +515,8 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
     }
     d.wake.drain();
     PipelineOptions po;
-    po.max_avatars = std::max(1, config.max_avatars);
-    po.stale_timeout_ms = std::max(1, config.stale_timeout_ms);
+    po.max_avatars = d.cfg.max_avatars;
+    po.stale_timeout_ms = d.cfg.stale_timeout_ms;
     po.record_frames = config.enable_record_queue ? size_t(std::max(1, config.record_queue_capacity)) : 0;
     po.event_capacity = size_t(std::max(8, config.event_queue_capacity));
     po.rigs = config.rigs;
@@ -530,7 +531,7 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
     d.stream_framer.reset();
     d.stream_framer.set_remote_sink(&RemoteChannel::sink, &d.remote);
     d.remote.reset();
-    d.remote.set_timeout_ms(config.command_timeout_ms);
+    d.remote.set_timeout_ms(d.cfg.command_timeout_ms);
     d.command_out.clear();
     d.command_out_sent = 0;
     d.command_to = Endpoint{};

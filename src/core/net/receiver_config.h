@@ -15,6 +15,26 @@ namespace relay {
 class RelayOutbox;
 }
 
+// The bounds of a receiver's settings, each set here once: the core clamps to them
+// (clamp_to_limits), the Godot properties clamp to them and hint them in the inspector, the CLI
+// refuses values beyond them, and the docs quote them.
+//
+// Avatars a receiver holds at once: the default and the ceiling of max_avatars. As many as a
+// stage relays (relay::kMaxAvatars); a slot is about 40 KB, allocated at start().
+constexpr int kMaxAvatars = 64;
+// An avatar is lost after 50 ms to 1 h without frames (stale_timeout_ms).
+constexpr int kMinStaleTimeoutMs = 50;
+constexpr int kMaxStaleTimeoutMs = 3600 * 1000;
+// The longest wait between two connection attempts (reconnect_max_ms): 20 ms to 10 s.
+constexpr int kMinReconnectMs = 20;
+constexpr int kMaxReconnectMs = 10 * 1000;
+// The remote-control "no reply" time (command_timeout_ms): 50 ms (a LAN round trip with room to
+// spare) to 1 h. Every reply restarts it, so a long calibration needs no long timeout.
+constexpr int kMinCommandTimeoutMs = 50;
+constexpr int kMaxCommandTimeoutMs = 3600 * 1000;
+
+static_assert(kMaxSimAvatars <= kMaxAvatars, "a receiver holds every avatar its simulator sends");
+
 enum class Transport : uint8_t {
     Tcp,       // connect to Axis Studio's BVH / Calc broadcast server (host:port)
     Udp,       // bind host:port locally and take datagrams from any sender
@@ -31,14 +51,14 @@ struct ReceiverConfig {
     uint16_t port = 7001;
 
     int connect_timeout_ms = 1000;
-    int reconnect_min_ms = 20;        // first retry delay after a failure; doubles per failure...
-    int reconnect_max_ms = 250;       // ...up to this, so a restarted server is back well within 1 s
-    int inactivity_timeout_ms = 3000; // TCP: no byte for this long = half-open, reconnect (0: off)
-    int stale_timeout_ms = 1000;      // an avatar without frames for this long is lost
+    int reconnect_min_ms = kMinReconnectMs; // first retry delay after a failure; doubles per failure...
+    int reconnect_max_ms = 250;             // ...up to this, so a restarted server is back well within 1 s
+    int inactivity_timeout_ms = 3000;       // TCP: no byte for this long = half-open, reconnect (0: off)
+    int stale_timeout_ms = 1000;            // an avatar without frames for this long is lost
 
     // Slots allocated at start(). A new avatar with every slot taken reuses the slot of one lost or
     // silent for 100 ms; if every avatar is streaming, its frames are counted and dropped.
-    int max_avatars = 32;
+    int max_avatars = kMaxAvatars;
     bool enable_record_queue = false; // lossless queue of every frame, for recorders
     // Frames the record queue has room for at start; it grows to hold kRecordWindowSeconds of the
     // stream (core/net/record_window.h) for a reader that stalls.
@@ -68,5 +88,8 @@ struct ReceiverConfig {
     // Any transport: every BVH frame is also turned into a pose packet here, for a stage to send on.
     std::shared_ptr<relay::RelayOutbox> relay_out;
 };
+
+// Brings every setting above with a bound into it (Receiver::start does this to its copy).
+void clamp_to_limits(ReceiverConfig& config);
 
 } // namespace axis

@@ -15,8 +15,14 @@ namespace axis {
 class InterpolationBuffer {
   public:
     static constexpr int kCapacity = 32;
+    // The longest delay, the one home of that bound: kCapacity frames of a 60 Hz stream (0.53 s).
+    // A longer one would show the oldest frame held instead of the pose that long ago.
+    static constexpr double kMaxDelaySeconds = 0.5;
 
-    void set_delay(double delay_s) { delay_ = delay_s; }
+    // Clamped to 0..kMaxDelaySeconds.
+    void set_delay(double delay_s) {
+        delay_ = delay_s < 0 ? 0 : delay_s > kMaxDelaySeconds ? kMaxDelaySeconds : delay_s;
+    }
     double delay() const { return delay_; }
     void clear() { count_ = 0; }
     int size() const { return count_; }

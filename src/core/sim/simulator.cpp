@@ -337,15 +337,16 @@ bool Simulator::open(const SimulatorConfig& config, std::string* error) {
     Impl& d = *impl_;
     d.cfg = config;
     d.tick = 0;
-    if (config.rate_hz <= 0 || config.rate_hz > 10000) {
+    if (config.rate_hz < kMinSimRateHz || config.rate_hz > kMaxSimRateHz) {
         if (error) {
-            *error = "simulator rate must be between 1 and 10000 Hz";
+            *error = "simulator rate must be between " + std::to_string(kMinSimRateHz) + " and " +
+                     std::to_string(kMaxSimRateHz) + " Hz";
         }
         return false;
     }
-    if (config.avatar_count < 1 || config.avatar_count > 64) {
+    if (config.avatar_count < 1 || config.avatar_count > kMaxSimAvatars) {
         if (error) {
-            *error = "simulator avatar count must be between 1 and 64";
+            *error = "simulator avatar count must be between 1 and " + std::to_string(kMaxSimAvatars);
         }
         return false;
     }

@@ -10,6 +10,15 @@
 
 namespace axis {
 
+// The bounds of rate_hz and avatar_count, set here once: Simulator::open refuses values beyond
+// them, and the Godot receiver's simulator_* properties and the CLI's --rate / --avatars use them.
+// 1000 Hz is four times Axis Studio's fastest broadcast (240 Hz): room for stress tests, while a
+// rate no hardware sends would only fill a stalled reader's record window (5 s) faster. 64
+// avatars are as many as a receiver holds (kMaxAvatars, receiver_config.h).
+constexpr int kMinSimRateHz = 1;
+constexpr int kMaxSimRateHz = 1000;
+constexpr int kMaxSimAvatars = 64;
+
 enum class SimPacketKind : uint8_t {
     BvhB,   // binary BVH, header generation B, version 1.1.0.1 (Axis Studio)
     BvhA,   // binary BVH, header generation A, version 1.0.0.3 (old Axis Neuron)
@@ -28,8 +37,8 @@ struct SimulatorConfig {
     // Also send a Calc frame after each avatar's BVH frame, as Axis Studio does with both
     // broadcasts on one connection. Ignored when `kind` is Calc already.
     bool with_calc = false;
-    int rate_hz = 60; // 60, 90, 120 or 240 (any positive rate works)
-    int avatar_count = 1;
+    int rate_hz = 60;     // Axis Studio: 60, 90, 120 or 240 (kMinSimRateHz..kMaxSimRateHz works)
+    int avatar_count = 1; // 1..kMaxSimAvatars
     std::vector<std::string> avatar_names; // missing names default to "chr00", "chr01", ...
     RotationOrder rotation_order = kDefaultRotationOrder;
     bool with_disp = true;
