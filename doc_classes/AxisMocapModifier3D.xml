@@ -46,7 +46,7 @@
 	</methods>
 	<members>
 		<member name="avatar_index" type="int" setter="set_avatar_index" getter="get_avatar_index" default="0">
-			The avatar to follow, by its index in the stream. Ignored while [member avatar_name] is set.
+			The avatar to follow, by its index in the stream (Axis Studio numbers its performers 0, 1, 2 ...). The inspector lists 0 to 63, as many avatars as a receiver holds at once; a script may set a greater index, and a negative one is clamped to 0. Ignored while [member avatar_name] is set.
 		</member>
 		<member name="avatar_name" type="String" setter="set_avatar_name" getter="get_avatar_name" default="&quot;&quot;">
 			When not empty, follow the avatar with this name instead of [member avatar_index].

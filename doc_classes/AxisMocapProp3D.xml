@@ -19,7 +19,7 @@
 	</methods>
 	<members>
 		<member name="avatar" type="int" setter="set_avatar" getter="get_avatar" default="0">
-			The avatar index the rigid body belongs to (rigid bodies are per avatar).
+			The avatar index the rigid body belongs to (rigid bodies are per avatar). The same range as [member AxisMocapModifier3D.avatar_index].
 		</member>
 		<member name="receiver" type="NodePath" setter="set_receiver" getter="get_receiver" default="NodePath(&quot;&quot;)">
 			Path (relative to this node) of the [AxisMocapReceiver] to read the rigid body from.

@@ -238,7 +238,7 @@
 			UDP only: the port of Axis Studio for remote-control commands (see [member command_host]).
 		</member>
 		<member name="command_timeout" type="float" setter="set_command_timeout" getter="get_command_timeout" default="3.0">
-			A remote-control request that hears nothing for this long (since it was sent or since its last reply) reports stage [code]"no_reply"[/code].
+			A remote-control request that hears nothing for this long (since it was sent or since its last reply) reports stage [code]"no_reply"[/code]. From 0.05 s to 3600 s; values beyond are clamped.
 		</member>
 		<member name="emit_calc_frames" type="bool" setter="set_emit_calc_frames" getter="get_emit_calc_frames" default="false">
 			Emit [signal calc_frame_received] when a new calculation frame has arrived (checked once per process frame, so at most one signal per avatar and process frame, however many frames arrived; see the signal).
@@ -259,7 +259,7 @@
 			If [code]true[/code], this receiver is a stage: while the tree's [SceneMultiplayer] is a server, every performer is sent to every connected peer, one pose packet per stream frame (300 bytes for 59 joints: the hips position in 0.1 mm steps and every rotation within 0.04°, docs/protocol.md §8) with [method SceneMultiplayer.send_bytes] on an unreliable-ordered channel, and the roster (names, skeleton, bone offsets, rate) reliably whenever it changes and to every peer that connects. The packets are encoded on the network thread; the main thread only sends them. Viewers set [member transport] to [constant TRANSPORT_MULTIPLAYER]. Changing it while running restarts.
 		</member>
 		<member name="reconnect_interval" type="float" setter="set_reconnect_interval" getter="get_reconnect_interval" default="0.5">
-			Longest wait in seconds between two connection attempts; retries start faster and back off up to this.
+			Longest wait in seconds between two connection attempts; retries start faster and back off up to this. From 0.02 s to 10 s; values beyond are clamped.
 		</member>
 		<member name="rotation_order" type="int" setter="set_rotation_order" getter="get_rotation_order" enum="AxisMocapReceiver.RotationOrder" default="2">
 			The channel order of the Euler angles in the stream, as set in Axis Studio's broadcast settings (YXZ by default).
@@ -268,7 +268,7 @@
 			Stream the built-in simulator (a procedural walk, binary BVH with displacement) in-process instead of connecting. Changing it while running restarts.
 		</member>
 		<member name="simulator_avatars" type="int" setter="set_simulator_avatars" getter="get_simulator_avatars" default="1">
-			Number of avatars the simulator sends, named [code]chr00[/code], [code]chr01[/code], ...
+			Number of avatars the simulator sends, named [code]chr00[/code], [code]chr01[/code], ..., with the indices 0, 1, ... From 1 to 64, as many as a receiver holds at once; values beyond are clamped.
 		</member>
 		<member name="simulator_packets" type="int" setter="set_simulator_packets" getter="get_simulator_packets" enum="AxisMocapReceiver.SimulatorPackets" default="0">
 			What the simulator sends: binary BVH (the default), BVH string frames, calculation ("Calc") frames, or binary BVH and Calc together (one of each per avatar and frame, as Axis Studio sends with both broadcasts on one connection). With Calc only, [method get_calc_frame] and [signal calc_frame_received] have data but there is no BVH pose for modifiers. Changing it while simulating restarts.
@@ -277,13 +277,13 @@
 			The simulator sends generation C frames (version 2.1.0.4) with a stick in the right hand as rigid body 1 and foot grounding.
 		</member>
 		<member name="simulator_rate" type="int" setter="set_simulator_rate" getter="get_simulator_rate" default="60">
-			Frames per second the simulator sends.
+			Frames per second the simulator sends, from 1 to 1000 (Axis Studio sends 60, 90, 120 or 240); values beyond are clamped.
 		</member>
 		<member name="skeleton_kind" type="int" setter="set_skeleton_kind" getter="get_skeleton_kind" enum="AxisMocapReceiver.SkeletonKind" default="0">
 			Which 59-joint skeleton the source streams: Axis Studio, or the legacy Axis Neuron one.
 		</member>
 		<member name="stale_timeout" type="float" setter="set_stale_timeout" getter="get_stale_timeout" default="1.0">
-			Seconds without a frame after which an avatar is reported lost ([signal avatar_lost]).
+			Seconds without a frame after which an avatar is reported lost ([signal avatar_lost]). From 0.05 s to 3600 s; values beyond are clamped.
 		</member>
 		<member name="xr_tracker_prefix" type="String" setter="set_xr_tracker_prefix" getter="get_xr_tracker_prefix" default="&quot;/axis&quot;">
 			Start of the XR tracker names: the body tracker of avatar [code]chr00[/code] is [code]&lt;prefix&gt;/chr00[/code], its hands [code]&lt;prefix&gt;/chr00/left_hand[/code] and [code]&lt;prefix&gt;/chr00/right_hand[/code] (an avatar without a name is [code]avatar&lt;index&gt;[/code]). When another tracker already has the name, for example the same performer through a second receiver, [code]_2[/code], [code]_3[/code], ... is appended, so names never collide; give each receiver its own prefix to make the names predictable. [method get_xr_tracker_name] returns the name in use.

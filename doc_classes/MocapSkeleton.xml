@@ -143,7 +143,7 @@
 			An extra factor on the Hips translation away from the reference position, after [member hips_mode] (for example to exaggerate or damp travel). Root motion ([member root_motion]) is scaled with it.
 		</member>
 		<member name="interpolation_delay" type="float" setter="set_interpolation_delay" getter="get_interpolation_delay" default="0.0">
-			Seconds of deliberate delay used to interpolate between received frames, so that 60 Hz mocap looks smooth at higher frame rates. 0 shows the newest frame as it is. A little above one frame interval plus the network jitter (about 0.025 s at 60 Hz) works well.
+			Seconds of deliberate delay used to interpolate between received frames, so that 60 Hz mocap looks smooth at higher frame rates. 0 shows the newest frame as it is. A little above one frame interval plus the network jitter (about 0.025 s at 60 Hz) works well. At most 0.5 s (the frames a modifier holds, 32, span 0.53 s at 60 Hz); longer values are clamped.
 		</member>
 		<member name="lock_horizontal" type="bool" setter="set_lock_horizontal" getter="get_lock_horizontal" default="false">
 			Drop the horizontal (X and Z) part of the Hips translation: the rig walks on the spot.

@@ -369,7 +369,7 @@ void AxisMocapModifier3D::_bind_methods() {
                       is_retargeted_on_receive_thread, get_process_time_usec, get_configuration_warnings);
 
     AXIS_BIND_PROPERTY_NODE_PATH(receiver, "path", "AxisMocapReceiver");
-    AXIS_BIND_PROPERTY_RANGE(INT, avatar_index, "index", "0,31");
+    AXIS_BIND_PROPERTY_RANGE(INT, avatar_index, "index", AxisMocapReceiver::avatar_index_hint());
     AXIS_BIND_PROPERTY(STRING, avatar_name, "name");
     AXIS_BIND_PROPERTY(OBJECT, mocap_skeleton, "mocap_skeleton", PROPERTY_HINT_RESOURCE_TYPE,
                        "MocapSkeleton");

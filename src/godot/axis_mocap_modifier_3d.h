@@ -14,6 +14,7 @@
 #include <godot_cpp/classes/skeleton_modifier3d.hpp>
 #include <godot_cpp/variant/node_path.hpp>
 
+#include <algorithm>
 #include <array>
 
 namespace godot {
@@ -24,7 +25,7 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
   public:
     void set_receiver(const NodePath& p_path);
     NodePath get_receiver() const { return receiver_path; }
-    void set_avatar_index(int p_index) { avatar_index = p_index; }
+    void set_avatar_index(int p_index) { avatar_index = std::max(0, p_index); }
     int get_avatar_index() const { return avatar_index; }
     void set_avatar_name(const String& p_name) { avatar_name = p_name; }
     String get_avatar_name() const { return avatar_name; }

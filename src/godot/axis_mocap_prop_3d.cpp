@@ -59,6 +59,6 @@ PackedStringArray AxisMocapProp3D::_get_configuration_warnings() const {
 void AxisMocapProp3D::_bind_methods() {
     AXIS_BIND_METHOD(is_tracking);
     AXIS_BIND_PROPERTY_NODE_PATH(receiver, "path", "AxisMocapReceiver");
-    AXIS_BIND_PROPERTY_RANGE(INT, avatar, "avatar", "0,63");
+    AXIS_BIND_PROPERTY_RANGE(INT, avatar, "avatar", AxisMocapReceiver::avatar_index_hint());
     AXIS_BIND_PROPERTY(INT, rigid_body_id, "id");
 }

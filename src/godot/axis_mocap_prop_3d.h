@@ -6,6 +6,8 @@
 #include <godot_cpp/variant/node_path.hpp>
 #include <godot_cpp/variant/packed_string_array.hpp>
 
+#include <algorithm>
+
 namespace godot {
 
 class AxisMocapReceiver;
@@ -16,7 +18,7 @@ class AxisMocapProp3D : public Node3D {
   public:
     void set_receiver(const NodePath& p_path);
     NodePath get_receiver() const { return receiver_path; }
-    void set_avatar(int p_avatar) { avatar = p_avatar; }
+    void set_avatar(int p_avatar) { avatar = std::max(0, p_avatar); }
     int get_avatar() const { return avatar; }
     void set_rigid_body_id(int p_id) { rigid_body_id = p_id; }
     int get_rigid_body_id() const { return rigid_body_id; }

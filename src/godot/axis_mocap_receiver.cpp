@@ -17,6 +17,7 @@
 #include <string>
 
 using namespace godot;
+using axis_godot::range_hint;
 using axis_godot::to_godot;
 
 namespace {
@@ -72,11 +73,14 @@ void AxisMocapReceiver::set_transport(Transport p_transport) {
 }
 
 void AxisMocapReceiver::set_reconnect_interval(double p_seconds) {
-    reconnect_interval = std::max(0.02, p_seconds); // read by the next start()
+    // Read by the next start().
+    reconnect_interval =
+        std::clamp(p_seconds, axis::kMinReconnectMs / 1000.0, axis::kMaxReconnectMs / 1000.0);
 }
 
 void AxisMocapReceiver::set_stale_timeout(double p_seconds) {
-    stale_timeout = std::max(0.05, p_seconds);
+    stale_timeout =
+        std::clamp(p_seconds, axis::kMinStaleTimeoutMs / 1000.0, axis::kMaxStaleTimeoutMs / 1000.0);
 }
 
 void AxisMocapReceiver::set_rotation_order(RotationOrder p_order) {
@@ -138,11 +142,13 @@ void AxisMocapReceiver::simulator_setting_changed(bool p_changed) {
 }
 
 void AxisMocapReceiver::set_simulator_avatars(int p_count) {
-    simulator_setting_changed(axis_godot::assign_changed(simulator_avatars, std::clamp(p_count, 1, 32)));
+    simulator_setting_changed(
+        axis_godot::assign_changed(simulator_avatars, std::clamp(p_count, 1, axis::kMaxSimAvatars)));
 }
 
 void AxisMocapReceiver::set_simulator_rate(int p_rate) {
-    simulator_setting_changed(axis_godot::assign_changed(simulator_rate, std::clamp(p_rate, 1, 1000)));
+    simulator_setting_changed(axis_godot::assign_changed(
+        simulator_rate, std::clamp(p_rate, axis::kMinSimRateHz, axis::kMaxSimRateHz)));
 }
 
 void AxisMocapReceiver::set_simulator_packets(SimulatorPackets p_packets) {
@@ -160,9 +166,7 @@ bool AxisMocapReceiver::start() {
                                                       : axis::Transport::Tcp;
     config.host = axis_godot::to_std(host);
     config.port = uint16_t(port);
-    const int interval_ms = int(std::lround(reconnect_interval * 1000.0));
-    config.reconnect_max_ms = std::max(20, interval_ms);
-    config.reconnect_min_ms = std::min(config.reconnect_min_ms, config.reconnect_max_ms);
+    config.reconnect_max_ms = int(std::lround(reconnect_interval * 1000.0)); // the core clamps the rest
     config.stale_timeout_ms = int(std::lround(stale_timeout * 1000.0));
     config.sim.avatar_count = simulator_avatars;
     config.sim.rate_hz = simulator_rate;
@@ -293,6 +297,10 @@ void AxisMocapReceiver::drain_events() {
             break;
         }
     }
+}
+
+String AxisMocapReceiver::avatar_index_hint() {
+    return range_hint(0, axis::kMaxAvatars - 1, "1,or_greater");
 }
 
 int64_t AxisMocapReceiver::resolve_avatar(int p_index, const String& p_name) const {
@@ -460,14 +468,19 @@ void AxisMocapReceiver::_bind_methods() {
     AXIS_BIND_PROPERTY_RANGE(INT, port, "port", "0,65535");
     AXIS_BIND_PROPERTY_ENUM(transport, "transport", "TCP,UDP,Multiplayer");
     AXIS_BIND_PROPERTY(BOOL, autostart, "enabled");
-    AXIS_BIND_PROPERTY_RANGE(FLOAT, reconnect_interval, "seconds", "0.02,10,0.01,suffix:s");
-    AXIS_BIND_PROPERTY_RANGE(FLOAT, stale_timeout, "seconds", "0.05,30,0.01,suffix:s");
+    AXIS_BIND_PROPERTY_RANGE(
+        FLOAT, reconnect_interval, "seconds",
+        range_hint(axis::kMinReconnectMs / 1000.0, axis::kMaxReconnectMs / 1000.0, "0.01,suffix:s"));
+    AXIS_BIND_PROPERTY_RANGE(
+        FLOAT, stale_timeout, "seconds",
+        range_hint(axis::kMinStaleTimeoutMs / 1000.0, axis::kMaxStaleTimeoutMs / 1000.0, "0.01,suffix:s"));
     AXIS_BIND_PROPERTY_ENUM(rotation_order, "order", "XYZ,XZY,YXZ,YZX,ZXY,ZYX");
     AXIS_BIND_PROPERTY_ENUM(skeleton_kind, "kind", "Axis Studio,Axis Neuron (legacy)");
     ADD_GROUP("Simulator", "");
     AXIS_BIND_PROPERTY(BOOL, simulate, "enabled");
-    AXIS_BIND_PROPERTY_RANGE(INT, simulator_avatars, "count", "1,32");
-    AXIS_BIND_PROPERTY_RANGE(INT, simulator_rate, "rate", "1,240,1,suffix:Hz");
+    AXIS_BIND_PROPERTY_RANGE(INT, simulator_avatars, "count", range_hint(1, axis::kMaxSimAvatars));
+    AXIS_BIND_PROPERTY_RANGE(INT, simulator_rate, "rate",
+                             range_hint(axis::kMinSimRateHz, axis::kMaxSimRateHz, "1,suffix:Hz"));
     AXIS_BIND_PROPERTY_ENUM(simulator_packets, "packets", "Binary BVH,BVH string,Calc,Binary BVH + Calc");
     ADD_GROUP("", "");
     AXIS_BIND_PROPERTY(BOOL, emit_calc_frames, "enabled");

@@ -12,6 +12,7 @@
 #include "core/retarget/source_pose.h"
 #include "core/retarget/source_skeleton.h"
 
+#include <algorithm>
 #include <godot_cpp/classes/node.hpp>
 #include <godot_cpp/variant/dictionary.hpp>
 #include <godot_cpp/variant/packed_byte_array.hpp>
@@ -120,9 +121,12 @@ class AxisMocapReceiver : public Node {
     // that command_replied reports; p_avatar is an avatar index (int), a name, or "" for all.
     void set_command_host(const String& p_host) { command_host = p_host; }
     String get_command_host() const { return command_host; }
-    void set_command_port(int p_port) { command_port = p_port; }
+    void set_command_port(int p_port) { command_port = std::clamp(p_port, 0, 65535); }
     int get_command_port() const { return command_port; }
-    void set_command_timeout(double p_seconds) { command_timeout = p_seconds; }
+    void set_command_timeout(double p_seconds) {
+        command_timeout =
+            std::clamp(p_seconds, axis::kMinCommandTimeoutMs / 1000.0, axis::kMaxCommandTimeoutMs / 1000.0);
+    }
     double get_command_timeout() const { return command_timeout; }
     int64_t zero_position(const Variant& p_avatar);
     int64_t calibrate(const Variant& p_avatar, bool p_manual);
@@ -147,6 +151,9 @@ class AxisMocapReceiver : public Node {
     const axis::SourceSkeleton& source_skeleton() const { return feed.skeleton(); }
     // Avatar index for a name ("" = p_index), or -1 when no avatar has that name.
     int64_t resolve_avatar(int p_index, const String& p_name) const;
+    // The inspector range of an avatar index (the modifier's, the prop's): the first kMaxAvatars
+    // (as many avatars as a receiver holds), or greater, as a stream's indices need not start at 0.
+    static String avatar_index_hint();
     // Bumps whenever the source skeleton (kind or rotation order) changes.
     uint64_t get_source_revision() const { return feed.revision(); }
     // The newest BVH frame of an avatar decoded onto the source skeleton, shared by every consumer

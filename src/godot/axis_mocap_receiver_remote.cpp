@@ -12,12 +12,13 @@
 #include <godot_cpp/core/class_db.hpp>
 
 using namespace godot;
+using axis_godot::range_hint;
 using axis_godot::to_godot;
 
 void AxisMocapReceiver::apply_remote_config(axis::ReceiverConfig& r_config) const {
     r_config.command_host = axis_godot::to_std(command_host);
-    r_config.command_port = uint16_t(std::clamp(command_port, 0, 65535));
-    r_config.command_timeout_ms = int(std::clamp(std::lround(command_timeout * 1000.0), 1L, 3600000L));
+    r_config.command_port = uint16_t(command_port);
+    r_config.command_timeout_ms = int(std::lround(command_timeout * 1000.0)); // the core clamps it
     // The in-process simulator records its takes under user:// rather than the working folder.
     r_config.sim.prop = simulator_prop;
     if (r_config.transport == axis::Transport::Simulated) {
@@ -138,7 +139,9 @@ void AxisMocapReceiver::bind_remote_methods() {
     ADD_GROUP("Remote Control", "command_");
     AXIS_BIND_PROPERTY(STRING, command_host, "host");
     AXIS_BIND_PROPERTY_RANGE(INT, command_port, "port", "0,65535");
-    AXIS_BIND_PROPERTY_RANGE(FLOAT, command_timeout, "seconds", "0.05,600,0.01,suffix:s");
+    AXIS_BIND_PROPERTY_RANGE(FLOAT, command_timeout, "seconds",
+                             range_hint(axis::kMinCommandTimeoutMs / 1000.0,
+                                        axis::kMaxCommandTimeoutMs / 1000.0, "0.01,suffix:s"));
     ADD_GROUP("", "");
 
     AXIS_ADD_SIGNAL(command_replied, AXIS_ARG(INT, "id"), AXIS_ARG(STRING, "command"),

@@ -588,8 +588,8 @@ void AxisMocapRecorder::_bind_methods() {
     AXIS_BIND_PROPERTY(STRING, library_path, "path", PROPERTY_HINT_SAVE_FILE, "*.res,*.tres");
     AXIS_BIND_PROPERTY(STRING, library_name, "name");
     AXIS_BIND_PROPERTY(STRING, take_name, "name");
-    AXIS_BIND_PROPERTY_RANGE(FLOAT, rotation_tolerance_deg, "degrees", "0,5,0.001,degrees");
-    AXIS_BIND_PROPERTY_RANGE(FLOAT, position_tolerance_m, "metres", "0,0.05,0.0001,suffix:m");
+    AXIS_BIND_PROPERTY_RANGE(FLOAT, rotation_tolerance_deg, "degrees", "0,5,0.001,or_greater,degrees");
+    AXIS_BIND_PROPERTY_RANGE(FLOAT, position_tolerance_m, "metres", "0,0.05,0.0001,or_greater,suffix:m");
     AXIS_BIND_PROPERTY(BOOL, export_bvh, "enabled");
     AXIS_BIND_PROPERTY(BOOL, bvh_on_rig, "enabled");
 

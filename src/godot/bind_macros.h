@@ -43,7 +43,16 @@
                                    ::godot::PropertyInfo(::godot::Variant::m_type, #m_name, ##__VA_ARGS__),  \
                                    "set_" #m_name, "get_" #m_name)
 
-// A property with a range hint ("min,max[,step][,or_greater][,suffix:...]").
+namespace axis_godot {
+// The hint string of a range property, "min,max[,rest]" (rest: step, or_greater, suffix:...),
+// built from the core's constants for the bounds, so the inspector offers what the setter keeps.
+inline godot::String range_hint(double p_min, double p_max, const char* p_rest = "") {
+    const godot::String hint = godot::String::num(p_min) + godot::String(",") + godot::String::num(p_max);
+    return *p_rest ? hint + godot::String(",") + godot::String(p_rest) : hint;
+}
+} // namespace axis_godot
+
+// A property with a range hint ("min,max[,step][,or_greater][,suffix:...]", see range_hint).
 #define AXIS_BIND_PROPERTY_RANGE(m_type, m_name, m_arg, m_range)                                             \
     AXIS_BIND_PROPERTY(m_type, m_name, m_arg, ::godot::PROPERTY_HINT_RANGE, m_range)
 

@@ -371,7 +371,7 @@ void MocapSkeleton::_bind_methods() {
     AXIS_BIND_PROPERTY(BOOL, lock_horizontal, "enabled");
     AXIS_BIND_PROPERTY(BOOL, lock_vertical, "enabled");
     AXIS_BIND_PROPERTY_RANGE(FLOAT, floor_offset, "metres", "-2,2,0.001,or_less,or_greater,suffix:m");
-    AXIS_BIND_PROPERTY_RANGE(FLOAT, facing_yaw, "degrees", "-180,180,0.1,degrees");
+    AXIS_BIND_PROPERTY_RANGE(FLOAT, facing_yaw, "degrees", "-180,180,0.1,or_less,or_greater,degrees");
     AXIS_BIND_PROPERTY_ENUM(rig_frame, "frame", "Auto,Rest Pose,Model Root,Skeleton Space");
     AXIS_BIND_PROPERTY_ENUM(reference_pose, "pose", "Auto,Rest,Automatic T-Pose,Calibrated");
     AXIS_BIND_PROPERTY(BOOL, root_motion, "enabled");
@@ -382,9 +382,11 @@ void MocapSkeleton::_bind_methods() {
     AXIS_BIND_PROPERTY(BOOL, enable_right_hand, "enabled");
     ADD_GROUP("Smoothing", "");
     AXIS_BIND_PROPERTY(BOOL, filter_enabled, "enabled");
-    AXIS_BIND_PROPERTY_RANGE(FLOAT, filter_min_cutoff, "hz", "0.001,30,0.001,suffix:Hz");
+    AXIS_BIND_PROPERTY_RANGE(FLOAT, filter_min_cutoff, "hz", "0.001,30,0.001,or_greater,suffix:Hz");
     AXIS_BIND_PROPERTY_RANGE(FLOAT, filter_beta, "beta", "0,10,0.001,or_greater");
-    AXIS_BIND_PROPERTY_RANGE(FLOAT, interpolation_delay, "seconds", "0,0.5,0.001,suffix:s");
+    AXIS_BIND_PROPERTY_RANGE(
+        FLOAT, interpolation_delay, "seconds",
+        axis_godot::range_hint(0, axis::InterpolationBuffer::kMaxDelaySeconds, "0.001,suffix:s"));
     ADD_GROUP("", "");
     // Stored, not shown: an opaque float layout (core/retarget/calibration.h), edited by Calibrate.
     AXIS_BIND_STORED_PROPERTY(PACKED_FLOAT32_ARRAY, calibration, "data");

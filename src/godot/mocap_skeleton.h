@@ -5,6 +5,7 @@
 #include "assign_changed.h"
 #include "axis_mocap_receiver.h"
 #include "core/retarget/bone_mapping.h"
+#include "core/retarget/interpolation_buffer.h"
 #include "core/retarget/mapping_validation.h"
 #include "core/retarget/retargeter.h"
 
@@ -39,7 +40,7 @@ class MocapSkeleton : public Resource {
     Dictionary get_bone_map() const { return bone_map; }
     void set_hips_mode(HipsMode p_mode) { set_setting(hips_mode, p_mode); }
     HipsMode get_hips_mode() const { return hips_mode; }
-    void set_hips_scale(double p_scale) { set_setting(hips_scale, p_scale); }
+    void set_hips_scale(double p_scale) { set_setting(hips_scale, std::max(0.0, p_scale)); }
     double get_hips_scale() const { return hips_scale; }
     void set_lock_horizontal(bool p_lock) { set_setting(lock_horizontal, p_lock); }
     bool get_lock_horizontal() const { return lock_horizontal; }
@@ -70,7 +71,8 @@ class MocapSkeleton : public Resource {
     void set_filter_beta(double p_beta) { set_setting(filter_beta, std::max(0.0, p_beta)); }
     double get_filter_beta() const { return filter_beta; }
     void set_interpolation_delay(double p_seconds) {
-        set_setting(interpolation_delay, std::max(0.0, p_seconds));
+        set_setting(interpolation_delay,
+                    std::clamp(p_seconds, 0.0, axis::InterpolationBuffer::kMaxDelaySeconds));
     }
     double get_interpolation_delay() const { return interpolation_delay; }
     void set_calibration(const PackedFloat32Array& p_data) { set_setting(calibration, p_data); }

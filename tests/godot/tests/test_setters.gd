@@ -109,3 +109,49 @@ func test_receiver_set_to_itself_does_not_restart() -> void:
 	receiver.simulator_rate += 1
 	check(await wait_until(func(): return connected.size() == 2), "a real change restarts the simulator")
 	check_eq(disconnected.size(), 1, "the restart disconnected once")
+
+
+## What the inspector's range hint of `cls.name` says: {min, max, or_less, or_greater}.
+func range_of(cls: String, name: String) -> Dictionary:
+	for p in ClassDB.class_get_property_list(cls, true):
+		if p["name"] == name and p["hint"] == PROPERTY_HINT_RANGE:
+			var parts: PackedStringArray = p["hint_string"].split(",")
+			return {"min": float(parts[0]), "max": float(parts[1]), "or_less": "or_less" in parts,
+				"or_greater": "or_greater" in parts, "type": p["type"]}
+	return {}
+
+
+## Every range property of every class of the extension keeps what its hint offers: set below
+## the minimum (above the maximum) it reads back the minimum (maximum), unless the hint says
+## or_less (or_greater), when it keeps the value. So the inspector and a script see one limit.
+func test_range_hints_are_what_the_setters_clamp_to() -> void:
+	var classes := ["AxisMocapReceiver", "AxisMocapModifier3D", "AxisMocapProp3D", "MocapSkeleton",
+		"AxisMocapRecorder", "AxisMocapCalcCsv"]
+	var checked := 0
+	for cls in classes:
+		var object: Object = ClassDB.instantiate(cls)
+		for name in own_properties(cls):
+			var r := range_of(cls, name)
+			if r.is_empty():
+				continue
+			checked += 1
+			var is_int: bool = r["type"] == TYPE_INT
+			var margin := 1000.0
+			var below: float = r["min"] - margin
+			var above: float = r["max"] + margin
+			object.set(name, int(below) if is_int else below)
+			check_near(float(object.get(name)), below if r["or_less"] else r["min"], 1e-9,
+				"%s.%s set to %s (hint %s..%s)" % [cls, name, below, r["min"], r["max"]])
+			object.set(name, int(above) if is_int else above)
+			check_near(float(object.get(name)), above if r["or_greater"] else r["max"], 1e-9,
+				"%s.%s set to %s (hint %s..%s)" % [cls, name, above, r["min"], r["max"]])
+		if object is Node:
+			object.free()
+	check(checked >= 10, "range properties checked: %d" % checked)
+
+	# One avatar index, one simulator: the modifier and the prop offer the same indices, as many as
+	# the simulator can send.
+	var index := range_of("AxisMocapModifier3D", "avatar_index")
+	check_eq(range_of("AxisMocapProp3D", "avatar"), index, "the prop's avatar index range is the modifier's")
+	check_eq(range_of("AxisMocapReceiver", "simulator_avatars")["max"], index["max"] + 1,
+		"the simulator sends as many avatars as the avatar index range lists")
