@@ -146,7 +146,6 @@ class AxisMocapReceiver : public Node {
     bool rigid_body_transform(int64_t p_avatar, int32_t p_id, Transform3D& r_transform) const;
 
     // For the other classes of the extension (not bound).
-    const axis::Receiver& core() const { return *receiver; }
     // The performer skeleton (kind + rotation order): the one source of truth for every consumer.
     const axis::SourceSkeleton& source_skeleton() const { return feed.skeleton(); }
     // Avatar index for a name ("" = p_index), or -1 when no avatar has that name.

@@ -1,7 +1,8 @@
 // Everything between raw bytes and the consumers: framer output is decoded, routed to the
 // avatar's mailboxes, counted in per-avatar stats, copied into the record queue, and turned
-// into events. One writer thread (the receiver's, or a replaying CLI) calls the network-side
-// functions; any thread may call the reader side, which never waits for the writer.
+// into events. One writer thread calls the network-side functions: the receiver's network thread,
+// whatever feeds it (a socket, the in-process simulator, relay packets), or a test driving the
+// pipeline directly. Any thread may call the reader side, which never waits for the writer.
 #pragma once
 
 #include "core/net/avatar_stats.h"

@@ -122,11 +122,6 @@ bool RemoteChannel::take_outgoing(Outgoing& out) {
     return true;
 }
 
-bool RemoteChannel::has_outgoing() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return !outbox_.empty();
-}
-
 void RemoteChannel::fail(uint32_t index, std::string_view why, int64_t now_ns) {
     std::lock_guard<std::mutex> lock(mutex_);
     tracker_.fail(index, why, now_ns, scratch_);

@@ -49,7 +49,6 @@ class RemoteChannel {
     // The JSON text of one message (the simulator path uses it too).
     void on_json(std::string_view json, int64_t now_ns);
     void tick(int64_t now_ns);
-    bool has_outgoing() const;
 
     // A C-style sink for Framer::set_remote_sink (context = the channel, time = now).
     static void sink(void* channel, const uint8_t* message, size_t size);
