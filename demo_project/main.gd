@@ -42,12 +42,6 @@ var _start_msec := 0
 var _take_counter := 0
 var _stage := false
 var _viewer_host := ""
-# --self-check: run, then print one "AXIS_DEMO_CHECK {json}" line with what happened and quit
-# (tests/godot/tests/test_demo_project.gd reads it).
-var _self_check := false
-var _check_samples: Array[Dictionary] = []
-var _check_next_msec := 0
-const SELF_CHECK_TIMEOUT_MSEC := 15000
 
 
 func _ready() -> void:
@@ -64,8 +58,6 @@ func _ready() -> void:
 			_viewer_host = args[i + 1]
 		elif arg.begins_with("--viewer="):
 			_viewer_host = arg.trim_prefix("--viewer=")
-		elif arg == "--self-check":
-			_self_check = true
 	note_label.visible = false
 	recorder.recording_stopped.connect(
 		func(take: String, _animation: Animation) -> void: last_take = "%s/%s" % [recorder.library_name, take]
@@ -119,8 +111,6 @@ func _process(_delta: float) -> void:
 	status_label.text = hud_text()
 	timecode_label.text = timecode_text()
 	_update_trail()
-	if _self_check:
-		_run_self_check()
 
 
 ## Switches to the in-process simulator with several performers and shows the note.
@@ -265,109 +255,3 @@ func hud_text() -> String:
 		lines.append("Last take: %s (saved to %s)" % [last_take, take_library_path])
 	lines.append("Keys: Tab / 1-3 avatar   H hips translation   R record / stop   P play last take")
 	return "\n".join(lines)
-
-
-## Five snapshots 0.2 s apart once every performer is posed (or the timeout), then quit.
-func _run_self_check() -> void:
-	var now := Time.get_ticks_msec()
-	var posed := receiver.get_avatars().size() >= simulator_avatars
-	for rig in performers:
-		posed = posed and rig.modifier != null and rig.modifier.has_pose()
-	var timed_out := now - _start_msec > SELF_CHECK_TIMEOUT_MSEC
-	if not timed_out and (not posed or now < _check_next_msec):
-		return
-	_check_samples.append(_snapshot())
-	_check_next_msec = now + 200
-	if _check_samples.size() < 5 and not timed_out:
-		return
-	var first: Dictionary = _check_samples[0]
-	var last: Dictionary = _check_samples[-1]
-	var rigs := {}
-	for name: String in last.rigs:
-		var a: Dictionary = first.rigs[name]
-		var b: Dictionary = last.rigs[name]
-		# How far the left thigh swung away from its first direction: the walk swings it.
-		var moved := 0.0
-		var lowest_toe := INF
-		for sample in _check_samples:
-			lowest_toe = minf(lowest_toe, float(sample.rigs[name].toe_height))
-			moved = maxf(moved, rad_to_deg((a.thigh as Vector3).angle_to(sample.rigs[name].thigh as Vector3)))
-		var rig: Mannequin = get_node(NodePath(name))
-		rigs[name] = {
-			# Saved with main.tscn, not generated: owned by the scene root, mapping from a .tres.
-			"modifier_saved": rig.modifier != null and rig.modifier.owner == self,
-			"skeleton_saved": rig.skeleton != null and rig.skeleton.owner == rig and rig.scene_file_path.ends_with(".tscn"),
-			"mapping_path": rig.mocap_skeleton.resource_path if rig.mocap_skeleton != null else "",
-			"mapped_bones": rig.mocap_skeleton.bone_map.size() if rig.mocap_skeleton != null else 0,
-			"avatar": b.avatar,
-			"has_pose": b.has_pose,
-			"moved_deg": moved,
-			"hips_height": b.hips_height,
-			"lowest_toe": lowest_toe,
-		}
-	# The A-pose rig follows the selected avatar (0) like Performer0: their upper arms must point
-	# the same way if retargeting handles the different rest pose and bone axes.
-	var arm_a: Vector3 = last.rigs["ARig"].upper_arm
-	var arm_p: Vector3 = last.rigs["Performer0"].upper_arm
-	var names := []
-	for a: Dictionary in receiver.get_avatars():
-		names.append(String(a.name))
-	var report := {
-		"timed_out": timed_out,
-		"fell_back": fell_back,
-		"simulate": receiver.simulate,
-		"running": receiver.is_running(),
-		"avatars": names,
-		"note_visible": note_label.visible,
-		"note": note_label.text,
-		"hud": status_label.text,
-		"rigs": rigs,
-		"a_rig_arm_vs_performer0_deg": rad_to_deg(arm_a.angle_to(arm_p)),
-		"timecode": timecode_label.text,
-		"trail_points": trail.size(),
-		"calc_lost_parts": _lost_parts(receiver.get_calc_frame(selected_avatar)),
-		"xr_tracker_live": _xr_tracker_live(),
-	}
-	print("AXIS_DEMO_CHECK " + JSON.stringify(report))
-	_self_check = false
-	get_tree().quit(0)
-
-
-## Whether the XR mannequin's body tracker is published and carries data (the XR path of the demo).
-func _xr_tracker_live() -> bool:
-	var xr := get_node_or_null(^"XrMannequin")
-	if xr == null:
-		return false
-	var tracker := XRServer.get_tracker(StringName(xr.get(&"tracker_name"))) as XRBodyTracker
-	return tracker != null and tracker.has_tracking_data
-
-
-## How many body parts of a Calc frame are flagged lost (-1 without a frame).
-static func _lost_parts(frame: Dictionary) -> int:
-	if frame.is_empty():
-		return -1
-	var lost := 0
-	for flag in frame["lost"]:
-		lost += int(flag)
-	return lost
-
-
-func _snapshot() -> Dictionary:
-	var rigs := {}
-	var all: Array[Mannequin] = performers.duplicate()
-	all.append(a_rig)
-	for rig in all:
-		# Skeleton3D restores its unmodified poses after each update, so read where the bone
-		# attachments (which follow the final, modified pose) were put.
-		var sk := rig.skeleton
-		var pos := func(bone: String) -> Vector3: return (sk.get_node("%s_attachment" % bone) as Node3D).transform.origin
-		rigs[String(rig.name)] = {
-			"avatar": rig.avatar_index,
-			"has_pose": rig.modifier != null and rig.modifier.has_pose(),
-			"thigh": pos.call("LeftLowerLeg") - pos.call("LeftUpperLeg"),
-			"upper_arm": pos.call("LeftLowerArm") - pos.call("LeftUpperArm"),
-			"hips_height": (pos.call("Hips") as Vector3).y,
-			# Where the toe capsules' bones start (the ball of the foot), relative to the floor.
-			"toe_height": minf((pos.call("LeftToes") as Vector3).y, (pos.call("RightToes") as Vector3).y),
-		}
-	return {"rigs": rigs}

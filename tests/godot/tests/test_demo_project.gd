@@ -3,8 +3,12 @@
 # built-in simulator within its one-second wait, says so on screen, and moves three performers
 # plus the A-pose rig, which points its arms like the T-pose rig of the same avatar. None of it
 # prints a warning or an error a user would take for a fault.
-# Each check runs the same Godot binary as a child process on the demo project and reads its output.
+# Each check runs the same Godot binary as a child process on the demo project and reads its output;
+# the game runs under demo_self_check.gd, which reports what the demo shows.
 extends "res://serve_case.gd"
+
+## The main loop of a game run: it opens the demo's main scene and prints AXIS_DEMO_CHECK {json}.
+const SELF_CHECK := "demo_self_check.gd"
 
 ## What the headless editor and game print on their own, whatever the project: this build has no
 ## fontconfig, the text server lacks some locales, and --verbose reports the dummy navigation
@@ -53,6 +57,19 @@ static func _warning_lines(log: String) -> PackedStringArray:
 	return found
 
 
+## Runs the game on `port` under the self-check: [exit code, log, its report ({} when none)].
+func _run_game(demo: String, port: int) -> Array:
+	var harness := ProjectSettings.globalize_path((get_script() as Script).resource_path.get_base_dir().path_join(SELF_CHECK))
+	var result := _run_godot(PackedStringArray(["--headless", "--path", demo, "-s", harness, "--", "--port=%d" % port]))
+	var report: Dictionary = {}
+	for line in String(result[1]).split("\n"):
+		if line.begins_with("AXIS_DEMO_CHECK "):
+			var parsed: Variant = JSON.parse_string(line.trim_prefix("AXIS_DEMO_CHECK "))
+			if parsed is Dictionary:
+				report = parsed
+	return [result[0], result[1], report]
+
+
 ## Running a project loads only the extensions listed in .godot/extension_list.cfg, which the
 ## editor writes on its first scan, after plugins were enabled: write it first, as run.sh does.
 static func _ensure_extension_list(demo: String) -> void:
@@ -94,7 +111,7 @@ func test_game_falls_back_to_simulator() -> void:
 		return
 	_ensure_extension_list(demo)
 	var port := free_tcp_port()
-	var result := _run_godot(PackedStringArray(["--headless", "--path", demo, "--", "--self-check", "--port=%d" % port]))
+	var result := _run_game(demo, port)
 	var log: String = result[1]
 	check_eq(int(result[0]), 0, "the demo exits cleanly")
 	var errors := _error_lines(log)
@@ -102,12 +119,7 @@ func test_game_falls_back_to_simulator() -> void:
 	# Falling back to the simulator is the demo's normal start without a suit: nothing to warn about.
 	var warnings := _warning_lines(log)
 	check(warnings.is_empty(), "running the demo prints no warning or error:\n" + "\n".join(warnings))
-	var report: Dictionary = {}
-	for line in log.split("\n"):
-		if line.begins_with("AXIS_DEMO_CHECK "):
-			var parsed: Variant = JSON.parse_string(line.trim_prefix("AXIS_DEMO_CHECK "))
-			if parsed is Dictionary:
-				report = parsed
+	var report: Dictionary = result[2]
 	if not check(not report.is_empty(), "the demo printed its self-check line; log tail:\n" + log.right(1500)):
 		return
 	check(not bool(report.timed_out), "every performer got a pose before the self-check timeout")
@@ -161,16 +173,11 @@ func test_game_uses_the_live_stream_when_it_answers() -> void:
 	# The server must listen before the demo's one-second wait starts.
 	if not check(await wait_listening(port), "axis-mocap serve listens on port %d" % port):
 		return
-	var result := _run_godot(PackedStringArray(["--headless", "--path", demo, "--", "--self-check", "--port=%d" % port]))
+	var result := _run_game(demo, port)
 	var log: String = result[1]
 	var warnings := _warning_lines(log)
 	check(warnings.is_empty(), "the demo on the live stream prints no warning or error:\n" + "\n".join(warnings))
-	var report: Dictionary = {}
-	for line in log.split("\n"):
-		if line.begins_with("AXIS_DEMO_CHECK "):
-			var parsed: Variant = JSON.parse_string(line.trim_prefix("AXIS_DEMO_CHECK "))
-			if parsed is Dictionary:
-				report = parsed
+	var report: Dictionary = result[2]
 	if not check(not report.is_empty(), "the demo printed its self-check line; log tail:\n" + log.right(1500)):
 		return
 	check(not bool(report.fell_back), "no fallback while the stream answers")
