@@ -1,13 +1,15 @@
 // Everything between raw bytes and the consumers: framer output is decoded, routed to the
 // avatar's mailboxes, counted in per-avatar stats, copied into the record queue, and turned
-// into events. One writer thread (the receiver's, or a replaying CLI) calls the network-side
-// functions; any thread may call the reader side, which never waits for the writer.
+// into events. One writer thread calls the network-side functions: the receiver's network thread,
+// whatever feeds it (a socket, the in-process simulator, relay packets), or a test driving the
+// pipeline directly. Any thread may call the reader side, which never waits for the writer.
 #pragma once
 
 #include "core/net/avatar_stats.h"
 #include "core/net/frame_info.h"
 #include "core/net/frame_mailbox.h"
 #include "core/net/posed_frame.h"
+#include "core/net/receiver_config.h"
 #include "core/net/receiver_event.h"
 #include "core/net/record_queue.h"
 #include "core/net/rig_table.h"
@@ -28,7 +30,7 @@ class RelayOutbox;
 }
 
 struct PipelineOptions {
-    int max_avatars = 32;
+    int max_avatars = kMaxAvatars; // 1..kMaxAvatars (receiver_config.h)
     int stale_timeout_ms = 1000;
     size_t record_frames = 0; // 0: no record queue
     size_t event_capacity = 256;
