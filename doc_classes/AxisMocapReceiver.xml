@@ -277,7 +277,7 @@
 			The simulator sends generation C frames (version 2.1.0.4) with a stick in the right hand as rigid body 1 and foot grounding.
 		</member>
 		<member name="simulator_rate" type="int" setter="set_simulator_rate" getter="get_simulator_rate" default="60">
-			Frames per second the simulator sends, from 1 to 1000 (Axis Studio sends 60, 90, 120 or 240); values beyond are clamped.
+			Frames per second the simulator sends, from 1 to 10000 (Axis Studio sends 60, 90, 120 or 240); values beyond are clamped.
 		</member>
 		<member name="skeleton_kind" type="int" setter="set_skeleton_kind" getter="get_skeleton_kind" enum="AxisMocapReceiver.SkeletonKind" default="0">
 			Which 59-joint skeleton the source streams: Axis Studio, or the legacy Axis Neuron one.

@@ -301,8 +301,10 @@ RECORD_WINDOW_S = 5
 
 
 def live_csv_with_stdout_unread_for(seconds):
-    """csv's stdout is a pipe nobody reads for `seconds`: csv blocks and its record queue fills."""
-    proc = subprocess.Popen([CLI, "csv", "--sim", "--kind", "calc", "--avatars", "64", "--rate", "240",
+    """csv's stdout is a pipe nobody reads for `seconds`: csv blocks and its record queue fills.
+    16 performers of Calc frames at 240 Hz: the load the queue's byte bound (RecordQueue::kMaxBytes,
+    256 MiB) holds for the whole window; 64 would hit that bound first."""
+    proc = subprocess.Popen([CLI, "csv", "--sim", "--kind", "calc", "--avatars", "16", "--rate", "240",
                              "--duration", str(seconds + 1), "--progress", "0"], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE)
     time.sleep(seconds)

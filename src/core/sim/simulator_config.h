@@ -12,11 +12,12 @@ namespace axis {
 
 // The bounds of rate_hz and avatar_count, set here once: Simulator::open refuses values beyond
 // them, and the Godot receiver's simulator_* properties and the CLI's --rate / --avatars use them.
-// 1000 Hz is four times Axis Studio's fastest broadcast (240 Hz): room for stress tests, while a
-// rate no hardware sends would only fill a stalled reader's record window (5 s) faster. 64
+// Up to 10 kHz, about 40 times Axis Studio's fastest broadcast (240 Hz): `serve --rate` is also
+// a stress test of a receiver (tests/e2e/test_serve_takes.py drives a server behind schedule with
+// it). A stalled reader's record window (5 s) stays bounded in bytes (RecordQueue::kMaxBytes). 64
 // avatars are as many as a receiver holds (kMaxAvatars, receiver_config.h).
 constexpr int kMinSimRateHz = 1;
-constexpr int kMaxSimRateHz = 1000;
+constexpr int kMaxSimRateHz = 10000;
 constexpr int kMaxSimAvatars = 64;
 
 enum class SimPacketKind : uint8_t {
