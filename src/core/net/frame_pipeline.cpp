@@ -178,14 +178,7 @@ FramePipeline::Slot* FramePipeline::slot_for(uint32_t avatar_index, const Avatar
                 s.motion_clock.restart();
                 s.calc_clock.restart();
                 if (!was_active) {
-                    ReceiverEvent ev;
-                    ev.type = ReceiverEventType::AvatarAdded;
-                    ev.avatar_index = avatar_index;
-                    ev.avatar_name = name;
-                    ev.time_ns = now_ns;
-                    if (!events_.push(ev)) {
-                        ++totals_.event_overflows;
-                    }
+                    post_avatar_event(ReceiverEventType::AvatarAdded, avatar_index, name, now_ns);
                 }
             }
             return &s;
@@ -214,14 +207,8 @@ FramePipeline::Slot* FramePipeline::slot_for(uint32_t avatar_index, const Avatar
         }
         ++totals_.avatar_slots_reused;
         if (free_slot->info.active) {
-            ReceiverEvent lost;
-            lost.type = ReceiverEventType::AvatarLost;
-            lost.avatar_index = free_slot->info.avatar_index;
-            lost.avatar_name = free_slot->info.name;
-            lost.time_ns = now_ns;
-            if (!events_.push(lost)) {
-                ++totals_.event_overflows;
-            }
+            post_avatar_event(ReceiverEventType::AvatarLost, free_slot->info.avatar_index,
+                              free_slot->info.name, now_ns);
         }
     }
     Slot& s = *free_slot;
@@ -242,14 +229,7 @@ FramePipeline::Slot* FramePipeline::slot_for(uint32_t avatar_index, const Avatar
         ++slot_count_;
         published_slots_.store(slot_count_, std::memory_order_release);
     }
-    ReceiverEvent ev;
-    ev.type = ReceiverEventType::AvatarAdded;
-    ev.avatar_index = avatar_index;
-    ev.avatar_name = name;
-    ev.time_ns = now_ns;
-    if (!events_.push(ev)) {
-        ++totals_.event_overflows;
-    }
+    post_avatar_event(ReceiverEventType::AvatarAdded, avatar_index, name, now_ns);
     return &s;
 }
 
@@ -388,20 +368,25 @@ void FramePipeline::tick(int64_t now_ns) {
             s.motion_clock.restart();
             s.calc_clock.restart();
             changed = true;
-            ReceiverEvent ev;
-            ev.type = ReceiverEventType::AvatarLost;
-            ev.avatar_index = s.info.avatar_index;
-            ev.avatar_name = s.info.name;
-            ev.time_ns = now_ns;
-            if (!events_.push(ev)) {
-                ++totals_.event_overflows;
-            }
+            post_avatar_event(ReceiverEventType::AvatarLost, s.info.avatar_index, s.info.name, now_ns);
         }
         if (changed) {
             publish_info(s);
         }
     }
     publish_totals();
+}
+
+void FramePipeline::post_avatar_event(ReceiverEventType type, uint32_t avatar_index, const AvatarName& name,
+                                      int64_t now_ns) {
+    ReceiverEvent ev;
+    ev.type = type;
+    ev.avatar_index = avatar_index;
+    ev.avatar_name = name;
+    ev.time_ns = now_ns;
+    if (!events_.push(ev)) {
+        ++totals_.event_overflows;
+    }
 }
 
 void FramePipeline::post_event(ReceiverEventType type, std::string_view message, int64_t now_ns) {

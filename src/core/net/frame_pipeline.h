@@ -92,6 +92,9 @@ class FramePipeline {
     Slot* slot_for(uint32_t avatar_index, const AvatarName& name, int64_t now_ns);
     Slot* find_slot(uint32_t avatar_index) const;
     void publish_info(Slot& slot);
+    // AvatarAdded / AvatarLost into the event queue (an overflow is counted).
+    void post_avatar_event(ReceiverEventType type, uint32_t avatar_index, const AvatarName& name,
+                           int64_t now_ns);
 
     PipelineOptions options_;
     std::unique_ptr<Slot[]> slots_;
