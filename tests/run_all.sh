@@ -191,16 +191,23 @@ elif [ -x tests/godot/run.sh ]; then
     }
     if api_json=$(bash .ci/fetch_godot_deps.sh 2>"$log_dir/fetch-godot-deps.log" | tail -n 1) && [ -f "$api_json" ]; then
         export GODOT_API_JSON=${GODOT_API_JSON:-$api_json}
-        build_extension linux-template_debug target=template_debug
+        # With zig, the library the headless tests load is the release package's own (glibc 2.28,
+        # static libc++), and godot-cpp is built once per target and arch for both.
+        zig_ready() { python3 -c 'import sys; sys.path.insert(0, "site_scons"); import zig_toolchain as z; sys.exit(not (z.find_zig() and z.find_lipo()))'; }
+        if zig_ready; then
+            build_extension linux-template_debug-zig toolchain=zig target=template_debug
+        else
+            build_extension linux-template_debug target=template_debug
+        fi
         if command -v x86_64-w64-mingw32-g++ >/dev/null; then
             build_extension windows-x86_64 platform=windows use_mingw=yes arch=x86_64
         else
             skip "Windows GDExtension build: mingw-w64 not installed"
         fi
-        # The release zip: the remaining variants (Linux release, Linux arm64), then its checks
-        # (layout, architectures, entry symbols, an empty Godot project using it).
+        # The release zip: zig's Linux x86_64/arm64 and macOS builds and the Windows release build,
+        # then its checks (every binary read, the arm64 CLI under qemu, an empty Godot project).
         stage "release package (tools/package.py) and its checks (tests/package)"
-        if command -v aarch64-linux-gnu-g++ >/dev/null && command -v x86_64-w64-mingw32-g++ >/dev/null; then
+        if zig_ready && command -v x86_64-w64-mingw32-g++ >/dev/null; then
             t0=$SECONDS
             if python3 tools/package.py --jobs "$JOBS" >"$log_dir/package.log" 2>&1; then
                 passed=$((passed + 1))
@@ -212,7 +219,7 @@ elif [ -x tests/godot/run.sh ]; then
                 failed=$((failed + 1))
             fi
         else
-            skip "release package: needs g++-aarch64-linux-gnu and mingw-w64"
+            skip "release package: needs zig (pip install $(python3 site_scons/zig_toolchain.py)), llvm-lipo (llvm) and mingw-w64"
         fi
     else
         skip "GDExtension builds: no Godot extension_api.json ($(tail -n 1 "$log_dir/fetch-godot-deps.log"))"
@@ -240,6 +247,8 @@ stage "benchmarks (informational, ratios against same-process baselines)"
 if [ -x bin/axis-mocap ]; then
     bin/axis-mocap bench --quick 2>&1 | tee "$log_dir/bench.jsonl" | head -n 40
     python3 tests/bench/struct_decode.py --quick 2>&1 | tail -n 1
+    # The release build (zig, glibc 2.28, libc++) against this development build, alternating.
+    [ -x build/zig-linux-x86_64/cli/axis-mocap ] && python3 tests/bench/compare_builds.py --quick --rounds 1 2>&1 | tail -n 1
 else
     echo "bin/axis-mocap not built"
 fi

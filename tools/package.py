@@ -6,35 +6,47 @@
 Laid out for the Godot Asset Library (paths from the project root, no wrapper folder):
     addons/axis_mocap/        the addon: plugin.cfg, .gdextension, editor/, icons/, README.md,
                               LICENSE, and bin/ with exactly the libraries the .gdextension
-                              declares (Linux x86_64 and arm64, Windows x86_64; debug and release)
-    cli/axis-mocap            the CLI for Linux x86_64, and cli/axis-mocap.exe for Windows x86_64
+                              declares (Linux x86_64 and arm64, Windows x86_64, macOS universal;
+                              debug and release)
+    cli/<platform>/axis-mocap the CLI: linux-x86_64, linux-arm64, macos (universal),
+                              windows-x86_64 (axis-mocap.exe)
     cli/.gdignore             so Godot does not scan the CLI folder
+The Linux and macOS binaries are the zig builds (scons toolchain=zig; site_scons/zig_toolchain.py
+says what they promise: glibc 2.28, macOS 11, static C++ runtime), Windows' the mingw-w64 ones.
 It first builds every variant with scons (unless --no-build): that needs godot-cpp and the API
-JSON (.ci/fetch_godot_deps.sh), mingw-w64 and g++-aarch64-linux-gnu. Prints the contents.
+JSON (.ci/fetch_godot_deps.sh), zig (pip install ziglang), llvm-lipo (Debian: llvm) and mingw-w64.
+Prints the contents, then the table of every binary (tools/binary_info.py).
 """
 import configparser
 import os
 import shutil
 import subprocess
 import sys
+import tempfile
 import zipfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import binary_info  # noqa: E402
 from version import REPO, version  # noqa: E402
 
 ADDON = "addons/axis_mocap"
 GDEXTENSION = os.path.join(REPO, ADDON, "axis_mocap.gdextension")
-LINUX_CLI = os.path.join(REPO, "bin", "axis-mocap")
-WINDOWS_CLI = os.path.join(REPO, "build", "windows-x86_64", "cli", "axis-mocap.exe")
+# The CLI in the zip (cli/<platform>/...) and where its build puts it.
+CLIS = {
+    "cli/linux-x86_64/axis-mocap": "build/zig-linux-x86_64/cli/axis-mocap",
+    "cli/linux-arm64/axis-mocap": "build/zig-linux-arm64/cli/axis-mocap",
+    "cli/macos/axis-mocap": "build/zig-macos-universal/cli/axis-mocap",
+    "cli/windows-x86_64/axis-mocap.exe": "build/windows-x86_64/cli/axis-mocap.exe",
+}
 STAGE = os.path.join(REPO, "build", "package")
 FIXED_TIME = (2026, 1, 1, 0, 0, 0)  # the same bytes for the same inputs
 
 # The scons runs that produce every file above (the GDExtension ones build debug and release).
 BUILDS = [
-    ["godot"],
-    ["godot", "arch=arm64"],
+    ["toolchain=zig", "cli", "godot"],
+    ["toolchain=zig", "arch=arm64", "cli", "godot"],
+    ["toolchain=zig", "platform=macos", "cli", "godot"],
     ["godot", "platform=windows", "use_mingw=yes", "arch=x86_64"],
-    ["cli"],
     ["core_platform=windows", "cli"],
 ]
 
@@ -64,7 +76,7 @@ def addon_files():
 
 
 def stripped(path, strip_tool):
-    """A copy of the CLI without debug info (the build keeps -g for debugging)."""
+    """A copy of the mingw CLI without debug info (the build keeps -g; zig's builds link with -s)."""
     os.makedirs(STAGE, exist_ok=True)
     out = os.path.join(STAGE, os.path.basename(path))
     tool = shutil.which(strip_tool)
@@ -97,8 +109,8 @@ def main():
     missing = [p for p in libraries.values() if not os.path.isfile(os.path.join(REPO, ADDON, p))]
     if missing:
         fail("the .gdextension declares libraries that are not built: " + ", ".join(missing))
-    for cli in (LINUX_CLI, WINDOWS_CLI):
-        if not os.path.isfile(cli):
+    for cli in CLIS.values():
+        if not os.path.isfile(os.path.join(REPO, cli)):
             fail(cli + " is not built")
 
     name = "axis_mocap-%s.zip" % version()
@@ -111,8 +123,11 @@ def main():
     os.makedirs(STAGE, exist_ok=True)
     open(gdignore, "w").close()
     entries.append(("cli/.gdignore", gdignore, False))
-    entries.append(("cli/axis-mocap", stripped(LINUX_CLI, "strip"), True))
-    entries.append(("cli/axis-mocap.exe", stripped(WINDOWS_CLI, "x86_64-w64-mingw32-strip"), True))
+    for arcname, built in CLIS.items():
+        path = os.path.join(REPO, built)
+        if arcname.endswith(".exe"):
+            path = stripped(path, "x86_64-w64-mingw32-strip")
+        entries.append((arcname, path, True))
     tmp = out + ".tmp"
     with zipfile.ZipFile(tmp, "w") as zf:
         for arcname, path, executable in sorted(entries):
@@ -121,7 +136,19 @@ def main():
     with zipfile.ZipFile(out) as zf:
         for info in zf.infolist():
             print("%10d  %s" % (info.file_size, info.filename))
+    print_binaries(out)
     print("package: %s, %d bytes" % (os.path.relpath(out, REPO), os.path.getsize(out)))
+
+
+def print_binaries(zip_path):
+    """The table of every library and program in the zip, read from the zipped bytes."""
+    named = []
+    with zipfile.ZipFile(zip_path) as zf:
+        with tempfile.TemporaryDirectory() as tmp:
+            for info in zf.infolist():
+                if info.filename in CLIS or info.filename.startswith(ADDON + "/bin/"):
+                    named.append((info.filename, binary_info.read(zf.extract(info, tmp))))
+            print(binary_info.format_table(binary_info.table_rows(named)))
 
 
 if __name__ == "__main__":

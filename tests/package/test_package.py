@@ -1,19 +1,25 @@
 """The release zip (dist/axis_mocap-<version>.zip, from `scons package`) as a user gets it.
 
 - its layout: the addon with exactly the libraries its .gdextension declares, LICENSE, README,
-  icons; the CLI for Linux and Windows next to it; plugin.cfg at the release version;
-- every library and program: the architecture in its ELF/PE header, and for the libraries the
-  .gdextension's entry symbol among the exports (readelf / objdump);
+  icons; the CLI for Linux x86_64 and arm64, macOS and Windows next to it; plugin.cfg at the
+  release version;
+- every library and program, read by tools/binary_info.py (no tool needed): format and
+  architecture (ELF x86_64/aarch64, PE x86_64, Mach-O with an arm64 and an x86_64 slice), the
+  .gdextension's entry symbol exported (on Linux nothing else; on macOS only libc++abi's weak
+  operator new/delete besides), the highest GLIBC version needed (at most
+  site_scons/zig_toolchain.py's baseline, no GLIBCXX at all), the C++
+  runtime linked statically, the DLLs imported (only Windows' own) or dylibs linked (only
+  libSystem), the minimum macOS, a code signature on the arm64 slice. The table is printed;
 - unpacked into an empty Godot project: after Godot's import pass the classes load, and a
   receiver on the simulator drives a rig through AxisMocapModifier3D (headless).
-Skipped with the reason when the zip is not built, a binutils tool or Godot 4.4+ is missing.
+Skipped with the reason when the zip is not built or Godot 4.4+ is missing. The arm64 CLI runs
+under qemu-user in test_arm64_qemu.py.
 """
 import configparser
 import os
 import re
 import shutil
 import stat
-import struct
 import subprocess
 import sys
 import zipfile
@@ -22,13 +28,22 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "tools"))
+sys.path.insert(0, os.path.join(ROOT, "site_scons"))
+import binary_info  # noqa: E402
+import zig_toolchain  # noqa: E402
 from version import version  # noqa: E402
 
 VERSION = version()
 ZIP = os.path.join(ROOT, "dist", "axis_mocap-%s.zip" % VERSION)
 ADDON = "addons/axis_mocap/"
-ELF_MACHINES = {"x86_64": 62, "arm64": 183}  # EM_X86_64, EM_AARCH64
-PE_MACHINES = {"x86_64": 0x8664}
+CLIS = {"cli/linux-x86_64/axis-mocap": ("linux", "x86_64"), "cli/linux-arm64/axis-mocap": ("linux", "arm64"),
+        "cli/macos/axis-mocap": ("macos", None), "cli/windows-x86_64/axis-mocap.exe": ("windows", "x86_64")}
+# What a user's system has: glibc's own libraries; Windows' DLLs (never MinGW's runtime DLLs).
+GLIBC_LIBS = ("libc.so.6", "libm.so.6", "libpthread.so.0", "libdl.so.2", "librt.so.1", "ld-linux-x86-64.so.2",
+              "ld-linux-aarch64.so.1")
+WINDOWS_DLLS = ("kernel32.dll", "ws2_32.dll", "msvcrt.dll", "advapi32.dll", "user32.dll", "shell32.dll",
+                "ole32.dll", "bcrypt.dll", "ntdll.dll", "iphlpapi.dll")
+MACOS_DYLIBS = ("/usr/lib/libSystem.B.dylib",)
 
 
 @pytest.fixture(scope="module")
@@ -65,84 +80,95 @@ def test_layout(package):
     assert in_bin == declared, "bin/ must hold exactly what the .gdextension declares"
     keys = set(cfg["libraries"])
     for want in ("linux.debug.x86_64", "linux.release.x86_64", "linux.debug.arm64", "linux.release.arm64",
-                 "windows.debug.x86_64", "windows.release.x86_64"):
+                 "windows.debug.x86_64", "windows.release.x86_64", "macos.debug", "macos.release"):
         assert want in keys, want
     for f in ("plugin.cfg", "axis_mocap.gdextension", "LICENSE", "README.md", "editor/axis_mocap_plugin.gd"):
         assert ADDON + f in names, f
     for icon in cfg["icons"].values():
         assert ADDON + icon.strip('"') in names, icon
-    assert {"cli/axis-mocap", "cli/axis-mocap.exe", "cli/.gdignore"} <= names
+    assert set(CLIS) | {"cli/.gdignore"} <= names
     assert all(n.startswith((ADDON, "cli/")) for n in names), sorted(names)
     assert not any(n.endswith((".import", ".os", ".o")) or "/.godot/" in n for n in names)
     plugin = package.read(ADDON + "plugin.cfg").decode()
     assert 'version="%s"' % VERSION in plugin
 
 
-def elf_machine(path):
-    with open(path, "rb") as f:
-        head = f.read(20)
-    assert head[:4] == b"\x7fELF", path
-    return struct.unpack_from("<H", head, 18)[0]
+def check_binary(path, platform, arch, kind, entry=None):
+    """Every promise of the release build about one binary; returns its Binary for the table."""
+    b = binary_info.read(path)
+    name = os.path.basename(path)
+    assert b.kind == kind, "%s is a %s, not a %s" % (name, b.kind, kind)
+    want_format = {"linux": "ELF", "windows": "PE", "macos": "Mach-O"}[platform]
+    assert b.format == want_format, "%s is %s, not %s" % (name, b.format, want_format)
+    arches = sorted(s.arch for s in b.slices)
+    want_arches = sorted(zig_toolchain.MACOS_SLICES) if platform == "macos" else [arch]
+    assert arches == want_arches, "%s holds %s, not %s" % (name, arches, want_arches)
+    for s in b.slices:
+        where = "%s (%s)" % (name, s.arch)
+        if entry:
+            assert entry in s.exports, "%s: %s not exported" % (where, entry)
+            if platform == "linux":
+                # Symbols hidden (a version script): the static libc++'s operator new & co. stay inside.
+                assert s.exports == {entry}, "%s exports more than %s: %s" % (where, entry, sorted(s.exports)[:20])
+            elif platform == "macos":
+                # zig 0.17's Mach-O linker ignores -exported_symbols_list: libc++abi's operator
+                # new/delete stay exported as weak definitions, which dyld coalesces across images
+                # (one allocator pair in the process). Nothing else may leave the library.
+                extra = {n for n in s.exports - {entry} if not n.startswith(("_Znw", "_Zna", "_Zdl", "_Zda"))}
+                assert extra <= {"_mh_dylib_header", "__dso_handle"}, "%s exports %s" % (where, sorted(extra)[:20])
+        assert s.cxx_runtime == "static", "%s: C++ runtime %s" % (where, s.cxx_runtime)
+        if platform == "linux":
+            baseline = binary_info._version(zig_toolchain.GLIBC_BASELINE)
+            assert s.glibc and s.glibc <= baseline, "%s needs GLIBC_%s (baseline %s)" % (
+                where, ".".join(map(str, s.glibc or ())), zig_toolchain.GLIBC_BASELINE)
+            assert s.glibcxx is None, "%s needs GLIBCXX_%s" % (where, ".".join(map(str, s.glibcxx)))
+            assert set(s.needed) <= set(GLIBC_LIBS), "%s loads %s" % (where, s.needed)
+        elif platform == "windows":
+            dlls = [d.lower() for d in s.needed]
+            assert "kernel32.dll" in dlls, "%s: no kernel32.dll import (misread?)" % where
+            others = [d for d in dlls if d not in WINDOWS_DLLS and not d.startswith(("api-ms-win-", "ext-ms-win-"))]
+            assert not others, "%s imports DLLs a user's Windows lacks: %s" % (where, others)
+        else:
+            assert s.needed and set(s.needed) <= set(MACOS_DYLIBS), "%s links %s" % (where, s.needed)
+            assert s.min_os == "macOS %s" % zig_toolchain.MACOS_MIN, "%s: minimum %s" % (where, s.min_os)
+            if s.arch == "arm64":  # Intel Macs run unsigned code; zig signs the arm64 slice ad hoc
+                assert s.signed, "%s has no code signature (Apple Silicon refuses to run it)" % where
+    return b
 
 
-def pe_machine(path):
-    with open(path, "rb") as f:
-        data = f.read(4096)
-    assert data[:2] == b"MZ", path
-    pe = struct.unpack_from("<I", data, 0x3C)[0]
-    assert data[pe:pe + 4] == b"PE\0\0", path
-    return struct.unpack_from("<H", data, pe + 4)[0]
-
-
-def elf_exports(path):
-    tool = shutil.which("readelf")
-    if not tool:
-        pytest.skip("readelf not found (binutils)")
-    out = subprocess.run([tool, "--dyn-syms", "-W", path], capture_output=True, check=True).stdout.decode()
-    # Num: Value Size Type Bind Vis Ndx Name; defined symbols have a section number, not UND.
-    return {f[7] for f in (line.split() for line in out.splitlines()) if len(f) >= 8 and f[6] != "UND"}
-
-
-def pe_exports(path):
-    tool = shutil.which("x86_64-w64-mingw32-objdump") or shutil.which("objdump")
-    if not tool:
-        pytest.skip("objdump not found (binutils-mingw-w64)")
-    out = subprocess.run([tool, "-p", path], capture_output=True, check=True).stdout.decode()
-    table = out.split("[Ordinal/Name Pointer] Table", 1)
-    return set(re.findall(r"\[\s*\d+\]\s+(\S+)", table[1].split("\n\n", 1)[0])) if len(table) > 1 else set()
-
-
-def test_every_library_has_its_architecture_and_entry_symbol(package, unpacked):
+def test_every_binary(package, unpacked):
+    """Each library the .gdextension declares and each CLI, then the table of them all."""
     cfg = gdextension(package)
     entry = cfg["configuration"]["entry_symbol"].strip('"')
-    for key, rel in cfg["libraries"].items():
-        platform, build, arch = key.split(".")
-        path = os.path.join(unpacked, ADDON, rel.strip('"'))
-        assert ("template_" + build) in os.path.basename(path), key
-        if platform == "linux":
-            assert elf_machine(path) == ELF_MACHINES[arch], key
-            exports = elf_exports(path)
-        else:
-            assert platform == "windows" and path.endswith(".dll"), key
-            assert pe_machine(path) == PE_MACHINES[arch], key
-            exports = pe_exports(path)
-        assert entry in exports, "%s: %s not exported" % (key, entry)
+    named = []
+    for key, rel in sorted(cfg["libraries"].items()):
+        parts = key.split(".")
+        platform, build, arch = parts[0], parts[1], parts[2] if len(parts) > 2 else None
+        arcname = ADDON + rel.strip('"')
+        assert ("template_" + build) in os.path.basename(arcname), key
+        named.append((arcname, check_binary(os.path.join(unpacked, arcname), platform, arch, "library", entry)))
+    for arcname, (platform, arch) in CLIS.items():
+        named.append((arcname, check_binary(os.path.join(unpacked, arcname), platform, arch, "program")))
+    print("\n" + binary_info.format_table(binary_info.table_rows(named)))
 
 
-def test_cli_programs(unpacked):
-    linux = os.path.join(unpacked, "cli", "axis-mocap")
-    assert elf_machine(linux) == ELF_MACHINES["x86_64"]
+def test_linux_cli_runs(unpacked):
+    linux = os.path.join(unpacked, "cli", "linux-x86_64", "axis-mocap")
     res = subprocess.run([linux, "help"], capture_output=True, timeout=60)
     assert res.returncode == 0 and b"usage: axis-mocap" in res.stdout
-    exe = os.path.join(unpacked, "cli", "axis-mocap.exe")
-    assert pe_machine(exe) == PE_MACHINES["x86_64"]
-    # The .exe runs under Wine in tests/windows; here only its imports: no DLL but Windows' own.
-    tool = shutil.which("x86_64-w64-mingw32-objdump") or shutil.which("objdump")
-    if tool:
-        dump = subprocess.run([tool, "-p", exe], capture_output=True, check=True).stdout.decode()
-        dlls = {d.lower() for d in re.findall(r"DLL Name: (\S+)", dump)}
-        assert "ws2_32.dll" in dlls
-        assert not {d for d in dlls if d.startswith(("libstdc++", "libgcc", "libwinpthread"))}, dlls
+
+
+def test_binary_reader_catches_regressions():
+    """The checks above fail on what the native build makes (GLIBC_2.34, libstdc++.so.6), so they
+    can fail: read the development CLI when it is built."""
+    native = os.path.join(ROOT, "bin", "axis-mocap")
+    if not os.path.isfile(native):
+        pytest.skip("bin/axis-mocap is not built (scons tests)")
+    b = binary_info.read(native)
+    if b.slices[0].cxx_runtime == "static":
+        pytest.skip("bin/axis-mocap is itself a static-runtime build")
+    with pytest.raises(AssertionError, match="C\\+\\+ runtime dynamic"):
+        check_binary(native, "linux", b.slices[0].arch, "program")
 
 
 CHECK_GD = """extends SceneTree
