@@ -66,6 +66,10 @@ func _process(_delta: float) -> void:
 
 
 func _on_stage_rig_updated() -> void:
+	# stop_stage() drops the receiver at once; its rig, freed at the end of the frame, may still
+	# update once.
+	if receiver == null:
+		return
 	if not stage_samples.has(_index_before):
 		var sample := sample_rig(receiver, modifier, _index_before)
 		if not sample.is_empty():
