@@ -517,8 +517,8 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
     PipelineOptions po;
     po.max_avatars = d.cfg.max_avatars;
     po.stale_timeout_ms = d.cfg.stale_timeout_ms;
-    po.record_frames = config.enable_record_queue ? size_t(std::max(1, config.record_queue_capacity)) : 0;
-    po.event_capacity = size_t(std::max(8, config.event_queue_capacity));
+    po.record_frames = d.cfg.enable_record_queue ? size_t(d.cfg.record_queue_capacity) : 0;
+    po.event_capacity = size_t(d.cfg.event_queue_capacity);
     po.rigs = config.rigs;
     po.relay = config.relay_out;
     if (po.rigs) {

@@ -11,6 +11,9 @@ void clamp_to_limits(ReceiverConfig& config) {
     config.reconnect_min_ms = std::clamp(config.reconnect_min_ms, 1, config.reconnect_max_ms);
     config.command_timeout_ms =
         std::clamp(config.command_timeout_ms, kMinCommandTimeoutMs, kMaxCommandTimeoutMs);
+    // Room the queues start with (they are allocated at start): at least one frame, and eight events.
+    config.record_queue_capacity = std::max(1, config.record_queue_capacity);
+    config.event_queue_capacity = std::max(8, config.event_queue_capacity);
 }
 
 } // namespace axis

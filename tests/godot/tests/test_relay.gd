@@ -29,8 +29,9 @@ func compare_rigs(result: Dictionary, label: String) -> Array:
 		for bone in a.size() / 4:
 			var qa := Quaternion(a[4 * bone], a[4 * bone + 1], a[4 * bone + 2], a[4 * bone + 3])
 			var qb := Quaternion(b[4 * bone], b[4 * bone + 1], b[4 * bone + 2], b[4 * bone + 3])
-			if angle_deg(qa, qb) > worst_deg:
-				worst_deg = angle_deg(qa, qb)
+			var deg := angle_deg(qa, qb)
+			if deg > worst_deg:
+				worst_deg = deg
 				worst_bone = bone
 		var ha := Vector3(mine[1][0], mine[1][1], mine[1][2])
 		var hb := Vector3(theirs[1][0], theirs[1][1], theirs[1][2])
