@@ -455,13 +455,16 @@ TEST_CASE("rig table: consumers opening, swapping jobs and closing on four threa
     rx->set_pose_skeleton(PoseSkeleton{9, skeleton});
     REQUIRE(rx->start(rc, &error));
     std::atomic<uint16_t> port{rx->bound_port()};
-    std::atomic<bool> done{false};
+    // The sender outlives the consumers: a consumer still in its waited rounds when the restarts
+    // end must keep getting frames (CI's loaded Wine once stopped the sender first, and a wait
+    // for a pose that could no longer come failed).
+    std::atomic<bool> done{false}, stop_sending{false};
     std::thread sender([&] {
         Socket s;
         if (!s.open(Socket::Type::Udp)) {
             return;
         }
-        for (uint32_t i = 0; !done.load(); ++i) {
+        for (uint32_t i = 0; !stop_sending.load(); ++i) {
             const uint32_t a = i % 2;
             auto bytes = bvh_bytes(a, i, "p" + std::to_string(a), kValue[a]);
             s.send_to(bytes.data(), bytes.size(), Endpoint{0x7f000001, port.load()});
@@ -472,7 +475,7 @@ TEST_CASE("rig table: consumers opening, swapping jobs and closing on four threa
     std::vector<std::thread> consumers;
     for (int t = 0; t < 4; ++t) {
         consumers.emplace_back([&, t] {
-            for (int round = 0; !done.load(); ++round) {
+            for (int round = 0; round < 3 || !done.load(); ++round) {
                 const int rig = rc.rigs->open();
                 if (rig < 0) {
                     ++wrong;
@@ -494,8 +497,7 @@ TEST_CASE("rig table: consumers opening, swapping jobs and closing on four threa
                         return true;
                     };
                     // The first rounds wait for a pose of each job; later ones swap jobs at once.
-                    // The bound only ends a wait that never succeeds: a loaded Wine (CI) was seen
-                    // to need more than 5 s for one pose while four consumers and a restart ran.
+                    // The bound only ends a wait that never succeeds.
                     if (round < 3 && !wait_until(take, 30000)) {
                         ++waits_failed;
                     }
@@ -519,6 +521,7 @@ TEST_CASE("rig table: consumers opening, swapping jobs and closing on four threa
     for (auto& c : consumers) {
         c.join();
     }
+    stop_sending.store(true);
     sender.join();
     rx->stop();
     INFO("poses taken: " << taken.load());
