@@ -115,7 +115,7 @@
 		<method name="get_stats" qualifiers="const">
 			<return type="Dictionary" />
 			<description>
-				Totals of this session: [code]running[/code], [code]connected[/code], [code]bytes[/code], [code]frames[/code], [code]resyncs[/code], [code]bytes_skipped[/code], [code]command_packets[/code], [code]decode_errors[/code], [code]connects[/code], [code]disconnects[/code], [code]record_overflows[/code], [code]event_overflows[/code], [code]avatars_dropped[/code], [code]avatar_slots_reused[/code] (slots of lost or silent avatars given to new ones), [code]senders_evicted[/code] (UDP senders beyond the 64 tracked at once), [code]thread_cpu_ms[/code] (CPU time of the network thread), [code]bound_port[/code] (UDP) and [code]pose_decodes[/code]: how many times a BVH frame was turned into a source pose (Euler angles to quaternions and forward kinematics). Every consumer of an avatar (each [AxisMocapModifier3D], [method get_bone_transform], recorders) shares one decode per stream frame, so this grows with the stream rate, not with the number of consumers. The network thread does that work as the frames arrive; [code]main_thread_pose_decodes[/code] counts the part done on the main thread instead (recorded takes, and frames that arrived before a change of [member skeleton_kind] or [member rotation_order] reached the network thread).
+				Totals of this session: [code]running[/code], [code]connected[/code], [code]bytes[/code], [code]frames[/code], [code]resyncs[/code], [code]bytes_skipped[/code], [code]command_packets[/code], [code]decode_errors[/code], [code]connects[/code], [code]disconnects[/code], [code]record_overflows[/code], [code]event_overflows[/code], [code]avatars_dropped[/code], [code]avatar_slots_reused[/code] (slots of lost or silent avatars given to new ones), [code]senders_evicted[/code] (UDP senders beyond the 64 tracked at once), [code]thread_cpu_ms[/code] (CPU time of the network thread), [code]bound_port[/code] (UDP) and [code]pose_decodes[/code]: how many times a BVH frame was turned into a source pose (Euler angles to quaternions and forward kinematics). The network thread does that work once per BVH frame as the frames arrive, and every live consumer of an avatar (each [AxisMocapModifier3D], [method get_bone_transform], the XR trackers) shares that pose, so this grows with the stream rate, not with the number of consumers. [code]main_thread_pose_decodes[/code] counts the poses made on the main thread: those of recorded takes only.
 			</description>
 		</method>
 		<method name="get_timecode" qualifiers="const">
@@ -262,7 +262,7 @@
 			Longest wait in seconds between two connection attempts; retries start faster and back off up to this. From 0.02 s to 10 s; values beyond are clamped.
 		</member>
 		<member name="rotation_order" type="int" setter="set_rotation_order" getter="get_rotation_order" enum="AxisMocapReceiver.RotationOrder" default="2">
-			The channel order of the Euler angles in the stream, as set in Axis Studio's broadcast settings (YXZ by default).
+			The channel order of the Euler angles in the stream, as set in Axis Studio's broadcast settings (YXZ by default). Changing it while running restarts.
 		</member>
 		<member name="simulate" type="bool" setter="set_simulate" getter="get_simulate" default="false">
 			Stream the built-in simulator (a procedural walk, binary BVH with displacement) in-process instead of connecting. Changing it while running restarts.
@@ -280,7 +280,7 @@
 			Frames per second the simulator sends, from 1 to 10000 (Axis Studio sends 60, 90, 120 or 240); values beyond are clamped.
 		</member>
 		<member name="skeleton_kind" type="int" setter="set_skeleton_kind" getter="get_skeleton_kind" enum="AxisMocapReceiver.SkeletonKind" default="0">
-			Which 59-joint skeleton the source streams: Axis Studio, or the legacy Axis Neuron one.
+			Which 59-joint skeleton the source streams: Axis Studio, or the legacy Axis Neuron one. Part of the session's configuration, like [member rotation_order]: changing it while running restarts.
 		</member>
 		<member name="stale_timeout" type="float" setter="set_stale_timeout" getter="get_stale_timeout" default="1.0">
 			Seconds without a frame after which an avatar is reported lost ([signal avatar_lost]). From 0.05 s to 3600 s; values beyond are clamped.

@@ -4,7 +4,7 @@
 #include "bench.h"
 #include "bench_sample_frame.h"
 
-#include "core/net/rig_table.h"
+#include "core/live/rig_table.h"
 #include "core/record/key_reduction.h"
 #include "core/retarget/auto_map.h"
 #include "core/retarget/interpolation_buffer.h"
@@ -110,13 +110,12 @@ void bench_retarget(std::vector<BenchResult>& out, bool quick) {
                    "\"target_us\":10,\"us\":" + std::to_string(rt_ns / 1000) +
                        ",\"mapped\":" + std::to_string(map.mapping.mapped_count())});
 
-    // The receive thread's work for rigs retargeted there (net/rig_table.h): four rigs on the
+    // The receive thread's work for rigs retargeted there (live/rig_table.h): four rigs on the
     // frame's avatar, against four plain retargets.
     {
         RigTable table;
         for (int i = 0; i < 4; ++i) {
             auto job = std::make_shared<RigJob>();
-            job->pose_revision = 1;
             job->retargeter = rt;
             table.set_job(table.open(), std::move(job), 0);
         }
@@ -132,7 +131,7 @@ void bench_retarget(std::vector<BenchResult>& out, bool quick) {
         double table_ns = measure_ns(
             [&] {
                 ++info.sequence;
-                table.run(info, 0, 1, source, *pose);
+                table.run(info, 0, source, *pose);
                 do_not_optimize(info.sequence);
             },
             0, secs);

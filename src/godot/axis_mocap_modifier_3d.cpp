@@ -247,7 +247,6 @@ bool AxisMocapModifier3D::hand_rig_job(AxisMocapReceiver* p_receiver, int64_t p_
     }
     auto job = std::make_shared<axis::RigJob>();
     job->avatar = uint32_t(p_avatar);
-    job->pose_revision = p_receiver->get_source_revision();
     job->retargeter = rt;
     job->undriven = p_undriven;
     job->filter_enabled = stream.filter_enabled();

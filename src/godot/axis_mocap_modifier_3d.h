@@ -98,7 +98,7 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
         return reset_undriven_bones ? axis::UndrivenBones::Reference : axis::UndrivenBones::Given;
     }
 
-    // Retargeting on the receive thread (core/net/rig_table.h): when the shown pose is each newest
+    // Retargeting on the receive thread (core/live/rig_table.h): when the shown pose is each newest
     // frame as it is (no interpolation delay) and the parts of the rig the retarget reads hold
     // still, the receiver's thread retargets every frame and this pass only writes the bones.
     // True when it did; false leaves the pass to the main thread's path.

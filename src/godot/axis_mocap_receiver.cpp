@@ -38,8 +38,9 @@ AxisMocapReceiver::~AxisMocapReceiver() {
 }
 
 void AxisMocapReceiver::refresh_source_skeleton() {
-    feed.set_skeleton(
-        axis::SourceSkeleton::standard(core_kind(skeleton_kind), axis::RotationOrder(int(rotation_order))));
+    skeleton =
+        axis::SourceSkeleton::standard(core_kind(skeleton_kind), axis::RotationOrder(int(rotation_order)));
+    ++skeleton_changes;
 }
 
 void AxisMocapReceiver::restart_if_running() {
@@ -86,13 +87,14 @@ void AxisMocapReceiver::set_stale_timeout(double p_seconds) {
 void AxisMocapReceiver::set_rotation_order(RotationOrder p_order) {
     if (axis_godot::assign_changed(rotation_order, p_order)) {
         refresh_source_skeleton();
-        restart_if_running(); // the simulator encodes in this order too
+        restart_if_running(); // a session poses with one skeleton; the simulator encodes in this order too
     }
 }
 
 void AxisMocapReceiver::set_skeleton_kind(SkeletonKind p_kind) {
     if (axis_godot::assign_changed(skeleton_kind, p_kind)) {
         refresh_source_skeleton();
+        restart_if_running(); // a session poses every frame with one skeleton
     }
 }
 
@@ -155,10 +157,7 @@ void AxisMocapReceiver::set_simulator_packets(SimulatorPackets p_packets) {
     simulator_setting_changed(axis_godot::assign_changed(simulator_packets, p_packets));
 }
 
-bool AxisMocapReceiver::start() {
-    if (receiver->running()) {
-        return true;
-    }
+axis::ReceiverConfig AxisMocapReceiver::session_config(std::shared_ptr<axis::PoseHub>& r_hub) {
     axis::ReceiverConfig config;
     config.transport = simulate                       ? axis::Transport::Simulated
                        : transport == TRANSPORT_UDP   ? axis::Transport::Udp
@@ -173,19 +172,30 @@ bool AxisMocapReceiver::start() {
     config.sim.rotation_order = axis::RotationOrder(int(rotation_order));
     // Recorders read every frame from here (through the feed's taps); drained every process.
     config.enable_record_queue = true;
-    config.rigs = rigs;
     config.sim.kind = simulator_packets == SIMULATOR_PACKETS_CALC         ? axis::SimPacketKind::Calc
                       : simulator_packets == SIMULATOR_PACKETS_BVH_STRING ? axis::SimPacketKind::String
                                                                           : axis::SimPacketKind::BvhB;
     apply_remote_config(config);
     apply_relay_config(config);
     config.sim.with_calc = simulator_packets == SIMULATOR_PACKETS_BVH_AND_CALC;
+    // The session's skeleton: every frame is posed with it on the receive thread, and the rigs
+    // retargeted there (they live as long as this node) run on that pose.
+    r_hub = std::make_shared<axis::PoseHub>(skeleton, rigs);
+    config.observer = r_hub;
+    return config;
+}
 
+bool AxisMocapReceiver::start() {
+    if (receiver->running()) {
+        return true;
+    }
+    std::shared_ptr<axis::PoseHub> session_hub;
+    const axis::ReceiverConfig config = session_config(session_hub);
     // A fresh core receiver per start: avatars, mailboxes and stats describe this session only.
     receiver = std::make_unique<axis::Receiver>();
-    feed.clear(); // sequences restart with the new session
+    hub = std::move(session_hub);
+    feed.set_hub(hub); // sequences restart with the new session
     calc_taps.clear();
-    feed.hand_skeleton(*receiver); // rigs on the receive thread need poses before anyone asks
     calc_sequence.clear();
     was_connected = false;
     std::string error;
@@ -198,11 +208,6 @@ bool AxisMocapReceiver::start() {
     connect_relay_signals(true);
     set_process(true);
     return true;
-}
-
-uint64_t AxisMocapReceiver::set_rig_job(int p_rig, std::shared_ptr<const axis::RigJob> p_job) {
-    feed.hand_skeleton(*receiver);
-    return rigs->set_job(p_rig, std::move(p_job), axis::monotonic_ns());
 }
 
 void AxisMocapReceiver::stop() {
@@ -311,7 +316,7 @@ int64_t AxisMocapReceiver::resolve_avatar(int p_index, const String& p_name) con
 }
 
 const axis::PerformerFrame* AxisMocapReceiver::shared_frame(int64_t p_avatar) const {
-    return feed.latest(*receiver, p_avatar);
+    return feed.latest(p_avatar);
 }
 
 const axis::SourcePose* AxisMocapReceiver::shared_pose(int p_avatar_index, uint64_t* r_sequence) const {
@@ -421,8 +426,9 @@ Dictionary AxisMocapReceiver::get_stats() const {
     result["senders_evicted"] = int64_t(stats.senders_evicted);
     result["thread_cpu_ms"] = double(stats.thread_cpu_ns) / 1e6;
     result["bound_port"] = int64_t(receiver->bound_port());
-    result["pose_decodes"] = int64_t(feed.decode_count());
-    result["main_thread_pose_decodes"] = int64_t(feed.local_decode_count());
+    // Live poses, each made once on the receive thread; the recorders' taps pose theirs here.
+    result["pose_decodes"] = int64_t(hub ? hub->poses() : 0);
+    result["main_thread_pose_decodes"] = int64_t(feed.decode_count());
     result["receive_thread_retargets"] = int64_t(rigs->runs());
     relay_stats(result);
     return result;

@@ -4,11 +4,12 @@
 
 #include "axis_mocap_xr_publisher.h"
 #include "configuration_warnings.h"
-#include "core/net/calc_taps.h"
+#include "core/live/calc_taps.h"
+#include "core/live/performer_feed.h"
+#include "core/live/pose_hub.h"
+#include "core/live/rig_table.h"
 #include "core/net/receiver.h"
-#include "core/net/rig_table.h"
 #include "core/relay/relay_outbox.h"
-#include "core/retarget/performer_feed.h"
 #include "core/retarget/source_pose.h"
 #include "core/retarget/source_skeleton.h"
 
@@ -147,17 +148,20 @@ class AxisMocapReceiver : public Node {
 
     // For the other classes of the extension (not bound).
     // The performer skeleton (kind + rotation order): the one source of truth for every consumer.
-    const axis::SourceSkeleton& source_skeleton() const { return feed.skeleton(); }
+    // Part of the session's configuration: the running session poses with it.
+    const axis::SourceSkeleton& source_skeleton() const { return skeleton; }
     // Avatar index for a name ("" = p_index), or -1 when no avatar has that name.
     int64_t resolve_avatar(int p_index, const String& p_name) const;
     // The inspector range of an avatar index (the modifier's, the prop's): the first kMaxAvatars
     // (as many avatars as a receiver holds), or greater, as a stream's indices need not start at 0.
     static String avatar_index_hint();
-    // Bumps whenever the source skeleton (kind or rotation order) changes.
-    uint64_t get_source_revision() const { return feed.revision(); }
-    // The newest BVH frame of an avatar decoded onto the source skeleton, shared by every consumer
-    // (modifiers, XR publishers): decoded (Euler -> quaternion + FK) once per stream frame, when the
-    // mailbox sequence changes. nullptr when none has arrived. Valid until the next call.
+    // Bumps whenever the source skeleton (kind or rotation order) changes, for the consumers' setup
+    // caches (a modifier's retargeter, the XR joint map).
+    uint64_t get_source_revision() const { return skeleton_changes; }
+    // The newest BVH frame of an avatar posed onto the source skeleton, shared by every consumer
+    // (modifiers, XR publishers): posed (Euler -> quaternion + FK) once per stream frame on the
+    // receive thread (core/live/pose_hub.h), copied here when a newer frame came. nullptr when none
+    // has arrived. Valid until the next call.
     const axis::PerformerFrame* shared_frame(int64_t p_avatar) const;
     // The pose of shared_frame() and its sequence (changes with each new stream frame).
     const axis::SourcePose* shared_pose(int p_avatar_index, uint64_t* r_sequence = nullptr) const;
@@ -170,12 +174,13 @@ class AxisMocapReceiver : public Node {
     // The same for a Calc tap (open_calc_tap), for AxisMocapCalcCsv: no Dictionary on the way.
     const axis::CalcTapFrame* next_calc_frame(int p_tap);
 
-    // Retargeting on the receive thread (core/net/rig_table.h), for modifiers whose retarget needs
+    // Retargeting on the receive thread (core/live/rig_table.h), for modifiers whose retarget needs
     // only the stream. The table lives as long as this node, across start()/stop(). Main thread.
     int open_rig() { return rigs->open(); }
     void close_rig(int p_rig) { rigs->close(p_rig); }
-    // Also hands the source skeleton to a running receiver: the job's pose revision is the feed's.
-    uint64_t set_rig_job(int p_rig, std::shared_ptr<const axis::RigJob> p_job);
+    uint64_t set_rig_job(int p_rig, std::shared_ptr<const axis::RigJob> p_job) {
+        return rigs->set_job(p_rig, std::move(p_job), axis::monotonic_ns());
+    }
     const axis::RigPose* latest_rig_pose(int p_rig) { return rigs->latest(p_rig, axis::monotonic_ns()); }
 
     AXIS_CONFIGURATION_WARNINGS(receiver_warnings)
@@ -206,6 +211,9 @@ class AxisMocapReceiver : public Node {
     int64_t send_remote(const axis::RemoteRequest& p_request);
     std::string remote_avatar_name(const Variant& p_avatar) const;
     void poll_calc_frames();
+    // The session a start() runs: the core receiver's configuration and the live hub that poses
+    // its frames with the source skeleton and runs the rigs (one place for both).
+    axis::ReceiverConfig session_config(std::shared_ptr<axis::PoseHub>& r_hub);
     void restart_if_running();
     // After a change of a setting the connection is made with (host, port, transport, simulate).
     void connection_setting_changed();
@@ -237,7 +245,10 @@ class AxisMocapReceiver : public Node {
     bool relay_to_multiplayer = false;
     int relay_channel = 0;
 
+    axis::SourceSkeleton skeleton;
+    uint64_t skeleton_changes = 0;
     std::unique_ptr<axis::Receiver> receiver;
+    std::shared_ptr<axis::PoseHub> hub; // the last session's; readable after stop()
     mutable axis::PerformerFeed feed;
     axis::CalcTaps calc_taps;
     std::vector<uint64_t> calc_tap_reported; // overflows already reported, per Calc tap id

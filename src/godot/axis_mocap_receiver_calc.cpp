@@ -1,5 +1,5 @@
 // AxisMocapReceiver's Calc (raw sensor) data: the newest frame of an avatar (get_calc_frame, the
-// calc_frame_received signal) and the lossless Calc taps (core/net/calc_taps.h), which keep every
+// calc_frame_received signal) and the lossless Calc taps (core/live/calc_taps.h), which keep every
 // frame of an avatar for a logger or a CSV export that reads slower than the stream.
 #include "axis_mocap_receiver.h"
 

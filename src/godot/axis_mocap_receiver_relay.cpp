@@ -108,6 +108,9 @@ void AxisMocapReceiver::on_relay_packet(int64_t p_sender, const PackedByteArray&
     if (kind >= 0 && kind != int(skeleton_kind)) {
         set_skeleton_kind(kind == int(axis::SkeletonKind::AxisNeuron) ? SKELETON_AXIS_NEURON
                                                                       : SKELETON_AXIS_STUDIO);
+        // That restarted the session, whose receiver has no roster yet: the packet that carried
+        // it is the new session's first (the stage sends a roster only on change and to joiners).
+        receiver->push_relay_packet(p_sender, p_packet.ptr(), size_t(p_packet.size()));
     }
 }
 

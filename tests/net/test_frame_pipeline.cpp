@@ -286,53 +286,6 @@ TEST_CASE("udp: a real avatar after 32 fake avatar indices is received live") {
     rx.stop();
 }
 
-TEST_CASE("pipeline: BVH frames are posed on the writer thread with the skeleton handed over, by revision") {
-    FramePipeline p;
-    p.reset(PipelineOptions{});
-    Framer framer;
-    PosedFrame meta;
-    auto pose = std::make_unique<SourcePose>();
-    auto raw = std::make_unique<BvhFrame>();
-    // No skeleton handed over yet: the raw frame, to be decoded by the reader.
-    auto first = bvh_bytes(0, 1, "a");
-    p.feed(framer, first.data(), first.size(), kMs);
-    CHECK(p.latest_posed(0, 0, 1, meta, *pose, *raw) == LatestPosed::Raw);
-    CHECK(raw->frame_index == 1);
-    CHECK(p.latest_posed(3, 0, 1, meta, *pose, *raw) == LatestPosed::None);
-    const SourceSkeleton skeleton = SourceSkeleton::standard(SkeletonKind::AxisStudio, RotationOrder::ZXY);
-    p.set_pose_skeleton(PoseSkeleton{7, skeleton});
-    auto second = bvh_bytes(0, 2, "a");
-    p.feed(framer, second.data(), second.size(), 2 * kMs);
-    REQUIRE(p.latest_posed(0, 0, 7, meta, *pose, *raw) == LatestPosed::Posed);
-    CHECK(meta.frame_index == 2);
-    CHECK(meta.info.sequence == 2);
-    CHECK(meta.info.receive_ns == 2 * kMs);
-    // The pose is the decode of that very frame with that skeleton.
-    BvhFrame latest;
-    REQUIRE(p.latest_bvh(0, latest, nullptr));
-    auto want = std::make_unique<SourcePose>();
-    pose_from_frame(skeleton, latest, *want);
-    for (int b = 0; b < kBoneCount; ++b) {
-        CHECK(pose->global_position[size_t(b)] == want->global_position[size_t(b)]);
-        CHECK(pose->local_rotation[size_t(b)] == want->local_rotation[size_t(b)]);
-    }
-    // The sequence the reader has: nothing copied. Another revision: the raw frame.
-    raw->frame_index = 99;
-    CHECK(p.latest_posed(0, 2, 7, meta, *pose, *raw) == LatestPosed::Unchanged);
-    CHECK(raw->frame_index == 99);
-    CHECK(p.latest_posed(0, 0, 8, meta, *pose, *raw) == LatestPosed::Raw);
-    CHECK(raw->frame_index == 2);
-    // Revision 0 stops the decoding; a reset keeps the handed skeleton.
-    p.reset(PipelineOptions{});
-    auto third = bvh_bytes(0, 3, "a");
-    p.feed(framer, third.data(), third.size(), 3 * kMs);
-    CHECK(p.latest_posed(0, 0, 7, meta, *pose, *raw) == LatestPosed::Posed);
-    p.set_pose_skeleton(PoseSkeleton{});
-    auto fourth = bvh_bytes(0, 4, "a");
-    p.feed(framer, fourth.data(), fourth.size(), 4 * kMs);
-    CHECK(p.latest_posed(0, 0, 7, meta, *pose, *raw) == LatestPosed::Raw);
-}
-
 // Axis Studio with both broadcasts on: a Calc frame right after each BVH frame of the same avatar.
 // Each kind is a stream of its own: a 50 Hz avatar reads 50 fps and 50 calc fps, not 100; the
 // interleaving is no jitter; each kind's frame_index gaps are its own.

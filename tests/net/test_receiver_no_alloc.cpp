@@ -1,8 +1,10 @@
 // Steady-state frames make no heap allocation. The runner's operator new counts every
 // allocation (tests/support/alloc_counter.cpp); the counting window covers the receive path only:
 // network threads running, the main thread reading mailboxes like a game loop.
+#include "core/live/performer_feed.h"
+#include "core/live/pose_hub.h"
+#include "core/live/rig_table.h"
 #include "core/net/receiver.h"
-#include "core/net/rig_table.h"
 #include "core/protocol/bone_table.h"
 #include "core/retarget/auto_map.h"
 #include "core/sim/sim_server.h"
@@ -138,9 +140,12 @@ TEST_CASE("no heap allocation per frame with rigs retargeted on the receive thre
     ReceiverConfig rc;
     rc.transport = Transport::Simulated;
     rc.sim = sim(SimPacketKind::BvhB);
-    rc.rigs = std::make_shared<RigTable>();
+    auto table = std::make_shared<RigTable>();
+    auto hub = std::make_shared<PoseHub>(skeleton, table);
+    rc.observer = hub;
     Receiver rx;
-    rx.set_pose_skeleton(PoseSkeleton{1, skeleton});
+    PerformerFeed feed; // the live poses, read as every modifier's fallback path reads them
+    feed.set_hub(hub);
     // Two rigs per avatar, one with the filter on, both in Given mode with a given pose.
     TargetSkeleton target;
     for (int i = 0; i < kBoneCount; ++i) {
@@ -154,35 +159,39 @@ TEST_CASE("no heap allocation per frame with rigs retargeted on the receive thre
         for (int filtered = 0; filtered < 2; ++filtered) {
             auto job = std::make_shared<RigJob>();
             job->avatar = a;
-            job->pose_revision = 1;
             REQUIRE(job->retargeter.setup(skeleton, target, auto_map(skeleton.kind, target).mapping));
             job->undriven = UndrivenBones::Given;
             job->given.resize(target.size());
             job->filter_enabled = filtered == 1;
-            rigs.push_back(rc.rigs->open());
-            rc.rigs->set_job(rigs.back(), job, monotonic_ns());
+            rigs.push_back(table->open());
+            table->set_job(rigs.back(), job, monotonic_ns());
         }
     }
     // The game loop takes each rig's newest pose (a rig nobody takes from goes idle).
-    size_t posed = 0;
+    size_t posed = 0, live = 0;
     auto take = [&] {
         posed = 0;
+        live = 0;
         for (int rig : rigs) {
-            posed += rc.rigs->latest(rig, monotonic_ns()) != nullptr ? 1 : 0;
+            posed += table->latest(rig, monotonic_ns()) != nullptr ? 1 : 0;
+        }
+        for (int64_t a = 0; a < 4; ++a) {
+            live += feed.latest(a) != nullptr ? 1 : 0;
         }
     };
     REQUIRE(rx.start(rc));
     REQUIRE(wait_until(
         [&] {
             take();
-            return posed == rigs.size() && rc.rigs->runs() >= 60 * rigs.size();
+            return posed == rigs.size() && live == 4 && table->runs() >= 60 * rigs.size();
         },
         5000));
-    const uint64_t runs_before = rc.rigs->runs();
+    const uint64_t runs_before = table->runs();
     uint64_t frames = 0;
     uint64_t n = allocations_during(rx, 4, 300, frames, take);
     CHECK(posed == rigs.size());
+    CHECK(live == 4);
     CHECK(frames > 100);
-    CHECK(rc.rigs->runs() - runs_before >= 2 * frames - 16); // every frame, both rigs of its avatar
+    CHECK(table->runs() - runs_before >= 2 * frames - 16); // every frame, both rigs of its avatar
     CHECK(n == 0);
 }

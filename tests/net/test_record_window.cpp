@@ -2,11 +2,11 @@
 // queue and the feed's taps keep every frame of a reader's stall shorter than the window, whatever
 // the stream's rate, and count exactly what a longer stall loses. Also a real receiver at 16
 // performers x 240 Hz whose reader stalls for 1.5 s: nothing lost.
+#include "core/live/performer_feed.h"
+#include "core/live/tap_set.h"
 #include "core/net/receiver.h"
 #include "core/net/record_queue.h"
 #include "core/net/record_window.h"
-#include "core/net/tap_set.h"
-#include "core/retarget/performer_feed.h"
 #include "net/net_test_util.h"
 
 #include <cstring>
@@ -129,7 +129,6 @@ TEST_CASE("record window: 16 performers at 240 Hz, a reader stalled for 1.5 s lo
     std::string err;
     REQUIRE_MESSAGE(rx.start(rc, &err), err);
     PerformerFeed feed;
-    feed.hand_skeleton(rx);
     REQUIRE(test::wait_until([&] { return rx.recorded_pending() > 0; }, 5000));
     feed.drain(rx);
     const int tap = feed.open_tap(5);

@@ -21,14 +21,6 @@ constexpr int64_t kNever = -(int64_t(1) << 62); // "long ago", so the first repo
 // Streaming avatars send every 4-17 ms.
 constexpr int64_t kSlotReuseMs = 100;
 
-// A BVH frame, with its source pose when the writer thread decoded one.
-template <> struct Entry<BvhFrame> {
-    BvhFrame frame;
-    FrameInfo info;
-    uint64_t pose_revision = 0;
-    SourcePose pose;
-};
-
 template <class F> void publish_frame(FrameMailbox<Entry<F>>& box, const F& frame, const FrameInfo& info) {
     Entry<F>& e = box.write_buffer();
     e.frame = frame;
@@ -36,23 +28,6 @@ template <class F> void publish_frame(FrameMailbox<Entry<F>>& box, const F& fram
     box.publish();
 }
 
-// Decoding here moves Euler -> quaternion and FK (a few µs per frame) off the consumers' thread,
-// usually Godot's main thread, to the receive thread, which has the time.
-// The rigs that follow the avatar are retargeted from that pose here too (rig_table.h).
-void publish_posed(FrameMailbox<Entry<BvhFrame>>& box, const BvhFrame& frame, const FrameInfo& info,
-                   const PoseSkeleton& skeleton, RigTable* rigs) {
-    Entry<BvhFrame>& e = box.write_buffer();
-    e.frame = frame;
-    e.info = info;
-    e.pose_revision = skeleton.revision;
-    if (skeleton.revision != 0) {
-        pose_from_frame(skeleton.skeleton, frame, e.pose);
-        if (rigs != nullptr) {
-            rigs->run(info, frame.frame_index, skeleton.revision, skeleton.skeleton, e.pose);
-        }
-    }
-    box.publish();
-}
 // The timing of one stream of an avatar (stats.h StreamStats): its fps window and the interval
 // its jitter compares with.
 struct StreamClock {
@@ -155,6 +130,9 @@ void FramePipeline::reset(const PipelineOptions& options) {
     pop_buffer_.reserve(8192);
     totals_box_.write_buffer() = totals_;
     totals_box_.publish();
+    if (options_.observer) {
+        options_.observer->begin_session(options_.max_avatars);
+    }
 }
 
 FramePipeline::Slot* FramePipeline::find_slot(uint32_t avatar_index) const {
@@ -323,10 +301,10 @@ void FramePipeline::handle(const RawFrame& raw, int64_t now_ns) {
     switch (f.kind) {
     case FrameKind::Bvh:
     case FrameKind::BvhString:
-        if (const PoseSkeleton* fresh = pose_skeleton_box_.read()) {
-            pose_skeleton_ = *fresh; // copied only when the reader side published a new one
+        publish_frame(slot->bvh, f.bvh, info);
+        if (options_.observer) {
+            options_.observer->on_bvh_frame(int(slot - slots_.get()), f.bvh, info);
         }
-        publish_posed(slot->bvh, f.bvh, info, pose_skeleton_, options_.rigs.get());
         if (options_.relay) {
             options_.relay->publish(f.bvh);
         }
@@ -476,33 +454,6 @@ bool FramePipeline::latest_bvh(uint32_t avatar_index, BvhFrame& out, FrameInfo* 
     std::lock_guard<std::mutex> lock(reader_mutex_);
     Slot* s = find_slot(avatar_index);
     return s && read_latest(s->bvh, avatar_index, out, info);
-}
-
-LatestPosed FramePipeline::latest_posed(uint32_t avatar_index, uint64_t known_sequence, uint64_t revision,
-                                        PosedFrame& out, SourcePose& pose, BvhFrame& raw) const {
-    std::lock_guard<std::mutex> lock(reader_mutex_);
-    Slot* s = find_slot(avatar_index);
-    const Entry<BvhFrame>* e = s ? s->bvh.read() : nullptr;
-    if (!e || e->info.avatar_index != avatar_index) {
-        return LatestPosed::None;
-    }
-    if (e->info.sequence == known_sequence) {
-        return LatestPosed::Unchanged;
-    }
-    out.info = e->info;
-    out.frame_index = e->frame.frame_index;
-    out.timecode = e->frame.timecode;
-    if (revision != 0 && e->pose_revision == revision) {
-        pose = e->pose;
-        return LatestPosed::Posed;
-    }
-    raw = e->frame;
-    return LatestPosed::Raw;
-}
-
-void FramePipeline::set_pose_skeleton(const PoseSkeleton& skeleton) {
-    pose_skeleton_box_.write_buffer() = skeleton;
-    pose_skeleton_box_.publish();
 }
 
 bool FramePipeline::latest_calc(uint32_t avatar_index, CalcFrame& out, FrameInfo* info) const {

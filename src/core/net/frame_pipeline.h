@@ -8,11 +8,10 @@
 #include "core/net/avatar_stats.h"
 #include "core/net/frame_info.h"
 #include "core/net/frame_mailbox.h"
-#include "core/net/posed_frame.h"
+#include "core/net/frame_observer.h"
 #include "core/net/receiver_config.h"
 #include "core/net/receiver_event.h"
 #include "core/net/record_queue.h"
-#include "core/net/rig_table.h"
 #include "core/net/spsc_ring.h"
 #include "core/protocol/decoder.h"
 #include "core/protocol/framer.h"
@@ -34,8 +33,8 @@ struct PipelineOptions {
     int stale_timeout_ms = 1000;
     size_t record_frames = 0; // 0: no record queue
     size_t event_capacity = 256;
-    // Rigs retargeted on the writer thread from each BVH frame's pose (nullptr: none).
-    std::shared_ptr<RigTable> rigs;
+    // Sees every decoded BVH frame on the writer thread, and each reset() (nullptr: none).
+    std::shared_ptr<FrameObserver> observer;
     // A stage's relay: every BVH frame also becomes a pose packet there (nullptr: none).
     std::shared_ptr<relay::RelayOutbox> relay;
 };
@@ -72,13 +71,6 @@ class FramePipeline {
     bool avatar(uint32_t avatar_index, AvatarInfo& out) const;
     int64_t find_avatar(std::string_view name) const;
     bool latest_bvh(uint32_t avatar_index, BvhFrame& out, FrameInfo* info) const;
-    // The newest BVH frame of the avatar unless its sequence is `known_sequence`. Copies the pose
-    // the writer thread decoded when it used skeleton revision `revision`, else the raw frame.
-    LatestPosed latest_posed(uint32_t avatar_index, uint64_t known_sequence, uint64_t revision,
-                             PosedFrame& out, SourcePose& pose, BvhFrame& raw) const;
-    // Any one thread (the one that reads latest_posed): the skeleton the writer thread decodes every
-    // BVH frame onto from the next frame on (revision 0 stops it). Survives reset().
-    void set_pose_skeleton(const PoseSkeleton& skeleton);
     bool latest_calc(uint32_t avatar_index, CalcFrame& out, FrameInfo* info) const;
     bool latest_calc_legacy(uint32_t avatar_index, LegacyCalcFrame& out, FrameInfo* info) const;
     bool pop_recorded(AnyFrame& out, FrameInfo* info);
@@ -109,9 +101,6 @@ class FramePipeline {
     SpscRing<ReceiverEvent> events_;
     RecordQueue record_;
     mutable FrameMailbox<ReceiverStats> totals_box_;
-    // Reader-side thread -> writer: the skeleton to decode with. The writer keeps its own copy.
-    FrameMailbox<PoseSkeleton> pose_skeleton_box_;
-    PoseSkeleton pose_skeleton_; // writer only
 
     mutable std::mutex reader_mutex_; // serialises readers; the writer never takes it
     std::vector<uint8_t> pop_buffer_; // reader side, under reader_mutex_

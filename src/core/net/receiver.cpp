@@ -2,7 +2,6 @@
 
 #include "core/io/capture_file.h"
 #include "core/net/frame_pipeline.h"
-#include "core/net/rig_table.h"
 #include "core/net/sender_table.h"
 #include "core/net/socket.h"
 #include "core/protocol/encoder.h"
@@ -473,7 +472,8 @@ void Receiver::Impl::run_relay() {
                 pipeline.post_event(ReceiverEventType::Connected, "relay", now);
             }
             // Re-encoded into the bytes Axis would send: framer, decoder, mailboxes, stats, record
-            // queue, rigs and the relay outbox see exactly what a socket would have given them.
+            // queue, the frame observer and the relay outbox see exactly what a socket would have
+            // given them.
             relay_bytes.clear();
             encode_bvh(*relay_frame, relay_bytes);
             now = monotonic_ns();
@@ -519,11 +519,8 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
     po.stale_timeout_ms = d.cfg.stale_timeout_ms;
     po.record_frames = d.cfg.enable_record_queue ? size_t(d.cfg.record_queue_capacity) : 0;
     po.event_capacity = size_t(d.cfg.event_queue_capacity);
-    po.rigs = config.rigs;
+    po.observer = config.observer;
     po.relay = config.relay_out;
-    if (po.rigs) {
-        po.rigs->restart_writer(); // no writer runs now
-    }
     d.pipeline.reset(po);
     if (!d.buffer) {
         d.buffer.reset(new uint8_t[kReadBuffer]);
@@ -667,13 +664,6 @@ int64_t Receiver::find_avatar(std::string_view name) const {
 
 bool Receiver::latest_bvh(uint32_t avatar_index, BvhFrame& out, FrameInfo* info) const {
     return impl_->pipeline.latest_bvh(avatar_index, out, info);
-}
-LatestPosed Receiver::latest_posed(uint32_t avatar_index, uint64_t known_sequence, uint64_t revision,
-                                   PosedFrame& out, SourcePose& pose, BvhFrame& raw) const {
-    return impl_->pipeline.latest_posed(avatar_index, known_sequence, revision, out, pose, raw);
-}
-void Receiver::set_pose_skeleton(const PoseSkeleton& skeleton) {
-    impl_->pipeline.set_pose_skeleton(skeleton);
 }
 bool Receiver::latest_calc(uint32_t avatar_index, CalcFrame& out, FrameInfo* info) const {
     return impl_->pipeline.latest_calc(avatar_index, out, info);

@@ -26,7 +26,6 @@
 
 #include "core/net/avatar_stats.h"
 #include "core/net/frame_info.h"
-#include "core/net/posed_frame.h"
 #include "core/net/receiver_config.h"
 #include "core/net/receiver_event.h"
 #include "core/protocol/decoder.h"
@@ -77,13 +76,6 @@ class Receiver {
     // The newest complete frame of that kind for that avatar. False if none arrived yet.
     bool latest_bvh(uint32_t avatar_index, BvhFrame& out, FrameInfo* info = nullptr) const;
     bool latest_calc(uint32_t avatar_index, CalcFrame& out, FrameInfo* info = nullptr) const;
-    // The newest BVH frame unless it is `known_sequence`, with the pose the receive thread decoded
-    // when it used skeleton revision `revision` (FramePipeline::latest_posed).
-    LatestPosed latest_posed(uint32_t avatar_index, uint64_t known_sequence, uint64_t revision,
-                             PosedFrame& out, SourcePose& pose, BvhFrame& raw) const;
-    // From the thread that calls latest_posed: the receive thread decodes every BVH frame onto this
-    // skeleton from now on (revision 0 stops it). Kept across start()/stop().
-    void set_pose_skeleton(const PoseSkeleton& skeleton);
     bool latest_calc_legacy(uint32_t avatar_index, LegacyCalcFrame& out, FrameInfo* info = nullptr) const;
 
     // The oldest frame of the record queue, decoded (out.kind says which member is valid).

@@ -10,7 +10,7 @@
 
 namespace axis {
 
-class RigTable;
+class FrameObserver;
 namespace relay {
 class RelayOutbox;
 }
@@ -77,9 +77,10 @@ struct ReceiverConfig {
 
     SimulatorConfig sim; // Transport::Simulated only
 
-    // Rigs the network thread retargets onto, right after decoding each BVH frame's pose onto the
-    // skeleton set with set_pose_skeleton (net/rig_table.h). Shared so that it can outlive a session.
-    std::shared_ptr<RigTable> rigs;
+    // Sees every BVH frame on the network thread right after its decoding (net/frame_observer.h):
+    // the live layer poses it there and retargets its rigs (live/pose_hub.h). Shared: its owner
+    // reads what it made while the receiver runs, and after.
+    std::shared_ptr<FrameObserver> observer;
 
     // Relay (core/relay, docs/protocol.md §8). Transport::Relay: only packets of this peer count
     // (1: the multiplayer server), and rebuilt frames carry their Euler angles in `rotation_order`.

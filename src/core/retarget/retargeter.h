@@ -168,7 +168,7 @@ class Retargeter {
     };
     const std::vector<uint8_t>& given_reads() const { return given_reads_; }
     // Whether retarget(..., undriven) reads anything of out.local: when not, its result depends on
-    // the source pose alone, and may be computed away from the live rig (net/rig_table.h).
+    // the source pose alone, and may be computed away from the live rig (live/rig_table.h).
     bool reads_given(UndrivenBones undriven) const;
     int bone_count() const { return target_.size(); }
 

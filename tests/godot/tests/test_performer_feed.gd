@@ -95,3 +95,37 @@ func test_four_modifiers_share_one_decode_per_stream_frame() -> void:
 		for m in modifiers:
 			m.get_parent().queue_free()
 		await wait_frames(2)
+
+
+# The skeleton is part of the session's configuration: changing it restarts the session, and the
+# frames after are posed on the receive thread with the new skeleton (its bone hierarchy here).
+func test_skeleton_kind_change_restarts_the_session_posed_with_the_new_skeleton() -> void:
+	var studio_parents := AxisMocapReceiver.get_bone_parents(STUDIO)
+	var neuron_parents := AxisMocapReceiver.get_bone_parents(NEURON)
+	check(studio_parents != neuron_parents, "the two kinds differ in their hierarchy")
+	var receiver := AxisMocapReceiver.new()
+	receiver.simulate = true
+	add_child(receiver)
+	check(await wait_until(func(): return receiver.get_stats()["pose_decodes"] > 30), "the first session poses")
+	var stops := record_signal(receiver.disconnected)
+	var decodes_before: int = receiver.get_stats()["pose_decodes"]
+	receiver.skeleton_kind = NEURON
+	check(receiver.is_running(), "running again at once")
+	check_eq(stops.size(), 1, "the session was stopped")
+	check(receiver.get_stats()["pose_decodes"] < decodes_before, "a new session counts from 0")
+	check(await wait_until(func(): return receiver.get_stats()["pose_decodes"] > 10), "the new session poses")
+	receiver.stop() # the newest pose stays readable, and holds still for the comparison
+	check(follows_hierarchy(receiver, neuron_parents), "posed with the Axis Neuron hierarchy")
+	check(not follows_hierarchy(receiver, studio_parents), "not with the Axis Studio one")
+
+
+# Each bone's global transform is its parent's times its local one, by `parents`.
+func follows_hierarchy(receiver: AxisMocapReceiver, parents: PackedInt32Array) -> bool:
+	for i in parents.size():
+		if parents[i] < 0:
+			continue
+		var expected := receiver.get_bone_global_transform(0, parents[i]) * receiver.get_bone_transform(0, i)
+		var actual := receiver.get_bone_global_transform(0, i)
+		if actual.origin.distance_to(expected.origin) > 1e-4:
+			return false
+	return true

@@ -10,7 +10,7 @@
 // longest stall it has met.
 #pragma once
 
-#include "record_window.h"
+#include "core/net/record_window.h"
 
 #include <algorithm>
 #include <cstddef>

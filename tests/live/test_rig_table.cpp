@@ -1,10 +1,11 @@
-// Retargeting on the writer thread (net/rig_table.h): the pose a rig gets is the retarget of that
+// Retargeting on the writer thread (live/rig_table.h): the pose a rig gets is the retarget of that
 // very frame by that very job, jobs never mix, and the table is bounded. Driven through a
-// FramePipeline with real encoded frames, and through a Receiver on real loopback UDP while the
-// consumer swaps jobs (run under TSan by tests/run_all.sh).
+// FramePipeline (its PoseHub runs the rigs) with real encoded frames, and through a Receiver on real loopback
+// UDP while the consumer swaps jobs (run under TSan by tests/run_all.sh).
+#include "core/live/pose_hub.h"
+#include "core/live/rig_table.h"
 #include "core/net/frame_pipeline.h"
 #include "core/net/receiver.h"
-#include "core/net/rig_table.h"
 #include "core/net/socket.h"
 #include "core/retarget/auto_map.h"
 #include "net/net_test_util.h"
@@ -40,10 +41,9 @@ TargetSkeleton rig_with_root(const SourceSkeleton& s) {
 }
 
 std::shared_ptr<RigJob> make_job(const SourceSkeleton& s, const TargetSkeleton& t, uint32_t avatar,
-                                 uint64_t revision, UndrivenBones undriven = UndrivenBones::Reference) {
+                                 UndrivenBones undriven = UndrivenBones::Reference) {
     auto job = std::make_shared<RigJob>();
     job->avatar = avatar;
-    job->pose_revision = revision;
     REQUIRE(job->retargeter.setup(s, t, auto_map(s.kind, t).mapping));
     job->undriven = undriven;
     return job;
@@ -81,15 +81,15 @@ bool same_local(const TargetPose& a, const TargetPose& b) {
 struct Fixture {
     SourceSkeleton skeleton = SourceSkeleton::standard(SkeletonKind::AxisStudio, RotationOrder::YXZ);
     std::shared_ptr<RigTable> rigs = std::make_shared<RigTable>();
+    std::shared_ptr<PoseHub> hub = std::make_shared<PoseHub>(skeleton, rigs);
     FramePipeline pipeline;
     Framer framer;
     int64_t now = 0;
 
     Fixture() {
         PipelineOptions o;
-        o.rigs = rigs;
+        o.observer = hub;
         pipeline.reset(o);
-        pipeline.set_pose_skeleton(PoseSkeleton{5, skeleton});
     }
     void send(uint32_t avatar, uint32_t frame_index, float first_value = 1.5f) {
         auto bytes = bvh_bytes(avatar, frame_index, "p" + std::to_string(avatar), first_value);
@@ -99,7 +99,7 @@ struct Fixture {
     // A rig whose job (avatar 0) retargeted a first frame, which the consumer took.
     int posed_rig() {
         const int rig = rigs->open();
-        rigs->set_job(rig, make_job(skeleton, copy_of_source(skeleton), 0, 5), now);
+        rigs->set_job(rig, make_job(skeleton, copy_of_source(skeleton), 0), now);
         send(0, 1);
         REQUIRE(rigs->latest(rig, now) != nullptr);
         return rig;
@@ -124,7 +124,7 @@ TEST_CASE(
     const int rig = f.rigs->open();
     REQUIRE(rig >= 0);
     CHECK(f.rigs->latest(rig, f.now) == nullptr); // no job yet
-    auto job = make_job(f.skeleton, target, 3, 5);
+    auto job = make_job(f.skeleton, target, 3);
     const uint64_t id = f.rigs->set_job(rig, job, f.now);
     CHECK(id != 0);
     CHECK(f.rigs->latest(rig, f.now) == nullptr); // no frame yet
@@ -139,11 +139,8 @@ TEST_CASE(
         CHECK(same_local(pose->pose, expected(f.pipeline, 3, f.skeleton, *job)));
     }
     CHECK(f.rigs->runs() == 5);
-    // Another avatar's frames, and frames decoded with another skeleton revision, are not its own.
+    // Another avatar's frames are not its own.
     f.send(4, 1);
-    CHECK(f.rigs->runs() == 5);
-    f.pipeline.set_pose_skeleton(PoseSkeleton{6, f.skeleton});
-    f.send(3, 200);
     CHECK(f.rigs->runs() == 5);
     CHECK(f.rigs->latest(rig, f.now)->frame_index == 105); // the newest it made stays
 }
@@ -152,11 +149,11 @@ TEST_CASE("rig table: a new job's rig never shows the old job's pose; close stop
     Fixture f;
     const TargetSkeleton target = copy_of_source(f.skeleton);
     const int rig = f.rigs->open();
-    auto plain = make_job(f.skeleton, target, 0, 5);
+    auto plain = make_job(f.skeleton, target, 0);
     f.rigs->set_job(rig, plain, f.now);
     f.send(0, 1);
     REQUIRE(f.rigs->latest(rig, f.now) != nullptr);
-    auto mirrored = make_job(f.skeleton, target, 0, 5);
+    auto mirrored = make_job(f.skeleton, target, 0);
     RetargetSettings settings;
     settings.mirror = true;
     mirrored->retargeter.set_settings(settings);
@@ -189,7 +186,7 @@ TEST_CASE("rig table: four rigs on one avatar are each retargeted once per frame
     std::vector<int> rigs;
     for (int i = 0; i < 4; ++i) {
         rigs.push_back(f.rigs->open());
-        f.rigs->set_job(rigs.back(), make_job(f.skeleton, target, 1, 5), f.now);
+        f.rigs->set_job(rigs.back(), make_job(f.skeleton, target, 1), f.now);
     }
     CHECK(rigs == std::vector<int>{0, 1, 2, 3});
     for (uint32_t i = 1; i <= 10; ++i) {
@@ -205,7 +202,7 @@ TEST_CASE("rig table: four rigs on one avatar are each retargeted once per frame
 TEST_CASE("rig table: Given mode starts from the job's rig pose (a rotated Root above the Hips)") {
     Fixture f;
     const TargetSkeleton target = rig_with_root(f.skeleton);
-    auto job = make_job(f.skeleton, target, 0, 5, UndrivenBones::Given);
+    auto job = make_job(f.skeleton, target, 0, UndrivenBones::Given);
     REQUIRE(job->retargeter.reads_given(UndrivenBones::Given));
     CHECK_FALSE(job->retargeter.reads_given(UndrivenBones::Reference));
     job->given = axis::test::rest_pose(target);
@@ -225,7 +222,7 @@ TEST_CASE("rig table: Given mode starts from the job's rig pose (a rotated Root 
         CHECK(pose->pose.global[size_t(hips)].rotation == want.global[size_t(hips)].rotation);
     }
     // Root motion: the Root is driven and its scale still comes from the given pose.
-    auto rooted = make_job(f.skeleton, target, 0, 5, UndrivenBones::Given);
+    auto rooted = make_job(f.skeleton, target, 0, UndrivenBones::Given);
     RetargetSettings root_motion;
     root_motion.root_motion = true;
     rooted->retargeter.set_settings(root_motion);
@@ -241,7 +238,7 @@ TEST_CASE("rig table: Given mode starts from the job's rig pose (a rotated Root 
         CHECK(pose->pose.global[1].scale == glm::vec3(1.5f));
     }
     // With the rest as the given pose the result differs: the given pose is really used.
-    auto at_rest = make_job(f.skeleton, target, 0, 5, UndrivenBones::Given);
+    auto at_rest = make_job(f.skeleton, target, 0, UndrivenBones::Given);
     at_rest->given = axis::test::rest_pose(target);
     CHECK_FALSE(same_local(expected(f.pipeline, 0, f.skeleton, *at_rest, &at_rest->given),
                            f.rigs->latest(rig, f.now)->pose));
@@ -250,7 +247,7 @@ TEST_CASE("rig table: Given mode starts from the job's rig pose (a rotated Root 
 TEST_CASE("rig table: the filter runs on every stream frame, at its receive time") {
     Fixture f;
     const TargetSkeleton target = copy_of_source(f.skeleton);
-    auto job = make_job(f.skeleton, target, 0, 5);
+    auto job = make_job(f.skeleton, target, 0);
     job->filter_enabled = true;
     job->filter.min_cutoff = 0.5f;
     job->filter.beta = 0.1f;
@@ -322,9 +319,8 @@ TEST_CASE("rig table: a new receiver session shows no pose of the last one befor
     const int rig = f.posed_rig();
     // The receiver restarted (AxisMocapReceiver: another host, port or transport) and nothing
     // came yet: the consumer's own path has no frame, so neither has the rig.
-    f.rigs->restart_writer();
     PipelineOptions o;
-    o.rigs = f.rigs;
+    o.observer = f.hub; // reset() begins the hub's session, which restarts the rigs' writer state
     f.pipeline.reset(o);
     CHECK(f.rigs->latest(rig, f.now + kMs) == nullptr);
     CHECK(f.rigs->latest(rig, f.now + 2 * kMs) == nullptr);
@@ -357,32 +353,32 @@ TEST_CASE("rig table: over loopback UDP, every pose the consumer takes is its jo
     const SourceSkeleton skeleton = SourceSkeleton::standard(SkeletonKind::AxisStudio, RotationOrder::YXZ);
     const TargetSkeleton target = copy_of_source(skeleton);
     ReceiverConfig rc = axis::test::udp_loopback_config();
-    rc.rigs = std::make_shared<RigTable>();
+    auto rigs = std::make_shared<RigTable>();
+    rc.observer = std::make_shared<PoseHub>(skeleton, rigs);
     rc.record_queue_capacity = 8192;
     Receiver rx;
-    rx.set_pose_skeleton(PoseSkeleton{9, skeleton});
     std::string error;
     REQUIRE(rx.start(rc, &error));
     Socket s;
     REQUIRE(s.open(Socket::Type::Udp));
     const Endpoint to{0x7f000001, rx.bound_port()};
     // Two jobs that give different poses, swapped by the consumer while frames flow.
-    std::shared_ptr<RigJob> jobs[2] = {make_job(skeleton, target, 2, 9), make_job(skeleton, target, 2, 9)};
+    std::shared_ptr<RigJob> jobs[2] = {make_job(skeleton, target, 2), make_job(skeleton, target, 2)};
     RetargetSettings mirrored;
     mirrored.mirror = true;
     jobs[1]->retargeter.set_settings(mirrored);
-    const int rig = rc.rigs->open();
+    const int rig = rigs->open();
     std::map<uint64_t, int> job_of_id;
     std::map<uint64_t, std::pair<uint64_t, TargetPose>> seen; // sequence -> (job id, pose)
     constexpr uint32_t kFrames = 400;
     for (uint32_t i = 0; i < kFrames; ++i) {
         if (i % 50 == 0) {
-            job_of_id[rc.rigs->set_job(rig, jobs[(i / 50) % 2], monotonic_ns())] = int((i / 50) % 2);
+            job_of_id[rigs->set_job(rig, jobs[(i / 50) % 2], monotonic_ns())] = int((i / 50) % 2);
         }
         auto bytes = bvh_bytes(2, i, "udp", 0.01f * float(i));
         REQUIRE(s.send_to(bytes.data(), bytes.size(), to) == long(bytes.size()));
         auto take = [&] {
-            const RigPose* pose = rc.rigs->latest(rig, monotonic_ns());
+            const RigPose* pose = rigs->latest(rig, monotonic_ns());
             if (pose != nullptr) {
                 seen.emplace(pose->sequence, std::make_pair(pose->job_id, pose->pose));
             }
@@ -422,7 +418,7 @@ TEST_CASE("rig table: over loopback UDP, every pose the consumer takes is its jo
     }
     INFO("poses checked: " << checked);
     CHECK(checked >= kFrames / 10);
-    CHECK(rc.rigs->runs() == kFrames);
+    CHECK(rigs->runs() == kFrames);
 }
 
 TEST_CASE("rig table: consumers opening, swapping jobs and closing on four threads while frames flow and "
@@ -437,7 +433,7 @@ TEST_CASE("rig table: consumers opening, swapping jobs and closing on four threa
         Fixture f;
         f.send(a, 1, kValue[a]);
         for (int m = 0; m < 2; ++m) {
-            jobs[a][m] = make_job(skeleton, target, a, 9);
+            jobs[a][m] = make_job(skeleton, target, a);
             RetargetSettings settings;
             settings.mirror = m == 1;
             jobs[a][m]->retargeter.set_settings(settings);
@@ -449,10 +445,10 @@ TEST_CASE("rig table: consumers opening, swapping jobs and closing on four threa
 
     ReceiverConfig rc = axis::test::udp_loopback_config();
     rc.enable_record_queue = false;
-    rc.rigs = std::make_shared<RigTable>();
+    auto rigs = std::make_shared<RigTable>();
+    rc.observer = std::make_shared<PoseHub>(skeleton, rigs);
     std::string error;
     auto rx = std::make_unique<Receiver>();
-    rx->set_pose_skeleton(PoseSkeleton{9, skeleton});
     REQUIRE(rx->start(rc, &error));
     std::atomic<uint16_t> port{rx->bound_port()};
     // The sender outlives the consumers: a consumer still in its waited rounds when the restarts
@@ -476,7 +472,7 @@ TEST_CASE("rig table: consumers opening, swapping jobs and closing on four threa
     for (int t = 0; t < 4; ++t) {
         consumers.emplace_back([&, t] {
             for (int round = 0; round < 3 || !done.load(); ++round) {
-                const int rig = rc.rigs->open();
+                const int rig = rigs->open();
                 if (rig < 0) {
                     ++wrong;
                     return;
@@ -484,9 +480,9 @@ TEST_CASE("rig table: consumers opening, swapping jobs and closing on four threa
                 for (int k = 0; k < 6; ++k) {
                     const uint32_t a = uint32_t(t + round + k) % 2;
                     const int m = k % 2;
-                    const uint64_t id = rc.rigs->set_job(rig, jobs[a][m], monotonic_ns());
+                    const uint64_t id = rigs->set_job(rig, jobs[a][m], monotonic_ns());
                     auto take = [&] {
-                        const RigPose* pose = rc.rigs->latest(rig, monotonic_ns());
+                        const RigPose* pose = rigs->latest(rig, monotonic_ns());
                         if (pose == nullptr) {
                             return false;
                         }
@@ -503,7 +499,7 @@ TEST_CASE("rig table: consumers opening, swapping jobs and closing on four threa
                     }
                     take();
                 }
-                rc.rigs->close(rig);
+                rigs->close(rig);
             }
         });
     }
@@ -512,7 +508,6 @@ TEST_CASE("rig table: consumers opening, swapping jobs and closing on four threa
         REQUIRE(wait_until([&] { return rx->stats().frames > 40; }, 5000));
         rx->stop();
         rx = std::make_unique<Receiver>();
-        rx->set_pose_skeleton(PoseSkeleton{9, skeleton});
         REQUIRE(rx->start(rc, &error));
         port.store(rx->bound_port());
     }

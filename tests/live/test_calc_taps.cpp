@@ -1,10 +1,10 @@
 // CalcTaps: every Calc frame of a tapped avatar, once and in order, out of a real Receiver's record
 // queue (the in-process simulator sends BVH and Calc interleaved, as Axis Studio does with both
 // broadcasts on), whatever the reader's pace; a ring nobody reads counts what it loses.
-#include "core/net/calc_taps.h"
+#include "core/live/calc_taps.h"
+#include "core/live/performer_feed.h"
 #include "core/net/receiver.h"
 #include "core/protocol/encoder.h"
-#include "core/retarget/performer_feed.h"
 #include "net/net_test_util.h"
 #include "support/alloc_counter.h"
 

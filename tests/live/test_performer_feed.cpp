@@ -1,7 +1,9 @@
-// PerformerFeed: one decode (Euler -> quaternion + FK) per stream frame per avatar, however many
-// consumers read it, on frames from a real Receiver fed by the in-process simulator.
+// PerformerFeed: one decode (Euler -> quaternion + FK) per stream frame per avatar, on the receive
+// thread, however many consumers read it, on frames from a real Receiver fed by the in-process
+// simulator through the session's PoseHub.
+#include "core/live/performer_feed.h"
+#include "core/live/pose_hub.h"
 #include "core/net/receiver.h"
-#include "core/retarget/performer_feed.h"
 #include "net/net_test_util.h"
 #include "support/alloc_counter.h"
 
@@ -13,8 +15,11 @@ using axis::test::wait_until;
 
 namespace {
 
-ReceiverConfig simulated(int rate_hz, int avatars, bool record) {
+ReceiverConfig
+simulated(int rate_hz, int avatars, bool record,
+          const SourceSkeleton& skeleton = SourceSkeleton::standard(SkeletonKind::AxisStudio)) {
     ReceiverConfig rc;
+    rc.observer = std::make_shared<PoseHub>(skeleton);
     rc.transport = Transport::Simulated;
     rc.sim.rate_hz = rate_hz;
     rc.sim.avatar_count = avatars;
@@ -23,28 +28,38 @@ ReceiverConfig simulated(int rate_hz, int avatars, bool record) {
     return rc;
 }
 
+// The session's hub, as the feed reads it.
+std::shared_ptr<const PoseHub> hub_of(const ReceiverConfig& rc) {
+    return std::static_pointer_cast<const PoseHub>(rc.observer);
+}
+
 struct Run {
-    uint64_t new_frames = 0; // distinct sequences the consumers saw
-    uint64_t decodes = 0;
-    uint64_t local_decodes = 0; // of those, decoded by the feed on the consumers' thread
+    uint64_t new_frames = 0;    // distinct sequences the consumers saw
+    uint64_t decodes = 0;       // poses the receive thread made in the window
+    uint64_t stream_frames = 0; // BVH frames the receiver took in the whole session
+    uint64_t session_poses = 0; // poses the receive thread made in the whole session
+    uint64_t local_decodes = 0; // poses the feed made on the consumers' thread
 };
 
 // A game loop at ~250 Hz against a 120 Hz stream: `consumers` readers of avatar 0 per tick.
 Run run_consumers(int consumers, int ms) {
     Receiver rx;
     std::string error;
-    REQUIRE_MESSAGE(rx.start(simulated(120, 1, false), &error), error);
+    const ReceiverConfig rc = simulated(120, 1, false);
+    const auto hub = hub_of(rc);
+    REQUIRE_MESSAGE(rx.start(rc, &error), error);
     PerformerFeed feed;
-    REQUIRE(wait_until([&] { return feed.latest(rx, 0) != nullptr; }, 5000));
-    const uint64_t decodes_before = feed.decode_count();
-    const uint64_t local_before = feed.local_decode_count();
+    feed.set_hub(hub);
+    REQUIRE(wait_until([&] { return feed.latest(0) != nullptr; }, 5000));
+    const uint64_t decodes_before = hub->poses();
+    const uint64_t local_before = feed.decode_count();
     std::set<uint64_t> sequences;
     auto check = std::make_unique<PerformerFrame>();
     auto raw = std::make_unique<BvhFrame>();
     const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
     while (std::chrono::steady_clock::now() < until) {
         for (int c = 0; c < consumers; ++c) {
-            const PerformerFrame* f = feed.latest(rx, 0);
+            const PerformerFrame* f = feed.latest(0);
             REQUIRE(f != nullptr);
             sequences.insert(f->sequence);
         }
@@ -54,7 +69,7 @@ Run run_consumers(int consumers, int ms) {
     // The cached pose is the decode of the mailbox frame (nothing stale, nothing skipped).
     FrameInfo info;
     REQUIRE(rx.latest_bvh(0, *raw, &info));
-    const PerformerFrame* f = feed.latest(rx, 0);
+    const PerformerFrame* f = feed.latest(0);
     CHECK(f->sequence == info.sequence);
     CHECK(f->frame_index == raw->frame_index);
     pose_from_frame(feed.skeleton(), *raw, check->pose);
@@ -63,8 +78,10 @@ Run run_consumers(int consumers, int ms) {
     }
     Run run;
     run.new_frames = sequences.size() - 1; // minus the frame decoded before the window
-    run.decodes = feed.decode_count() - decodes_before;
-    run.local_decodes = feed.local_decode_count() - local_before;
+    run.decodes = hub->poses() - decodes_before;
+    run.stream_frames = rx.stats().frames;
+    run.session_poses = hub->poses();
+    run.local_decodes = feed.decode_count() - local_before;
     return run;
 }
 
@@ -77,53 +94,68 @@ TEST_CASE("performer feed: FK runs once per stream frame with 1 and with 4 consu
                            << four.decodes << " decodes for " << four.new_frames << " new frames");
     REQUIRE(one.new_frames > 10);
     REQUIRE(four.new_frames > 10);
-    // Every decode is a new frame; the render ticks that found the same frame decoded nothing. The
-    // last latest() after stop() may find one more frame than the loop saw.
+    // Every stream frame is posed exactly once, whatever the number of consumers, and every new
+    // frame a consumer saw is one of those poses; the render ticks that found the same frame
+    // copied nothing.
+    CHECK(one.session_poses == one.stream_frames);
+    CHECK(four.session_poses == four.stream_frames);
     CHECK(one.decodes >= one.new_frames);
-    CHECK(one.decodes <= one.new_frames + 1);
     CHECK(four.decodes >= four.new_frames);
-    CHECK(four.decodes <= four.new_frames + 1);
-    // The receive thread decodes: the consumers' thread only copies poses, except for the frames
-    // already in flight when the first latest() handed the skeleton over.
+    // The receive thread poses: the consumers' thread only copies poses, from the first frame on.
     MESSAGE("decoded on the consumers' thread: " << one.local_decodes << " and " << four.local_decodes);
-    CHECK(one.local_decodes <= 2);
-    CHECK(four.local_decodes <= 2);
+    CHECK(one.local_decodes == 0);
+    CHECK(four.local_decodes == 0);
 }
 
-TEST_CASE("performer feed: a new skeleton re-decodes with its rotation order; clear() forgets") {
+TEST_CASE("performer feed: a new session with another skeleton is posed with its rotation order") {
     Receiver rx;
     std::string error;
-    REQUIRE_MESSAGE(rx.start(simulated(60, 1, false), &error), error);
+    const ReceiverConfig yxz_config = simulated(60, 1, false);
+    REQUIRE_MESSAGE(rx.start(yxz_config, &error), error);
     PerformerFeed feed;
-    REQUIRE(wait_until([&] { return feed.latest(rx, 0) != nullptr; }, 5000));
+    feed.set_hub(hub_of(yxz_config));
+    REQUIRE(wait_until([&] { return feed.latest(0) != nullptr; }, 5000));
     rx.stop();
-    const uint64_t revision = feed.revision();
-    const auto yxz = feed.latest(rx, 0)->pose.local_rotation;
-    const uint64_t decodes = feed.decode_count();
-    feed.latest(rx, 0);
-    CHECK(feed.decode_count() == decodes); // same sequence: cached
-    feed.set_skeleton(SourceSkeleton::standard(SkeletonKind::AxisNeuron, RotationOrder::ZXY));
-    CHECK(feed.revision() == revision + 1);
-    const PerformerFrame* f = feed.latest(rx, 0);
-    CHECK(feed.decode_count() == decodes + 1);
+    const auto yxz = feed.latest(0)->pose.local_rotation;
+    const uint64_t sequence = feed.latest(0)->sequence;
+    CHECK(feed.latest(0)->sequence == sequence); // same frame: the same pose, nothing copied
+    CHECK(feed.skeleton().kind == SkeletonKind::AxisStudio);
+    // The skeleton is the session's: another one is another session, with its own hub.
+    const ReceiverConfig zxy_config =
+        simulated(60, 1, false, SourceSkeleton::standard(SkeletonKind::AxisNeuron, RotationOrder::ZXY));
+    feed.set_hub(hub_of(zxy_config));
     CHECK(feed.skeleton().kind == SkeletonKind::AxisNeuron);
+    CHECK(feed.latest(0) == nullptr); // the last session's frames are forgotten
+    REQUIRE_MESSAGE(rx.start(zxy_config, &error), error);
+    REQUIRE(wait_until([&] { return feed.latest(0) != nullptr; }, 5000));
+    rx.stop();
+    const PerformerFrame* f = feed.latest(0);
+    // The pose is the new skeleton's decode of that very frame.
+    BvhFrame raw;
+    FrameInfo info;
+    REQUIRE(rx.latest_bvh(0, raw, &info));
+    CHECK(f->sequence == info.sequence);
+    auto want = std::make_unique<SourcePose>();
+    pose_from_frame(feed.skeleton(), raw, *want);
     int changed = 0; // decoded in ZXY now: every bone rotating about two or more axes differs
     for (int b = 0; b < kBoneCount; ++b) {
+        CHECK(f->pose.local_rotation[size_t(b)] == want->local_rotation[size_t(b)]);
         changed += glm::abs(glm::dot(f->pose.local_rotation[size_t(b)], yxz[size_t(b)])) < 0.99999f;
     }
     CHECK(changed > 5);
-    feed.clear();
-    feed.latest(rx, 0);
-    CHECK(feed.decode_count() == decodes + 2);
-    CHECK(feed.latest(rx, 7) == nullptr); // no such avatar
-    CHECK(feed.latest(rx, -1) == nullptr);
+    CHECK(feed.latest(7) == nullptr); // no such avatar
+    CHECK(feed.latest(-1) == nullptr);
+    feed.set_hub(nullptr);
+    CHECK(feed.latest(0) == nullptr);
 }
 
 TEST_CASE("performer feed: taps get every frame of their avatar in order, decoded once per frame") {
     Receiver rx;
     std::string error;
-    REQUIRE_MESSAGE(rx.start(simulated(240, 2, true), &error), error);
+    const ReceiverConfig rc = simulated(240, 2, true);
+    REQUIRE_MESSAGE(rx.start(rc, &error), error);
     PerformerFeed feed;
+    feed.set_hub(hub_of(rc));
     const int a0 = feed.open_tap(0);
     const int b0 = feed.open_tap(0); // a second consumer of avatar 0
     const int a1 = feed.open_tap(1);
@@ -187,10 +219,12 @@ TEST_CASE(
 TEST_CASE("performer feed: the steady state makes no heap allocation") {
     Receiver rx;
     std::string error;
-    REQUIRE_MESSAGE(rx.start(simulated(240, 2, true), &error), error);
+    const ReceiverConfig rc = simulated(240, 2, true);
+    REQUIRE_MESSAGE(rx.start(rc, &error), error);
     PerformerFeed feed;
+    feed.set_hub(hub_of(rc));
     const int tap = feed.open_tap(1);
-    REQUIRE(wait_until([&] { return feed.latest(rx, 0) && feed.latest(rx, 1); }, 5000));
+    REQUIRE(wait_until([&] { return feed.latest(0) && feed.latest(1); }, 5000));
     feed.drain(rx);
     while (feed.next(tap)) {
     }
@@ -198,8 +232,8 @@ TEST_CASE("performer feed: the steady state makes no heap allocation") {
     test::AllocationScope scope;
     const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
     while (std::chrono::steady_clock::now() < until) {
-        feed.latest(rx, 0);
-        feed.latest(rx, 1);
+        feed.latest(0);
+        feed.latest(1);
         feed.drain(rx);
         while (feed.next(tap)) {
         }

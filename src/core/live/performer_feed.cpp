@@ -1,6 +1,6 @@
 #include "performer_feed.h"
 
-#include "core/net/calc_taps.h"
+#include "core/live/calc_taps.h"
 #include "core/net/receiver.h"
 
 namespace {
@@ -20,43 +20,34 @@ struct PerformerFeed::Live {
     PerformerFrame frame;
 };
 
-PerformerFeed::PerformerFeed()
-    : skeleton_(SourceSkeleton::standard(SkeletonKind::AxisStudio)), posed_(std::make_unique<PosedFrame>()),
-      scratch_(std::make_unique<BvhFrame>()), recorded_(std::make_unique<AnyFrame>()) {
+namespace {
+// A feed without a session poses taps with the receiver's default skeleton.
+const SourceSkeleton& default_skeleton() {
+    static const SourceSkeleton skeleton = SourceSkeleton::standard(SkeletonKind::AxisStudio);
+    return skeleton;
+}
+} // namespace
+
+PerformerFeed::PerformerFeed() : recorded_(std::make_unique<AnyFrame>()) {
     record_bytes_.reserve(16 * 1024); // above any BVH frame: pops never grow it
 }
 
 PerformerFeed::~PerformerFeed() = default;
 
-void PerformerFeed::set_skeleton(const SourceSkeleton& skeleton) {
-    skeleton_ = skeleton;
-    ++revision_;
+void PerformerFeed::set_hub(std::shared_ptr<const PoseHub> hub) {
+    hub_ = std::move(hub);
     clear();
 }
 
+const SourceSkeleton& PerformerFeed::skeleton() const {
+    return hub_ ? hub_->skeleton() : default_skeleton();
+}
+
 void PerformerFeed::clear() {
-    handed_ = nullptr; // a new session may have a new receiver at the old one's address
     for (auto& live : live_) {
         live->valid = false;
     }
     taps_.clear();
-}
-
-void PerformerFeed::set_identity(FrameKind kind, uint32_t frame_index,
-                                 const std::optional<Timecode>& timecode, const FrameInfo& info,
-                                 PerformerFrame& out) {
-    out.sequence = info.sequence;
-    out.receive_ns = info.receive_ns;
-    // String frames carry no frame index: their per-avatar sequence counts the same way.
-    out.frame_index = kind == FrameKind::BvhString ? uint32_t(info.sequence) : frame_index;
-    out.timecode = timecode;
-}
-
-void PerformerFeed::decode(const BvhFrame& frame, const FrameInfo& info, PerformerFrame& out) {
-    set_identity(frame.kind, frame.frame_index, frame.timecode, info, out);
-    pose_from_frame(skeleton_, frame, out.pose);
-    ++decodes_;
-    ++local_decodes_;
 }
 
 PerformerFeed::Live& PerformerFeed::live_slot(uint32_t avatar) {
@@ -65,49 +56,26 @@ PerformerFeed::Live& PerformerFeed::live_slot(uint32_t avatar) {
             return *live;
         }
     }
-    // Once per avatar and session: the only allocation of the live path.
+    // Once per avatar: the only allocation of the live path.
     live_.push_back(std::make_unique<Live>());
     live_.back()->avatar = avatar;
     return *live_.back();
 }
 
-const PerformerFrame* PerformerFeed::offer_latest(const BvhFrame& frame, const FrameInfo& info) {
-    Live& live = live_slot(info.avatar_index);
-    if (!live.valid || live.frame.sequence != info.sequence) {
-        decode(frame, info, live.frame);
-        live.valid = true;
-    }
-    return &live.frame;
-}
-
-void PerformerFeed::hand_skeleton(Receiver& receiver) {
-    if (handed_ != &receiver || handed_revision_ != revision_) {
-        receiver.set_pose_skeleton(PoseSkeleton{revision_, skeleton_});
-        handed_ = &receiver;
-        handed_revision_ = revision_;
-    }
-}
-
-const PerformerFrame* PerformerFeed::latest(Receiver& receiver, int64_t avatar) {
-    if (avatar < 0 || avatar > int64_t(UINT32_MAX)) {
+const PerformerFrame* PerformerFeed::latest(int64_t avatar) {
+    if (!hub_ || avatar < 0 || avatar > int64_t(UINT32_MAX)) {
         return nullptr;
     }
-    hand_skeleton(receiver);
     Live& live = live_slot(uint32_t(avatar));
     const uint64_t known = live.valid ? live.frame.sequence : 0; // sequences start at 1
-    switch (receiver.latest_posed(uint32_t(avatar), known, revision_, *posed_, live.frame.pose, *scratch_)) {
-    case LatestPosed::None:
+    switch (hub_->latest(uint32_t(avatar), known, live.frame)) {
+    case LatestPose::None:
         return nullptr;
-    case LatestPosed::Unchanged:
+    case LatestPose::Unchanged:
         return &live.frame;
-    case LatestPosed::Posed:
-        set_identity(posed_->info.kind, posed_->frame_index, posed_->timecode, posed_->info, live.frame);
-        ++decodes_;
+    case LatestPose::Fresh:
         live.valid = true;
         return &live.frame;
-    case LatestPosed::Raw:
-        // Decoded with another skeleton (or before the receiver had this one): decode it here.
-        return offer_latest(*scratch_, posed_->info);
     }
     return nullptr;
 }
@@ -130,9 +98,8 @@ void PerformerFeed::offer_recorded(const AnyFrame& frame, const FrameInfo& info)
         if (decoded) {
             slot = *decoded; // decoded once per frame, copied to the other taps of the avatar
         } else {
-            FrameInfo fixed = info;
-            fixed.avatar_index = avatar;
-            decode(frame.bvh, fixed, slot);
+            pose_frame(skeleton(), frame.bvh, info, slot);
+            ++decodes_;
             decoded = &slot;
         }
     });

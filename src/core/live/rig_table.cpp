@@ -95,8 +95,8 @@ const RigPose* RigTable::latest(int index, int64_t now_ns) {
     return pose != nullptr && pose->job_id == r->job_id ? pose : nullptr;
 }
 
-void RigTable::run(const FrameInfo& info, uint32_t frame_index, uint64_t pose_revision,
-                   const SourceSkeleton& skeleton, const SourcePose& pose) {
+void RigTable::run(const FrameInfo& info, uint32_t frame_index, const SourceSkeleton& skeleton,
+                   const SourcePose& pose) {
     const int count = high_water_.load(std::memory_order_acquire);
     for (int i = 0; i < count; ++i) {
         Rig& r = rigs_[size_t(i)];
@@ -104,8 +104,7 @@ void RigTable::run(const FrameInfo& info, uint32_t frame_index, uint64_t pose_re
             continue;
         }
         const HandedJob* handed = r.jobs.read();
-        if (handed == nullptr || !handed->job || handed->job->avatar != info.avatar_index ||
-            handed->job->pose_revision != pose_revision) {
+        if (handed == nullptr || !handed->job || handed->job->avatar != info.avatar_index) {
             continue;
         }
         if (info.receive_ns - r.taken_ns.load(std::memory_order_relaxed) > kIdleNs) {

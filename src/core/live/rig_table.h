@@ -8,15 +8,16 @@
 //
 //   // consumer thread, once per setup change (allocates):
 //   int rig = table.open();                          // -1 when kCapacity rigs are open
-//   auto job = std::make_shared<axis::RigJob>();     // avatar, pose_revision, retargeter, ...
+//   auto job = std::make_shared<axis::RigJob>();     // avatar, retargeter, ...
 //   table.set_job(rig, job, axis::monotonic_ns());
 //   // consumer thread, each render frame (never allocates, never waits):
 //   if (const axis::RigPose* p = table.latest(rig, axis::monotonic_ns())) write(p->pose);
 //   table.close(rig);
 //
-// Threading: one writer thread (FramePipeline's, through run()). Each open rig has one consumer
-// thread at a time, which calls set_job/latest; open/close from any thread. Neither side waits for
-// the other: jobs go to the writer and poses come back through triple buffers (FrameMailbox).
+// Threading: one writer thread (the receive thread, through PoseHub, live/pose_hub.h). Each open
+// rig has one consumer thread at a time, which calls set_job/latest; open/close from any thread.
+// Neither side waits for the other: jobs go to the writer and poses come back through triple
+// buffers (FrameMailbox).
 #pragma once
 
 #include "core/net/frame_info.h"
@@ -33,10 +34,9 @@ namespace axis {
 // What the writer thread does with each frame of one avatar for one rig. Not changed once handed
 // to set_job() (the writer reads it without a lock); a change is a new job.
 struct RigJob {
+    // The retargeter is set up against the session's skeleton (PoseHub::skeleton()): a skeleton
+    // change is a new session, after which the consumer makes a new job.
     uint32_t avatar = 0;
-    // The PoseSkeleton revision the retargeter was set up against: frames decoded with another
-    // skeleton are not retargeted (the consumer then falls back to its own path).
-    uint64_t pose_revision = 0;
     Retargeter retargeter;
     UndrivenBones undriven = UndrivenBones::Reference;
     // One-Euro filtering of each stream frame before the retarget, at its receive time: here the
@@ -85,11 +85,11 @@ class RigTable {
     static constexpr int64_t kIdleNs = 250'000'000;
 
     // ---- writer side (one thread) ----
-    // Retargets `pose` (the frame `info` decoded onto skeleton revision `pose_revision`) for every
-    // rig whose job follows info.avatar_index with that revision. No allocation once each rig's
-    // output buffers have the job's bone count.
-    void run(const FrameInfo& info, uint32_t frame_index, uint64_t pose_revision,
-             const SourceSkeleton& skeleton, const SourcePose& pose);
+    // Retargets `pose` (the frame `info` posed onto the session's `skeleton`) for every rig whose
+    // job follows info.avatar_index. No allocation once each rig's output buffers have the job's
+    // bone count.
+    void run(const FrameInfo& info, uint32_t frame_index, const SourceSkeleton& skeleton,
+             const SourcePose& pose);
     // Retargets run() did so far (all rigs), for stats.
     uint64_t runs() const { return runs_.load(std::memory_order_relaxed); }
     // Not thread-safe: call while no writer runs (a new receiver session). Forgets the writer's
