@@ -33,6 +33,13 @@ std::shared_ptr<const PoseHub> hub_of(const ReceiverConfig& rc) {
     return std::static_pointer_cast<const PoseHub>(rc.observer);
 }
 
+// Starts the receiver session `rc` and points the feed at its hub, as AxisMocapReceiver::start does.
+void start_session(Receiver& rx, PerformerFeed& feed, const ReceiverConfig& rc) {
+    std::string error;
+    REQUIRE_MESSAGE(rx.start(rc, &error), error);
+    feed.set_hub(hub_of(rc));
+}
+
 struct Run {
     uint64_t new_frames = 0;    // distinct sequences the consumers saw
     uint64_t decodes = 0;       // poses the receive thread made in the window
@@ -44,12 +51,10 @@ struct Run {
 // A game loop at ~250 Hz against a 120 Hz stream: `consumers` readers of avatar 0 per tick.
 Run run_consumers(int consumers, int ms) {
     Receiver rx;
-    std::string error;
+    PerformerFeed feed;
     const ReceiverConfig rc = simulated(120, 1, false);
     const auto hub = hub_of(rc);
-    REQUIRE_MESSAGE(rx.start(rc, &error), error);
-    PerformerFeed feed;
-    feed.set_hub(hub);
+    start_session(rx, feed, rc);
     REQUIRE(wait_until([&] { return feed.latest(0) != nullptr; }, 5000));
     const uint64_t decodes_before = hub->poses();
     const uint64_t local_before = feed.decode_count();
@@ -109,14 +114,11 @@ TEST_CASE("performer feed: FK runs once per stream frame with 1 and with 4 consu
 
 TEST_CASE("performer feed: a new session with another skeleton is posed with its rotation order") {
     Receiver rx;
-    std::string error;
-    const ReceiverConfig yxz_config = simulated(60, 1, false);
-    REQUIRE_MESSAGE(rx.start(yxz_config, &error), error);
     PerformerFeed feed;
-    feed.set_hub(hub_of(yxz_config));
+    start_session(rx, feed, simulated(60, 1, false));
     REQUIRE(wait_until([&] { return feed.latest(0) != nullptr; }, 5000));
     rx.stop();
-    const auto yxz = feed.latest(0)->pose.local_rotation;
+    const SourceSkeleton first_skeleton = feed.skeleton();
     const uint64_t sequence = feed.latest(0)->sequence;
     CHECK(feed.latest(0)->sequence == sequence); // same frame: the same pose, nothing copied
     CHECK(feed.skeleton().kind == SkeletonKind::AxisStudio);
@@ -124,9 +126,9 @@ TEST_CASE("performer feed: a new session with another skeleton is posed with its
     const ReceiverConfig zxy_config =
         simulated(60, 1, false, SourceSkeleton::standard(SkeletonKind::AxisNeuron, RotationOrder::ZXY));
     feed.set_hub(hub_of(zxy_config));
-    CHECK(feed.skeleton().kind == SkeletonKind::AxisNeuron);
     CHECK(feed.latest(0) == nullptr); // the last session's frames are forgotten
-    REQUIRE_MESSAGE(rx.start(zxy_config, &error), error);
+    start_session(rx, feed, zxy_config);
+    CHECK(feed.skeleton().kind == SkeletonKind::AxisNeuron);
     REQUIRE(wait_until([&] { return feed.latest(0) != nullptr; }, 5000));
     rx.stop();
     const PerformerFrame* f = feed.latest(0);
@@ -137,10 +139,13 @@ TEST_CASE("performer feed: a new session with another skeleton is posed with its
     CHECK(f->sequence == info.sequence);
     auto want = std::make_unique<SourcePose>();
     pose_from_frame(feed.skeleton(), raw, *want);
+    auto yxz = std::make_unique<SourcePose>(); // the same frame as the first session would pose it
+    pose_from_frame(first_skeleton, raw, *yxz);
     int changed = 0; // decoded in ZXY now: every bone rotating about two or more axes differs
     for (int b = 0; b < kBoneCount; ++b) {
         CHECK(f->pose.local_rotation[size_t(b)] == want->local_rotation[size_t(b)]);
-        changed += glm::abs(glm::dot(f->pose.local_rotation[size_t(b)], yxz[size_t(b)])) < 0.99999f;
+        changed +=
+            glm::abs(glm::dot(f->pose.local_rotation[size_t(b)], yxz->local_rotation[size_t(b)])) < 0.99999f;
     }
     CHECK(changed > 5);
     CHECK(feed.latest(7) == nullptr); // no such avatar
@@ -151,11 +156,8 @@ TEST_CASE("performer feed: a new session with another skeleton is posed with its
 
 TEST_CASE("performer feed: taps get every frame of their avatar in order, decoded once per frame") {
     Receiver rx;
-    std::string error;
-    const ReceiverConfig rc = simulated(240, 2, true);
-    REQUIRE_MESSAGE(rx.start(rc, &error), error);
     PerformerFeed feed;
-    feed.set_hub(hub_of(rc));
+    start_session(rx, feed, simulated(240, 2, true));
     const int a0 = feed.open_tap(0);
     const int b0 = feed.open_tap(0); // a second consumer of avatar 0
     const int a1 = feed.open_tap(1);
@@ -193,9 +195,8 @@ TEST_CASE("performer feed: taps get every frame of their avatar in order, decode
 TEST_CASE(
     "performer feed: a tap that is not read keeps every frame of the record window, past its first size") {
     Receiver rx;
-    std::string error;
-    REQUIRE_MESSAGE(rx.start(simulated(240, 1, true), &error), error);
     PerformerFeed feed;
+    start_session(rx, feed, simulated(240, 1, true));
     const int tap = feed.open_tap(0);
     const size_t want = PerformerFeed::kTapFrames + 40;
     REQUIRE(wait_until([&] { return rx.recorded_pending() >= want; }, 10000));
@@ -218,11 +219,8 @@ TEST_CASE(
 
 TEST_CASE("performer feed: the steady state makes no heap allocation") {
     Receiver rx;
-    std::string error;
-    const ReceiverConfig rc = simulated(240, 2, true);
-    REQUIRE_MESSAGE(rx.start(rc, &error), error);
     PerformerFeed feed;
-    feed.set_hub(hub_of(rc));
+    start_session(rx, feed, simulated(240, 2, true));
     const int tap = feed.open_tap(1);
     REQUIRE(wait_until([&] { return feed.latest(0) && feed.latest(1); }, 5000));
     feed.drain(rx);

@@ -171,7 +171,8 @@ TEST_CASE("pose hub: a reader on another thread never sees a torn pose nor anoth
     std::unique_ptr<Expected> frames[2][4];
     for (uint32_t a = 0; a < 2; ++a) {
         for (int k = 0; k < 4; ++k) {
-            frames[a][k] = expected_of(bvh_bytes(a, uint32_t(k), "p", 3.0f * float(k) + 40.0f * float(a)), skeleton);
+            frames[a][k] =
+                expected_of(bvh_bytes(a, uint32_t(k), "p", 3.0f * float(k) + 40.0f * float(a)), skeleton);
         }
     }
     std::atomic<bool> done{false};

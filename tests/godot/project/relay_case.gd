@@ -85,8 +85,15 @@ func free_port() -> int:
 
 
 ## The stage: a server on 127.0.0.1 (ENet, or WebSocket), the simulator receiver relaying
-## `performers` at `rate` Hz, the Axis rig on avatar 0. Returns the port, 0 when it cannot listen.
-func start_stage(websocket: bool, compress: bool, performers: int = 1, rate: int = 60) -> int:
+## `performers` at `rate` Hz with skeleton `kind`, the Axis rig on avatar 0. Returns the port, 0
+## when it cannot listen.
+func start_stage(
+	websocket: bool,
+	compress: bool,
+	performers: int = 1,
+	rate: int = 60,
+	kind: AxisMocapReceiver.SkeletonKind = AxisMocapReceiver.SKELETON_AXIS_STUDIO
+) -> int:
 	var port := free_port()
 	if websocket:
 		var ws := WebSocketMultiplayerPeer.new()
@@ -105,6 +112,7 @@ func start_stage(websocket: bool, compress: bool, performers: int = 1, rate: int
 	receiver.simulate = true
 	receiver.simulator_rate = rate
 	receiver.simulator_avatars = performers
+	receiver.skeleton_kind = kind
 	receiver.relay_to_multiplayer = true
 	receiver.publish_xr_trackers = false
 	add_child(receiver)

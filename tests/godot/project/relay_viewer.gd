@@ -134,6 +134,7 @@ func _finish() -> void:
 	var out := {"hostile_sent": hostile_sent}
 	if receiver != null:
 		out["stats"] = receiver.get_stats()
+		out["skeleton_kind"] = receiver.skeleton_kind
 		out["avatars"] = receiver.get_avatars()
 		out["samples"] = samples
 		out["applied"] = applied

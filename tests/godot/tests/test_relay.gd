@@ -10,9 +10,9 @@ extends "res://relay_case.gd"
 const RATE := 60
 
 
-## Every bone of a viewer's rig against the stage's rig for the same frame indices. Returns
-## [compared frames, worst bone degrees, worst hips metres].
-func compare_rigs(result: Dictionary, label: String) -> Array:
+## Every bone of a viewer's rig against the stage's rig for the same frame indices, within
+## `tolerance_deg`. Returns [compared frames, worst bone degrees, worst hips metres].
+func compare_rigs(result: Dictionary, label: String, tolerance_deg: float = 0.05) -> Array:
 	var samples: Dictionary = result.get("samples", {})
 	var compared := 0
 	var worst_deg := 0.0
@@ -40,7 +40,8 @@ func compare_rigs(result: Dictionary, label: String) -> Array:
 	var worst_name := skeleton.get_bone_name(worst_bone) if worst_bone >= 0 else ""
 	print("    (%s: %d frames compared, worst bone %.4f° (%s), hips %.4f mm)" % [label, compared, worst_deg, worst_name, worst_m * 1000.0])
 	check(compared >= 30, "%s: at least 30 frames compared with the stage (got %d)" % [label, compared])
-	check(worst_deg <= 0.05, "%s: every bone within 0.05° of the stage's (worst %.4f°)" % [label, worst_deg])
+	check(worst_deg <= tolerance_deg,
+			"%s: every bone within %.2f° of the stage's (worst %.4f°)" % [label, tolerance_deg, worst_deg])
 	check(worst_m <= 0.0005, "%s: the hips within 0.5 mm of the stage's (worst %.4f mm)" % [label, worst_m * 1000.0])
 	return [compared, worst_deg, worst_m]
 
@@ -144,3 +145,23 @@ func test_websocket_viewer() -> void:
 	if check(results[0] != null, "the WebSocket viewer wrote its result"):
 		compare_rigs(results[0], "WebSocket viewer")
 		check_eq(results[0]["stats"]["relay_malformed"], 0, "nothing malformed over WebSocket")
+
+
+# The stage's skeleton kind is a viewer's session configuration: the viewer follows its roster,
+# which restarts its session, and poses every frame after with the stage's skeleton.
+func test_viewer_follows_the_stage_skeleton_kind() -> void:
+	set_main_loop_fps(120)
+	var port := start_stage(false, false, 1, RATE, AxisMocapReceiver.SKELETON_AXIS_NEURON)
+	if not check(port > 0, "the ENet server listens on 127.0.0.1"):
+		return
+	check(await wait_until(func(): return receiver.get_avatars().size() > 0, 5.0), "the stage streams")
+	var path := out_path("neuron_viewer")
+	check(spawn_viewer(port, path, 4.0) > 0, "the viewer started")
+	var results: Array = await read_results([path])
+	if check(results[0] != null, "the viewer wrote its result"):
+		check_eq(int(results[0]["skeleton_kind"]), AxisMocapReceiver.SKELETON_AXIS_NEURON, "the viewer took the stage's kind")
+		# Both drive the Axis Studio rig from an Axis Neuron stream, where the retarget of a bone
+		# can combine the quantisation errors of several stream bones (the Neck: 0.07° seen, where
+		# an Axis Studio stream keeps each bone within 0.05°). With the wrong skeleton the viewer
+		# would have no rig pose, or one degrees away.
+		compare_rigs(results[0], "Axis Neuron viewer", 0.1)
