@@ -250,8 +250,10 @@ class AxisMocapReceiver : public Node {
     int64_t relay_send_ns = 0;    // main-thread time spent handing packets to SceneMultiplayer
     PackedByteArray relay_roster; // the newest roster, for peers that join later
     std::vector<uint8_t> relay_roster_bytes;
-    axis::relay::PosePacket relay_packet;
-    PackedByteArray relay_packet_bytes;
+    axis::relay::PoseDatagram relay_datagram;
+    // One array per packet count: a stage's datagrams of n packets keep their size, so resize()
+    // keeps each buffer (one array for all would reallocate whenever the count changes).
+    std::array<PackedByteArray, axis::relay::kMaxPosePacketsPerDatagram + 1> relay_datagram_bytes;
 
     // Scratch, reused so that the per-frame paths do not allocate.
     mutable axis::BvhFrame scratch_bvh;

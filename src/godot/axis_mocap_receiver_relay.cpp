@@ -1,9 +1,9 @@
 // The receiver's relay over Godot's high-level multiplayer (core/relay, docs/protocol.md §8).
 // Stage (relay_to_multiplayer): the receive thread turns every BVH frame into a pose packet
-// (RelayOutbox); the main thread sends each with SceneMultiplayer.send_bytes, unreliable-ordered,
-// and the roster reliably on change and to every peer that connects. Viewer (TRANSPORT_MULTIPLAYER):
-// SceneMultiplayer.peer_packet hands packets to the core receiver, which keeps only the
-// authority's and feeds the rebuilt frames into the socket path's pipeline.
+// (RelayOutbox); the main thread sends them with SceneMultiplayer.send_bytes, unreliable-ordered and
+// several to a datagram, and the roster reliably on change and to every peer that connects. Viewer
+// (TRANSPORT_MULTIPLAYER): SceneMultiplayer.peer_packet hands packets to the core receiver, which
+// keeps only the authority's and feeds the rebuilt frames into the socket path's pipeline.
 #include "assign_changed.h"
 #include "axis_mocap_receiver.h"
 #include "bind_macros.h"
@@ -135,18 +135,20 @@ void AxisMocapReceiver::publish_relay() {
             mp->send_bytes(relay_roster, 0, MultiplayerPeer::TRANSFER_MODE_RELIABLE, relay_channel);
         }
     }
-    while (relay_outbox->pop(relay_packet)) {
+    // Every pending packet (all performers, all stream frames since the last process), as few
+    // datagrams as they fit: ENet's per-command header is paid per datagram, not per performer.
+    while (relay_outbox->pop_datagram(relay_datagram)) {
         if (!send) {
             continue;
         }
-        // One array reused: resize() keeps its buffer when the size is the same.
-        if (relay_packet_bytes.size() != int64_t(relay_packet.size)) {
-            relay_packet_bytes.resize(int64_t(relay_packet.size));
+        PackedByteArray& bytes =
+            relay_datagram_bytes[std::min<size_t>(relay_datagram.count, relay_datagram_bytes.size() - 1)];
+        if (bytes.size() != int64_t(relay_datagram.size)) {
+            bytes.resize(int64_t(relay_datagram.size));
         }
-        std::memcpy(relay_packet_bytes.ptrw(), relay_packet.bytes.data(), relay_packet.size);
-        mp->send_bytes(relay_packet_bytes, 0, MultiplayerPeer::TRANSFER_MODE_UNRELIABLE_ORDERED,
-                       relay_channel);
-        ++relay_sent;
+        std::memcpy(bytes.ptrw(), relay_datagram.bytes.data(), relay_datagram.size);
+        mp->send_bytes(bytes, 0, MultiplayerPeer::TRANSFER_MODE_UNRELIABLE_ORDERED, relay_channel);
+        relay_sent += relay_datagram.count; // pose packets, one per performer per frame
     }
     relay_send_ns += axis::monotonic_ns() - started;
 }

@@ -1,5 +1,6 @@
-// libFuzzer target: the relay decoders (roster, pose packet, and the viewer's inbox) on arbitrary
-// bytes. The first byte picks the peer the packet seems to come from.
+// libFuzzer target: the relay decoders (roster, pose packet, and the viewer's inbox, which splits a
+// datagram of pose packets) on arbitrary bytes. The first byte picks the peer the packet seems to
+// come from.
 #include "core/relay/pose_packet.h"
 #include "core/relay/relay_inbox.h"
 

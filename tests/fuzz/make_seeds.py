@@ -157,7 +157,7 @@ for name, data in REMOTE_SEEDS.items():
 # fuzz_relay: relay rosters and pose packets (protocol.md §8); the first byte picks the sender
 # (odd: the authority).
 def relay_roster(avatars, disp=True):
-    out = struct.pack("<BBBBfB", 0xA2, 1, 0, 2, 120.0, avatars)
+    out = struct.pack("<BBBBfB", 0xA2, 2, 0, 2, 120.0, avatars)
     for i in range(avatars):
         name = ("chr%02d" % i).encode()
         out += struct.pack("<IB", i, len(name)) + name + bytes([1, 0, 1, 1]) + struct.pack("<BI", 1 if disp else 0, 1)
@@ -167,9 +167,14 @@ def relay_roster(avatars, disp=True):
 
 
 def relay_pose(slot, ref=False):
-    bits = (60 if ref else 59) * 38
-    body = bytes((k * 37) & 0x3F for k in range((bits + 7) // 8))  # small components: valid codes
-    return struct.pack("<BBII", 0xA1, slot, 1234, 0) + b"\x10\x00\x00" * (6 if ref else 3) + body
+    # 37-bit mixed-radix smallest-three codes (relay_format.h): w largest, the others near 0.
+    levels = 3250
+    value = 0
+    for k in range(60 if ref else 59):
+        a, b, c = (1625 + (k * 7) % 40 for _ in range(3))
+        value |= (3 + 4 * (a + levels * (b + levels * c))) << (37 * k)
+    body = value.to_bytes(((60 if ref else 59) * 37 + 7) // 8, "little")
+    return struct.pack("<BBII", 0xA3, slot | (0x80 if ref else 0), 1234, 0) + b"\x10\x00\x00" * (6 if ref else 3) + body
 
 
 RELAY_SEEDS = {
@@ -178,6 +183,7 @@ RELAY_SEEDS = {
     "pose": b"\x01" + relay_pose(0),
     "pose_ref": b"\x03" + relay_pose(1, ref=True),
     "spoofed": b"\x02" + relay_pose(0),
+    "datagram": b"\x01" + relay_pose(0) + relay_pose(1) + relay_pose(2, ref=True) + relay_pose(3),
 }
 d = os.path.join(HERE, "seeds", "fuzz_relay")
 os.makedirs(d, exist_ok=True)

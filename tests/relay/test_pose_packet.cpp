@@ -92,6 +92,16 @@ TEST_CASE("relay smallest-three: the rotation bits are chosen by measurement aga
     for (int i = 0; i < 200000; ++i) {
         samples.push_back(random_rotation(rng));
     }
+    // Where the worst error lives: all four components near 1/2 (the rebuilt largest is smallest
+    // there, so each step of the others moves the rotation most). A local search from 20,000 such
+    // starts found 0.0497 degrees at 3,250 levels, 0.0394 at 4,096.
+    std::normal_distribution<float> jitter(0.0f, 0.01f);
+    std::uniform_int_distribution<int> signs(0, 15);
+    for (int i = 0; i < 100000; ++i) {
+        const int s = signs(rng);
+        auto c = [&](int bit) { return (s >> bit & 1 ? -0.5f : 0.5f) + jitter(rng); };
+        samples.push_back(glm::normalize(glm::quat(c(0), c(1), c(2), c(3))));
+    }
     SimulatorConfig sc;
     sc.avatar_count = 2;
     for (const BvhFrame& f : simulated_frames(sc, 2000)) {
@@ -99,36 +109,67 @@ TEST_CASE("relay smallest-three: the rotation bits are chosen by measurement aga
             samples.push_back(f.rotation(b));
         }
     }
+    // The real sample motion too, when ../shared is there (its rotations sit where people move).
+    if (!shared_data_dir().empty()) {
+        SimulatorConfig real;
+        real.source = SimSource::BvhFile;
+        real.path = shared_data_dir() + "axis_neuron_sample_motion.bvh";
+        real.loop = false;
+        for (const BvhFrame& f : simulated_frames(real, 100000)) {
+            for (int b = 0; b < kBoneCount; ++b) {
+                samples.push_back(f.rotation(b));
+            }
+        }
+    }
     double chosen = 0, fewer = 0;
-    for (int bits = 9; bits <= 14; ++bits) {
+    for (int bits = 32; bits <= 40; ++bits) {
+        const uint32_t levels = smallest_three_levels(bits);
         double worst = 0;
         for (const glm::quat& q : samples) {
             glm::quat back;
-            REQUIRE(unpack_smallest_three(pack_smallest_three(q, bits), bits, back));
+            const uint64_t code = pack_smallest_three(q, levels);
+            REQUIRE(code < (uint64_t(1) << bits));
+            REQUIRE(unpack_smallest_three(code, levels, back));
             worst = std::max(worst, angle_deg(q, back));
         }
-        MESSAGE(bits << " bits per component (" << 2 + 3 * bits << " per bone): worst " << worst
+        MESSAGE(bits << " bits per bone (" << levels << " levels per component): worst " << worst
                      << " degrees over " << samples.size() << " rotations");
-        if (bits == kRotationBits) {
+        if (bits == kBitsPerRotation) {
             chosen = worst;
-        } else if (bits == kRotationBits - 1) {
+        } else if (bits == kBitsPerRotation - 1) {
             fewer = worst;
         }
     }
+    CHECK(kRotationLevels == smallest_three_levels(kBitsPerRotation));
     CHECK(chosen <= kBudgetDeg);
     CHECK(fewer > kBudgetDeg); // one bit less would not meet the budget: the choice is the smallest
 }
 
+TEST_CASE("relay smallest-three: the levels are the most whose codes fit the bits") {
+    for (int bits = 8; bits <= 56; ++bits) {
+        const uint64_t n = smallest_three_levels(bits);
+        CHECK(4 * n * n * n <= (uint64_t(1) << bits));
+        CHECK(4 * (n + 1) * (n + 1) * (n + 1) > (uint64_t(1) << bits));
+    }
+    CHECK(smallest_three_levels(38) == 4096); // format 1's 12 bits a component
+}
+
 TEST_CASE("relay smallest-three: a code no encoder writes is refused and still yields a unit rotation") {
+    const uint64_t n = kRotationLevels;
     // All three small components at +1/sqrt2: their squares sum to 1.5.
-    const uint64_t mask = (uint64_t(1) << kRotationBits) - 1;
-    const uint64_t code = 3 | mask << 2 | mask << (2 + kRotationBits) | mask << (2 + 2 * kRotationBits);
+    const uint64_t code = 3 + 4 * ((n - 1) + n * ((n - 1) + n * (n - 1)));
+    CHECK(code == 4 * n * n * n - 1);
     glm::quat q;
-    CHECK_FALSE(unpack_smallest_three(code, kRotationBits, q));
+    CHECK_FALSE(unpack_smallest_three(code, kRotationLevels, q));
     CHECK(std::fabs(glm::length(q) - 1.0f) < 1e-6f);
+    // Codes past the mixed-radix range (the 37 bits hold more than 4 * levels^3).
+    for (uint64_t past : {4 * n * n * n, 4 * n * n * n + 1, (uint64_t(1) << kBitsPerRotation) - 1}) {
+        CHECK_FALSE(unpack_smallest_three(past, kRotationLevels, q));
+        CHECK(std::fabs(glm::length(q) - 1.0f) < 1e-6f);
+    }
     // q and -q encode the same.
     const glm::quat r = glm::normalize(glm::quat(0.3f, -0.5f, 0.7f, 0.1f));
-    CHECK(pack_smallest_three(r, kRotationBits) == pack_smallest_three(-r, kRotationBits));
+    CHECK(pack_smallest_three(r, kRotationLevels) == pack_smallest_three(-r, kRotationLevels));
 }
 
 TEST_CASE("relay pose packet: the simulator's motion comes back within 0.05 degrees and 0.5 mm") {
@@ -195,9 +236,9 @@ TEST_CASE("relay pose packet: bytes per performer per frame against the raw fram
     const size_t size = encode_pose_packet(frames[0], 0, kDefaultRotationOrder, packet);
     MESSAGE("pose packet " << size << " B against " << raw.size() << " B raw (with displacement): "
                            << double(raw.size()) / double(size) << "x smaller");
-    CHECK(size == 300);
+    CHECK(size == 292);
     CHECK(raw.size() == 1480);
-    CHECK(pose_packet_size(kBoneCount, true) == 313);
+    CHECK(pose_packet_size(kBoneCount, true) == 306);
     CHECK(kMaxPosePacketBytes >= pose_packet_size(kBoneCount, true));
 }
 
@@ -220,6 +261,14 @@ TEST_CASE("relay pose packet: hostile packets are refused") {
     RosterEntry with_ref = entry;
     with_ref.with_ref = true; // the roster says the layout differs: the size no longer matches
     CHECK_FALSE(decode_pose_packet(packet, size, with_ref, kDefaultRotationOrder, out, &error));
+    // The packet's own reference flag (which frames it in a datagram) must agree with the roster.
+    CHECK(pose_packet_claimed_size(packet, size) == size);
+    packet[1] |= kSlotWithRef;
+    CHECK(pose_packet_claimed_size(packet, size) == pose_packet_size(kBoneCount, true));
+    CHECK(pose_packet_slot(packet, size) == 0);
+    CHECK_FALSE(decode_pose_packet(packet, size, entry, kDefaultRotationOrder, out, &error));
+    packet[1] &= uint8_t(~kSlotWithRef);
+    CHECK(pose_packet_claimed_size(packet, 1) == 0);
     uint8_t bad[kMaxPosePacketBytes];
     std::memcpy(bad, packet, size);
     bad[0] = kRosterType;

@@ -63,7 +63,7 @@ size_t encode_pose_packet(const BvhFrame& frame, uint8_t slot, RotationOrder ord
     const bool ref = frame.with_ref;
     const size_t size = pose_packet_size(kBoneCount, ref);
     out[0] = kPoseType;
-    out[1] = slot;
+    out[1] = uint8_t((slot & kSlotMask) | (ref ? kSlotWithRef : 0));
     wire::put_u32(out + 2, frame.frame_index);
     wire::put_u32(out + 6, frame.timecode ? frame.timecode->pack() : 0);
     size_t p = kPoseHeaderBytes;
@@ -75,13 +75,13 @@ size_t encode_pose_packet(const BvhFrame& frame, uint8_t slot, RotationOrder ord
     }
     BitWriter bits(out + p);
     if (ref) {
-        bits.write(pack_smallest_three(euler_to_quat(frame.reference_euler(), order), kRotationBits),
+        bits.write(pack_smallest_three(euler_to_quat(frame.reference_euler(), order), kRotationLevels),
                    kBitsPerRotation);
     }
     glm::quat q[kBoneCount];
     frame.rotations(q, kBoneCount, order);
     for (int b = 0; b < kBoneCount; ++b) {
-        bits.write(pack_smallest_three(q[b], kRotationBits), kBitsPerRotation);
+        bits.write(pack_smallest_three(q[b], kRotationLevels), kBitsPerRotation);
     }
     bits.flush();
     if (clamped) {
@@ -91,7 +91,14 @@ size_t encode_pose_packet(const BvhFrame& frame, uint8_t slot, RotationOrder ord
 }
 
 int pose_packet_slot(const uint8_t* data, size_t size) {
-    return size >= kPoseHeaderBytes && data[0] == kPoseType ? int(data[1]) : -1;
+    return size >= kPoseHeaderBytes && data[0] == kPoseType ? int(data[1] & kSlotMask) : -1;
+}
+
+size_t pose_packet_claimed_size(const uint8_t* data, size_t size) {
+    if (size < 2 || data[0] != kPoseType) {
+        return 0;
+    }
+    return pose_packet_size(kBoneCount, (data[1] & kSlotWithRef) != 0);
 }
 
 bool decode_pose_packet(const uint8_t* data, size_t size, const RosterEntry& entry, RotationOrder order,
@@ -99,7 +106,8 @@ bool decode_pose_packet(const uint8_t* data, size_t size, const RosterEntry& ent
     if (size < kPoseHeaderBytes || data[0] != kPoseType) {
         return fail(error, "not a pose packet");
     }
-    if (size != pose_packet_size(kBoneCount, entry.with_ref)) {
+    if (size != pose_packet_size(kBoneCount, entry.with_ref) ||
+        ((data[1] & kSlotWithRef) != 0) != entry.with_ref) {
         return fail(error, "pose packet size does not match its roster entry");
     }
     out.kind = FrameKind::Bvh;
@@ -140,11 +148,11 @@ bool decode_pose_packet(const uint8_t* data, size_t size, const RosterEntry& ent
     glm::quat q;
     bool valid = true;
     if (entry.with_ref) {
-        valid &= unpack_smallest_three(bits.read(kBitsPerRotation), kRotationBits, q);
+        valid &= unpack_smallest_three(bits.read(kBitsPerRotation), kRotationLevels, q);
         set_vec3(v + 3, quat_to_euler(q, order));
     }
     for (int b = 0; b < kBoneCount; ++b) {
-        valid &= unpack_smallest_three(bits.read(kBitsPerRotation), kRotationBits, q);
+        valid &= unpack_smallest_three(bits.read(kBitsPerRotation), kRotationLevels, q);
         set_vec3(v + layout.rotation_offset(b), quat_to_euler(q, order));
         if (entry.with_disp && b > 0) {
             set_vec3(v + layout.offset(b), entry.offsets[size_t(b)]);

@@ -1,4 +1,4 @@
-// The relay pose packet (docs/protocol.md §8.1): one performer's stream frame in 300 bytes
+// The relay pose packet (docs/protocol.md §8.1): one performer's stream frame in 292 bytes
 // instead of 1,508. Decoding gives back the BvhFrame the socket path produces, so a viewer's frame
 // enters the receiver's pipeline like any other.
 #pragma once
@@ -20,6 +20,9 @@ size_t encode_pose_packet(const BvhFrame& frame, uint8_t slot, RotationOrder ord
 
 // The slot a pose packet names (the roster entry to decode it with); -1 when it is no pose packet.
 int pose_packet_slot(const uint8_t* data, size_t size);
+// The size the pose packet at the start of `data` has by its own header (byte 1's reference flag),
+// which splits a datagram of packets back to back; 0 when `data` starts no pose packet.
+size_t pose_packet_claimed_size(const uint8_t* data, size_t size);
 
 // Rebuilds the frame from a pose packet and its roster entry: a generation B binary frame with
 // the entry's layout, version and offsets, its Euler angles in `order`. False (with the reason)

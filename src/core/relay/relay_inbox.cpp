@@ -2,6 +2,7 @@
 
 #include "pose_packet.h"
 
+#include <algorithm>
 #include <cstring>
 
 namespace axis::relay {
@@ -48,17 +49,32 @@ bool RelayInbox::push(int64_t sender, const uint8_t* data, size_t size) {
         }
         return false;
     }
-    if (data[0] != kPoseType || size < kPoseHeaderBytes || size > kMaxPosePacketBytes) {
-        bump(malformed_);
+    if (size > kMaxPoseDatagramBytes) {
+        bump(malformed_); // no stage sends more: bounded work per packet
         return false;
     }
-    scratch_->size = uint16_t(size);
-    std::memcpy(scratch_->bytes.data(), data, size);
-    if (!ring_.push(*scratch_)) {
-        bump(overflows_);
-        return false;
+    // A pose datagram: packets back to back, each as long as its own header says. A piece that is
+    // no pose packet ends the datagram (nothing after it can be framed; counted once). A short
+    // last piece is queued as it is and refused on decode, like a lone packet of the wrong size.
+    bool queued = false;
+    for (size_t at = 0; at < size;) {
+        const size_t left = size - at;
+        const size_t claimed = pose_packet_claimed_size(data + at, left);
+        if (claimed == 0 || left < kPoseHeaderBytes) {
+            bump(malformed_);
+            break;
+        }
+        const size_t piece = std::min(claimed, left);
+        scratch_->size = uint16_t(piece);
+        std::memcpy(scratch_->bytes.data(), data + at, piece);
+        if (ring_.push(*scratch_)) {
+            queued = true;
+        } else {
+            bump(overflows_);
+        }
+        at += piece;
     }
-    return true;
+    return queued;
 }
 
 bool RelayInbox::next(RotationOrder order, BvhFrame& out) {

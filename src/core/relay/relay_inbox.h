@@ -17,7 +17,7 @@
 namespace axis::relay {
 
 struct InboxStats {
-    uint64_t packets = 0;         // handed to push()
+    uint64_t packets = 0;         // handed to push() (a datagram of pose packets counts once)
     uint64_t poses = 0;           // pose packets turned into frames
     uint64_t rosters = 0;         // rosters accepted
     uint64_t rejected_sender = 0; // from a peer other than the authority
@@ -36,8 +36,9 @@ class RelayInbox {
     // Owner thread, while neither side runs: the peer whose packets count (1: the server).
     void reset(int64_t authority, size_t capacity = kDefaultCapacity);
 
-    // Main thread: one packet from peer `sender`. True when a pose packet was queued (the receive
-    // thread should wake up). Never blocks; never allocates.
+    // Main thread: one packet from peer `sender`: a roster, or a datagram of pose packets back to
+    // back, each queued on its own. True when a pose packet was queued (the receive thread should
+    // wake up). Never blocks; never allocates.
     bool push(int64_t sender, const uint8_t* data, size_t size);
     // Main thread: the skeleton of the newest accepted roster (the stage's), or -1 before one.
     int roster_skeleton_kind() const { return roster_kind_; }

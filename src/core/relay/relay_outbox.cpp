@@ -9,7 +9,8 @@ namespace axis::relay {
 static_assert(kMaxAvatars >= axis::kMaxAvatars, "a stage relays every avatar its receiver holds");
 
 RelayOutbox::RelayOutbox()
-    : roster_(), scratch_(std::make_unique<PosePacket>()), box_(std::make_unique<FrameMailbox<Update>>()) {}
+    : roster_(), scratch_(std::make_unique<PosePacket>()), box_(std::make_unique<FrameMailbox<Update>>()),
+      held_(std::make_unique<PosePacket>()) {}
 
 RelayOutbox::~RelayOutbox() = default;
 
@@ -23,6 +24,7 @@ void RelayOutbox::configure(SkeletonKind kind, RotationOrder order, float rate_h
     box_ = std::make_unique<FrameMailbox<Update>>();
     revision_ = 0;
     taken_revision_ = 0;
+    holding_ = false;
     ring_.reset(capacity);
     packets_ = unrelayable_ = overflows_ = clamped_ = rosters_ = 0;
 }
@@ -76,7 +78,28 @@ bool RelayOutbox::take_roster(std::vector<uint8_t>& out) {
 }
 
 bool RelayOutbox::pop(PosePacket& out) {
+    if (holding_) {
+        out = *held_;
+        holding_ = false;
+        return true;
+    }
     return ring_.pop(out);
+}
+
+bool RelayOutbox::pop_datagram(PoseDatagram& out) {
+    out.size = 0;
+    out.count = 0;
+    while (holding_ || ring_.pop(*held_)) {
+        holding_ = true;
+        if (out.size + held_->size > out.bytes.size()) {
+            break; // kept for the next datagram
+        }
+        std::memcpy(out.bytes.data() + out.size, held_->bytes.data(), held_->size);
+        out.size = uint16_t(out.size + held_->size);
+        ++out.count;
+        holding_ = false;
+    }
+    return out.count > 0;
 }
 
 OutboxStats RelayOutbox::stats() const {

@@ -1,7 +1,8 @@
 // RelayOutbox: the stage side of the relay. The receive thread hands it every BVH frame it
 // decodes (FramePipeline); it keeps the roster and turns each frame into a pose packet in a
-// bounded ring that the main thread drains into SceneMultiplayer.send_bytes. Neither side waits:
-// a full ring drops the packet and counts it.
+// bounded ring that the main thread drains into SceneMultiplayer.send_bytes, as many packets to a
+// datagram as fit (docs/protocol.md §8.1). Neither side waits: a full ring drops the packet and
+// counts it.
 #pragma once
 
 #include "core/net/frame_mailbox.h"
@@ -11,6 +12,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -19,6 +21,13 @@ namespace axis::relay {
 struct PosePacket {
     uint16_t size = 0;
     std::array<uint8_t, kMaxPosePacketBytes> bytes{};
+};
+
+// Pose packets back to back, at most kMaxPoseDatagramBytes: what one send_bytes call carries.
+struct PoseDatagram {
+    uint16_t size = 0;
+    uint16_t count = 0; // pose packets in it
+    std::array<uint8_t, kMaxPoseDatagramBytes> bytes{};
 };
 
 struct OutboxStats {
@@ -47,6 +56,9 @@ class RelayOutbox {
     bool take_roster(std::vector<uint8_t>& out);
     // Main thread: the oldest pose packet not yet sent.
     bool pop(PosePacket& out);
+    // Main thread: the oldest pose packets not yet sent, as many as fit one datagram, in order;
+    // false when none is queued. Work bounded by the datagram's size.
+    bool pop_datagram(PoseDatagram& out);
     // Any thread.
     OutboxStats stats() const;
 
@@ -66,6 +78,8 @@ class RelayOutbox {
     std::atomic<uint64_t> packets_{0}, unrelayable_{0}, overflows_{0}, clamped_{0}, rosters_{0};
     // Main thread.
     uint64_t taken_revision_ = 0;
+    std::unique_ptr<PosePacket> held_; // popped, did not fit the last datagram: first in the next
+    bool holding_ = false;
 };
 
 } // namespace axis::relay

@@ -15,7 +15,7 @@ float& component(glm::quat& q, int i) {
 
 } // namespace
 
-uint64_t pack_smallest_three(const glm::quat& in, int bits) {
+uint64_t pack_smallest_three(const glm::quat& in, uint32_t levels) {
     glm::quat q = in;
     const float len = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
     if (!(len > 1e-12f) || !std::isfinite(len)) {
@@ -30,7 +30,7 @@ uint64_t pack_smallest_three(const glm::quat& in, int bits) {
         }
     }
     const float sign = component(q, largest) < 0 ? -1.0f : 1.0f;
-    const uint32_t max_code = (1u << bits) - 1;
+    const uint32_t max_code = levels - 1;
     uint32_t base[3];
     for (int i = 0, n = 0; i < 4; ++i) {
         if (i == largest) {
@@ -41,8 +41,7 @@ uint64_t pack_smallest_three(const glm::quat& in, int bits) {
         base[n++] = uint32_t(std::lround((v + kRange) / (2 * kRange) * float(max_code)));
     }
     auto code_of = [&](const uint32_t c[3]) {
-        return uint64_t(largest) | uint64_t(c[0]) << 2 | uint64_t(c[1]) << (2 + bits) |
-               uint64_t(c[2]) << (2 + 2 * bits);
+        return uint64_t(largest) + 4 * (uint64_t(c[0]) + uint64_t(levels) * (c[1] + uint64_t(levels) * c[2]));
     };
     // Rounding each component alone is not the closest code: the rebuilt largest component carries
     // their errors too. The neighbours of the rounded code are tried and the one whose decoded
@@ -58,7 +57,7 @@ uint64_t pack_smallest_three(const glm::quat& in, int bits) {
             c[k] = uint32_t(v);
         }
         glm::quat back;
-        if (!valid || !unpack_smallest_three(code_of(c), bits, back)) {
+        if (!valid || !unpack_smallest_three(code_of(c), levels, back)) {
             continue;
         }
         // q and back have the same sign (largest component positive in both): their distance is
@@ -73,21 +72,25 @@ uint64_t pack_smallest_three(const glm::quat& in, int bits) {
     return best;
 }
 
-bool unpack_smallest_three(uint64_t code, int bits, glm::quat& out) {
-    const int largest = int(code & 3);
-    const uint64_t mask = (uint64_t(1) << bits) - 1;
-    const float max_code = float(mask);
+bool unpack_smallest_three(uint64_t code, uint32_t levels, glm::quat& out) {
+    const uint64_t n = levels;
+    if (levels < 2 || code >= 4 * n * n * n) {
+        out = glm::quat(1, 0, 0, 0);
+        return false;
+    }
+    const int largest = int(code % 4);
+    code /= 4;
+    const float max_code = float(levels - 1);
     glm::quat q(0, 0, 0, 0);
     float sum = 0;
-    int shift = 2;
     for (int i = 0; i < 4; ++i) {
         if (i == largest) {
             continue;
         }
-        const float v = float((code >> shift) & mask) / max_code * (2 * kRange) - kRange;
+        const float v = float(code % n) / max_code * (2 * kRange) - kRange;
+        code /= n;
         component(q, i) = v;
         sum += v * v;
-        shift += bits;
     }
     // An encoder's largest component is at least 1/2, so the others hold at most 3/4 (plus
     // rounding). More than that was never a unit quaternion.

@@ -82,9 +82,9 @@ func _send_hostile() -> void:
 		return
 	var packets: Array[PackedByteArray] = []
 	var pose := PackedByteArray()
-	pose.resize(300)
-	pose[0] = 0xA1 # a pose packet of slot 0 with every rotation code invalid
-	for k in range(10, 300):
+	pose.resize(292)
+	pose[0] = 0xA3 # a pose packet of slot 0 with every rotation code invalid
+	for k in range(10, 292):
 		pose[k] = 0xff
 	packets.append(pose)
 	var short := pose.slice(0, 40)
