@@ -20,11 +20,11 @@ constexpr uint8_t kRosterType = 0xA2;
 constexpr uint8_t kFormatVersion = 2;
 
 // Bits per rotation, a mixed-radix smallest-three code (smallest_three.h) of kRotationLevels
-// levels per component. Chosen by measurement (tests/relay/test_pose_packet.cpp, 318,000
-// rotations, with the encoder's nearest-code search): 37 bits (3,250 levels) reach 0.0464
-// degrees, 36 bits (2,580) 0.0584, over the 0.05 budget. Format 1's 38 bits (4,096 levels, 12
-// bits a component) reached 0.0383 but made a 300-byte packet that ENet's headers took to 311
-// bytes on the wire.
+// levels per component. Chosen by measurement (tests/relay/test_pose_packet.cpp, 418,000
+// rotations with 100,000 where the error peaks, with the encoder's nearest-code search): 37 bits
+// (3,250 levels) reach 0.0491 degrees, 36 bits (2,580) 0.0620, over the 0.05 budget. Format 1's
+// 38 bits (4,096 levels, 12 bits a component) reached 0.0392 but made a 300-byte packet that
+// ENet's headers took to 311 bytes on the wire.
 constexpr int kBitsPerRotation = 37;
 constexpr uint32_t kRotationLevels = smallest_three_levels(kBitsPerRotation);
 static_assert(kRotationLevels == 3250, "docs/protocol.md §8.1 names the levels");
