@@ -66,7 +66,7 @@ Transform3D AxisMocapModifier3D::skeleton_to_model(const Skeleton3D* p_skeleton)
 }
 
 void AxisMocapModifier3D::set_model_transform(const Transform3D& p_model) {
-    drop_rig_job(); // the job holds a copy of the retargeter
+    driver.setup_changed(); // the job holds a copy of the retargeter
     configured_model_transform = p_model;
     rt.set_model_transform(axis_godot::to_core(p_model));
     detected_rig_frame = axis_godot::to_godot(rt.rig_frame().description);
@@ -99,28 +99,26 @@ bool AxisMocapModifier3D::ensure_setup(Skeleton3D* p_skeleton, AxisMocapReceiver
     configured_mapping_revision = mocap_skeleton->get_revision();
     configured_source_revision = p_receiver->get_source_revision();
     ++setup_revision;
-    drop_rig_job();
+    driver.setup_changed();
 
     target = axis_godot::target_from_skeleton(*p_skeleton);
     source = p_receiver->source_skeleton();
-    output.resize(target.size());
     String error;
     if (!mocap_skeleton->configure(rt, source, target, &error)) {
         UtilityFunctions::push_warning("AxisMocapModifier3D: ", error);
         target = axis::TargetSkeleton();
-        output.resize(0);
         return false;
     }
     if (!error.is_empty()) {
         UtilityFunctions::push_warning("AxisMocapModifier3D: ", error);
     }
     set_model_transform(model);
-    filter_params = axis::OneEuroParams();
-    filter_params.min_cutoff = float(mocap_skeleton->get_filter_min_cutoff());
-    filter_params.beta = float(mocap_skeleton->get_filter_beta());
-    stream.configure(filter_params, mocap_skeleton->get_filter_enabled(),
+    axis::OneEuroParams filter;
+    filter.min_cutoff = float(mocap_skeleton->get_filter_min_cutoff());
+    filter.beta = float(mocap_skeleton->get_filter_beta());
+    driver.configure(target.size(), filter, mocap_skeleton->get_filter_enabled(),
                      mocap_skeleton->get_interpolation_delay());
-    rig_given.resize(target.size());
+    given.resize(target.size());
     return true;
 }
 
@@ -156,44 +154,34 @@ void AxisMocapModifier3D::process_pose() {
         pose_valid = false;
         return;
     }
-    const int64_t avatar = receiver->resolve_avatar(avatar_index, avatar_name);
-    if (avatar != last_avatar) {
-        last_avatar = avatar;
-        stream.reset();
-        output_valid = false;
-        drop_rig_job();
-    }
-    last_pass_threaded = drive_from_receive_thread(skeleton, receiver, avatar);
-    if (last_pass_threaded) {
-        pose_applied_now();
-        return;
-    }
-    // Decoded once per stream frame by the receiver, for every consumer of this avatar.
-    const axis::PerformerFrame* frame = receiver->shared_frame(avatar);
-    if (frame == nullptr) {
+    axis::DriveInput in;
+    in.source = receiver;
+    in.avatar = receiver->resolve_avatar(avatar_index, avatar_name);
+    in.skeleton = &source;
+    in.retargeter = &rt;
+    in.undriven = undriven_bones();
+    in.receive_thread = retarget_on_receive_thread;
+    in.given = read_given(skeleton);
+    in.now_ns = axis::monotonic_ns();
+    const axis::RigDriver::Drive drive = driver.drive(in);
+    last_route = drive.route;
+    if (drive.pose == nullptr) {
         pose_valid = false;
         return;
     }
-    const bool fresh = stream.offer(source, frame->sequence, frame->receive_s(), frame->pose);
-    // Undriven bones keep the rig's current pose (animations, earlier modifiers), and the driven
-    // bones below them are computed against it: read the parts that matter (few on a humanoid).
-    const bool rig_moved =
-        !reset_undriven_bones && axis_godot::pose_from_skeleton(*skeleton, rt.given_reads(), output);
-    // Without a delay the shown pose only changes with a new frame, so when neither it nor the
-    // parts of the rig read above changed, last frame's result stands (Skeleton3D restores the
-    // unmodified pose after every update, so it is written again below either way).
-    const bool reuse =
-        !fresh && !rig_moved && stream.delay() <= 0 && output_valid && output_setup == setup_revision;
-    if (!reuse) {
-        double shown_time = 0.0;
-        const axis::SourcePose& shown =
-            stream.sample(source, double(axis::monotonic_ns()) * 1e-9, shown_time);
-        rt.retarget(shown, output, undriven_bones());
-        output_valid = true;
-        output_setup = setup_revision;
-    }
-    write_output(skeleton, output);
+    // Skeleton3D restores the unmodified pose after every update: written each pass, either route.
+    write_output(skeleton, *drive.pose);
     pose_applied_now();
+}
+
+const axis::TargetPose* AxisMocapModifier3D::read_given(const Skeleton3D* p_skeleton) {
+    // Undriven bones keep the rig's current pose (animations, earlier modifiers), and the driven
+    // bones below them are computed against it: read only the parts that matter (few on a humanoid).
+    if (!rt.reads_given(undriven_bones())) {
+        return nullptr;
+    }
+    axis_godot::pose_from_skeleton(*p_skeleton, rt.given_reads(), given);
+    return &given;
 }
 
 void AxisMocapModifier3D::pose_applied_now() {
@@ -202,86 +190,6 @@ void AxisMocapModifier3D::pose_applied_now() {
     if (has_connections(AXIS_NAME(pose_applied))) {
         emit_signal(AXIS_NAME(pose_applied));
     }
-}
-
-bool AxisMocapModifier3D::drive_from_receive_thread(Skeleton3D* p_skeleton, AxisMocapReceiver* p_receiver,
-                                                    int64_t p_avatar) {
-    if (!retarget_on_receive_thread || stream.delay() > 0 || p_avatar < 0 || p_avatar > int64_t(UINT32_MAX)) {
-        drop_rig_job(); // resampling at render time is the main thread's work
-        return false;
-    }
-    const axis::UndrivenBones undriven = undriven_bones();
-    if (rt.reads_given(undriven) &&
-        axis_godot::pose_from_skeleton(*p_skeleton, rt.given_reads(), rig_given)) {
-        drop_rig_job(); // the parts of the rig the job was made with moved (an animation, a script)
-        return false;
-    }
-    // A job is a copy of the retargeter (it allocates): only for a setup that held still a while,
-    // so that a rig whose root an animation moves every frame stays on the main thread's path.
-    if (rig_stable_frames < kRigStableFrames) {
-        ++rig_stable_frames;
-        return false;
-    }
-    if (rig_job_id == 0 && !hand_rig_job(p_receiver, p_avatar, undriven)) {
-        return false;
-    }
-    const axis::RigPose* pose = p_receiver->latest_rig_pose(rig_slot);
-    if (pose == nullptr) {
-        return false; // no frame retargeted by this job yet
-    }
-    write_output(p_skeleton, pose->pose);
-    return true;
-}
-
-bool AxisMocapModifier3D::hand_rig_job(AxisMocapReceiver* p_receiver, int64_t p_avatar,
-                                       axis::UndrivenBones p_undriven) {
-    if (rig_slot >= 0 && rig_receiver != ObjectID(p_receiver->get_instance_id())) {
-        release_rig();
-    }
-    if (rig_slot < 0) {
-        rig_slot = p_receiver->open_rig();
-        if (rig_slot < 0) {
-            return false; // every rig of the table is taken: the main thread does the work
-        }
-        rig_receiver = ObjectID(p_receiver->get_instance_id());
-    }
-    auto job = std::make_shared<axis::RigJob>();
-    job->avatar = uint32_t(p_avatar);
-    job->pose_revision = p_receiver->get_source_revision();
-    job->retargeter = rt;
-    job->undriven = p_undriven;
-    job->filter_enabled = stream.filter_enabled();
-    job->filter = filter_params;
-    if (rt.reads_given(p_undriven)) {
-        job->given = rig_given;
-    }
-    rig_job_id = p_receiver->set_rig_job(rig_slot, std::move(job));
-    return rig_job_id != 0;
-}
-
-void AxisMocapModifier3D::drop_rig_job() {
-    rig_stable_frames = 0;
-    if (rig_job_id == 0) {
-        return; // none handed, or already stopped
-    }
-    rig_job_id = 0;
-    // Stop the receive thread's work for it (once, not every frame the job stays dropped).
-    if (AxisMocapReceiver* receiver = rig_owner()) {
-        receiver->set_rig_job(rig_slot, nullptr);
-    }
-}
-
-AxisMocapReceiver* AxisMocapModifier3D::rig_owner() const {
-    return Object::cast_to<AxisMocapReceiver>(ObjectDB::get_instance(rig_receiver));
-}
-
-void AxisMocapModifier3D::release_rig() {
-    drop_rig_job();
-    if (AxisMocapReceiver* receiver = rig_slot >= 0 ? rig_owner() : nullptr) {
-        receiver->close_rig(rig_slot);
-    }
-    rig_slot = -1;
-    rig_receiver = ObjectID();
 }
 
 AxisMocapReceiver* AxisMocapModifier3D::followed_avatar(int64_t& r_avatar) const {
@@ -354,9 +262,8 @@ void AxisMocapModifier3D::_notification(int p_what) {
     }
     if (p_what == NOTIFICATION_EXIT_TREE) {
         pose_valid = false;
-        output_valid = false;
         invalidate();
-        release_rig(); // the receive thread stops working for a rig out of the tree
+        driver.release(); // the receive thread stops working for a rig out of the tree
     } else if (p_what == NOTIFICATION_ENTER_TREE) {
         update_configuration_warnings(); // the receiver path resolves only inside the tree
     }

@@ -5,8 +5,8 @@
 
 #include "axis_mocap_receiver.h"
 #include "configuration_warnings.h"
+#include "core/live/rig_driver.h"
 #include "core/record/applied_pose.h"
-#include "core/retarget/pose_stream.h"
 #include "core/retarget/retargeter.h"
 #include "mocap_skeleton.h"
 #include "string_names.h"
@@ -37,8 +37,7 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
             return;
         }
         reset_undriven_bones = p_reset;
-        output_valid = false; // the cached output was computed under the other policy
-        drop_rig_job();
+        driver.setup_changed(); // the last result and the job were made under the other policy
     }
     bool get_reset_undriven_bones() const { return reset_undriven_bones; }
     void set_retarget_on_receive_thread(bool p_enabled) {
@@ -46,7 +45,7 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
             return;
         }
         retarget_on_receive_thread = p_enabled;
-        drop_rig_job();
+        driver.drop_job(); // now, not at the next pass (which may never come)
     }
     bool get_retarget_on_receive_thread() const { return retarget_on_receive_thread; }
     // The rig frame the retargeter uses, in words (read-only in the inspector).
@@ -58,7 +57,9 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     bool calibrate();
     bool has_pose() const { return pose_valid; }
     // Whether the last pass set a pose the receive thread had retargeted (retarget_on_receive_thread).
-    bool is_retargeted_on_receive_thread() const { return pose_valid && last_pass_threaded; }
+    bool is_retargeted_on_receive_thread() const {
+        return pose_valid && last_route == axis::Route::ReceiveThread;
+    }
     // Main thread: this modifier's own time per skeleton update, µs, averaged over the last
     // kProcessWindow updates (what driving this rig costs, without the engine's bone update).
     double get_process_time_usec() const;
@@ -76,7 +77,7 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     // The receiver and avatar this modifier follows (resolved now), or nullptr / -1.
     AxisMocapReceiver* followed_avatar(int64_t& r_avatar) const;
 
-    ~AxisMocapModifier3D() override { release_rig(); }
+    ~AxisMocapModifier3D() override { driver.release(); }
 
   protected:
     static void _bind_methods();
@@ -90,26 +91,15 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     Transform3D skeleton_to_model(const Skeleton3D* p_skeleton) const;
     // Hands the chain to the retargeter and refreshes detected_rig_frame.
     void set_model_transform(const Transform3D& p_model);
-    // `output` onto the skeleton: the bones the mapping drives, and the others only when
+    // A pose onto the skeleton: the bones the mapping drives, and the others only when
     // reset_undriven_bones is on (else they keep what animations and earlier modifiers set).
     void write_output(Skeleton3D* p_skeleton, const axis::TargetPose& p_pose);
     void pose_applied_now();
+    // The rig parts the retarget reads (Retargeter::given_reads()) into `given`, for the driver.
+    const axis::TargetPose* read_given(const Skeleton3D* p_skeleton);
     axis::UndrivenBones undriven_bones() const {
         return reset_undriven_bones ? axis::UndrivenBones::Reference : axis::UndrivenBones::Given;
     }
-
-    // Retargeting on the receive thread (core/net/rig_table.h): when the shown pose is each newest
-    // frame as it is (no interpolation delay) and the parts of the rig the retarget reads hold
-    // still, the receiver's thread retargets every frame and this pass only writes the bones.
-    // True when it did; false leaves the pass to the main thread's path.
-    bool drive_from_receive_thread(Skeleton3D* p_skeleton, AxisMocapReceiver* p_receiver, int64_t p_avatar);
-    // Hands a copy of the retargeter to the receiver (allocates); opens a rig there first.
-    bool hand_rig_job(AxisMocapReceiver* p_receiver, int64_t p_avatar, axis::UndrivenBones p_undriven);
-    // The job no longer matches the setup: the receive thread stops it, and a new one is handed
-    // once the setup has held still for kRigStableFrames passes.
-    void drop_rig_job();
-    void release_rig();                   // and gives the rig back to its receiver's table
-    AxisMocapReceiver* rig_owner() const; // the receiver holding rig_slot, while it lives
 
     NodePath receiver_path;
     mutable ObjectID receiver_cache; // find_receiver()'s last answer, while that node lives
@@ -136,27 +126,16 @@ class AxisMocapModifier3D : public SkeletonModifier3D {
     axis::TargetSkeleton target;
     axis::SourceSkeleton source;
     axis::Retargeter rt;
-    axis::PoseStream stream; // per-rig filtering and render-time resampling of the shared pose
-    axis::TargetPose output;
+    // Which route each frame takes to the bones (the receive thread's retarget, or this thread's).
+    axis::RigDriver driver;
+    axis::TargetPose given; // read_given()'s buffer
 
-    axis::OneEuroParams filter_params;
-
-    static constexpr int kRigStableFrames = 8;
-    ObjectID rig_receiver; // the receiver whose rig table holds rig_slot
-    int rig_slot = -1;
-    uint64_t rig_job_id = 0;    // the job running on the receive thread for this setup, 0: none
-    int rig_stable_frames = 0;  // passes since the setup (or the parts below) last changed
-    axis::TargetPose rig_given; // the rig's parts that retarget(Given) reads, as last seen
-
-    int64_t last_avatar = -1;
     static constexpr uint64_t kProcessWindow = 64;
     std::array<int64_t, kProcessWindow> process_ns{};
     int64_t process_ns_sum = 0;
     uint64_t process_updates = 0;
     bool pose_valid = false;
-    bool last_pass_threaded = false;
-    bool output_valid = false; // `output` is the retarget of the stream's current frame
-    uint64_t output_setup = 0;
+    axis::Route last_route = axis::Route::None;
 };
 
 } // namespace godot

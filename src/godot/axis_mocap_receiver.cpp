@@ -200,9 +200,9 @@ bool AxisMocapReceiver::start() {
     return true;
 }
 
-uint64_t AxisMocapReceiver::set_rig_job(int p_rig, std::shared_ptr<const axis::RigJob> p_job) {
+uint64_t AxisMocapReceiver::prepare_rig_job() {
     feed.hand_skeleton(*receiver);
-    return rigs->set_job(p_rig, std::move(p_job), axis::monotonic_ns());
+    return feed.revision();
 }
 
 void AxisMocapReceiver::stop() {

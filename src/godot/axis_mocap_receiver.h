@@ -4,6 +4,7 @@
 
 #include "axis_mocap_xr_publisher.h"
 #include "configuration_warnings.h"
+#include "core/live/rig_source.h"
 #include "core/net/calc_taps.h"
 #include "core/net/receiver.h"
 #include "core/net/rig_table.h"
@@ -26,7 +27,8 @@
 
 namespace godot {
 
-class AxisMocapReceiver : public Node {
+// Also the RigSource of the modifiers that follow it (their RigDriver, core/live/rig_driver.h).
+class AxisMocapReceiver : public Node, public axis::RigSource {
     GDCLASS(AxisMocapReceiver, Node)
 
   public:
@@ -170,13 +172,12 @@ class AxisMocapReceiver : public Node {
     // The same for a Calc tap (open_calc_tap), for AxisMocapCalcCsv: no Dictionary on the way.
     const axis::CalcTapFrame* next_calc_frame(int p_tap);
 
-    // Retargeting on the receive thread (core/net/rig_table.h), for modifiers whose retarget needs
-    // only the stream. The table lives as long as this node, across start()/stop(). Main thread.
-    int open_rig() { return rigs->open(); }
-    void close_rig(int p_rig) { rigs->close(p_rig); }
-    // Also hands the source skeleton to a running receiver: the job's pose revision is the feed's.
-    uint64_t set_rig_job(int p_rig, std::shared_ptr<const axis::RigJob> p_job);
-    const axis::RigPose* latest_rig_pose(int p_rig) { return rigs->latest(p_rig, axis::monotonic_ns()); }
+    // axis::RigSource: retargeting on the receive thread (core/net/rig_table.h) for the modifiers'
+    // RigDriver. The table lives as long as this node, across start()/stop(). Main thread.
+    const std::shared_ptr<axis::RigTable>& rig_table() override { return rigs; }
+    // Hands the source skeleton to a running receiver: the job's pose revision is the feed's.
+    uint64_t prepare_rig_job() override;
+    const axis::PerformerFrame* latest_frame(int64_t p_avatar) override { return shared_frame(p_avatar); }
 
     AXIS_CONFIGURATION_WARNINGS(receiver_warnings)
 

@@ -26,27 +26,20 @@ void pose_from_skeleton(const godot::Skeleton3D& skeleton, axis::TargetPose& out
     }
 }
 
-bool pose_from_skeleton(const godot::Skeleton3D& skeleton, const std::vector<uint8_t>& reads,
+void pose_from_skeleton(const godot::Skeleton3D& skeleton, const std::vector<uint8_t>& reads,
                         axis::TargetPose& out) {
     const int count = std::min(int(reads.size()), int(out.local.size()));
-    bool changed = false;
     for (int i = 0; i < count; ++i) {
         const uint8_t read = reads[size_t(i)];
         axis::BoneTransform& local = out.local[size_t(i)];
         if (read & axis::Retargeter::kGivenRotation) {
-            const glm::quat rotation = glm::normalize(to_glm(skeleton.get_bone_pose_rotation(i)));
-            changed |= rotation != local.rotation;
-            local.rotation = rotation;
+            local.rotation = glm::normalize(to_glm(skeleton.get_bone_pose_rotation(i)));
         }
         if (read & axis::Retargeter::kGivenPositionScale) {
-            const glm::vec3 position = to_glm(skeleton.get_bone_pose_position(i));
-            const glm::vec3 scale = to_glm(skeleton.get_bone_pose_scale(i));
-            changed |= position != local.position || scale != local.scale;
-            local.position = position;
-            local.scale = scale;
+            local.position = to_glm(skeleton.get_bone_pose_position(i));
+            local.scale = to_glm(skeleton.get_bone_pose_scale(i));
         }
     }
-    return changed;
 }
 
 } // namespace axis_godot

@@ -63,9 +63,9 @@ axis::TargetSkeleton target_from_skeleton(const godot::Skeleton3D& skeleton);
 void pose_from_skeleton(const godot::Skeleton3D& skeleton, axis::TargetPose& out);
 // Only the parts `reads` names per bone (axis::Retargeter::given_reads()); the rest of out.local
 // keeps what it held. Every read is a call into the engine, and on a humanoid whose bones are all
-// driven almost none is needed. out must already have the skeleton's bone count. True when a value
-// read differs from what out held (the rig's animation moved).
-bool pose_from_skeleton(const godot::Skeleton3D& skeleton, const std::vector<uint8_t>& reads,
+// driven almost none is needed. out must already have the skeleton's bone count. Whether they
+// moved is the RigDriver's question (core/live/rig_driver.h).
+void pose_from_skeleton(const godot::Skeleton3D& skeleton, const std::vector<uint8_t>& reads,
                         axis::TargetPose& out);
 
 } // namespace axis_godot

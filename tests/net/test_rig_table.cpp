@@ -20,24 +20,13 @@
 using namespace axis;
 using axis::test::bvh_bytes;
 using axis::test::copy_of_source;
+using axis::test::rig_with_root;
+using axis::test::same_local;
 using axis::test::wait_until;
 
 namespace {
 
 constexpr int64_t kMs = 1000000;
-
-// The Axis Studio skeleton under a "Root" bone: the rig shape (Rigify, Unreal) whose retarget in
-// UndrivenBones::Given reads the root's pose.
-TargetSkeleton rig_with_root(const SourceSkeleton& s) {
-    TargetSkeleton flat = copy_of_source(s);
-    TargetSkeleton t;
-    const int root = t.add_bone("Root", -1, BoneTransform{});
-    for (int i = 0; i < kBoneCount; ++i) {
-        t.add_bone(flat.names[size_t(i)], flat.parents[size_t(i)] < 0 ? root : flat.parents[size_t(i)] + 1,
-                   flat.rests[size_t(i)]);
-    }
-    return t;
-}
 
 std::shared_ptr<RigJob> make_job(const SourceSkeleton& s, const TargetSkeleton& t, uint32_t avatar,
                                  uint64_t revision, UndrivenBones undriven = UndrivenBones::Reference) {
@@ -63,19 +52,6 @@ TargetPose expected(const FramePipeline& p, uint32_t avatar, const SourceSkeleto
     }
     job.retargeter.retarget(*pose, out, job.undriven);
     return out;
-}
-
-bool same_local(const TargetPose& a, const TargetPose& b) {
-    if (a.local.size() != b.local.size()) {
-        return false;
-    }
-    for (size_t i = 0; i < a.local.size(); ++i) {
-        if (a.local[i].rotation != b.local[i].rotation || a.local[i].position != b.local[i].position ||
-            a.local[i].scale != b.local[i].scale) {
-            return false;
-        }
-    }
-    return true;
 }
 
 struct Fixture {

@@ -75,6 +75,33 @@ inline TargetPose rest_pose(const TargetSkeleton& t) {
     return pose;
 }
 
+// The Axis Studio skeleton under a "Root" bone: the rig shape (Rigify, Unreal) whose retarget in
+// UndrivenBones::Given reads the root's pose.
+inline TargetSkeleton rig_with_root(const SourceSkeleton& s) {
+    TargetSkeleton flat = copy_of_source(s);
+    TargetSkeleton t;
+    const int root = t.add_bone("Root", -1, BoneTransform{});
+    for (int i = 0; i < kBoneCount; ++i) {
+        t.add_bone(flat.names[size_t(i)], flat.parents[size_t(i)] < 0 ? root : flat.parents[size_t(i)] + 1,
+                   flat.rests[size_t(i)]);
+    }
+    return t;
+}
+
+// Bit for bit: the local poses of two retargets.
+inline bool same_local(const TargetPose& a, const TargetPose& b) {
+    if (a.local.size() != b.local.size()) {
+        return false;
+    }
+    for (size_t i = 0; i < a.local.size(); ++i) {
+        if (a.local[i].rotation != b.local[i].rotation || a.local[i].position != b.local[i].position ||
+            a.local[i].scale != b.local[i].scale) {
+            return false;
+        }
+    }
+    return true;
+}
+
 inline bool file_exists(const std::string& p) {
     struct stat st;
     return ::stat(p.c_str(), &st) == 0;
