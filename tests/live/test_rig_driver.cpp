@@ -90,7 +90,7 @@ struct Rig {
         in.retargeter = &rt;
         in.undriven = undriven;
         in.receive_thread = receive_thread;
-        in.given = &given;
+        in.given = rt.reads_given(undriven) ? &given : nullptr; // as the modifier reads it
         in.now_ns = now_ns;
         return driver.drive(in);
     }

@@ -81,8 +81,9 @@ RigDriver::Drive RigDriver::drive(const DriveInput& in) {
     }
     // Read once for both routes: a part that moved since the last pass makes the job stale (it was
     // handed a copy) and the last result too.
-    const bool reads_given = in.retargeter->reads_given(in.undriven);
-    const bool given_moved = reads_given && assign_given_reads(in.retargeter->given_reads(), *in.given, given_);
+    const bool reads_given = in.given != nullptr;
+    const bool given_moved =
+        reads_given && assign_given_reads(in.retargeter->given_reads(), *in.given, given_);
     if (const TargetPose* pose = from_receive_thread(in, given_moved)) {
         return {Route::ReceiveThread, pose};
     }
@@ -131,7 +132,7 @@ bool RigDriver::hand_job(const DriveInput& in, const std::shared_ptr<RigTable>& 
     job->undriven = in.undriven;
     job->filter_enabled = stream_.filter_enabled();
     job->filter = filter_;
-    if (in.retargeter->reads_given(in.undriven)) {
+    if (in.given != nullptr) {
         job->given = given_;
     }
     job_id_ = table->set_job(slot_, std::move(job), in.now_ns);

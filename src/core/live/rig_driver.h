@@ -38,13 +38,14 @@ enum class Route {
 // What one pass knows, read by the caller this pass.
 struct DriveInput {
     RigSource* source = nullptr;
-    int64_t avatar = -1;                    // the followed avatar, -1: none
+    int64_t avatar = -1;                      // the followed avatar, -1: none
     const SourceSkeleton* skeleton = nullptr; // the performer skeleton `retargeter` was set up with
     const Retargeter* retargeter = nullptr;   // set up; the job is a copy of it
     UndrivenBones undriven = UndrivenBones::Reference;
     bool receive_thread = true; // the user's switch (AxisMocapModifier3D.retarget_on_receive_thread)
-    // When retargeter->reads_given(undriven): the rig's pose as read this pass, at least the parts
-    // given_reads() names (animations and earlier modifiers move them). Else unused (may be null).
+    // The rig's pose as read this pass, at least the parts given_reads() names (animations and
+    // earlier modifiers move them); nullptr when retargeter->reads_given(undriven) is false (the
+    // caller asks once per pass, as it decides whether to read the rig at all).
     const TargetPose* given = nullptr;
     int64_t now_ns = 0; // monotonic_ns(): the render time and the rig table's clock
 };
@@ -95,8 +96,8 @@ class RigDriver {
 
     PoseStream stream_; // per-rig filtering and render-time resampling of the shared pose
     OneEuroParams filter_;
-    TargetPose given_;  // the rig parts the retarget reads, as last seen
-    TargetPose output_; // the caller's route's result
+    TargetPose given_;          // the rig parts the retarget reads, as last seen
+    TargetPose output_;         // the caller's route's result
     bool output_valid_ = false; // output_ is the retarget of the stream's current frame
     int64_t avatar_ = -1;
 
@@ -104,8 +105,8 @@ class RigDriver {
     // owner (control block), so that a new table at a freed one's address is another owner.
     std::weak_ptr<RigTable> owner_;
     int slot_ = -1;
-    uint64_t job_id_ = 0;    // the job running on the receive thread for this setup, 0: none
-    int stable_passes_ = 0;  // passes since the setup (or the given parts) last changed
+    uint64_t job_id_ = 0;   // the job running on the receive thread for this setup, 0: none
+    int stable_passes_ = 0; // passes since the setup (or the given parts) last changed
 };
 
 } // namespace axis
