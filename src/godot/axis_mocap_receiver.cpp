@@ -2,7 +2,7 @@
 
 #include "assign_changed.h"
 #include "bind_macros.h"
-#include "core/net/frame_info.h"
+#include "core/base/clock.h"
 #include "core/protocol/bone_table.h"
 #include "godot_conversions.h"
 

@@ -1,7 +1,7 @@
 #include "axis_mocap_xr_publisher.h"
 
 #include "axis_mocap_receiver.h"
-#include "core/net/frame_info.h"
+#include "core/base/clock.h"
 #include "godot_conversions.h"
 #include "string_names.h"
 

@@ -1,6 +1,6 @@
-#include "core/net/frame_mailbox.h"
+#include "core/base/frame_mailbox.h"
+#include "core/base/spsc_ring.h"
 #include "core/net/record_queue.h"
-#include "core/net/spsc_ring.h"
 
 #include <atomic>
 #include <doctest/doctest.h>

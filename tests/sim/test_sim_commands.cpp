@@ -1,8 +1,8 @@
 // SimCommands without sockets (issue 20, defects 8 and 11): a calibration Cancel cancels, the
 // reply queue is bounded whatever arrives, and a take never overwrites a file: a reused name gets
 // a fresh numbered file and its Result names it.
+#include "core/base/clock.h"
 #include "core/io/capture_file.h"
-#include "core/net/frame_info.h"
 #include "core/remote/json.h"
 #include "core/remote/remote_command.h"
 #include "core/remote/remote_message.h"

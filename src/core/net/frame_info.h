@@ -1,6 +1,7 @@
 // Where and when a frame was received; returned next to every frame the receiver hands out.
 #pragma once
 
+#include "core/base/clock.h" // receive_ns is on this clock
 #include "core/protocol/frame_kind.h"
 
 #include <cstdint>
@@ -13,8 +14,5 @@ struct FrameInfo {
     int64_t receive_ns = 0; // steady clock (monotonic_ns()) when its last byte was read
     uint64_t sequence = 0;  // 1, 2, 3, ... per avatar, counting every frame the receiver took in
 };
-
-// The steady clock the receiver stamps frames with, in nanoseconds.
-int64_t monotonic_ns();
 
 } // namespace axis

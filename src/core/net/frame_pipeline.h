@@ -5,15 +5,15 @@
 // pipeline directly. Any thread may call the reader side, which never waits for the writer.
 #pragma once
 
+#include "core/base/frame_mailbox.h"
+#include "core/base/spsc_ring.h"
 #include "core/net/avatar_stats.h"
 #include "core/net/frame_info.h"
-#include "core/net/frame_mailbox.h"
 #include "core/net/posed_frame.h"
 #include "core/net/receiver_config.h"
 #include "core/net/receiver_event.h"
 #include "core/net/record_queue.h"
 #include "core/net/rig_table.h"
-#include "core/net/spsc_ring.h"
 #include "core/protocol/decoder.h"
 #include "core/protocol/framer.h"
 
@@ -30,7 +30,7 @@ class RelayOutbox;
 }
 
 struct PipelineOptions {
-    int max_avatars = kMaxAvatars; // 1..kMaxAvatars (receiver_config.h)
+    int max_avatars = kMaxAvatars; // 1..kMaxAvatars (core/protocol/avatar_limit.h)
     int stale_timeout_ms = 1000;
     size_t record_frames = 0; // 0: no record queue
     size_t event_capacity = 256;

@@ -1,6 +1,7 @@
 // How a Receiver gets its bytes. Plain data; copy it into Receiver::start().
 #pragma once
 
+#include "core/protocol/avatar_limit.h"
 #include "core/protocol/rotation_order.h"
 #include "core/sim/simulator_config.h"
 
@@ -19,9 +20,9 @@ class RelayOutbox;
 // (clamp_to_limits), the Godot properties clamp to them and hint them in the inspector, the CLI
 // refuses values beyond them, and the docs quote them.
 //
-// Avatars a receiver holds at once: the default and the ceiling of max_avatars. As many as a
-// stage relays (relay::kMaxAvatars); a slot is about 40 KB, allocated at start().
-constexpr int kMaxAvatars = 64;
+// Avatars a receiver holds at once: kMaxAvatars (core/protocol/avatar_limit.h) is the default
+// and the ceiling of max_avatars, as many as a stage relays.
+//
 // An avatar is lost after 50 ms to 1 h without frames (stale_timeout_ms).
 constexpr int kMinStaleTimeoutMs = 50;
 constexpr int kMaxStaleTimeoutMs = 3600 * 1000;
@@ -32,8 +33,6 @@ constexpr int kMaxReconnectMs = 10 * 1000;
 // spare) to 1 h. Every reply restarts it, so a long calibration needs no long timeout.
 constexpr int kMinCommandTimeoutMs = 50;
 constexpr int kMaxCommandTimeoutMs = 3600 * 1000;
-
-static_assert(kMaxSimAvatars <= kMaxAvatars, "a receiver holds every avatar its simulator sends");
 
 enum class Transport : uint8_t {
     Tcp,       // connect to Axis Studio's BVH / Calc broadcast server (host:port)

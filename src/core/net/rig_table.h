@@ -19,8 +19,8 @@
 // the other: jobs go to the writer and poses come back through triple buffers (FrameMailbox).
 #pragma once
 
+#include "core/base/frame_mailbox.h"
 #include "core/net/frame_info.h"
-#include "core/net/frame_mailbox.h"
 #include "core/retarget/one_euro_filter.h"
 #include "core/retarget/retargeter.h"
 

@@ -3,9 +3,8 @@
 #include "bvh_frame.h"
 #include "bvh_string_scanner.h"
 #include "byte_io.h"
+#include "remote_scan.h"
 #include "version.h"
-
-#include "core/remote/remote_message.h"
 
 #include <cstring>
 

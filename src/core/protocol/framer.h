@@ -61,7 +61,7 @@ class Framer {
     // Forget everything buffered (e.g. on reconnect). Stats are kept.
     void reset();
 
-    // Receives every whole 0xD4DF message (core/remote/remote_message.h) in stream order, during
+    // Receives every whole 0xD4DF message (remote_scan.h; read by core/remote) in stream order, during
     // next(); without a sink they are skipped.
     using RemoteSink = void (*)(void* context, const uint8_t* message, size_t size);
     void set_remote_sink(RemoteSink sink, void* context) {

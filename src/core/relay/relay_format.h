@@ -3,6 +3,8 @@
 // The one home of the wire constants that the encoders, the decoders and the tests share.
 #pragma once
 
+#include "core/protocol/avatar_limit.h"
+
 #include <cstddef>
 #include <cstdint>
 
@@ -22,8 +24,9 @@ constexpr int kBitsPerRotation = 2 + 3 * kRotationBits;
 constexpr float kPositionStepCm = 0.01f;
 constexpr int32_t kPositionMax = (1 << 23) - 1;
 
-// Bounds every decoder enforces whatever a peer sends.
-constexpr int kMaxAvatars = 64;             // roster entries (pose packets carry a u8 slot)
+// Bounds every decoder enforces whatever a peer sends. Roster entries: axis::kMaxAvatars, as
+// many as a receiver holds (core/protocol/avatar_limit.h).
+static_assert(kMaxAvatars <= 256, "pose packets carry the roster slot in a u8");
 constexpr size_t kMaxRosterBytes = 1 << 16; // a roster above this is garbage
 constexpr float kMaxOffsetCm = 100000.0f;   // bone offsets above 1 km are garbage
 constexpr float kMaxRateHz = 10000.0f;

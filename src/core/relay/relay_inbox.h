@@ -5,8 +5,8 @@
 // work per packet are bounded whatever a peer sends.
 #pragma once
 
-#include "core/net/frame_mailbox.h"
-#include "core/net/spsc_ring.h"
+#include "core/base/frame_mailbox.h"
+#include "core/base/spsc_ring.h"
 #include "relay_outbox.h"
 #include "relay_roster.h"
 

@@ -2,11 +2,7 @@
 
 #include "pose_packet.h"
 
-#include "core/net/receiver_config.h"
-
 namespace axis::relay {
-
-static_assert(kMaxAvatars >= axis::kMaxAvatars, "a stage relays every avatar its receiver holds");
 
 RelayOutbox::RelayOutbox()
     : roster_(), scratch_(std::make_unique<PosePacket>()), box_(std::make_unique<FrameMailbox<Update>>()) {}

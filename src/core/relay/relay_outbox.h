@@ -4,8 +4,8 @@
 // a full ring drops the packet and counts it.
 #pragma once
 
-#include "core/net/frame_mailbox.h"
-#include "core/net/spsc_ring.h"
+#include "core/base/frame_mailbox.h"
+#include "core/base/spsc_ring.h"
 #include "relay_roster.h"
 
 #include <array>

@@ -1,6 +1,6 @@
 #include "remote_channel.h"
 
-#include "core/net/frame_info.h"
+#include "core/base/clock.h"
 #include "core/remote/remote_message.h"
 
 #include <algorithm>

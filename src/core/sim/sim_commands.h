@@ -9,7 +9,7 @@
 // thread is internal).
 #pragma once
 
-#include "core/io/async_capture_writer.h"
+#include "core/net/async_capture_writer.h"
 #include "core/sim/sim_commands_config.h"
 
 #include <cstdint>

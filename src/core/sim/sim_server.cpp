@@ -1,6 +1,6 @@
 #include "sim_server.h"
 
-#include "core/net/frame_info.h"
+#include "core/base/clock.h"
 #include "core/net/socket.h"
 #include "core/remote/remote_message.h"
 #include "core/sim/sim_commands.h"

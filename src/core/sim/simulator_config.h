@@ -1,6 +1,7 @@
 // What the built-in Axis Studio simulator sends: packet kind, rate, avatars and motion source.
 #pragma once
 
+#include "core/protocol/avatar_limit.h"
 #include "core/protocol/rotation_order.h"
 #include "core/sim/sim_commands_config.h"
 
@@ -14,11 +15,11 @@ namespace axis {
 // them, and the Godot receiver's simulator_* properties and the CLI's --rate / --avatars use them.
 // Up to 10 kHz, about 40 times Axis Studio's fastest broadcast (240 Hz): `serve --rate` is also
 // a stress test of a receiver (tests/e2e/test_serve_takes.py drives a server behind schedule with
-// it). A stalled reader's record window (5 s) stays bounded in bytes (RecordQueue::kMaxBytes). 64
-// avatars are as many as a receiver holds (kMaxAvatars, receiver_config.h).
+// it). A stalled reader's record window (5 s) stays bounded in bytes (RecordQueue::kMaxBytes).
+// Avatars: as many as a receiver holds (core/protocol/avatar_limit.h).
 constexpr int kMinSimRateHz = 1;
 constexpr int kMaxSimRateHz = 10000;
-constexpr int kMaxSimAvatars = 64;
+constexpr int kMaxSimAvatars = kMaxAvatars;
 
 enum class SimPacketKind : uint8_t {
     BvhB,   // binary BVH, header generation B, version 1.1.0.1 (Axis Studio)

@@ -1,4 +1,4 @@
-#include "frame_info.h"
+#include "clock.h"
 
 #include <chrono>
 

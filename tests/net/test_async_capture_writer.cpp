@@ -1,7 +1,7 @@
 // AsyncCaptureWriter: a capture written off the caller's thread, bounded, never blocking the
 // caller, and abandoned in bounded time when the disk blocks (issue 20, defect 9). Real files and
 // real FIFOs whose reader never reads.
-#include "core/io/async_capture_writer.h"
+#include "core/net/async_capture_writer.h"
 
 #include <chrono>
 #include <cstdio>
