@@ -96,6 +96,16 @@ else
     failed=$((failed + 1))
 fi
 
+stage "layers of src/core (tools/check_layers.py: no include runs up or sideways)"
+if python3 tools/check_layers.py >"$log_dir/layers.log" 2>&1; then
+    cat "$log_dir/layers.log"
+    passed=$((passed + 1))
+else
+    head -n 40 "$log_dir/layers.log"
+    echo "FAILED: an include runs up the stack of src/core (the table is in tools/check_layers.py)"
+    failed=$((failed + 1))
+fi
+
 stage "CLI end-to-end tests (pytest)"
 if ls tests/e2e/test_*.py >/dev/null 2>&1; then
     run_pytest e2e tests/e2e
