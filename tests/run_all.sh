@@ -97,12 +97,9 @@ else
 fi
 
 stage "layers of src/core (tools/check_layers.py: no include runs up or sideways)"
-if python3 tools/check_layers.py >"$log_dir/layers.log" 2>&1; then
-    cat "$log_dir/layers.log"
+if python3 tools/check_layers.py; then
     passed=$((passed + 1))
 else
-    head -n 40 "$log_dir/layers.log"
-    echo "FAILED: an include runs up the stack of src/core (the table is in tools/check_layers.py)"
     failed=$((failed + 1))
 fi
 
