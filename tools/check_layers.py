@@ -33,12 +33,8 @@ LAYERS = {
 
 # Includes that break the stack today, each with the change that removes it:
 # (including file under src/core, included file under src/core) -> reason.
-SIMULATOR = "the receiver owns the simulator: frame source pending, issue 22"
 LIVE = "live/ pending, issue 22"
 ALLOWED = {
-    ("net/receiver.cpp", "sim/sim_commands.h"): SIMULATOR,
-    ("net/receiver.cpp", "sim/simulator.h"): SIMULATOR,
-    ("net/receiver_config.h", "sim/simulator_config.h"): SIMULATOR,
     ("retarget/performer_feed.cpp", "net/calc_taps.h"): LIVE,
     ("retarget/performer_feed.cpp", "net/receiver.h"): LIVE,
     ("retarget/performer_feed.h", "net/frame_info.h"): LIVE,

@@ -49,6 +49,7 @@ bool write_frame(CsvWriter& w, double t, const AnyFrame& f) {
 
 int run_csv(int argc, char** argv) {
     ReceiverConfig cfg;
+    SimulatorConfig sim; // --sim: what cfg.source opens
     std::string file, out_path;
     bool live = false, force = false;
     Filter filter;
@@ -80,22 +81,22 @@ int run_csv(int argc, char** argv) {
     args.add("--kind", "calc|bvh|bvh-a|string",
              "rows from Calc or BVH frames (with --sim: the simulated kind)",
              [&](const std::string& v, std::string& why) {
-                 if (!parse_sim_packet_kind(v, cfg.sim.kind)) {
+                 if (!parse_sim_packet_kind(v, sim.kind)) {
                      why = "'" + v + "' is not one of calc, bvh, bvh-a, string";
                      return false;
                  }
-                 filter.kind = cfg.sim.kind == SimPacketKind::Calc ? 1 : 0;
+                 filter.kind = sim.kind == SimPacketKind::Calc ? 1 : 0;
                  return true;
              });
     args.integer("--avatar", "N", "only this avatar index", 0, UINT32_MAX, filter.avatar);
     add_order_option(args, "BVH rotation channel names (with --sim: the simulated order)",
-                     {&order, &cfg.sim.rotation_order});
+                     {&order, &sim.rotation_order});
     args.choice("--skeleton", "bone names: Axis Studio or Axis Neuron (default studio)", {"studio", "neuron"},
                 skeleton);
     add_frames_option(args, max_frames, "stop after N rows, one per frame");
     add_duration_option(args, duration);
     add_progress_option(args, progress_s);
-    add_live_source_options(args, cfg, live, false, false);
+    add_live_source_options(args, cfg, sim, live, false, false);
     if (int rc = args.parse(argc, argv); rc >= 0) {
         return rc;
     }
@@ -106,8 +107,8 @@ int run_csv(int argc, char** argv) {
         return args.usage_error("no source: give FILE, HOST:PORT, --udp PORT or --sim");
     }
     std::vector<std::string> inputs{file};
-    if (live && cfg.transport == Transport::Simulated && cfg.sim.source != SimSource::Procedural) {
-        inputs.push_back(cfg.sim.path); // --sim --capture FILE / --bvh FILE
+    if (live && cfg.transport == Transport::Simulated && sim.source != SimSource::Procedural) {
+        inputs.push_back(sim.path); // --sim --capture FILE / --bvh FILE
     }
     if (std::string why; !out_path.empty() && !output_allowed(out_path, force, inputs, why)) {
         print_error("csv", why);

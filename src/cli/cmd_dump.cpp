@@ -69,6 +69,7 @@ void print_avatar(const Receiver& rx, const AvatarInfo& a, RotationOrder order, 
 
 int run_dump(int argc, char** argv) {
     ReceiverConfig cfg;
+    SimulatorConfig sim; // --sim: what cfg.source opens
     bool have_source = false;
     double duration = 0;
     RotationOrder order = kDefaultRotationOrder;
@@ -77,8 +78,8 @@ int run_dump(int argc, char** argv) {
     add_tcp_target(args, cfg, have_source);
     add_duration_option(args, duration);
     add_order_option(args, "Euler order of the printed rotations (with --sim: the simulated order)",
-                     {&order, &cfg.sim.rotation_order});
-    add_live_source_options(args, cfg, have_source, true, false);
+                     {&order, &sim.rotation_order});
+    add_live_source_options(args, cfg, sim, have_source, true, false);
     if (int rc = args.parse(argc, argv); rc >= 0) {
         return rc;
     }

@@ -17,6 +17,7 @@ namespace {
 
 int run_record(int argc, char** argv) {
     ReceiverConfig cfg;
+    SimulatorConfig sim; // --sim: what cfg.source opens
     bool have_source = false, keep_going = false, force = false;
     std::string out;
     uint64_t max_frames = 0;
@@ -33,7 +34,7 @@ int run_record(int argc, char** argv) {
     add_duration_option(args, duration);
     args.flag("--keep-going", "TCP: reconnect after the server closes the connection", keep_going);
     add_progress_option(args, progress_s);
-    add_live_source_options(args, cfg, have_source);
+    add_live_source_options(args, cfg, sim, have_source);
     if (int rc = args.parse(argc, argv); rc >= 0) {
         return rc;
     }
@@ -44,8 +45,8 @@ int run_record(int argc, char** argv) {
         return args.usage_error("-o FILE is required");
     }
     std::vector<std::string> inputs;
-    if (cfg.transport == Transport::Simulated && cfg.sim.source != SimSource::Procedural) {
-        inputs.push_back(cfg.sim.path);
+    if (cfg.transport == Transport::Simulated && sim.source != SimSource::Procedural) {
+        inputs.push_back(sim.path);
     }
     if (std::string why; !output_allowed(out, force, inputs, why)) {
         print_error("record", why);

@@ -1,6 +1,7 @@
 #include "net_cli.h"
 
 #include "core/net/socket.h"
+#include "core/sim/simulated_source.h"
 
 #include <atomic>
 #include <cerrno>
@@ -139,8 +140,8 @@ void add_udp_destination(ArgParser& args, std::string help, std::string& host, u
              });
 }
 
-void add_live_source_options(ArgParser& args, ReceiverConfig& cfg, bool& have_source, bool with_kind,
-                             bool with_order) {
+void add_live_source_options(ArgParser& args, ReceiverConfig& cfg, SimulatorConfig& sim, bool& have_source,
+                             bool with_kind, bool with_order) {
     args.add("--udp", "PORT", "receive UDP datagrams on this local port",
              [&cfg, &have_source](const std::string& v, std::string& why) {
                  int64_t port = 0;
@@ -159,16 +160,18 @@ void add_live_source_options(ArgParser& args, ReceiverConfig& cfg, bool& have_so
                  return true;
              });
     args.add("--sim", "", "the built-in simulator instead of the network (with the options below)",
-             [&cfg, &have_source](const std::string&, std::string& why) {
+             [&cfg, &sim, &have_source](const std::string&, std::string& why) {
                  if (have_source) {
                      why = "more than one source (--sim)";
                      return false;
                  }
                  cfg.transport = Transport::Simulated;
+                 // By reference: the options after --sim still change `sim` before start().
+                 cfg.source = [&sim](std::string* error) { return simulated_source(sim)(error); };
                  have_source = true;
                  return true;
              });
-    add_sim_options(args, cfg.sim, with_kind, with_order);
+    add_sim_options(args, sim, with_kind, with_order);
 }
 
 bool parse_tcp_target(const std::string& text, ReceiverConfig& cfg) {

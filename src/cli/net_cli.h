@@ -34,10 +34,11 @@ void output_unblocked();
 // them a meaning of their own that also sets the simulator's).
 void add_sim_options(ArgParser& args, SimulatorConfig& sim, bool with_kind = true, bool with_order = true);
 
-// The live sources of record, dump and csv: --udp PORT, --sim and the simulator options.
+// The live sources of record, dump and csv: --udp PORT, --sim and the simulator options (into
+// `sim`, which cfg's source reads at start(): keep it alive while the receiver runs).
 // HOST:PORT (a TCP server) is a positional argument: see parse_tcp_target.
-void add_live_source_options(ArgParser& args, ReceiverConfig& cfg, bool& have_source, bool with_kind = true,
-                             bool with_order = true);
+void add_live_source_options(ArgParser& args, ReceiverConfig& cfg, SimulatorConfig& sim, bool& have_source,
+                             bool with_kind = true, bool with_order = true);
 
 // An --order option: one of the six rotation orders into each of `targets`.
 void add_order_option(ArgParser& args, std::string help, std::vector<RotationOrder*> targets);

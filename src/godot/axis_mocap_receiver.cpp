@@ -4,6 +4,7 @@
 #include "bind_macros.h"
 #include "core/base/clock.h"
 #include "core/protocol/bone_table.h"
+#include "core/sim/simulated_source.h"
 #include "godot_conversions.h"
 
 #include <algorithm>
@@ -168,18 +169,22 @@ bool AxisMocapReceiver::start() {
     config.port = uint16_t(port);
     config.reconnect_max_ms = int(std::lround(reconnect_interval * 1000.0)); // the core clamps the rest
     config.stale_timeout_ms = int(std::lround(stale_timeout * 1000.0));
-    config.sim.avatar_count = simulator_avatars;
-    config.sim.rate_hz = simulator_rate;
-    config.sim.rotation_order = axis::RotationOrder(int(rotation_order));
+    axis::SimulatorConfig sim;
+    sim.avatar_count = simulator_avatars;
+    sim.rate_hz = simulator_rate;
+    sim.rotation_order = axis::RotationOrder(int(rotation_order));
     // Recorders read every frame from here (through the feed's taps); drained every process.
     config.enable_record_queue = true;
     config.rigs = rigs;
-    config.sim.kind = simulator_packets == SIMULATOR_PACKETS_CALC         ? axis::SimPacketKind::Calc
-                      : simulator_packets == SIMULATOR_PACKETS_BVH_STRING ? axis::SimPacketKind::String
-                                                                          : axis::SimPacketKind::BvhB;
-    apply_remote_config(config);
+    sim.kind = simulator_packets == SIMULATOR_PACKETS_CALC         ? axis::SimPacketKind::Calc
+               : simulator_packets == SIMULATOR_PACKETS_BVH_STRING ? axis::SimPacketKind::String
+                                                                   : axis::SimPacketKind::BvhB;
+    apply_remote_config(config, sim);
     apply_relay_config(config);
-    config.sim.with_calc = simulator_packets == SIMULATOR_PACKETS_BVH_AND_CALC;
+    sim.with_calc = simulator_packets == SIMULATOR_PACKETS_BVH_AND_CALC;
+    if (simulate) {
+        config.source = axis::simulated_source(sim);
+    }
 
     // A fresh core receiver per start: avatars, mailboxes and stats describe this session only.
     receiver = std::make_unique<axis::Receiver>();

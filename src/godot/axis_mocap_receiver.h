@@ -11,6 +11,7 @@
 #include "core/retarget/performer_feed.h"
 #include "core/retarget/source_pose.h"
 #include "core/retarget/source_skeleton.h"
+#include "core/sim/simulator_config.h"
 
 #include <algorithm>
 #include <godot_cpp/classes/node.hpp>
@@ -201,7 +202,7 @@ class AxisMocapReceiver : public Node {
     void drain_record_queue();
     // error_occurred (and a warning) when a Calc tap lost frames since the last report.
     void report_calc_tap_overflows();
-    void apply_remote_config(axis::ReceiverConfig& r_config) const;
+    void apply_remote_config(axis::ReceiverConfig& r_config, axis::SimulatorConfig& r_sim) const;
     void drain_command_events();
     int64_t send_remote(const axis::RemoteRequest& p_request);
     std::string remote_avatar_name(const Variant& p_avatar) const;

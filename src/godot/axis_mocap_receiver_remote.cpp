@@ -15,16 +15,17 @@ using namespace godot;
 using axis_godot::range_hint;
 using axis_godot::to_godot;
 
-void AxisMocapReceiver::apply_remote_config(axis::ReceiverConfig& r_config) const {
+void AxisMocapReceiver::apply_remote_config(axis::ReceiverConfig& r_config,
+                                            axis::SimulatorConfig& r_sim) const {
     r_config.command_host = axis_godot::to_std(command_host);
     r_config.command_port = uint16_t(command_port);
     r_config.command_timeout_ms = int(std::lround(command_timeout * 1000.0)); // the core clamps it
     // The in-process simulator records its takes under user:// rather than the working folder.
-    r_config.sim.prop = simulator_prop;
+    r_sim.prop = simulator_prop;
     if (r_config.transport == axis::Transport::Simulated) {
         const String takes = ProjectSettings::get_singleton()->globalize_path("user://axis_simulator_takes");
         DirAccess::make_dir_recursive_absolute(takes);
-        r_config.sim.commands.take_dir = axis_godot::to_std(takes);
+        r_sim.commands.take_dir = axis_godot::to_std(takes);
     }
 }
 

@@ -5,6 +5,7 @@
 #include "core/net/receiver.h"
 #include "core/protocol/encoder.h"
 #include "core/retarget/performer_feed.h"
+#include "core/sim/simulated_source.h"
 #include "net/net_test_util.h"
 #include "support/alloc_counter.h"
 
@@ -18,10 +19,12 @@ namespace {
 ReceiverConfig interleaved(int rate_hz, int avatars) {
     ReceiverConfig rc;
     rc.transport = Transport::Simulated;
-    rc.sim.rate_hz = rate_hz;
-    rc.sim.avatar_count = avatars;
-    rc.sim.with_calc = true; // one BVH and one Calc frame per avatar and tick
-    rc.sim.first_frame_index = 500;
+    SimulatorConfig sim;
+    sim.rate_hz = rate_hz;
+    sim.avatar_count = avatars;
+    sim.with_calc = true; // one BVH and one Calc frame per avatar and tick
+    sim.first_frame_index = 500;
+    rc.source = simulated_source(sim);
     rc.enable_record_queue = true;
     return rc;
 }

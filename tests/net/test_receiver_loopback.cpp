@@ -2,6 +2,7 @@
 // must arrive equal to what the simulator encoded, for every packet kind and 3 avatars at once.
 #include "core/net/receiver.h"
 #include "core/sim/sim_server.h"
+#include "core/sim/simulated_source.h"
 #include "core/sim/simulator.h"
 #include "net/net_test_util.h"
 
@@ -205,7 +206,8 @@ TEST_CASE("loopback UDP: frames split at 1024 bytes (Axis Neuron on macOS) are r
 TEST_CASE("simulated transport: the in-process simulator feeds the same pipeline, no socket") {
     ReceiverConfig rc;
     rc.transport = Transport::Simulated;
-    rc.sim = sim_config(kVariants[1]);
+    const SimulatorConfig sim = sim_config(kVariants[1]);
+    rc.source = simulated_source(sim);
     rc.enable_record_queue = true;
     Receiver rx;
     std::string error;
@@ -213,7 +215,7 @@ TEST_CASE("simulated transport: the in-process simulator feeds the same pipeline
     CHECK(rx.connected());
     REQUIRE(wait_until([&] { return rx.recorded_pending() >= kAvatars * kBatches; }, 10000));
     rx.stop(); // the procedural source never ends: freeze what arrived
-    check_all_frames(rx, rc.sim, false);
+    check_all_frames(rx, sim, false);
     CHECK(rx.find_avatar("Performer_B") == 1);
     CHECK(rx.find_avatar("nobody") == -1);
 }

@@ -6,6 +6,7 @@
 #include "core/protocol/bone_table.h"
 #include "core/retarget/auto_map.h"
 #include "core/sim/sim_server.h"
+#include "core/sim/simulated_source.h"
 #include "net/net_test_util.h"
 
 #include "support/alloc_counter.h"
@@ -77,7 +78,7 @@ TEST_CASE("no heap allocation per frame in steady state") {
             CAPTURE(int(kind));
             ReceiverConfig rc;
             rc.transport = Transport::Simulated;
-            rc.sim = sim(kind);
+            rc.source = simulated_source(sim(kind));
             Receiver rx;
             REQUIRE(rx.start(rc));
             warm_up(rx, 4);
@@ -137,7 +138,7 @@ TEST_CASE("no heap allocation per frame with rigs retargeted on the receive thre
     const SourceSkeleton skeleton = SourceSkeleton::standard(SkeletonKind::AxisStudio);
     ReceiverConfig rc;
     rc.transport = Transport::Simulated;
-    rc.sim = sim(SimPacketKind::BvhB);
+    rc.source = simulated_source(sim(SimPacketKind::BvhB));
     rc.rigs = std::make_shared<RigTable>();
     Receiver rx;
     rx.set_pose_skeleton(PoseSkeleton{1, skeleton});

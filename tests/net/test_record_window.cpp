@@ -7,6 +7,7 @@
 #include "core/net/record_window.h"
 #include "core/net/tap_set.h"
 #include "core/retarget/performer_feed.h"
+#include "core/sim/simulated_source.h"
 #include "net/net_test_util.h"
 
 #include <cstring>
@@ -121,8 +122,10 @@ TEST_CASE("tap set: a growing tap holds the record window of its stream; a fixed
 TEST_CASE("record window: 16 performers at 240 Hz, a reader stalled for 1.5 s loses no frame") {
     ReceiverConfig rc;
     rc.transport = Transport::Simulated;
-    rc.sim.rate_hz = 240;
-    rc.sim.avatar_count = 16;
+    SimulatorConfig sim;
+    sim.rate_hz = 240;
+    sim.avatar_count = 16;
+    rc.source = simulated_source(sim);
     rc.enable_record_queue = true;
     rc.record_queue_capacity = 256; // far below 1.5 s of 3,840 frames a second
     Receiver rx;

@@ -7,6 +7,7 @@
 #include "core/relay/pose_packet.h"
 #include "core/relay/relay_inbox.h"
 #include "core/relay/relay_outbox.h"
+#include "core/sim/simulated_source.h"
 #include "net/net_test_util.h"
 #include "relay/relay_test_util.h"
 #include "support/alloc_counter.h"
@@ -29,8 +30,10 @@ void configure_pair(RelayOutbox& outbox, int rate_hz, bool record, ReceiverConfi
                     ReceiverConfig& viewer) {
     outbox.configure(SkeletonKind::AxisStudio, kDefaultRotationOrder, float(rate_hz));
     stage.transport = Transport::Simulated;
-    stage.sim.rate_hz = rate_hz;
-    stage.sim.avatar_count = 4;
+    SimulatorConfig sim;
+    sim.rate_hz = rate_hz;
+    sim.avatar_count = 4;
+    stage.source = simulated_source(sim);
     stage.enable_record_queue = record;
     viewer.transport = Transport::Relay;
     viewer.enable_record_queue = record;

@@ -6,6 +6,7 @@
 #include "core/protocol/encoder.h"
 #include "core/remote/remote_message.h"
 #include "core/sim/sim_server.h"
+#include "core/sim/simulated_source.h"
 #include "net/net_test_util.h"
 
 #include <algorithm>
@@ -363,7 +364,9 @@ TEST_CASE("remote loopback: the in-process simulator answers too (no socket)") {
     Receiver rx;
     ReceiverConfig rc;
     rc.transport = Transport::Simulated;
-    rc.sim.commands.step_ms = 2;
+    SimulatorConfig sim;
+    sim.commands.step_ms = 2;
+    rc.source = simulated_source(sim);
     REQUIRE(rx.start(rc));
     std::vector<double> rtt;
     for (int i = 0; i < 20; ++i) {

@@ -2,6 +2,7 @@
 // consumers read it, on frames from a real Receiver fed by the in-process simulator.
 #include "core/net/receiver.h"
 #include "core/retarget/performer_feed.h"
+#include "core/sim/simulated_source.h"
 #include "net/net_test_util.h"
 #include "support/alloc_counter.h"
 
@@ -16,9 +17,11 @@ namespace {
 ReceiverConfig simulated(int rate_hz, int avatars, bool record) {
     ReceiverConfig rc;
     rc.transport = Transport::Simulated;
-    rc.sim.rate_hz = rate_hz;
-    rc.sim.avatar_count = avatars;
-    rc.sim.first_frame_index = 100;
+    SimulatorConfig sim;
+    sim.rate_hz = rate_hz;
+    sim.avatar_count = avatars;
+    sim.first_frame_index = 100;
+    rc.source = simulated_source(sim);
     rc.enable_record_queue = record;
     return rc;
 }

@@ -3,10 +3,9 @@
 // a fresh numbered file and its Result names it.
 #include "core/base/clock.h"
 #include "core/io/capture_file.h"
-#include "core/remote/json.h"
 #include "core/remote/remote_command.h"
-#include "core/remote/remote_message.h"
 #include "core/sim/sim_commands.h"
+#include "support/remote_replies.h"
 
 #include <chrono>
 #include <doctest/doctest.h>
@@ -22,31 +21,16 @@
 #endif
 
 using namespace axis;
+using axis::test::command;
 
 namespace {
 
-std::string command(std::string_view name, uint32_t index, const std::string& extra = "") {
-    std::string j = "{\"Type\":\"Command\",\"Command\":";
-    json_append_string(j, name);
-    j += ",\"Index\":" + std::to_string(index) + ",\"TimeStamp\":0" + extra + "}";
-    return j;
-}
-
 std::vector<RemoteReply> replies(SimCommands& sc, int64_t now) {
     std::vector<uint8_t> out;
-    std::vector<RemoteReply> got;
     if (!sc.take(now, out)) {
-        return got;
+        return {};
     }
-    RemoteMessageReader reader;
-    reader.feed(out.data(), out.size());
-    std::string_view json;
-    while (reader.next(json)) {
-        RemoteReply r;
-        REQUIRE(parse_remote_message(json, r));
-        got.push_back(r);
-    }
-    return got;
+    return test::parse_replies(out);
 }
 
 // Runs the commands' clock in real time until the Result of `index` arrives (the take writer

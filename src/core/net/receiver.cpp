@@ -8,9 +8,6 @@
 #include "core/protocol/encoder.h"
 #include "core/relay/relay_outbox.h"
 #include "core/remote/remote_channel.h"
-#include "core/remote/remote_message.h"
-#include "core/sim/sim_commands.h"
-#include "core/sim/simulator.h"
 
 #include <algorithm>
 #include <atomic>
@@ -72,11 +69,10 @@ struct Receiver::Impl {
     std::atomic<uint64_t> capture_frames{0};
     uint64_t capture_marked = 0; // thread only: frames complete in what was handed to the capture
 
-    Socket udp; // bound in start(), used by the thread
-    std::unique_ptr<Simulator> sim;
-    std::unique_ptr<SimBatch> batch;
+    Socket udp;                          // bound in start(), used by the thread
+    std::unique_ptr<FrameSource> source; // Simulated: opened by start() from cfg.source
     std::unique_ptr<uint8_t[]> buffer;
-    Framer stream_framer; // TCP connection / simulator
+    Framer stream_framer; // TCP connection / source
     SenderTable senders;  // UDP: one framer per sender, bounded
     CaptureWriter capture;
     int64_t last_tick_ns = 0;
@@ -86,10 +82,8 @@ struct Receiver::Impl {
     RemoteChannel remote;
     std::vector<uint8_t> command_out; // TCP: bytes of commands not yet accepted by the socket
     size_t command_out_sent = 0;
-    Endpoint command_to;                       // UDP: Axis Studio's address (port 0: none configured)
-    std::unique_ptr<SimCommands> sim_commands; // Simulated: answers like Axis Studio
-    RemoteMessageReader sim_command_reader;
-    std::vector<uint8_t> sim_replies;
+    Endpoint command_to;                 // UDP: Axis Studio's address (port 0: none configured)
+    std::vector<uint8_t> source_replies; // Simulated: the source's replies, as stream bytes
 
     relay::RelayInbox relay_in;            // Relay: packets from the main thread
     std::unique_ptr<BvhFrame> relay_frame; // Relay: the frame rebuilt from a pose packet
@@ -136,19 +130,15 @@ struct Receiver::Impl {
         }
     }
 
-    // Simulated: the request bytes go through the simulator's own message reader, and its
-    // replies into the same framer as the frames, as if they had come down a connection.
-    void run_sim_commands(int64_t now) {
+    // Simulated: the request bytes go to the source, and its replies into the same framer as
+    // the frames, as if they had come down a connection.
+    void run_source_commands(int64_t now) {
         RemoteChannel::Outgoing out;
         while (remote.take_outgoing(out)) {
-            sim_command_reader.feed(out.bytes.data(), out.bytes.size());
-            std::string_view json;
-            while (sim_command_reader.next(json)) {
-                sim_commands->handle(json, now);
-            }
+            source->request(out.bytes.data(), out.bytes.size(), now);
         }
-        if (sim_commands->take(now, sim_replies)) {
-            on_bytes(stream_framer, sim_replies.data(), sim_replies.size(), now, 0, 0);
+        if (source->replies(now, source_replies)) {
+            on_bytes(stream_framer, source_replies.data(), source_replies.size(), now, 0, 0);
         }
     }
 
@@ -410,7 +400,8 @@ void Receiver::Impl::run_sim() {
     pipeline.count_connect();
     pipeline.post_event(ReceiverEventType::Connected, "simulator", monotonic_ns());
     const int64_t start = monotonic_ns();
-    bool have = sim->next(*batch);
+    SourceChunk chunk;
+    bool have = source->next(chunk);
     bool ended = false;
     while (!stop_requested.load(std::memory_order_acquire)) {
         int64_t now = monotonic_ns();
@@ -421,24 +412,23 @@ void Receiver::Impl::run_sim() {
             pipeline.count_disconnect();
             pipeline.post_event(ReceiverEventType::Disconnected, "simulator source ended", now);
         }
-        run_sim_commands(now);
-        if (have && now >= start + batch->due_ns) {
+        run_source_commands(now);
+        if (have && now >= start + chunk.due_ns) {
             // A replayed UDP capture keeps its senders apart, as the live receiver did.
-            const bool udp_sender = batch->source_ipv4 != 0 || batch->source_port != 0;
+            const bool udp_sender = chunk.source_ipv4 != 0 || chunk.source_port != 0;
             Framer& framer =
-                udp_sender ? senders.framer_for(batch->source_ipv4, batch->source_port) : stream_framer;
-            on_bytes(framer, batch->bytes.data(), batch->bytes.size(), now, batch->source_ipv4,
-                     batch->source_port);
-            sim_commands->on_stream(batch->bytes.data(), batch->bytes.size(), now);
-            have = sim->next(*batch);
+                udp_sender ? senders.framer_for(chunk.source_ipv4, chunk.source_port) : stream_framer;
+            on_bytes(framer, chunk.data, chunk.size, now, chunk.source_ipv4, chunk.source_port);
+            source->streamed(chunk, now);
+            have = source->next(chunk);
             tick(now);
             continue;
         }
         PollItem item;
         item.socket = &wake.socket();
         item.want_read = true;
-        int64_t wake_at = have ? start + batch->due_ns : now + kMaxPollMs * kMs;
-        wake_at = std::min(wake_at, sim_commands->next_due_ns());
+        int64_t wake_at = have ? start + chunk.due_ns : now + kMaxPollMs * kMs;
+        wake_at = std::min(wake_at, source->next_reply_ns());
         poll_sockets(&item, 1, poll_timeout(now, wake_at));
         if (item.readable) {
             wake.drain();
@@ -536,8 +526,7 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
     d.command_out_sent = 0;
     d.command_to = Endpoint{};
     d.udp.close();
-    d.sim.reset();
-    d.sim_commands.reset();
+    d.source.reset();
 
     switch (config.transport) {
     case Transport::Tcp:
@@ -576,17 +565,16 @@ bool Receiver::start(const ReceiverConfig& config, std::string* error) {
     }
     case Transport::Simulated:
         d.senders.clear();
-        d.sim.reset(new Simulator);
-        if (!d.sim->open(config.sim, error)) {
-            d.sim.reset();
+        if (!config.source) {
+            if (error) {
+                *error = "a simulated session needs a source (ReceiverConfig::source)";
+            }
             return false;
         }
-        if (!d.batch) {
-            d.batch.reset(new SimBatch);
+        d.source = config.source(error);
+        if (!d.source) {
+            return false;
         }
-        d.sim_commands.reset(new SimCommands);
-        d.sim_commands->configure(config.sim.commands, d.sim.get(), CaptureTransport::Simulated);
-        d.sim_command_reader.reset();
         break;
     case Transport::Relay:
         d.relay_in.reset(config.relay_authority);
@@ -623,8 +611,8 @@ void Receiver::stop() {
     d.stop_requested.store(true, std::memory_order_release);
     d.wake.signal();
     d.thread.join();
-    if (d.sim_commands) {
-        d.sim_commands->close(); // a take still recording ends complete
+    if (d.source) {
+        d.source->close(); // a take still recording ends complete
     }
     d.udp.close();
     d.running.store(false);

@@ -1,4 +1,4 @@
-// Receiver: one background thread that owns a socket (or an in-process simulator) and the framer,
+// Receiver: one background thread that owns a socket (or an in-process source) and the framer,
 // and hands decoded frames to the main thread without ever making either side wait.
 //
 //   axis::ReceiverConfig cfg;               // Tcp 127.0.0.1:7001 by default
@@ -48,7 +48,7 @@ class Receiver {
     Receiver& operator=(const Receiver&) = delete;
 
     // Starts the network thread. False (with a message) if already running, the config is
-    // invalid, the UDP port cannot be bound or the simulator source cannot be opened.
+    // invalid, the UDP port cannot be bound or the simulated session's source cannot be opened.
     bool start(const ReceiverConfig& config, std::string* error = nullptr);
     // Joins the network thread (within 100 ms). Mailboxes, avatars and stats stay readable.
     void stop();

@@ -1,9 +1,9 @@
 // How a Receiver gets its bytes. Plain data; copy it into Receiver::start().
 #pragma once
 
+#include "core/net/frame_source.h"
 #include "core/protocol/avatar_limit.h"
 #include "core/protocol/rotation_order.h"
-#include "core/sim/simulator_config.h"
 
 #include <cstdint>
 #include <memory>
@@ -37,7 +37,7 @@ constexpr int kMaxCommandTimeoutMs = 3600 * 1000;
 enum class Transport : uint8_t {
     Tcp,       // connect to Axis Studio's BVH / Calc broadcast server (host:port)
     Udp,       // bind host:port locally and take datagrams from any sender
-    Simulated, // no socket: an in-process Simulator feeds the same framer pipeline
+    Simulated, // no socket: an in-process source (`source`) feeds the same framer pipeline
     Relay,     // no socket: a stage's relay packets, handed over by Receiver::push_relay_packet
 };
 
@@ -74,7 +74,9 @@ struct ReceiverConfig {
     uint16_t command_port = 7003;
     int command_timeout_ms = 3000; // a request silent this long reports "no reply"
 
-    SimulatorConfig sim; // Transport::Simulated only
+    // Transport::Simulated only: opens this session's source at start(), e.g. the simulator
+    // (sim/simulated_source.h: simulated_source(SimulatorConfig)).
+    FrameSourceFactory source;
 
     // Rigs the network thread retargets onto, right after decoding each BVH frame's pose onto the
     // skeleton set with set_pose_skeleton (net/rig_table.h). Shared so that it can outlive a session.
