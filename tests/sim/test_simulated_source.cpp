@@ -7,6 +7,7 @@
 #include "core/sim/simulator.h"
 #include "support/remote_replies.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <doctest/doctest.h>
 #include <string>
