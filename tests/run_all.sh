@@ -96,6 +96,13 @@ else
     failed=$((failed + 1))
 fi
 
+stage "layers of src/core (tools/check_layers.py: no include runs up or sideways)"
+if python3 tools/check_layers.py; then
+    passed=$((passed + 1))
+else
+    failed=$((failed + 1))
+fi
+
 stage "CLI end-to-end tests (pytest)"
 if ls tests/e2e/test_*.py >/dev/null 2>&1; then
     run_pytest e2e tests/e2e

@@ -4,6 +4,8 @@
 // The one home of the wire constants that the encoders, the decoders and the tests share.
 #pragma once
 
+#include "core/protocol/avatar_limit.h"
+
 #include <cstddef>
 #include <cstdint>
 
@@ -32,8 +34,8 @@ static_assert(kRotationLevels == 3250, "docs/protocol.md §8.1 names the levels"
 constexpr float kPositionStepCm = 0.01f;
 constexpr int32_t kPositionMax = (1 << 23) - 1;
 
-// Bounds every decoder enforces whatever a peer sends.
-constexpr int kMaxAvatars = 64;             // roster entries (pose packets carry a 6-bit slot)
+// Bounds every decoder enforces whatever a peer sends. Roster entries: axis::kMaxAvatars, as
+// many as a receiver holds (core/protocol/avatar_limit.h).
 constexpr size_t kMaxRosterBytes = 1 << 16; // a roster above this is garbage
 constexpr float kMaxOffsetCm = 100000.0f;   // bone offsets above 1 km are garbage
 constexpr float kMaxRateHz = 10000.0f;
