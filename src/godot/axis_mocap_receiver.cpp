@@ -2,8 +2,9 @@
 
 #include "assign_changed.h"
 #include "bind_macros.h"
-#include "core/net/frame_info.h"
+#include "core/base/clock.h"
 #include "core/protocol/bone_table.h"
+#include "core/sim/simulated_source.h"
 #include "godot_conversions.h"
 
 #include <algorithm>
@@ -167,17 +168,21 @@ axis::ReceiverConfig AxisMocapReceiver::session_config(std::shared_ptr<axis::Pos
     config.port = uint16_t(port);
     config.reconnect_max_ms = int(std::lround(reconnect_interval * 1000.0)); // the core clamps the rest
     config.stale_timeout_ms = int(std::lround(stale_timeout * 1000.0));
-    config.sim.avatar_count = simulator_avatars;
-    config.sim.rate_hz = simulator_rate;
-    config.sim.rotation_order = axis::RotationOrder(int(rotation_order));
+    axis::SimulatorConfig sim;
+    sim.avatar_count = simulator_avatars;
+    sim.rate_hz = simulator_rate;
+    sim.rotation_order = axis::RotationOrder(int(rotation_order));
     // Recorders read every frame from here (through the feed's taps); drained every process.
     config.enable_record_queue = true;
-    config.sim.kind = simulator_packets == SIMULATOR_PACKETS_CALC         ? axis::SimPacketKind::Calc
-                      : simulator_packets == SIMULATOR_PACKETS_BVH_STRING ? axis::SimPacketKind::String
-                                                                          : axis::SimPacketKind::BvhB;
-    apply_remote_config(config);
+    sim.kind = simulator_packets == SIMULATOR_PACKETS_CALC         ? axis::SimPacketKind::Calc
+               : simulator_packets == SIMULATOR_PACKETS_BVH_STRING ? axis::SimPacketKind::String
+                                                                   : axis::SimPacketKind::BvhB;
+    apply_remote_config(config, sim);
     apply_relay_config(config);
-    config.sim.with_calc = simulator_packets == SIMULATOR_PACKETS_BVH_AND_CALC;
+    sim.with_calc = simulator_packets == SIMULATOR_PACKETS_BVH_AND_CALC;
+    if (simulate) {
+        config.source = axis::simulated_source(sim);
+    }
     // The session's skeleton: every frame is posed with it on the receive thread, and the rigs
     // retargeted there (they live as long as this node) run on that pose.
     r_hub = std::make_shared<axis::PoseHub>(skeleton, rigs);

@@ -7,11 +7,13 @@
 #include "core/live/calc_taps.h"
 #include "core/live/performer_feed.h"
 #include "core/live/pose_hub.h"
+#include "core/live/rig_source.h"
 #include "core/live/rig_table.h"
 #include "core/net/receiver.h"
 #include "core/relay/relay_outbox.h"
 #include "core/retarget/source_pose.h"
 #include "core/retarget/source_skeleton.h"
+#include "core/sim/simulator_config.h"
 
 #include <algorithm>
 #include <godot_cpp/classes/node.hpp>
@@ -27,7 +29,8 @@
 
 namespace godot {
 
-class AxisMocapReceiver : public Node {
+// Also the RigSource of the modifiers that follow it (their RigDriver, core/live/rig_driver.h).
+class AxisMocapReceiver : public Node, public axis::RigSource {
     GDCLASS(AxisMocapReceiver, Node)
 
   public:
@@ -174,14 +177,10 @@ class AxisMocapReceiver : public Node {
     // The same for a Calc tap (open_calc_tap), for AxisMocapCalcCsv: no Dictionary on the way.
     const axis::CalcTapFrame* next_calc_frame(int p_tap);
 
-    // Retargeting on the receive thread (core/live/rig_table.h), for modifiers whose retarget needs
-    // only the stream. The table lives as long as this node, across start()/stop(). Main thread.
-    int open_rig() { return rigs->open(); }
-    void close_rig(int p_rig) { rigs->close(p_rig); }
-    uint64_t set_rig_job(int p_rig, std::shared_ptr<const axis::RigJob> p_job) {
-        return rigs->set_job(p_rig, std::move(p_job), axis::monotonic_ns());
-    }
-    const axis::RigPose* latest_rig_pose(int p_rig) { return rigs->latest(p_rig, axis::monotonic_ns()); }
+    // axis::RigSource: retargeting on the receive thread (core/live/rig_table.h) for the modifiers'
+    // RigDriver. The table lives as long as this node, across start()/stop(). Main thread.
+    const std::shared_ptr<axis::RigTable>& rig_table() override { return rigs; }
+    const axis::PerformerFrame* latest_frame(int64_t p_avatar) override { return shared_frame(p_avatar); }
 
     AXIS_CONFIGURATION_WARNINGS(receiver_warnings)
 
@@ -206,7 +205,7 @@ class AxisMocapReceiver : public Node {
     void drain_record_queue();
     // error_occurred (and a warning) when a Calc tap lost frames since the last report.
     void report_calc_tap_overflows();
-    void apply_remote_config(axis::ReceiverConfig& r_config) const;
+    void apply_remote_config(axis::ReceiverConfig& r_config, axis::SimulatorConfig& r_sim) const;
     void drain_command_events();
     int64_t send_remote(const axis::RemoteRequest& p_request);
     std::string remote_avatar_name(const Variant& p_avatar) const;
@@ -261,8 +260,10 @@ class AxisMocapReceiver : public Node {
     int64_t relay_send_ns = 0;    // main-thread time spent handing packets to SceneMultiplayer
     PackedByteArray relay_roster; // the newest roster, for peers that join later
     std::vector<uint8_t> relay_roster_bytes;
-    axis::relay::PosePacket relay_packet;
-    PackedByteArray relay_packet_bytes;
+    axis::relay::PoseDatagram relay_datagram;
+    // One array per packet count: a stage's datagrams of n packets keep their size, so resize()
+    // keeps each buffer (one array for all would reallocate whenever the count changes).
+    std::array<PackedByteArray, axis::relay::kMaxPosePacketsPerDatagram + 1> relay_datagram_bytes;
 
     // Scratch, reused so that the per-frame paths do not allocate.
     mutable axis::BvhFrame scratch_bvh;

@@ -4,6 +4,7 @@
 #include "core/live/performer_feed.h"
 #include "core/live/pose_hub.h"
 #include "core/net/receiver.h"
+#include "core/sim/simulated_source.h"
 #include "net/net_test_util.h"
 #include "support/alloc_counter.h"
 
@@ -21,9 +22,11 @@ simulated(int rate_hz, int avatars, bool record,
     ReceiverConfig rc;
     rc.observer = std::make_shared<PoseHub>(skeleton);
     rc.transport = Transport::Simulated;
-    rc.sim.rate_hz = rate_hz;
-    rc.sim.avatar_count = avatars;
-    rc.sim.first_frame_index = 100;
+    SimulatorConfig sim;
+    sim.rate_hz = rate_hz;
+    sim.avatar_count = avatars;
+    sim.first_frame_index = 100;
+    rc.source = simulated_source(sim);
     rc.enable_record_queue = record;
     return rc;
 }

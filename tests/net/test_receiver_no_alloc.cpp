@@ -8,6 +8,7 @@
 #include "core/protocol/bone_table.h"
 #include "core/retarget/auto_map.h"
 #include "core/sim/sim_server.h"
+#include "core/sim/simulated_source.h"
 #include "net/net_test_util.h"
 
 #include "support/alloc_counter.h"
@@ -79,7 +80,7 @@ TEST_CASE("no heap allocation per frame in steady state") {
             CAPTURE(int(kind));
             ReceiverConfig rc;
             rc.transport = Transport::Simulated;
-            rc.sim = sim(kind);
+            rc.source = simulated_source(sim(kind));
             Receiver rx;
             REQUIRE(rx.start(rc));
             warm_up(rx, 4);
@@ -139,7 +140,7 @@ TEST_CASE("no heap allocation per frame with rigs retargeted on the receive thre
     const SourceSkeleton skeleton = SourceSkeleton::standard(SkeletonKind::AxisStudio);
     ReceiverConfig rc;
     rc.transport = Transport::Simulated;
-    rc.sim = sim(SimPacketKind::BvhB);
+    rc.source = simulated_source(sim(SimPacketKind::BvhB));
     auto table = std::make_shared<RigTable>();
     auto hub = std::make_shared<PoseHub>(skeleton, table);
     rc.observer = hub;

@@ -1,6 +1,6 @@
 #include "pose_hub.h"
 
-#include "core/net/frame_mailbox.h"
+#include "core/base/frame_mailbox.h"
 
 namespace axis {
 

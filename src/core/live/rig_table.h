@@ -20,8 +20,8 @@
 // buffers (FrameMailbox).
 #pragma once
 
+#include "core/base/frame_mailbox.h"
 #include "core/net/frame_info.h"
-#include "core/net/frame_mailbox.h"
 #include "core/retarget/one_euro_filter.h"
 #include "core/retarget/retargeter.h"
 

@@ -1,8 +1,9 @@
 // How a Receiver gets its bytes. Plain data; copy it into Receiver::start().
 #pragma once
 
+#include "core/net/frame_source.h"
+#include "core/protocol/avatar_limit.h"
 #include "core/protocol/rotation_order.h"
-#include "core/sim/simulator_config.h"
 
 #include <cstdint>
 #include <memory>
@@ -19,9 +20,9 @@ class RelayOutbox;
 // (clamp_to_limits), the Godot properties clamp to them and hint them in the inspector, the CLI
 // refuses values beyond them, and the docs quote them.
 //
-// Avatars a receiver holds at once: the default and the ceiling of max_avatars. As many as a
-// stage relays (relay::kMaxAvatars); a slot is about 40 KB, allocated at start().
-constexpr int kMaxAvatars = 64;
+// Avatars a receiver holds at once: kMaxAvatars (core/protocol/avatar_limit.h) is the default
+// and the ceiling of max_avatars, as many as a stage relays.
+//
 // An avatar is lost after 50 ms to 1 h without frames (stale_timeout_ms).
 constexpr int kMinStaleTimeoutMs = 50;
 constexpr int kMaxStaleTimeoutMs = 3600 * 1000;
@@ -33,12 +34,10 @@ constexpr int kMaxReconnectMs = 10 * 1000;
 constexpr int kMinCommandTimeoutMs = 50;
 constexpr int kMaxCommandTimeoutMs = 3600 * 1000;
 
-static_assert(kMaxSimAvatars <= kMaxAvatars, "a receiver holds every avatar its simulator sends");
-
 enum class Transport : uint8_t {
     Tcp,       // connect to Axis Studio's BVH / Calc broadcast server (host:port)
     Udp,       // bind host:port locally and take datagrams from any sender
-    Simulated, // no socket: an in-process Simulator feeds the same framer pipeline
+    Simulated, // no socket: an in-process source (`source`) feeds the same framer pipeline
     Relay,     // no socket: a stage's relay packets, handed over by Receiver::push_relay_packet
 };
 
@@ -75,7 +74,9 @@ struct ReceiverConfig {
     uint16_t command_port = 7003;
     int command_timeout_ms = 3000; // a request silent this long reports "no reply"
 
-    SimulatorConfig sim; // Transport::Simulated only
+    // Transport::Simulated only: opens this session's source at start(), e.g. the simulator
+    // (sim/simulated_source.h: simulated_source(SimulatorConfig)).
+    FrameSourceFactory source;
 
     // Sees every BVH frame on the network thread right after its decoding (net/frame_observer.h):
     // the live layer poses it there and retargets its rigs (live/pose_hub.h). Shared: its owner
