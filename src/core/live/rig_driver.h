@@ -1,7 +1,7 @@
 // RigDriver: the one place that decides how a frame reaches a rig's bones. Each modification pass
 // (AxisMocapModifier3D's) calls drive() once; it takes one of exactly two routes and says which:
 //
-//   - Route::ReceiveThread: the receive thread retargeted the frame (net/rig_table.h) and the pass
+//   - Route::ReceiveThread: the receive thread retargeted the frame (live/rig_table.h) and the pass
 //     only writes the bones. Taken when the shown pose is each newest frame as it is (no
 //     render-time interpolation), the rig parts the retarget reads (Retargeter::given_reads())
 //     have held still for kRigStableFrames passes, and the table has a free rig.
