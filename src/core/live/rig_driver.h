@@ -108,7 +108,7 @@ class RigDriver {
     // owner (control block), so that a new table at a freed one's address is another owner.
     std::weak_ptr<RigTable> owner_;
     int slot_ = -1;
-    uint64_t job_id_ = 0;   // the job running on the receive thread for this setup, 0: none
+    uint64_t job_id_ = 0; // the job running on the receive thread for this setup, 0: none
     uint64_t jobs_handed_ = 0;
     int stable_passes_ = 0; // passes since the setup (or the given parts) last changed
 };
