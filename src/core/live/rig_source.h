@@ -6,8 +6,8 @@
 // Threading: every method is called on the driver's thread (Godot's main thread).
 #pragma once
 
-#include "core/live/rig_table.h"
 #include "core/live/performer_feed.h"
+#include "core/live/rig_table.h"
 
 #include <cstdint>
 #include <memory>
