@@ -31,6 +31,13 @@ LAYERS = {
     "live": 5,
 }
 
+# Pairs the levels would allow that the design still rules out: the receive thread's layer knows
+# nothing of poses or retargeting (live/ poses each frame through net/frame_observer.h), so a
+# change in retarget/ never reaches the socket code.
+NEVER = {
+    ("net", "retarget"): "posing and retargeting are live/'s, reached through net/frame_observer.h",
+}
+
 # Includes that break the stack today, each with the change that removes it:
 # (including file under src/core, included file under src/core) -> reason. Empty: the stack holds.
 ALLOWED = {}
@@ -72,6 +79,8 @@ def violation(including, included):
         return f"{here}/ is not in the layer table (tools/check_layers.py)"
     if there not in LAYERS:
         return f"{there}/ is not in the layer table (tools/check_layers.py)"
+    if (here, there) in NEVER:
+        return NEVER[(here, there)]
     if here == there or LAYERS[there] < LAYERS[here]:
         return None
     return "sideways" if LAYERS[there] == LAYERS[here] else "up"
@@ -128,7 +137,7 @@ def main(argv=None):
     if failures:
         print(f"check_layers: {len(failures)} problem(s); the stack is LAYERS in tools/check_layers.py")
         return 1
-    print(f"check_layers: src/core follows the stack ({len(ALLOWED)} allowed includes pending)")
+    print(f"check_layers: src/core follows the stack ({len(ALLOWED)} allowed exceptions)")
     return 0
 
 

@@ -60,6 +60,22 @@ def test_an_upward_include_fails_with_file_line_and_folders(tmp_path):
     assert r.stdout.startswith("src/core/protocol/framer.cpp:3: protocol -> remote")
 
 
+def test_net_never_includes_retarget_though_it_stands_above_it(tmp_path):
+    root = tree(
+        tmp_path,
+        {
+            "net/frame_pipeline.cpp": '#include "core/relay/relay_outbox.h"\n#include "core/retarget/source_pose.h"\n',
+            "relay/relay_outbox.h": "#pragma once\n",
+            "retarget/source_pose.h": "#pragma once\n",
+            "record/take.h": '#include "core/retarget/source_pose.h"\n',
+        },
+    )
+    failures = check_layers.check(root, {})
+    assert len(failures) == 1
+    assert failures[0].startswith("src/core/net/frame_pipeline.cpp:2: net -> retarget (core/retarget/source_pose.h: ")
+    assert "frame_observer" in failures[0]
+
+
 def test_a_sideways_and_a_relative_upward_include_fail(tmp_path):
     root = tree(
         tmp_path,
