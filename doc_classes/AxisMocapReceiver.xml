@@ -270,6 +270,12 @@
 		<member name="simulator_avatars" type="int" setter="set_simulator_avatars" getter="get_simulator_avatars" default="1">
 			Number of avatars the simulator sends, named [code]chr00[/code], [code]chr01[/code], ..., with the indices 0, 1, ... From 1 to 64, as many as a receiver holds at once; values beyond are clamped.
 		</member>
+		<member name="simulator_file" type="String" setter="set_simulator_file" getter="get_simulator_file" default="&quot;&quot;">
+			A file the simulator plays instead of its built-in walk ([code]res://[/code], [code]user://[/code] or a system path). A [code].bvh[/code] file's motion rows are sent with [member simulator_packets], [member simulator_rate] and [member rotation_order]. A capture ([code].axcap[/code], written by [code]axis-mocap record[/code]) sends its own bytes with their own timing and senders, exactly as [code]axis-mocap replay[/code] and [code]serve --capture[/code] play it: cut at whole frames, a half frame left at a reconnect dropped, damaged chunks skipped. When a file that does not loop has played out, [signal disconnected] says so and what the capture lost on the way, in the CLI's words. Empty: the walk. Changing it while simulating restarts; a missing file is a configuration warning.
+		</member>
+		<member name="simulator_loop" type="bool" setter="set_simulator_loop" getter="get_simulator_loop" default="true">
+			Start [member simulator_file] over at its end. Off, the simulator ends there like a server closing: [signal disconnected] follows with the reason.
+		</member>
 		<member name="simulator_packets" type="int" setter="set_simulator_packets" getter="get_simulator_packets" enum="AxisMocapReceiver.SimulatorPackets" default="0">
 			What the simulator sends: binary BVH (the default), BVH string frames, calculation ("Calc") frames, or binary BVH and Calc together (one of each per avatar and frame, as Axis Studio sends with both broadcasts on one connection). With Calc only, [method get_calc_frame] and [signal calc_frame_received] have data but there is no BVH pose for modifiers. Changing it while simulating restarts.
 		</member>

@@ -95,8 +95,4 @@ class FileFrameReader {
     std::string error_;
 };
 
-// What a capture's playback skipped, e.g. ", 2 damaged chunk(s) (1234 bytes) skipped"; empty
-// when nothing was damaged or cut.
-std::string damage_summary(const CaptureSourceStats& stats);
-
 } // namespace axis::cli

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <godot_cpp/classes/engine.hpp>
+#include <godot_cpp/classes/project_settings.hpp>
 #include <godot_cpp/core/class_db.hpp>
 #include <godot_cpp/variant/packed_int32_array.hpp>
 #include <godot_cpp/variant/packed_vector3_array.hpp>
@@ -158,6 +159,15 @@ void AxisMocapReceiver::set_simulator_packets(SimulatorPackets p_packets) {
     simulator_setting_changed(axis_godot::assign_changed(simulator_packets, p_packets));
 }
 
+void AxisMocapReceiver::set_simulator_file(const String& p_path) {
+    simulator_setting_changed(axis_godot::assign_changed(simulator_file, p_path));
+    update_configuration_warnings();
+}
+
+void AxisMocapReceiver::set_simulator_loop(bool p_loop) {
+    simulator_setting_changed(axis_godot::assign_changed(simulator_loop, p_loop));
+}
+
 axis::ReceiverConfig AxisMocapReceiver::session_config(std::shared_ptr<axis::PoseHub>& r_hub) {
     axis::ReceiverConfig config;
     config.transport = simulate                       ? axis::Transport::Simulated
@@ -180,6 +190,13 @@ axis::ReceiverConfig AxisMocapReceiver::session_config(std::shared_ptr<axis::Pos
     apply_remote_config(config, sim);
     apply_relay_config(config);
     sim.with_calc = simulator_packets == SIMULATOR_PACKETS_BVH_AND_CALC;
+    if (!simulator_file.is_empty()) {
+        // A .bvh file's motion is encoded with the settings above; a capture sends its own bytes.
+        sim.source = simulator_file.get_extension().to_lower() == "bvh" ? axis::SimSource::BvhFile
+                                                                        : axis::SimSource::Capture;
+        sim.path = axis_godot::to_std(ProjectSettings::get_singleton()->globalize_path(simulator_file));
+        sim.loop = simulator_loop;
+    }
     if (simulate) {
         config.source = axis::simulated_source(sim);
     }
@@ -493,6 +510,8 @@ void AxisMocapReceiver::_bind_methods() {
     AXIS_BIND_PROPERTY_RANGE(INT, simulator_rate, "rate",
                              range_hint(axis::kMinSimRateHz, axis::kMaxSimRateHz, "1,suffix:Hz"));
     AXIS_BIND_PROPERTY_ENUM(simulator_packets, "packets", "Binary BVH,BVH string,Calc,Binary BVH + Calc");
+    AXIS_BIND_PROPERTY(STRING, simulator_file, "path", PROPERTY_HINT_FILE, "*.bvh,*.axcap");
+    AXIS_BIND_PROPERTY(BOOL, simulator_loop, "enabled");
     ADD_GROUP("", "");
     AXIS_BIND_PROPERTY(BOOL, emit_calc_frames, "enabled");
     ADD_GROUP("XR Trackers", "");

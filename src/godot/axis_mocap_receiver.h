@@ -84,6 +84,15 @@ class AxisMocapReceiver : public Node, public axis::RigSource {
     int get_simulator_rate() const { return simulator_rate; }
     void set_simulator_packets(SimulatorPackets p_packets);
     SimulatorPackets get_simulator_packets() const { return simulator_packets; }
+    // A .bvh motion file or a capture (.axcap) the simulator plays instead of its built-in walk
+    // (res://, user:// or a system path; empty: the walk). A capture plays as the CLI's `replay`
+    // does (core/sim/capture_source.h): its own timing, packets and senders, cut at whole frames.
+    void set_simulator_file(const String& p_path);
+    String get_simulator_file() const { return simulator_file; }
+    // Start a file over at its end (default); false: the simulator ends there, like a server
+    // closing (disconnected follows).
+    void set_simulator_loop(bool p_loop);
+    bool get_simulator_loop() const { return simulator_loop; }
     void set_emit_calc_frames(bool p_emit) { emit_calc_frames = p_emit; }
     bool get_emit_calc_frames() const { return emit_calc_frames; }
     void set_publish_xr_trackers(bool p_publish);
@@ -233,6 +242,8 @@ class AxisMocapReceiver : public Node, public axis::RigSource {
     int simulator_avatars = 1;
     int simulator_rate = 60;
     SimulatorPackets simulator_packets = SIMULATOR_PACKETS_BVH;
+    String simulator_file;
+    bool simulator_loop = true;
     bool emit_calc_frames = false;
     bool publish_xr_trackers = true;
     String xr_tracker_prefix = "/axis";

@@ -5,6 +5,7 @@
 #include "axis_mocap_recorder.h"
 
 #include <godot_cpp/classes/animation_player.hpp>
+#include <godot_cpp/classes/file_access.hpp>
 #include <godot_cpp/classes/skeleton3d.hpp>
 
 namespace godot {
@@ -48,6 +49,10 @@ PackedStringArray modifier_warnings(const AxisMocapModifier3D& p_modifier) {
 PackedStringArray receiver_warnings(const AxisMocapReceiver& p_receiver) {
     PackedStringArray warnings;
     if (p_receiver.get_simulate()) {
+        const String file = p_receiver.get_simulator_file();
+        if (!file.is_empty() && !FileAccess::file_exists(file)) {
+            warnings.push_back("\"simulator_file\" (" + file + ") does not exist: the simulator cannot start.");
+        }
         return warnings; // no socket: host and port are not used
     }
     const bool tcp = p_receiver.get_transport() == AxisMocapReceiver::TRANSPORT_TCP;

@@ -1,10 +1,13 @@
 // CaptureSource: every consumer's playback of a capture. Real capture files written by the
 // CaptureWriter, real frames from the encoder; what comes out is cut at whole frames per sender.
 #include "core/io/capture_file.h"
+#include "core/net/receiver.h"
 #include "core/protocol/decoder.h"
 #include "core/protocol/encoder.h"
 #include "core/sim/capture_source.h"
+#include "core/sim/simulated_source.h"
 #include "core/sim/simulator.h"
+#include "net/net_test_util.h"
 #include "protocol/protocol_fixtures.h"
 
 #include <cstdio>
@@ -235,6 +238,68 @@ TEST_CASE("capture source: damage is counted once however often the capture loop
     CHECK(looped.stats.passes == 3);
     CHECK(looped.stats.damage.chunks == 1);
     CHECK(looped.stats.damage.bytes_skipped == once.stats.damage.bytes_skipped);
+    std::remove(path.c_str());
+}
+
+TEST_CASE("simulated session: a capture plays its frames, then ends saying what it lost, as the CLI does") {
+    const std::string path = temp_path("session.axcap");
+    const auto a0 = frame_bytes(0, 0), a1 = frame_bytes(0, 1), a2 = frame_bytes(0, 2);
+    write_capture(path, {{0, 0, cat({a0, a1, slice(a2, 0, 400)})},
+                         {1000, 0, {}, true},
+                         {2000, 0, frame_bytes(0, 100)},
+                         {3000, 0, frame_bytes(0, 101)},
+                         {4000, 0, frame_bytes(0, 102)}});
+    {
+        // A flipped byte in the payload of the chunk of frame 101: its checksum fails.
+        std::FILE* f = std::fopen(path.c_str(), "r+b");
+        REQUIRE(f);
+        const long payload = long(kCaptureHeaderSize + 4 * kCaptureChunkHeaderSize + 2 * a0.size() + 400 +
+                                  frame_bytes(0, 100).size());
+        REQUIRE(std::fseek(f, payload + 100, SEEK_SET) == 0);
+        const int c = std::fgetc(f);
+        REQUIRE(std::fseek(f, payload + 100, SEEK_SET) == 0);
+        std::fputc(c ^ 0x55, f);
+        std::fclose(f);
+    }
+    const Played direct = play(path);
+    using F = std::array<uint32_t, 3>;
+    REQUIRE(direct.frames == std::vector<F>{{0, 0, 0}, {0, 0, 1}, {0, 0, 100}, {0, 0, 102}});
+    REQUIRE(direct.stats.cut_frames == 1);
+    REQUIRE(direct.stats.damage.chunks == 1);
+    const std::string lost = damage_summary(direct.stats);
+    CHECK(lost.find("1 incomplete frame(s) (400 bytes) dropped at connection boundaries") !=
+          std::string::npos);
+    CHECK(lost.find("1 damaged chunk(s)") != std::string::npos);
+
+    SimulatorConfig sim;
+    sim.source = SimSource::Capture;
+    sim.path = path;
+    sim.loop = false;
+    sim.capture_fast = true;
+    ReceiverConfig rc;
+    rc.transport = Transport::Simulated;
+    rc.source = simulated_source(sim);
+    Receiver rx;
+    std::string error;
+    REQUIRE_MESSAGE(rx.start(rc, &error), error);
+    std::string reason;
+    REQUIRE(test::wait_until(
+        [&] {
+            ReceiverEvent ev;
+            while (rx.poll_event(ev)) {
+                if (ev.type == ReceiverEventType::Disconnected) {
+                    reason = std::string(ev.message_view());
+                }
+            }
+            return !reason.empty();
+        },
+        5000));
+    rx.stop();
+    CHECK(reason == "simulator source ended" + lost);
+    CHECK(rx.stats().frames == direct.frames.size());
+    BvhFrame last;
+    REQUIRE(rx.latest_bvh(0, last));
+    CHECK(last.frame_index == 102);
     std::remove(path.c_str());
 }
 

@@ -44,6 +44,10 @@ class FrameSource {
     virtual int64_t next_reply_ns() const = 0;
     // The session ended: finish what the source holds open (a take still recording).
     virtual void close() = 0;
+    // Once next() said the source played out: what it lost on the way (a capture's damaged chunks
+    // and frames cut at its connection boundaries), worded like the CLI's summaries (", 2 damaged
+    // chunk(s) (1234 bytes) skipped"); empty when nothing was lost.
+    virtual std::string summary() const = 0;
 };
 
 // Opens a fresh source for each session (each Receiver::start), or says why it cannot.

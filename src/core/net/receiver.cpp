@@ -409,7 +409,9 @@ void Receiver::Impl::run_sim() {
             ended = true;
             connected.store(false);
             pipeline.count_disconnect();
-            pipeline.post_event(ReceiverEventType::Disconnected, "simulator source ended", now);
+            // A played capture says what it lost, as `decode` and `replay` do for the same file.
+            pipeline.post_event(ReceiverEventType::Disconnected, "simulator source ended" + source->summary(),
+                                now);
         }
         run_source_commands(now);
         if (have && now >= start + chunk.due_ns) {

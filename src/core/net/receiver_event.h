@@ -20,7 +20,9 @@ enum class ReceiverEventType : uint8_t {
 std::string_view to_string(ReceiverEventType type);
 
 struct ReceiverEvent {
-    static constexpr size_t kMessageCapacity = 160;
+    // Room for the longest message the core writes: a played capture's end with every kind of
+    // loss (damage_summary, core/sim/capture_source.h) is about 180 characters.
+    static constexpr size_t kMessageCapacity = 256;
 
     ReceiverEventType type = ReceiverEventType::Error;
     uint32_t avatar_index = 0;           // AvatarAdded / AvatarLost

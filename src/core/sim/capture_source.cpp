@@ -221,4 +221,18 @@ bool CaptureSource::next(CapturePiece& piece) {
     return false;
 }
 
+std::string damage_summary(const CaptureSourceStats& stats) {
+    std::string out;
+    if (stats.cut_frames > 0) {
+        out += ", " + std::to_string(stats.cut_frames) + " incomplete frame(s) (" +
+               std::to_string(stats.cut_bytes) + " bytes) dropped at connection boundaries";
+    }
+    const CaptureDamage& d = stats.damage;
+    if (d.any()) {
+        out += ", " + std::to_string(d.chunks) + " damaged chunk(s) (" + std::to_string(d.bytes_skipped) +
+               " bytes) skipped" + (d.truncated ? ", the capture ends inside a chunk" : "");
+    }
+    return out;
+}
+
 } // namespace axis

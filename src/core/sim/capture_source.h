@@ -111,4 +111,9 @@ class CaptureSource {
     mutable CaptureSourceStats stats_;
 };
 
+// What a capture's playback skipped, e.g. ", 2 damaged chunk(s) (1234 bytes) skipped"; empty
+// when nothing was damaged or cut. The one wording of it: the CLI's summaries and the end of a
+// simulated session (the Godot receiver's disconnected reason) both print it.
+std::string damage_summary(const CaptureSourceStats& stats);
+
 } // namespace axis

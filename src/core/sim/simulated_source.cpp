@@ -1,5 +1,7 @@
 #include "simulated_source.h"
 
+#include "core/sim/capture_source.h"
+
 namespace axis {
 
 bool SimulatedSource::open(const SimulatorConfig& config, std::string* error) {
@@ -8,6 +10,7 @@ bool SimulatedSource::open(const SimulatorConfig& config, std::string* error) {
     }
     commands_.configure(config.commands, &sim_, CaptureTransport::Simulated);
     requests_.reset();
+    capture_ = config.source == SimSource::Capture;
     return true;
 }
 
@@ -45,6 +48,10 @@ int64_t SimulatedSource::next_reply_ns() const {
 
 void SimulatedSource::close() {
     commands_.close();
+}
+
+std::string SimulatedSource::summary() const {
+    return capture_ ? damage_summary(sim_.capture_stats()) : std::string();
 }
 
 FrameSourceFactory simulated_source(const SimulatorConfig& config) {

@@ -25,9 +25,11 @@ class SimulatedSource final : public FrameSource {
     bool replies(int64_t now_ns, std::vector<uint8_t>& out) override;
     int64_t next_reply_ns() const override;
     void close() override;
+    std::string summary() const override;
 
   private:
     Simulator sim_;
+    bool capture_ = false; // a capture file plays
     SimCommands commands_;
     RemoteMessageReader requests_; // the request bytes, read as Axis Studio reads them
     std::unique_ptr<SimBatch> batch_ = std::make_unique<SimBatch>();

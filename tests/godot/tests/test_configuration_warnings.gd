@@ -142,6 +142,13 @@ func test_receiver_warns_about_port_and_host() -> void:
 	check(_has(w, "No host"), "an empty host: %s" % str(w))
 	receiver.simulate = true
 	check_eq(receiver.get_configuration_warnings().size(), 0, "the simulator needs no host or port")
+	before = _updates_of(receiver)
+	receiver.simulator_file = "res://no_such_take.axcap"
+	_check_rechecked(_updates_of(receiver) > before, "a simulator_file change re-checks the warnings")
+	w = receiver.get_configuration_warnings()
+	check(_has(w, "no_such_take.axcap") and _has(w, "does not exist"), "a missing simulator file: %s" % str(w))
+	receiver.simulator_file = ""
+	check_eq(receiver.get_configuration_warnings().size(), 0, "no file: the built-in walk")
 
 
 func test_bone_map_and_calibration_are_stored_but_not_in_the_inspector() -> void:
