@@ -8,6 +8,7 @@
 #include "core/net/frame_info.h"
 #include "core/protocol/bvh_frame.h"
 #include "core/protocol/timecode.h"
+#include "core/retarget/prop_pose.h"
 #include "core/retarget/source_pose.h"
 #include "core/retarget/source_skeleton.h"
 
@@ -22,6 +23,8 @@ struct PerformerFrame {
     uint32_t frame_index = 0;
     std::optional<Timecode> timecode;
     SourcePose pose;
+    // The frame's rigid bodies (generation C props), for the prop nodes: each reads its own here.
+    PropPoses props;
 
     double receive_s() const { return double(receive_ns) * 1e-9; }
 };
@@ -40,6 +43,7 @@ inline void pose_frame(const SourceSkeleton& skeleton, const BvhFrame& frame, co
     out.frame_index = frame.kind == FrameKind::BvhString ? uint32_t(info.sequence) : frame.frame_index;
     out.timecode = frame.timecode;
     pose_from_frame(skeleton, frame, out.pose);
+    out.props.assign(frame.gen_c);
 }
 
 } // namespace axis
