@@ -11,6 +11,10 @@ using namespace godot;
 
 void AxisMocapProp3D::set_receiver(const NodePath& p_path) {
     if (axis_godot::assign_changed(receiver_path, p_path)) {
+        if (is_inside_tree()) {
+            detach();
+            attach();
+        }
         update_configuration_warnings();
     }
 }
@@ -19,27 +23,54 @@ AxisMocapReceiver* AxisMocapProp3D::find_receiver() const {
     return axis_godot::node_path_target<AxisMocapReceiver>(*this, receiver_path);
 }
 
-void AxisMocapProp3D::follow() {
+void AxisMocapProp3D::attach() {
     AxisMocapReceiver* receiver = find_receiver();
-    Transform3D t;
+    if (receiver != nullptr) {
+        receiver_id = ObjectID(receiver->get_instance_id());
+        receiver->add_prop(*this);
+    }
+    // The receiver may enter the tree after the prop (a later sibling, or added by a script):
+    // until then the prop looks for it each frame, as cheaply as the path lookup.
+    set_process(receiver == nullptr);
+}
+
+void AxisMocapProp3D::detach() {
+    if (AxisMocapReceiver* receiver =
+            Object::cast_to<AxisMocapReceiver>(ObjectDB::get_instance(uint64_t(receiver_id)))) {
+        receiver->remove_prop(*this);
+    }
+    receiver_id = ObjectID();
+    tracking = false;
+}
+
+void AxisMocapProp3D::receiver_detached() {
+    receiver_id = ObjectID();
+    tracking = false;
+    set_process(is_inside_tree());
+}
+
+void AxisMocapProp3D::receive_transform(const Transform3D* p_transform) {
     // A body missing from the newest frame keeps its last transform (Axis Studio never says it
     // is gone); is_tracking() tells the two apart.
-    tracking = receiver && receiver->rigid_body_transform(avatar, rigid_body_id, t);
+    tracking = p_transform != nullptr;
     if (tracking) {
-        set_transform(t);
+        set_transform(*p_transform);
     }
 }
 
 void AxisMocapProp3D::_notification(int p_what) {
     switch (p_what) {
-    case NOTIFICATION_READY:
-        set_process(true);
+    case NOTIFICATION_ENTER_TREE:
+        attach();
         break;
     case NOTIFICATION_PROCESS:
-        follow();
+        if (receiver_id.is_null()) {
+            attach();
+        }
         break;
     case NOTIFICATION_EXIT_TREE:
-        tracking = false;
+        detach();
+        set_process(false);
         break;
     default:
         break;

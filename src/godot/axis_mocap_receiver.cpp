@@ -125,6 +125,20 @@ void AxisMocapReceiver::republish_xr_trackers() {
     }
 }
 
+void AxisMocapReceiver::hand_xr_frames() {
+    if (!xr_publisher.set_skeleton(skeleton, skeleton_changes)) {
+        return;
+    }
+    const int64_t now = axis::monotonic_ns();
+    for (size_t slot = 0; slot < xr_publisher.slot_count(); ++slot) {
+        const int64_t avatar = xr_publisher.slot_avatar(slot);
+        if (avatar >= 0) {
+            // Half the stale timeout: the trackers say "no data" before the avatar is dropped.
+            xr_publisher.update(slot, feed.latest(avatar), now, stale_timeout * 0.5);
+        }
+    }
+}
+
 String AxisMocapReceiver::get_xr_tracker_name(int p_avatar, XrTracker p_tracker) const {
     if (p_avatar < 0) {
         return String();
@@ -258,19 +272,21 @@ void AxisMocapReceiver::_notification(int p_what) {
         publish_relay();
         report_calc_tap_overflows();
         if (publish_xr_trackers) {
-            // Half the stale timeout: the trackers say "no data" before the avatar is dropped.
-            xr_publisher.update(*this, stale_timeout * 0.5);
+            hand_xr_frames();
         }
+        hand_prop_poses();
         if (emit_calc_frames) {
             poll_calc_frames();
         }
         break;
     case NOTIFICATION_EXIT_TREE:
         stop();
+        detach_props();
         break;
     case NOTIFICATION_PREDELETE:
         receiver->stop();
         xr_publisher.remove_all();
+        detach_props();
         break;
     default:
         break;

@@ -29,6 +29,8 @@
 
 namespace godot {
 
+class AxisMocapProp3D;
+
 // Also the RigSource of the modifiers that follow it (their RigDriver, core/live/rig_driver.h).
 class AxisMocapReceiver : public Node, public axis::RigSource {
     GDCLASS(AxisMocapReceiver, Node)
@@ -145,9 +147,10 @@ class AxisMocapReceiver : public Node, public axis::RigSource {
     bool get_simulator_prop() const { return simulator_prop; }
     TypedArray<Dictionary> get_rigid_bodies(int p_avatar) const;
     PackedInt32Array get_grounded_bones(int p_avatar) const;
-    // The rigid body's transform in the receiver's space (metres, like get_bone_global_transform);
-    // false when the newest frame of the avatar does not carry it.
-    bool rigid_body_transform(int64_t p_avatar, int32_t p_id, Transform3D& r_transform) const;
+    // The props that follow this receiver: each gets its own body once per process frame
+    // (hand_prop_poses). Registered by the prop; kept across start()/stop(). Main thread.
+    void add_prop(AxisMocapProp3D& p_prop);
+    void remove_prop(AxisMocapProp3D& p_prop);
 
     // For the other classes of the extension (not bound).
     // The performer skeleton (kind + rotation order): the one source of truth for every consumer.
@@ -220,6 +223,11 @@ class AxisMocapReceiver : public Node, public axis::RigSource {
     void simulator_setting_changed(bool p_changed);
     void refresh_source_skeleton();
     void republish_xr_trackers();
+    // Once per process frame: each XR avatar and each prop gets its part of the newest frame.
+    void hand_xr_frames();
+    void hand_prop_poses();
+    // Leaving the tree or freed: the props look for a receiver again.
+    void detach_props();
 
     String host = "127.0.0.1";
     int port = 7001;
@@ -253,6 +261,13 @@ class AxisMocapReceiver : public Node, public axis::RigSource {
     std::vector<uint64_t> calc_tap_reported; // overflows already reported, per Calc tap id
     std::shared_ptr<axis::RigTable> rigs = std::make_shared<axis::RigTable>();
     AxisMocapXrPublisher xr_publisher;
+    // The registered props. The id tells whether the prop still exists (one freed outside the
+    // tree never says so); the pointer saves a cast per frame.
+    struct PropEntry {
+        ObjectID id;
+        AxisMocapProp3D* prop = nullptr;
+    };
+    std::vector<PropEntry> props;
     bool was_connected = false;
     std::shared_ptr<axis::relay::RelayOutbox> relay_outbox = std::make_shared<axis::relay::RelayOutbox>();
     uint64_t relay_multiplayer_id = 0; // the SceneMultiplayer whose signals are connected

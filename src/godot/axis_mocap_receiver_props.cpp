@@ -3,9 +3,10 @@
 #include "axis_mocap_receiver.h"
 
 #include "assign_changed.h"
+#include "axis_mocap_prop_3d.h"
 #include "bind_macros.h"
 #include "core/protocol/gen_c_sections.h"
-#include "core/retarget/axis_space.h"
+#include "core/retarget/prop_pose.h"
 #include "godot_conversions.h"
 
 #include <godot_cpp/core/class_db.hpp>
@@ -15,11 +16,8 @@ using axis_godot::to_godot;
 
 namespace {
 
-Transform3D body_transform(const axis::RigidBody& b) {
-    glm::quat q = axis::axis_to_godot_rotation(b.rotation);
-    const float len = glm::length(q);
-    q = len > 1e-6f ? q / len : glm::quat(1, 0, 0, 0); // the wire does not normalise it
-    return Transform3D(Basis(to_godot(q)), to_godot(axis::axis_to_godot_position(b.position)));
+Transform3D body_transform(const axis::PropPose& p) {
+    return Transform3D(Basis(to_godot(p.rotation)), to_godot(p.position));
 }
 
 } // namespace
@@ -43,7 +41,7 @@ TypedArray<Dictionary> AxisMocapReceiver::get_rigid_bodies(int p_avatar) const {
         const int joint = axis::studio_bone_joint(b.studio_bone);
         entry["bone"] = int64_t(joint);
         entry["bone_name"] = joint >= 0 ? to_godot(table.names[size_t(joint)]) : String();
-        const Transform3D t = body_transform(b);
+        const Transform3D t = body_transform(axis::prop_pose(b));
         entry["position"] = t.origin;
         entry["rotation"] = t.basis.get_rotation_quaternion();
         entry["transform"] = t;
@@ -69,18 +67,49 @@ PackedInt32Array AxisMocapReceiver::get_grounded_bones(int p_avatar) const {
     return result;
 }
 
-bool AxisMocapReceiver::rigid_body_transform(int64_t p_avatar, int32_t p_id, Transform3D& r_transform) const {
-    if (p_avatar < 0 || !receiver->latest_bvh(uint32_t(p_avatar), scratch_bvh)) {
-        return false;
-    }
-    const axis::GenCSections& s = scratch_bvh.gen_c;
-    for (uint32_t i = 0; i < s.rigid_count; ++i) {
-        if (s.rigid[i].id == p_id) {
-            r_transform = body_transform(s.rigid[i]);
-            return true;
+void AxisMocapReceiver::add_prop(AxisMocapProp3D& p_prop) {
+    const ObjectID id(p_prop.get_instance_id());
+    for (const PropEntry& e : props) {
+        if (e.id == id) {
+            return;
         }
     }
-    return false;
+    props.push_back({id, &p_prop}); // allocates when a prop registers, not per frame
+}
+
+void AxisMocapReceiver::remove_prop(AxisMocapProp3D& p_prop) {
+    const ObjectID id(p_prop.get_instance_id());
+    props.erase(std::remove_if(props.begin(), props.end(), [&](const PropEntry& e) { return e.id == id; }),
+                props.end());
+}
+
+void AxisMocapReceiver::hand_prop_poses() {
+    for (size_t i = 0; i < props.size();) {
+        PropEntry& e = props[i];
+        if (ObjectDB::get_instance(uint64_t(e.id)) != e.prop) {
+            e = props.back(); // freed without leaving a tree: nothing to tell
+            props.pop_back();
+            continue;
+        }
+        // The feed's copy of the avatar's newest frame, made once for every consumer (modifiers,
+        // XR trackers, props): the prop gets a pointer to its own body in it, nothing is copied.
+        const int avatar = e.prop->get_avatar();
+        const axis::PerformerFrame* frame = avatar >= 0 ? feed.latest(int64_t(avatar)) : nullptr;
+        const axis::PropPose* body =
+            frame != nullptr ? frame->props.find(e.prop->get_rigid_body_id()) : nullptr;
+        const Transform3D transform = body != nullptr ? body_transform(*body) : Transform3D();
+        e.prop->receive_transform(body != nullptr ? &transform : nullptr);
+        ++i;
+    }
+}
+
+void AxisMocapReceiver::detach_props() {
+    for (const PropEntry& e : props) {
+        if (ObjectDB::get_instance(uint64_t(e.id)) == e.prop) {
+            e.prop->receiver_detached();
+        }
+    }
+    props.clear();
 }
 
 void AxisMocapReceiver::bind_prop_methods() {

@@ -1,7 +1,5 @@
 #include "axis_mocap_xr_publisher.h"
 
-#include "axis_mocap_receiver.h"
-#include "core/base/clock.h"
 #include "godot_conversions.h"
 #include "string_names.h"
 
@@ -189,17 +187,26 @@ String AxisMocapXrPublisher::tracker_name(uint32_t p_avatar, Tracker p_tracker) 
     return a->hands[p_tracker == TRACKER_RIGHT_HAND ? 1 : 0]->get_tracker_name();
 }
 
-bool AxisMocapXrPublisher::ensure_map(const AxisMocapReceiver& p_receiver) {
-    if (map_revision == p_receiver.get_source_revision()) {
-        return true;
-    }
-    map_revision = p_receiver.get_source_revision();
-    std::string error;
-    if (!map.setup(p_receiver.source_skeleton(), humanoid_reference(), &error)) {
-        UtilityFunctions::push_warning("AxisMocapReceiver: ", to_godot(error));
+bool AxisMocapXrPublisher::set_skeleton(const axis::SourceSkeleton& p_skeleton, uint64_t p_revision) {
+    if (avatars.empty()) {
         return false;
     }
-    return true;
+    if (map_revision != p_revision) {
+        map_revision = p_revision;
+        std::string error;
+        map_ok = map.setup(p_skeleton, humanoid_reference(), &error);
+        if (!map_ok) {
+            UtilityFunctions::push_warning("AxisMocapReceiver: ", to_godot(error));
+        }
+    }
+    return map_ok;
+}
+
+int64_t AxisMocapXrPublisher::slot_avatar(size_t p_slot) const {
+    if (p_slot >= avatars.size() || avatars[p_slot].body.is_null()) {
+        return -1;
+    }
+    return avatars[p_slot].index;
 }
 
 void AxisMocapXrPublisher::set_tracking(Avatar& p_avatar, bool p_tracking) {
@@ -254,29 +261,19 @@ void AxisMocapXrPublisher::publish(Avatar& p_avatar, const axis::SourcePose& p_p
     }
 }
 
-void AxisMocapXrPublisher::update(const AxisMocapReceiver& p_receiver, double p_stale_seconds) {
-    if (avatars.empty() || !ensure_map(p_receiver)) {
+void AxisMocapXrPublisher::update(size_t p_slot, const axis::PerformerFrame* p_frame, int64_t p_now_ns,
+                                  double p_stale_seconds) {
+    if (p_slot >= avatars.size() || avatars[p_slot].body.is_null() || !map_ok) {
         return;
     }
-    const int64_t now = axis::monotonic_ns();
-    for (Avatar& a : avatars) {
-        if (a.body.is_null()) {
-            continue;
-        }
-        // The one place the trackers read the stream: the receiver's shared, already decoded frame
-        // (no FK of its own).
-        const axis::PerformerFrame* frame = p_receiver.shared_frame(a.index);
-        if (frame == nullptr) {
-            set_tracking(a, false);
-            continue;
-        }
-        if (double(now - frame->receive_ns) * 1e-9 > p_stale_seconds) {
-            set_tracking(a, false);
-            continue;
-        }
-        if (frame->sequence != a.sequence || !a.tracking) {
-            a.sequence = frame->sequence;
-            publish(a, frame->pose);
-        }
+    Avatar& a = avatars[p_slot];
+    if (p_frame == nullptr || double(p_now_ns - p_frame->receive_ns) * 1e-9 > p_stale_seconds) {
+        set_tracking(a, false);
+        return;
+    }
+    // The frame is already posed (once, on the receive thread): no FK of its own here.
+    if (p_frame->sequence != a.sequence || !a.tracking) {
+        a.sequence = p_frame->sequence;
+        publish(a, p_frame->pose);
     }
 }

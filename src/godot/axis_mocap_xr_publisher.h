@@ -1,9 +1,11 @@
 // AxisMocapXrPublisher: every avatar of one AxisMocapReceiver as an XRBodyTracker and two
 // XRHandTrackers on the XRServer, for XRBodyModifier3D, XRHandModifier3D, XRNode3D and the tools
-// built on them. Owned by the receiver, main thread only. The joints come from axis::XrBodyMap;
-// docs/xr_trackers.md has the conventions and the names.
+// built on them. Owned by the receiver, main thread only, and handed the frames it publishes: it
+// knows no receiver. The joints come from axis::XrBodyMap; docs/xr_trackers.md has the conventions
+// and the names.
 #pragma once
 
+#include "core/live/posed_frame.h"
 #include "core/retarget/source_pose.h"
 #include "core/retarget/source_skeleton.h"
 #include "core/xr/xr_body_map.h"
@@ -16,8 +18,6 @@
 #include <vector>
 
 namespace godot {
-
-class AxisMocapReceiver;
 
 class AxisMocapXrPublisher {
   public:
@@ -35,9 +35,18 @@ class AxisMocapXrPublisher {
     void remove_avatar(uint32_t p_avatar);
     void remove_all();
 
-    // Once per frame: each avatar with a new stream frame gets its joints, root pose and
-    // has_tracking_data; one without a frame for `p_stale_seconds` gets has_tracking_data = false.
-    void update(const AxisMocapReceiver& p_receiver, double p_stale_seconds);
+    // Once per frame, before the update()s: the skeleton the frames are posed on and its revision
+    // (the joint map is rebuilt when it changes). False when there is nothing to update (no
+    // avatar, or no map for that skeleton).
+    bool set_skeleton(const axis::SourceSkeleton& p_skeleton, uint64_t p_revision);
+    // The avatars with trackers, by slot, for the owner to hand each its frame: slot_avatar() is
+    // -1 for a removed avatar's slot.
+    size_t slot_count() const { return avatars.size(); }
+    int64_t slot_avatar(size_t p_slot) const;
+    // The newest frame of the slot's avatar (nullptr: none yet). A new frame gives the trackers
+    // their joints, root pose and has_tracking_data; none, or one older than `p_stale_seconds`
+    // at `p_now_ns`, gives has_tracking_data = false.
+    void update(size_t p_slot, const axis::PerformerFrame* p_frame, int64_t p_now_ns, double p_stale_seconds);
 
     // "" when the avatar has no trackers.
     String tracker_name(uint32_t p_avatar, Tracker p_tracker) const;
@@ -53,7 +62,6 @@ class AxisMocapXrPublisher {
 
     Avatar* find(uint32_t p_avatar);
     const Avatar* find(uint32_t p_avatar) const;
-    bool ensure_map(const AxisMocapReceiver& p_receiver);
     void publish(Avatar& p_avatar, const axis::SourcePose& p_pose);
     void set_tracking(Avatar& p_avatar, bool p_tracking);
 
@@ -61,7 +69,8 @@ class AxisMocapXrPublisher {
     std::vector<Avatar> avatars; // grows only when an avatar appears
 
     axis::XrBodyMap map;
-    uint64_t map_revision = 0; // receiver source revision the map was built for; 0 = none
+    uint64_t map_revision = 0; // skeleton revision the map was built for; 0 = none
+    bool map_ok = false;
     axis::XrBodyPose joints;
 };
 

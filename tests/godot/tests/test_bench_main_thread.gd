@@ -124,3 +124,46 @@ func test_bench_us_per_driven_skeleton() -> void:
 			print("      heap allocations not counted (run through tests/godot/run.sh after `scons tests`)")
 		else:
 			print("      heap allocations per render frame: main thread %.2f beyond the inactive rigs', other threads %.2f" % extra)
+
+
+# A prop's update (the receiver hands each registered AxisMocapProp3D its body of the feed's
+# newest frame, nothing copied): main-thread heap allocations per render frame with 16 props
+# following a 120 Hz stick, beyond the same receiver with the props out of the tree.
+func test_bench_prop_update_allocations() -> void:
+	Engine.max_fps = 60
+	var receiver := AxisMocapReceiver.new()
+	receiver.simulate = true
+	receiver.simulator_rate = 120
+	receiver.simulator_prop = true
+	add_child(receiver)
+	var props: Array[AxisMocapProp3D] = []
+	for i in 16:
+		var prop := AxisMocapProp3D.new()
+		add_child(prop)
+		prop.receiver = prop.get_path_to(receiver)
+		props.append(prop)
+	check(await wait_until(func(): return props.all(func(p): return p.is_tracking()), 10.0), "16 props tracked")
+	await wait_frames(30) # warm up
+	var with_props_before := allocations()
+	var moved_from := props[0].transform
+	await wait_frames(SAMPLE_FRAMES)
+	var with_props := allocations()
+	check(props[0].transform != moved_from, "the props moved during the window")
+	for p in props:
+		remove_child(p)
+	await wait_frames(5)
+	var without_before := allocations()
+	await wait_frames(SAMPLE_FRAMES)
+	var without := allocations()
+	for p in props:
+		p.free()
+	receiver.queue_free()
+	await wait_frames(3)
+	if with_props.size() != 2 or without.size() != 2:
+		print("  prop update: heap allocations not counted (run through tests/godot/run.sh after `scons tests`)")
+		return
+	var extra := float((with_props[0] - with_props_before[0]) - (without[0] - without_before[0])) / SAMPLE_FRAMES
+	print("  prop update: %.2f main-thread heap allocations per render frame for 16 props beyond none (%d with, %d without, over %d frames each)"
+			% [extra, with_props[0] - with_props_before[0], without[0] - without_before[0], SAMPLE_FRAMES])
+	# A per-frame allocation in any prop's update would show as 16 or more per frame.
+	check(extra < 1.0, "a prop's update allocates nothing per frame (%.2f per frame for 16 props)" % extra)

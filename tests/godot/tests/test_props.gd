@@ -3,13 +3,19 @@
 extends "res://test_case.gd"
 
 
-func test_prop_node_follows_the_simulated_stick_in_the_right_hand() -> void:
+## A receiver named Receiver under this test: the simulator at 60 Hz with its stick (rigid body 1).
+func add_receiver() -> AxisMocapReceiver:
 	var receiver := AxisMocapReceiver.new()
 	receiver.name = "Receiver"
 	receiver.simulate = true
 	receiver.simulator_prop = true
 	receiver.simulator_rate = 60
 	add_child(receiver)
+	return receiver
+
+
+func test_prop_node_follows_the_simulated_stick_in_the_right_hand() -> void:
+	var receiver := add_receiver()
 	var prop := AxisMocapProp3D.new()
 	prop.receiver = NodePath("../Receiver")
 	prop.rigid_body_id = 1
@@ -42,11 +48,7 @@ func test_prop_node_follows_the_simulated_stick_in_the_right_hand() -> void:
 
 
 func test_prop_with_an_unknown_id_is_not_tracked() -> void:
-	var receiver := AxisMocapReceiver.new()
-	receiver.name = "Receiver"
-	receiver.simulate = true
-	receiver.simulator_prop = true
-	add_child(receiver)
+	var receiver := add_receiver()
 	var prop := AxisMocapProp3D.new()
 	prop.receiver = NodePath("../Receiver")
 	prop.rigid_body_id = 99
@@ -57,3 +59,34 @@ func test_prop_with_an_unknown_id_is_not_tracked() -> void:
 	check_eq(prop.transform, Transform3D(), "the transform is left alone")
 	receiver.simulator_prop = false
 	check(await wait_until(func(): return receiver.get_rigid_bodies(0).is_empty()), "gen B frames carry no props")
+
+
+# The receiver hands each prop its body: a prop added before its receiver, a receiver restarted,
+# a prop freed first and a receiver freed first all keep the others following.
+func test_props_follow_across_restart_and_either_freed_first() -> void:
+	var early := AxisMocapProp3D.new()
+	early.receiver = NodePath("../Receiver") # nothing there yet
+	early.rigid_body_id = 1
+	add_child(early)
+	await wait_frames(2)
+	check(not early.is_tracking(), "no receiver yet: not tracked")
+	var receiver := add_receiver()
+	var doomed := AxisMocapProp3D.new()
+	doomed.receiver = NodePath("../Receiver")
+	add_child(doomed)
+	check(await wait_until(func(): return early.is_tracking() and doomed.is_tracking()),
+			"a prop added before its receiver and one added after both follow it")
+	doomed.free() # freed first: the receiver goes on with the others
+	receiver.stop()
+	receiver.start()
+	check(await wait_until(func(): return receiver.get_rigid_bodies(0).size() > 0), "the restarted session sends props")
+	var before := early.transform
+	check(await wait_until(func(): return early.transform != before), "the prop follows the restarted receiver")
+	receiver.free() # the receiver freed first
+	await wait_frames(2)
+	check(not early.is_tracking(), "no receiver: not tracked")
+	add_receiver()
+	check(await wait_until(func(): return early.is_tracking()), "a new receiver at the path is found")
+	early.receiver = NodePath()
+	await wait_frames(2)
+	check(not early.is_tracking(), "no receiver path: not tracked")
