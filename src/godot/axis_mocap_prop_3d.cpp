@@ -30,8 +30,9 @@ void AxisMocapProp3D::attach() {
         receiver->add_prop(*this);
     }
     // The receiver may enter the tree after the prop (a later sibling, or added by a script):
-    // until then the prop looks for it each frame, as cheaply as the path lookup.
-    set_process(receiver == nullptr);
+    // until then the prop looks for it each frame, as cheaply as the path lookup. With no path
+    // there is nothing to look for until set_receiver().
+    set_process(receiver == nullptr && !receiver_path.is_empty());
 }
 
 void AxisMocapProp3D::detach() {
@@ -46,7 +47,7 @@ void AxisMocapProp3D::detach() {
 void AxisMocapProp3D::receiver_detached() {
     receiver_id = ObjectID();
     tracking = false;
-    set_process(is_inside_tree());
+    set_process(is_inside_tree() && !receiver_path.is_empty());
 }
 
 void AxisMocapProp3D::receive_transform(const Transform3D* p_transform) {
