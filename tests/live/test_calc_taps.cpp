@@ -112,6 +112,47 @@ TEST_CASE("calc taps: a tap nobody reads keeps the newest frames and counts the 
     CHECK(calc.open(3) == tap); // a closed id is reused
 }
 
+TEST_CASE("calc taps: a closed tap is no longer counted or filled") {
+    Receiver rx;
+    PerformerFeed feed;
+    CalcTaps calc;
+    const int first = calc.open(0, 4096);
+    const int second = calc.open(0, 4096);
+    CHECK(calc.open_count() == 2);
+    CHECK(calc.avatar(second) == 0);
+    std::string error;
+    REQUIRE_MESSAGE(rx.start(interleaved(240, 1), &error), error);
+    REQUIRE(wait_until(
+        [&] {
+            feed.drain(rx, &calc);
+            return calc.pending(first) >= 20;
+        },
+        10000));
+    feed.drain(rx, &calc);
+    CHECK(calc.queued() == calc.pending(first) + calc.pending(second)); // each frame once per tap
+    calc.close(first);
+    calc.close(first); // twice: nothing more happens
+    CHECK(calc.open_count() == 1);
+    CHECK(calc.avatar(first) == -1);
+    const uint64_t queued = calc.queued();
+    const size_t pending = calc.pending(second);
+    REQUIRE(wait_until(
+        [&] {
+            feed.drain(rx, &calc);
+            return calc.pending(second) >= pending + 20;
+        },
+        10000));
+    CHECK(calc.queued() - queued == calc.pending(second) - pending); // only the open tap's copies
+    calc.close(second);
+    CHECK(calc.open_count() == 0);
+    const uint64_t closed_at = calc.queued();
+    const uint64_t received = calc_frames_received(rx, 0);
+    REQUIRE(wait_until([&] { return calc_frames_received(rx, 0) >= received + 20; }, 10000));
+    feed.drain(rx, &calc);
+    rx.stop();
+    CHECK(calc.queued() == closed_at); // the stream goes on, no tap is filled
+}
+
 TEST_CASE("calc taps: legacy (Axis Neuron) Calc frames keep their own layout") {
     auto legacy = std::make_unique<LegacyCalcFrame>();
     legacy->avatar_index = 2;

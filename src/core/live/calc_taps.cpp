@@ -8,6 +8,7 @@ void CalcTaps::offer(const AnyFrame& frame, const FrameInfo& info) {
     }
     const uint32_t avatar = frame.avatar_index();
     taps_.push(avatar, [&](CalcTapFrame& slot) {
+        ++queued_;
         slot.info = info;
         slot.info.kind = frame.kind;
         slot.info.avatar_index = avatar;

@@ -48,6 +48,10 @@ class CalcTaps {
     int open(uint32_t avatar, size_t capacity = kDefaultFrames) { return taps_.open(avatar, capacity); }
     void close(int tap) { taps_.close(tap); }
     bool is_open(int tap) const { return taps_.is_open(tap); }
+    // Taps open now: what shows that a closed tap (a freed script handle) costs nothing more.
+    size_t open_count() const { return taps_.open_count(); }
+    // The avatar of an open tap, or -1.
+    int64_t avatar(int tap) const { return taps_.avatar(tap); }
     // Whether any open tap wants this avatar's Calc frames (the drain decodes only those).
     bool wants(uint32_t avatar) const { return taps_.wants(avatar); }
     // Copies a decoded Calc or legacy Calc frame into every tap of its avatar; other kinds are
@@ -59,11 +63,15 @@ class CalcTaps {
     size_t pending(int tap) const { return taps_.pending(tap); }
     // Frames the tap lost because nobody read them before its ring filled.
     uint64_t overflows(int tap) const { return taps_.overflows(tap); }
+    // Frames copied into taps since this CalcTaps was made, one per tap a frame went to: it stops
+    // growing when no open tap wants the stream's avatars.
+    uint64_t queued() const { return queued_; }
     // Forgets every pending frame (a new receiver session); taps stay open, overflows stay counted.
     void clear() { taps_.clear(); }
 
   private:
     TapSet<CalcTapFrame> taps_;
+    uint64_t queued_ = 0;
 };
 
 } // namespace axis

@@ -47,6 +47,17 @@ template <class Frame> class TapSet {
 
     bool is_open(int tap) const { return find(tap) != nullptr; }
 
+    // How many taps are open.
+    size_t open_count() const {
+        return size_t(std::count_if(taps_.begin(), taps_.end(), [](const auto& t) { return t != nullptr; }));
+    }
+
+    // The avatar of an open tap, or -1.
+    int64_t avatar(int tap) const {
+        const Tap* t = find(tap);
+        return t ? int64_t(t->avatar) : -1;
+    }
+
     // Whether any open tap is on this avatar.
     bool wants(uint32_t avatar) const {
         return std::any_of(taps_.begin(), taps_.end(),
