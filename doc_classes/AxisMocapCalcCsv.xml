@@ -9,7 +9,7 @@
 		var csv := AxisMocapCalcCsv.new()
 		var tap := receiver.open_calc_tap(0)
 		func _process(_delta):
-		    csv.capture_calc_tap(receiver, tap)  # every Calc frame since the last call
+		    csv.capture_calc_tap(tap)  # every Calc frame since the last call
 		func save():
 		    csv.write("user://calc.csv", receiver.skeleton_kind, 0, "chr00")
 		[/codeblock]
@@ -27,10 +27,9 @@
 		</method>
 		<method name="capture_calc_tap">
 			<return type="int" />
-			<param index="0" name="receiver" type="AxisMocapReceiver" />
-			<param index="1" name="tap" type="int" />
+			<param index="0" name="tap" type="AxisMocapCalcTap" />
 			<description>
-				Keeps every frame of the receiver's Calc tap [param tap] ([method AxisMocapReceiver.open_calc_tap]) not taken before, in order, stamped with its receive time (so the file's [code]Timestamp[/code] is seconds since the first kept frame's arrival, as with a live [code]axis-mocap csv[/code]), and returns how many. Unlike [method capture] it never skips a frame; frames the tap itself lost are counted by [method AxisMocapReceiver.get_calc_tap_overflows]. A legacy Axis Neuron frame is kept as [method capture] keeps one. When more than [member max_frames] are kept, the oldest are dropped.
+				Keeps every frame of the Calc tap [param tap] ([method AxisMocapReceiver.open_calc_tap]) not taken before, in order, stamped with its receive time (so the file's [code]Timestamp[/code] is seconds since the first kept frame's arrival, as with a live [code]axis-mocap csv[/code]), and returns how many. Unlike [method capture] it never skips a frame; frames the tap itself lost are counted by [method AxisMocapCalcTap.get_overflows]. Takes nothing from a closed tap. A legacy Axis Neuron frame is kept as [method capture] keeps one. When more than [member max_frames] are kept, the oldest are dropped.
 			</description>
 		</method>
 		<method name="clear">

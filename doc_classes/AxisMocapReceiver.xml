@@ -20,27 +20,6 @@
 				Asks Axis Studio to calibrate the performer ([code]CalibrateMotion[/code], [code]RunModel[/code] "Auto" or "Manual"). [param avatar] is an avatar index, an avatar name, or [code]""[/code] for Axis Studio's default. Returns the request id. Progress arrives through [signal calibration_progress], then a final [signal command_replied] with stage [code]"result"[/code].
 			</description>
 		</method>
-		<method name="close_calc_tap">
-			<return type="void" />
-			<param index="0" name="tap" type="int" />
-			<description>
-				Closes a tap of [method open_calc_tap]: its pending frames are dropped and its id may be reused. Closing a closed or unknown id does nothing.
-			</description>
-		</method>
-		<method name="get_calc_tap_overflows" qualifiers="const">
-			<return type="int" />
-			<param index="0" name="tap" type="int" />
-			<description>
-				Frames the tap lost since it opened because its ring was full: [method take_calc_frames] (or [method AxisMocapCalcCsv.capture_calc_tap]) was not called for longer than the ring's [code]capacity[/code] frames last. The oldest frames are the ones lost, so they show as a gap in [code]frame_index[/code]. Each loss is also reported by [signal error_occurred] and a warning. 0 for a closed or unknown tap.
-			</description>
-		</method>
-		<method name="get_calc_tap_pending">
-			<return type="int" />
-			<param index="0" name="tap" type="int" />
-			<description>
-				Frames waiting in the tap for the next [method take_calc_frames].
-			</description>
-		</method>
 		<method name="get_configuration_warnings" qualifiers="const">
 			<return type="PackedStringArray" />
 			<description>
@@ -95,7 +74,7 @@
 			<param index="0" name="avatar" type="int" />
 			<description>
 				The newest calculation ("Calc") frame of the avatar, one entry per body part: [code]sensor_quat[/code] and [code]bone_quat[/code] ([PackedVector4Array], quaternions as x, y, z, w), [code]gyro[/code], [code]accel[/code], [code]velocity[/code] and [code]position[/code] ([PackedVector3Array], in Axis units as sent), [code]lost[/code] ([PackedInt32Array]), plus [code]frame_index[/code] and [code]mask[/code] (the frame's field mask; absent for legacy frames). Legacy Axis Neuron calc frames are returned the same way. Empty when the avatar has sent none.
-				This is the newest frame only: a script that calls it once per process frame, slower than the stream (a 60 Hz stream in a 30 fps game, or an editor redrawing 12 times a second), misses frames. To get every frame, open a Calc tap with [method open_calc_tap] and read it with [method take_calc_frames] or [method AxisMocapCalcCsv.capture_calc_tap].
+				This is the newest frame only: a script that calls it once per process frame, slower than the stream (a 60 Hz stream in a 30 fps game, or an editor redrawing 12 times a second), misses frames. To get every frame, open a Calc tap with [method open_calc_tap] and read it with [method AxisMocapCalcTap.take_frames] or [method AxisMocapCalcCsv.capture_calc_tap].
 			</description>
 		</method>
 		<method name="get_grounded_bones" qualifiers="const">
@@ -115,7 +94,7 @@
 		<method name="get_stats" qualifiers="const">
 			<return type="Dictionary" />
 			<description>
-				Totals of this session: [code]running[/code], [code]connected[/code], [code]bytes[/code], [code]frames[/code], [code]resyncs[/code], [code]bytes_skipped[/code], [code]command_packets[/code], [code]decode_errors[/code], [code]connects[/code], [code]disconnects[/code], [code]record_overflows[/code], [code]event_overflows[/code], [code]avatars_dropped[/code], [code]avatar_slots_reused[/code] (slots of lost or silent avatars given to new ones), [code]senders_evicted[/code] (UDP senders beyond the 64 tracked at once), [code]thread_cpu_ms[/code] (CPU time of the network thread), [code]bound_port[/code] (UDP) and [code]pose_decodes[/code]: how many times a BVH frame was turned into a source pose (Euler angles to quaternions and forward kinematics). The network thread does that work once per BVH frame as the frames arrive, and every live consumer of an avatar (each [AxisMocapModifier3D], [method get_bone_transform], the XR trackers) shares that pose, so this grows with the stream rate, not with the number of consumers. [code]main_thread_pose_decodes[/code] counts the poses made on the main thread: those of recorded takes only.
+				Totals of this session: [code]running[/code], [code]connected[/code], [code]bytes[/code], [code]frames[/code], [code]resyncs[/code], [code]bytes_skipped[/code], [code]command_packets[/code], [code]decode_errors[/code], [code]connects[/code], [code]disconnects[/code], [code]record_overflows[/code], [code]event_overflows[/code], [code]avatars_dropped[/code], [code]avatar_slots_reused[/code] (slots of lost or silent avatars given to new ones), [code]senders_evicted[/code] (UDP senders beyond the 64 tracked at once), [code]thread_cpu_ms[/code] (CPU time of the network thread), [code]bound_port[/code] (UDP) and [code]pose_decodes[/code]: how many times a BVH frame was turned into a source pose (Euler angles to quaternions and forward kinematics). The network thread does that work once per BVH frame as the frames arrive, and every live consumer of an avatar (each [AxisMocapModifier3D], [method get_bone_transform], the XR trackers) shares that pose, so this grows with the stream rate, not with the number of consumers. [code]main_thread_pose_decodes[/code] counts the poses made on the main thread: those of recorded takes only. [code]calc_taps[/code] is the number of open Calc taps ([method open_calc_tap]; a freed handle closes its tap) and [code]calc_tap_frames[/code] the Calc frames copied into them since this node was created, one per tap a frame went to: it stops growing when no tap is open on a streaming avatar.
 			</description>
 		</method>
 		<method name="get_timecode" qualifiers="const">
@@ -152,19 +131,16 @@
 			</description>
 		</method>
 		<method name="open_calc_tap">
-			<return type="int" />
+			<return type="AxisMocapCalcTap" />
 			<param index="0" name="avatar" type="int" />
 			<param index="1" name="capacity" type="int" default="512" />
 			<description>
-				Opens a lossless Calc tap on the avatar and returns its id (-1 on a bad argument). From now on, every Calc frame of that avatar the receiver takes in (Axis Studio's and legacy Axis Neuron's, in arrival order) waits in the tap until [method take_calc_frames] or [method AxisMocapCalcCsv.capture_calc_tap] takes it, however slowly the script runs: unlike [method get_calc_frame] and [signal calc_frame_received], which only see the newest frame. The tap holds up to [param capacity] frames between two takes (512: over 8 s at 60 Hz); beyond, the oldest are lost and counted in [method get_calc_tap_overflows]. Several taps may share an avatar; each gets every frame. The tap stays open across [method stop] and [method start] (frames of a stopped session are dropped at the next start) until [method close_calc_tap].
+				Opens a lossless Calc tap on the avatar and returns its handle ([code]null[/code] on a bad argument). From now on, every Calc frame of that avatar the receiver takes in waits in the tap until [method AxisMocapCalcTap.take_frames] or [method AxisMocapCalcCsv.capture_calc_tap] takes it, however slowly the script runs: unlike [method get_calc_frame] and [signal calc_frame_received], which only see the newest frame. The tap holds up to [param capacity] frames between two takes (512: over 8 s at 60 Hz); beyond, the oldest are lost and counted in [method AxisMocapCalcTap.get_overflows]. The tap stays open across [method stop] and [method start] (frames of a stopped session are dropped at the next start) and closes when the handle is freed (its last reference dropped) or [method AxisMocapCalcTap.close] is called.
 				[codeblock]
-				var tap := receiver.open_calc_tap(0)
-				var log := FileAccess.open("user://accel.txt", FileAccess.WRITE)
+				var tap := receiver.open_calc_tap(0)  # keep it: dropping the handle closes the tap
 				func _process(_delta):
-				    for frame in receiver.take_calc_frames(tap):  # every frame since the last call
-				        log.store_line("%d %s" % [frame.frame_index, frame.accel[0]])
-				    if receiver.get_calc_tap_overflows(tap) > 0:
-				        push_warning("frames were lost")
+				    for frame in tap.take_frames():  # every frame since the last call
+				        print(frame.frame_index, " ", frame.accel[0])
 				[/codeblock]
 			</description>
 		</method>
@@ -210,13 +186,6 @@
 			<return type="int" />
 			<description>
 				Asks Axis Studio to stop recording the take ([code]StopRecored[/code]). Returns the request id.
-			</description>
-		</method>
-		<method name="take_calc_frames">
-			<return type="Dictionary[]" />
-			<param index="0" name="tap" type="int" />
-			<description>
-				Every frame of the tap (see [method open_calc_tap]) not taken before, oldest first, and empties the tap. Each is a [Dictionary] with the keys of [method get_calc_frame], plus [code]avatar[/code] (int), [code]sequence[/code] (int, the receiver's per-avatar count of frames taken in, increasing) and [code]time[/code] (float, seconds on the monotonic clock when the frame was received; differences are what matters). Empty when nothing arrived since the last call or the tap is not open.
 			</description>
 		</method>
 		<method name="zero_position">
@@ -318,7 +287,7 @@
 		<signal name="calc_frame_received">
 			<param index="0" name="index" type="int" />
 			<description>
-				A new calculation frame of the avatar is available from [method get_calc_frame]. Only with [member emit_calc_frames]. Checked once per process frame, for the newest frame only: when the stream is faster than the game loop (a 60 Hz stream at 30 fps), the frames in between get no signal and [method get_calc_frame] never returns them. To see every frame (a logger, a CSV), use a Calc tap: [method open_calc_tap] and [method take_calc_frames].
+				A new calculation frame of the avatar is available from [method get_calc_frame]. Only with [member emit_calc_frames]. Checked once per process frame, for the newest frame only: when the stream is faster than the game loop (a 60 Hz stream at 30 fps), the frames in between get no signal and [method get_calc_frame] never returns them. To see every frame (a logger, a CSV), use a Calc tap: [method open_calc_tap] and [method AxisMocapCalcTap.take_frames].
 			</description>
 		</signal>
 		<signal name="calibration_progress">

@@ -5,6 +5,7 @@
 #include "godot_conversions.h"
 
 #include "core/io/csv_writer.h"
+#include "core/live/calc_taps.h"
 #include "core/protocol/calc_fields.h"
 
 #include <godot_cpp/classes/project_settings.hpp>
@@ -116,10 +117,10 @@ bool AxisMocapCalcCsv::capture(const Dictionary& p_frame, double p_time) {
     return true;
 }
 
-int AxisMocapCalcCsv::capture_calc_tap(AxisMocapReceiver* p_receiver, int p_tap) {
-    ERR_FAIL_NULL_V(p_receiver, 0);
+int AxisMocapCalcCsv::capture_calc_tap(const Ref<AxisMocapCalcTap>& p_tap) {
+    ERR_FAIL_COND_V(p_tap.is_null(), 0);
     int count = 0;
-    while (const axis::CalcTapFrame* f = p_receiver->next_calc_frame(p_tap)) {
+    while (const axis::CalcTapFrame* f = p_tap->next_frame()) {
         Kept kept;
         kept.time = f->info.receive_ns * 1e-9;
         kept.frame_index = f->frame_index();
@@ -159,15 +160,13 @@ void AxisMocapCalcCsv::clear() {
     last_key = Variant();
 }
 
-Error AxisMocapCalcCsv::write(const String& p_path, AxisMocapReceiver::SkeletonKind p_skeleton,
+Error AxisMocapCalcCsv::write(const String& p_path, mocap_enums::AxisMocapReceiver::SkeletonKind p_skeleton,
                               int p_avatar_index, const String& p_avatar_name) const {
     std::FILE* out = open_for_writing(p_path);
     if (out == nullptr) {
         return ERR_FILE_CANT_OPEN;
     }
-    axis::CsvWriter writer(out, p_skeleton == AxisMocapReceiver::SKELETON_AXIS_NEURON
-                                    ? axis::SkeletonKind::AxisNeuron
-                                    : axis::SkeletonKind::AxisStudio);
+    axis::CsvWriter writer(out, axis_godot::to_core(p_skeleton));
     auto frame = std::make_unique<axis::CalcFrame>();
     frame->category = 1;
     frame->avatar_index = uint32_t(std::max(0, p_avatar_index));
@@ -186,10 +185,11 @@ Error AxisMocapCalcCsv::write(const String& p_path, AxisMocapReceiver::SkeletonK
 
 void AxisMocapCalcCsv::_bind_methods() {
     AXIS_BIND_METHOD(capture, "frame", "time");
-    AXIS_BIND_METHOD(capture_calc_tap, "receiver", "tap");
+    AXIS_BIND_METHOD(capture_calc_tap, "tap");
     AXIS_BIND_METHODS(get_frame_count, clear);
     AXIS_BIND_METHOD_DEFVAL(write, ("path", "skeleton", "avatar_index", "avatar_name"),
-                            DEFVAL(AxisMocapReceiver::SKELETON_AXIS_STUDIO), DEFVAL(0), DEFVAL(String()));
+                            DEFVAL(mocap_enums::AxisMocapReceiver::SKELETON_AXIS_STUDIO), DEFVAL(0),
+                            DEFVAL(String()));
     AXIS_BIND_PROPERTY_RANGE(INT, max_frames, "max_frames", "1,1000000,or_greater");
 }
 

@@ -1,12 +1,13 @@
 // AxisMocapCalcCsv: keeps the recent Calc frames of one avatar, every frame of a lossless Calc tap
-// (capture_calc_tap) or the frames a script hands it (capture, e.g. AxisMocapReceiver.get_calc_frame()),
+// (capture_calc_tap, an AxisMocapCalcTap) or the frames a script hands it (capture, e.g.
+// AxisMocapReceiver.get_calc_frame()),
 // and writes them with the core's CsvWriter, the writer of `axis-mocap csv`, so the editor's export
 // and the CLI's have one column layout and one number format.
 #pragma once
 
-#include "axis_mocap_receiver.h"
-
+#include "axis_mocap_calc_tap.h"
 #include "core/protocol/calc_frame.h"
+#include "mocap_enums.h"
 
 #include <godot_cpp/classes/ref_counted.hpp>
 #include <godot_cpp/variant/dictionary.hpp>
@@ -27,11 +28,11 @@ class AxisMocapCalcCsv : public RefCounted {
     bool capture(const Dictionary& p_frame, double p_time);
     // Every frame of the tap not yet taken (AxisMocapReceiver::open_calc_tap), stamped with its
     // receive time. Returns how many were kept.
-    int capture_calc_tap(AxisMocapReceiver* p_receiver, int p_tap);
+    int capture_calc_tap(const Ref<AxisMocapCalcTap>& p_tap);
     int get_frame_count() const { return int(frames.size()); }
     void clear();
-    Error write(const String& p_path, AxisMocapReceiver::SkeletonKind p_skeleton, int p_avatar_index,
-                const String& p_avatar_name) const;
+    Error write(const String& p_path, mocap_enums::AxisMocapReceiver::SkeletonKind p_skeleton,
+                int p_avatar_index, const String& p_avatar_name) const;
 
   protected:
     static void _bind_methods();

@@ -21,15 +21,6 @@ using namespace godot;
 using axis_godot::range_hint;
 using axis_godot::to_godot;
 
-namespace {
-
-axis::SkeletonKind core_kind(AxisMocapReceiver::SkeletonKind kind) {
-    return kind == AxisMocapReceiver::SKELETON_AXIS_NEURON ? axis::SkeletonKind::AxisNeuron
-                                                           : axis::SkeletonKind::AxisStudio;
-}
-
-} // namespace
-
 AxisMocapReceiver::AxisMocapReceiver() : receiver(std::make_unique<axis::Receiver>()) {
     refresh_source_skeleton();
 }
@@ -39,8 +30,8 @@ AxisMocapReceiver::~AxisMocapReceiver() {
 }
 
 void AxisMocapReceiver::refresh_source_skeleton() {
-    skeleton =
-        axis::SourceSkeleton::standard(core_kind(skeleton_kind), axis::RotationOrder(int(rotation_order)));
+    skeleton = axis::SourceSkeleton::standard(axis_godot::to_core(skeleton_kind),
+                                              axis_godot::to_core(rotation_order));
     ++skeleton_changes;
 }
 
@@ -171,7 +162,7 @@ axis::ReceiverConfig AxisMocapReceiver::session_config(std::shared_ptr<axis::Pos
     axis::SimulatorConfig sim;
     sim.avatar_count = simulator_avatars;
     sim.rate_hz = simulator_rate;
-    sim.rotation_order = axis::RotationOrder(int(rotation_order));
+    sim.rotation_order = axis_godot::to_core(rotation_order);
     // Recorders read every frame from here (through the feed's taps); drained every process.
     config.enable_record_queue = true;
     sim.kind = simulator_packets == SIMULATOR_PACKETS_CALC         ? axis::SimPacketKind::Calc
@@ -435,13 +426,16 @@ Dictionary AxisMocapReceiver::get_stats() const {
     result["pose_decodes"] = int64_t(hub ? hub->poses() : 0);
     result["main_thread_pose_decodes"] = int64_t(feed.decode_count());
     result["receive_thread_retargets"] = int64_t(rigs->runs());
+    // The Calc taps' handles close them when freed: these show that a freed handle costs nothing.
+    result["calc_taps"] = int64_t(calc_taps.open_count());
+    result["calc_tap_frames"] = int64_t(calc_taps.queued());
     relay_stats(result);
     return result;
 }
 
 PackedStringArray AxisMocapReceiver::get_bone_names(SkeletonKind p_kind) {
     PackedStringArray names;
-    for (std::string_view name : axis::bone_table(core_kind(p_kind)).names) {
+    for (std::string_view name : axis::bone_table(axis_godot::to_core(p_kind)).names) {
         names.push_back(to_godot(name));
     }
     return names;
@@ -449,7 +443,7 @@ PackedStringArray AxisMocapReceiver::get_bone_names(SkeletonKind p_kind) {
 
 PackedInt32Array AxisMocapReceiver::get_bone_parents(SkeletonKind p_kind) {
     PackedInt32Array parents;
-    for (int parent : axis::bone_table(core_kind(p_kind)).parents) {
+    for (int parent : axis::bone_table(axis_godot::to_core(p_kind)).parents) {
         parents.push_back(parent);
     }
     return parents;
@@ -457,7 +451,7 @@ PackedInt32Array AxisMocapReceiver::get_bone_parents(SkeletonKind p_kind) {
 
 PackedVector3Array AxisMocapReceiver::get_bone_rest_offsets(SkeletonKind p_kind) {
     PackedVector3Array offsets;
-    for (const glm::vec3& offset : axis::SourceSkeleton::standard(core_kind(p_kind)).rest_offsets) {
+    for (const glm::vec3& offset : axis::SourceSkeleton::standard(axis_godot::to_core(p_kind)).rest_offsets) {
         offsets.push_back(to_godot(offset));
     }
     return offsets;

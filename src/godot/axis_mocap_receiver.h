@@ -2,6 +2,7 @@
 // simulator) and turns its events into signals on the main thread.
 #pragma once
 
+#include "axis_mocap_calc_tap.h"
 #include "axis_mocap_xr_publisher.h"
 #include "configuration_warnings.h"
 #include "core/live/calc_taps.h"
@@ -14,6 +15,7 @@
 #include "core/retarget/source_pose.h"
 #include "core/retarget/source_skeleton.h"
 #include "core/sim/simulator_config.h"
+#include "mocap_enums.h"
 
 #include <algorithm>
 #include <godot_cpp/classes/node.hpp>
@@ -30,21 +32,13 @@
 namespace godot {
 
 // Also the RigSource of the modifiers that follow it (their RigDriver, core/live/rig_driver.h).
-class AxisMocapReceiver : public Node, public axis::RigSource {
+// RotationOrder and SkeletonKind come from mocap_enums.h (bound here, as AxisMocapReceiver's).
+class AxisMocapReceiver : public Node, public axis::RigSource, public mocap_enums::AxisMocapReceiver {
     GDCLASS(AxisMocapReceiver, Node)
 
   public:
     // MULTIPLAYER: a stage's relay packets through the tree's SceneMultiplayer (a viewer).
     enum Transport { TRANSPORT_TCP, TRANSPORT_UDP, TRANSPORT_MULTIPLAYER };
-    enum RotationOrder {
-        ROTATION_ORDER_XYZ,
-        ROTATION_ORDER_XZY,
-        ROTATION_ORDER_YXZ,
-        ROTATION_ORDER_YZX,
-        ROTATION_ORDER_ZXY,
-        ROTATION_ORDER_ZYX,
-    };
-    enum SkeletonKind { SKELETON_AXIS_STUDIO, SKELETON_AXIS_NEURON };
     enum SimulatorPackets {
         SIMULATOR_PACKETS_BVH,
         SIMULATOR_PACKETS_BVH_STRING,
@@ -108,13 +102,9 @@ class AxisMocapReceiver : public Node, public axis::RigSource {
     Transform3D get_bone_transform(int p_avatar, int p_bone) const;
     Transform3D get_bone_global_transform(int p_avatar, int p_bone) const;
     // Calc (raw sensor) data (axis_mocap_receiver_calc.cpp): the newest frame, and the lossless
-    // taps that keep every frame of an avatar until take_calc_frames() or a CSV takes them.
+    // taps that keep every frame of an avatar until their handle (AxisMocapCalcTap) takes them.
     Dictionary get_calc_frame(int p_avatar) const;
-    int open_calc_tap(int p_avatar, int p_capacity);
-    void close_calc_tap(int p_tap);
-    TypedArray<Dictionary> take_calc_frames(int p_tap);
-    int64_t get_calc_tap_overflows(int p_tap) const;
-    int64_t get_calc_tap_pending(int p_tap);
+    Ref<AxisMocapCalcTap> open_calc_tap(int p_avatar, int p_capacity);
     Dictionary get_timecode(int p_avatar) const;
     Dictionary get_stats() const;
     static PackedStringArray get_bone_names(SkeletonKind p_kind);
@@ -174,8 +164,9 @@ class AxisMocapReceiver : public Node, public axis::RigSource {
     void close_stream_tap(int p_tap);
     // The oldest frame of the tap not yet returned (pulls the record queue first), or nullptr.
     const axis::PerformerFrame* next_stream_frame(int p_tap);
-    // The same for a Calc tap (open_calc_tap), for AxisMocapCalcCsv: no Dictionary on the way.
-    const axis::CalcTapFrame* next_calc_frame(int p_tap);
+    // The Calc taps of the handles (AxisMocapCalcTap), holding every frame received until now (the
+    // record queue drained first). Main thread.
+    axis::CalcTaps& drained_calc_taps();
 
     // axis::RigSource: retargeting on the receive thread (core/live/rig_table.h) for the modifiers'
     // RigDriver. The table lives as long as this node, across start()/stop(). Main thread.
@@ -275,7 +266,5 @@ class AxisMocapReceiver : public Node, public axis::RigSource {
 } // namespace godot
 
 VARIANT_ENUM_CAST(AxisMocapReceiver::Transport);
-VARIANT_ENUM_CAST(AxisMocapReceiver::RotationOrder);
-VARIANT_ENUM_CAST(AxisMocapReceiver::SkeletonKind);
 VARIANT_ENUM_CAST(AxisMocapReceiver::SimulatorPackets);
 VARIANT_ENUM_CAST(AxisMocapReceiver::XrTracker);

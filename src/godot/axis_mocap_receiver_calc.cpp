@@ -1,6 +1,7 @@
 // AxisMocapReceiver's Calc (raw sensor) data: the newest frame of an avatar (get_calc_frame, the
 // calc_frame_received signal) and the lossless Calc taps (core/live/calc_taps.h), which keep every
-// frame of an avatar for a logger or a CSV export that reads slower than the stream.
+// frame of an avatar for a logger or a CSV export that reads slower than the stream. Scripts hold
+// a tap through its handle (axis_mocap_calc_tap.h), which closes it when freed.
 #include "axis_mocap_receiver.h"
 
 #include "bind_macros.h"
@@ -47,49 +48,22 @@ void AxisMocapReceiver::drain_record_queue() {
     feed.drain(*receiver, &calc_taps);
 }
 
-int AxisMocapReceiver::open_calc_tap(int p_avatar, int p_capacity) {
-    ERR_FAIL_COND_V_MSG(p_avatar < 0, -1, "AxisMocapReceiver: no such avatar.");
-    ERR_FAIL_COND_V_MSG(p_capacity < 1, -1, "AxisMocapReceiver: a Calc tap holds at least one frame.");
+Ref<AxisMocapCalcTap> AxisMocapReceiver::open_calc_tap(int p_avatar, int p_capacity) {
+    ERR_FAIL_COND_V_MSG(p_avatar < 0, Ref<AxisMocapCalcTap>(), "AxisMocapReceiver: no such avatar.");
+    ERR_FAIL_COND_V_MSG(p_capacity < 1, Ref<AxisMocapCalcTap>(),
+                        "AxisMocapReceiver: a Calc tap holds at least one frame.");
     drain_record_queue(); // frames queued before the tap opened belong to nobody
     const int tap = calc_taps.open(uint32_t(p_avatar), size_t(p_capacity));
     if (calc_tap_reported.size() <= size_t(tap)) {
         calc_tap_reported.resize(size_t(tap) + 1, 0);
     }
     calc_tap_reported[size_t(tap)] = 0;
-    return tap;
+    return AxisMocapCalcTap::opened(*this, tap, p_avatar);
 }
 
-void AxisMocapReceiver::close_calc_tap(int p_tap) {
-    calc_taps.close(p_tap);
-}
-
-const axis::CalcTapFrame* AxisMocapReceiver::next_calc_frame(int p_tap) {
+axis::CalcTaps& AxisMocapReceiver::drained_calc_taps() {
     drain_record_queue();
-    return calc_taps.next(p_tap);
-}
-
-TypedArray<Dictionary> AxisMocapReceiver::take_calc_frames(int p_tap) {
-    TypedArray<Dictionary> result;
-    ERR_FAIL_COND_V_MSG(!calc_taps.is_open(p_tap), result, "AxisMocapReceiver: no such Calc tap.");
-    drain_record_queue();
-    while (const axis::CalcTapFrame* f = calc_taps.next(p_tap)) {
-        Dictionary d =
-            f->calc() ? axis_godot::calc_dictionary(*f->calc()) : axis_godot::calc_dictionary(*f->legacy());
-        d["avatar"] = int64_t(f->info.avatar_index);
-        d["sequence"] = int64_t(f->info.sequence);
-        d["time"] = f->info.receive_ns * 1e-9;
-        result.push_back(d);
-    }
-    return result;
-}
-
-int64_t AxisMocapReceiver::get_calc_tap_overflows(int p_tap) const {
-    return int64_t(calc_taps.overflows(p_tap));
-}
-
-int64_t AxisMocapReceiver::get_calc_tap_pending(int p_tap) {
-    drain_record_queue();
-    return int64_t(calc_taps.pending(p_tap));
+    return calc_taps;
 }
 
 void AxisMocapReceiver::report_calc_tap_overflows() {
@@ -98,9 +72,10 @@ void AxisMocapReceiver::report_calc_tap_overflows() {
         if (!calc_taps.is_open(int(tap)) || lost == calc_tap_reported[tap]) {
             continue;
         }
-        const String message = vformat("AxisMocapReceiver: Calc tap %d lost %d frames (%d in all): "
-                                       "take_calc_frames() was not called often enough.",
-                                       int64_t(tap), int64_t(lost - calc_tap_reported[tap]), int64_t(lost));
+        const String message =
+            vformat("AxisMocapReceiver: a Calc tap of avatar %d lost %d frames (%d in all): "
+                    "AxisMocapCalcTap.take_frames() was not called often enough.",
+                    calc_taps.avatar(int(tap)), int64_t(lost - calc_tap_reported[tap]), int64_t(lost));
         calc_tap_reported[tap] = lost;
         UtilityFunctions::push_warning(message);
         emit_signal(AXIS_NAME(error_occurred), message);
@@ -111,8 +86,4 @@ void AxisMocapReceiver::bind_calc_methods() {
     AXIS_BIND_METHOD(get_calc_frame, "avatar");
     AXIS_BIND_METHOD_DEFVAL(open_calc_tap, ("avatar", "capacity"),
                             DEFVAL(int(axis::CalcTaps::kDefaultFrames)));
-    AXIS_BIND_METHOD(close_calc_tap, "tap");
-    AXIS_BIND_METHOD(take_calc_frames, "tap");
-    AXIS_BIND_METHOD(get_calc_tap_overflows, "tap");
-    AXIS_BIND_METHOD(get_calc_tap_pending, "tap");
 }

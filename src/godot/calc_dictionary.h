@@ -1,6 +1,6 @@
 // The one conversion of a core Calc frame (Axis Studio's or Axis Neuron's legacy one) into the
-// Dictionary that AxisMocapReceiver.get_calc_frame() and take_calc_frames() return, so the
-// newest-value and the lossless paths hand scripts the same keys and types.
+// Dictionary that AxisMocapReceiver.get_calc_frame() and AxisMocapCalcTap.take_frames() return, so
+// the newest-value and the lossless paths hand scripts the same keys and types.
 #pragma once
 
 #include "core/protocol/calc_frame.h"

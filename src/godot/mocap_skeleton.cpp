@@ -1,5 +1,6 @@
 #include "mocap_skeleton.h"
 
+#include "axis_mocap_receiver.h"
 #include "bind_macros.h"
 #include "core/protocol/bone_table.h"
 #include "core/retarget/auto_map.h"
@@ -28,11 +29,6 @@ PackedStringArray to_godot_names(const std::vector<std::string_view>& names) {
     return out;
 }
 
-axis::SkeletonKind kind_of(AxisMocapReceiver::SkeletonKind kind) {
-    return kind == AxisMocapReceiver::SKELETON_AXIS_NEURON ? axis::SkeletonKind::AxisNeuron
-                                                           : axis::SkeletonKind::AxisStudio;
-}
-
 } // namespace
 
 void MocapSkeleton::changed() {
@@ -41,7 +37,7 @@ void MocapSkeleton::changed() {
 }
 
 axis::SkeletonKind MocapSkeleton::core_kind() const {
-    return kind_of(source_skeleton);
+    return axis_godot::to_core(source_skeleton);
 }
 
 void MocapSkeleton::set_bone_map(const Dictionary& p_map) {
@@ -244,7 +240,8 @@ std::vector<axis::MappingEntry> MocapSkeleton::mapping_entries() const {
 
 PackedStringArray MocapSkeleton::validate(Skeleton3D* p_skeleton, int p_skeleton_kind) const {
     const axis::SkeletonKind kind =
-        p_skeleton_kind < 0 ? core_kind() : kind_of(AxisMocapReceiver::SkeletonKind(p_skeleton_kind));
+        p_skeleton_kind < 0 ? core_kind()
+                            : axis_godot::to_core(AxisMocapReceiver::SkeletonKind(p_skeleton_kind));
     PackedStringArray problems;
     const std::string mismatch = axis::skeleton_kind_mismatch(core_kind(), kind);
     if (!mismatch.empty()) {
@@ -326,16 +323,16 @@ void MocapSkeleton::clear_calibration() {
 }
 
 PackedStringArray MocapSkeleton::get_axis_bone_names(AxisMocapReceiver::SkeletonKind p_kind) {
-    return to_godot_names(axis::axis_bone_names(kind_of(p_kind), axis::kGroupAll));
+    return to_godot_names(axis::axis_bone_names(axis_godot::to_core(p_kind), axis::kGroupAll));
 }
 
 PackedStringArray MocapSkeleton::get_body_bone_names(AxisMocapReceiver::SkeletonKind p_kind) {
-    return to_godot_names(axis::axis_bone_names(kind_of(p_kind), axis::kGroupBody));
+    return to_godot_names(axis::axis_bone_names(axis_godot::to_core(p_kind), axis::kGroupBody));
 }
 
 PackedStringArray MocapSkeleton::get_hand_bone_names(bool p_left, AxisMocapReceiver::SkeletonKind p_kind) {
-    return to_godot_names(
-        axis::axis_bone_names(kind_of(p_kind), p_left ? axis::kGroupLeftHand : axis::kGroupRightHand));
+    return to_godot_names(axis::axis_bone_names(axis_godot::to_core(p_kind),
+                                                p_left ? axis::kGroupLeftHand : axis::kGroupRightHand));
 }
 
 PackedStringArray MocapSkeleton::get_preset_names() {

@@ -3,11 +3,11 @@
 #pragma once
 
 #include "assign_changed.h"
-#include "axis_mocap_receiver.h"
 #include "core/retarget/bone_mapping.h"
 #include "core/retarget/interpolation_buffer.h"
 #include "core/retarget/mapping_validation.h"
 #include "core/retarget/retargeter.h"
+#include "mocap_enums.h"
 
 #include <algorithm>
 #include <godot_cpp/classes/resource.hpp>
@@ -17,6 +17,8 @@
 #include <godot_cpp/variant/packed_string_array.hpp>
 
 namespace godot {
+
+class AxisMocapReceiver;
 
 class MocapSkeleton : public Resource {
     GDCLASS(MocapSkeleton, Resource)
@@ -34,8 +36,10 @@ class MocapSkeleton : public Resource {
     // {"origin": String, "bones": {role or SkeletonProfileHumanoid name: bone name}}.
     static constexpr const char* kHumanoidMeta = "axis_mocap_humanoid";
 
-    void set_source_skeleton(AxisMocapReceiver::SkeletonKind p_kind) { set_setting(source_skeleton, p_kind); }
-    AxisMocapReceiver::SkeletonKind get_source_skeleton() const { return source_skeleton; }
+    void set_source_skeleton(mocap_enums::AxisMocapReceiver::SkeletonKind p_kind) {
+        set_setting(source_skeleton, p_kind);
+    }
+    mocap_enums::AxisMocapReceiver::SkeletonKind get_source_skeleton() const { return source_skeleton; }
     void set_bone_map(const Dictionary& p_map);
     Dictionary get_bone_map() const { return bone_map; }
     void set_hips_mode(HipsMode p_mode) { set_setting(hips_mode, p_mode); }
@@ -89,9 +93,10 @@ class MocapSkeleton : public Resource {
     void clear_calibration();
     bool is_calibrated() const { return !calibration.is_empty(); }
 
-    static PackedStringArray get_axis_bone_names(AxisMocapReceiver::SkeletonKind p_kind);
-    static PackedStringArray get_body_bone_names(AxisMocapReceiver::SkeletonKind p_kind);
-    static PackedStringArray get_hand_bone_names(bool p_left, AxisMocapReceiver::SkeletonKind p_kind);
+    static PackedStringArray get_axis_bone_names(mocap_enums::AxisMocapReceiver::SkeletonKind p_kind);
+    static PackedStringArray get_body_bone_names(mocap_enums::AxisMocapReceiver::SkeletonKind p_kind);
+    static PackedStringArray get_hand_bone_names(bool p_left,
+                                                 mocap_enums::AxisMocapReceiver::SkeletonKind p_kind);
     static PackedStringArray get_preset_names();
 
     // For the modifier (not bound). Bumps on every change, so users can rebuild lazily.
@@ -121,7 +126,8 @@ class MocapSkeleton : public Resource {
     bool store_calibration(const axis::SourceSkeleton& p_source, const axis::SourcePose& p_source_pose,
                            Skeleton3D* p_skeleton, const char* p_caller, bool p_rig_pose_is_reference);
 
-    AxisMocapReceiver::SkeletonKind source_skeleton = AxisMocapReceiver::SKELETON_AXIS_STUDIO;
+    mocap_enums::AxisMocapReceiver::SkeletonKind source_skeleton =
+        mocap_enums::AxisMocapReceiver::SKELETON_AXIS_STUDIO;
     Dictionary bone_map;
     HipsMode hips_mode = HIPS_SCALED;
     double hips_scale = 1.0;

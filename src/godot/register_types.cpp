@@ -1,6 +1,7 @@
 #include "register_types.h"
 
 #include "axis_mocap_calc_csv.h"
+#include "axis_mocap_calc_tap.h"
 #include "axis_mocap_modifier_3d.h"
 #include "axis_mocap_prop_3d.h"
 #include "axis_mocap_receiver.h"
@@ -28,6 +29,7 @@ void initialize_axis_mocap(ModuleInitializationLevel p_level) {
     GDREGISTER_CLASS(AxisMocapRecorder);
     GDREGISTER_CLASS(AxisMocapProp3D);
     GDREGISTER_CLASS(AxisMocapCalcCsv);
+    GDREGISTER_CLASS(AxisMocapCalcTap);
 }
 
 void uninitialize_axis_mocap(ModuleInitializationLevel p_level) {

@@ -1,22 +1,22 @@
 @tool
 extends RefCounted
 ## The panel's lossless Calc input: every Calc frame of one avatar, through two Calc taps of the
-## receiver (AxisMocapReceiver.open_calc_tap), one kept in an AxisMocapCalcCsv (the C++ writer of
-## `axis-mocap csv`) for Export CSV, one handed to the plot. pump() may run at any rate (once per
-## editor redraw): frames wait in the taps in between, so a slow redraw loses none; lost() says
-## when a tap waited too long.
+## receiver (AxisMocapReceiver.open_calc_tap: AxisMocapCalcTap handles, which close their taps when
+## dropped), one kept in an AxisMocapCalcCsv (the C++ writer of `axis-mocap csv`) for Export CSV,
+## one handed to the plot. pump() may run at any rate (once per editor redraw): frames wait in the
+## taps in between, so a slow redraw loses none; lost() says when a tap waited too long.
 
 var csv := AxisMocapCalcCsv.new()
 var avatar := -1
 
 var _receiver: AxisMocapReceiver
-var _csv_tap := -1
-var _plot_tap := -1
+var _csv_tap: AxisMocapCalcTap
+var _plot_tap: AxisMocapCalcTap
 
 
 ## Follows `p_avatar` of `p_receiver` from now on. Another receiver or avatar starts a new file.
 func follow(p_receiver: AxisMocapReceiver, p_avatar: int) -> void:
-	if p_receiver == _receiver and p_avatar == avatar and _csv_tap >= 0:
+	if p_receiver == _receiver and p_avatar == avatar and _csv_tap != null and _csv_tap.is_open():
 		return
 	if p_receiver != _receiver or p_avatar != avatar:
 		csv.clear()
@@ -29,29 +29,23 @@ func follow(p_receiver: AxisMocapReceiver, p_avatar: int) -> void:
 
 
 ## Keeps every frame that arrived since the last call for the export, and returns them for the
-## plot (AxisMocapReceiver.take_calc_frames() Dictionaries, oldest first).
+## plot (AxisMocapCalcTap.take_frames() Dictionaries, oldest first).
 func pump() -> Array[Dictionary]:
-	if _csv_tap < 0 or not is_instance_valid(_receiver):
+	if _csv_tap == null:
 		return []
-	csv.capture_calc_tap(_receiver, _csv_tap)
-	return _receiver.take_calc_frames(_plot_tap)
+	csv.capture_calc_tap(_csv_tap)
+	return _plot_tap.take_frames()
 
 
-## Stops taking frames (the kept ones stay for write()).
+## Stops taking frames (the kept ones stay for write()). Dropping the handles closes their taps.
 func close() -> void:
-	if is_instance_valid(_receiver):
-		for tap in [_csv_tap, _plot_tap]:
-			if tap >= 0:
-				_receiver.close_calc_tap(tap)
-	_csv_tap = -1
-	_plot_tap = -1
+	_csv_tap = null
+	_plot_tap = null
 
 
 ## Frames the export's tap lost because pump() was not called for too long (0 normally).
 func lost() -> int:
-	if _csv_tap < 0 or not is_instance_valid(_receiver):
-		return 0
-	return _receiver.get_calc_tap_overflows(_csv_tap)
+	return _csv_tap.get_overflows() if _csv_tap != null else 0
 
 
 func frame_count() -> int:

@@ -3,7 +3,13 @@
 extends "res://test_case.gd"
 
 const CLASSES := [
-	"AxisMocapReceiver", "MocapSkeleton", "AxisMocapModifier3D", "AxisMocapRecorder", "AxisMocapProp3D", "AxisMocapCalcCsv"
+	"AxisMocapReceiver",
+	"MocapSkeleton",
+	"AxisMocapModifier3D",
+	"AxisMocapRecorder",
+	"AxisMocapProp3D",
+	"AxisMocapCalcCsv",
+	"AxisMocapCalcTap",
 ]
 
 
@@ -52,6 +58,71 @@ func test_every_class_is_registered_and_documented() -> void:
 	check(ClassDB.is_parent_class("AxisMocapReceiver", "Node"), "the receiver is a Node")
 	check(ClassDB.is_parent_class("AxisMocapRecorder", "Node"), "the recorder is a Node")
 	check(ClassDB.is_parent_class("AxisMocapCalcCsv", "RefCounted"), "the CSV writer is a RefCounted")
+	check(ClassDB.is_parent_class("AxisMocapCalcTap", "RefCounted"), "a Calc tap is a RefCounted handle")
+	for m in ClassDB.class_get_method_list("AxisMocapReceiver", true):
+		if m["name"] == "open_calc_tap":
+			check_eq(String(m["return"]["class_name"]), "AxisMocapCalcTap", "open_calc_tap returns the handle")
+	for m in ClassDB.class_get_method_list("AxisMocapCalcCsv", true):
+		if m["name"] == "capture_calc_tap":
+			check_eq(m["args"].size(), 1, "capture_calc_tap takes the handle only")
+			check_eq(String(m["args"][0]["class_name"]), "AxisMocapCalcTap", "typed as the handle")
+	for gone in ["close_calc_tap", "take_calc_frames", "get_calc_tap_overflows", "get_calc_tap_pending"]:
+		check(not ClassDB.class_has_method("AxisMocapReceiver", gone, true), "the integer tap API is gone: %s" % gone)
+
+
+## The skeleton kind and rotation order enums live in src/godot/mocap_enums.h but are bound, named
+## and typed as AxisMocapReceiver's, as before: the constants, their values, the enum names of the
+## properties and arguments that take them (also MocapSkeleton's and AxisMocapCalcCsv's).
+func test_skeleton_enums_are_the_receivers() -> void:
+	var kind: AxisMocapReceiver.SkeletonKind = AxisMocapReceiver.SKELETON_AXIS_NEURON
+	check_eq(AxisMocapReceiver.SKELETON_AXIS_STUDIO, 0, "SKELETON_AXIS_STUDIO")
+	check_eq(kind, 1, "SKELETON_AXIS_NEURON")
+	var order: AxisMocapReceiver.RotationOrder = AxisMocapReceiver.ROTATION_ORDER_ZYX
+	check_eq(order, 5, "ROTATION_ORDER_ZYX")
+	check_eq(AxisMocapReceiver.ROTATION_ORDER_YXZ, 2, "ROTATION_ORDER_YXZ")
+	check_eq(
+		ClassDB.class_get_enum_constants("AxisMocapReceiver", "SkeletonKind", true),
+		PackedStringArray(["SKELETON_AXIS_STUDIO", "SKELETON_AXIS_NEURON"]),
+		"AxisMocapReceiver.SkeletonKind"
+	)
+	check_eq(
+		ClassDB.class_get_enum_constants("AxisMocapReceiver", "RotationOrder", true),
+		PackedStringArray(
+			[
+				"ROTATION_ORDER_XYZ",
+				"ROTATION_ORDER_XZY",
+				"ROTATION_ORDER_YXZ",
+				"ROTATION_ORDER_YZX",
+				"ROTATION_ORDER_ZXY",
+				"ROTATION_ORDER_ZYX",
+			]
+		),
+		"AxisMocapReceiver.RotationOrder"
+	)
+	var enum_name := String(ClassDB.class_get_integer_constant_enum("AxisMocapReceiver", "SKELETON_AXIS_NEURON", true))
+	check_eq(enum_name, "SkeletonKind", "its enum")
+	var typed := {}  # "Class.method(arg)": the enum its argument is typed with
+	for cls in ["AxisMocapReceiver", "MocapSkeleton", "AxisMocapCalcCsv"]:
+		for m in ClassDB.class_get_method_list(cls, true):
+			for a in m["args"]:
+				if a["name"] in ["skeleton_kind", "skeleton"]:
+					typed["%s.%s(%s)" % [cls, m["name"], a["name"]]] = String(a["class_name"])
+	for key in [
+		"AxisMocapReceiver.get_bone_names(skeleton_kind)",
+		"MocapSkeleton.get_axis_bone_names(skeleton_kind)",
+		"MocapSkeleton.get_hand_bone_names(skeleton_kind)",
+		"AxisMocapCalcCsv.write(skeleton)",
+	]:
+		check_eq(typed.get(key, "missing"), "AxisMocapReceiver.SkeletonKind", key)
+	for m in ClassDB.class_get_method_list("MocapSkeleton", true):
+		if m["name"] == "get_source_skeleton":
+			check_eq(String(m["return"]["class_name"]), "AxisMocapReceiver.SkeletonKind", "MocapSkeleton.get_source_skeleton()")
+	# Typed GDScript passes the receiver's constant to MocapSkeleton's static method, and the
+	# property of a resource takes it.
+	check_eq(MocapSkeleton.get_axis_bone_names(kind), AxisMocapReceiver.get_bone_names(kind), "the same bones")
+	var skeleton := MocapSkeleton.new()
+	skeleton.source_skeleton = kind
+	check_eq(skeleton.source_skeleton, AxisMocapReceiver.SKELETON_AXIS_NEURON, "MocapSkeleton.source_skeleton")
 
 
 func test_docs_and_bindings_agree() -> void:

@@ -1,6 +1,8 @@
-# The lossless Calc path in Godot: AxisMocapReceiver's Calc taps, read by a main loop slower than
-# the stream (Engine.max_fps = 12 against 60 and 120 Hz, as a slow editor redraw), through the
-# panel's export code (editor/calc_stream.gd: taps into AxisMocapCalcCsv and the plot's sampler) and take_calc_frames().
+# The lossless Calc path in Godot: AxisMocapReceiver's Calc taps (AxisMocapCalcTap handles), read by
+# a main loop slower than the stream (Engine.max_fps = 12 against 60 and 120 Hz, as a slow editor
+# redraw), through the panel's export code (editor/calc_stream.gd: taps into AxisMocapCalcCsv and the
+# plot's sampler) and take_frames(); and the handle's life: freed, closed twice, outliving its
+# receiver, across a restart.
 # The newest-value path (get_calc_frame once per frame, what the panel exported before) runs beside
 # it for comparison and is printed, not asserted.
 extends "res://test_case.gd"
@@ -116,24 +118,26 @@ func test_export_at_12_fps_has_every_frame_of_a_60_hz_stream() -> void:
 		DirAccess.remove_absolute(ProjectSettings.globalize_path(f))
 
 
-## The receiver's own simulator at 120 Hz, Calc only, read with take_calc_frames() at 12 fps: every
+## The receiver's own simulator at 120 Hz, Calc only, read with take_frames() at 12 fps: every
 ## frame once, in order, each a Dictionary like get_calc_frame()'s with avatar, sequence and time.
-func test_take_calc_frames_at_12_fps_has_every_frame_of_a_120_hz_stream() -> void:
+func test_take_frames_at_12_fps_has_every_frame_of_a_120_hz_stream() -> void:
 	var receiver := _simulator(120, AxisMocapReceiver.SIMULATOR_PACKETS_CALC, 2)
 	var tap := receiver.open_calc_tap(1)
-	check(tap >= 0, "a tap id")
+	if not check(tap != null and tap.is_open(), "an open tap"):
+		return
+	check_eq(tap.get_avatar(), 1, "on the avatar asked for")
 	receiver.start()
 	set_main_loop_fps(LOOP_FPS)
 	var frames: Array[Dictionary] = []
 	var loops := 0
 	var deadline := Time.get_ticks_msec() + 20000
 	while frames.size() < 360 and Time.get_ticks_msec() < deadline:
-		frames.append_array(receiver.take_calc_frames(tap))
+		frames.append_array(tap.take_frames())
 		loops += 1
 		await get_tree().process_frame
 	set_main_loop_fps(0)  # as fast as it goes: the test's remaining waits are short
 	receiver.stop()
-	frames.append_array(receiver.take_calc_frames(tap))
+	frames.append_array(tap.take_frames())
 	var counted := 0
 	for a: Dictionary in receiver.get_avatars():
 		if int(a["index"]) == 1:
@@ -143,7 +147,7 @@ func test_take_calc_frames_at_12_fps_has_every_frame_of_a_120_hz_stream() -> voi
 		return
 	check(loops < frames.size() / 4, "several frames per main-loop frame (%d loops)" % loops)
 	check_eq(frames.size(), counted, "every frame the receiver counted")
-	check_eq(receiver.get_calc_tap_overflows(tap), 0, "no overflow")
+	check_eq(tap.get_overflows(), 0, "no overflow")
 	var in_order := true
 	for i in range(1, frames.size()):
 		in_order = (
@@ -159,8 +163,9 @@ func test_take_calc_frames_at_12_fps_has_every_frame_of_a_120_hz_stream() -> voi
 	for k in keys:
 		check(f.has(k), "has get_calc_frame()'s key %s" % k)
 	check((f["accel"] as PackedVector3Array).size() > 0, "per-part arrays")
-	check(receiver.take_calc_frames(tap).is_empty(), "nothing twice")
-	receiver.close_calc_tap(tap)
+	check(tap.take_frames().is_empty(), "nothing twice")
+	check_eq(tap.get_pending(), 0, "nothing pending")
+	tap.close()
 
 
 ## A tap nobody reads overflows: its oldest frames are lost, counted and reported.
@@ -169,11 +174,128 @@ func test_unread_tap_counts_and_reports_overflows() -> void:
 	var errors := record_signal(receiver.error_occurred)
 	var tap := receiver.open_calc_tap(0, 8)
 	receiver.start()
-	check(await wait_until(func() -> bool: return receiver.get_calc_tap_overflows(tap) > 0, 10.0), "overflowed")
+	check(await wait_until(func() -> bool: return tap.get_overflows() > 0, 10.0), "overflowed")
 	check(await wait_until(func() -> bool: return not errors.is_empty(), 5.0), "error_occurred reported it")
 	if not errors.is_empty():
 		check(String(errors[0][0]).contains("lost"), "the message says frames were lost: %s" % errors[0][0])
-	var frames := receiver.take_calc_frames(tap)
+	var frames := tap.take_frames()
 	check_eq(frames.size(), 8, "the ring's capacity, the newest frames")
 	receiver.stop()
-	check_eq(receiver.open_calc_tap(-1), -1, "a negative avatar is refused")
+	check(receiver.open_calc_tap(-1) == null, "a negative avatar is refused")
+	check(receiver.open_calc_tap(0, 0) == null, "so is a ring of no frame")
+
+
+func _open_taps(receiver: AxisMocapReceiver) -> int:
+	return int(receiver.get_stats()["calc_taps"])
+
+
+func _queued(receiver: AxisMocapReceiver) -> int:
+	return int(receiver.get_stats()["calc_tap_frames"])
+
+
+func _frames(receiver: AxisMocapReceiver, avatar: int) -> int:
+	for a: Dictionary in receiver.get_avatars():
+		if int(a["index"]) == avatar:
+			return int(a["frames"])
+	return 0
+
+
+## Dropping the last reference to a handle closes its tap: the receiver counts one tap less and
+## queues no more frames for it, while the stream goes on and the other tap still gets every frame.
+func test_freeing_the_handle_closes_its_tap() -> void:
+	var receiver := _simulator(240, AxisMocapReceiver.SIMULATOR_PACKETS_CALC)
+	var kept := receiver.open_calc_tap(0)
+	var dropped := receiver.open_calc_tap(0)
+	check_eq(_open_taps(receiver), 2, "two taps open")
+	receiver.start()
+	# The lambdas capture the receiver only: one capturing a handle would keep it alive.
+	check(await wait_until(func() -> bool: return _frames(receiver, 0) >= 20, 10.0), "frames flow")
+	var both := dropped.take_frames().size()
+	check(both >= 20, "into both taps (%d)" % both)
+	check_eq(kept.take_frames().size(), both, "each tap gets every frame")
+	dropped = null  # the last reference: the handle is freed here
+	check_eq(_open_taps(receiver), 1, "freeing the handle closed its tap")
+	var queued := _queued(receiver)
+	var received := _frames(receiver, 0)
+	check(await wait_until(func() -> bool: return _frames(receiver, 0) >= received + 40, 10.0), "the stream goes on")
+	var taken := kept.take_frames().size()
+	check(taken >= 40, "the open tap still gets them (%d)" % taken)
+	check_eq(_queued(receiver) - queued, taken, "frames are queued for the open tap only")
+	kept = null
+	check_eq(_open_taps(receiver), 0, "no tap left")
+	queued = _queued(receiver)
+	received = _frames(receiver, 0)
+	check(await wait_until(func() -> bool: return _frames(receiver, 0) >= received + 40, 10.0), "the stream goes on")
+	check_eq(_queued(receiver), queued, "no frame is queued for anybody")
+	receiver.stop()
+
+
+## close() ends the tap at once; a second close(), or the freeing after it, changes nothing, not even
+## a tap opened since under the same core id.
+func test_closing_twice_is_harmless() -> void:
+	var receiver := _simulator(240, AxisMocapReceiver.SIMULATOR_PACKETS_CALC)
+	var first := receiver.open_calc_tap(0)
+	first.close()
+	check(not first.is_open(), "closed")
+	check_eq(_open_taps(receiver), 0, "the receiver closed it")
+	var second := receiver.open_calc_tap(0)  # may reuse the first one's core id
+	first.close()
+	first = null
+	check(second.is_open(), "another handle's tap stays open")
+	check_eq(_open_taps(receiver), 1, "one tap open")
+	receiver.start()
+	check(await wait_until(func() -> bool: return second.get_pending() > 0, 10.0), "and gets frames")
+	receiver.stop()
+	var closed := receiver.open_calc_tap(0)
+	closed.close()
+	check(closed.take_frames().is_empty(), "a closed tap has no frame")
+	check_eq(closed.get_pending(), 0, "nothing pending")
+	check_eq(closed.get_overflows(), 0, "nothing lost")
+	var made := AxisMocapCalcTap.new()  # not from a receiver: a closed handle
+	check(not made.is_open(), "a handle made with new() is closed")
+	made.close()
+	check(made.take_frames().is_empty(), "and reads nothing")
+
+
+## A handle kept after its receiver was freed is closed, reads nothing, and can be closed and
+## dropped without touching the freed receiver.
+func test_handle_outliving_its_receiver() -> void:
+	var receiver := _simulator(240, AxisMocapReceiver.SIMULATOR_PACKETS_CALC)
+	var tap := receiver.open_calc_tap(0)
+	receiver.start()
+	check(await wait_until(func() -> bool: return tap.get_pending() > 0, 10.0), "frames flow")
+	receiver.free()
+	check(not tap.is_open(), "not open once the receiver is gone")
+	check(tap.take_frames().is_empty(), "no frame")
+	check_eq(tap.get_pending(), 0, "nothing pending")
+	check_eq(tap.get_overflows(), 0, "nothing lost")
+	check_eq(tap.get_avatar(), 0, "still says which avatar it was on")
+	check_eq(AxisMocapCalcCsv.new().capture_calc_tap(tap), 0, "a CSV takes nothing from it")
+	tap.close()
+	tap.close()
+	tap = null  # its destructor closes nothing: the receiver's taps went with it
+
+
+## A restart (stop(), start(), or a setting that restarts) keeps the tap open; the frames of the
+## stopped session it still held are dropped at the next start, and the new session's flow in.
+func test_tap_stays_open_across_a_restart() -> void:
+	var receiver := _simulator(240, AxisMocapReceiver.SIMULATOR_PACKETS_CALC)
+	var tap := receiver.open_calc_tap(0)
+	receiver.start()
+	check(await wait_until(func() -> bool: return tap.get_pending() >= 60, 10.0), "frames flow")
+	receiver.stop()
+	var held := tap.get_pending()
+	await wait_frames(3)
+	check_eq(tap.get_pending(), held, "a stopped receiver queues nothing, the frames stay until the next start")
+	check(tap.is_open(), "open while stopped")
+	receiver.start()
+	var left := tap.get_pending()
+	check(left < held, "the stopped session's frames are dropped at start (%d of %d left)" % [left, held])
+	check(tap.is_open(), "open after the restart")
+	check(await wait_until(func() -> bool: return tap.get_pending() >= 20, 10.0), "the new session's frames flow in")
+	receiver.simulator_rate = 120  # a setting that restarts the running simulator
+	check(receiver.is_running(), "restarted")
+	check(tap.is_open(), "open after that restart too")
+	check(await wait_until(func() -> bool: return tap.get_pending() >= 20, 10.0), "and gets frames")
+	check_eq(_open_taps(receiver), 1, "one tap, never reopened")
+	receiver.stop()
