@@ -51,7 +51,8 @@ PackedStringArray receiver_warnings(const AxisMocapReceiver& p_receiver) {
     if (p_receiver.get_simulate()) {
         const String file = p_receiver.get_simulator_file();
         if (!file.is_empty() && !FileAccess::file_exists(file)) {
-            warnings.push_back("\"simulator_file\" (" + file + ") does not exist: the simulator cannot start.");
+            warnings.push_back("\"simulator_file\" (" + file +
+                               ") does not exist: the simulator cannot start.");
         }
         return warnings; // no socket: host and port are not used
     }

@@ -38,8 +38,9 @@ namespace axis_godot {
 
 // The core's values of the bound enums.
 inline axis::SkeletonKind to_core(godot::mocap_enums::AxisMocapReceiver::SkeletonKind p_kind) {
-    return p_kind == godot::mocap_enums::AxisMocapReceiver::SKELETON_AXIS_NEURON ? axis::SkeletonKind::AxisNeuron
-                                                                                 : axis::SkeletonKind::AxisStudio;
+    return p_kind == godot::mocap_enums::AxisMocapReceiver::SKELETON_AXIS_NEURON
+               ? axis::SkeletonKind::AxisNeuron
+               : axis::SkeletonKind::AxisStudio;
 }
 inline axis::RotationOrder to_core(godot::mocap_enums::AxisMocapReceiver::RotationOrder p_order) {
     return axis::RotationOrder(int(p_order));
