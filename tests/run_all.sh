@@ -58,8 +58,8 @@ run_unit release
 
 
 # pytest's closing line ("5 passed, 1 skipped in 3.2s") added to the totals.
-run_pytest() { # $1 = log name, $2 = test folder
-    python3 -m pytest -q "$2" -p no:cacheprovider -rs >"$log_dir/$1.log" 2>&1
+run_pytest() { # $1 = log name, $2 = test folder or file, then any pytest options (-k ...)
+    python3 -m pytest -q "$2" "${@:3}" -p no:cacheprovider -rs >"$log_dir/$1.log" 2>&1
     grep -a '^SKIPPED' "$log_dir/$1.log" | head -n 5
     tail -n 15 "$log_dir/$1.log"
     local line p f e s
@@ -246,6 +246,10 @@ elif [ -x tests/godot/run.sh ]; then
         echo "FAILED: tests/godot/run.sh printed no result (exit $rc)"
         failed=$((failed + 1))
     fi
+    # The Godot receiver as one more consumer of a capture (issue 22): the e2e stage ran before the
+    # extension was built here, so it skipped these.
+    stage "a capture through the Godot receiver as decode reads it (tests/e2e/test_replay_paths.py -k godot)"
+    run_pytest e2e-godot tests/e2e/test_replay_paths.py -k godot
 else
     skip "Godot stage: tests/godot/run.sh missing"
 fi

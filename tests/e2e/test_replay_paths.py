@@ -7,11 +7,14 @@ path, and --fast / --speed pace the network replays too.
 The captures are made by `record` itself from real loopback senders: a TCP server that drops
 the connection in the middle of a frame, and three UDP senders whose frames are split over two
 datagrams each, interleaved. Network replays are received by `record` again, then decoded."""
+import json
 import os
 import re
+import shutil
 import socket
 import struct
 import subprocess
+import sys
 import threading
 import time
 
@@ -25,6 +28,7 @@ import random
 
 pytestmark = pytest.mark.skipif(not os.path.exists(CLI), reason="bin/axis-mocap not built")
 
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DAMAGE = re.compile(r"(\d+) damaged chunk\(s\) \((\d+) bytes\) skipped")
 CUT = re.compile(r"(\d+) incomplete frame\(s\) \((\d+) bytes\) dropped at connection boundaries")
 PACED = re.compile(r"paced over (\d+\.\d+) s")
@@ -261,3 +265,57 @@ def test_fast_and_speed_pace_network_replays(tmp_path, replay):
     assert runs["original"][1] >= 2.0
     assert runs["speed 4"][1] >= 0.5
     assert runs["fast"][1] < runs["original"][1]
+
+
+GODOT = shutil.which(os.environ.get("GODOT", "godot"))
+GODOT_LIB = os.path.join(ROOT, "addons", "axis_mocap", "bin", "libaxis_mocap.linux.template_debug.x86_64.so")
+
+
+def godot_plays(capture, tmp_path):
+    """What an AxisMocapReceiver in a headless Godot saw of `capture` (tests/godot/project/capture_probe.gd)."""
+    out = tmp_path / "godot.json"
+    res = subprocess.run([GODOT, "--headless", "--path", os.path.join(ROOT, "tests", "godot", "project"), "-s",
+                          "res://capture_probe.gd", "--", os.path.abspath(capture), str(out)],
+                         capture_output=True, timeout=TIMEOUT + 60)
+    assert res.returncode == 0 and out.exists(), res.stdout.decode()[-2000:] + res.stderr.decode()[-2000:]
+    return json.loads(out.read_text())
+
+
+def decoded_avatars(lines):
+    """{avatar index: (frames, last frame index, last Hips position in metres)} from decode's JSON lines."""
+    out = {}
+    for line in lines:
+        f = json.loads(line)
+        count = out.get(f["avatar_index"], (0,))[0]
+        out[f["avatar_index"]] = (count + 1, f["frame_index"], [v / 100.0 for v in f["values"][:3]])
+    return out
+
+
+@pytest.mark.skipif(GODOT is None or not os.path.exists(GODOT_LIB),
+                    reason="needs Godot (GODOT or godot on PATH) and the built GDExtension (scons godot target=template_debug)")
+@pytest.mark.parametrize("fixture", ["reconnect_capture", "udp_capture"])
+def test_the_godot_receiver_plays_a_capture_as_decode_reads_it(fixture, request, tmp_path):
+    """AxisMocapReceiver.simulator_file plays a capture through the same capture source: the same
+    frames per avatar (count, last index, last pose), and a disconnected reason that names the
+    same damage and cut frames as decode's summary, clean and damaged."""
+    install = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "install_addon.py")], capture_output=True)
+    assert install.returncode == 0, install.stderr.decode()
+    capture = request.getfixturevalue(fixture)
+    for path in (capture, damaged_copy(capture, tmp_path, -1 if fixture == "reconnect_capture" else 30)):
+        res = run("decode", path)
+        lines = frame_lines(res)
+        want = decoded_avatars(lines)
+        seen = godot_plays(path, tmp_path)
+        print(fixture, os.path.basename(path), seen["reason"])
+        assert seen["frames"] == len(lines)
+        assert seen["pose_decodes"] == len(lines)  # every BVH frame posed once
+        got = {a["index"]: a for a in seen["avatars"]}
+        assert sorted(got) == sorted(want)
+        for index, (count, last, hips) in want.items():
+            assert got[index]["bvh_frames"] == count, index
+            assert got[index]["last_frame_index"] == last, index
+            assert got[index]["hips_m"] == pytest.approx(hips, abs=1e-6), index
+        assert seen["reason"].startswith("simulator source ended")
+        err = res.stderr.decode()
+        assert counts(DAMAGE, seen["reason"]) == counts(DAMAGE, err)
+        assert counts(CUT, seen["reason"]) == counts(CUT, err)
