@@ -1,4 +1,4 @@
-// SimulatedSource: the simulator and its remote control behind net/frame_source.h, which is all
+// SimulatedSource: the simulator and its remote control behind net/byte_source.h, which is all
 // the receiver sees of a simulated session.
 #include "core/net/receiver.h"
 #include "core/remote/remote_command.h"

@@ -1,5 +1,6 @@
-// Receiver: one background thread that owns a socket (or an in-process source) and the framer,
-// and hands decoded frames to the main thread without ever making either side wait.
+// Receiver: one background thread that reads the session's source (net/byte_source.h: TCP, UDP,
+// a stage's relay packets or an in-process simulator) into the framers, and hands decoded frames
+// to the main thread without ever making either side wait.
 //
 //   axis::ReceiverConfig cfg;               // Tcp 127.0.0.1:7001 by default
 //   axis::Receiver rx;
@@ -52,7 +53,8 @@ class Receiver {
     // Joins the network thread (within 100 ms). Mailboxes, avatars and stats stay readable.
     void stop();
     bool running() const;
-    // TCP: connected now. UDP / Simulated: running.
+    // TCP: connected now. UDP / Simulated: running (a simulator until it plays out). Relay: since
+    // the stage's first pose.
     bool connected() const;
     // ReceiverConfig::capture_path could not be written (an Error event says why); the capture
     // stops there.

@@ -1,7 +1,7 @@
 // How a Receiver gets its bytes. Plain data; copy it into Receiver::start().
 #pragma once
 
-#include "core/net/frame_source.h"
+#include "core/net/byte_source.h"
 #include "core/protocol/avatar_limit.h"
 #include "core/protocol/rotation_order.h"
 
@@ -76,7 +76,7 @@ struct ReceiverConfig {
 
     // Transport::Simulated only: opens this session's source at start(), e.g. the simulator
     // (sim/simulated_source.h: simulated_source(SimulatorConfig)).
-    FrameSourceFactory source;
+    ByteSourceFactory source;
 
     // Sees every BVH frame on the network thread right after its decoding (net/frame_observer.h):
     // the live layer poses it there and retargets its rigs (live/pose_hub.h). Shared: its owner
