@@ -156,7 +156,8 @@ void TcpSource::read(ByteSink& sink, const std::atomic<bool>& stop) {
         }
         if (state_ == State::Connected && cfg_.inactivity_timeout_ms > 0 &&
             now - last_rx_ >= int64_t(cfg_.inactivity_timeout_ms) * kMs) {
-            fail(sink, "no data from " + target_ + " for " + std::to_string(cfg_.inactivity_timeout_ms) + " ms",
+            fail(sink,
+                 "no data from " + target_ + " for " + std::to_string(cfg_.inactivity_timeout_ms) + " ms",
                  now);
         }
     }

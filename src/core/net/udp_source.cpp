@@ -18,7 +18,8 @@ bool UdpSource::open(std::string* error) {
     }
     // Every address: IPv6 senders too, on one dual-stack socket where the system has IPv6.
     const bool any = !local.is_v6 && local.ipv4 == 0;
-    if (!(any && sock_.open_dual_stack(Socket::Type::Udp)) && !sock_.open(Socket::Type::Udp, error, local.is_v6)) {
+    if (!(any && sock_.open_dual_stack(Socket::Type::Udp)) &&
+        !sock_.open(Socket::Type::Udp, error, local.is_v6)) {
         return false;
     }
     sock_.set_receive_buffer(8 << 20);
@@ -27,7 +28,8 @@ bool UdpSource::open(std::string* error) {
         return false;
     }
     bound_port_ = sock_.local_endpoint().port;
-    if (!cfg_.command_host.empty() && !resolve_host(cfg_.command_host, cfg_.command_port, command_to_, error)) {
+    if (!cfg_.command_host.empty() &&
+        !resolve_host(cfg_.command_host, cfg_.command_port, command_to_, error)) {
         sock_.close();
         return false;
     }
@@ -71,8 +73,8 @@ void UdpSource::send(RemoteChannel& remote, int64_t now) {
         if (command_to_.port == 0) {
             remote.fail(out.index, "no Axis Studio address for UDP commands (command_host)", now);
         } else if (sock_.send_to(out.bytes.data(), out.bytes.size(), command_to_) != long(out.bytes.size())) {
-            remote.fail(out.index, "UDP send to " + command_to_.to_string() + " failed: " + last_socket_error(),
-                        now);
+            remote.fail(out.index,
+                        "UDP send to " + command_to_.to_string() + " failed: " + last_socket_error(), now);
         }
     }
 }
